@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(microcomp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Piezo micro gas compressor: geometry to performance curve")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MICROCOMP_WERROR "Treat compiler warnings as errors" ON)
+option(MICROCOMP_BUILD_TESTS "Build the test suite" ON)
+option(MICROCOMP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(MicrocompDependencies)
+include(MicrocompModule)
+include(MicrocompTesting)
+
+# Modules, in dependency order (ARCHITECTURE.md): core <- meshes <- fem, cfd;
+# fit and lumped depend on core only; pipeline on all.
+add_subdirectory(core)
+add_subdirectory(meshes)
+add_subdirectory(fem)
+add_subdirectory(cfd)
+add_subdirectory(fit)
+add_subdirectory(lumped)
+add_subdirectory(pipeline)
+
+if(MICROCOMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(MicrocompPackage)

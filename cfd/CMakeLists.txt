@@ -1,0 +1,1 @@
+microcomp_add_module(NAME cfd PUBLIC_DEPS microcomp::core)

@@ -1,0 +1,37 @@
+# Every dependency is a Debian 12 package installed by ./setup.sh; each is found
+# by find_package (or find_library where the package ships no CMake config).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
+find_package(spectra REQUIRED)
+find_package(Ceres 2 REQUIRED)
+find_package(CGAL 5 REQUIRED)
+
+# SuiteSparse 5.12 ships no CMake package: find CHOLMOD and UMFPACK by hand.
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+if(NOT TARGET SuiteSparse::cholmod)
+  add_library(SuiteSparse::cholmod UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::cholmod PROPERTIES
+    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${SUITESPARSECONFIG_LIBRARY}")
+  add_library(SuiteSparse::umfpack UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::umfpack PROPERTIES
+    IMPORTED_LOCATION "${UMFPACK_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${SUITESPARSECONFIG_LIBRARY}")
+endif()
+
+if(MICROCOMP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(MICROCOMP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,2 @@
+# core: the error types every module throws. Header-only, no dependencies.
+microcomp_add_module(NAME core)

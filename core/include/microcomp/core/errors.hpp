@@ -1,0 +1,75 @@
+// The two failures a user can see (ARCHITECTURE.md, "Errors").
+//
+//  - InputError: the input is wrong. It names the field (dotted path, e.g.
+//    "diaphragm.layers[1].thickness") and where the value came from
+//    ("device.yaml:12:16", "curve.csv:row 7", or "argument"). The program maps
+//    it to exit code 2.
+//  - SolverError: the input was accepted but a solve failed. It says what was
+//    being done and how far it got. Exit code 3.
+//
+// Library modules take plain structs, so they usually know only the field
+// name; the pipeline, which knows the file, rethrows with the location added.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace microcomp {
+
+class InputError : public std::runtime_error {
+ public:
+  /// @param field    dotted name of the offending input field
+  /// @param message  what is wrong with it, with the offending value
+  /// @param location where it came from ("file:line:col"); empty if unknown
+  InputError(std::string field, std::string message, std::string location = {})
+      : std::runtime_error(compose(field, message, location)),
+        field_(std::move(field)),
+        message_(std::move(message)),
+        location_(std::move(location)) {}
+
+  const std::string& field() const noexcept { return field_; }
+  const std::string& message() const noexcept { return message_; }
+  const std::string& location() const noexcept { return location_; }
+
+  /// The same error with a location (and a field prefix) attached.
+  InputError located(const std::string& location, const std::string& field_prefix = {}) const {
+    const std::string f = field_prefix.empty() ? field_
+                          : field_.empty()     ? field_prefix
+                                               : field_prefix + "." + field_;
+    return InputError(f, message_, location);
+  }
+
+ private:
+  static std::string compose(const std::string& field, const std::string& message,
+                             const std::string& location) {
+    std::string s;
+    if (!location.empty()) s += location + ": ";
+    if (!field.empty()) s += field + ": ";
+    return s + message;
+  }
+  std::string field_, message_, location_;
+};
+
+class SolverError : public std::runtime_error {
+ public:
+  /// @param what_failed  e.g. "CVODE step in lumped cycle integration"
+  /// @param progress     how far it got, with the state, e.g. "t = 1.2e-3 s, cycle 4"
+  SolverError(std::string what_failed, std::string progress)
+      : std::runtime_error(what_failed + " (" + progress + ")"),
+        what_failed_(std::move(what_failed)),
+        progress_(std::move(progress)) {}
+
+  const std::string& what_failed() const noexcept { return what_failed_; }
+  const std::string& progress() const noexcept { return progress_; }
+
+ private:
+  std::string what_failed_, progress_;
+};
+
+/// Throws InputError(field, message) unless condition holds. Always on.
+inline void require(bool condition, const std::string& field, const std::string& message) {
+  if (!condition) throw InputError(field, message);
+}
+
+}  // namespace microcomp

@@ -1,0 +1,1 @@
+microcomp_add_module(NAME fit PUBLIC_DEPS microcomp::core)

@@ -1,0 +1,45 @@
+# pipeline: device files, the extract/validate commands, results folders.
+# Depends on every module; the only module that reads or writes files.
+
+# Reference data and device files compiled into the program.
+file(GLOB MICROCOMP_EMBEDDED RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/validation/data/*.csv
+     ${PROJECT_SOURCE_DIR}/validation/devices/*.yaml)
+list(TRANSFORM MICROCOMP_EMBEDDED PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE embedded_abs)
+set(embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cpp)
+list(JOIN MICROCOMP_EMBEDDED "|" embedded_joined)
+add_custom_command(OUTPUT ${embedded_cpp}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${PROJECT_SOURCE_DIR} -DOUTPUT=${embedded_cpp}
+          "-DFILES=${embedded_joined}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${embedded_abs} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding validation data and device files" VERBATIM)
+
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp)
+
+microcomp_add_module(NAME pipeline
+  SOURCES
+    src/units.cpp
+    src/materials.cpp
+    src/device.cpp
+    src/csv.cpp
+    src/results.cpp
+    src/progress.cpp
+    src/plot.cpp
+    src/validation.cpp
+    src/validation/theory_cases.cpp
+    src/extract/extract.cpp
+    src/extract/theory_stage.cpp
+    ${embedded_cpp}
+  PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
+              microcomp::lumped nlohmann_json::nlohmann_json
+  PRIVATE_DEPS yaml-cpp fmt::fmt)
+target_include_directories(microcomp_pipeline PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/microcomp/pipeline)
+
+add_executable(microcomp app/main.cpp)
+set_target_properties(microcomp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(microcomp PRIVATE microcomp::pipeline CLI11::CLI11 fmt::fmt)
+microcomp_set_warnings(microcomp)
+install(TARGETS microcomp EXPORT microcompTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

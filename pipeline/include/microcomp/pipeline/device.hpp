@@ -1,0 +1,140 @@
+// A compressor device as read from a device file (schema v1, docs/device-schema.md).
+// Everything is in SI units; each value remembers where it came from so that a
+// later check (or a solver's InputError) can point at file:line:column.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "microcomp/pipeline/materials.hpp"
+
+namespace microcomp::pipeline {
+
+enum class EdgeCondition { clamped, simply_supported };
+enum class ChamberFace { bottom, top };  // bottom = free face of the first layer
+enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve each side
+
+struct Layer {
+  std::string name;
+  Material material;
+  double thickness = 0.0;  // m
+  double radius = 0.0;     // m, the layer covers 0..radius
+  bool piezo = false;
+};
+
+struct Diaphragm {
+  EdgeCondition edge = EdgeCondition::clamped;
+  ChamberFace chamber_face = ChamberFace::bottom;
+  std::vector<Layer> layers;                // bottom to top
+  std::optional<double> damping_ratio;      // -, modal; fitted later if absent
+  double plate_radius() const;              // m, Ro: the largest layer radius
+};
+
+struct Tether {
+  int arms = 3;           // Section 3.2.5
+  int beams_per_arm = 3;  // in series (Eq. 3-30)
+  double beam_length = 0.0;  // m
+  double beam_width = 0.0;   // m (beam thickness = plate thickness)
+};
+
+/// Lumped valve parameters a device may give directly (else later stages derive them).
+struct ValveLumped {
+  std::optional<double> stiffness;                // N/m, k_v
+  std::optional<double> effective_mass;           // kg, m_eff
+  std::optional<double> damping_ratio;            // -, zeta
+  std::optional<double> restitution;              // -, r at seat impact (Eq. 4-20)
+  std::optional<double> discharge_coefficient;    // -, C_d on the face force
+  std::optional<double> flow_coefficient;         // -, C_f of the orifice flow
+  std::optional<double> face_area;                // m^2, A_v the pressure acts on
+  std::optional<double> orifice_diameter;         // m, D of the curtain area pi*D*z
+  std::optional<double> reverse_leak_coefficient; // kg/(s Pa), beta (Eq. 5-1)
+};
+
+struct Valve {
+  std::string name;
+  double seat_hole_radius = 0.0;  // m, r1
+  double plate_radius = 0.0;      // m, r2
+  double plate_thickness = 0.0;   // m, t_v
+  Material material;
+  double initial_gap = 0.0;       // m, h at rest
+  std::optional<Tether> tether;
+  ValveLumped lumped;
+};
+
+struct Drive {
+  double voltage_amplitude = 0.0;  // V (a 60 Vpp sine has amplitude 30 V)
+  double frequency = 0.0;          // Hz
+  double phase = 0.0;              // rad
+};
+
+struct Stage {
+  std::string name;
+  std::optional<double> stroke_volume;  // m^3, peak to peak; else from the diaphragm
+  double dead_volume = 0.0;             // m^3
+  std::string inlet_valve;              // valve name; empty where config A feeds it
+  std::string outlet_valve;
+  Drive drive;
+};
+
+struct Interconnect {
+  InterconnectConfig config = InterconnectConfig::A;
+  double volume = 0.0;  // m^3, config B plenum
+};
+
+struct Gas {
+  std::string name = "air";
+  double viscosity = 0.0;         // Pa s
+  double density = 0.0;           // kg/m^3 at ambient_pressure
+  double polytropic_index = 1.0;  // -
+  double ambient_pressure = 0.0;  // Pa, absolute; the inlet reservoir
+};
+
+struct MeasuredCurve {
+  std::string kind;             // "performance" (flow vs back pressure)
+  std::filesystem::path path;   // resolved against the device file's folder
+};
+
+struct Measured {
+  std::optional<double> max_pressure_rise;  // Pa, gauge, at zero flow
+  std::optional<double> max_flow;           // kg/s, at zero back pressure
+  std::vector<MeasuredCurve> curves;
+};
+
+struct Device {
+  int schema = 1;
+  std::string name;
+  std::string description;
+  std::string source;  // the file it was read from ("<built-in>" for the default)
+  Diaphragm diaphragm;
+  std::vector<Valve> valves;
+  std::vector<Stage> stages;
+  std::vector<Interconnect> interconnects;  // stages.size() - 1 entries
+  Gas gas;
+  Measured measured;
+
+  const Valve* find_valve(std::string_view valve_name) const;
+  /// Where each field was read, by dotted path ("stages[0].dead_volume" -> "f.yaml:12:18").
+  std::map<std::string, std::string> locations;
+  /// "file:line:col" for a dotted path, or the file name if unknown.
+  std::string location_of(const std::string& field) const;
+};
+
+/// Reads and checks a device file. Throws InputError with file:line:column and
+/// the field for every problem: YAML syntax, unknown or missing keys, a value
+/// with a wrong or missing unit, out-of-range values, inconsistent geometry.
+Device load_device(const std::filesystem::path& path);
+
+/// Same, from text. display_name appears in error locations; relative paths of
+/// measured curves resolve against base_dir.
+Device parse_device(std::string_view yaml_text, const std::string& display_name,
+                    const std::filesystem::path& base_dir = {});
+
+/// The built-in default device: validation/devices/le-single-stage.yaml,
+/// compiled into the program.
+Device default_device();
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,42 @@
+// `microcomp extract`: a device in, every derived parameter out.
+//
+// run_extract() computes in memory (nothing touches the disk), stage by stage:
+//   theory     zero-flow pressure ratios per stage and in total (Eq. 4-1/4-5/4-24)
+// and later issues add their stages (diaphragm, valve, lumped, ...).
+// write_extract_results() then writes parameters.json, the CSV tables and their
+// plots into a ResultsDirectory, which the caller commits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/plot.hpp"
+#include "microcomp/pipeline/progress.hpp"
+#include "microcomp/pipeline/results.hpp"
+
+namespace microcomp::pipeline {
+
+struct ExtractOptions {
+  bool plots = true;  // render PNG/SVG with gnuplot (skipped with a warning if absent)
+};
+
+struct ExtractOutput {
+  ParameterSet parameters;
+  std::vector<Table> tables;
+  std::vector<PlotSpec> plots;
+};
+
+/// Runs every extraction stage on the device. Library InputErrors come back
+/// with the device file's location of the field attached.
+ExtractOutput run_extract(const Device& device, const ExtractOptions& options, Progress& progress);
+
+/// Writes parameters.json, the tables and (if options.plots) the plots.
+void write_extract_results(const Device& device, const ExtractOutput& output,
+                           const ExtractOptions& options, const ResultsDirectory& folder,
+                           const std::string& version);
+
+/// The human-readable summary `extract` prints: one line per parameter.
+std::string format_summary(const Device& device, const ExtractOutput& output);
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,76 @@
+// What `microcomp extract` produces and how it reaches the disk:
+//  - ParameterSet: the named numbers of parameters.json, each with unit, model,
+//    uncertainty and the settings that produced it;
+//  - Table: a CSV table with units in its header ("r [m]");
+//  - ResultsDirectory: a folder written under a hidden temporary name and
+//    renamed into place only when complete, so an interrupted run never leaves
+//    a results folder that looks finished (ARCHITECTURE.md).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace microcomp::pipeline {
+
+struct Parameter {
+  double value = 0.0;
+  std::string unit;             // SI, e.g. "m^3/V"; "-" for dimensionless
+  std::string model;            // the model and equation it comes from
+  std::optional<double> sigma;  // one standard deviation, where a fit gave one
+  nlohmann::ordered_json settings = nlohmann::ordered_json::object();  // mesh, tolerance, ...
+};
+
+/// Named parameters in insertion order; names are dotted ("stage1.theoretical_pressure_ratio").
+class ParameterSet {
+ public:
+  /// Adds a parameter. Throws std::logic_error on a duplicate name or a
+  /// non-finite value: a NaN never reaches parameters.json.
+  void add(const std::string& name, Parameter parameter);
+  bool contains(const std::string& name) const;
+  const Parameter& at(const std::string& name) const;
+  const std::vector<std::pair<std::string, Parameter>>& entries() const { return entries_; }
+
+  /// The parameters.json document:
+  /// {"device": ..., "version": ..., "parameters": {NAME: {value, unit, model, sigma, settings}}}
+  nlohmann::ordered_json to_json(const std::string& device, const std::string& version) const;
+
+ private:
+  std::vector<std::pair<std::string, Parameter>> entries_;
+};
+
+/// A CSV table. Column names carry their unit in brackets: "back_pressure [Pa]".
+struct Table {
+  std::string file_name;  // e.g. "performance_curve.csv"
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+/// Writes a Table as CSV (full double precision, '.' decimal point).
+void write_csv(const Table& table, const std::filesystem::path& path);
+
+class ResultsDirectory {
+ public:
+  /// Prepares a hidden sibling ".NAME.partial-PID" of final_path to write into.
+  explicit ResultsDirectory(std::filesystem::path final_path);
+  ResultsDirectory(const ResultsDirectory&) = delete;
+  ResultsDirectory& operator=(const ResultsDirectory&) = delete;
+  /// Removes the temporary folder unless commit() succeeded.
+  ~ResultsDirectory();
+
+  /// Where to write a file now (inside the temporary folder).
+  std::filesystem::path path(const std::string& file_name) const;
+  /// Moves the folder into place, replacing a previous results folder.
+  void commit();
+  const std::filesystem::path& final_path() const { return final_; }
+
+ private:
+  std::filesystem::path final_, temporary_;
+  bool committed_ = false;
+};
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,59 @@
+// `microcomp validate`: every registered case computes a number with the
+// project's solvers and compares it with a reference (a published table, a
+// closed form) under a stated tolerance. The references come from the CSV files
+// in validation/data (compiled in), never from numbers typed into code.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace microcomp::pipeline {
+
+/// How far computed may be from reference.
+struct Tolerance {
+  enum class Kind { absolute, relative, printed_digits };
+  Kind kind = Kind::relative;
+  double value = 0.0;  // absolute: in the unit; relative: fraction; printed_digits: decimals
+
+  static Tolerance absolute(double v) { return {Kind::absolute, v}; }
+  static Tolerance relative(double v) { return {Kind::relative, v}; }
+  /// Half a unit in the last printed digit: "1.44" with 2 decimals -> 0.005.
+  static Tolerance printed_digits(int decimals) { return {Kind::printed_digits, double(decimals)}; }
+
+  /// The tolerance as an absolute band around reference.
+  double band(double reference) const;
+  std::string describe() const;
+};
+
+struct ValidationCase {
+  std::string name;    // "table_4_1.stages_2.theoretical_ratio"
+  std::string source;  // "Table 4-1 / 4-2, Eq. 4-5"
+  double reference = 0.0;
+  double computed = 0.0;
+  std::string unit;    // "-" for dimensionless
+  double tolerance = 0.0;       // absolute band, in unit
+  std::string tolerance_rule;   // "printed digits (0.005)", "1% relative"
+  bool pass = false;
+  std::string note;    // why a difference is expected, what is compared
+};
+
+/// Builds a case and decides pass: |computed - reference| <= band (and finite).
+ValidationCase compare(std::string name, std::string source, double reference, double computed,
+                       std::string unit, const Tolerance& tolerance, std::string note = {});
+
+/// A group of cases, run together (one topic, one reference table).
+struct ValidationGroup {
+  std::string name;
+  std::function<std::vector<ValidationCase>()> run;
+};
+
+/// Every registered group, in a fixed order (theory, diaphragm, lumped, ...).
+std::vector<ValidationGroup> validation_groups();
+
+/// Writes validation.md and validation.json ({"cases": [...]}) into folder.
+void write_validation_report(const std::vector<ValidationCase>& cases,
+                             const std::filesystem::path& folder, const std::string& version);
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,161 @@
+#include "microcomp/pipeline/csv.hpp"
+
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/embedded_files.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_line(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  fields.push_back(trim(cur));
+  return fields;
+}
+
+}  // namespace
+
+CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
+  CsvTable t;
+  t.name_ = std::move(display_name);
+  std::istringstream in{std::string(text)};
+  std::string line;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    auto fields = split_line(line);
+    if (!have_header) {
+      for (auto& f : fields) {
+        const auto open = f.find('[');
+        const auto close = f.find(']');
+        if (open != std::string::npos && close != std::string::npos && close > open) {
+          t.header_units_.push_back(trim(f.substr(open + 1, close - open - 1)));
+          f = trim(f.substr(0, open));
+        } else {
+          t.header_units_.emplace_back();
+        }
+        t.header_.push_back(f);
+      }
+      have_header = true;
+      continue;
+    }
+    if (fields.size() > t.header_.size()) {
+      for (std::size_t i = t.header_.size(); i < fields.size(); ++i)
+        fields[t.header_.size() - 1] += ", " + fields[i];
+      fields.resize(t.header_.size());
+    }
+    if (fields.size() < t.header_.size())
+      throw InputError("", "row has " + std::to_string(fields.size()) + " fields, the header has " +
+                               std::to_string(t.header_.size()),
+                       t.name_ + ":row " + std::to_string(t.cells_.size() + 1));
+    t.cells_.push_back(std::move(fields));
+  }
+  if (!have_header) throw InputError("", "no header row", t.name_);
+  return t;
+}
+
+CsvTable CsvTable::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("", "cannot open CSV file", path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse(s.str(), path);
+}
+
+CsvTable CsvTable::embedded(std::string_view relative_path) {
+  const auto text = embedded_file(relative_path);
+  if (!text) throw std::logic_error("embedded file missing: " + std::string(relative_path));
+  return parse(*text, std::string(relative_path));
+}
+
+bool CsvTable::has_column(std::string_view name) const {
+  for (const auto& h : header_)
+    if (h == name) return true;
+  return false;
+}
+
+std::size_t CsvTable::column(std::string_view name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  throw InputError(std::string(name), "no such column", name_);
+}
+
+std::string CsvTable::where(std::size_t row) const {
+  return name_ + ":row " + std::to_string(row + 1);
+}
+
+const std::string& CsvTable::text(std::size_t row, std::string_view column_name) const {
+  if (row >= cells_.size()) throw std::out_of_range(name_ + ": no row " + std::to_string(row + 1));
+  return cells_[row][column(column_name)];
+}
+
+double CsvTable::number(std::size_t row, std::string_view column_name) const {
+  const std::string& s = text(row, column_name);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size())
+    throw InputError(std::string(column_name), "expected a number, got '" + s + "'", where(row));
+  return v;
+}
+
+double CsvTable::number_as(std::size_t row, std::string_view column_name,
+                           const Dimension& expected) const {
+  const std::size_t c = column(column_name);
+  const std::string& unit = header_units_[c];
+  Quantity scale;
+  try {
+    scale = parse_unit(unit);
+  } catch (const InputError& e) {
+    throw InputError(std::string(column_name), e.message(), name_ + ":header");
+  }
+  if (!(scale.dimension == expected))
+    throw InputError(std::string(column_name),
+                     "column unit '" + unit + "' is not a " + expected.describe(),
+                     name_ + ":header");
+  return number(row, column_name) * scale.value;
+}
+
+int CsvTable::printed_decimals(std::size_t row, std::string_view column_name) const {
+  const std::string& s = text(row, column_name);
+  const auto dot = s.find('.');
+  if (dot == std::string::npos) return 0;
+  int n = 0;
+  for (std::size_t i = dot + 1; i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])); ++i)
+    ++n;
+  return n;
+}
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,521 @@
+#include "microcomp/pipeline/device.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/units.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+std::string format_si(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// What every reader needs: the file's display name and the device whose
+/// location map it fills.
+struct Context {
+  std::string file;
+  std::filesystem::path base_dir;
+  Device* device = nullptr;
+
+  std::string where(const YAML::Mark& mark) const {
+    if (mark.is_null()) return file;
+    return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  }
+};
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+/// A YAML mapping with a fixed set of allowed keys. Construction rejects unknown
+/// and duplicate keys; accessors throw InputError naming the field and its
+/// file:line:column.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, const Context& ctx,
+            std::initializer_list<const char*> allowed)
+      : node_(node), path_(std::move(path)), ctx_(ctx) {
+    if (!node_.IsMap())
+      throw InputError(path_.empty() ? "device" : path_, "expected a mapping of keys to values",
+                       ctx_.where(node_.Mark()));
+    std::set<std::string> seen;
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (std::find_if(allowed.begin(), allowed.end(),
+                       [&](const char* a) { return key == a; }) == allowed.end()) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        throw InputError(join(path_, key), "unknown key (allowed here: " + list + ")",
+                         ctx_.where(entry.first.Mark()));
+      }
+      if (!seen.insert(key).second)
+        throw InputError(join(path_, key), "duplicate key", ctx_.where(entry.first.Mark()));
+    }
+  }
+
+  bool has(const char* key) const { return static_cast<bool>(node_[key]); }
+  const std::string& path() const { return path_; }
+  std::string field(const char* key) const { return join(path_, key); }
+
+  YAML::Node required(const char* key) const {
+    YAML::Node v = node_[key];
+    if (!v || v.IsNull())
+      throw InputError(field(key), "missing required key", ctx_.where(node_.Mark()));
+    return v;
+  }
+  YAML::Node optional(const char* key) const { return node_[key]; }
+
+  std::string where(const char* key) const {
+    const YAML::Node v = node_[key];
+    return ctx_.where(v ? v.Mark() : node_.Mark());
+  }
+  [[noreturn]] void fail(const char* key, const std::string& message) const {
+    throw InputError(field(key), message, where(key));
+  }
+
+  std::string text(const char* key) const { return scalar(required(key), key); }
+  std::string text_or(const char* key, const std::string& fallback) const {
+    return has(key) ? scalar(node_[key], key) : fallback;
+  }
+
+  /// A quantity with a unit, converted to SI; its location is recorded.
+  double quantity(const char* key, const Dimension& dimension) const {
+    const YAML::Node v = required(key);
+    const std::string s = scalar(v, key);
+    try {
+      const double value = parse_quantity_as(s, dimension);
+      ctx_.device->locations[field(key)] = ctx_.where(v.Mark());
+      return value;
+    } catch (const InputError& e) {
+      throw InputError(field(key), e.message(), ctx_.where(v.Mark()));
+    }
+  }
+  std::optional<double> optional_quantity(const char* key, const Dimension& dimension) const {
+    if (!has(key)) return std::nullopt;
+    return quantity(key, dimension);
+  }
+
+  double positive(const char* key, const Dimension& dimension) const {
+    const double v = quantity(key, dimension);
+    if (!(v > 0.0)) fail(key, "must be > 0, got '" + scalar(node_[key], key) + "'");
+    return v;
+  }
+  double non_negative(const char* key, const Dimension& dimension) const {
+    const double v = quantity(key, dimension);
+    if (!(v >= 0.0)) fail(key, "must be >= 0, got '" + scalar(node_[key], key) + "'");
+    return v;
+  }
+  std::optional<double> optional_positive(const char* key, const Dimension& dimension) const {
+    if (!has(key)) return std::nullopt;
+    return positive(key, dimension);
+  }
+  std::optional<double> optional_in_range(const char* key, double lo, double hi) const {
+    if (!has(key)) return std::nullopt;
+    const double v = quantity(key, Dimension::none());
+    if (!(v >= lo && v <= hi))
+      fail(key, "must be in [" + format_si(lo) + ", " + format_si(hi) + "], got " + format_si(v));
+    return v;
+  }
+
+  int integer(const char* key, int lo) const {
+    const YAML::Node v = required(key);
+    int value = 0;
+    try {
+      value = v.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(key, "expected a whole number, got '" + scalar(v, key) + "'");
+    }
+    if (value < lo) fail(key, "must be >= " + std::to_string(lo) + ", got " + std::to_string(value));
+    return value;
+  }
+
+  bool boolean_or(const char* key, bool fallback) const {
+    if (!has(key)) return fallback;
+    try {
+      return node_[key].as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "expected true or false, got '" + scalar(node_[key], key) + "'");
+    }
+  }
+
+  YAML::Node sequence(const char* key) const {
+    const YAML::Node v = required(key);
+    if (!v.IsSequence()) fail(key, "expected a list ('- ...' entries)");
+    return v;
+  }
+
+ private:
+  std::string scalar(const YAML::Node& v, const char* key) const {
+    if (!v.IsScalar()) throw InputError(field(key), "expected a single value", ctx_.where(v.Mark()));
+    return v.Scalar();
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const Context& ctx_;
+};
+
+std::string indexed(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+Material read_material(const MapReader& parent, const char* key, const Context& ctx) {
+  const YAML::Node node = parent.required(key);
+  if (node.IsScalar()) {
+    auto m = find_material(node.Scalar());
+    if (!m) {
+      std::string names;
+      for (const Material& b : builtin_materials())
+        names += std::string(names.empty() ? "" : ", ") + b.name;
+      parent.fail(key, "unknown material '" + node.Scalar() + "' (built-in: " + names +
+                           "; or give youngs_modulus, poisson_ratio, density inline)");
+    }
+    return *m;
+  }
+  const MapReader r(node, parent.field(key), ctx,
+                    {"base", "name", "youngs_modulus", "poisson_ratio", "density", "d31",
+                     "permittivity", "source"});
+  Material m;
+  if (r.has("base")) {
+    auto base = find_material(r.text("base"));
+    if (!base) r.fail("base", "unknown built-in material '" + r.text("base") + "'");
+    m = *base;
+  }
+  const bool inline_full = !r.has("base");
+  m.name = r.text_or("name", inline_full ? std::string("inline") : m.name);
+  if (inline_full || r.has("youngs_modulus"))
+    m.youngs_modulus = r.positive("youngs_modulus", Dimension::pressure());
+  if (inline_full || r.has("poisson_ratio")) {
+    m.poisson_ratio = r.quantity("poisson_ratio", Dimension::none());
+    if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+      r.fail("poisson_ratio", "must be in (-1, 0.5), got " + format_si(m.poisson_ratio));
+  }
+  if (inline_full || r.has("density")) m.density = r.positive("density", Dimension::density());
+  if (r.has("d31")) m.d31 = r.quantity("d31", Dimension::piezo_coefficient());
+  if (r.has("permittivity")) m.permittivity = r.positive("permittivity", Dimension::permittivity());
+  m.source = r.text_or("source", inline_full ? std::string("given inline in the device file")
+                                             : m.source + "; overridden in the device file");
+  return m;
+}
+
+Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
+  const MapReader r(top.required("diaphragm"), "diaphragm", ctx,
+                    {"edge", "chamber_face", "layers", "damping_ratio"});
+  Diaphragm d;
+  const std::string edge = r.text_or("edge", "clamped");
+  if (edge == "clamped") d.edge = EdgeCondition::clamped;
+  else if (edge == "simply_supported") d.edge = EdgeCondition::simply_supported;
+  else r.fail("edge", "expected 'clamped' or 'simply_supported', got '" + edge + "'");
+  const std::string face = r.text_or("chamber_face", "bottom");
+  if (face == "bottom") d.chamber_face = ChamberFace::bottom;
+  else if (face == "top") d.chamber_face = ChamberFace::top;
+  else r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
+  d.damping_ratio = r.optional_in_range("damping_ratio", 0.0, 1.0);
+
+  const YAML::Node layers = r.sequence("layers");
+  if (layers.size() == 0) r.fail("layers", "needs at least one layer");
+  std::vector<std::string> radius_where;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const MapReader l(layers[i], indexed("diaphragm.layers", i), ctx,
+                      {"name", "material", "thickness", "radius", "piezo"});
+    Layer layer;
+    layer.name = l.text_or("name", "layer" + std::to_string(i));
+    layer.material = read_material(l, "material", ctx);
+    layer.thickness = l.positive("thickness", Dimension::length());
+    layer.radius = l.positive("radius", Dimension::length());
+    layer.piezo = l.boolean_or("piezo", false);
+    if (layer.piezo && !layer.material.d31)
+      l.fail("material", "a piezo layer needs a material with d31 (material '" +
+                             layer.material.name + "' has none)");
+    radius_where.push_back(l.where("radius"));
+    d.layers.push_back(std::move(layer));
+  }
+  const auto passive = std::count_if(d.layers.begin(), d.layers.end(),
+                                     [](const Layer& l) { return !l.piezo; });
+  const auto active = static_cast<long>(d.layers.size()) - passive;
+  if (passive == 0) r.fail("layers", "needs a passive (non-piezo) plate layer");
+  if (active == 0) r.fail("layers", "needs a piezo layer (piezo: true)");
+  double plate_radius = 0.0;
+  for (const Layer& l : d.layers)
+    if (!l.piezo) plate_radius = std::max(plate_radius, l.radius);
+  for (std::size_t i = 0; i < d.layers.size(); ++i) {
+    if (d.layers[i].piezo && d.layers[i].radius > plate_radius)
+      throw InputError(indexed("diaphragm.layers", i) + ".radius",
+                       "piezo layer radius " + format_si(d.layers[i].radius * 1e3) +
+                           " mm is larger than the plate radius " +
+                           format_si(plate_radius * 1e3) + " mm",
+                       radius_where[i]);
+  }
+  return d;
+}
+
+std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
+  std::vector<Valve> valves;
+  const YAML::Node list = top.sequence("valves");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = indexed("valves", i);
+    const MapReader r(list[i], path, ctx,
+                      {"name", "seat_hole_radius", "plate_radius", "plate_thickness", "material",
+                       "initial_gap", "tether", "lumped"});
+    Valve v;
+    v.name = r.text("name");
+    for (const Valve& other : valves)
+      if (other.name == v.name) r.fail("name", "a valve named '" + v.name + "' exists already");
+    v.seat_hole_radius = r.positive("seat_hole_radius", Dimension::length());
+    v.plate_radius = r.positive("plate_radius", Dimension::length());
+    if (v.plate_radius <= v.seat_hole_radius)
+      r.fail("plate_radius", "must be larger than seat_hole_radius (the plate covers the hole)");
+    v.plate_thickness = r.positive("plate_thickness", Dimension::length());
+    v.material = read_material(r, "material", ctx);
+    v.initial_gap = r.non_negative("initial_gap", Dimension::length());
+    if (r.has("tether")) {
+      const MapReader t(r.required("tether"), r.field("tether"), ctx,
+                        {"arms", "beams_per_arm", "beam_length", "beam_width"});
+      Tether tether;
+      tether.arms = t.integer("arms", 1);
+      tether.beams_per_arm = t.integer("beams_per_arm", 1);
+      tether.beam_length = t.positive("beam_length", Dimension::length());
+      tether.beam_width = t.positive("beam_width", Dimension::length());
+      v.tether = tether;
+    }
+    if (r.has("lumped")) {
+      const MapReader m(r.required("lumped"), r.field("lumped"), ctx,
+                        {"stiffness", "effective_mass", "damping_ratio", "restitution",
+                         "discharge_coefficient", "flow_coefficient", "face_area",
+                         "orifice_diameter", "reverse_leak_coefficient"});
+      ValveLumped& p = v.lumped;
+      p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
+      p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
+      p.damping_ratio = m.optional_in_range("damping_ratio", 0.0, 10.0);
+      p.restitution = m.optional_in_range("restitution", 0.0, 1.0);
+      p.discharge_coefficient = m.optional_in_range("discharge_coefficient", 1e-6, 10.0);
+      p.flow_coefficient = m.optional_in_range("flow_coefficient", 1e-6, 10.0);
+      p.face_area = m.optional_positive("face_area", Dimension::area());
+      p.orifice_diameter = m.optional_positive("orifice_diameter", Dimension::length());
+      if (m.has("reverse_leak_coefficient"))
+        p.reverse_leak_coefficient =
+            m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
+    }
+    valves.push_back(std::move(v));
+  }
+  return valves;
+}
+
+Drive read_drive(const MapReader& stage, const Context& ctx) {
+  const MapReader r(stage.required("drive"), stage.field("drive"), ctx,
+                    {"voltage_amplitude", "frequency", "phase"});
+  Drive d;
+  d.voltage_amplitude = r.non_negative("voltage_amplitude", Dimension::voltage());
+  d.frequency = r.positive("frequency", Dimension::frequency());
+  d.phase = r.optional_quantity("phase", Dimension::angle()).value_or(0.0);
+  return d;
+}
+
+double read_dead_volume(const MapReader& r, const Context& ctx) {
+  if (r.has("dead_volume") && r.has("dead_volume_parts"))
+    r.fail("dead_volume_parts", "give dead_volume or dead_volume_parts, not both");
+  if (!r.has("dead_volume_parts")) return r.positive("dead_volume", Dimension::volume());
+  // Dead volume from geometry: cylindrical holes and recesses, V = sum pi r^2 L.
+  const YAML::Node parts = r.sequence("dead_volume_parts");
+  double total = 0.0;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const MapReader p(parts[i], indexed(r.field("dead_volume_parts"), i), ctx,
+                      {"name", "radius", "length"});
+    const double radius = p.positive("radius", Dimension::length());
+    const double length = p.positive("length", Dimension::length());
+    total += std::numbers::pi * radius * radius * length;
+  }
+  if (!(total > 0.0)) r.fail("dead_volume_parts", "needs at least one part");
+  return total;
+}
+
+void read_stages(const MapReader& top, const Context& ctx, Device& device) {
+  const YAML::Node list = top.sequence("stages");
+  if (list.size() == 0) top.fail("stages", "needs at least one stage");
+  std::vector<std::string> inlet_where(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MapReader r(list[i], indexed("stages", i), ctx,
+                      {"name", "stroke_volume", "dead_volume", "dead_volume_parts", "inlet_valve",
+                       "outlet_valve", "drive"});
+    Stage s;
+    s.name = r.text_or("name", "stage" + std::to_string(i + 1));
+    s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
+    s.dead_volume = read_dead_volume(r, ctx);
+    auto valve_ref = [&](const char* key) {
+      const std::string name = r.text(key);
+      if (!device.find_valve(name)) r.fail(key, "no valve named '" + name + "' under valves");
+      return name;
+    };
+    if (r.has("inlet_valve")) s.inlet_valve = valve_ref("inlet_valve");
+    s.outlet_valve = valve_ref("outlet_valve");
+    inlet_where[i] = r.where("inlet_valve");
+    s.drive = read_drive(r, ctx);
+    device.stages.push_back(std::move(s));
+  }
+
+  const std::size_t gaps = device.stages.size() - 1;
+  device.interconnects.assign(gaps, Interconnect{});
+  if (top.has("interconnects")) {
+    const YAML::Node ic = top.sequence("interconnects");
+    if (ic.size() != gaps)
+      top.fail("interconnects", "needs one entry per gap between stages (" +
+                                    std::to_string(gaps) + "), got " + std::to_string(ic.size()));
+    for (std::size_t j = 0; j < gaps; ++j) {
+      const MapReader r(ic[j], indexed("interconnects", j), ctx, {"config", "volume"});
+      const std::string config = r.text("config");
+      if (config == "A") {
+        device.interconnects[j].config = InterconnectConfig::A;
+        if (r.has("volume")) r.fail("volume", "configuration A has no interconnect volume");
+      } else if (config == "B") {
+        device.interconnects[j].config = InterconnectConfig::B;
+        device.interconnects[j].volume = r.positive("volume", Dimension::volume());
+      } else {
+        r.fail("config", "expected 'A' (one valve) or 'B' (plenum with a valve each side)");
+      }
+    }
+  }
+  // Valve wiring: stage 1 needs an inlet valve; in config A the upstream stage's
+  // outlet valve feeds the next stage directly, in config B each side has one.
+  for (std::size_t i = 0; i < device.stages.size(); ++i) {
+    const bool fed_directly = i > 0 && device.interconnects[i - 1].config == InterconnectConfig::A;
+    const std::string field = indexed("stages", i) + ".inlet_valve";
+    if (fed_directly && !device.stages[i].inlet_valve.empty())
+      throw InputError(field,
+                       "in configuration A the previous stage's outlet valve feeds this stage; "
+                       "remove inlet_valve or make the interconnect config B",
+                       inlet_where[i]);
+    if (!fed_directly && device.stages[i].inlet_valve.empty())
+      throw InputError(field, "missing required key", inlet_where[i]);
+  }
+}
+
+Gas read_gas(const MapReader& top, const Context& ctx) {
+  const MapReader r(top.required("gas"), "gas", ctx,
+                    {"name", "viscosity", "density", "polytropic_index", "ambient_pressure"});
+  Gas g;
+  g.name = r.text_or("name", "air");
+  g.viscosity = r.positive("viscosity", Dimension::viscosity());
+  g.density = r.positive("density", Dimension::density());
+  g.polytropic_index = r.quantity("polytropic_index", Dimension::none());
+  if (!(g.polytropic_index >= 1.0 && g.polytropic_index <= 2.0))
+    r.fail("polytropic_index", "must be in [1, 2] (1 isothermal, 1.4 adiabatic air), got " +
+                                   format_si(g.polytropic_index));
+  g.ambient_pressure = r.positive("ambient_pressure", Dimension::pressure());
+  return g;
+}
+
+Measured read_measured(const MapReader& top, const Context& ctx) {
+  Measured m;
+  if (!top.has("measured")) return m;
+  const MapReader r(top.required("measured"), "measured", ctx,
+                    {"max_pressure_rise", "max_flow", "curves"});
+  m.max_pressure_rise = r.optional_positive("max_pressure_rise", Dimension::pressure());
+  m.max_flow = r.optional_positive("max_flow", Dimension::mass_flow());
+  if (r.has("curves")) {
+    const YAML::Node list = r.sequence("curves");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const MapReader c(list[i], indexed("measured.curves", i), ctx, {"kind", "path"});
+      MeasuredCurve curve;
+      curve.kind = c.text("kind");
+      if (curve.kind != "performance")
+        c.fail("kind", "expected 'performance' (flow vs back pressure), got '" + curve.kind + "'");
+      curve.path = c.text("path");
+      if (curve.path.is_relative()) curve.path = ctx.base_dir / curve.path;
+      if (!ctx.base_dir.empty() || curve.path.is_absolute()) {
+        if (!std::filesystem::exists(curve.path))
+          c.fail("path", "file not found: " + curve.path.string());
+      }
+      m.curves.push_back(std::move(curve));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+double Diaphragm::plate_radius() const {
+  double r = 0.0;
+  for (const Layer& l : layers) r = std::max(r, l.radius);
+  return r;
+}
+
+const Valve* Device::find_valve(std::string_view valve_name) const {
+  for (const Valve& v : valves)
+    if (v.name == valve_name) return &v;
+  return nullptr;
+}
+
+std::string Device::location_of(const std::string& field) const {
+  // A solver names a field without the device prefix ("layers[1].thickness");
+  // try the exact path, then any recorded path ending in it.
+  if (auto it = locations.find(field); it != locations.end()) return it->second;
+  for (const auto& [path, where] : locations)
+    if (path.size() > field.size() && path.ends_with("." + field)) return where;
+  return source;
+}
+
+Device parse_device(std::string_view yaml_text, const std::string& display_name,
+                    const std::filesystem::path& base_dir) {
+  Device device;
+  device.source = display_name;
+  const Context ctx{display_name, base_dir, &device};
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::ParserException& e) {
+    throw InputError("", "YAML syntax error: " + e.msg, ctx.where(e.mark));
+  }
+  if (!root || root.IsNull()) throw InputError("", "the device file is empty", display_name);
+  const MapReader top(root, "", ctx,
+                      {"schema", "name", "description", "diaphragm", "valves", "stages",
+                       "interconnects", "gas", "measured"});
+  device.schema = top.integer("schema", 1);
+  if (device.schema != 1)
+    top.fail("schema", "this microcomp reads schema 1, got " + std::to_string(device.schema));
+  device.name = top.text("name");
+  device.description = top.text_or("description", "");
+  device.diaphragm = read_diaphragm(top, ctx);
+  device.valves = read_valves(top, ctx);
+  read_stages(top, ctx, device);
+  device.gas = read_gas(top, ctx);
+  device.measured = read_measured(top, ctx);
+  return device;
+}
+
+Device load_device(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("", "cannot open device file (" +
+                             std::string(std::filesystem::exists(path) ? "not readable"
+                                                                       : "no such file") +
+                             ")",
+                     path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_device(text.str(), path.string(), path.parent_path().empty()
+                                                     ? std::filesystem::path(".")
+                                                     : path.parent_path());
+}
+
+Device default_device() {
+  const auto text = embedded_file("validation/devices/le-single-stage.yaml");
+  // Built into the binary by CMake: its absence is a build error, not user input.
+  if (!text) throw std::logic_error("built-in device file missing from the build");
+  Device d = parse_device(*text, "<built-in le-single-stage.yaml>", {});
+  return d;
+}
+
+}  // namespace microcomp::pipeline

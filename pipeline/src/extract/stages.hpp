@@ -1,0 +1,12 @@
+// The extraction stages, one function (and one .cpp) each. A stage reads the
+// device, adds its parameters, tables and plots to the output.
+#pragma once
+
+#include "microcomp/pipeline/extract.hpp"
+
+namespace microcomp::pipeline {
+
+/// Zero-flow, zero-leak pressure ratios (Eq. 4-1, 4-5, corrected 4-24).
+void extract_theoretical_ratios(const Device& device, ExtractOutput& out);
+
+}  // namespace microcomp::pipeline

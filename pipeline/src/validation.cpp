@@ -1,0 +1,96 @@
+#include "microcomp/pipeline/validation.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "validation_cases.hpp"
+
+namespace microcomp::pipeline {
+
+double Tolerance::band(double reference) const {
+  switch (kind) {
+    case Kind::absolute:
+      return value;
+    case Kind::relative:
+      return value * std::abs(reference);
+    case Kind::printed_digits:
+      // Half a unit in the last printed place, plus a hair for the binary
+      // representation of the printed decimal.
+      return 0.5 * std::pow(10.0, -value) * (1.0 + 1e-9);
+  }
+  return 0.0;
+}
+
+std::string Tolerance::describe() const {
+  switch (kind) {
+    case Kind::absolute:
+      return fmt::format("absolute {:g}", value);
+    case Kind::relative:
+      return fmt::format("{:g}% relative", value * 100.0);
+    case Kind::printed_digits:
+      return fmt::format("to the printed digits (+-{:g})", 0.5 * std::pow(10.0, -value));
+  }
+  return "";
+}
+
+ValidationCase compare(std::string name, std::string source, double reference, double computed,
+                       std::string unit, const Tolerance& tolerance, std::string note) {
+  ValidationCase c;
+  c.name = std::move(name);
+  c.source = std::move(source);
+  c.reference = reference;
+  c.computed = computed;
+  c.unit = std::move(unit);
+  c.tolerance = tolerance.band(reference);
+  c.tolerance_rule = tolerance.describe();
+  c.pass = std::isfinite(computed) && std::abs(computed - reference) <= c.tolerance;
+  c.note = std::move(note);
+  return c;
+}
+
+std::vector<ValidationGroup> validation_groups() {
+  std::vector<ValidationGroup> groups;
+  register_theory_cases(groups);
+  return groups;
+}
+
+void write_validation_report(const std::vector<ValidationCase>& cases,
+                             const std::filesystem::path& folder, const std::string& version) {
+  nlohmann::ordered_json doc;
+  doc["version"] = version;
+  doc["cases"] = nlohmann::ordered_json::array();
+  int passed = 0;
+  for (const auto& c : cases) {
+    passed += c.pass ? 1 : 0;
+    doc["cases"].push_back({{"name", c.name},
+                            {"source", c.source},
+                            {"reference", c.reference},
+                            {"computed", std::isfinite(c.computed) ? nlohmann::ordered_json(c.computed)
+                                                                   : nlohmann::ordered_json(nullptr)},
+                            {"unit", c.unit},
+                            {"tolerance", c.tolerance},
+                            {"tolerance_rule", c.tolerance_rule},
+                            {"pass", c.pass},
+                            {"note", c.note}});
+  }
+  doc["passed"] = passed;
+  doc["failed"] = static_cast<int>(cases.size()) - passed;
+  std::ofstream(folder / "validation.json") << doc.dump(2) << '\n';
+
+  std::ofstream md(folder / "validation.md");
+  md << "# microcomp validation\n\n"
+     << fmt::format("microcomp {}: {} of {} cases pass.\n\n", version, passed, cases.size())
+     << "| case | source | reference | computed | unit | tolerance | result |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases)
+    md << fmt::format("| {} | {} | {:.6g} | {:.6g} | {} | {} | {} |\n", c.name, c.source,
+                      c.reference, c.computed, c.unit, c.tolerance_rule, c.pass ? "pass" : "FAIL");
+  md << "\n## Notes\n\n";
+  for (const auto& c : cases)
+    if (!c.note.empty()) md << "- **" << c.name << "**: " << c.note << "\n";
+}
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,15 @@
+// Registration of validation groups, one function per topic (one .cpp each
+// under pipeline/src/validation/). Add a topic: write register_<topic>_cases
+// and call it from validation_groups() in validation.cpp.
+#pragma once
+
+#include <vector>
+
+#include "microcomp/pipeline/validation.hpp"
+
+namespace microcomp::pipeline {
+
+/// Theoretical pressure ratios (Eq. 4-1, 4-5, 4-24) vs Tables 4-1/4-2, 4-3, 5-2.
+void register_theory_cases(std::vector<ValidationGroup>& groups);
+
+}  // namespace microcomp::pipeline

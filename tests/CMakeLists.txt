@@ -1,0 +1,12 @@
+# Tests are organised by module and, inside, by what they verify. Labels:
+#   unit        fast checks of one function against a closed form or invariant
+#   validation  a solver against published/reference data or a converged solution
+#   slow        anything over a few seconds (still in the suite; keep it lean)
+set(MICROCOMP_TEST_MODULES "core;meshes;fem;cfd;fit;lumped;pipeline" CACHE STRING
+    "Modules whose tests are built (all by default)")
+foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
+    add_subdirectory(${mod})
+  endif()
+endforeach()
+add_subdirectory(benchmarks)

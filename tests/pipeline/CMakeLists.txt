@@ -1,0 +1,8 @@
+microcomp_add_test(NAME pipeline_units SOURCES test_units.cpp LIBS microcomp::pipeline LABELS unit)
+microcomp_add_test(NAME pipeline_device SOURCES test_device.cpp LIBS microcomp::pipeline LABELS unit)
+microcomp_add_test(NAME pipeline_results SOURCES test_results.cpp LIBS microcomp::pipeline LABELS unit)
+microcomp_add_test(NAME pipeline_validation SOURCES test_validation.cpp
+                   LIBS microcomp::pipeline LABELS validation)
+microcomp_add_test(NAME pipeline_cli SOURCES test_cli.cpp LIBS microcomp::pipeline LABELS unit)
+target_compile_definitions(test_pipeline_cli PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
+add_dependencies(test_pipeline_cli microcomp)

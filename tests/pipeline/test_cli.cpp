@@ -1,0 +1,145 @@
+// The microcomp program end to end: extract on the built-in device writes the
+// documented results; each kind of bad input exits 2 with one line naming
+// file:line:column and field, and leaves no results folder behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "device_text.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+using microcomp::test::slurp;
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("microcomp-cli-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliRun run(const std::string& args) const {
+    const std::string cmd = "cd '" + dir_.string() + "' && '" MICROCOMP_EXE "' " + args +
+                            " >stdout.txt 2>stderr.txt";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout.txt");
+    r.err = slurp(dir_ / "stderr.txt");
+    return r;
+  }
+
+  /// Writes le-single-stage.yaml with one substitution as dev.yaml; returns
+  /// "dev.yaml:L:C" of `needle` in the written file.
+  std::string write_device(const std::string& from, const std::string& to,
+                           const std::string& needle) const {
+    const std::string text = microcomp::test::mutate(microcomp::test::single_stage_text(), from, to);
+    std::ofstream(dir_ / "dev.yaml") << text;
+    return microcomp::test::location_of(text, needle, "dev.yaml");
+  }
+
+  void expect_input_error(const CliRun& r, const std::string& location_prefix,
+                          const std::string& field) const {
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_NE(r.err.find(location_prefix), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(field), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "no results folder after bad input";
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos);
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
+  const CliRun r = run("extract -o out --quiet --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  EXPECT_EQ(doc["device"], "le-single-stage");
+  // Table 5-2: 1.95 for the fabricated single stage (Eq. 4-1, n = 1.401).
+  EXPECT_NEAR(doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>(), 1.95,
+              0.005);
+  EXPECT_TRUE(fs::exists(dir_ / "out/theoretical_ratio.csv"));
+  EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
+}
+
+TEST_F(CliTest, ExtractTwoStageDevice) {
+  const CliRun r = run("extract '" MICROCOMP_SOURCE_DIR "/validation/devices/le-two-stage.yaml' -o out -q --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  // Table 5-2: 3.8 for two fabricated stages.
+  EXPECT_NEAR(doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>(), 3.8,
+              0.05);
+}
+
+TEST_F(CliTest, ValidateWritesReportsAndPasses) {
+  const CliRun r = run("validate -o report -q");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "report/validation.json"));
+  EXPECT_GE(doc["cases"].size(), 12u);
+  EXPECT_TRUE(fs::exists(dir_ / "report/validation.md"));
+}
+
+TEST_F(CliTest, VersionAndHelp) {
+  EXPECT_EQ(run("--version").exit_code, 0);
+  const CliRun h = run("help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("extract"), std::string::npos);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+}
+
+TEST_F(CliTest, UnknownKey) {
+  const auto at = write_device("      thickness: 0.21 mm   # Table 3-2, T_d", "      thikness: 0.21 mm",
+                               "thikness");
+  expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[0].thikness");
+}
+
+TEST_F(CliTest, MissingRequiredKey) {
+  const auto at = write_device("  viscosity: 1.983e-5 Pa s", "", "name: air");
+  expect_input_error(run("extract dev.yaml -o out"), at, "gas.viscosity");
+}
+
+TEST_F(CliTest, NegativeThickness) {
+  const auto at = write_device("thickness: 0.21 mm", "thickness: -0.2 mm", "-0.2 mm");
+  expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[0].thickness");
+}
+
+TEST_F(CliTest, WrongDimension) {
+  const auto at = write_device("thickness: 0.21 mm", "thickness: 0.2 kg", "0.2 kg");
+  expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[0].thickness");
+}
+
+TEST_F(CliTest, PiezoLargerThanPlate) {
+  const auto at = write_device("radius: 7.5 mm", "radius: 12 mm", "12 mm");
+  expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[1].radius");
+}
+
+TEST_F(CliTest, YamlSyntaxError) {
+  write_device("  edge: clamped", "  edge: [clamped", "edge");
+  expect_input_error(run("extract dev.yaml -o out"), "dev.yaml:", "YAML syntax error");
+}
+
+TEST_F(CliTest, MissingFile) {
+  expect_input_error(run("extract nothere.yaml -o out"), "nothere.yaml", "no such file");
+}

@@ -1,0 +1,198 @@
+// Device files: the two validation devices read back with the values their
+// tables give, the built-in default equals le-single-stage.yaml, and every kind
+// of bad input gives an InputError naming the field and file:line:column.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "device_text.hpp"
+#include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/units.hpp"
+
+namespace mp = microcomp::pipeline;
+
+namespace {
+
+const std::filesystem::path kDevices =
+    std::filesystem::path(MICROCOMP_SOURCE_DIR) / "validation/devices";
+
+using microcomp::test::mutate;
+using microcomp::test::single_stage_text;
+
+std::string location_of(const std::string& text, const std::string& needle) {
+  return microcomp::test::location_of(text, needle, "dev.yaml");
+}
+
+microcomp::InputError parse_error(const std::string& text) {
+  try {
+    mp::parse_device(text, "dev.yaml");
+  } catch (const microcomp::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return microcomp::InputError("", "");
+}
+
+}  // namespace
+
+TEST(DeviceFilesRead, SingleStageValuesTracedToTables) {
+  const mp::Device d = mp::load_device(kDevices / "le-single-stage.yaml");
+  EXPECT_EQ(d.name, "le-single-stage");
+  ASSERT_EQ(d.diaphragm.layers.size(), 2u);
+  // Table 3-2: Ro = 10 mm, Ri = 7.5 mm, Td = Tp = 0.21 mm, E 110 / 63 GPa.
+  EXPECT_DOUBLE_EQ(d.diaphragm.plate_radius(), 10e-3);
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[1].radius, 7.5e-3);
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[0].thickness, 0.21e-3);
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[0].material.youngs_modulus, 110e9);
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[1].material.youngs_modulus, 63e9);
+  EXPECT_TRUE(d.diaphragm.layers[1].piezo);
+  // Table 5-1 volumes; Section 6.2 drive.
+  ASSERT_EQ(d.stages.size(), 1u);
+  EXPECT_DOUBLE_EQ(*d.stages[0].stroke_volume, 4.8e-9);
+  EXPECT_DOUBLE_EQ(d.stages[0].dead_volume, 7.86e-9);
+  EXPECT_DOUBLE_EQ(d.stages[0].drive.frequency, 5800.0);
+  EXPECT_DOUBLE_EQ(d.stages[0].drive.voltage_amplitude, 30.0);
+  // Table 3-6 / 3-10 / Appendix B valve.
+  const mp::Valve* v = d.find_valve("su8-tether");
+  ASSERT_NE(v, nullptr);
+  EXPECT_DOUBLE_EQ(v->seat_hole_radius, 0.5e-3);
+  EXPECT_DOUBLE_EQ(v->plate_radius, 0.8e-3);
+  EXPECT_DOUBLE_EQ(*v->lumped.stiffness, 473.0);
+  EXPECT_DOUBLE_EQ(*v->lumped.effective_mass, 7.49e-7);
+  EXPECT_NEAR(*v->lumped.reverse_leak_coefficient, 2.45 * mp::kSccmInKgPerSecond / 1e3, 1e-22);
+  EXPECT_DOUBLE_EQ(d.gas.polytropic_index, 1.401);
+  EXPECT_DOUBLE_EQ(d.gas.ambient_pressure, 101325.0);
+  EXPECT_DOUBLE_EQ(*d.measured.max_pressure_rise, 9500.0);
+}
+
+TEST(DeviceFilesRead, TwoStageIsConfigurationAWithSecondStageFedByFirst) {
+  const mp::Device d = mp::load_device(kDevices / "le-two-stage.yaml");
+  ASSERT_EQ(d.stages.size(), 2u);
+  ASSERT_EQ(d.interconnects.size(), 1u);
+  EXPECT_EQ(d.interconnects[0].config, mp::InterconnectConfig::A);
+  EXPECT_TRUE(d.stages[1].inlet_valve.empty());
+  EXPECT_DOUBLE_EQ(d.stages[0].drive.frequency, 4800.0);
+  EXPECT_DOUBLE_EQ(d.stages[1].drive.frequency, 5260.0);
+}
+
+TEST(DeviceFilesRead, BuiltInDefaultEqualsSingleStageFile) {
+  const mp::Device builtin = mp::default_device();
+  const mp::Device file = mp::load_device(kDevices / "le-single-stage.yaml");
+  EXPECT_EQ(builtin.name, file.name);
+  // Same text compiled in: every recorded value location is the same line:col.
+  ASSERT_EQ(builtin.locations.size(), file.locations.size());
+  for (const auto& [field, where] : file.locations) {
+    const std::string builtin_where = builtin.location_of(field);
+    EXPECT_EQ(builtin_where.substr(builtin_where.find(".yaml>") + 6),
+              where.substr(where.find(".yaml") + 5))
+        << field;
+  }
+  EXPECT_DOUBLE_EQ(*builtin.stages[0].stroke_volume, *file.stages[0].stroke_volume);
+}
+
+TEST(DeviceFilesRead, DeadVolumeFromGeometry) {
+  const std::string text = mutate(single_stage_text(), "dead_volume: 7.86e-9 m^3",
+                                  "dead_volume_parts:\n      - {radius: 0.25 mm, length: 2 mm}\n"
+                                  "      - {radius: 1 mm, length: 1 mm}");
+  const mp::Device d = mp::parse_device(text, "dev.yaml");
+  const double expected = std::numbers::pi * (0.25e-3 * 0.25e-3 * 2e-3 + 1e-3 * 1e-3 * 1e-3);
+  EXPECT_NEAR(d.stages[0].dead_volume, expected, 1e-12 * expected);  // sum of two products
+}
+
+TEST(DeviceFilesRead, InlineMaterialAndOverride) {
+  const std::string text = mutate(single_stage_text(), "material: brass",
+                                  "material: {base: brass, density: 8470 kg/m^3}");
+  const mp::Device d = mp::parse_device(text, "dev.yaml");
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[0].material.density, 8470.0);
+  EXPECT_DOUBLE_EQ(d.diaphragm.layers[0].material.youngs_modulus, 110e9);
+}
+
+// --- bad input: each names the field and file:line:column ---------------------
+
+TEST(DeviceFilesRejectBadInput, UnknownKey) {
+  const std::string text = mutate(single_stage_text(), "      thickness: 0.21 mm   # Table 3-2, T_d",
+                                  "      thikness: 0.21 mm");
+  const auto e = parse_error(text);
+  EXPECT_EQ(e.field(), "diaphragm.layers[0].thikness");
+  EXPECT_EQ(e.location(), location_of(text, "thikness"));
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
+}
+
+TEST(DeviceFilesRejectBadInput, MissingRequiredKey) {
+  const std::string text = mutate(single_stage_text(), "  viscosity: 1.983e-5 Pa s", "");
+  const auto e = parse_error(text);
+  EXPECT_EQ(e.field(), "gas.viscosity");
+  EXPECT_EQ(e.location(), location_of(text, "name: air"));  // the gas mapping starts there
+  EXPECT_NE(std::string(e.what()).find("missing required key"), std::string::npos);
+}
+
+TEST(DeviceFilesRejectBadInput, NegativeThickness) {
+  const std::string text = mutate(single_stage_text(), "thickness: 0.21 mm", "thickness: -0.2 mm");
+  const auto e = parse_error(text);
+  EXPECT_EQ(e.field(), "diaphragm.layers[0].thickness");
+  EXPECT_EQ(e.location(), location_of(text, "-0.2 mm"));
+  EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos);
+}
+
+TEST(DeviceFilesRejectBadInput, WrongDimension) {
+  const std::string text = mutate(single_stage_text(), "thickness: 0.21 mm", "thickness: 0.2 kg");
+  const auto e = parse_error(text);
+  EXPECT_EQ(e.field(), "diaphragm.layers[0].thickness");
+  EXPECT_EQ(e.location(), location_of(text, "0.2 kg"));
+  EXPECT_NE(std::string(e.what()).find("length"), std::string::npos);
+}
+
+TEST(DeviceFilesRejectBadInput, PiezoLargerThanPlate) {
+  const std::string text = mutate(single_stage_text(), "radius: 7.5 mm", "radius: 12 mm");
+  const auto e = parse_error(text);
+  EXPECT_EQ(e.field(), "diaphragm.layers[1].radius");
+  EXPECT_EQ(e.location(), location_of(text, "12 mm"));
+  EXPECT_NE(std::string(e.what()).find("larger than the plate radius"), std::string::npos);
+}
+
+TEST(DeviceFilesRejectBadInput, YamlSyntaxError) {
+  const std::string text = mutate(single_stage_text(), "  edge: clamped", "  edge: [clamped");
+  const auto e = parse_error(text);
+  EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
+  EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.location();
+  EXPECT_GT(std::count(e.location().begin(), e.location().end(), ':'), 1);
+}
+
+TEST(DeviceFilesRejectBadInput, MissingFile) {
+  try {
+    mp::load_device("/nonexistent/device.yaml");
+    FAIL();
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.location(), "/nonexistent/device.yaml");
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
+  }
+}
+
+TEST(DeviceFilesRejectBadInput, ValueRangesAndReferences) {
+  const std::string base = single_stage_text();
+  struct Case {
+    std::string from, to, field;
+  };
+  const std::vector<Case> cases = {
+      {"restitution: 0.2", "restitution: 1.5", "valves[0].lumped.restitution"},
+      {"damping_ratio: 0.095", "damping_ratio: -0.1", "valves[0].lumped.damping_ratio"},
+      {"frequency: 5.8 kHz", "frequency: 0 Hz", "stages[0].drive.frequency"},
+      {"dead_volume: 7.86e-9 m^3", "dead_volume: -1e-9 m^3", "stages[0].dead_volume"},
+      {"outlet_valve: su8-tether", "outlet_valve: nope", "stages[0].outlet_valve"},
+      {"material: PZT-5A", "material: brass", "diaphragm.layers[1].material"},
+      {"material: brass", "material: unobtainium", "diaphragm.layers[0].material"},
+      {"polytropic_index: 1.401", "polytropic_index: 0.5", "gas.polytropic_index"},
+      {"phase: 0 deg", "phase: 10 Hz", "stages[0].drive.phase"},
+      {"schema: 1", "schema: 2", "schema"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.to);
+    const auto e = parse_error(mutate(base, c.from, c.to));
+    EXPECT_EQ(e.field(), c.field) << e.what();
+    EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.what();
+  }
+}

@@ -1,0 +1,77 @@
+# microcomp device file, schema 1 (docs/device-schema.md).
+# The fabricated two-stage compressor of S. T. Le's dissertation (Sections 5.4,
+# 6.3). Every value is traced to the table or section it comes from.
+schema: 1
+name: le-two-stage
+description: >-
+  Two-stage piezo micro gas compressor: two brass/PZT-5A unimorph stages in
+  series, SU-8 tethered check valves, acrylic housing (Le, Sections 5.4 and 6.3).
+
+diaphragm:                 # the same piezo disc in both stages (Section 5.4)
+  edge: clamped            # Section 3.1.6, Figure 3-7(a)
+  chamber_face: bottom
+  layers:                  # bottom (chamber side) to top
+    - name: plate
+      material: brass      # Table 3-2: E = 110 GPa; Appendix A: nu = 0.27
+      thickness: 0.21 mm   # Table 3-2, T_d
+      radius: 10 mm        # Table 3-2, R_o
+    - name: piezo
+      material: PZT-5A     # Table 3-2: E = 63 GPa, d31 = 175e-12 C/N
+      thickness: 0.21 mm   # Table 3-2, T_p
+      radius: 7.5 mm       # Table 3-2, R_i
+      piezo: true
+
+valves:
+  - name: su8-tether
+    seat_hole_radius: 0.5 mm   # Table 3-6, r1
+    plate_radius: 0.8 mm       # Table 3-6, r2
+    plate_thickness: 100 um    # Table 3-6, t_v
+    material: SU-8             # Section 3.2
+    initial_gap: 10 um         # Table 3-6, h
+    lumped:
+      stiffness: 473 N/m              # Section 4.1.3
+      effective_mass: 7.49e-7 kg      # Table 3-10 (corrected unit)
+      damping_ratio: 0.095            # Table 3-10
+      restitution: 0.2                # Section 4.1.2
+      discharge_coefficient: 0.7      # Appendix B
+      flow_coefficient: 0.7           # Appendix B
+      face_area: 2.01e-6 m^2          # Appendix B
+      orifice_diameter: 0.5 mm        # Appendix B
+      reverse_leak_coefficient: 2.45 sccm/kPa  # Section 5.3.3 (single-stage fit)
+
+stages:
+  - name: stage1
+    stroke_volume: 4.8e-9 m^3    # Table 5-1 (Table 5-2 uses the same ratio for both stages)
+    dead_volume: 7.86e-9 m^3     # Table 5-1
+    inlet_valve: su8-tether
+    outlet_valve: su8-tether
+    drive:
+      voltage_amplitude: 30 V    # Section 6.3: 60 Vpp
+      frequency: 4.8 kHz         # Section 6.3: stage 1 tuned to 4.8 kHz
+      phase: 0 deg               # not stated: separate function generators
+  - name: stage2
+    stroke_volume: 4.8e-9 m^3    # Table 5-1
+    dead_volume: 7.86e-9 m^3     # Table 5-1
+    outlet_valve: su8-tether
+    drive:
+      voltage_amplitude: 30 V    # Section 6.3: 60 Vpp
+      frequency: 5.26 kHz        # Section 6.3: stage 2 tuned to 5.26 kHz
+      phase: 0 deg
+
+# The device has a valve on each side of a small passage between the stages
+# (Section 5.4) whose volume the text does not give; Section 6.3 blames it for
+# stage 1's lower pressure. Table 5-2's theoretical 3.8 neglects it, i.e.
+# configuration A: stage 1's outlet valve feeds stage 2.
+interconnects:
+  - config: A
+
+gas:
+  name: air
+  viscosity: 1.983e-5 Pa s       # Appendix B
+  density: 1.225 kg/m^3          # Appendix B
+  polytropic_index: 1.401        # Appendix B
+  ambient_pressure: 101.325 kPa  # Appendix B
+
+measured:
+  max_pressure_rise: 18 kPa      # Section 6.3
+  max_flow: 32 sccm              # Section 6.3
