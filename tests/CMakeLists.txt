@@ -10,3 +10,10 @@ foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
   endif()
 endforeach()
 add_subdirectory(benchmarks)
+
+# The exported package works for a project outside the tree.
+add_test(NAME package.find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/package-check -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
+set_tests_properties(package.find_package_consumer PROPERTIES LABELS "slow" TIMEOUT 600)
