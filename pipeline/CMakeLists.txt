@@ -27,8 +27,10 @@ microcomp_add_module(NAME pipeline
     src/plot.cpp
     src/validation.cpp
     src/validation/theory_cases.cpp
+    src/validation/gap_flow_cases.cpp
     src/extract/extract.cpp
     src/extract/theory_stage.cpp
+    src/extract/valve_flow_stage.cpp
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json

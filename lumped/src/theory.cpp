@@ -53,8 +53,7 @@ std::vector<double> stage_pressure_ratios_with_interconnects(
     ChamberVolumes effective = stages[j];
     if (j < interconnect_volumes.size()) {
       const double v_i = interconnect_volumes[j];
-      require(std::isfinite(v_i) && v_i >= 0.0,
-              "interconnect_volumes[" + std::to_string(j) + "]",
+      require(std::isfinite(v_i) && v_i >= 0.0, "interconnect_volumes[" + std::to_string(j) + "]",
               "must be >= 0 m^3, got " + std::to_string(v_i));
       effective.dead_volume += v_i;  // Eq. 4-24: V_I extends stage j's dead volume
     }

@@ -6,12 +6,12 @@
 //
 // Exit codes: 0 success; 1 a validation case failed; 2 bad input (the message
 // names file:line:column and field); 3 a solver failed; 4 internal error.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-
-#include <fmt/format.h>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
@@ -42,10 +42,11 @@ struct ValidateArgs {
 };
 
 int run_extract_command(const ExtractArgs& args) {
-  const mp::Device device = args.device.empty() ? mp::default_device() : mp::load_device(args.device);
-  const std::filesystem::path out_dir =
-      args.output.empty() ? std::filesystem::path("results") / device.name
-                          : std::filesystem::path(args.output);
+  const mp::Device device =
+      args.device.empty() ? mp::default_device() : mp::load_device(args.device);
+  const std::filesystem::path out_dir = args.output.empty()
+                                            ? std::filesystem::path("results") / device.name
+                                            : std::filesystem::path(args.output);
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   mp::ExtractOptions options;
   options.plots = !args.no_plots;

@@ -78,8 +78,9 @@ CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
       fields.resize(t.header_.size());
     }
     if (fields.size() < t.header_.size())
-      throw InputError("", "row has " + std::to_string(fields.size()) + " fields, the header has " +
-                               std::to_string(t.header_.size()),
+      throw InputError("",
+                       "row has " + std::to_string(fields.size()) + " fields, the header has " +
+                           std::to_string(t.header_.size()),
                        t.name_ + ":row " + std::to_string(t.cells_.size() + 1));
     t.cells_.push_back(std::move(fields));
   }

@@ -54,8 +54,8 @@ class MapReader {
     std::set<std::string> seen;
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
-      if (std::find_if(allowed.begin(), allowed.end(),
-                       [&](const char* a) { return key == a; }) == allowed.end()) {
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+          allowed.end()) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
         throw InputError(join(path_, key), "unknown key (allowed here: " + list + ")",
@@ -138,7 +138,8 @@ class MapReader {
     } catch (const YAML::Exception&) {
       fail(key, "expected a whole number, got '" + scalar(v, key) + "'");
     }
-    if (value < lo) fail(key, "must be >= " + std::to_string(lo) + ", got " + std::to_string(value));
+    if (value < lo)
+      fail(key, "must be >= " + std::to_string(lo) + ", got " + std::to_string(value));
     return value;
   }
 
@@ -159,7 +160,8 @@ class MapReader {
 
  private:
   std::string scalar(const YAML::Node& v, const char* key) const {
-    if (!v.IsScalar()) throw InputError(field(key), "expected a single value", ctx_.where(v.Mark()));
+    if (!v.IsScalar())
+      throw InputError(field(key), "expected a single value", ctx_.where(v.Mark()));
     return v.Scalar();
   }
 
@@ -216,13 +218,19 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
                     {"edge", "chamber_face", "layers", "damping_ratio"});
   Diaphragm d;
   const std::string edge = r.text_or("edge", "clamped");
-  if (edge == "clamped") d.edge = EdgeCondition::clamped;
-  else if (edge == "simply_supported") d.edge = EdgeCondition::simply_supported;
-  else r.fail("edge", "expected 'clamped' or 'simply_supported', got '" + edge + "'");
+  if (edge == "clamped")
+    d.edge = EdgeCondition::clamped;
+  else if (edge == "simply_supported")
+    d.edge = EdgeCondition::simply_supported;
+  else
+    r.fail("edge", "expected 'clamped' or 'simply_supported', got '" + edge + "'");
   const std::string face = r.text_or("chamber_face", "bottom");
-  if (face == "bottom") d.chamber_face = ChamberFace::bottom;
-  else if (face == "top") d.chamber_face = ChamberFace::top;
-  else r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
+  if (face == "bottom")
+    d.chamber_face = ChamberFace::bottom;
+  else if (face == "top")
+    d.chamber_face = ChamberFace::top;
+  else
+    r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
   d.damping_ratio = r.optional_in_range("damping_ratio", 0.0, 1.0);
 
   const YAML::Node layers = r.sequence("layers");
@@ -243,8 +251,8 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
     radius_where.push_back(l.where("radius"));
     d.layers.push_back(std::move(layer));
   }
-  const auto passive = std::count_if(d.layers.begin(), d.layers.end(),
-                                     [](const Layer& l) { return !l.piezo; });
+  const auto passive =
+      std::count_if(d.layers.begin(), d.layers.end(), [](const Layer& l) { return !l.piezo; });
   const auto active = static_cast<long>(d.layers.size()) - passive;
   if (passive == 0) r.fail("layers", "needs a passive (non-piezo) plate layer");
   if (active == 0) r.fail("layers", "needs a piezo layer (piezo: true)");
@@ -255,8 +263,8 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
     if (d.layers[i].piezo && d.layers[i].radius > plate_radius)
       throw InputError(indexed("diaphragm.layers", i) + ".radius",
                        "piezo layer radius " + format_si(d.layers[i].radius * 1e3) +
-                           " mm is larger than the plate radius " +
-                           format_si(plate_radius * 1e3) + " mm",
+                           " mm is larger than the plate radius " + format_si(plate_radius * 1e3) +
+                           " mm",
                        radius_where[i]);
   }
   return d;
@@ -292,10 +300,10 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       v.tether = tether;
     }
     if (r.has("lumped")) {
-      const MapReader m(r.required("lumped"), r.field("lumped"), ctx,
-                        {"stiffness", "effective_mass", "damping_ratio", "restitution",
-                         "discharge_coefficient", "flow_coefficient", "face_area",
-                         "orifice_diameter", "reverse_leak_coefficient"});
+      const MapReader m(
+          r.required("lumped"), r.field("lumped"), ctx,
+          {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
+           "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient"});
       ValveLumped& p = v.lumped;
       p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
       p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -371,8 +379,8 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
   if (top.has("interconnects")) {
     const YAML::Node ic = top.sequence("interconnects");
     if (ic.size() != gaps)
-      top.fail("interconnects", "needs one entry per gap between stages (" +
-                                    std::to_string(gaps) + "), got " + std::to_string(ic.size()));
+      top.fail("interconnects", "needs one entry per gap between stages (" + std::to_string(gaps) +
+                                    "), got " + std::to_string(ic.size()));
     for (std::size_t j = 0; j < gaps; ++j) {
       const MapReader r(ic[j], indexed("interconnects", j), ctx, {"config", "volume"});
       const std::string config = r.text("config");
@@ -498,16 +506,15 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
 Device load_device(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw InputError("", "cannot open device file (" +
-                             std::string(std::filesystem::exists(path) ? "not readable"
-                                                                       : "no such file") +
-                             ")",
-                     path.string());
+    throw InputError(
+        "",
+        "cannot open device file (" +
+            std::string(std::filesystem::exists(path) ? "not readable" : "no such file") + ")",
+        path.string());
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_device(text.str(), path.string(), path.parent_path().empty()
-                                                     ? std::filesystem::path(".")
-                                                     : path.parent_path());
+  return parse_device(text.str(), path.string(),
+                      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
 }
 
 Device default_device() {

@@ -1,10 +1,10 @@
 #include "microcomp/pipeline/plot.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-
-#include <fmt/format.h>
 
 namespace microcomp::pipeline {
 namespace {
@@ -40,9 +40,9 @@ bool render_plot(const PlotSpec& plot, const std::filesystem::path& folder) {
     std::string plot_cmd = "plot ";
     for (std::size_t i = 0; i < plot.series.size(); ++i) {
       const PlotSeries& s = plot.series[i];
-      plot_cmd += fmt::format("{}{} using {}:{} with {} title {}", i ? ", " : "",
-                              quoted(plot.csv_file), s.x_column, s.y_column, s.style,
-                              quoted(s.title));
+      plot_cmd +=
+          fmt::format("{}{} using {}:{} with {} title {}", i ? ", " : "", quoted(plot.csv_file),
+                      s.x_column, s.y_column, s.style, quoted(s.title));
     }
     // noenhanced: names like P_out are text, not subscripts.
     for (const char* term : {"pngcairo noenhanced size 900,600", "svg noenhanced size 900,600"}) {

@@ -1,10 +1,9 @@
 #include "microcomp/pipeline/progress.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace microcomp::pipeline {
 

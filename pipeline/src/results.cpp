@@ -1,15 +1,13 @@
 #include "microcomp/pipeline/results.hpp"
 
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
-
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace microcomp::pipeline {
 namespace {
@@ -73,13 +71,13 @@ nlohmann::ordered_json ParameterSet::to_json(const std::string& device,
 void write_csv(const Table& table, const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());
-  for (std::size_t c = 0; c < table.columns.size(); ++c)
-    out << (c ? "," : "") << table.columns[c];
+  for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << table.columns[c];
   out << '\n';
   for (const auto& row : table.rows) {
     if (row.size() != table.columns.size())
       throw std::logic_error("table " + table.file_name + ": row width differs from header");
-    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << fmt::format("{:.10g}", row[c]);
+    for (std::size_t c = 0; c < row.size(); ++c)
+      out << (c ? "," : "") << fmt::format("{:.10g}", row[c]);
     out << '\n';
   }
   if (!out) throw std::runtime_error("error writing " + path.string());

@@ -54,8 +54,7 @@ const std::vector<UnitSymbol>& unit_symbols() {
 const std::vector<std::pair<std::string_view, double>>& prefixes() {
   static const std::vector<std::pair<std::string_view, double>> table = {
       {"p", 1e-12}, {"n", 1e-9}, {"u", 1e-6}, {"\xC2\xB5", 1e-6},  // µ (UTF-8)
-      {"m", 1e-3},  {"c", 1e-2}, {"k", 1e3},  {"M", 1e6},
-      {"G", 1e9}};
+      {"m", 1e-3},  {"c", 1e-2}, {"k", 1e3},  {"M", 1e6},         {"G", 1e9}};
   return table;
 }
 
@@ -85,8 +84,7 @@ class UnitParser {
   Quantity parse() {
     Quantity q = product();
     skip_space();
-    if (pos_ != text_.size())
-      fail("unexpected '" + std::string(1, text_[pos_]) + "'");
+    if (pos_ != text_.size()) fail("unexpected '" + std::string(1, text_[pos_]) + "'");
     return q;
   }
 

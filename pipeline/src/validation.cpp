@@ -1,9 +1,9 @@
 #include "microcomp/pipeline/validation.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "validation_cases.hpp"
@@ -54,6 +54,7 @@ ValidationCase compare(std::string name, std::string source, double reference, d
 std::vector<ValidationGroup> validation_groups() {
   std::vector<ValidationGroup> groups;
   register_theory_cases(groups);
+  register_gap_flow_cases(groups);
   return groups;
 }
 
@@ -65,16 +66,17 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
   int passed = 0;
   for (const auto& c : cases) {
     passed += c.pass ? 1 : 0;
-    doc["cases"].push_back({{"name", c.name},
-                            {"source", c.source},
-                            {"reference", c.reference},
-                            {"computed", std::isfinite(c.computed) ? nlohmann::ordered_json(c.computed)
-                                                                   : nlohmann::ordered_json(nullptr)},
-                            {"unit", c.unit},
-                            {"tolerance", c.tolerance},
-                            {"tolerance_rule", c.tolerance_rule},
-                            {"pass", c.pass},
-                            {"note", c.note}});
+    doc["cases"].push_back(
+        {{"name", c.name},
+         {"source", c.source},
+         {"reference", c.reference},
+         {"computed", std::isfinite(c.computed) ? nlohmann::ordered_json(c.computed)
+                                                : nlohmann::ordered_json(nullptr)},
+         {"unit", c.unit},
+         {"tolerance", c.tolerance},
+         {"tolerance_rule", c.tolerance_rule},
+         {"pass", c.pass},
+         {"note", c.note}});
   }
   doc["passed"] = passed;
   doc["failed"] = static_cast<int>(cases.size()) - passed;

@@ -12,4 +12,7 @@ namespace microcomp::pipeline {
 /// Theoretical pressure ratios (Eq. 4-1, 4-5, 4-24) vs Tables 4-1/4-2, 4-3, 5-2.
 void register_theory_cases(std::vector<ValidationGroup>& groups);
 
+/// Radial Reynolds solver vs the lubrication closed forms (Eq. 3-19, 3-21).
+void register_gap_flow_cases(std::vector<ValidationGroup>& groups);
+
 }  // namespace microcomp::pipeline

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "device_text.hpp"
@@ -37,8 +39,8 @@ class CliTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   CliRun run(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" MICROCOMP_EXE "' " + args +
-                            " >stdout.txt 2>stderr.txt";
+    const std::string cmd =
+        "cd '" + dir_.string() + "' && '" MICROCOMP_EXE "' " + args + " >stdout.txt 2>stderr.txt";
     const int status = std::system(cmd.c_str());
     CliRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -51,7 +53,8 @@ class CliTest : public ::testing::Test {
   /// "dev.yaml:L:C" of `needle` in the written file.
   std::string write_device(const std::string& from, const std::string& to,
                            const std::string& needle) const {
-    const std::string text = microcomp::test::mutate(microcomp::test::single_stage_text(), from, to);
+    const std::string text =
+        microcomp::test::mutate(microcomp::test::single_stage_text(), from, to);
     std::ofstream(dir_ / "dev.yaml") << text;
     return microcomp::test::location_of(text, needle, "dev.yaml");
   }
@@ -81,11 +84,18 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_NEAR(doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>(), 1.95,
               0.005);
   EXPECT_TRUE(fs::exists(dir_ / "out/theoretical_ratio.csv"));
+  // Eq. 3-21 on Table 3-6's valve: Q/dp = pi h^3 / (6 mu ln(r2/r1)).
+  const double q_per_pa = std::numbers::pi * 1e-15 / (6 * 1.983e-5 * std::log(0.8 / 0.5));
+  EXPECT_NEAR(
+      doc["parameters"]["valve.fixed_plate_flow_per_pascal"]["value"].get<double>() / q_per_pa, 1.0,
+      1e-12);
+  EXPECT_TRUE(fs::exists(dir_ / "out/valve_pressure_flow.csv"));
   EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
 }
 
 TEST_F(CliTest, ExtractTwoStageDevice) {
-  const CliRun r = run("extract '" MICROCOMP_SOURCE_DIR "/validation/devices/le-two-stage.yaml' -o out -q --no-plots");
+  const CliRun r = run("extract '" MICROCOMP_SOURCE_DIR
+                       "/validation/devices/le-two-stage.yaml' -o out -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   // Table 5-2: 3.8 for two fabricated stages.
@@ -110,8 +120,8 @@ TEST_F(CliTest, VersionAndHelp) {
 }
 
 TEST_F(CliTest, UnknownKey) {
-  const auto at = write_device("      thickness: 0.21 mm   # Table 3-2, T_d", "      thikness: 0.21 mm",
-                               "thikness");
+  const auto at = write_device("      thickness: 0.21 mm   # Table 3-2, T_d",
+                               "      thikness: 0.21 mm", "thikness");
   expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[0].thikness");
 }
 

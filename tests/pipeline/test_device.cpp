@@ -114,8 +114,9 @@ TEST(DeviceFilesRead, InlineMaterialAndOverride) {
 // --- bad input: each names the field and file:line:column ---------------------
 
 TEST(DeviceFilesRejectBadInput, UnknownKey) {
-  const std::string text = mutate(single_stage_text(), "      thickness: 0.21 mm   # Table 3-2, T_d",
-                                  "      thikness: 0.21 mm");
+  const std::string text =
+      mutate(single_stage_text(), "      thickness: 0.21 mm   # Table 3-2, T_d",
+             "      thikness: 0.21 mm");
   const auto e = parse_error(text);
   EXPECT_EQ(e.field(), "diaphragm.layers[0].thikness");
   EXPECT_EQ(e.location(), location_of(text, "thikness"));

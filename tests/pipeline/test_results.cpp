@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("microcomp-test-" + name + "-" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("microcomp-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -27,7 +28,8 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(ParametersJson, DocumentedSchema) {
   mp::ParameterSet set;
-  set.add("stage1.theoretical_pressure_ratio", {1.95, "-", "Eq. 4-1", std::nullopt, {{"n", 1.401}}});
+  set.add("stage1.theoretical_pressure_ratio",
+          {1.95, "-", "Eq. 4-1", std::nullopt, {{"n", 1.401}}});
   set.add("valve.stiffness", {473.0, "N/m", "fit", 4.0, {}});
   const auto doc = set.to_json("dev", "0.1.0");
   EXPECT_EQ(doc["device"], "dev");

@@ -35,9 +35,8 @@ TEST(ValidationFoundationCases, TheoreticalRatiosMatchPrintedTables) {
 TEST(ValidationReport, JsonHasTheDocumentedFields) {
   const auto dir = std::filesystem::temp_directory_path() / "microcomp-test-report";
   std::filesystem::create_directories(dir);
-  mp::write_validation_report({mp::compare("a", "Table 1", 2.0, 2.001, "-",
-                                           mp::Tolerance::relative(0.01))},
-                              dir, "0.1.0");
+  mp::write_validation_report(
+      {mp::compare("a", "Table 1", 2.0, 2.001, "-", mp::Tolerance::relative(0.01))}, dir, "0.1.0");
   std::ifstream in(dir / "validation.json");
   const auto doc = nlohmann::json::parse(in);
   const auto& c = doc["cases"][0];

@@ -1,9 +1,9 @@
 #include "microcomp/pipeline/extract.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <functional>
-
-#include <fmt/format.h>
 
 #include "microcomp/core/errors.hpp"
 #include "stages.hpp"
@@ -33,6 +33,7 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& /*options*
   ExtractOutput out;
   run_stage(device, progress, "theoretical pressure ratios",
             [&] { extract_theoretical_ratios(device, out); });
+  run_stage(device, progress, "valve gap flow", [&] { extract_valve_flow(device, out); });
   return out;
 }
 
@@ -56,6 +57,7 @@ std::string format_summary(const Device& device, const ExtractOutput& output) {
   for (const auto& [name, p] : output.parameters.entries())
     s += fmt::format("{:<{}}  {:>14.6g}  {:<8}  {}\n", name, width, p.value, p.unit,
                      p.sigma ? fmt::format("{:.3g}", *p.sigma) : std::string("-"));
+  for (const std::string& w : output.warnings) s += "warning: " + w + "\n";
   return s;
 }
 

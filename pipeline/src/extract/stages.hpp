@@ -9,4 +9,10 @@ namespace microcomp::pipeline {
 /// Zero-flow, zero-leak pressure ratios (Eq. 4-1, 4-5, corrected 4-24).
 void extract_theoretical_ratios(const Device& device, ExtractOutput& out);
 
+/// Lubrication-limit pressure-flow curves of each valve (Eq. 3-19 to 3-27).
+void extract_valve_flow(const Device& device, ExtractOutput& out);
+
+/// "valve." for a device with one valve type, else "valve.<name>.".
+std::string valve_prefix(const Device& device, const Valve& valve);
+
 }  // namespace microcomp::pipeline

@@ -47,23 +47,24 @@ void extract_theoretical_ratios(const Device& device, ExtractOutput& out) {
                                        {"dead_volume", chambers[j].dead_volume},
                                        {"interconnect_volume_after", v_i},
                                        {"polytropic_index", n}};
-    out.parameters.add(prefix + "volume_ratio",
-                       {lumped::volume_ratio(chambers[j]), "-", "Vs/(Vs+Vd) (Eq. 4-6)",
-                        std::nullopt, settings});
+    out.parameters.add(prefix + "volume_ratio", {lumped::volume_ratio(chambers[j]), "-",
+                                                 "Vs/(Vs+Vd) (Eq. 4-6)", std::nullopt, settings});
     out.parameters.add(prefix + "theoretical_pressure_ratio",
                        {factors[j], "-", model, std::nullopt, settings});
     table.rows.push_back({double(j + 1), chambers[j].stroke_volume, chambers[j].dead_volume, v_i,
                           lumped::volume_ratio(chambers[j]), factors[j], cumulative});
   }
   out.parameters.add("total.theoretical_pressure_ratio",
-                     {cumulative, "-", "product of the stage ratios (Eq. 4-5) " + model,
+                     {cumulative,
+                      "-",
+                      "product of the stage ratios (Eq. 4-5) " + model,
                       std::nullopt,
                       {{"stages", chambers.size()}, {"polytropic_index", n}}});
   out.tables.push_back(std::move(table));
 
   // Figure 4-3: what N identical copies of stage 1 would reach.
-  Table vs_stages{"theoretical_ratio_vs_stages.csv",
-                  {"stages [-]", "theoretical_pressure_ratio [-]"}, {}};
+  Table vs_stages{
+      "theoretical_ratio_vs_stages.csv", {"stages [-]", "theoretical_pressure_ratio [-]"}, {}};
   for (int m = 1; m <= 10; ++m)
     vs_stages.rows.push_back(
         {double(m), lumped::total_pressure_ratio(

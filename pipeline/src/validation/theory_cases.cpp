@@ -49,10 +49,9 @@ std::vector<ValidationCase> theory_cases() {
     }
     const std::string tag = fmt::format("theory.{}.stages_{}", kind, stages);
     const double ratio = lumped::total_pressure_ratio(series, n);
-    cases.push_back(compare(tag + ".pressure_ratio", source + ", Eq. 4-1/4-5",
-                            t.number(r, "theoretical_ratio"), ratio, "-",
-                            printed("theoretical_ratio"),
-                            fmt::format("((Vs+Vd)/Vd)^n per stage, n = {}", n)));
+    cases.push_back(compare(
+        tag + ".pressure_ratio", source + ", Eq. 4-1/4-5", t.number(r, "theoretical_ratio"), ratio,
+        "-", printed("theoretical_ratio"), fmt::format("((Vs+Vd)/Vd)^n per stage, n = {}", n)));
     if (!t.text(r, "volume_ratio").empty())
       cases.push_back(compare(tag + ".volume_ratio", source + ", Eq. 4-6",
                               t.number(r, "volume_ratio"), lumped::volume_ratio(chamber), "-",

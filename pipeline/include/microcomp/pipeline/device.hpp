@@ -29,29 +29,29 @@ struct Layer {
 struct Diaphragm {
   EdgeCondition edge = EdgeCondition::clamped;
   ChamberFace chamber_face = ChamberFace::bottom;
-  std::vector<Layer> layers;                // bottom to top
-  std::optional<double> damping_ratio;      // -, modal; fitted later if absent
-  double plate_radius() const;              // m, Ro: the largest layer radius
+  std::vector<Layer> layers;            // bottom to top
+  std::optional<double> damping_ratio;  // -, modal; fitted later if absent
+  double plate_radius() const;          // m, Ro: the largest layer radius
 };
 
 struct Tether {
-  int arms = 3;           // Section 3.2.5
-  int beams_per_arm = 3;  // in series (Eq. 3-30)
+  int arms = 3;              // Section 3.2.5
+  int beams_per_arm = 3;     // in series (Eq. 3-30)
   double beam_length = 0.0;  // m
   double beam_width = 0.0;   // m (beam thickness = plate thickness)
 };
 
 /// Lumped valve parameters a device may give directly (else later stages derive them).
 struct ValveLumped {
-  std::optional<double> stiffness;                // N/m, k_v
-  std::optional<double> effective_mass;           // kg, m_eff
-  std::optional<double> damping_ratio;            // -, zeta
-  std::optional<double> restitution;              // -, r at seat impact (Eq. 4-20)
-  std::optional<double> discharge_coefficient;    // -, C_d on the face force
-  std::optional<double> flow_coefficient;         // -, C_f of the orifice flow
-  std::optional<double> face_area;                // m^2, A_v the pressure acts on
-  std::optional<double> orifice_diameter;         // m, D of the curtain area pi*D*z
-  std::optional<double> reverse_leak_coefficient; // kg/(s Pa), beta (Eq. 5-1)
+  std::optional<double> stiffness;                 // N/m, k_v
+  std::optional<double> effective_mass;            // kg, m_eff
+  std::optional<double> damping_ratio;             // -, zeta
+  std::optional<double> restitution;               // -, r at seat impact (Eq. 4-20)
+  std::optional<double> discharge_coefficient;     // -, C_d on the face force
+  std::optional<double> flow_coefficient;          // -, C_f of the orifice flow
+  std::optional<double> face_area;                 // m^2, A_v the pressure acts on
+  std::optional<double> orifice_diameter;          // m, D of the curtain area pi*D*z
+  std::optional<double> reverse_leak_coefficient;  // kg/(s Pa), beta (Eq. 5-1)
 };
 
 struct Valve {
@@ -60,7 +60,7 @@ struct Valve {
   double plate_radius = 0.0;      // m, r2
   double plate_thickness = 0.0;   // m, t_v
   Material material;
-  double initial_gap = 0.0;       // m, h at rest
+  double initial_gap = 0.0;  // m, h at rest
   std::optional<Tether> tether;
   ValveLumped lumped;
 };
@@ -94,8 +94,8 @@ struct Gas {
 };
 
 struct MeasuredCurve {
-  std::string kind;             // "performance" (flow vs back pressure)
-  std::filesystem::path path;   // resolved against the device file's folder
+  std::string kind;            // "performance" (flow vs back pressure)
+  std::filesystem::path path;  // resolved against the device file's folder
 };
 
 struct Measured {

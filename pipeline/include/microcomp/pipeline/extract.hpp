@@ -1,7 +1,8 @@
 // `microcomp extract`: a device in, every derived parameter out.
 //
 // run_extract() computes in memory (nothing touches the disk), stage by stage:
-//   theory     zero-flow pressure ratios per stage and in total (Eq. 4-1/4-5/4-24)
+//   theory      zero-flow pressure ratios per stage and in total (Eq. 4-1/4-5/4-24)
+//   valve flow  lubrication pressure-flow curves of each valve (Eq. 3-19 to 3-27)
 // and later issues add their stages (diaphragm, valve, lumped, ...).
 // write_extract_results() then writes parameters.json, the CSV tables and their
 // plots into a ResultsDirectory, which the caller commits.
@@ -25,6 +26,7 @@ struct ExtractOutput {
   ParameterSet parameters;
   std::vector<Table> tables;
   std::vector<PlotSpec> plots;
+  std::vector<std::string> warnings;  // printed with the summary, never fatal
 };
 
 /// Runs every extraction stage on the device. Library InputErrors come back

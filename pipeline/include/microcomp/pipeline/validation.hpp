@@ -32,11 +32,11 @@ struct ValidationCase {
   std::string source;  // "Table 4-1 / 4-2, Eq. 4-5"
   double reference = 0.0;
   double computed = 0.0;
-  std::string unit;    // "-" for dimensionless
-  double tolerance = 0.0;       // absolute band, in unit
-  std::string tolerance_rule;   // "printed digits (0.005)", "1% relative"
+  std::string unit;            // "-" for dimensionless
+  double tolerance = 0.0;      // absolute band, in unit
+  std::string tolerance_rule;  // "printed digits (0.005)", "1% relative"
   bool pass = false;
-  std::string note;    // why a difference is expected, what is compared
+  std::string note;  // why a difference is expected, what is compared
 };
 
 /// Builds a case and decides pass: |computed - reference| <= band (and finite).

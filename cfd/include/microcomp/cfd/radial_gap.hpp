@@ -1,0 +1,86 @@
+// Closed forms of the radial valve-gap flow (Section 3.2, Eq. 3-5 to 3-27).
+//
+// Gas enters through the seat hole (radius r1), turns, and leaves radially under
+// the valve plate to its rim (r2) through a gap of height h. In the lubrication
+// (radial Poiseuille) limit the pressure falls logarithmically with r. The loss
+// factors xi1 (viscous) and xi2 (inertial) of Eq. 3-14 correct that limit for
+// entrance, turning and inertia effects; pure Reynolds theory has xi1 = 1, xi2 = 0.
+// All SI; pressures are differences (gauge) unless named absolute.
+#pragma once
+
+namespace microcomp::cfd {
+
+struct RadialGap {
+  double inner_radius = 0.0;  // r1, m: seat hole radius
+  double outer_radius = 0.0;  // r2, m: plate radius (r2 > r1)
+  double gap_height = 0.0;    // h, m (> 0)
+};
+
+struct GasProperties {
+  double viscosity = 1.983e-5;         // mu, Pa s (Appendix B)
+  double density = 1.225;              // rho, kg/m^3 at ambient_pressure (Appendix B)
+  double ambient_pressure = 101325.0;  // Pa, absolute (Appendix B)
+  double mean_free_path = 68e-9;       // lambda at ambient_pressure, m (air, ~20 degC)
+  double speed_of_sound = 343.0;       // c, m/s (air, ~20 degC)
+};
+
+/// Throws InputError unless r1 > 0, r2 > r1, h > 0 (fields "gap.inner_radius", ...).
+void validate(const RadialGap& gap);
+/// Throws InputError unless mu, rho, p_amb > 0 and lambda, c >= 0 / > 0.
+void validate(const GasProperties& gas);
+
+/// Viscous coefficient of Eq. 3-14: dp = a1_lubrication * Q with
+/// a1_lubrication = 6 mu ln(r2/r1) / (pi h^3), Pa s/m^3 (so xi1 = a1 / a1_lubrication, Eq. 3-23).
+double viscous_coefficient(const RadialGap& gap, const GasProperties& gas);
+
+/// Inertial coefficient of Eq. 3-14: rho / (4 pi^2 h^2 (r2 + r1)^2), kg/m^7
+/// (so xi2 = a2 / this, Eq. 3-24).
+double inertial_coefficient(const RadialGap& gap, const GasProperties& gas);
+
+/// Pressure drop (Pa) for volume flow Q (m^3/s) by Eq. 3-14:
+/// dp = xi1 * 6 mu Q ln(r2/r1)/(pi h^3) - xi2 * rho Q^2/(4 pi^2 h^2 (r2+r1)^2).
+double pressure_drop(const RadialGap& gap, const GasProperties& gas, double volume_flow,
+                     double xi1 = 1.0, double xi2 = 0.0);
+
+/// Lubrication volume flow of a fixed plate (Eq. 3-21, xi1 = 1 for pure Reynolds):
+/// Q = pi h^3 dp / (6 xi1 mu ln(r2/r1)), m^3/s.
+double lubrication_flow(const RadialGap& gap, const GasProperties& gas, double pressure_drop,
+                        double xi1 = 1.0);
+
+/// Load on the plate (N) with the inlet pressure dp over the hole and the
+/// logarithmic profile under the plate (Eq. 3-19): W = pi dp (r2^2 - r1^2) / (2 ln(r2/r1)).
+double lubrication_load(const RadialGap& gap, double pressure_drop);
+
+/// Equilibrium gap of a flexible plate on a spring k_v (N/m) where k_v h = W (corrected
+/// Eq. 3-26, the printed "L" is 1): h = dp pi (r2^2 - r1^2) / (2 xi k_v ln(r2/r1)).
+double equilibrium_gap(const RadialGap& gap, double pressure_drop, double stiffness,
+                       double xi = 1.0);
+
+/// Mean radial velocity at radius r (m/s): U = Q / (2 pi r h)   (Eq. 3-6).
+double mean_velocity(const RadialGap& gap, double volume_flow, double radius);
+
+/// Reynolds number at radius r: Re = rho U Dh / mu with Dh = 2 h   (Eq. 3-5, 3-8).
+double reynolds_number(const RadialGap& gap, const GasProperties& gas, double volume_flow,
+                       double radius);
+
+/// Mach number at radius r: Ma = U / c   (Eq. 3-10).
+double mach_number(const RadialGap& gap, const GasProperties& gas, double volume_flow,
+                   double radius);
+
+/// Knudsen number lambda / h at the ambient pressure.
+double knudsen_number(const RadialGap& gap, const GasProperties& gas);
+
+}  // namespace microcomp::cfd
+
+namespace microcomp::cfd {
+
+/// Isothermal compressible lubrication mass flow (kg/s) through a uniform gap,
+/// rho = rho_amb p / p_amb: m = pi h^3 rho_amb (p1^2 - p2^2) / (12 mu p_amb ln(r2/r1)).
+/// With slip (first-order Maxwell, full accommodation, both walls: the local flow
+/// factor 1 + 6 lambda/h with lambda = lambda_amb p_amb / p) it adds
+/// pi h^3 rho_amb 6 lambda_amb (p1 - p2) / (6 mu h ln(r2/r1)).
+/// @param inlet_pressure, outlet_pressure  absolute, Pa
+double compressible_lubrication_mass_flow(const RadialGap& gap, const GasProperties& gas,
+                                          double inlet_pressure, double outlet_pressure, bool slip);
+
+}  // namespace microcomp::cfd
