@@ -14,8 +14,10 @@ function(microcomp_add_test)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # A list property must reach set_tests_properties as one escaped argument.
+  string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600)
+                       PROPERTIES LABELS "${labels}" TIMEOUT 600)
 endfunction()
 
 # microcomp_add_benchmark(NAME <name> SOURCES ... LIBS ...): a Google Benchmark

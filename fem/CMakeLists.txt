@@ -1,1 +1,11 @@
-microcomp_add_module(NAME fem PUBLIC_DEPS microcomp::meshes microcomp::core)
+# fem: laminate plates. CLPT closed form, axisymmetric plate FE (CHOLMOD solve,
+# Spectra modes), harmonic response, stroke coefficients. Spectra and CHOLMOD
+# stay private: the public headers need only Eigen and the standard library.
+microcomp_add_module(NAME fem
+  SOURCES
+    src/laminate.cpp
+    src/stroke.cpp
+    src/clpt.cpp
+    src/axisymmetric_plate.cpp
+  PUBLIC_DEPS microcomp::meshes microcomp::core Eigen3::Eigen
+  PRIVATE_DEPS SuiteSparse::cholmod Spectra::Spectra)

@@ -1,1 +1,4 @@
-microcomp_add_module(NAME meshes PUBLIC_DEPS microcomp::core)
+# meshes: 1-D radial meshes (and, later, planform triangle meshes).
+microcomp_add_module(NAME meshes
+  SOURCES src/radial_mesh.cpp
+  PUBLIC_DEPS microcomp::core)

@@ -26,11 +26,16 @@ microcomp_add_module(NAME pipeline
     src/progress.cpp
     src/plot.cpp
     src/validation.cpp
+    src/simulate.cpp
     src/validation/theory_cases.cpp
     src/validation/gap_flow_cases.cpp
+    src/validation/diaphragm_cases.cpp
     src/extract/extract.cpp
     src/extract/theory_stage.cpp
     src/extract/valve_flow_stage.cpp
+    src/extract/diaphragm_stage.cpp
+    src/extract/performance_stage.cpp
+    src/extract/model_inputs.cpp
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json

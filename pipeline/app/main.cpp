@@ -2,6 +2,7 @@
 //
 //   microcomp extract [DEVICE] [-o DIR]   derive every parameter of a device
 //   microcomp validate [-o DIR]           run every validation case
+//   microcomp simulate [DEVICE] [--back-pressure P] [--frequency F] [--trace FILE]
 //   microcomp help | --version
 //
 // Exit codes: 0 success; 1 a validation case failed; 2 bad input (the message
@@ -17,6 +18,8 @@
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/results.hpp"
+#include "microcomp/pipeline/simulate.hpp"
+#include "microcomp/pipeline/units.hpp"
 #include "microcomp/pipeline/validation.hpp"
 #include "microcomp/pipeline/version.hpp"
 
@@ -34,6 +37,15 @@ struct ExtractArgs {
   std::string output;
   bool quiet = false;
   bool no_plots = false;
+};
+
+struct SimulateArgs {
+  std::string device;
+  std::string back_pressure = "0 Pa";
+  std::string frequency;
+  int cycles = 2;
+  int samples = 400;
+  std::string trace;
 };
 
 struct ValidateArgs {
@@ -58,6 +70,38 @@ int run_extract_command(const ExtractArgs& args) {
   std::cout << mp::format_summary(device, output)
             << fmt::format("\nresults: {}/parameters.json (+ {} tables)\n", out_dir.string(),
                            output.tables.size());
+  return 0;
+}
+
+/// A command-line quantity with its unit ("5 kPa"); errors name the option.
+double option_quantity(const std::string& text, const mp::Dimension& d, const std::string& option) {
+  try {
+    return mp::parse_quantity_as(text, d);
+  } catch (const microcomp::InputError& e) {
+    throw microcomp::InputError(option, e.message(), "command line");
+  }
+}
+
+int run_simulate_command(const SimulateArgs& args) {
+  const mp::Device device =
+      args.device.empty() ? mp::default_device() : mp::load_device(args.device);
+  mp::SimulateOptions options;
+  options.back_pressure =
+      option_quantity(args.back_pressure, mp::Dimension::pressure(), "--back-pressure");
+  if (!args.frequency.empty())
+    options.frequency = option_quantity(args.frequency, mp::Dimension::frequency(), "--frequency");
+  options.cycles = args.cycles;
+  options.samples_per_cycle = args.samples;
+  const mp::SimulateResult result = mp::run_simulate(device, options);
+  const std::filesystem::path trace = args.trace.empty()
+                                          ? std::filesystem::path(device.name + "-trace.csv")
+                                          : std::filesystem::path(args.trace);
+  // Written beside its final name and renamed: never a half-written trace.
+  const std::filesystem::path partial = trace.string() + ".partial";
+  mp::write_csv(result.trace, partial);
+  std::filesystem::rename(partial, trace);
+  std::cout << result.summary
+            << fmt::format("trace: {} ({} samples)\n", trace.string(), result.trace.rows.size());
   return 0;
 }
 
@@ -113,6 +157,23 @@ int main(int argc, char** argv) {
   validate->add_option("-o,--output", validate_args.output, "Report folder")->capture_default_str();
   validate->add_flag("-q,--quiet", validate_args.quiet, "No progress output");
 
+  SimulateArgs simulate_args;
+  auto* simulate =
+      app.add_subcommand("simulate", "One operating point of the lumped model, with time traces");
+  simulate->add_option("device", simulate_args.device, "Device file; default: built-in");
+  simulate
+      ->add_option("--back-pressure", simulate_args.back_pressure,
+                   "Outlet gauge pressure with unit, e.g. '5 kPa'")
+      ->capture_default_str();
+  simulate->add_option("--frequency", simulate_args.frequency,
+                       "Stage 1 drive frequency with unit, e.g. '1 kHz' (other stages scale)");
+  simulate->add_option("--cycles", simulate_args.cycles, "Periodic cycles to record")
+      ->capture_default_str();
+  simulate->add_option("--samples", simulate_args.samples, "Samples per cycle")
+      ->capture_default_str();
+  simulate->add_option("--trace", simulate_args.trace,
+                       "Trace CSV to write (default: <device name>-trace.csv)");
+
   auto* help = app.add_subcommand("help", "Show this help");
 
   try {
@@ -125,6 +186,7 @@ int main(int argc, char** argv) {
   try {
     if (*extract) return run_extract_command(extract_args);
     if (*validate) return run_validate_command(validate_args);
+    if (*simulate) return run_simulate_command(simulate_args);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);
     return *help ? 0 : kExitInputError;

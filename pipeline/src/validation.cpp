@@ -54,6 +54,7 @@ ValidationCase compare(std::string name, std::string source, double reference, d
 std::vector<ValidationGroup> validation_groups() {
   std::vector<ValidationGroup> groups;
   register_theory_cases(groups);
+  register_diaphragm_cases(groups);
   register_gap_flow_cases(groups);
   return groups;
 }

@@ -12,6 +12,9 @@ namespace microcomp::pipeline {
 /// Theoretical pressure ratios (Eq. 4-1, 4-5, 4-24) vs Tables 4-1/4-2, 4-3, 5-2.
 void register_theory_cases(std::vector<ValidationGroup>& groups);
 
+/// Piezo diaphragm: CLPT vs Tables 3-3/3-4, FE vs CLPT, Table 3-5, Section 4.1.1.
+void register_diaphragm_cases(std::vector<ValidationGroup>& groups);
+
 /// Radial Reynolds solver vs the lubrication closed forms (Eq. 3-19, 3-21).
 void register_gap_flow_cases(std::vector<ValidationGroup>& groups);
 

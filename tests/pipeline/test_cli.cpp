@@ -93,6 +93,38 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
 }
 
+TEST_F(CliTest, SimulateWritesTraceAndSummary) {
+  const CliRun r =
+      run("simulate --frequency '1 kHz' --back-pressure '2 kPa' --cycles 1 --samples 50 "
+          "--trace t.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("periodic after"), std::string::npos) << r.out;
+  const std::string csv = slurp(dir_ / "t.csv");
+  // Header + 51 samples (both ends of the recorded cycle).
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 52);
+  EXPECT_NE(csv.find("chamber1_pressure [Pa]"), std::string::npos);
+  EXPECT_EQ(run("simulate --frequency '1 kg'").exit_code, 2);
+}
+
+TEST_F(CliTest, KilledExtractLeavesNothingThatLooksComplete) {
+  // Killed at several moments: the results folder is either absent or complete.
+  for (const char* delay : {"0.05", "0.15", "0.3", "0.6"}) {
+    fs::remove_all(dir_ / "out");
+    run(std::string("--version >/dev/null; timeout -s KILL ") + delay +
+        " '" MICROCOMP_EXE "' extract -o out -q --no-plots; true");
+    if (fs::exists(dir_ / "out")) {
+      EXPECT_TRUE(fs::exists(dir_ / "out/parameters.json")) << delay;
+      EXPECT_TRUE(fs::exists(dir_ / "out/performance_curve.csv")) << delay;
+    }
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const std::string name = e.path().filename().string();
+      if (name.find("partial") != std::string::npos) {
+        EXPECT_EQ(name.rfind(".out.partial-", 0), 0u) << name;  // hidden, says partial
+      }
+    }
+  }
+}
+
 TEST_F(CliTest, ExtractTwoStageDevice) {
   const CliRun r = run("extract '" MICROCOMP_SOURCE_DIR
                        "/validation/devices/le-two-stage.yaml' -o out -q --no-plots");

@@ -33,7 +33,9 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& /*options*
   ExtractOutput out;
   run_stage(device, progress, "theoretical pressure ratios",
             [&] { extract_theoretical_ratios(device, out); });
+  run_stage(device, progress, "diaphragm", [&] { extract_diaphragm(device, out); });
   run_stage(device, progress, "valve gap flow", [&] { extract_valve_flow(device, out); });
+  run_stage(device, progress, "lumped performance", [&] { extract_performance(device, out); });
   return out;
 }
 
@@ -52,11 +54,13 @@ std::string format_summary(const Device& device, const ExtractOutput& output) {
   std::size_t width = 9;
   for (const auto& [name, p] : output.parameters.entries()) width = std::max(width, name.size());
   std::string s = fmt::format("microcomp extract: {} ({})\n\n", device.name, device.source);
-  s += fmt::format("{:<{}}  {:>14}  {:<8}  {}\n", "parameter", width, "value", "unit", "sigma");
+  s += fmt::format("{:<{}}  {:>14}  {:<11}  {}\n", "parameter", width, "value", "unit", "sigma");
   s += std::string(width + 40, '-') + "\n";
   for (const auto& [name, p] : output.parameters.entries())
-    s += fmt::format("{:<{}}  {:>14.6g}  {:<8}  {}\n", name, width, p.value, p.unit,
+    s += fmt::format("{:<{}}  {:>14.6g}  {:<11}  {}\n", name, width, p.value, p.unit,
                      p.sigma ? fmt::format("{:.3g}", *p.sigma) : std::string("-"));
+  if (!output.notes.empty()) s += "\n";
+  for (const std::string& n : output.notes) s += n + "\n";
   for (const std::string& w : output.warnings) s += "warning: " + w + "\n";
   return s;
 }

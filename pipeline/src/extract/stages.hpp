@@ -9,8 +9,14 @@ namespace microcomp::pipeline {
 /// Zero-flow, zero-leak pressure ratios (Eq. 4-1, 4-5, corrected 4-24).
 void extract_theoretical_ratios(const Device& device, ExtractOutput& out);
 
+/// Piezo diaphragm: C_E, C_P (Eq. 3-2), modes, harmonic response, blocking pressure.
+void extract_diaphragm(const Device& device, ExtractOutput& out);
+
 /// Lubrication-limit pressure-flow curves of each valve (Eq. 3-19 to 3-27).
 void extract_valve_flow(const Device& device, ExtractOutput& out);
+
+/// Lumped compressor: max pressure rise, max flow, performance curve.
+void extract_performance(const Device& device, ExtractOutput& out);
 
 /// "valve." for a device with one valve type, else "valve.<name>.".
 std::string valve_prefix(const Device& device, const Valve& valve);

@@ -63,6 +63,7 @@ void extract_valve_flow(const Device& device, ExtractOutput& out) {
                  "flexible_plate_flow [m^3/s]", "reynolds_at_r1 [-]", "mach_at_r1 [-]"},
                 {}};
     double max_mach = 0.0;
+    double valid_up_to = 0.0;  // largest pressure drop with Mach <= kMachWarning
     const cfd::ReynoldsOptions compressible{cfd::GasModel::isothermal_compressible, false, 100,
                                             1e-12, 50};
     for (int i = 1; i <= 30; ++i) {
@@ -86,6 +87,7 @@ void extract_valve_flow(const Device& device, ExtractOutput& out) {
           cfd::mach_number({gap.inner_radius, gap.outer_radius, k ? h2 : gap.gap_height}, gas,
                            flexible_or_fixed, gap.inner_radius);
       max_mach = std::max(max_mach, mach);
+      if (mach <= kMachWarning) valid_up_to = dp;
       curve.rows.push_back(
           {dp, q, q_c, k ? h2 : 0.0, k ? q2 : 0.0,
            cfd::reynolds_number({gap.inner_radius, gap.outer_radius, k ? h2 : gap.gap_height}, gas,
@@ -94,9 +96,9 @@ void extract_valve_flow(const Device& device, ExtractOutput& out) {
     }
     if (max_mach > kMachWarning)
       out.warnings.push_back(fmt::format(
-          "{}: Mach {:.2f} at the seat hole on {}: the incompressible lubrication model is "
-          "doubtful there",
-          valve.name, max_mach, curve.file_name));
+          "{}: the flexible-plate lubrication curve in {} reaches Mach {:.2f} at the seat hole; "
+          "it is within its validity (Mach <= {}) only up to {:.1f} kPa",
+          valve.name, curve.file_name, max_mach, kMachWarning, valid_up_to / 1e3));
     if (k)
       out.parameters.add(prefix + "equilibrium_gap_per_pascal",
                          {cfd::equilibrium_gap(gap, 1.0, *k),

@@ -2,7 +2,9 @@
 //
 // run_extract() computes in memory (nothing touches the disk), stage by stage:
 //   theory      zero-flow pressure ratios per stage and in total (Eq. 4-1/4-5/4-24)
+//   diaphragm   C_E, C_P (Eq. 3-2), modes, harmonic response (plate FE + CLPT)
 //   valve flow  lubrication pressure-flow curves of each valve (Eq. 3-19 to 3-27)
+//   performance lumped compressor: max pressure rise, max flow, performance curve
 // and later issues add their stages (diaphragm, valve, lumped, ...).
 // write_extract_results() then writes parameters.json, the CSV tables and their
 // plots into a ResultsDirectory, which the caller commits.
@@ -26,6 +28,7 @@ struct ExtractOutput {
   ParameterSet parameters;
   std::vector<Table> tables;
   std::vector<PlotSpec> plots;
+  std::vector<std::string> notes;     // printed after the summary table
   std::vector<std::string> warnings;  // printed with the summary, never fatal
 };
 

@@ -1,0 +1,109 @@
+// The lumped compressor (Chapter 4, Section 5.3): maximum pressure rise at zero
+// flow, flow at zero back pressure, and the performance curve between them,
+// each at the periodic steady state of the CVODE-integrated model.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/lumped/performance.hpp"
+#include "microcomp/lumped/units.hpp"
+#include "model_inputs.hpp"
+#include "stages.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+constexpr int kCurvePoints = 16;
+
+nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
+                                       const lumped::Compressor& c) {
+  return {{"model",
+           "lumped chambers (Eq. 4-7..4-11), dynamic valves with seat events (Eq. 4-18..4-20), "
+           "Bernoulli flow (Eq. 4-12..4-17), sealed-reverse leak (Eq. 5-1..5-3); CVODE BDF"},
+          {"relative_tolerance", o.relative_tolerance},
+          {"periodic_tolerance", o.periodic_tolerance},
+          {"stages", c.stages.size()},
+          {"stroke_model", "constant"}};
+}
+
+}  // namespace
+
+void extract_performance(const Device& device, ExtractOutput& out) {
+  const lumped::Compressor compressor = compressor_of(device);
+  const lumped::SolverOptions options;
+  const lumped::MaxPressureResult max = lumped::max_pressure_rise(compressor, options);
+  if (!max.converged)
+    throw SolverError("maximum-pressure search (zero-flow back pressure)",
+                      fmt::format("{} after {} periodic solves", max.message, max.evaluations));
+  nlohmann::ordered_json settings = solver_settings(options, compressor);
+  settings["evaluations"] = max.evaluations;
+  settings["cycles"] = max.total_cycles;
+  settings["rhs_evaluations"] = max.stats.rhs_evaluations;
+  settings["pumps_forward"] = max.pumps_forward;
+  if (device.measured.max_pressure_rise) settings["measured"] = *device.measured.max_pressure_rise;
+  out.parameters.add(
+      "performance.max_pressure_rise",
+      {max.max_pressure_rise, "Pa",
+       "zero cycle-mean outlet flow, Brent root of flow(back pressure)", std::nullopt, settings});
+  out.parameters.add(
+      "performance.max_pressure_ratio",
+      {max.max_pressure_ratio, "-", "(P_in + max pressure rise) / P_in", std::nullopt, settings});
+  const double rho0 = compressor.gas.inlet_density;
+  nlohmann::ordered_json flow_settings = solver_settings(options, compressor);
+  flow_settings["sccm"] = lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure);
+  if (device.measured.max_flow)
+    flow_settings["measured_sccm"] = lumped::kg_per_s_to_sccm(*device.measured.max_flow);
+  out.parameters.add("performance.max_flow",
+                     {max.flow_at_zero_back_pressure / rho0, "m^3/s",
+                      "cycle-mean outlet flow at zero back pressure, as volume at the inlet "
+                      "density",
+                      std::nullopt, flow_settings});
+  out.parameters.add(
+      "performance.max_mass_flow",
+      {max.flow_at_zero_back_pressure, "kg/s", "cycle-mean outlet mass flow at zero back pressure",
+       std::nullopt, flow_settings});
+  out.notes.push_back(fmt::format(
+      "performance: max pressure rise {:.3f} kPa, max flow {:.3f} sccm{}",
+      max.max_pressure_rise / 1e3, lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure),
+      device.measured.max_pressure_rise && device.measured.max_flow
+          ? fmt::format(" (measured {:.3g} kPa, {:.3g} sccm)",
+                        *device.measured.max_pressure_rise / 1e3,
+                        lumped::kg_per_s_to_sccm(*device.measured.max_flow))
+          : std::string()));
+  if (!max.pumps_forward)
+    out.warnings.push_back(
+        "the lumped model does not pump forward at this drive: the outlet flow at zero back "
+        "pressure is not positive (see performance_curve.csv and `microcomp simulate`)");
+
+  // The curve from zero back pressure to the maximum.
+  std::vector<double> back_pressures;
+  const double top = max.pumps_forward ? max.max_pressure_rise : 0.0;
+  for (int i = 0; i < kCurvePoints; ++i) back_pressures.push_back(top * i / (kCurvePoints - 1));
+  if (!max.pumps_forward) back_pressures.resize(1);
+  const auto points = lumped::performance_curve(compressor, back_pressures, options);
+  Table curve{"performance_curve.csv",
+              {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
+               "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]"},
+              {}};
+  for (const auto& p : points) {
+    if (!p.converged)
+      throw SolverError("performance curve point",
+                        fmt::format("back pressure {:.1f} Pa: {}", p.back_pressure, p.message));
+    curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
+                          lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
+                          p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
+                          double(p.cycles)});
+  }
+  out.tables.push_back(std::move(curve));
+  out.plots.push_back({"performance_curve",
+                       "performance_curve.csv",
+                       "Performance curve (lumped model, periodic steady state)",
+                       "back pressure [Pa]",
+                       "outlet flow [sccm]",
+                       {{"lumped model", 1, 3, "linespoints"}},
+                       false,
+                       false});
+}
+
+}  // namespace microcomp::pipeline

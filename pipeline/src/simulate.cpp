@@ -1,0 +1,78 @@
+#include "microcomp/pipeline/simulate.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "extract/model_inputs.hpp"
+#include "microcomp/core/errors.hpp"
+#include "microcomp/lumped/compressor.hpp"
+#include "microcomp/lumped/units.hpp"
+
+namespace microcomp::pipeline {
+
+SimulateResult run_simulate(const Device& device, const SimulateOptions& options) {
+  require(
+      std::isfinite(options.back_pressure) && options.back_pressure > -device.gas.ambient_pressure,
+      "--back-pressure", "must be above -ambient pressure (it is gauge)");
+  require(!options.frequency || *options.frequency > 0.0, "--frequency", "must be > 0 Hz");
+  require(options.cycles >= 1, "--cycles", "must be >= 1");
+  require(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
+
+  lumped::Compressor compressor = compressor_of(device);
+  if (options.frequency) {
+    const double scale = *options.frequency / compressor.stages.front().frequency;
+    for (auto& s : compressor.stages) s.frequency *= scale;
+  }
+  lumped::TraceOptions trace_options;
+  trace_options.cycles = options.cycles;
+  trace_options.samples_per_cycle = options.samples_per_cycle;
+  const lumped::Trace trace =
+      lumped::simulate(compressor, options.back_pressure, {}, trace_options);
+  const lumped::OperatingPoint& op = trace.periodic;
+  if (!op.converged)
+    throw SolverError("periodic steady state",
+                      fmt::format("{} after {} cycles", op.message, op.cycles));
+
+  SimulateResult result;
+  Table& t = result.trace;
+  t.file_name = "trace.csv";
+  t.columns.push_back("time [s]");
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_pressure [Pa]");
+  for (std::size_t v = 0; v < trace.valve_lifts.size(); ++v)
+    t.columns.push_back(fmt::format("valve{}_lift [m]", v + 1));
+  for (std::size_t v = 0; v < trace.valve_mass_flows.size(); ++v)
+    t.columns.push_back(fmt::format("valve{}_mass_flow [kg/s]", v + 1));
+  for (std::size_t i = 0; i < trace.time.size(); ++i) {
+    std::vector<double> row{trace.time[i]};
+    for (const auto& p : trace.node_pressures) row.push_back(p[i]);
+    for (const auto& z : trace.valve_lifts) row.push_back(z[i]);
+    for (const auto& m : trace.valve_mass_flows) row.push_back(m[i]);
+    t.rows.push_back(std::move(row));
+  }
+
+  std::string s = fmt::format(
+      "microcomp simulate: {} at back pressure {:.4g} kPa, stage 1 at {:.6g} Hz\n"
+      "  periodic after {} cycles (change {:.2e}); outlet flow {:.4g} sccm ({:.4e} kg/s); "
+      "pressure ratio {:.5f}\n",
+      device.name, options.back_pressure / 1e3, compressor.stages.front().frequency, op.cycles,
+      op.cycle_change, lumped::kg_per_s_to_sccm(op.outlet_mass_flow), op.outlet_mass_flow,
+      op.pressure_ratio);
+  for (std::size_t j = 0; j < op.rectification_efficiency.size(); ++j)
+    s += fmt::format("  chamber {}: eps_f {:.4f}, pressure {:.4g} .. {:.4g} kPa abs\n", j + 1,
+                     op.rectification_efficiency[j], op.nodes[j].min_pressure / 1e3,
+                     op.nodes[j].max_pressure / 1e3);
+  for (std::size_t v = 0; v < op.valves.size(); ++v)
+    s += fmt::format(
+        "  valve {}: forward {:.4g} sccm, reverse {:.4g} sccm, lift {:.3g} .. {:.3g} um, "
+        "{} impacts/cycle\n",
+        v + 1, lumped::kg_per_s_to_sccm(op.valves[v].forward_mass_flow),
+        lumped::kg_per_s_to_sccm(op.valves[v].reverse_mass_flow), op.valves[v].min_lift * 1e6,
+        op.valves[v].max_lift * 1e6, op.valves[v].impacts);
+  s += fmt::format("  CVODE: {} steps, {} RHS evaluations, {} seat events (all cycles)\n",
+                   op.stats.steps, op.stats.rhs_evaluations, op.stats.root_events);
+  result.summary = std::move(s);
+  return result;
+}
+
+}  // namespace microcomp::pipeline

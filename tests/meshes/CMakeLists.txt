@@ -1,0 +1,2 @@
+microcomp_add_test(NAME meshes_radial_mesh SOURCES test_radial_mesh.cpp
+                   LIBS microcomp::meshes LABELS unit)
