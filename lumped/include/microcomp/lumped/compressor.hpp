@@ -1,0 +1,278 @@
+// Lumped model of an M-stage piezo micro gas compressor (dissertation Ch. 4,
+// Section 5.3; MODELS.md section 5). SI units everywhere; pressures absolute
+// unless a name says "gauge" ("back pressure" and "pressure rise" are gauge,
+// relative to the inlet reservoir).
+//
+// Topology: inlet reservoir -> valve -> chamber 1 -> [valve | valve -> plenum ->
+// valve] -> chamber 2 -> ... -> chamber M -> valve -> outlet reservoir. Between
+// two stages, configuration A is one valve (interconnect volume 0) and
+// configuration B an interconnect chamber (plenum) of volume V_I with a valve on
+// each side. Valves are numbered in flow order.
+//
+// Equations implemented:
+//   chamber   dP/dt = -n P/V dV/dt + n P/(rho V) (m_in - m_out)        Eq. 4-10
+//             rho = rho0 (P/P0)^(1/n)                                   Eq. 4-9
+//             V = V_d + V_s/2 (1 - cos(omega t + phase))                Eq. 4-11
+//   plenum    dP/dt = n P/(rho V_I) (m_in - m_out)                      Eq. 4-22/4-23
+//   valve     m_v z'' + c z' + k_v z = C_d A_v (P_up - P_down)          Eq. 4-18/4-19
+//             z >= 0; impact at z = 0: z'(t+) = -r z'(t-)               Eq. 4-20
+//             (seat impact and lift-off are CVODE root-finding events)
+//   flow      Bernoulli: m = C_f pi D z sqrt(2 rho_up |dP|)             Eq. 4-12..4-17
+//             lubrication / loss table: Eq. 3-14 solved for Q           (see Valve)
+//             sealed-reverse leak when seated: m = beta dP (dP < 0)     Eq. 5-1..5-3
+// The gas flows from high to low pressure; rho_up is the density on the side it
+// comes from.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace microcomp::lumped {
+
+/// Working gas and inlet reservoir (Appendix B values for air).
+struct Gas {
+  double inlet_pressure = 101325.0;  // Pa abs, P0: inlet reservoir and density reference
+  double inlet_density = 1.225;      // kg/m^3, rho0 at P0
+  double polytropic_index = 1.401;   // n (1 isothermal, 1.4 adiabatic air)
+  double viscosity = 1.983e-5;       // Pa s (lubrication flow model only)
+
+  /// Throws InputError naming field + ".<member>" if a value is out of range.
+  void validate(const std::string& field = "gas") const;
+  /// rho = rho0 (P/P0)^(1/n)   (Eq. 4-9)
+  double density(double pressure) const;
+};
+
+/// How a valve responds to the pressure across it.
+enum class ValveResponse {
+  dynamic,  // spring-mass-damper plate with seat events (Eq. 4-18..4-20)
+  ideal     // instant check valve: open (area ideal_open_area) iff P_up > P_down
+};
+
+/// How the flow through an open valve depends on its gap z and pressure drop.
+enum class ValveFlowModel {
+  bernoulli,    // m = C_f pi D z sqrt(2 rho_up |dP|)             (Eq. 4-12..4-17)
+  lubrication,  // Eq. 3-14 with constant xi1, xi2 (radial gap r1 -> r2, gap h = z)
+  loss_table    // Eq. 3-14 with xi1(h), xi2(h) interpolated linearly in h (clamped)
+};
+
+/// One row of a loss-factor table (Table 3-7 form).
+struct LossFactorPoint {
+  double gap = 0.0;  // m, h
+  double xi1 = 1.0;  // -, viscous loss factor
+  double xi2 = 0.0;  // -, quadratic loss factor (sign convention: see Valve)
+};
+
+/// A passive check valve (tethered plate over a seat hole). Defaults are the
+/// Appendix B / Table 3-10 valve.
+///
+/// Lubrication flow (Eq. 3-14), solved for the volume flow Q at a given gap h
+/// and drop dp = |P_up - P_down|:
+///   dp = a Q + b Q^2,  a = xi1 6 mu ln(r2/r1)/(pi h^3),
+///                      b = xi2 rho_up/(4 pi^2 h^2 (r2 + r1)^2)
+///   Q  = 2 dp / (a + sqrt(a^2 + 4 b dp))   (the root continuous with Q = dp/a).
+/// Sign convention: xi2 > 0 is a net quadratic LOSS (the fitted p_L = a1 Q + a2 Q^2
+/// of Eq. 3-22, Table 3-7); the pure radial-inertia pressure recovery printed in
+/// Eq. 3-14 ("- xi2 ...") is xi2 < 0. For xi2 < 0 the discriminant is clamped at
+/// zero (past dp = a^2/(4|b|) the quadratic law has no root; the flow is held at
+/// the largest value it allows). m = rho_up Q.
+struct Valve {
+  ValveResponse response = ValveResponse::dynamic;
+  // plate dynamics (dynamic response)
+  double effective_mass = 7.49e-7;  // kg, m_v (Table 3-10, corrected unit)
+  double stiffness = 473.0;         // N/m, k_v
+  double damping_ratio = 0.095;     // -, zeta; c = 2 zeta sqrt(k_v m_v)
+  double damping_coefficient = -1;  // N s/m; if >= 0 it is used instead of zeta
+  double restitution = 0.2;         // -, r in [0, 1] (Eq. 4-20)
+  double force_coefficient = 0.7;   // -, C_d (Eq. 4-18)
+  double face_area = 2.01e-6;       // m^2, A_v (pi r2^2)
+  // flow
+  ValveFlowModel flow_model = ValveFlowModel::bernoulli;
+  double flow_coefficient = 0.7;            // -, C_f (Bernoulli)
+  double port_diameter = 0.5e-3;            // m, D: curtain area pi D z (Eq. 4-16/17)
+  double inner_radius = 0.5e-3;             // m, r1 seat hole (Table 3-6; lubrication)
+  double outer_radius = 0.8e-3;             // m, r2 plate (Table 3-6; lubrication)
+  double xi1 = 1.0;                         // -, lubrication model
+  double xi2 = 0.0;                         // -, lubrication model
+  std::vector<LossFactorPoint> loss_table;  // loss_table model, gaps increasing
+  double leak_coefficient = 0.0;            // kg/(s Pa), beta (Eq. 5-1); sccm_per_kpa()
+  // ideal response: open area when P_up > P_down; 0 means the port area pi D^2/4
+  double ideal_open_area = 0.0;  // m^2
+
+  void validate(const std::string& field = "valve") const;
+  /// c (N s/m): damping_coefficient if >= 0, else 2 zeta sqrt(k_v m_v).
+  double damping() const;
+  /// Static lift C_d A_v dp / k_v (m) for a pressure difference dp (Pa).
+  double static_lift(double pressure_difference) const;
+};
+
+/// How the chamber volume follows the drive.
+enum class StrokeModel {
+  constant,  // V = V_d + V_s/2 (1 - cos(theta))                       (Eq. 4-11)
+  diaphragm  // V = V_d + C_E U_a (1 - cos(theta)) + C_P (P_c - P_ref): the
+             // diaphragm volume C_E U(t) + C_P (P_c - P_ref) with a bipolar
+             // drive U(t) = -U_a cos(theta); chamber pressure above P_ref bulges
+             // the diaphragm out, so the stroke falls with back pressure.
+};
+
+/// One pump chamber, theta = 2 pi f t + phase.
+struct Stage {
+  double stroke_volume = 3.0e-9;  // m^3, V_s peak-to-peak (constant model)
+  double dead_volume = 1.0e-8;    // m^3, V_d > 0
+  double frequency = 1000.0;      // Hz, f > 0
+  double phase = 0.0;             // rad
+  StrokeModel stroke_model = StrokeModel::constant;
+  double electrical_compliance = 0.0;  // m^3/V, C_E (diaphragm model)
+  double drive_amplitude = 0.0;        // V, U_a (half of Vpp) (diaphragm model)
+  double pressure_compliance = 0.0;    // m^3/Pa, C_P >= 0 (diaphragm model)
+  double reference_pressure = 101325;  // Pa abs, P_ref (diaphragm model)
+
+  void validate(const std::string& field = "stage") const;
+  /// Chamber volume (m^3) at time t and chamber pressure p.
+  double volume(double t, double pressure) const;
+};
+
+/// The whole machine.
+struct Compressor {
+  Gas gas;
+  std::vector<Stage> stages;                 // M >= 1, in flow order
+  std::vector<double> interconnect_volumes;  // m^3, empty or M-1 entries; 0 = config A
+  Valve valve;                               // used for every valve when `valves` is empty
+  std::vector<Valve> valves;                 // else one per valve, in flow order
+
+  /// M + 1 + (number of interconnects with V_I > 0).
+  std::size_t valve_count() const;
+  /// The valve with index i in flow order (from `valves` or the default).
+  const Valve& valve_at(std::size_t i) const;
+  void validate() const;
+};
+
+/// Which variable each chamber/plenum carries in the ODE state.
+enum class ChamberState {
+  mass,     // m (Eq. 4-7), P from Eq. 4-8/4-9: conservative; BDF keeps the linear
+            // invariant sum(m) + integrated flows exactly, so mass is conserved to
+            // round-off and Newton tolerance at any rtol
+  pressure  // P (Eq. 4-10, the dissertation's form): mass conserved only to the
+            // integration error (improves with rtol)
+};
+
+/// Integration and periodic-steady-state controls.
+struct SolverOptions {
+  ChamberState chamber_state = ChamberState::mass;
+  // CVODE rtol; atol = rtol * (rho0 V or P0, 10 um, 0.1 m/s). With an ideal valve
+  // the flow is set by pressure differences below 1 Pa across it, so rtol is
+  // capped at 1e-8 (at 1e-6 the cycle means scatter by several per cent).
+  double relative_tolerance = 1e-6;
+  // Periodic state: the largest of the cycle-to-cycle change of the cycle-mean
+  // valve flows and of the per-node mass accumulation (both relative to the flow
+  // scale rho0 V_s f) and of the node pressures at the cycle start (relative to
+  // P0) must fall below periodic_tolerance. The cycle means scatter with the
+  // integration error (seat-event timing amplifies it to up to ~100 rtol), so a
+  // change that stays below 100 rtol for 10 consecutive cycles is accepted too
+  // (OperatingPoint::message says which).
+  double periodic_tolerance = 1e-5;
+  int min_cycles = 3;                     // cycles always run
+  int max_cycles = 5000;                  // stop (converged = false) after this many
+  bool accelerate_plenums = true;         // Newton jump on plenum pressures (slow modes)
+  double regularization_pressure = 1.0;   // Pa: sqrt(|dp|) -> dp/(dp^2+p_r^2)^(1/4)
+  double seat_velocity_threshold = 1e-4;  // m/s: slower rebounds come to rest
+  long max_steps_per_cycle = 200000;      // CVODE step budget per cycle
+  int max_events_per_cycle = 20000;       // seat impacts + lift-offs per cycle
+  double cycle_period = 0.0;              // s; 0 = smallest common period of the stage drives
+  void validate() const;
+};
+
+/// CVODE counters, summed over all cycles run.
+struct SolverStats {
+  long steps = 0;
+  long rhs_evaluations = 0;  // including those of the finite-difference Jacobian
+  long jacobian_evaluations = 0;
+  long nonlinear_iterations = 0;
+  long error_test_failures = 0;
+  long root_events = 0;  // seat impacts + lift-offs + ideal-valve switches
+  long impacts = 0;
+  long lift_offs = 0;
+  SolverStats& operator+=(const SolverStats& o);
+};
+
+/// Per-valve cycle results (of the last, periodic cycle).
+struct ValveResult {
+  double forward_mass_flow = 0.0;  // kg/s, cycle mean of max(m, 0) (phi+)
+  double reverse_mass_flow = 0.0;  // kg/s, cycle mean of max(-m, 0) (phi-)
+  double net_mass_flow = 0.0;      // kg/s, forward - reverse
+  double max_lift = 0.0;           // m
+  double min_lift = 0.0;           // m (0 if it seats)
+  double open_fraction = 0.0;      // -, fraction of the cycle with z > 0 (or open)
+  double phase_of_max_lift = 0.0;  // rad, of the cycle (2 pi t/T) at max lift
+  long impacts = 0;                // seat impacts in the cycle
+};
+
+/// Per internal node (chamber or plenum) cycle results.
+struct NodeResult {
+  bool is_plenum = false;
+  double min_pressure = 0.0;        // Pa abs
+  double max_pressure = 0.0;        // Pa abs
+  double mean_pressure = 0.0;       // Pa abs (time mean over sampled steps)
+  double mass_balance_error = 0.0;  // |dm_node - int(m_in - m_out) dt| / gross inflow
+};
+
+/// Warm start: the state at a cycle start (t = 0 of the drive), e.g. from a
+/// previous result.
+struct PeriodicState {
+  std::vector<double> node_pressures;  // Pa, internal nodes in flow order
+  std::vector<double> lifts;           // m, per valve (0 for ideal)
+  std::vector<double> velocities;      // m/s
+  std::vector<int> seated;             // per valve, 1 if resting on the seat
+};
+
+/// One operating point at periodic steady state.
+struct OperatingPoint {
+  bool converged = false;
+  std::string message = "not solved";
+  double back_pressure = 0.0;          // Pa gauge (outlet - inlet)
+  double pressure_ratio = 0.0;         // P_out / P_in
+  double outlet_mass_flow = 0.0;       // kg/s, cycle-mean net flow into the outlet
+  double inlet_mass_flow = 0.0;        // kg/s, cycle-mean net flow out of the inlet
+  double cycle_period = 0.0;           // s
+  int cycles = 0;                      // cycles integrated (incl. plenum jumps)
+  int plenum_jumps = 0;                // accelerations applied
+  double cycle_change = 0.0;           // last relative change (criterion value)
+  double inlet_outlet_mismatch = 0.0;  // |M_in - M_out| / max(|M_in|, gross) over the cycle
+  std::vector<double> rectification_efficiency;  // per chamber, Eq. 4-3
+  std::vector<ValveResult> valves;
+  std::vector<NodeResult> nodes;  // internal nodes: chambers and plenums in flow order
+  PeriodicState state;            // at the end of the last cycle (= next start)
+  SolverStats stats;
+};
+
+/// Integrates cycle after cycle until the periodic state is reached (or
+/// options.max_cycles), starting from rest (all nodes at the inlet pressure,
+/// valves seated) unless warm-started. Throws InputError for bad input, SolverError (with time,
+/// cycle and state) when a CVODE step fails. `warm_start` may be null.
+/// @param back_pressure  Pa gauge, P_out = P0 + back_pressure
+OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure,
+                              const SolverOptions& options = {},
+                              const PeriodicState* warm_start = nullptr);
+
+/// Sampled time traces (for `simulate`).
+struct TraceOptions {
+  int cycles = 1;                   // cycles to record
+  int samples_per_cycle = 400;      // uniform samples per cycle (CVODE interpolant)
+  bool from_periodic_state = true;  // first reach the periodic state, then record
+};
+struct Trace {
+  std::vector<double> time;                           // s, from the recording start
+  std::vector<std::string> node_names;                // "chamber1", "plenum1", ...
+  std::vector<std::vector<double>> node_pressures;    // [node][sample] Pa abs
+  std::vector<std::vector<double>> node_volumes;      // [node][sample] m^3
+  std::vector<std::vector<double>> valve_lifts;       // [valve][sample] m
+  std::vector<std::vector<double>> valve_mass_flows;  // [valve][sample] kg/s, forward > 0
+  OperatingPoint periodic;  // the periodic solve used to start (if requested)
+  SolverStats stats;        // of the recorded cycles
+};
+Trace simulate(const Compressor& compressor, double back_pressure,
+               const SolverOptions& options = {}, const TraceOptions& trace = {});
+
+/// Smallest T with f_j T integer for all stages (ratios with denominator <= 1000).
+double common_period(const std::vector<Stage>& stages);
+
+}  // namespace microcomp::lumped

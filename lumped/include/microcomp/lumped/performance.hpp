@@ -1,0 +1,74 @@
+// Performance of a compressor over operating points: flow vs back pressure,
+// maximum pressure at zero flow, frequency sweeps, and the stage-1/stage-2
+// frequency-ratio and phase map (Figure 4-28). Every point is an independent
+// periodic solve (solve_periodic, cold start), so points run in parallel with
+// OpenMP and give results identical to a serial run.
+#pragma once
+
+#include <vector>
+
+#include "microcomp/lumped/compressor.hpp"
+
+namespace microcomp::lumped {
+
+/// Flow vs back pressure: one OperatingPoint per entry of back_pressures (Pa
+/// gauge), same order. threads <= 0: OpenMP default; 1: serial.
+std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
+                                              const std::vector<double>& back_pressures,
+                                              const SolverOptions& options = {}, int threads = 0);
+
+struct MaxPressureOptions {
+  double pressure_tolerance = 1.0;  // Pa, on the zero-flow back pressure
+  int max_iterations = 60;          // Brent iterations
+  double upper_bound = 0.0;         // Pa gauge; 0 = 1.05 x the Eq. 4-5/4-24 theory + 1 kPa
+  void validate() const;
+};
+
+/// Maximum pressure rise: the back pressure where the cycle-mean outlet flow is
+/// zero, found by Brent's method on g(bp). g is the mean outlet flow; where the
+/// outlet valve neither opens nor leaks (flow exactly 0 on a plateau) g is the
+/// deficit -(P_out - max P_upstream) * rho0 V_s f / P0, so g is continuous and
+/// changes sign once, at the edge of the plateau. Brent works on cbrt(g / (rho0
+/// V_s f)) (same root and sign; the flow falls to zero tangentially, which would
+/// make Brent crawl). Each evaluation is warm-started from the nearest previous one.
+struct MaxPressureResult {
+  bool converged = false;
+  std::string message = "not solved";
+  bool pumps_forward = false;               // g(0) > 0
+  double max_pressure_rise = 0.0;           // Pa gauge
+  double max_pressure_ratio = 0.0;          // (P0 + rise)/P0
+  double flow_at_zero_back_pressure = 0.0;  // kg/s
+  int evaluations = 0;                      // periodic solves
+  int total_cycles = 0;                     // summed over evaluations
+  OperatingPoint at_zero_back_pressure;
+  OperatingPoint at_max_pressure;  // last evaluation nearest the root
+  SolverStats stats;
+};
+MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOptions& options = {},
+                                    const MaxPressureOptions& search = {});
+
+/// One frequency of a sweep: all stage frequencies scaled so stage 1 runs at f.
+struct FrequencyPoint {
+  double frequency = 0.0;  // Hz, stage 1
+  MaxPressureResult result;
+};
+std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
+                                            const std::vector<double>& frequencies,
+                                            const SolverOptions& options = {},
+                                            const MaxPressureOptions& search = {}, int threads = 0);
+
+/// Figure 4-28: two-stage compressor, stage 1 at f1, stage 2 at ratio*f1 with
+/// phase offset phase (rad) against stage 1. Row-major: [ratio][phase].
+struct PhaseMapPoint {
+  double frequency_ratio = 1.0;  // f2 / f1
+  double phase = 0.0;            // rad, stage 2 phase minus stage 1 phase
+  MaxPressureResult result;
+};
+std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, double f1,
+                                               const std::vector<double>& ratios,
+                                               const std::vector<double>& phases,
+                                               const SolverOptions& options = {},
+                                               const MaxPressureOptions& search = {},
+                                               int threads = 0);
+
+}  // namespace microcomp::lumped

@@ -1,0 +1,676 @@
+#include "microcomp/lumped/compressor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "microcomp/core/errors.hpp"
+#include "network.hpp"
+
+namespace microcomp::lumped {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kIdealValveTolerance = 1e-8;  // see SolverOptions::relative_tolerance
+constexpr double kNoiseFloor = 100.0;          // see SolverOptions::periodic_tolerance
+constexpr int kNoiseCycles = 10;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+/// Stroke volume peak to peak of a stage at constant pressure (m^3).
+double nominal_stroke(const Stage& s) {
+  return s.stroke_model == StrokeModel::constant
+             ? s.stroke_volume
+             : 2.0 * s.electrical_compliance * s.drive_amplitude;
+}
+
+}  // namespace
+
+// --- validation -------------------------------------------------------------
+
+void Gas::validate(const std::string& field) const {
+  require(finite_positive(inlet_pressure), field + ".inlet_pressure",
+          "must be > 0 Pa (absolute), got " + num(inlet_pressure));
+  require(finite_positive(inlet_density), field + ".inlet_density",
+          "must be > 0 kg/m^3, got " + num(inlet_density));
+  require(std::isfinite(polytropic_index) && polytropic_index >= 1.0, field + ".polytropic_index",
+          "must be >= 1, got " + num(polytropic_index));
+  require(finite_positive(viscosity), field + ".viscosity",
+          "must be > 0 Pa s, got " + num(viscosity));
+}
+
+double Gas::density(double pressure) const {
+  return inlet_density * std::pow(pressure / inlet_pressure, 1.0 / polytropic_index);
+}
+
+void Valve::validate(const std::string& field) const {
+  require(finite_positive(face_area), field + ".face_area",
+          "must be > 0 m^2, got " + num(face_area));
+  require(finite_positive(force_coefficient), field + ".force_coefficient",
+          "must be > 0 (C_d), got " + num(force_coefficient));
+  require(finite_nonnegative(leak_coefficient), field + ".leak_coefficient",
+          "must be >= 0 kg/(s Pa) (beta), got " + num(leak_coefficient));
+  require(finite_positive(flow_coefficient), field + ".flow_coefficient",
+          "must be > 0 (C_f), got " + num(flow_coefficient));
+  require(finite_positive(port_diameter), field + ".port_diameter",
+          "must be > 0 m, got " + num(port_diameter));
+  require(finite_nonnegative(ideal_open_area), field + ".ideal_open_area",
+          "must be >= 0 m^2, got " + num(ideal_open_area));
+  if (response == ValveResponse::dynamic) {
+    require(finite_positive(effective_mass), field + ".effective_mass",
+            "must be > 0 kg, got " + num(effective_mass));
+    require(finite_positive(stiffness), field + ".stiffness",
+            "must be > 0 N/m, got " + num(stiffness));
+    require(std::isfinite(restitution) && restitution >= 0.0 && restitution <= 1.0,
+            field + ".restitution", "must be in [0, 1], got " + num(restitution));
+    if (damping_coefficient < 0.0)
+      require(finite_nonnegative(damping_ratio), field + ".damping_ratio",
+              "must be >= 0, got " + num(damping_ratio));
+    else
+      require(std::isfinite(damping_coefficient), field + ".damping_coefficient",
+              "must be finite, got " + num(damping_coefficient));
+  }
+  if (flow_model != ValveFlowModel::bernoulli) {
+    require(finite_positive(inner_radius), field + ".inner_radius",
+            "must be > 0 m, got " + num(inner_radius));
+    require(std::isfinite(outer_radius) && outer_radius > inner_radius, field + ".outer_radius",
+            "must be > inner_radius (" + num(inner_radius) + " m), got " + num(outer_radius));
+  }
+  if (flow_model == ValveFlowModel::lubrication) {
+    require(finite_positive(xi1), field + ".xi1", "must be > 0, got " + num(xi1));
+    require(std::isfinite(xi2), field + ".xi2", "must be finite, got " + num(xi2));
+  }
+  if (flow_model == ValveFlowModel::loss_table) {
+    require(!loss_table.empty(), field + ".loss_table", "needs at least one row");
+    for (std::size_t i = 0; i < loss_table.size(); ++i) {
+      const std::string f = field + ".loss_table[" + std::to_string(i) + "]";
+      require(finite_positive(loss_table[i].gap), f + ".gap",
+              "must be > 0 m, got " + num(loss_table[i].gap));
+      require(i == 0 || loss_table[i].gap > loss_table[i - 1].gap, f + ".gap",
+              "gaps must increase, got " + num(loss_table[i].gap));
+      require(finite_positive(loss_table[i].xi1), f + ".xi1",
+              "must be > 0, got " + num(loss_table[i].xi1));
+      require(std::isfinite(loss_table[i].xi2), f + ".xi2", "must be finite");
+    }
+  }
+}
+
+double Valve::damping() const {
+  if (damping_coefficient >= 0.0) return damping_coefficient;
+  return 2.0 * damping_ratio * std::sqrt(stiffness * effective_mass);
+}
+
+double Valve::static_lift(double dp) const {
+  return force_coefficient * face_area * dp / stiffness;
+}
+
+void Stage::validate(const std::string& field) const {
+  require(finite_positive(dead_volume), field + ".dead_volume",
+          "must be > 0 m^3, got " + num(dead_volume));
+  require(finite_positive(frequency), field + ".frequency",
+          "must be > 0 Hz, got " + num(frequency));
+  require(std::isfinite(phase), field + ".phase", "must be finite, got " + num(phase));
+  if (stroke_model == StrokeModel::constant) {
+    require(finite_nonnegative(stroke_volume), field + ".stroke_volume",
+            "must be >= 0 m^3, got " + num(stroke_volume));
+  } else {
+    require(std::isfinite(electrical_compliance), field + ".electrical_compliance",
+            "must be finite m^3/V, got " + num(electrical_compliance));
+    require(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
+            "must be >= 0 V, got " + num(drive_amplitude));
+    require(finite_nonnegative(pressure_compliance), field + ".pressure_compliance",
+            "must be >= 0 m^3/Pa, got " + num(pressure_compliance));
+    require(finite_positive(reference_pressure), field + ".reference_pressure",
+            "must be > 0 Pa (absolute), got " + num(reference_pressure));
+  }
+}
+
+double Stage::volume(double t, double pressure) const {
+  const double theta = 2.0 * kPi * frequency * t + phase;
+  if (stroke_model == StrokeModel::constant)
+    return dead_volume + 0.5 * stroke_volume * (1.0 - std::cos(theta));  // Eq. 4-11
+  return dead_volume + electrical_compliance * drive_amplitude * (1.0 - std::cos(theta)) +
+         pressure_compliance * (pressure - reference_pressure);
+}
+
+std::size_t Compressor::valve_count() const {
+  std::size_t n = stages.size() + 1;
+  for (double v : interconnect_volumes)
+    if (v > 0.0) ++n;
+  return n;
+}
+
+const Valve& Compressor::valve_at(std::size_t i) const {
+  return valves.empty() ? valve : valves[i];
+}
+
+void Compressor::validate() const {
+  gas.validate("gas");
+  require(!stages.empty(), "stages", "at least one stage is needed");
+  for (std::size_t j = 0; j < stages.size(); ++j)
+    stages[j].validate("stages[" + std::to_string(j) + "]");
+  require(interconnect_volumes.empty() || interconnect_volumes.size() + 1 == stages.size(),
+          "interconnect_volumes",
+          "needs " + std::to_string(stages.size() - 1) + " entries (one per gap) or none, got " +
+              std::to_string(interconnect_volumes.size()));
+  for (std::size_t j = 0; j < interconnect_volumes.size(); ++j)
+    require(finite_nonnegative(interconnect_volumes[j]),
+            "interconnect_volumes[" + std::to_string(j) + "]",
+            "must be >= 0 m^3, got " + num(interconnect_volumes[j]));
+  if (valves.empty()) {
+    valve.validate("valve");
+  } else {
+    require(valves.size() == valve_count(), "valves",
+            "needs " + std::to_string(valve_count()) + " entries (flow order) or none, got " +
+                std::to_string(valves.size()));
+    for (std::size_t i = 0; i < valves.size(); ++i)
+      valves[i].validate("valves[" + std::to_string(i) + "]");
+  }
+}
+
+void SolverOptions::validate() const {
+  require(std::isfinite(relative_tolerance) && relative_tolerance > 0.0 && relative_tolerance < 0.1,
+          "solver.relative_tolerance", "must be in (0, 0.1), got " + num(relative_tolerance));
+  require(finite_positive(periodic_tolerance), "solver.periodic_tolerance",
+          "must be > 0, got " + num(periodic_tolerance));
+  require(min_cycles >= 1, "solver.min_cycles", "must be >= 1, got " + std::to_string(min_cycles));
+  require(max_cycles >= min_cycles, "solver.max_cycles",
+          "must be >= min_cycles, got " + std::to_string(max_cycles));
+  require(finite_positive(regularization_pressure), "solver.regularization_pressure",
+          "must be > 0 Pa, got " + num(regularization_pressure));
+  require(finite_nonnegative(seat_velocity_threshold), "solver.seat_velocity_threshold",
+          "must be >= 0 m/s, got " + num(seat_velocity_threshold));
+  require(max_steps_per_cycle > 0, "solver.max_steps_per_cycle", "must be > 0");
+  require(max_events_per_cycle > 0, "solver.max_events_per_cycle", "must be > 0");
+  require(finite_nonnegative(cycle_period), "solver.cycle_period",
+          "must be >= 0 s, got " + num(cycle_period));
+}
+
+SolverStats& SolverStats::operator+=(const SolverStats& o) {
+  steps += o.steps;
+  rhs_evaluations += o.rhs_evaluations;
+  jacobian_evaluations += o.jacobian_evaluations;
+  nonlinear_iterations += o.nonlinear_iterations;
+  error_test_failures += o.error_test_failures;
+  root_events += o.root_events;
+  impacts += o.impacts;
+  lift_offs += o.lift_offs;
+  return *this;
+}
+
+double common_period(const std::vector<Stage>& stages) {
+  require(!stages.empty(), "stages", "at least one stage is needed");
+  const double f1 = stages.front().frequency;
+  require(finite_positive(f1), "stages[0].frequency", "must be > 0 Hz, got " + num(f1));
+  for (int q = 1; q <= 1000; ++q) {
+    const double t = q / f1;
+    bool ok = true;
+    for (const Stage& s : stages) {
+      const double cycles = s.frequency * t;
+      if (std::abs(cycles - std::round(cycles)) > 1e-9 * std::max(1.0, cycles) ||
+          std::round(cycles) < 1.0) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok) return t;
+  }
+  throw InputError("stages.frequency",
+                   "the stage frequencies have no common period within 1000 cycles of stage 1; "
+                   "set solver.cycle_period");
+}
+
+// --- network assembly ---------------------------------------------------------
+
+namespace {
+
+struct Built {
+  detail::Network net;
+  std::vector<int> internal;                 // node indices of chambers/plenums in flow order
+  std::vector<int> chamber_in, chamber_out;  // per chamber: upstream and downstream link
+  double period = 0.0;
+  double flow_scale = 0.0;  // rho0 max(V_s f), kg/s
+};
+
+Built build(const Compressor& c, double back_pressure, const SolverOptions& o) {
+  Built b{detail::Network(c.gas, o.regularization_pressure, o.chamber_state == ChamberState::mass),
+          {},
+          {},
+          {},
+          0.0,
+          0.0};
+  const double p0 = c.gas.inlet_pressure;
+  const int inlet = b.net.add_reservoir("inlet", p0);
+  int prev = inlet;
+  std::size_t valve = 0;
+  for (std::size_t j = 0; j < c.stages.size(); ++j) {
+    const int ch = b.net.add_chamber("chamber" + std::to_string(j + 1), c.stages[j]);
+    b.chamber_in.push_back(b.net.add_link(c.valve_at(valve++), prev, ch));
+    b.internal.push_back(ch);
+    prev = ch;
+    if (j + 1 < c.stages.size() && !c.interconnect_volumes.empty() &&
+        c.interconnect_volumes[j] > 0.0) {  // configuration B: valve, plenum, valve
+      const int pl = b.net.add_plenum("plenum" + std::to_string(j + 1), c.interconnect_volumes[j]);
+      b.net.add_link(c.valve_at(valve++), prev, pl);
+      b.internal.push_back(pl);
+      prev = pl;
+    }
+  }
+  const int outlet = b.net.add_reservoir("outlet", p0 + back_pressure);
+  b.net.add_link(c.valve_at(valve++), prev, outlet);
+  // links are numbered in flow order, so the link leaving chamber j is the next one
+  for (int l : b.chamber_in) b.chamber_out.push_back(l + 1);
+  b.period = o.cycle_period > 0.0 ? o.cycle_period : common_period(c.stages);
+  for (const Stage& s : c.stages)
+    b.flow_scale = std::max(b.flow_scale, c.gas.inlet_density * nominal_stroke(s) * s.frequency);
+  if (!(b.flow_scale > 0.0)) b.flow_scale = c.gas.inlet_density * c.stages[0].dead_volume * 1e-3;
+  return b;
+}
+
+detail::IntegratorSettings settings_for(const SolverOptions& o, const Built& b) {
+  detail::IntegratorSettings s;
+  s.relative_tolerance = o.relative_tolerance;
+  for (const detail::Link& l : b.net.links())
+    if (l.valve.response == ValveResponse::ideal)
+      s.relative_tolerance = std::min(s.relative_tolerance, kIdealValveTolerance);
+  s.seat_velocity_threshold = o.seat_velocity_threshold;
+  s.max_steps = o.max_steps_per_cycle;
+  s.max_events = o.max_events_per_cycle;
+  s.quadrature_scale = b.flow_scale * b.period;  // mass displaced per cycle
+  // the drive of the fastest stage, resolved with >= 40 steps per its period
+  double fmax = 0.0;
+  for (const detail::Node& n : b.net.nodes())
+    if (n.kind == detail::Node::Kind::chamber) fmax = std::max(fmax, n.stage.frequency);
+  s.max_step = 1.0 / (40.0 * fmax);
+  return s;
+}
+
+/// Initial state: the warm start if it fits, else start-up from rest.
+std::vector<double> initial_state(const Built& b, const Compressor& c, double back_pressure,
+                                  const PeriodicState* warm) {
+  std::vector<double> y(b.net.state_size(), 0.0);
+  const auto& links = b.net.links();
+  if (warm && warm->node_pressures.size() == b.internal.size() &&
+      warm->lifts.size() == links.size() && warm->velocities.size() == links.size() &&
+      warm->seated.size() == links.size()) {
+    for (std::size_t i = 0; i < b.internal.size(); ++i)
+      b.net.set_pressure(b.internal[i], 0.0, warm->node_pressures[i], y.data());
+    for (std::size_t k = 0; k < links.size(); ++k)
+      if (links[k].state >= 0) {
+        y[links[k].state] = warm->lifts[k];
+        y[links[k].state + 1] = warm->velocities[k];
+      }
+    return y;
+  }
+  // start-up from rest: every node at the inlet pressure, so no node holds more
+  // gas than the pump can put there (gas trapped behind a closed outlet valve
+  // would otherwise stay and fake a pressure)
+  (void)back_pressure;
+  for (int idx : b.internal) b.net.set_pressure(idx, 0.0, c.gas.inlet_pressure, y.data());
+  return y;
+}
+
+struct CycleRecord {
+  std::vector<double> forward, reverse;               // kg per cycle per link
+  std::vector<double> pmin, pmax, pmean;              // per internal node
+  std::vector<double> zmax, zmin, open_time, t_zmax;  // per link
+};
+
+}  // namespace
+
+OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure,
+                              const SolverOptions& options, const PeriodicState* warm_start) {
+  compressor.validate();
+  options.validate();
+  require(std::isfinite(back_pressure) && compressor.gas.inlet_pressure + back_pressure > 0.0,
+          "back_pressure",
+          "must give a positive absolute outlet pressure, got " + num(back_pressure) + " Pa");
+  Built b = build(compressor, back_pressure, options);
+  detail::Network& net = b.net;
+  detail::Integrator integ(net, settings_for(options, b));
+  const auto& nodes = net.nodes();
+  const auto& links = net.links();
+  const std::size_t nl = links.size(), ni = b.internal.size();
+  const double p0 = compressor.gas.inlet_pressure;
+  const double period = b.period;
+  const double fscale = b.flow_scale;
+  // the cycle-to-cycle change has a noise floor: integration errors, amplified by
+  // the event timing of bouncing plates, scatter the cycle means by ~10-100 rtol
+  const double noise_tol = kNoiseFloor * settings_for(options, b).relative_tolerance;
+  const double periodic_tol = options.periodic_tolerance;
+  int in_noise_band = 0;  // consecutive cycles with change below the noise floor
+  bool noise_limited = false;
+
+  std::vector<double> y = initial_state(b, compressor, back_pressure, warm_start);
+  if (warm_start && warm_start->seated.size() == nl)
+    for (std::size_t k = 0; k < nl; ++k) net.seated[k] = warm_start->seated[k];
+
+  OperatingPoint res;
+  res.back_pressure = back_pressure;
+  res.pressure_ratio = (p0 + back_pressure) / p0;
+  res.cycle_period = period;
+
+  CycleRecord rec;
+  std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> y_start;
+  std::vector<double> acc(ni, 0.0), node_mass_err(ni, 0.0);
+
+  // plenum acceleration bookkeeping
+  std::vector<int> plenum_slots;  // positions in b.internal
+  // only plenums much larger than the chambers relax slowly enough to need it
+  for (std::size_t i = 0; i < ni; ++i) {
+    const detail::Node& nd = nodes[b.internal[i]];
+    if (nd.kind == detail::Node::Kind::plenum && i > 0 &&
+        nd.volume > 10.0 * net.volume(b.internal[i - 1], 0.5 * period, p0))
+      plenum_slots.push_back(int(i));
+  }
+  int last_jump = 0;
+  int probe_cycle = -1;  // cycle at which a probe perturbation was applied
+  std::vector<double> probe_p, probe_a;
+
+  bool converged = false;
+  double change = std::numeric_limits<double>::infinity();
+  int cycle = 0;
+  for (; cycle < options.max_cycles; ++cycle) {
+    y_start = y;
+    std::vector<double> m_start(ni);
+    for (std::size_t i = 0; i < ni; ++i) m_start[i] = net.mass(b.internal[i], 0.0, y.data());
+    rec.pmin.assign(ni, std::numeric_limits<double>::infinity());
+    rec.pmax.assign(ni, -std::numeric_limits<double>::infinity());
+    rec.pmean.assign(ni, 0.0);
+    rec.zmax.assign(nl, 0.0);
+    rec.zmin.assign(nl, std::numeric_limits<double>::infinity());
+    rec.open_time.assign(nl, 0.0);
+    rec.t_zmax.assign(nl, 0.0);
+    std::vector<double> last_p(ni);
+    for (std::size_t i = 0; i < ni; ++i) last_p[i] = net.pressure(b.internal[i], 0.0, y.data());
+    std::vector<double> last_z(nl);
+    for (std::size_t k = 0; k < nl; ++k)
+      last_z[k] = links[k].state >= 0 ? std::max(y[links[k].state], 0.0) : 0.0;
+    auto observer = [&](double ta, double tb, const double* yy) {
+      const double dt = tb - ta;
+      for (std::size_t i = 0; i < ni; ++i) {
+        const double p = net.pressure(b.internal[i], tb, yy);
+        rec.pmin[i] = std::min(rec.pmin[i], p);
+        rec.pmax[i] = std::max(rec.pmax[i], p);
+        rec.pmean[i] += 0.5 * (p + last_p[i]) * dt;
+        last_p[i] = p;
+      }
+      for (std::size_t k = 0; k < nl; ++k) {
+        double z;
+        bool open;
+        if (links[k].state >= 0) {
+          z = std::max(yy[links[k].state], 0.0);
+          open = !net.seated[k] && (z > 0.0 || last_z[k] > 0.0);
+        } else {
+          z = 0.0;
+          open = net.force(int(k), tb, yy) > 0.0;
+        }
+        if (z > rec.zmax[k]) {
+          rec.zmax[k] = z;
+          rec.t_zmax[k] = tb;
+        }
+        rec.zmin[k] = std::min(rec.zmin[k], z);
+        if (open) rec.open_time[k] += dt;
+        last_z[k] = z;
+      }
+    };
+    const std::vector<long> impacts_before = integ.events().impacts;
+    integ.run(0.0, period, y, rec.forward, rec.reverse, observer,
+              "cycle " + std::to_string(cycle + 1) + " of max " +
+                  std::to_string(options.max_cycles) + ", back pressure " + num(back_pressure) +
+                  " Pa");
+    std::vector<long> impacts_cycle(nl);
+    for (std::size_t k = 0; k < nl; ++k)
+      impacts_cycle[k] = integ.events().impacts[k] - impacts_before[k];
+
+    // cycle means and per-node balances
+    std::vector<double> netflow(nl);
+    for (std::size_t k = 0; k < nl; ++k) netflow[k] = (rec.forward[k] - rec.reverse[k]) / period;
+    double gross = 0.0;
+    for (std::size_t k = 0; k < nl; ++k) gross = std::max(gross, rec.forward[k] / period);
+    change = 0.0;
+    double fast_change = 0.0;
+    for (std::size_t i = 0; i < ni; ++i) {
+      const int idx = b.internal[i];
+      double in = 0.0, out = 0.0, gross_in = 0.0;
+      for (std::size_t k = 0; k < nl; ++k) {
+        if (links[k].down == idx) {
+          in += rec.forward[k] - rec.reverse[k];
+          gross_in += rec.forward[k] + rec.reverse[k];
+        }
+        if (links[k].up == idx) {
+          out += rec.forward[k] - rec.reverse[k];
+          gross_in += rec.forward[k] + rec.reverse[k];
+        }
+      }
+      const double dm = net.mass(idx, period, y.data()) - m_start[i];
+      acc[i] = (in - out) / period;  // kg/s accumulated: zero when periodic
+      node_mass_err[i] = std::abs(dm - (in - out)) / std::max(gross_in, 1e-300);
+      const double dp =
+          std::abs(net.pressure(idx, period, y.data()) - net.pressure(idx, 0.0, y_start.data())) /
+          p0;
+      change = std::max({change, dp, std::abs(acc[i]) / fscale});
+      if (nodes[idx].kind == detail::Node::Kind::chamber) fast_change = std::max(fast_change, dp);
+    }
+    for (std::size_t k = 0; k < nl; ++k) {
+      const double d = std::isnan(prev_net[k]) ? std::numeric_limits<double>::infinity()
+                                               : std::abs(netflow[k] - prev_net[k]) / fscale;
+      change = std::max(change, d);
+    }
+    prev_net = netflow;
+
+    // results of this cycle (kept if it is the last)
+    res.outlet_mass_flow = netflow[nl - 1];
+    res.inlet_mass_flow = netflow[0];
+    res.valves.assign(nl, {});
+    for (std::size_t k = 0; k < nl; ++k) {
+      ValveResult& v = res.valves[k];
+      v.forward_mass_flow = rec.forward[k] / period;
+      v.reverse_mass_flow = rec.reverse[k] / period;
+      v.net_mass_flow = netflow[k];
+      v.max_lift = rec.zmax[k];
+      v.min_lift = std::isfinite(rec.zmin[k]) ? rec.zmin[k] : 0.0;
+      v.open_fraction = rec.open_time[k] / period;
+      v.phase_of_max_lift = 2.0 * kPi * rec.t_zmax[k] / period;
+      v.impacts = impacts_cycle[k];
+    }
+    res.nodes.assign(ni, {});
+    for (std::size_t i = 0; i < ni; ++i) {
+      NodeResult& n = res.nodes[i];
+      n.is_plenum = nodes[b.internal[i]].kind == detail::Node::Kind::plenum;
+      n.min_pressure = rec.pmin[i];
+      n.max_pressure = rec.pmax[i];
+      n.mean_pressure = rec.pmean[i] / period;
+      n.mass_balance_error = node_mass_err[i];
+    }
+    const double in_net = rec.forward[0] - rec.reverse[0];
+    const double out_net = rec.forward[nl - 1] - rec.reverse[nl - 1];
+    res.inlet_outlet_mismatch =
+        std::abs(in_net - out_net) /
+        std::max({std::abs(in_net), rec.forward[0], fscale * period * 1e-12});
+    res.cycle_change = change;
+    (void)gross;
+
+    in_noise_band = change <= noise_tol ? in_noise_band + 1 : 0;
+    if (cycle + 1 >= options.min_cycles &&
+        (change <= periodic_tol || in_noise_band >= kNoiseCycles)) {
+      noise_limited = change > periodic_tol;
+      converged = true;
+      ++cycle;
+      break;
+    }
+
+    // Plenum acceleration (slow modes): a secant jump on the plenum pressures
+    // using the measured cycle accumulation A(P) at two pressures. The jump only
+    // moves the start state; convergence is still judged on integrated cycles.
+    if (options.accelerate_plenums && !plenum_slots.empty()) {
+      if (probe_cycle >= 0 && cycle == probe_cycle + 3) {
+        bool jumped = false;
+        for (std::size_t q = 0; q < plenum_slots.size(); ++q) {
+          const int i = plenum_slots[q];
+          const double p_b = 0.5 * (net.pressure(b.internal[i], 0.0, y.data()) +
+                                    net.pressure(b.internal[i], 0.0, y_start.data()));
+          const double a_b = acc[i];
+          const double slope = (a_b - probe_a[q]) / (p_b - probe_p[q]);
+          if (slope < 0.0 && std::isfinite(slope)) {
+            double step = -a_b / slope;
+            step = std::clamp(step, -0.5 * p0, 0.5 * p0);
+            const double p_now = net.pressure(b.internal[i], 0.0, y.data());
+            net.set_pressure(b.internal[i], 0.0, std::max(p_now + step, 0.05 * p0), y.data());
+            jumped = true;
+          }
+        }
+        if (jumped) ++res.plenum_jumps;
+        probe_cycle = -1;
+        last_jump = cycle;
+        prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
+      } else if (probe_cycle < 0 && cycle - last_jump >= 4 && fast_change < 1e-3 &&
+                 res.plenum_jumps < 10) {
+        double worst = 0.0;
+        for (int i : plenum_slots) worst = std::max(worst, std::abs(acc[i]) / fscale);
+        if (worst > std::max(100.0 * periodic_tol, 10.0 * noise_tol)) {
+          probe_p.clear();
+          probe_a.clear();
+          for (int i : plenum_slots) {
+            const double p_now = net.pressure(b.internal[i], 0.0, y.data());
+            probe_p.push_back(0.5 * (p_now + net.pressure(b.internal[i], 0.0, y_start.data())));
+            probe_a.push_back(acc[i]);
+            // perturb in the direction the plenum is drifting
+            net.set_pressure(b.internal[i], 0.0, p_now + (acc[i] > 0.0 ? 1.0 : -1.0) * 0.01 * p0,
+                             y.data());
+          }
+          probe_cycle = cycle;
+          prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
+        }
+      }
+    }
+  }
+  res.cycles = cycle;
+  res.converged = converged;
+  {
+    std::ostringstream m;
+    m.precision(3);
+    if (converged)
+      m << "periodic after " << cycle << " cycles (change " << change
+        << " <= " << (noise_limited ? noise_tol : periodic_tol)
+        << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
+    else
+      m << "not periodic after max_cycles = " << options.max_cycles << " (change " << change
+        << " > " << periodic_tol << ")";
+    res.message = m.str();
+  }
+  // state at the end of the last cycle: the start of the next one (for a warm
+  // start); for a periodic solution it equals the last cycle's start
+  res.state.node_pressures.resize(ni);
+  for (std::size_t i = 0; i < ni; ++i)
+    res.state.node_pressures[i] = net.pressure(b.internal[i], 0.0, y.data());
+  res.state.lifts.assign(nl, 0.0);
+  res.state.velocities.assign(nl, 0.0);
+  res.state.seated = net.seated;
+  for (std::size_t k = 0; k < nl; ++k)
+    if (links[k].state >= 0) {
+      res.state.lifts[k] = y[links[k].state];
+      res.state.velocities[k] = y[links[k].state + 1];
+    }
+  // Eq. 4-3 per chamber: (phi1+ - phi2-) / (phi2+ - phi1-)
+  for (std::size_t j = 0; j < b.chamber_in.size(); ++j) {
+    const ValveResult& vin = res.valves[b.chamber_in[j]];
+    const ValveResult& vout = res.valves[b.chamber_out[j]];
+    const double den = vout.forward_mass_flow - vin.reverse_mass_flow;
+    res.rectification_efficiency.push_back(
+        den > 0.0 ? (vin.forward_mass_flow - vout.reverse_mass_flow) / den : 0.0);
+  }
+  res.stats = integ.stats();
+  for (std::size_t k = 0; k < nl; ++k) {
+    res.stats.impacts += integ.events().impacts[k];
+    res.stats.lift_offs += integ.events().lift_offs[k];
+  }
+  return res;
+}
+
+Trace simulate(const Compressor& compressor, double back_pressure, const SolverOptions& options,
+               const TraceOptions& trace) {
+  compressor.validate();
+  options.validate();
+  require(trace.cycles >= 1, "trace.cycles", "must be >= 1, got " + std::to_string(trace.cycles));
+  require(trace.samples_per_cycle >= 2, "trace.samples_per_cycle",
+          "must be >= 2, got " + std::to_string(trace.samples_per_cycle));
+  Trace out;
+  const PeriodicState* warm = nullptr;
+  if (trace.from_periodic_state) {
+    out.periodic = solve_periodic(compressor, back_pressure, options);
+    warm = &out.periodic.state;
+  }
+  Built b = build(compressor, back_pressure, options);
+  detail::Network& net = b.net;
+  detail::Integrator integ(net, settings_for(options, b));
+  std::vector<double> y = initial_state(b, compressor, back_pressure, warm);
+  if (warm)
+    for (std::size_t k = 0; k < net.links().size(); ++k) net.seated[k] = warm->seated[k];
+  const auto& nodes = net.nodes();
+  const auto& links = net.links();
+  const std::size_t ni = b.internal.size(), nl = links.size();
+  for (int idx : b.internal) out.node_names.push_back(nodes[idx].name);
+  out.node_pressures.assign(ni, {});
+  out.node_volumes.assign(ni, {});
+  out.valve_lifts.assign(nl, {});
+  out.valve_mass_flows.assign(nl, {});
+  const double period = b.period;
+  const int ns = trace.samples_per_cycle;
+  std::vector<double> ys(y.size());
+  auto record = [&](double ts, double tcycle, const double* state) {
+    out.time.push_back(ts);
+    for (std::size_t i = 0; i < ni; ++i) {
+      const double p = net.pressure(b.internal[i], tcycle, state);
+      out.node_pressures[i].push_back(p);
+      out.node_volumes[i].push_back(net.volume(b.internal[i], tcycle, p));
+    }
+    for (std::size_t k = 0; k < nl; ++k) {
+      out.valve_lifts[k].push_back(net.lift(int(k), state));
+      out.valve_mass_flows[k].push_back(net.flow(int(k), tcycle, state));
+    }
+  };
+  std::vector<double> fw, rv;
+  for (int c = 0; c < trace.cycles; ++c) {
+    int next = 0;  // next sample index within the cycle
+    if (c == 0) {
+      record(0.0, 0.0, y.data());
+      next = 1;
+    } else {
+      next = 1;  // sample 0 of this cycle = last sample of the previous one
+    }
+    auto observer = [&](double ta, double tb, const double*) {
+      while (next <= ns) {
+        const double ts = period * next / ns;
+        if (ts > tb + 1e-15 * period) break;
+        if (ts < ta) {
+          ++next;
+          continue;
+        }
+        integ.interpolate(std::min(ts, tb), ys.data());
+        record(c * period + ts, ts, ys.data());
+        ++next;
+      }
+    };
+    integ.run(0.0, period, y, fw, rv, observer, "trace cycle " + std::to_string(c + 1));
+  }
+  out.stats = integ.stats();
+  for (std::size_t k = 0; k < nl; ++k) {
+    out.stats.impacts += integ.events().impacts[k];
+    out.stats.lift_offs += integ.events().lift_offs[k];
+  }
+  return out;
+}
+
+}  // namespace microcomp::lumped

@@ -1,0 +1,553 @@
+#include "network.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "microcomp/core/errors.hpp"
+
+namespace microcomp::lumped::detail {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+/// sqrt(|dp|) sign(dp), smoothed below the regularisation pressure:
+/// dp / (dp^2 + p_r^2)^(1/4) (finite slope at dp = 0; 0.25% low at 10 p_r).
+double signed_root(double dp, double rp) { return dp / std::sqrt(std::sqrt(dp * dp + rp * rp)); }
+
+}  // namespace
+
+Network::Network(Gas gas, double regularization_pressure, bool mass_states)
+    : gas_(std::move(gas)), rp_(regularization_pressure), mass_states_(mass_states) {}
+
+double Network::pressure_from_mass(const Node& n, double t, double m) const {
+  // Eq. 4-8/4-9: m = rho0 (P/P0)^(1/n) V  =>  P = P0 (m/(rho0 V))^n
+  const double n_poly = gas_.polytropic_index;
+  if (n.kind == Node::Kind::plenum)
+    return gas_.inlet_pressure * std::pow(m / (gas_.inlet_density * n.volume), n_poly);
+  const Stage& s = n.stage;
+  // constant stroke, or no pressure compliance: V = V(t) does not depend on P
+  double p = gas_.inlet_pressure *
+             std::pow(m / (gas_.inlet_density * s.volume(t, s.reference_pressure)), n_poly);
+  if (s.stroke_model == StrokeModel::constant || s.pressure_compliance == 0.0) return p;
+  // diaphragm compliance: V depends on P; Newton on g(P) = rho(P) V(t, P) - m
+  // (g increasing in P, convex enough that Newton from this start converges)
+  for (int it = 0; it < 50; ++it) {
+    const double rho = gas_.density(p);
+    const double v = s.volume(t, p);
+    const double g = rho * v - m;
+    const double dg = rho / (n_poly * p) * v + rho * s.pressure_compliance;
+    const double step = g / dg;
+    p = std::max(p - step, 0.5 * p);
+    if (std::abs(step) <= 1e-14 * p) break;
+  }
+  return p;
+}
+
+void Network::set_pressure(int node, double t, double p, double* y) const {
+  const Node& n = nodes_[node];
+  y[n.state] = mass_states_ ? gas_.density(p) * volume(node, t, p) : p;
+}
+
+double Network::state_scale(int node) const {
+  const Node& n = nodes_[node];
+  if (!mass_states_) return gas_.inlet_pressure;
+  const double v = n.kind == Node::Kind::plenum
+                       ? n.volume
+                       : n.stage.dead_volume +
+                             (n.stage.stroke_model == StrokeModel::constant
+                                  ? n.stage.stroke_volume
+                                  : 2.0 * n.stage.electrical_compliance * n.stage.drive_amplitude);
+  return gas_.inlet_density * v;
+}
+
+int Network::add_reservoir(const std::string& name, double pressure, double sine_amplitude,
+                           double sine_frequency) {
+  Node n;
+  n.kind = Node::Kind::reservoir;
+  n.name = name;
+  n.base_pressure = pressure;
+  n.sine_amplitude = sine_amplitude;
+  n.sine_frequency = sine_frequency;
+  nodes_.push_back(n);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+int Network::add_chamber(const std::string& name, const Stage& stage) {
+  Node n;
+  n.kind = Node::Kind::chamber;
+  n.name = name;
+  n.stage = stage;
+  n.state = n_states_++;
+  nodes_.push_back(n);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+int Network::add_plenum(const std::string& name, double volume) {
+  Node n;
+  n.kind = Node::Kind::plenum;
+  n.name = name;
+  n.volume = volume;
+  n.state = n_states_++;
+  nodes_.push_back(n);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+int Network::add_link(const Valve& valve, int up, int down) {
+  Link l;
+  l.valve = valve;
+  l.up = up;
+  l.down = down;
+  l.damping = valve.damping();
+  l.open_area = valve.ideal_open_area > 0.0 ? valve.ideal_open_area
+                                            : kPi * valve.port_diameter * valve.port_diameter / 4.0;
+  l.curtain_factor = valve.flow_coefficient * kPi * valve.port_diameter;  // Eq. 4-16/4-17
+  l.log_radii = std::log(valve.outer_radius / valve.inner_radius);
+  if (valve.response == ValveResponse::dynamic) {
+    l.state = n_states_;
+    n_states_ += 2;
+    ++n_dynamic_;
+  }
+  links_.push_back(l);
+  seated.push_back(1);
+  return static_cast<int>(links_.size()) - 1;
+}
+
+double Network::pressure(int node, double t, const double* y) const {
+  const Node& n = nodes_[node];
+  if (n.kind != Node::Kind::reservoir)
+    return mass_states_ ? pressure_from_mass(n, t, y[n.state]) : y[n.state];
+  double p = n.base_pressure;
+  if (n.sine_amplitude != 0.0 && n.sine_frequency > 0.0)
+    p += n.sine_amplitude * std::sin(2.0 * kPi * n.sine_frequency * t);
+  return p;
+}
+
+double Network::volume(int node, double t, double p) const {
+  const Node& n = nodes_[node];
+  if (n.kind == Node::Kind::plenum) return n.volume;
+  if (n.kind == Node::Kind::chamber) return n.stage.volume(t, p);
+  return 0.0;
+}
+
+double Network::mass(int node, double t, const double* y) const {
+  const double p = pressure(node, t, y);
+  return gas_.density(p) * volume(node, t, p);  // Eq. 4-8
+}
+
+double Network::force(int link, double t, const double* y) const {
+  const Link& l = links_[link];
+  // Eq. 4-18/4-19: C_d A_v (P_up - P_down)
+  return l.valve.force_coefficient * l.valve.face_area *
+         (pressure(l.up, t, y) - pressure(l.down, t, y));
+}
+
+double Network::lift(int link, const double* y) const {
+  const Link& l = links_[link];
+  if (l.state < 0) return 0.0;
+  return std::max(y[l.state], 0.0);
+}
+
+double Network::flow(int link, double t, const double* y) const {
+  const Link& l = links_[link];
+  const Valve& v = l.valve;
+  const double p_up = pressure(l.up, t, y);
+  const double p_dn = pressure(l.down, t, y);
+  const double dp = p_up - p_dn;
+  // upstream density: the side the gas comes from (Eq. 4-12..4-15)
+  const double rho_up = gas_.density(dp >= 0.0 ? p_up : p_dn);
+  if (v.response == ValveResponse::ideal) {
+    if (dp > 0.0)
+      return v.flow_coefficient * l.open_area * std::sqrt(2.0 * rho_up) * signed_root(dp, rp_);
+    return v.leak_coefficient * dp;  // sealed-reverse leak (Eq. 5-1)
+  }
+  if (seated[link]) return dp < 0.0 ? v.leak_coefficient * dp : 0.0;  // Eq. 5-2/5-3
+  const double z = std::max(y[l.state], 0.0);
+  if (z <= 0.0) return 0.0;
+  if (v.flow_model == ValveFlowModel::bernoulli) {
+    // Eq. 4-12..4-17: m = C_f pi D z sqrt(2 rho_up |dP|)
+    return l.curtain_factor * z * std::sqrt(2.0 * rho_up) * signed_root(dp, rp_);
+  }
+  // Eq. 3-14 solved for Q: dp = a Q + b Q^2 (see Valve in compressor.hpp)
+  double xi1 = v.xi1, xi2 = v.xi2;
+  if (v.flow_model == ValveFlowModel::loss_table) {
+    const auto& tab = v.loss_table;
+    if (z <= tab.front().gap) {
+      xi1 = tab.front().xi1;
+      xi2 = tab.front().xi2;
+    } else if (z >= tab.back().gap) {
+      xi1 = tab.back().xi1;
+      xi2 = tab.back().xi2;
+    } else {
+      auto it = std::upper_bound(tab.begin(), tab.end(), z,
+                                 [](double h, const LossFactorPoint& p) { return h < p.gap; });
+      const LossFactorPoint& b = *it;
+      const LossFactorPoint& a = *(it - 1);
+      const double w = (z - a.gap) / (b.gap - a.gap);
+      xi1 = a.xi1 + w * (b.xi1 - a.xi1);
+      xi2 = a.xi2 + w * (b.xi2 - a.xi2);
+    }
+  }
+  const double r_sum = v.inner_radius + v.outer_radius;
+  const double a = xi1 * 6.0 * gas_.viscosity * l.log_radii / (kPi * z * z * z);
+  const double b = xi2 * rho_up / (4.0 * kPi * kPi * z * z * r_sum * r_sum);
+  const double adp = std::abs(dp);
+  const double disc = std::max(a * a + 4.0 * b * adp, 0.0);
+  const double q = 2.0 * adp / (a + std::sqrt(disc));
+  return (dp >= 0.0 ? 1.0 : -1.0) * rho_up * q;
+}
+
+void Network::rhs(double t, const double* y, double* ydot) const {
+  const double n_poly = gas_.polytropic_index;
+  std::fill(ydot, ydot + n_states_, 0.0);
+  // net mass inflow per internal node, accumulated into ydot slots first
+  for (std::size_t k = 0; k < links_.size(); ++k) {
+    const Link& l = links_[k];
+    const double m = flow(static_cast<int>(k), t, y);
+    if (nodes_[l.up].state >= 0) ydot[nodes_[l.up].state] -= m;
+    if (nodes_[l.down].state >= 0) ydot[nodes_[l.down].state] += m;
+    if (l.state >= 0) {
+      if (seated[k]) {
+        ydot[l.state] = 0.0;
+        ydot[l.state + 1] = 0.0;
+      } else {
+        const double z = y[l.state], zd = y[l.state + 1];
+        ydot[l.state] = zd;
+        // Eq. 4-18: m_v z'' = C_d A_v dP - c z' - k_v z
+        ydot[l.state + 1] =
+            (force(static_cast<int>(k), t, y) - l.damping * zd - l.valve.stiffness * z) /
+            l.valve.effective_mass;
+      }
+    }
+  }
+  for (const Node& node : nodes_) {
+    if (node.state < 0) continue;
+    const double net = ydot[node.state];
+    if (mass_states_) continue;  // Eq. 4-7: dm/dt = m_in - m_out (already in ydot)
+    const double p = y[node.state];
+    const double rho = gas_.density(p);
+    if (node.kind == Node::Kind::plenum) {
+      ydot[node.state] = n_poly * p / (rho * node.volume) * net;  // Eq. 4-22/4-23
+      continue;
+    }
+    const Stage& s = node.stage;
+    const double omega = 2.0 * kPi * s.frequency;
+    const double theta = omega * t + s.phase;
+    const double v = s.volume(t, p);
+    double dv_drive, compliance = 0.0;
+    if (s.stroke_model == StrokeModel::constant) {
+      dv_drive = 0.5 * s.stroke_volume * omega * std::sin(theta);  // d/dt of Eq. 4-11
+    } else {
+      dv_drive = s.electrical_compliance * s.drive_amplitude * omega * std::sin(theta);
+      compliance = s.pressure_compliance;
+    }
+    // Eq. 4-10 with V = V_drive(t) + C_P (P - P_ref):
+    // dP/dt (1 + n P C_P / V) = -n P/V dV_drive/dt + n P/(rho V) (m_in - m_out)
+    ydot[node.state] = (n_poly * p / (rho * v) * net - n_poly * p / v * dv_drive) /
+                       (1.0 + n_poly * p * compliance / v);
+  }
+}
+
+void Network::roots(double t, const double* y, double* g) const {
+  int k = 0;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].state < 0) continue;
+    // seated: lift-off when the force exceeds lift_force (a root exactly at the
+    // restart time would not be reported, so the threshold is slightly positive)
+    g[k++] = seated[i] ? force(static_cast<int>(i), t, y) - lift_force(static_cast<int>(i))
+                       : y[links_[i].state];
+  }
+}
+
+std::vector<int> Network::root_directions() const {
+  std::vector<int> d;
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].state >= 0) d.push_back(seated[i] ? +1 : -1);
+  return d;
+}
+
+void Network::settle_modes(double t, std::vector<double>& y) {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const Link& l = links_[i];
+    if (l.state < 0) continue;
+    if (y[l.state] <= 0.0 && y[l.state + 1] <= 0.0) {
+      y[l.state] = 0.0;
+      y[l.state + 1] = 0.0;
+      seated[i] = force(static_cast<int>(i), t, y.data()) > lift_force(static_cast<int>(i)) ? 0 : 1;
+    } else {
+      seated[i] = 0;
+    }
+  }
+}
+
+std::string Network::describe_state(double t, const double* y) const {
+  std::ostringstream s;
+  s.precision(8);
+  s << "t = " << t << " s";
+  for (const Node& n : nodes_)
+    if (n.state >= 0)
+      s << ", P[" << n.name << "] = " << pressure(int(&n - nodes_.data()), t, y) << " Pa";
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].state >= 0)
+      s << ", z[valve" << i << "] = " << y[links_[i].state] << " m, z'[valve" << i
+        << "] = " << y[links_[i].state + 1] << " m/s" << (seated[i] ? " (seated)" : "");
+  return s.str();
+}
+
+// ---------------------------------------------------------------------------
+
+struct Integrator::Impl {
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr;
+  N_Vector atol = nullptr;
+  SUNMatrix a = nullptr;
+  SUNLinearSolver ls = nullptr;
+  bool initialized = false;
+  std::string last_error;
+  Network* net = nullptr;
+  int n = 0;   // network states
+  int nq = 0;  // quadrature states appended: forward, reverse mass per link
+  mutable std::vector<double> dky_buffer;
+
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (ls) SUNLinSolFree(ls);
+    if (a) SUNMatDestroy(a);
+    if (y) N_VDestroy(y);
+    if (atol) N_VDestroy(atol);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    const double* yy = N_VGetArrayPointer(y);
+    for (const Node& nd : self->net->nodes())
+      if (nd.state >= 0 && !(yy[nd.state] > 0.0)) return 1;  // recoverable: P <= 0 or NaN
+    double* yd = N_VGetArrayPointer(ydot);
+    self->net->rhs(t, yy, yd);
+    // quadratures: cumulative forward and reverse mass through each link
+    double* q = yd + self->n;
+    for (std::size_t k = 0; k < self->net->links().size(); ++k) {
+      const double m = self->net->flow(static_cast<int>(k), t, yy);
+      q[2 * k] = std::max(m, 0.0);
+      q[2 * k + 1] = std::max(-m, 0.0);
+    }
+    for (int i = 0; i < self->n + self->nq; ++i)
+      if (!std::isfinite(yd[i])) return 1;
+    return 0;
+  }
+  static int root(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    self->net->roots(t, N_VGetArrayPointer(y), g);
+    return 0;
+  }
+  static void err(int, const char*, const char* function, char* msg, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    self->last_error = std::string(function) + ": " + msg;
+  }
+};
+
+namespace {
+void check(int flag, const char* call) {
+  if (flag < 0)
+    throw SolverError(std::string("CVODE setup call ") + call + " failed",
+                      "flag " + std::to_string(flag));
+}
+}  // namespace
+
+Integrator::Integrator(Network& network, const IntegratorSettings& settings)
+    : impl_(std::make_unique<Impl>()), net_(network), settings_(settings) {
+  Impl& m = *impl_;
+  m.net = &net_;
+  m.n = net_.state_size();
+  m.nq = 2 * static_cast<int>(net_.links().size());
+  const std::size_t nl = net_.links().size();
+  events_.impacts.assign(nl, 0);
+  events_.lift_offs.assign(nl, 0);
+  events_.impact_times.assign(nl, {});
+  if (m.n == 0) return;  // reservoirs only with ideal valves: nothing to integrate
+  const int nt = m.n + m.nq;
+  m.dky_buffer.assign(nt, 0.0);
+  check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+  m.y = N_VNew_Serial(nt, m.ctx);
+  m.atol = N_VNew_Serial(nt, m.ctx);
+  double* at = N_VGetArrayPointer(m.atol);
+  const double rtol = settings_.relative_tolerance;
+  for (const Node& nd : net_.nodes())
+    if (nd.state >= 0) at[nd.state] = rtol * net_.state_scale(int(&nd - net_.nodes().data()));
+  for (const Link& l : net_.links())
+    if (l.state >= 0) {
+      at[l.state] = rtol * 1e-5;     // 10 um lift scale
+      at[l.state + 1] = rtol * 0.1;  // 0.1 m/s velocity scale
+    }
+  for (int i = 0; i < m.nq; ++i) at[m.n + i] = rtol * settings_.quadrature_scale;
+  m.mem = CVodeCreate(CV_BDF, m.ctx);
+  if (!m.mem) throw SolverError("CVodeCreate failed", "setup");
+  N_VConst(0.0, m.y);
+  check(CVodeInit(m.mem, Impl::rhs, 0.0, m.y), "CVodeInit");
+  check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(m.mem, Impl::err, &m), "CVodeSetErrHandlerFn");
+  check(CVodeSVtolerances(m.mem, rtol, m.atol), "CVodeSVtolerances");
+  m.a = SUNDenseMatrix(nt, nt, m.ctx);
+  m.ls = SUNLinSol_Dense(m.y, m.a, m.ctx);
+  check(CVodeSetLinearSolver(m.mem, m.ls, m.a), "CVodeSetLinearSolver");
+  check(CVodeSetMaxNumSteps(m.mem, -1), "CVodeSetMaxNumSteps");  // we count steps
+  check(CVodeSetMaxHnilWarns(m.mem, -1), "CVodeSetMaxHnilWarns");
+  if (net_.dynamic_link_count() > 0) {
+    check(CVodeRootInit(m.mem, net_.dynamic_link_count(), Impl::root), "CVodeRootInit");
+    check(CVodeSetNoInactiveRootWarn(m.mem), "CVodeSetNoInactiveRootWarn");
+  }
+}
+
+Integrator::~Integrator() = default;
+
+void Integrator::reset_events() {
+  for (auto& v : events_.impacts) v = 0;
+  for (auto& v : events_.lift_offs) v = 0;
+  for (auto& v : events_.impact_times) v.clear();
+}
+
+SolverStats Integrator::stats() const {
+  SolverStats s = base_;
+  const Impl& m = *impl_;
+  if (!m.mem || !m.initialized) return s;
+  long v = 0;
+  CVodeGetNumSteps(m.mem, &v);
+  s.steps += v;
+  CVodeGetNumRhsEvals(m.mem, &v);
+  s.rhs_evaluations += v;
+  CVodeGetNumLinRhsEvals(m.mem, &v);
+  s.rhs_evaluations += v;
+  CVodeGetNumJacEvals(m.mem, &v);
+  s.jacobian_evaluations += v;
+  CVodeGetNumNonlinSolvIters(m.mem, &v);
+  s.nonlinear_iterations += v;
+  CVodeGetNumErrTestFails(m.mem, &v);
+  s.error_test_failures += v;
+  return s;
+}
+
+void Integrator::interpolate(double t, double* out) const {
+  const Impl& m = *impl_;
+  N_Vector dky = N_VMake_Serial(m.n + m.nq, m.dky_buffer.data(), m.ctx);
+  const int flag = CVodeGetDky(m.mem, t, 0, dky);
+  N_VDestroy(dky);
+  if (flag < 0) throw SolverError("CVodeGetDky (trace interpolation) failed", "t = " + fmt(t));
+  std::copy(m.dky_buffer.begin(), m.dky_buffer.begin() + m.n, out);
+}
+
+void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<double>& forward,
+                     std::vector<double>& reverse, const Observer& observer,
+                     const std::string& context) {
+  Impl& m = *impl_;
+  const std::size_t nl = net_.links().size();
+  forward.assign(nl, 0.0);
+  reverse.assign(nl, 0.0);
+  if (m.n == 0) return;
+  double* yy = N_VGetArrayPointer(m.y);
+  // quadrature states start at zero and run through event restarts
+  std::fill(yy + m.n, yy + m.n + m.nq, 0.0);
+  auto restart = [&](double t) {
+    if (m.initialized) base_ = stats();
+    std::copy(y.begin(), y.end(), yy);
+    check(CVodeReInit(m.mem, t, m.y), "CVodeReInit");
+    m.initialized = true;
+    if (net_.dynamic_link_count() > 0) {
+      std::vector<int> dirs = net_.root_directions();
+      check(CVodeSetRootDirection(m.mem, dirs.data()), "CVodeSetRootDirection");
+    }
+    check(CVodeSetStopTime(m.mem, t1), "CVodeSetStopTime");
+    if (settings_.max_step > 0.0) {
+      check(CVodeSetMaxStep(m.mem, settings_.max_step), "CVodeSetMaxStep");
+      check(CVodeSetInitStep(m.mem, settings_.max_step * 1e-3), "CVodeSetInitStep");
+    }
+  };
+  auto harvest = [&]() {
+    for (std::size_t k = 0; k < nl; ++k) {
+      forward[k] = yy[m.n + 2 * k];
+      reverse[k] = yy[m.n + 2 * k + 1];
+    }
+  };
+  net_.settle_modes(t0, y);
+  restart(t0);
+  double t = t0;
+  long steps = 0;
+  int events = 0;
+  std::vector<int> found(std::max(net_.dynamic_link_count(), 1));
+  while (true) {
+    double tret = t;
+    m.last_error.clear();
+    const int flag = CVode(m.mem, t1, m.y, &tret, CV_ONE_STEP);
+    if (flag < 0) {
+      std::copy(yy, yy + m.n, y.begin());
+      throw SolverError("CVODE step failed in lumped integration (flag " + std::to_string(flag) +
+                            (m.last_error.empty() ? "" : ": " + m.last_error) + ")",
+                        context + ", " + net_.describe_state(tret, yy));
+    }
+    if (++steps > settings_.max_steps)
+      throw SolverError("CVODE step budget exceeded in lumped integration (max_steps_per_cycle = " +
+                            std::to_string(settings_.max_steps) + ")",
+                        context + ", " + net_.describe_state(tret, yy));
+    if (observer) observer(t, tret, yy);
+    t = tret;
+    if (flag == CV_ROOT_RETURN) {
+      harvest();
+      check(CVodeGetRootInfo(m.mem, found.data()), "CVodeGetRootInfo");
+      std::copy(yy, yy + m.n, y.begin());
+      int k = 0;
+      for (std::size_t i = 0; i < nl; ++i) {
+        const Link& l = net_.links()[i];
+        if (l.state < 0) continue;
+        if (found[k++] == 0) continue;
+        if (!net_.seated[i]) {
+          // seat impact, Eq. 4-20: z'(t+) = -r z'(t-)
+          const double v_after = -l.valve.restitution * y[l.state + 1];
+          y[l.state] = 0.0;
+          ++events_.impacts[i];
+          if (settings_.record_impact_times) events_.impact_times[i].push_back(t);
+          if (v_after < settings_.seat_velocity_threshold) {
+            y[l.state + 1] = 0.0;
+            net_.seated[i] =
+                net_.force(static_cast<int>(i), t, y.data()) > net_.lift_force(int(i)) ? 0 : 1;
+          } else {
+            y[l.state + 1] = v_after;
+          }
+        } else {
+          // lift-off: the net force on the seated plate turned positive
+          net_.seated[i] = 0;
+          y[l.state] = 0.0;
+          y[l.state + 1] = 0.0;
+          ++events_.lift_offs[i];
+        }
+        ++events;
+      }
+      if (events > settings_.max_events)
+        throw SolverError("too many valve events (chattering) in lumped integration (max " +
+                              std::to_string(settings_.max_events) + ")",
+                          context + ", " + net_.describe_state(t, y.data()));
+      base_.root_events += 1;
+      if (t >= t1) return;  // quadratures harvested; y holds the post-event state
+      restart(t);
+      continue;
+    }
+    if (flag == CV_TSTOP_RETURN || t >= t1) break;
+  }
+  harvest();
+  std::copy(yy, yy + m.n, y.begin());
+}
+
+}  // namespace microcomp::lumped::detail

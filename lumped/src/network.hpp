@@ -1,0 +1,158 @@
+// Internal: the lumped network (nodes joined by valves) and its CVODE
+// integrator with seat-impact / lift-off events. Not installed; SUNDIALS stays
+// behind network.cpp.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "microcomp/lumped/compressor.hpp"
+
+namespace microcomp::lumped::detail {
+
+/// A node: a reservoir with prescribed pressure, a pump chamber or a plenum.
+struct Node {
+  enum class Kind { reservoir, chamber, plenum } kind = Kind::reservoir;
+  std::string name;
+  // reservoir: p(t) = base + step (t >= 0) + amplitude sin(2 pi f t)
+  double base_pressure = 0.0;
+  double sine_amplitude = 0.0;
+  double sine_frequency = 0.0;
+  // chamber
+  Stage stage;
+  // plenum
+  double volume = 0.0;
+  int state = -1;  // index of P in the state vector (chamber, plenum)
+};
+
+/// A valve joining node `up` (forward side) to node `down`.
+struct Link {
+  Valve valve;
+  int up = 0;
+  int down = 0;
+  int state = -1;  // index of z (z' at state + 1); -1 for an ideal valve
+  double damping = 0.0;
+  double open_area = 0.0;       // ideal valve
+  double curtain_factor = 0.0;  // C_f pi D (Bernoulli)
+  double log_radii = 0.0;       // ln(r2/r1) (lubrication)
+};
+
+class Network {
+ public:
+  /// mass_states: internal nodes carry their gas mass (Eq. 4-7, P from Eq. 4-9)
+  /// instead of their pressure (Eq. 4-10).
+  Network(Gas gas, double regularization_pressure, bool mass_states = true);
+  bool mass_states() const { return mass_states_; }
+  /// Writes the state of internal node `node` so that its pressure is p at t.
+  void set_pressure(int node, double t, double p, double* y) const;
+  /// Absolute tolerance scale of a node state (Pa or kg).
+  double state_scale(int node) const;
+
+  int add_reservoir(const std::string& name, double pressure, double sine_amplitude = 0.0,
+                    double sine_frequency = 0.0);
+  int add_chamber(const std::string& name, const Stage& stage);
+  int add_plenum(const std::string& name, double volume);
+  int add_link(const Valve& valve, int up, int down);
+
+  const Gas& gas() const { return gas_; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Link>& links() const { return links_; }
+  int state_size() const { return n_states_; }
+  int dynamic_link_count() const { return n_dynamic_; }
+
+  /// Seated flags per link (mode of the hybrid system); ideal links ignore it.
+  std::vector<int> seated;
+
+  double pressure(int node, double t, const double* y) const;
+  double volume(int node, double t, double p) const;
+  /// Mass in an internal node, rho(P) V.
+  double mass(int node, double t, const double* y) const;
+  /// Net force on a plate C_d A_v (P_up - P_down), N.
+  double force(int link, double t, const double* y) const;
+  /// Mass flow through a link, forward (up -> down) positive, kg/s.
+  double flow(int link, double t, const double* y) const;
+  double lift(int link, const double* y) const;
+  /// Force above which a seated plate lifts off: C_d A_v * 1e-3 Pa (negligible,
+  /// but keeps the lift-off root away from a restart at exactly zero force).
+  double lift_force(int link) const {
+    return links_[link].valve.force_coefficient * links_[link].valve.face_area * 1e-3;
+  }
+
+  void rhs(double t, const double* y, double* ydot) const;
+  /// One root function per dynamic link: z (free) or force (seated).
+  void roots(double t, const double* y, double* g) const;
+  /// Root directions matching the current modes (-1 impact, +1 lift-off).
+  std::vector<int> root_directions() const;
+
+  /// Sets modes from the state at t: a link at z <= 0 is seated unless pushed open.
+  void settle_modes(double t, std::vector<double>& y);
+  std::string describe_state(double t, const double* y) const;
+
+ private:
+  double pressure_from_mass(const Node& n, double t, double m) const;
+  Gas gas_;
+  double rp_;
+  bool mass_states_ = true;
+  std::vector<Node> nodes_;
+  std::vector<Link> links_;
+  int n_states_ = 0;
+  int n_dynamic_ = 0;
+};
+
+/// Counters for one integration run.
+struct EventCounts {
+  std::vector<long> impacts;
+  std::vector<long> lift_offs;
+  std::vector<std::vector<double>> impact_times;
+};
+
+/// Integrator settings.
+struct IntegratorSettings {
+  double relative_tolerance = 1e-6;
+  double seat_velocity_threshold = 1e-4;
+  long max_steps = 200000;
+  int max_events = 20000;
+  double quadrature_scale = 1e-9;  // kg, absolute mass scale for quadrature atol
+  bool record_impact_times = false;
+  double max_step = 0.0;  // s; > 0 caps the step so no drive feature is stepped over
+};
+
+/// CVODE (BDF, Newton, dense direct linear solver with difference-quotient
+/// Jacobian) on a Network, with seat events handled by root finding and
+/// reinitialisation. Quadratures: forward and reverse mass per link.
+class Integrator {
+ public:
+  Integrator(Network& network, const IntegratorSettings& settings);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  /// Observer called after every accepted step and before every event
+  /// reinitialisation: (t_previous, t_now, state at t_now). Between the two
+  /// times interpolate() is valid.
+  using Observer = std::function<void(double, double, const double*)>;
+
+  /// Integrates y from t0 to t1 (y updated in place). Forward/reverse masses of
+  /// this interval are written to forward/reverse (per link). `context` goes into
+  /// a SolverError message (e.g. "cycle 4").
+  void run(double t0, double t1, std::vector<double>& y, std::vector<double>& forward,
+           std::vector<double>& reverse, const Observer& observer, const std::string& context);
+  /// State at time t inside the last step.
+  void interpolate(double t, double* out) const;
+
+  SolverStats stats() const;  // accumulated over all runs
+  const EventCounts& events() const { return events_; }
+  void reset_events();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Network& net_;
+  IntegratorSettings settings_;
+  EventCounts events_;
+  SolverStats base_;  // counters before the last CVodeInit
+};
+
+}  // namespace microcomp::lumped::detail

@@ -1,0 +1,267 @@
+#include "microcomp/lumped/performance.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/lumped/theory.hpp"
+
+namespace microcomp::lumped {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+/// Runs body(i) for i in [0, n) with OpenMP; each i writes only its own slot,
+/// so the results do not depend on the thread count. The first exception (by
+/// index) is rethrown after the loop.
+template <class Body>
+void parallel_points(std::size_t n, int threads, Body body) {
+  std::vector<std::exception_ptr> errors(n);
+  const long nn = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
+  for (long i = 0; i < nn; ++i) {
+    try {
+      body(static_cast<std::size_t>(i));
+    } catch (...) {
+      errors[static_cast<std::size_t>(i)] = std::current_exception();
+    }
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+double nominal_stroke(const Stage& s) {
+  return s.stroke_model == StrokeModel::constant
+             ? s.stroke_volume
+             : 2.0 * s.electrical_compliance * s.drive_amplitude;
+}
+
+}  // namespace
+
+std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
+                                              const std::vector<double>& back_pressures,
+                                              const SolverOptions& options, int threads) {
+  compressor.validate();
+  options.validate();
+  std::vector<OperatingPoint> out(back_pressures.size());
+  parallel_points(back_pressures.size(), threads, [&](std::size_t i) {
+    out[i] = solve_periodic(compressor, back_pressures[i], options);
+  });
+  return out;
+}
+
+void MaxPressureOptions::validate() const {
+  require(std::isfinite(pressure_tolerance) && pressure_tolerance > 0.0,
+          "search.pressure_tolerance", "must be > 0 Pa, got " + num(pressure_tolerance));
+  require(max_iterations >= 1, "search.max_iterations", "must be >= 1");
+  require(std::isfinite(upper_bound) && upper_bound >= 0.0, "search.upper_bound",
+          "must be >= 0 Pa, got " + num(upper_bound));
+}
+
+MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOptions& options,
+                                    const MaxPressureOptions& search) {
+  compressor.validate();
+  options.validate();
+  search.validate();
+  MaxPressureResult r;
+  const double p0 = compressor.gas.inlet_pressure;
+  double fscale = 0.0;
+  for (const Stage& s : compressor.stages)
+    fscale = std::max(fscale, compressor.gas.inlet_density * nominal_stroke(s) * s.frequency);
+  if (!(fscale > 0.0)) fscale = 1e-12;
+
+  struct Eval {
+    double bp;
+    OperatingPoint op;
+  };
+  std::vector<Eval> evals;
+  bool all_converged = true;
+  auto g = [&](double bp) {
+    const PeriodicState* warm = nullptr;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eval& e : evals)
+      if (std::abs(e.bp - bp) < best) {
+        best = std::abs(e.bp - bp);
+        warm = &e.op.state;
+      }
+    OperatingPoint op = solve_periodic(compressor, bp, options, warm);
+    ++r.evaluations;
+    r.total_cycles += op.cycles;
+    r.stats += op.stats;
+    all_converged = all_converged && op.converged;
+    const ValveResult& last = op.valves.back();
+    double value = op.outlet_mass_flow;
+    if (last.forward_mass_flow == 0.0 && last.reverse_mass_flow == 0.0) {
+      // plateau: the outlet valve never opened and nothing leaked; use the deficit
+      const double pmax = op.nodes.back().max_pressure;
+      value = -(p0 + bp - pmax) / p0 * fscale;
+    }
+    evals.push_back({bp, std::move(op)});
+    // the flow falls to zero tangentially (and may stay a hair below zero over a
+    // range where the outlet valve opens but closes late): the cube root keeps the
+    // same root and sign but makes the approach near-linear for Brent's steps
+    return std::cbrt(value / fscale);
+  };
+
+  double a = 0.0;
+  double fa = g(a);
+  r.at_zero_back_pressure = evals.back().op;
+  r.flow_at_zero_back_pressure = r.at_zero_back_pressure.outlet_mass_flow;
+  if (!(r.flow_at_zero_back_pressure > 0.0)) {
+    r.pumps_forward = false;
+    r.converged = all_converged;
+    r.max_pressure_rise = 0.0;
+    r.max_pressure_ratio = 1.0;
+    r.at_max_pressure = r.at_zero_back_pressure;
+    r.message = "does not pump forward: mean outlet flow " + num(r.flow_at_zero_back_pressure) +
+                " kg/s <= 0 at zero back pressure";
+    return r;
+  }
+  r.pumps_forward = true;
+  double b = search.upper_bound;
+  if (b <= 0.0) {
+    std::vector<ChamberVolumes> ch;
+    for (const Stage& s : compressor.stages) ch.push_back({nominal_stroke(s), s.dead_volume});
+    const double ratio =
+        total_pressure_ratio_with_interconnects(ch, {}, compressor.gas.polytropic_index);
+    b = 1.05 * (ratio - 1.0) * p0 + 1000.0;
+  }
+  double fb = g(b);
+  while (fb > 0.0 && b < 50.0 * p0) {
+    a = b;
+    fa = fb;
+    b *= 2.0;
+    fb = g(b);
+  }
+  if (fb > 0.0) {
+    r.message = "no sign change of the outlet flow up to " + num(b) + " Pa";
+    r.at_max_pressure = evals.back().op;
+    return r;
+  }
+  // Brent's method (bracketing: fa > 0 >= fb)
+  double c = a, fc = fa, d = b - a, e = d;
+  bool done = false;
+  for (int it = 0; it < search.max_iterations; ++it) {
+    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
+      c = a;
+      fc = fa;
+      d = b - a;
+      e = d;
+    }
+    if (std::abs(fc) < std::abs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double tol = 0.5 * search.pressure_tolerance;
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= tol || fb == 0.0) {
+      done = true;
+      break;
+    }
+    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+      double p, q;
+      const double s = fb / fa;
+      if (a == c) {
+        p = 2.0 * m * s;
+        q = 1.0 - s;
+      } else {
+        const double qq = fa / fc, rr = fb / fc;
+        p = s * (2.0 * m * qq * (qq - rr) - (b - a) * (rr - 1.0));
+        q = (qq - 1.0) * (rr - 1.0) * (s - 1.0);
+      }
+      if (p > 0.0) q = -q;
+      p = std::abs(p);
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = d;
+      }
+    } else {
+      d = m;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+    fb = g(b);
+  }
+  // report the bracket end on the flowing side's neighbour: b is the best estimate
+  r.max_pressure_rise = b;
+  r.max_pressure_ratio = (p0 + b) / p0;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eval& ev : evals)
+    if (std::abs(ev.bp - b) < best) {
+      best = std::abs(ev.bp - b);
+      r.at_max_pressure = ev.op;
+    }
+  r.converged = done && all_converged;
+  r.message = done ? (all_converged ? "converged"
+                                    : "bracket converged, but some periodic solves hit max_cycles")
+                   : "Brent iteration limit reached";
+  return r;
+}
+
+std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
+                                            const std::vector<double>& frequencies,
+                                            const SolverOptions& options,
+                                            const MaxPressureOptions& search, int threads) {
+  compressor.validate();
+  for (std::size_t i = 0; i < frequencies.size(); ++i)
+    require(std::isfinite(frequencies[i]) && frequencies[i] > 0.0,
+            "frequencies[" + std::to_string(i) + "]", "must be > 0 Hz, got " + num(frequencies[i]));
+  std::vector<FrequencyPoint> out(frequencies.size());
+  parallel_points(frequencies.size(), threads, [&](std::size_t i) {
+    Compressor c = compressor;
+    const double scale = frequencies[i] / compressor.stages.front().frequency;
+    for (Stage& s : c.stages) s.frequency *= scale;
+    out[i].frequency = frequencies[i];
+    out[i].result = max_pressure_rise(c, options, search);
+  });
+  return out;
+}
+
+std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, double f1,
+                                               const std::vector<double>& ratios,
+                                               const std::vector<double>& phases,
+                                               const SolverOptions& options,
+                                               const MaxPressureOptions& search, int threads) {
+  two_stage.validate();
+  require(two_stage.stages.size() == 2, "stages",
+          "the phase map needs exactly 2 stages, got " + std::to_string(two_stage.stages.size()));
+  require(std::isfinite(f1) && f1 > 0.0, "f1", "must be > 0 Hz, got " + num(f1));
+  for (std::size_t i = 0; i < ratios.size(); ++i)
+    require(std::isfinite(ratios[i]) && ratios[i] > 0.0, "ratios[" + std::to_string(i) + "]",
+            "must be > 0, got " + num(ratios[i]));
+  std::vector<PhaseMapPoint> out(ratios.size() * phases.size());
+  parallel_points(out.size(), threads, [&](std::size_t k) {
+    const std::size_t i = k / phases.size(), j = k % phases.size();
+    Compressor c = two_stage;
+    c.stages[0].frequency = f1;
+    c.stages[1].frequency = ratios[i] * f1;
+    c.stages[1].phase = c.stages[0].phase + phases[j];
+    out[k].frequency_ratio = ratios[i];
+    out[k].phase = phases[j];
+    out[k].result = max_pressure_rise(c, options, search);
+  });
+  return out;
+}
+
+}  // namespace microcomp::lumped
