@@ -1,4 +1,5 @@
 # meshes: 1-D radial meshes (and, later, planform triangle meshes).
 microcomp_add_module(NAME meshes
-  SOURCES src/radial_mesh.cpp
-  PUBLIC_DEPS microcomp::core)
+  SOURCES src/radial_mesh.cpp src/triangle_mesh.cpp src/triangle_mesh_cgal.cpp src/vtu.cpp
+  PUBLIC_DEPS microcomp::core
+  PRIVATE_DEPS CGAL::CGAL)

@@ -27,9 +27,11 @@ microcomp_add_module(NAME pipeline
     src/plot.cpp
     src/validation.cpp
     src/simulate.cpp
+    src/fit_command.cpp
     src/validation/theory_cases.cpp
     src/validation/gap_flow_cases.cpp
     src/validation/diaphragm_cases.cpp
+    src/validation/lumped_cases.cpp
     src/extract/extract.cpp
     src/extract/theory_stage.cpp
     src/extract/valve_flow_stage.cpp

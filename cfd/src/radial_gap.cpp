@@ -5,15 +5,12 @@
 #include <string>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 namespace {
 constexpr double kPi = std::numbers::pi;
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 void validate(const RadialGap& gap) {

@@ -5,17 +5,14 @@
 #include <numbers>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 
 /// Mass flux through one cell and its derivatives with respect to the pressure
 /// at the cell's inner (a) and outer (b) node.

@@ -16,6 +16,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kIdealValveTolerance = 1e-8;  // see SolverOptions::relative_tolerance
 constexpr double kNoiseFloor = 100.0;          // see SolverOptions::periodic_tolerance
 constexpr int kNoiseCycles = 10;
+constexpr int kMaxPlenumJumps = 40;     // secant jumps per periodic solve
+constexpr int kSubharmonicProbe = 400;  // cycles before subharmonic periods are tried
 
 std::string num(double v) {
   std::ostringstream s;
@@ -192,6 +194,8 @@ void SolverOptions::validate() const {
           "must be >= 0 m/s, got " + num(seat_velocity_threshold));
   require(max_steps_per_cycle > 0, "solver.max_steps_per_cycle", "must be > 0");
   require(max_events_per_cycle > 0, "solver.max_events_per_cycle", "must be > 0");
+  require(subharmonic_orders >= 1, "solver.subharmonic_orders",
+          "must be >= 1, got " + std::to_string(subharmonic_orders));
   require(finite_nonnegative(cycle_period), "solver.cycle_period",
           "must be >= 0 s, got " + num(cycle_period));
 }
@@ -328,13 +332,10 @@ struct CycleRecord {
 
 }  // namespace
 
-OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure,
-                              const SolverOptions& options, const PeriodicState* warm_start) {
-  compressor.validate();
-  options.validate();
-  require(std::isfinite(back_pressure) && compressor.gas.inlet_pressure + back_pressure > 0.0,
-          "back_pressure",
-          "must give a positive absolute outlet pressure, got " + num(back_pressure) + " Pa");
+namespace {
+
+OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_pressure,
+                                 const SolverOptions& options, const PeriodicState* warm_start) {
   Built b = build(compressor, back_pressure, options);
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(options, b));
@@ -375,6 +376,9 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
       plenum_slots.push_back(int(i));
   }
   int last_jump = 0;
+  std::vector<int> drift_streak(plenum_slots.size(), 0);
+  std::vector<double> drift_sign(plenum_slots.size(), 0.0);
+  std::vector<double> last_slope(plenum_slots.size(), 0.0);  // dA/dP of the last secant
   int probe_cycle = -1;  // cycle at which a probe perturbation was applied
   std::vector<double> probe_p, probe_a;
 
@@ -511,6 +515,11 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
       break;
     }
 
+    for (std::size_t q = 0; q < plenum_slots.size(); ++q) {
+      const double a_now = acc[plenum_slots[q]];
+      drift_streak[q] = (a_now > 0.0) == (drift_sign[q] > 0.0) ? drift_streak[q] + 1 : 1;
+      drift_sign[q] = a_now > 0.0 ? 1.0 : -1.0;
+    }
     // Plenum acceleration (slow modes): a secant jump on the plenum pressures
     // using the measured cycle accumulation A(P) at two pressures. The jump only
     // moves the start state; convergence is still judged on integrated cycles.
@@ -524,6 +533,7 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
           const double a_b = acc[i];
           const double slope = (a_b - probe_a[q]) / (p_b - probe_p[q]);
           if (slope < 0.0 && std::isfinite(slope)) {
+            last_slope[q] = slope;
             double step = -a_b / slope;
             step = std::clamp(step, -0.5 * p0, 0.5 * p0);
             const double p_now = net.pressure(b.internal[i], 0.0, y.data());
@@ -532,22 +542,32 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
           }
         }
         if (jumped) ++res.plenum_jumps;
+        std::fill(drift_streak.begin(), drift_streak.end(), 0);
         probe_cycle = -1;
         last_jump = cycle;
         prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
       } else if (probe_cycle < 0 && cycle - last_jump >= 4 && fast_change < 1e-3 &&
-                 res.plenum_jumps < 10) {
-        double worst = 0.0;
-        for (int i : plenum_slots) worst = std::max(worst, std::abs(acc[i]) / fscale);
-        if (worst > std::max(100.0 * periodic_tol, 10.0 * noise_tol)) {
+                 res.plenum_jumps < kMaxPlenumJumps) {
+        // a slow drift keeps its sign cycle after cycle (noise does not)
+        bool drifting = false;
+        for (std::size_t q = 0; q < plenum_slots.size(); ++q)
+          drifting = drifting || (drift_streak[q] >= 8 &&
+                                  std::abs(acc[plenum_slots[q]]) / fscale > periodic_tol);
+        if (drifting) {
           probe_p.clear();
           probe_a.clear();
           for (int i : plenum_slots) {
             const double p_now = net.pressure(b.internal[i], 0.0, y.data());
             probe_p.push_back(0.5 * (p_now + net.pressure(b.internal[i], 0.0, y_start.data())));
             probe_a.push_back(acc[i]);
-            // perturb in the direction the plenum is drifting
-            net.set_pressure(b.internal[i], 0.0, p_now + (acc[i] > 0.0 ? 1.0 : -1.0) * 0.01 * p0,
+            // perturb in the direction the plenum is drifting; once a slope is
+            // known, by a few times the expected distance to the root (the
+            // accumulation is not linear over 1% of P0 near zero flow)
+            double delta = 0.01 * p0;
+            const std::size_t q = probe_p.size() - 1;
+            if (last_slope[q] < 0.0)
+              delta = std::clamp(4.0 * std::abs(acc[i] / last_slope[q]), 1e-4 * p0, 0.01 * p0);
+            net.set_pressure(b.internal[i], 0.0, p_now + (acc[i] > 0.0 ? 1.0 : -1.0) * delta,
                              y.data());
           }
           probe_cycle = cycle;
@@ -599,6 +619,50 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
   return res;
 }
 
+}  // namespace
+
+OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure,
+                              const SolverOptions& options, const PeriodicState* warm_start) {
+  compressor.validate();
+  options.validate();
+  require(std::isfinite(back_pressure) && compressor.gas.inlet_pressure + back_pressure > 0.0,
+          "back_pressure",
+          "must give a positive absolute outlet pressure, got " + num(back_pressure) + " Pa");
+  if (options.cycle_period > 0.0 || options.subharmonic_orders <= 1 ||
+      options.max_cycles <= kSubharmonicProbe)
+    return cycle_to_periodic(compressor, back_pressure, options, warm_start);
+  // Bouncing plates can lock into a response that repeats only every k drive
+  // periods. Try the drive period first; if it does not settle within the probe
+  // budget, try k = 2, 3, ... periods from where it got to, then carry on with the
+  // drive period for the rest of the budget. Deterministic; cycles are summed.
+  SolverOptions o = options;
+  o.max_cycles = kSubharmonicProbe;
+  OperatingPoint r = cycle_to_periodic(compressor, back_pressure, o, warm_start);
+  if (r.converged) return r;
+  const double t1 = common_period(compressor.stages);
+  int used = r.cycles;
+  SolverStats stats = r.stats;
+  for (int k = 2; k <= options.subharmonic_orders; ++k) {
+    SolverOptions ok = options;
+    ok.cycle_period = k * t1;
+    ok.max_cycles = std::max(kSubharmonicProbe / k, options.min_cycles);
+    OperatingPoint rk = cycle_to_periodic(compressor, back_pressure, ok, &r.state);
+    used += rk.cycles * k;
+    stats += rk.stats;
+    if (rk.converged) {
+      rk.cycles = used;
+      rk.stats = stats;
+      rk.message += " (subharmonic: period " + std::to_string(k) + " x the drive period)";
+      return rk;
+    }
+  }
+  o.max_cycles = std::max(options.max_cycles - used, options.min_cycles);
+  OperatingPoint rest = cycle_to_periodic(compressor, back_pressure, o, &r.state);
+  rest.cycles += used;
+  rest.stats += stats;
+  return rest;
+}
+
 Trace simulate(const Compressor& compressor, double back_pressure, const SolverOptions& options,
                const TraceOptions& trace) {
   compressor.validate();
@@ -608,13 +672,15 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
           "must be >= 2, got " + std::to_string(trace.samples_per_cycle));
   Trace out;
   const PeriodicState* warm = nullptr;
+  SolverOptions o = options;
   if (trace.from_periodic_state) {
     out.periodic = solve_periodic(compressor, back_pressure, options);
     warm = &out.periodic.state;
+    o.cycle_period = out.periodic.cycle_period;  // a subharmonic period if one was found
   }
-  Built b = build(compressor, back_pressure, options);
+  Built b = build(compressor, back_pressure, o);
   detail::Network& net = b.net;
-  detail::Integrator integ(net, settings_for(options, b));
+  detail::Integrator integ(net, settings_for(o, b));
   std::vector<double> y = initial_state(b, compressor, back_pressure, warm);
   if (warm)
     for (std::size_t k = 0; k < net.links().size(); ++k) net.seated[k] = warm->seated[k];

@@ -3,6 +3,7 @@
 //   microcomp extract [DEVICE] [-o DIR]   derive every parameter of a device
 //   microcomp validate [-o DIR]           run every validation case
 //   microcomp simulate [DEVICE] [--back-pressure P] [--frequency F] [--trace FILE]
+//   microcomp fit KIND DATA.csv [--device DEVICE] [-o DIR]   fits with 1-sigma
 //   microcomp help | --version
 //
 // Exit codes: 0 success; 1 a validation case failed; 2 bad input (the message
@@ -17,6 +18,7 @@
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
+#include "microcomp/pipeline/fit_command.hpp"
 #include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/simulate.hpp"
 #include "microcomp/pipeline/units.hpp"
@@ -115,18 +117,25 @@ int run_validate_command(const ValidateArgs& args) {
     for (auto& c : groups[g].run()) cases.push_back(std::move(c));
     progress.end();
   }
-  int failed = 0;
+  int failed = 0, judged = 0;
   for (const auto& c : cases) {
-    failed += c.pass ? 0 : 1;
+    if (!c.informational) {
+      ++judged;
+      failed += c.pass ? 0 : 1;
+    }
     std::cout << fmt::format("{:<4}  {:<58}  ref {:>11.6g}  got {:>11.6g} {:<5} tol {:<28} [{}]\n",
-                             c.pass ? "PASS" : "FAIL", c.name, c.reference, c.computed, c.unit,
-                             c.tolerance_rule, c.source);
+                             c.informational ? "INFO"
+                             : c.pass        ? "PASS"
+                                             : "FAIL",
+                             c.name, c.reference, c.computed, c.unit, c.tolerance_rule, c.source);
   }
   mp::ResultsDirectory folder(args.output);
   mp::write_validation_report(cases, folder.path(""), microcomp::kVersion);
   folder.commit();
-  std::cout << fmt::format("\n{} passed, {} failed (report: {}/validation.md)\n",
-                           cases.size() - failed, failed, args.output);
+  std::cout << fmt::format(
+      "\n{} passed, {} failed (report: {}/validation.md; {} comparisons "
+      "reported, not judged)\n",
+      judged - failed, failed, args.output, cases.size() - judged);
   return failed == 0 ? 0 : kExitValidationFailed;
 }
 
@@ -174,6 +183,32 @@ int main(int argc, char** argv) {
   simulate->add_option("--trace", simulate_args.trace,
                        "Trace CSV to write (default: <device name>-trace.csv)");
 
+  mp::FitCommandArgs fit_args;
+  auto* fit_cmd = app.add_subcommand(
+      "fit",
+      "Fit model parameters, each with its 1-sigma, to a CSV curve with units in the header");
+  fit_cmd
+      ->add_option("kind", fit_args.kind,
+                   "loss-factors | ring-down | leak | valve-curve | performance")
+      ->required()
+      ->check(CLI::IsMember({"loss-factors", "ring-down", "leak", "valve-curve", "performance"}));
+  fit_cmd->add_option("data", fit_args.data, "CSV, e.g. 'back_pressure [kPa],leak_flow [sccm]'")
+      ->required();
+  fit_cmd->add_option("--device", fit_args.device,
+                      "Device file (geometry, gas); default: built-in");
+  fit_cmd->add_option("--valve", fit_args.valve, "Valve name; default: the device's first");
+  fit_cmd->add_option("-o,--output", fit_args.output,
+                      "Results folder (default: results/fit-<kind>)");
+  fit_cmd->add_option("--loss", fit_args.loss, "Robust loss: none | huber | cauchy")
+      ->capture_default_str();
+  fit_cmd->add_flag("--offset", fit_args.offset, "leak: also fit a flow offset M_0");
+  fit_cmd
+      ->add_option("--free", fit_args.free,
+                   "performance: free parameters, of beta,C_f,k_v,m_eff,stroke")
+      ->capture_default_str();
+  fit_cmd->add_option("--predict", fit_args.predict_device,
+                      "performance: a device to predict with the calibrated values");
+
   auto* help = app.add_subcommand("help", "Show this help");
 
   try {
@@ -187,6 +222,7 @@ int main(int argc, char** argv) {
     if (*extract) return run_extract_command(extract_args);
     if (*validate) return run_validate_command(validate_args);
     if (*simulate) return run_simulate_command(simulate_args);
+    if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);
     return *help ? 0 : kExitInputError;

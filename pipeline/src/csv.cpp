@@ -149,6 +149,14 @@ double CsvTable::number_as(std::size_t row, std::string_view column_name,
   return number(row, column_name) * scale.value;
 }
 
+double CsvTable::lookup(std::string_view key_column, std::string_view key,
+                        std::string_view value_column) const {
+  for (std::size_t r = 0; r < rows(); ++r)
+    if (text(r, key_column) == key) return number(r, value_column);
+  throw std::logic_error(name_ + " has no row with " + std::string(key_column) + " = " +
+                         std::string(key));
+}
+
 int CsvTable::printed_decimals(std::size_t row, std::string_view column_name) const {
   const std::string& s = text(row, column_name);
   const auto dot = s.find('.');

@@ -51,11 +51,28 @@ ValidationCase compare(std::string name, std::string source, double reference, d
   return c;
 }
 
+ValidationCase report_only(std::string name, std::string source, double reference, double computed,
+                           std::string unit, std::string note) {
+  ValidationCase c;
+  c.name = std::move(name);
+  c.source = std::move(source);
+  c.reference = reference;
+  c.computed = computed;
+  c.unit = std::move(unit);
+  c.tolerance = std::nan("");
+  c.tolerance_rule = "reported, not judged";
+  c.pass = false;
+  c.note = std::move(note);
+  c.informational = true;
+  return c;
+}
+
 std::vector<ValidationGroup> validation_groups() {
   std::vector<ValidationGroup> groups;
   register_theory_cases(groups);
   register_diaphragm_cases(groups);
   register_gap_flow_cases(groups);
+  register_lumped_cases(groups);
   return groups;
 }
 
@@ -64,8 +81,19 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
   nlohmann::ordered_json doc;
   doc["version"] = version;
   doc["cases"] = nlohmann::ordered_json::array();
-  int passed = 0;
+  doc["comparisons"] = nlohmann::ordered_json::array();
+  int passed = 0, judged = 0;
   for (const auto& c : cases) {
+    if (c.informational) {
+      doc["comparisons"].push_back({{"name", c.name},
+                                    {"source", c.source},
+                                    {"reference", c.reference},
+                                    {"computed", c.computed},
+                                    {"unit", c.unit},
+                                    {"note", c.note}});
+      continue;
+    }
+    ++judged;
     passed += c.pass ? 1 : 0;
     doc["cases"].push_back(
         {{"name", c.name},
@@ -80,17 +108,27 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
          {"note", c.note}});
   }
   doc["passed"] = passed;
-  doc["failed"] = static_cast<int>(cases.size()) - passed;
+  doc["failed"] = judged - passed;
   std::ofstream(folder / "validation.json") << doc.dump(2) << '\n';
 
   std::ofstream md(folder / "validation.md");
   md << "# microcomp validation\n\n"
-     << fmt::format("microcomp {}: {} of {} cases pass.\n\n", version, passed, cases.size())
+     << fmt::format("microcomp {}: {} of {} cases pass.\n\n", version, passed, judged)
      << "| case | source | reference | computed | unit | tolerance | result |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
-    md << fmt::format("| {} | {} | {:.6g} | {:.6g} | {} | {} | {} |\n", c.name, c.source,
-                      c.reference, c.computed, c.unit, c.tolerance_rule, c.pass ? "pass" : "FAIL");
+    if (!c.informational)
+      md << fmt::format("| {} | {} | {:.6g} | {:.6g} | {} | {} | {} |\n", c.name, c.source,
+                        c.reference, c.computed, c.unit, c.tolerance_rule,
+                        c.pass ? "pass" : "FAIL");
+  md << "\n## Comparisons reported, not judged\n\n"
+     << "The model beside a printed or measured value it is not expected to match; the "
+        "note says why.\n\n"
+     << "| comparison | source | reference | computed | unit |\n|---|---|---|---|---|\n";
+  for (const auto& c : cases)
+    if (c.informational)
+      md << fmt::format("| {} | {} | {:.6g} | {:.6g} | {} |\n", c.name, c.source, c.reference,
+                        c.computed, c.unit);
   md << "\n## Notes\n\n";
   for (const auto& c : cases)
     if (!c.note.empty()) md << "- **" << c.name << "**: " << c.note << "\n";

@@ -15,6 +15,10 @@ void register_theory_cases(std::vector<ValidationGroup>& groups);
 /// Piezo diaphragm: CLPT vs Tables 3-3/3-4, FE vs CLPT, Table 3-5, Section 4.1.1.
 void register_diaphragm_cases(std::vector<ValidationGroup>& groups);
 
+/// Lumped compressor: quasi-static limits vs Eq. 4-1/4-5, valve step (Eq. 4-18),
+/// mass conservation; the fabricated device beside its measurement (reported).
+void register_lumped_cases(std::vector<ValidationGroup>& groups);
+
 /// Radial Reynolds solver vs the lubrication closed forms (Eq. 3-19, 3-21).
 void register_gap_flow_cases(std::vector<ValidationGroup>& groups);
 

@@ -26,16 +26,32 @@ void run_stage(const Device& device, Progress& progress, const std::string& name
   progress.end();
 }
 
+/// A stage without a stroke_volume gets the diaphragm FE's peak-to-peak volume
+/// at its drive amplitude and frequency ("geometry to derive it"), said in a note.
+Device with_derived_strokes(const Device& device, ExtractOutput& out) {
+  Device resolved = device;
+  for (std::size_t j = 0; j < resolved.stages.size(); ++j) {
+    if (resolved.stages[j].stroke_volume) continue;
+    const std::string name = fmt::format("stage{}.diaphragm_stroke_volume", j + 1);
+    resolved.stages[j].stroke_volume = out.parameters.at(name).value;
+    out.notes.push_back(
+        fmt::format("stage {}: no stroke_volume given; using the diaphragm model's {:.4g} m^3 ({})",
+                    j + 1, *resolved.stages[j].stroke_volume, name));
+  }
+  return resolved;
+}
+
 }  // namespace
 
 ExtractOutput run_extract(const Device& device, const ExtractOptions& /*options*/,
                           Progress& progress) {
   ExtractOutput out;
-  run_stage(device, progress, "theoretical pressure ratios",
-            [&] { extract_theoretical_ratios(device, out); });
   run_stage(device, progress, "diaphragm", [&] { extract_diaphragm(device, out); });
-  run_stage(device, progress, "valve gap flow", [&] { extract_valve_flow(device, out); });
-  run_stage(device, progress, "lumped performance", [&] { extract_performance(device, out); });
+  const Device resolved = with_derived_strokes(device, out);
+  run_stage(resolved, progress, "theoretical pressure ratios",
+            [&] { extract_theoretical_ratios(resolved, out); });
+  run_stage(resolved, progress, "valve gap flow", [&] { extract_valve_flow(resolved, out); });
+  run_stage(resolved, progress, "lumped performance", [&] { extract_performance(resolved, out); });
   return out;
 }
 

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/performance.hpp"
@@ -15,6 +17,7 @@ namespace microcomp::pipeline {
 namespace {
 
 constexpr int kCurvePoints = 16;
+constexpr double kMaxStrokesPerPeriod = 4.0;  // see extract_performance
 
 nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
                                        const lumped::Compressor& c) {
@@ -32,6 +35,19 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
 void extract_performance(const Device& device, ExtractOutput& out) {
   const lumped::Compressor compressor = compressor_of(device);
   const lumped::SolverOptions options;
+  // Stages at different frequencies repeat only after their common period
+  // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
+  // strokes per cycle of the periodic search takes minutes, not seconds, so
+  // extract leaves such a device to `microcomp simulate` and says so.
+  const double strokes_per_period =
+      lumped::common_period(compressor.stages) * compressor.stages.front().frequency;
+  if (strokes_per_period > kMaxStrokesPerPeriod + 1e-9) {
+    out.warnings.push_back(fmt::format(
+        "lumped performance skipped: the stage frequencies repeat only every {:.0f} strokes of "
+        "stage 1 (common period {:.3g} s); run `microcomp simulate` for an operating point",
+        strokes_per_period, lumped::common_period(compressor.stages)));
+    return;
+  }
   const lumped::MaxPressureResult max = lumped::max_pressure_rise(compressor, options);
   if (!max.converged)
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
@@ -96,6 +112,56 @@ void extract_performance(const Device& device, ExtractOutput& out) {
                           double(p.cycles)});
   }
   out.tables.push_back(std::move(curve));
+
+  // Where the device pumps: the zero-flow pressure and the free flow against
+  // drive frequency (all stages scaled with stage 1), beside the valve's own
+  // natural frequency sqrt(k/m)/(2 pi).
+  const lumped::Valve& inlet = compressor.valve_at(0);
+  const double valve_f =
+      std::sqrt(inlet.stiffness / inlet.effective_mass) / (2.0 * std::numbers::pi);
+  out.parameters.add("valve.natural_frequency",
+                     {valve_f,
+                      "Hz",
+                      "sqrt(k_v / m_eff) / (2 pi) of the stage-1 inlet valve",
+                      std::nullopt,
+                      {{"stiffness", inlet.stiffness}, {"effective_mass", inlet.effective_mass}}});
+  const double f_drive = compressor.stages.front().frequency;
+  std::vector<double> freqs = {100, 200, 500, 1000, 2000, 3000, 4000, 5000, 7000, 10000};
+  freqs.push_back(f_drive);
+  std::sort(freqs.begin(), freqs.end());
+  freqs.erase(std::unique(freqs.begin(), freqs.end()), freqs.end());
+  const auto sweep = lumped::frequency_sweep(compressor, freqs, options);
+  Table by_frequency{"frequency_sweep.csv",
+                     {"frequency [Hz]", "max_pressure_rise [Pa]",
+                      "flow_at_zero_back_pressure [sccm]", "pumps_forward [-]"},
+                     {}};
+  for (const auto& p : sweep) {
+    if (!p.result.converged)
+      throw SolverError("frequency sweep",
+                        fmt::format("{:.0f} Hz: {}", p.frequency, p.result.message));
+    by_frequency.rows.push_back({p.frequency, p.result.max_pressure_rise,
+                                 lumped::kg_per_s_to_sccm(p.result.flow_at_zero_back_pressure),
+                                 p.result.pumps_forward ? 1.0 : 0.0});
+  }
+  out.tables.push_back(std::move(by_frequency));
+  const std::string sweep_title =
+      fmt::format("Lumped model vs drive frequency (valve natural frequency {:.0f} Hz)", valve_f);
+  out.plots.push_back({"frequency_sweep_pressure",
+                       "frequency_sweep.csv",
+                       sweep_title,
+                       "stage 1 drive frequency [Hz]",
+                       "max pressure rise [Pa]",
+                       {{"zero-flow pressure rise", 1, 2, "linespoints"}},
+                       true,
+                       false});
+  out.plots.push_back({"frequency_sweep_flow",
+                       "frequency_sweep.csv",
+                       sweep_title,
+                       "stage 1 drive frequency [Hz]",
+                       "flow at zero back pressure [sccm]",
+                       {{"free flow", 1, 3, "linespoints"}},
+                       true,
+                       false});
   out.plots.push_back({"performance_curve",
                        "performance_curve.csv",
                        "Performance curve (lumped model, periodic steady state)",

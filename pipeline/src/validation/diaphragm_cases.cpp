@@ -14,11 +14,7 @@
 namespace microcomp::pipeline {
 namespace {
 
-double quantity(const CsvTable& t, const std::string& name) {
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    if (t.text(r, "quantity") == name) return t.number(r, "value");
-  throw std::logic_error(t.name() + " has no row " + name);
-}
+double quantity(const CsvTable& t, const std::string& name) { return t.lookup("quantity", name); }
 
 /// Table 3-2's disc: brass plate 0..Ro under a PZT-5A disc 0..Ri, clamped at Ro.
 fem::Laminate table_3_2_disc() {

@@ -10,11 +10,7 @@
 namespace microcomp::pipeline {
 namespace {
 
-double quantity(const CsvTable& t, const std::string& name) {
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    if (t.text(r, "quantity") == name) return t.number(r, "value");
-  throw std::logic_error(t.name() + " has no row " + name);
-}
+double quantity(const CsvTable& t, const std::string& name) { return t.lookup("quantity", name); }
 
 std::vector<ValidationCase> gap_flow_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");

@@ -11,10 +11,8 @@ namespace {
 
 /// Appendix B's polytropic index, from the reference data (valve_geometry.csv).
 double appendix_b_polytropic_index() {
-  const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
-  for (std::size_t r = 0; r < t.rows(); ++r)
-    if (t.text(r, "quantity") == "polytropic_n") return t.number(r, "value");
-  throw std::logic_error("valve_geometry.csv has no polytropic_n row");
+  return CsvTable::embedded("validation/data/valve_geometry.csv")
+      .lookup("quantity", "polytropic_n");
 }
 
 std::vector<ValidationCase> theory_cases() {

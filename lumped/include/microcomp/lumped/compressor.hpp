@@ -170,14 +170,22 @@ struct SolverOptions {
   // change that stays below 100 rtol for 10 consecutive cycles is accepted too
   // (OperatingPoint::message says which).
   double periodic_tolerance = 1e-5;
-  int min_cycles = 3;                     // cycles always run
-  int max_cycles = 5000;                  // stop (converged = false) after this many
-  bool accelerate_plenums = true;         // Newton jump on plenum pressures (slow modes)
+  int min_cycles = 3;     // cycles always run
+  int max_cycles = 5000;  // stop (converged = false) after this many
+  // Plenums > 10x the upstream chamber relax over thousands of cycles: when a
+  // plenum's mass accumulation keeps its sign for 8 cycles, its pressure is
+  // probed (+-1% P0) and moved by a secant step to zero accumulation (at most 40
+  // times per solve). Convergence is still judged on integrated cycles only.
+  bool accelerate_plenums = true;
   double regularization_pressure = 1.0;   // Pa: sqrt(|dp|) -> dp/(dp^2+p_r^2)^(1/4)
   double seat_velocity_threshold = 1e-4;  // m/s: slower rebounds come to rest
   long max_steps_per_cycle = 200000;      // CVODE step budget per cycle
   int max_events_per_cycle = 20000;       // seat impacts + lift-offs per cycle
   double cycle_period = 0.0;              // s; 0 = smallest common period of the stage drives
+  // If the drive period does not settle within 400 cycles, periods of k = 2..this
+  // many drive periods are tried (bouncing plates can respond subharmonically);
+  // OperatingPoint::cycle_period and message then say which. 1 disables it.
+  int subharmonic_orders = 3;
   void validate() const;
 };
 
@@ -188,7 +196,7 @@ struct SolverStats {
   long jacobian_evaluations = 0;
   long nonlinear_iterations = 0;
   long error_test_failures = 0;
-  long root_events = 0;  // seat impacts + lift-offs + ideal-valve switches
+  long root_events = 0;  // root returns (an event instant may hold several valves)
   long impacts = 0;
   long lift_offs = 0;
   SolverStats& operator+=(const SolverStats& o);
@@ -232,8 +240,8 @@ struct OperatingPoint {
   double pressure_ratio = 0.0;         // P_out / P_in
   double outlet_mass_flow = 0.0;       // kg/s, cycle-mean net flow into the outlet
   double inlet_mass_flow = 0.0;        // kg/s, cycle-mean net flow out of the inlet
-  double cycle_period = 0.0;           // s
-  int cycles = 0;                      // cycles integrated (incl. plenum jumps)
+  double cycle_period = 0.0;           // s, of the periodic state (k x drive if subharmonic)
+  int cycles = 0;                      // drive periods integrated (all attempts)
   int plenum_jumps = 0;                // accelerations applied
   double cycle_change = 0.0;           // last relative change (criterion value)
   double inlet_outlet_mismatch = 0.0;  // |M_in - M_out| / max(|M_in|, gross) over the cycle

@@ -32,6 +32,11 @@ class CsvTable {
   /// has "[unit]" and expected is given. Throws InputError naming file:row.
   double number(std::size_t row, std::string_view column_name) const;
   double number_as(std::size_t row, std::string_view column_name, const Dimension& expected) const;
+  /// The number in value_column of the first row whose key_column reads key
+  /// (reference tables of "quantity,value,unit,source" rows). Throws
+  /// std::logic_error if no row matches: the embedded data is part of the build.
+  double lookup(std::string_view key_column, std::string_view key,
+                std::string_view value_column = "value") const;
   /// Number of digits after the decimal point as printed ("1.44" -> 2, "3.8" -> 1).
   int printed_decimals(std::size_t row, std::string_view column_name) const;
   /// "file:row N" (1-based data row, header is row 0).

@@ -37,11 +37,20 @@ struct ValidationCase {
   std::string tolerance_rule;  // "printed digits (0.005)", "1% relative"
   bool pass = false;
   std::string note;  // why a difference is expected, what is compared
+  /// A comparison reported beside a printed or measured value but not judged
+  /// (the note says why a difference is expected): no pass/fail, no influence on
+  /// the exit code. Made by report_only().
+  bool informational = false;
 };
 
 /// Builds a case and decides pass: |computed - reference| <= band (and finite).
 ValidationCase compare(std::string name, std::string source, double reference, double computed,
                        std::string unit, const Tolerance& tolerance, std::string note = {});
+
+/// A comparison that is reported, not judged (e.g. the model against a
+/// measurement it is not expected to match, with the reason in the note).
+ValidationCase report_only(std::string name, std::string source, double reference, double computed,
+                           std::string unit, std::string note);
 
 /// A group of cases, run together (one topic, one reference table).
 struct ValidationGroup {

@@ -1,0 +1,96 @@
+// Loss-factor table (Section 3.2.3.1.2, Table 3-7) regenerated from
+// Navier-Stokes pressure-flow points instead of COMSOL.
+//
+// For each gap height h the axisymmetric Navier-Stokes solver gives points
+// (Q_k, p_k) at the requested pressure drops; a linear least-squares fit through
+// the origin gives p_L = a1 Q + a2 Q^2 (Eq. 3-22) and the loss factors
+//   xi1 = a1 / (6 mu ln(r2/r1) / (pi h^3))        (Eq. 3-23, viscous_coefficient)
+//   xi2 = a2 / (rho / (4 pi^2 h^2 (r2 + r1)^2))    (Eq. 3-24, inertial_coefficient)
+// twice: for the total drop (hole entrance to ambient, the imposed drop) and
+// for the gap alone (p(r1) - p(r2), height-averaged, see ValveFlowPoint).
+//
+// Which one the lumped valve model uses: the TOTAL drop. The valve sits
+// between two chambers and the lumped model (Eq. 4-12..4-17) relates the flow
+// to the chamber-to-chamber pressure difference, which includes the hole, the
+// turn into the gap and the exit; `total` is that relation.
+//
+// Sign convention: xi2 > 0 means the Q^2 term adds to the drop (Eq. 3-22/3-24 as
+// printed). Eq. 3-14 and radial_gap.hpp's pressure_drop() subtract the xi2 term
+// (inertial pressure recovery in a decelerating radial flow), so to evaluate
+// this fit with pressure_drop() pass -xi2.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "microcomp/cfd/navier_stokes.hpp"
+#include "microcomp/cfd/radial_gap.hpp"
+
+namespace microcomp::cfd {
+
+struct LossFactorOptions {
+  /// Gap heights, m (> 0). Default 5..40 um step 5 (Table 3-7).
+  std::vector<double> gap_heights = {5e-6, 10e-6, 15e-6, 20e-6, 25e-6, 30e-6, 35e-6, 40e-6};
+  /// Total pressure drops, Pa (> 0), solved in increasing order by continuation.
+  /// Default 8 values evenly from 0.5 to 15 kPa.
+  std::vector<double> pressure_drops = {500.0,  2571.4,  4642.9,  6714.3,
+                                        8785.7, 10857.1, 12928.6, 15000.0};
+  ValveFlowOptions flow;  ///< mesh, Newton, continuation, Mach warning level
+  int threads = 0;        ///< OpenMP threads over heights; 0 = the OpenMP default
+
+  /// Throws InputError ("options.gap_heights[k]", "options.pressure_drops[k]", ...).
+  void validate() const;
+};
+
+/// p_L = a1 Q + a2 Q^2 fitted to converged points, with the Eq. 3-23/3-24 loss factors.
+struct LossFactorFit {
+  bool valid = false;         ///< false with fewer than 2 converged points
+  double a1 = 0.0;            ///< Pa s/m^3
+  double a2 = 0.0;            ///< Pa s^2/m^6 (= kg/m^7)
+  double xi1 = 0.0;           ///< Eq. 3-23
+  double xi2 = 0.0;           ///< Eq. 3-24
+  double rms_residual = 0.0;  ///< Pa, of the fit
+  int points = 0;
+};
+
+/// Least-squares fit of Eq. 3-22 through the origin to (Q_k, p_k), then Eq. 3-23/3-24.
+/// @param volume_flow  m^3/s;  @param pressure_drop  Pa (same length)
+/// Throws InputError if the lengths differ.
+LossFactorFit fit_loss_factors(const RadialGap& gap, const GasProperties& gas,
+                               std::span<const double> volume_flow,
+                               std::span<const double> pressure_drop);
+
+struct LossFactorRow {
+  double gap_height = 0.0;  ///< h, m
+  std::vector<ValveFlowPoint>
+      points;                 ///< one per pressure drop; failed ones have converged = false
+  LossFactorFit total;        ///< fit of the total drop (used by the lumped valve model)
+  LossFactorFit gap;          ///< fit of the gap-alone drop p(r1) - p(r2)
+  double max_reynolds = 0.0;  ///< over the converged points (Eq. 3-8 at r1)
+  double max_mach = 0.0;      ///< over the converged points (Eq. 3-10 at r1)
+  bool mach_warning = false;  ///< some point above ValveFlowOptions::mach_warning
+  int failed_points = 0;
+  meshes::MeshQuality mesh_quality;
+  int velocity_dofs = 0;
+  int pressure_dofs = 0;
+  std::string message = "not solved";  ///< InputError/other failure of the whole row, else "ok"
+};
+
+struct LossFactorTable {
+  bool complete = false;            ///< every point of every row converged
+  std::vector<LossFactorRow> rows;  ///< one per gap height, in the order of options.gap_heights
+  ValveGapGeometry geometry;
+  GasProperties gas;
+  std::string lumped_model_uses = "total";  ///< the fit the lumped valve model takes
+};
+
+/// Builds the table; heights run in parallel (OpenMP, one sweep per thread, each
+/// result in its own row: the output does not depend on the thread count).
+/// Throws InputError for h <= 0, r1 >= r2, a non-positive pressure or bad
+/// options; Newton failures are kept as failed points (never thrown).
+LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
+                                           const GasProperties& gas,
+                                           const LossFactorOptions& options = {});
+
+}  // namespace microcomp::cfd

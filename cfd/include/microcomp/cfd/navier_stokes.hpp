@@ -1,0 +1,269 @@
+// Steady incompressible laminar Navier-Stokes on a triangle mesh, axisymmetric
+// (r-z plane, no swirl) or planar, with Taylor-Hood P2-P1 elements; and its
+// application to the valve gap (inlet hole + gap + outlet region).
+//
+// Strong form (axisymmetric, u = (u_r, u_z), r >= 0):
+//   rho (u . grad) u = -grad p + mu (lap u - u_r / r^2 e_r) + f,
+//   div u = (1/r) d(r u_r)/dr + du_z/dz = 0.
+// Weak form, every integral weighted by r (dA = r dr dz; planar: weight 1, no
+// hoop terms), for test functions v (P2) and q (P1):
+//   mu (grad u_r . grad v_r + u_r v_r / r^2)       viscous, incl. the hoop term
+// + mu grad u_z . grad v_z
+// + rho ((u . grad) u) . v                         convection (Newton-linearised)
+// - p (dv_r/dr + v_r / r + dv_z/dz)                pressure (divergence with u_r/r)
+// - q (du_r/dr + u_r / r + du_z/dz)                continuity
+// - f . v  -  (boundary) t . v                    body force, traction
+// The traction of the Laplacian form, t = mu du/dn - p n, is natural: t = 0 is
+// the "do-nothing" outlet and t = -p0 n prescribes a pressure p0 on an opening
+// (exact for fully developed flow). Optional backflow stabilisation on openings
+// adds -(rho/2) min(u.n, 0) u . v, which is zero wherever the flow leaves.
+// On the symmetry axis u_r = 0 (the r weight makes every axis term vanish).
+//
+// The nonlinear system is solved by Newton's method with a backtracking line
+// search; each linear system is solved by sparse LU (UMFPACK), with the sparsity
+// pattern analysed once per mesh and refactorised every iteration.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "microcomp/cfd/radial_gap.hpp"
+#include "microcomp/meshes/triangle_mesh.hpp"
+#include "microcomp/meshes/vtu.hpp"
+
+namespace microcomp::cfd {
+
+enum class FlowGeometry {
+  axisymmetric,  ///< mesh x = r (>= 0), y = z; integrals weighted by r, hoop terms on
+  planar         ///< mesh x, y Cartesian, per unit depth
+};
+
+/// Boundary condition on every boundary edge with one tag. A component that is
+/// not fixed gets the natural (traction) condition.
+struct FlowBoundaryCondition {
+  int tag = 0;
+  bool fix_first = false;   ///< Dirichlet on u_r (planar: u_x)
+  bool fix_second = false;  ///< Dirichlet on u_z (planar: u_y)
+  /// m/s at (x, y) for the fixed components; empty = 0 (no-slip wall).
+  std::function<std::array<double, 2>(double x, double y)> velocity;
+  /// Pa at (x, y) with outward unit normal (nx, ny), for the free components:
+  /// t = mu du/dn - p n. Empty = 0 (do-nothing).
+  std::function<std::array<double, 2>(double x, double y, double nx, double ny)> traction;
+  bool backflow_stabilization = false;  ///< add -(rho/2) min(u.n,0) u.v on this edge set
+};
+
+/// No-slip wall: u = 0.
+FlowBoundaryCondition no_slip_wall(int tag);
+/// Symmetry axis r = 0 (or a planar symmetry line x = const): u_r = 0, free u_z.
+FlowBoundaryCondition symmetry_axis(int tag);
+/// Opening at pressure p (Pa, gauge): traction -p n, both components free.
+/// tangential_zero = true fixes the tangential velocity to 0 on an opening normal
+/// to y (an inlet whose flow is parallel to the axis). Backflow stabilisation is
+/// for outlets (on an inlet it would change the imposed traction).
+FlowBoundaryCondition pressure_opening(int tag, double pressure, bool tangential_zero = false,
+                                       bool backflow_stabilization = true);
+
+struct NavierStokesProblem {
+  meshes::QuadraticTriangleMesh mesh;  ///< straight-sided P2 mesh, m
+  FlowGeometry geometry = FlowGeometry::axisymmetric;
+  double viscosity = 0.0;                                  ///< mu, Pa s (> 0)
+  double density = 0.0;                                    ///< rho, kg/m^3 (>= 0; 0 = Stokes)
+  std::vector<FlowBoundaryCondition> boundary_conditions;  ///< one per boundary tag used
+  /// f, N/m^3 at (x, y); empty = 0.
+  std::function<std::array<double, 2>(double x, double y)> body_force;
+
+  /// Throws InputError ("problem.viscosity", "problem.mesh", "problem.boundary_conditions").
+  void validate() const;
+};
+
+struct NavierStokesOptions {
+  double rel_tol = 1e-9;   ///< converged when the full Newton step changes u and p by less
+                           ///< than rel_tol times their maxima
+  int max_newton = 30;     ///< iterations before SolverError
+  int max_backtracks = 8;  ///< line-search halvings per iteration
+
+  /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks").
+  void validate() const;
+};
+
+struct NavierStokesSolution {
+  bool converged = false;
+  std::string message = "not solved";
+  std::vector<double> velocity_r;  ///< m/s at every P2 node (planar: u_x)
+  std::vector<double> velocity_z;  ///< m/s at every P2 node (planar: u_y)
+  std::vector<double> pressure;    ///< Pa (gauge) at every vertex (P1)
+  int newton_iterations = 0;
+  double residual = 0.0;  ///< final residual norm relative to the first iterate's
+};
+
+/// A Navier-Stokes problem with its degree-of-freedom map, sparsity pattern and
+/// LU symbolic analysis, reused for every solve (continuation, sweeps).
+class NavierStokesSolver {
+ public:
+  /// Validates the problem and analyses the pattern. Throws InputError.
+  explicit NavierStokesSolver(NavierStokesProblem problem);
+  ~NavierStokesSolver();
+  NavierStokesSolver(NavierStokesSolver&&) noexcept;
+  NavierStokesSolver& operator=(NavierStokesSolver&&) noexcept;
+
+  const NavierStokesProblem& problem() const;
+  /// Replaces the boundary conditions (e.g. a new inlet pressure); the tags and
+  /// fixed components must be the same as before (InputError otherwise).
+  void set_boundary_conditions(std::vector<FlowBoundaryCondition> conditions);
+
+  /// Newton from `initial_guess` (or from rest). Throws SolverError, prefixed by
+  /// `context` (e.g. "h = 10 um, dp = 5000 Pa"), naming the iteration and the
+  /// residual if Newton diverges or stalls, or if the LU factorisation fails.
+  NavierStokesSolution solve(const NavierStokesOptions& options = {},
+                             const NavierStokesSolution* initial_guess = nullptr,
+                             const std::string& context = {});
+
+  int velocity_dofs() const;  ///< 2 x P2 nodes
+  int pressure_dofs() const;  ///< P1 vertices
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Volume flow out through the edges with `tag` (m^3/s; planar: m^2/s per unit
+/// depth): integral of u . n over the edges, times 2 pi r when axisymmetric.
+double boundary_flux(const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+                     int tag);
+
+/// Length-weighted mean pressure (Pa) over the edges with `tag` (boundary or
+/// interface): integral of p ds / integral of ds, exact for the P1 pressure.
+double mean_pressure(const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+                     int tag);
+
+/// L2 errors against an exact solution, with the problem's weight (r dA or dA):
+/// velocity ||u_h - u||, and pressure ||p_h - p - c|| with c the mean difference
+/// (so a pressure defined up to a constant is compared fairly).
+struct FlowErrorNorms {
+  double velocity_l2 = 0.0;  ///< (m/s) m^(3/2) axisymmetric, (m/s) m planar
+  double pressure_l2 = 0.0;
+  double velocity_norm = 0.0;  ///< ||u|| for a relative error
+  double pressure_norm = 0.0;  ///< ||p - mean p||
+};
+FlowErrorNorms flow_error_norms(
+    const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+    const std::function<std::array<double, 2>(double, double)>& velocity,
+    const std::function<double(double, double)>& pressure);
+
+/// Fields for meshes::write_vtu on problem.mesh: "velocity_m_s" (2 components)
+/// and "pressure_Pa" (P1, interpolated to the midside nodes).
+std::vector<meshes::VtuField> flow_vtu_fields(const NavierStokesProblem& problem,
+                                              const NavierStokesSolution& solution);
+
+// ---------------------------------------------------------------------------
+// Valve gap (Section 3.2, Figure 3-15 / 3-16): the seat hole of radius r1 and
+// depth L below the seat (z in [-L, 0]), the gap of height h between the seat
+// (z = 0) and the plate bottom (z = h) out to the plate rim r2, and an outlet
+// region r in [r2, r2 + outlet_length], z in [0, h + plate_thickness] beside
+// the plate. Inlet: pressure dp at z = -L (gauge, flow parallel to the axis);
+// outlet: ambient (0) on the outer and top faces of the outlet region; walls:
+// hole, seat, plate bottom and rim; symmetry on r = 0.
+
+/// Edge tags of the valve mesh.
+enum ValveBoundaryTag : int {
+  valve_inlet = 1,         ///< z = -L, 0 <= r <= r1
+  valve_wall = 2,          ///< hole wall, seat, plate bottom and rim
+  valve_outlet = 3,        ///< outlet region, outer and top faces
+  valve_axis = 4,          ///< r = 0
+  valve_gap_entrance = 5,  ///< interface r = r1, 0 <= z <= h (where p(r1) is measured)
+  valve_gap_exit = 6,      ///< interface r = r2, 0 <= z <= h (where p(r2) is measured)
+  valve_hole_top = 7       ///< interface z = 0, 0 <= r <= r1 (hole / gap above the hole)
+};
+/// Region tags of the valve mesh.
+enum ValveRegionTag : int { valve_region_hole = 1, valve_region_gap = 2, valve_region_outlet = 3 };
+
+struct ValveGapGeometry {
+  double hole_radius = 0.5e-3;      ///< r1, m (Table 3-6)
+  double plate_radius = 0.8e-3;     ///< r2, m (Table 3-6)
+  double gap_height = 10e-6;        ///< h, m (Table 3-6)
+  double plate_thickness = 100e-6;  ///< t_v, m (Table 3-6)
+  double hole_length = 0.5e-3;      ///< L, m: hole depth from the inlet to the seat
+  double outlet_length = 0.2e-3;    ///< m: radial extent of the outlet region beyond r2
+
+  /// Throws InputError ("geometry.gap_height" <= 0, "geometry.plate_radius" <= r1, ...).
+  void validate() const;
+  RadialGap radial_gap() const { return {hole_radius, plate_radius, gap_height}; }
+};
+
+/// The valve mesh is made in stretched coordinates (r / radial_stretch, z) and
+/// mapped back, so elements are radial_stretch times longer in r than in z: the
+/// thin-gap flow varies over h in z and over ~r in r. Sizes below are in the
+/// stretched coordinates (= physical sizes in z).
+struct ValveMeshOptions {
+  /// Element size bound in the gap (r1 <= r <= r2, 0 <= z <= h) is h / this;
+  /// the measured number of elements across h is at least this.
+  int elements_across_gap = 8;
+  double radial_stretch = 4.0;      ///< element aspect ratio r : z (>= 1)
+  double growth = 0.25;             ///< size growth with the distance from the gap
+  double max_element_size = 50e-6;  ///< m, bound everywhere
+  double min_angle_degrees = 20.0;  ///< in the stretched coordinates
+  /// Uniform refinement: every size bound (gap and max_element_size) is divided
+  /// by this (>= 1 refines); for mesh-convergence studies.
+  double refinement = 1.0;
+
+  void validate() const;
+};
+
+/// Meshes the valve domain (tags above). Throws InputError.
+meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& geometry,
+                                         const ValveMeshOptions& options = {});
+
+struct ValveFlowOptions {
+  ValveMeshOptions mesh;
+  NavierStokesOptions newton;
+  /// Continuation in the pressure drop: a failed step is halved up to this many
+  /// times before the point is reported as failed.
+  int max_step_halvings = 4;
+  double mach_warning = 0.3;  ///< flag points whose Mach number (Eq. 3-10) exceeds this
+  /// Backflow stabilisation on the outlet (entrainment through the top face).
+  bool outlet_backflow_stabilization = true;
+
+  void validate() const;
+};
+
+/// One pressure-flow point of the valve.
+struct ValveFlowPoint {
+  bool converged = false;
+  std::string message = "not solved";
+  double gap_height = 0.0;     ///< h, m
+  double pressure_drop = 0.0;  ///< Pa: imposed total drop, hole entrance (z = -L) to ambient
+  double volume_flow = 0.0;    ///< Q, m^3/s through the inlet
+  /// Pa: gap alone, p(r1) - p(r2), each the mean pressure across the gap height
+  /// on the line r = r1 (resp. r2), 0 <= z <= h.
+  double gap_pressure_drop = 0.0;
+  double reynolds = 0.0;   ///< max Re of Eq. 3-8 in the gap (at r1, where U = Q/(2 pi r h) peaks)
+  double mach = 0.0;       ///< max Mach of Eq. 3-10 (at r1)
+  double max_speed = 0.0;  ///< m/s, largest |u| at a node (local Mach = max_speed / c)
+  bool mach_warning = false;  ///< mach > options.mach_warning: incompressibility is doubtful
+  int newton_iterations = 0;  ///< total, including continuation steps
+};
+
+/// Pressure-flow points of one gap height, solved in the order of
+/// `pressure_drops` by continuation (each from the previous converged point).
+struct ValveFlowSweep {
+  std::vector<ValveFlowPoint> points;  ///< one per requested pressure drop, same order
+  meshes::MeshQuality mesh_quality;
+  int velocity_dofs = 0;
+  int pressure_dofs = 0;
+  NavierStokesProblem problem;         ///< mesh and boundary conditions of the last point
+  NavierStokesSolution last_solution;  ///< field of the last converged point (for VTU)
+};
+
+/// Solves the valve flow at every pressure drop (Pa, > 0). A point whose Newton
+/// iteration fails is kept with converged = false and the SolverError message
+/// (h, dp, iteration, residual); the sweep continues from the last converged
+/// point. Throws InputError for bad geometry, gas or options.
+ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasProperties& gas,
+                                    std::span<const double> pressure_drops,
+                                    const ValveFlowOptions& options = {});
+
+}  // namespace microcomp::cfd

@@ -1,0 +1,573 @@
+// Taylor-Hood P2-P1 steady Navier-Stokes: assembly of the residual and Newton
+// Jacobian (weak form in navier_stokes.hpp), Newton with line search, UMFPACK.
+#include "microcomp/cfd/navier_stokes.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
+
+#include "microcomp/core/errors.hpp"
+
+namespace microcomp::cfd {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Vec2 = std::array<double, 2>;
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// 7-point Gauss rule on the triangle, exact for degree 5 (Dunavant / Strang-Fix).
+// Barycentric coordinates and weights (summing to 1; multiply by the area).
+struct TriangleRule {
+  double l[7][3];
+  double w[7];
+};
+constexpr TriangleRule kRule = {{{1.0 / 3, 1.0 / 3, 1.0 / 3},
+                                 {0.059715871789770, 0.470142064105115, 0.470142064105115},
+                                 {0.470142064105115, 0.059715871789770, 0.470142064105115},
+                                 {0.470142064105115, 0.470142064105115, 0.059715871789770},
+                                 {0.797426985353087, 0.101286507323456, 0.101286507323456},
+                                 {0.101286507323456, 0.797426985353087, 0.101286507323456},
+                                 {0.101286507323456, 0.101286507323456, 0.797426985353087}},
+                                {0.225, 0.132394152788506, 0.132394152788506, 0.132394152788506,
+                                 0.125939180544827, 0.125939180544827, 0.125939180544827}};
+
+// 3-point Gauss rule on [0, 1] (degree 5).
+constexpr double kEdgeT[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
+constexpr double kEdgeW[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+
+// Affine triangle: area and barycentric gradients.
+struct TriangleGeometry {
+  double area = 0.0;
+  double dl[3][2];  // d L_i / d(x, y)
+  meshes::Point2 x[3];
+};
+
+TriangleGeometry triangle_geometry(const meshes::QuadraticTriangleMesh& m, int t) {
+  TriangleGeometry g;
+  for (int i = 0; i < 3; ++i) g.x[i] = m.nodes[m.triangles[t][i]];
+  const double det =
+      (g.x[1].x - g.x[0].x) * (g.x[2].y - g.x[0].y) - (g.x[2].x - g.x[0].x) * (g.x[1].y - g.x[0].y);
+  g.area = 0.5 * det;
+  g.dl[0][0] = (g.x[1].y - g.x[2].y) / det, g.dl[0][1] = (g.x[2].x - g.x[1].x) / det;
+  g.dl[1][0] = (g.x[2].y - g.x[0].y) / det, g.dl[1][1] = (g.x[0].x - g.x[2].x) / det;
+  g.dl[2][0] = (g.x[0].y - g.x[1].y) / det, g.dl[2][1] = (g.x[1].x - g.x[0].x) / det;
+  return g;
+}
+
+// P2 shape functions (corners, then midsides 01, 12, 20) and their gradients.
+void p2_shape(const double l[3], const TriangleGeometry& g, double n[6], double dn[6][2]) {
+  for (int i = 0; i < 3; ++i) {
+    n[i] = l[i] * (2.0 * l[i] - 1.0);
+    for (int d = 0; d < 2; ++d) dn[i][d] = (4.0 * l[i] - 1.0) * g.dl[i][d];
+  }
+  const int a[3] = {0, 1, 2}, b[3] = {1, 2, 0};
+  for (int k = 0; k < 3; ++k) {
+    n[3 + k] = 4.0 * l[a[k]] * l[b[k]];
+    for (int d = 0; d < 2; ++d)
+      dn[3 + k][d] = 4.0 * (l[a[k]] * g.dl[b[k]][d] + l[b[k]] * g.dl[a[k]][d]);
+  }
+}
+
+}  // namespace
+
+FlowBoundaryCondition no_slip_wall(int tag) {
+  FlowBoundaryCondition bc;
+  bc.tag = tag;
+  bc.fix_first = bc.fix_second = true;
+  return bc;
+}
+
+FlowBoundaryCondition symmetry_axis(int tag) {
+  FlowBoundaryCondition bc;
+  bc.tag = tag;
+  bc.fix_first = true;
+  return bc;
+}
+
+FlowBoundaryCondition pressure_opening(int tag, double pressure, bool tangential_zero,
+                                       bool backflow_stabilization) {
+  FlowBoundaryCondition bc;
+  bc.tag = tag;
+  bc.fix_first = tangential_zero;
+  bc.traction = [pressure](double, double, double nx, double ny) {
+    return Vec2{-pressure * nx, -pressure * ny};
+  };
+  bc.backflow_stabilization = backflow_stabilization;
+  return bc;
+}
+
+void NavierStokesProblem::validate() const {
+  require(viscosity > 0.0 && std::isfinite(viscosity), "problem.viscosity",
+          "must be > 0 Pa s, got " + num(viscosity));
+  require(density >= 0.0 && std::isfinite(density), "problem.density",
+          "must be >= 0 kg/m^3, got " + num(density));
+  require(mesh.triangle_count() > 0 && mesh.vertex_count > 0, "problem.mesh", "is empty");
+  for (int t = 0; t < mesh.triangle_count(); ++t)
+    require(triangle_geometry(mesh, t).area > 0.0, "problem.mesh",
+            "triangle " + std::to_string(t) + " is not counter-clockwise");
+  if (geometry == FlowGeometry::axisymmetric)
+    for (const meshes::Point2& p : mesh.nodes)
+      require(p.x >= -1e-12 * (1.0 + std::abs(p.y)), "problem.mesh",
+              "an axisymmetric mesh needs r = x >= 0, got " + num(p.x));
+  for (std::size_t i = 0; i < boundary_conditions.size(); ++i)
+    for (std::size_t j = i + 1; j < boundary_conditions.size(); ++j)
+      require(boundary_conditions[i].tag != boundary_conditions[j].tag,
+              "problem.boundary_conditions",
+              "tag " + std::to_string(boundary_conditions[i].tag) + " has two conditions");
+}
+
+void NavierStokesOptions::validate() const {
+  require(rel_tol > 0.0 && rel_tol < 1.0, "newton.rel_tol",
+          "must be in (0, 1), got " + num(rel_tol));
+  require(max_newton >= 1, "newton.max_newton", "must be >= 1");
+  require(max_backtracks >= 0, "newton.max_backtracks", "must be >= 0");
+}
+
+struct NavierStokesSolver::Impl {
+  NavierStokesProblem problem;
+  int n2 = 0, n1 = 0, ndof = 0;
+  bool axisymmetric = true;
+  std::vector<char> fixed;  // per dof
+  std::vector<double> fixed_value;
+  std::vector<int> edge_bc;  // per mesh edge: index into boundary_conditions or -1
+  SparseMatrix jacobian;
+  std::vector<int> element_pos;  // 15 x 15 value positions per triangle
+  std::vector<int> diagonal_pos;
+  Eigen::UmfPackLU<SparseMatrix> lu;
+  bool analysed = false;
+
+  int dof_ur(int node) const { return node; }
+  int dof_uz(int node) const { return n2 + node; }
+  int dof_p(int vertex) const { return 2 * n2 + vertex; }
+
+  void local_dofs(int t, int g[15]) const {
+    const auto& tri = problem.mesh.triangles[t];
+    for (int a = 0; a < 6; ++a) g[a] = dof_ur(tri[a]), g[6 + a] = dof_uz(tri[a]);
+    for (int k = 0; k < 3; ++k) g[12 + k] = dof_p(tri[k]);
+  }
+
+  int position(int row, int col) const {
+    const int* inner = jacobian.innerIndexPtr();
+    const int* begin = inner + jacobian.outerIndexPtr()[col];
+    const int* end = inner + jacobian.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(begin, end, row);
+    return static_cast<int>(it - inner);
+  }
+
+  void setup_boundary() {
+    const auto& m = problem.mesh;
+    fixed.assign(ndof, 0);
+    fixed_value.assign(ndof, 0.0);
+    edge_bc.assign(m.edges.size(), -1);
+    for (std::size_t e = 0; e < m.edges.size(); ++e) {
+      if (!m.edges[e].boundary) continue;
+      for (std::size_t b = 0; b < problem.boundary_conditions.size(); ++b)
+        if (problem.boundary_conditions[b].tag == m.edges[e].tag) edge_bc[e] = static_cast<int>(b);
+    }
+    for (std::size_t e = 0; e < m.edges.size(); ++e) {
+      if (edge_bc[e] < 0) continue;
+      const FlowBoundaryCondition& bc = problem.boundary_conditions[edge_bc[e]];
+      for (int node : {m.edges[e].a, m.edges[e].mid, m.edges[e].b}) {
+        const meshes::Point2 p = m.nodes[node];
+        const Vec2 g = bc.velocity ? bc.velocity(p.x, p.y) : Vec2{0.0, 0.0};
+        if (bc.fix_first) fixed[dof_ur(node)] = 1, fixed_value[dof_ur(node)] = g[0];
+        if (bc.fix_second) fixed[dof_uz(node)] = 1, fixed_value[dof_uz(node)] = g[1];
+      }
+    }
+  }
+
+  void setup_pattern() {
+    const auto& m = problem.mesh;
+    std::vector<Eigen::Triplet<double, int>> trip;
+    trip.reserve(static_cast<std::size_t>(m.triangle_count()) * 225 + ndof);
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      int g[15];
+      local_dofs(t, g);
+      for (int i = 0; i < 15; ++i)
+        for (int j = 0; j < 15; ++j) trip.emplace_back(g[i], g[j], 0.0);
+    }
+    for (int i = 0; i < ndof; ++i) trip.emplace_back(i, i, 0.0);
+    jacobian.resize(ndof, ndof);
+    jacobian.setFromTriplets(trip.begin(), trip.end());
+    jacobian.makeCompressed();
+    element_pos.resize(static_cast<std::size_t>(m.triangle_count()) * 225);
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      int g[15];
+      local_dofs(t, g);
+      for (int i = 0; i < 15; ++i)
+        for (int j = 0; j < 15; ++j) element_pos[t * 225 + i * 15 + j] = position(g[i], g[j]);
+    }
+    diagonal_pos.resize(ndof);
+    for (int i = 0; i < ndof; ++i) diagonal_pos[i] = position(i, i);
+  }
+
+  // Residual R(U) and (if want_jacobian) the Jacobian values dR/dU.
+  void assemble(const Eigen::VectorXd& u, Eigen::VectorXd& res, bool want_jacobian) {
+    const auto& m = problem.mesh;
+    const double mu = problem.viscosity, rho = problem.density;
+    const double hoop = axisymmetric ? 1.0 : 0.0;
+    res.setZero(ndof);
+    double* jv = jacobian.valuePtr();
+    if (want_jacobian) std::fill(jv, jv + jacobian.nonZeros(), 0.0);
+
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      const TriangleGeometry geo = triangle_geometry(m, t);
+      int g[15];
+      local_dofs(t, g);
+      double ue[15];
+      for (int a = 0; a < 15; ++a) ue[a] = u[g[a]];
+      double re[15] = {0.0};
+      double ke[15][15] = {{0.0}};
+      for (int q = 0; q < 7; ++q) {
+        const double* l = kRule.l[q];
+        double n[6], dn[6][2];
+        p2_shape(l, geo, n, dn);
+        const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
+        const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
+        const double w = kRule.w[q] * geo.area * (axisymmetric ? x : 1.0);
+        const double inv_r = axisymmetric ? 1.0 / x : 0.0;
+        double ur = 0, uz = 0, ur_r = 0, ur_z = 0, uz_r = 0, uz_z = 0, p = 0;
+        for (int a = 0; a < 6; ++a) {
+          ur += n[a] * ue[a], uz += n[a] * ue[6 + a];
+          ur_r += dn[a][0] * ue[a], ur_z += dn[a][1] * ue[a];
+          uz_r += dn[a][0] * ue[6 + a], uz_z += dn[a][1] * ue[6 + a];
+        }
+        for (int k = 0; k < 3; ++k) p += l[k] * ue[12 + k];
+        const Vec2 f = problem.body_force ? problem.body_force(x, y) : Vec2{0.0, 0.0};
+        const double conv_r = ur * ur_r + uz * ur_z;  // ((u . grad) u)_r
+        const double conv_z = ur * uz_r + uz * uz_z;  // ((u . grad) u)_z
+        const double div = ur_r + hoop * ur * inv_r + uz_z;
+        for (int i = 0; i < 6; ++i) {
+          // mu (grad u_r . grad v + u_r v / r^2) + rho conv_r v - p (dv/dr + v/r) - f_r v
+          re[i] +=
+              w * (mu * (ur_r * dn[i][0] + ur_z * dn[i][1] + hoop * ur * n[i] * inv_r * inv_r) +
+                   rho * conv_r * n[i] - p * (dn[i][0] + hoop * n[i] * inv_r) - f[0] * n[i]);
+          // mu grad u_z . grad v + rho conv_z v - p dv/dz - f_z v
+          re[6 + i] += w * (mu * (uz_r * dn[i][0] + uz_z * dn[i][1]) + rho * conv_z * n[i] -
+                            p * dn[i][1] - f[1] * n[i]);
+        }
+        for (int k = 0; k < 3; ++k) re[12 + k] += -w * l[k] * div;  // - q div u
+        if (!want_jacobian) continue;
+        for (int i = 0; i < 6; ++i) {
+          for (int j = 0; j < 6; ++j) {
+            const double visc =
+                mu * (dn[j][0] * dn[i][0] + dn[j][1] * dn[i][1]);             // grad v_j . grad v_i
+            const double adv = rho * (ur * dn[j][0] + uz * dn[j][1]) * n[i];  // (u . grad) du
+            ke[i][j] += w * (visc + hoop * mu * n[j] * n[i] * inv_r * inv_r + adv +
+                             rho * n[j] * ur_r * n[i]);
+            ke[i][6 + j] += w * rho * n[j] * ur_z * n[i];
+            ke[6 + i][j] += w * rho * n[j] * uz_r * n[i];
+            ke[6 + i][6 + j] += w * (visc + adv + rho * n[j] * uz_z * n[i]);
+          }
+          for (int k = 0; k < 3; ++k) {
+            const double br = -l[k] * (dn[i][0] + hoop * n[i] * inv_r);
+            const double bz = -l[k] * dn[i][1];
+            ke[i][12 + k] += w * br;
+            ke[6 + i][12 + k] += w * bz;
+            ke[12 + k][i] += w * br;
+            ke[12 + k][6 + i] += w * bz;
+          }
+        }
+      }
+      for (int a = 0; a < 15; ++a) {
+        if (fixed[g[a]]) continue;
+        res[g[a]] += re[a];
+        if (!want_jacobian) continue;
+        const int* pos = &element_pos[t * 225 + a * 15];
+        for (int b = 0; b < 15; ++b) jv[pos[b]] += ke[a][b];
+      }
+    }
+
+    // Boundary edges: traction (natural) and backflow stabilisation.
+    for (std::size_t e = 0; e < m.edges.size(); ++e) {
+      if (edge_bc[e] < 0) continue;
+      const FlowBoundaryCondition& bc = problem.boundary_conditions[edge_bc[e]];
+      if (!bc.traction && !bc.backflow_stabilization) continue;
+      const auto& edge = m.edges[e];
+      const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
+      const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
+      const double nx = dy / len, ny = -dx / len;  // outward: the domain is on the left
+      const int nodes[3] = {edge.a, edge.mid, edge.b};
+      for (int q = 0; q < 3; ++q) {
+        const double s = kEdgeT[q];
+        const double phi[3] = {(1 - s) * (1 - 2 * s), 4 * s * (1 - s), s * (2 * s - 1)};
+        const double x = pa.x + s * dx, y = pa.y + s * dy;
+        const double w = kEdgeW[q] * len * (axisymmetric ? x : 1.0);
+        const Vec2 tr = bc.traction ? bc.traction(x, y, nx, ny) : Vec2{0.0, 0.0};
+        double uu[2] = {0.0, 0.0};
+        for (int a = 0; a < 3; ++a)
+          uu[0] += phi[a] * u[dof_ur(nodes[a])], uu[1] += phi[a] * u[dof_uz(nodes[a])];
+        const double un = uu[0] * nx + uu[1] * ny;
+        const bool back = bc.backflow_stabilization && un < 0.0;
+        const double nn[2] = {nx, ny};
+        for (int a = 0; a < 3; ++a) {
+          for (int c = 0; c < 2; ++c) {
+            const int row = c == 0 ? dof_ur(nodes[a]) : dof_uz(nodes[a]);
+            if (fixed[row]) continue;
+            res[row] -= w * tr[c] * phi[a];  // - t . v
+            if (!back) continue;
+            res[row] += -0.5 * rho * un * uu[c] * phi[a] * w;  // -(rho/2) min(u.n,0) u . v
+            if (!want_jacobian) continue;
+            for (int b = 0; b < 3; ++b)
+              for (int d = 0; d < 2; ++d) {
+                const int col = d == 0 ? dof_ur(nodes[b]) : dof_uz(nodes[b]);
+                const double dval = -0.5 * rho *
+                                    (nn[d] * phi[b] * uu[c] + (c == d ? un * phi[b] : 0.0)) *
+                                    phi[a] * w;
+                jv[position(row, col)] += dval;
+              }
+          }
+        }
+      }
+    }
+
+    for (int i = 0; i < ndof; ++i) {
+      if (!fixed[i]) continue;
+      res[i] = u[i] - fixed_value[i];
+      if (want_jacobian) jv[diagonal_pos[i]] = 1.0;
+    }
+  }
+
+  double residual_norm(const Eigen::VectorXd& r) const { return r.norm(); }
+};
+
+NavierStokesSolver::NavierStokesSolver(NavierStokesProblem problem)
+    : impl_(std::make_unique<Impl>()) {
+  problem.validate();
+  Impl& s = *impl_;
+  s.problem = std::move(problem);
+  s.axisymmetric = s.problem.geometry == FlowGeometry::axisymmetric;
+  s.n2 = s.problem.mesh.node_count();
+  s.n1 = s.problem.mesh.vertex_count;
+  s.ndof = 2 * s.n2 + s.n1;
+  s.setup_boundary();
+  s.setup_pattern();
+}
+
+NavierStokesSolver::~NavierStokesSolver() = default;
+NavierStokesSolver::NavierStokesSolver(NavierStokesSolver&&) noexcept = default;
+NavierStokesSolver& NavierStokesSolver::operator=(NavierStokesSolver&&) noexcept = default;
+
+const NavierStokesProblem& NavierStokesSolver::problem() const { return impl_->problem; }
+int NavierStokesSolver::velocity_dofs() const { return 2 * impl_->n2; }
+int NavierStokesSolver::pressure_dofs() const { return impl_->n1; }
+
+void NavierStokesSolver::set_boundary_conditions(std::vector<FlowBoundaryCondition> conditions) {
+  Impl& s = *impl_;
+  const std::vector<char> old_fixed = s.fixed;
+  s.problem.boundary_conditions = std::move(conditions);
+  s.problem.validate();
+  s.setup_boundary();
+  require(s.fixed == old_fixed, "problem.boundary_conditions",
+          "new conditions must fix the same velocity components as the old ones");
+}
+
+NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& options,
+                                               const NavierStokesSolution* initial_guess,
+                                               const std::string& context) {
+  options.validate();
+  Impl& s = *impl_;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(s.ndof);
+  if (initial_guess != nullptr) {
+    require(static_cast<int>(initial_guess->velocity_r.size()) == s.n2 &&
+                static_cast<int>(initial_guess->velocity_z.size()) == s.n2 &&
+                static_cast<int>(initial_guess->pressure.size()) == s.n1,
+            "initial_guess", "does not match the mesh");
+    for (int i = 0; i < s.n2; ++i)
+      u[s.dof_ur(i)] = initial_guess->velocity_r[i], u[s.dof_uz(i)] = initial_guess->velocity_z[i];
+    for (int k = 0; k < s.n1; ++k) u[s.dof_p(k)] = initial_guess->pressure[k];
+  }
+  for (int i = 0; i < s.ndof; ++i)
+    if (s.fixed[i]) u[i] = s.fixed_value[i];
+
+  const std::string what =
+      "Newton iteration for steady Navier-Stokes" + (context.empty() ? "" : " at " + context);
+  Eigen::VectorXd res, trial_res;
+  s.assemble(u, res, true);
+  double rnorm = s.residual_norm(res);
+  const double r0 = std::max(rnorm, std::numeric_limits<double>::min());
+  NavierStokesSolution sol;
+  int it = 0;
+  for (it = 1; it <= options.max_newton; ++it) {
+    if (!s.analysed) {
+      // Symmetric strategy (AMD on A + A^T): the FE pattern is structurally
+      // symmetric; no iterative refinement (Newton corrects the step anyway).
+      s.lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+      s.lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
+      s.lu.analyzePattern(s.jacobian);
+      s.analysed = true;
+    }
+    s.lu.factorize(s.jacobian);
+    if (s.lu.info() != Eigen::Success)
+      throw SolverError(what, "iteration " + std::to_string(it) +
+                                  ": UMFPACK factorisation failed (singular Jacobian), residual " +
+                                  num(rnorm));
+    const Eigen::VectorXd rhs = -res;
+    const Eigen::VectorXd step = s.lu.solve(rhs);
+    if (!step.allFinite())
+      throw SolverError(what, "iteration " + std::to_string(it) +
+                                  ": non-finite Newton step, residual " + num(rnorm));
+    // A full step below the tolerance: accept it without a line search (at
+    // round-off the residual cannot decrease any more).
+    double umax0 = 0, pmax0 = 0, du0 = 0, dp0 = 0;
+    for (int i = 0; i < 2 * s.n2; ++i)
+      umax0 = std::max(umax0, std::abs(u[i] + step[i])), du0 = std::max(du0, std::abs(step[i]));
+    for (int i = 2 * s.n2; i < s.ndof; ++i)
+      pmax0 = std::max(pmax0, std::abs(u[i] + step[i])), dp0 = std::max(dp0, std::abs(step[i]));
+    if (du0 <= options.rel_tol * std::max(umax0, std::numeric_limits<double>::min()) &&
+        dp0 <= options.rel_tol * std::max(pmax0, std::numeric_limits<double>::min())) {
+      u += step;
+      s.assemble(u, res, false);
+      rnorm = s.residual_norm(res);
+      break;
+    }
+    double alpha = 1.0;
+    Eigen::VectorXd trial;
+    double trial_norm = 0.0;
+    for (int bt = 0;; ++bt) {
+      trial = u + alpha * step;
+      s.assemble(trial, trial_res, true);
+      trial_norm = s.residual_norm(trial_res);
+      if ((std::isfinite(trial_norm) && trial_norm <= (1.0 - 1e-4 * alpha) * rnorm) ||
+          bt >= options.max_backtracks)
+        break;
+      alpha *= 0.5;
+    }
+    if (!std::isfinite(trial_norm))
+      throw SolverError(what, "iteration " + std::to_string(it) + ": residual is not finite");
+    double umax = 0, pmax = 0, du = 0, dp = 0;
+    for (int i = 0; i < 2 * s.n2; ++i)
+      umax = std::max(umax, std::abs(trial[i])), du = std::max(du, std::abs(alpha * step[i]));
+    for (int i = 2 * s.n2; i < s.ndof; ++i)
+      pmax = std::max(pmax, std::abs(trial[i])), dp = std::max(dp, std::abs(alpha * step[i]));
+    u.swap(trial);
+    res.swap(trial_res);
+    rnorm = trial_norm;
+    const bool small_u = du <= options.rel_tol * std::max(umax, std::numeric_limits<double>::min());
+    const bool small_p = dp <= options.rel_tol * std::max(pmax, std::numeric_limits<double>::min());
+    if (alpha == 1.0 && small_u && small_p) break;
+    if (it == options.max_newton)
+      throw SolverError(
+          what, "iteration " + std::to_string(it) + " of " + std::to_string(options.max_newton) +
+                    " without convergence: residual " + num(rnorm) + " (" + num(rnorm / r0) +
+                    " of the first), update " + num(du / std::max(umax, 1e-300)) + " of max |u|");
+  }
+  sol.velocity_r.resize(s.n2);
+  sol.velocity_z.resize(s.n2);
+  sol.pressure.resize(s.n1);
+  for (int i = 0; i < s.n2; ++i)
+    sol.velocity_r[i] = u[s.dof_ur(i)], sol.velocity_z[i] = u[s.dof_uz(i)];
+  for (int k = 0; k < s.n1; ++k) sol.pressure[k] = u[s.dof_p(k)];
+  sol.newton_iterations = it;
+  sol.residual = rnorm / r0;
+  sol.converged = true;
+  sol.message = "converged in " + std::to_string(it) + " Newton iterations";
+  return sol;
+}
+
+double boundary_flux(const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+                     int tag) {
+  const auto& m = problem.mesh;
+  const bool axi = problem.geometry == FlowGeometry::axisymmetric;
+  double flux = 0.0;
+  for (const auto& edge : m.edges) {
+    if (edge.tag != tag) continue;
+    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
+    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
+    const double nx = dy / len, ny = -dx / len;
+    const int nodes[3] = {edge.a, edge.mid, edge.b};
+    for (int q = 0; q < 3; ++q) {
+      const double s = kEdgeT[q];
+      const double phi[3] = {(1 - s) * (1 - 2 * s), 4 * s * (1 - s), s * (2 * s - 1)};
+      const double x = pa.x + s * dx;
+      double un = 0.0;
+      for (int a = 0; a < 3; ++a)
+        un += phi[a] * (solution.velocity_r[nodes[a]] * nx + solution.velocity_z[nodes[a]] * ny);
+      flux += kEdgeW[q] * len * un * (axi ? 2.0 * std::numbers::pi * x : 1.0);
+    }
+  }
+  return flux;
+}
+
+double mean_pressure(const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+                     int tag) {
+  const auto& m = problem.mesh;
+  double integral = 0.0, length = 0.0;
+  for (const auto& edge : m.edges) {
+    if (edge.tag != tag) continue;
+    const double len =
+        std::hypot(m.nodes[edge.b].x - m.nodes[edge.a].x, m.nodes[edge.b].y - m.nodes[edge.a].y);
+    integral += 0.5 * len * (solution.pressure[edge.a] + solution.pressure[edge.b]);
+    length += len;
+  }
+  require(length > 0.0, "tag", "no edge has tag " + std::to_string(tag));
+  return integral / length;
+}
+
+FlowErrorNorms flow_error_norms(
+    const NavierStokesProblem& problem, const NavierStokesSolution& solution,
+    const std::function<std::array<double, 2>(double, double)>& velocity,
+    const std::function<double(double, double)>& pressure) {
+  const auto& m = problem.mesh;
+  const bool axi = problem.geometry == FlowGeometry::axisymmetric;
+  double eu = 0, nu = 0, ep = 0, ep1 = 0, np = 0, np1 = 0, wsum = 0;
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    const TriangleGeometry geo = triangle_geometry(m, t);
+    const auto& tri = m.triangles[t];
+    for (int q = 0; q < 7; ++q) {
+      const double* l = kRule.l[q];
+      double n[6], dn[6][2];
+      p2_shape(l, geo, n, dn);
+      const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
+      const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
+      const double w = kRule.w[q] * geo.area * (axi ? x : 1.0);
+      double ur = 0, uz = 0, p = 0;
+      for (int a = 0; a < 6; ++a)
+        ur += n[a] * solution.velocity_r[tri[a]], uz += n[a] * solution.velocity_z[tri[a]];
+      for (int k = 0; k < 3; ++k) p += l[k] * solution.pressure[tri[k]];
+      const std::array<double, 2> ue = velocity(x, y);
+      const double pe = pressure(x, y);
+      eu += w * ((ur - ue[0]) * (ur - ue[0]) + (uz - ue[1]) * (uz - ue[1]));
+      nu += w * (ue[0] * ue[0] + ue[1] * ue[1]);
+      ep += w * (p - pe) * (p - pe), ep1 += w * (p - pe);
+      np += w * pe * pe, np1 += w * pe;
+      wsum += w;
+    }
+  }
+  FlowErrorNorms e;
+  e.velocity_l2 = std::sqrt(eu);
+  e.velocity_norm = std::sqrt(nu);
+  e.pressure_l2 = std::sqrt(std::max(0.0, ep - ep1 * ep1 / wsum));
+  e.pressure_norm = std::sqrt(std::max(0.0, np - np1 * np1 / wsum));
+  return e;
+}
+
+std::vector<meshes::VtuField> flow_vtu_fields(const NavierStokesProblem& problem,
+                                              const NavierStokesSolution& solution) {
+  const auto& m = problem.mesh;
+  meshes::VtuField vel{"velocity_m_s", 2, {}}, pres{"pressure_Pa", 1, {}};
+  vel.values.resize(2 * m.nodes.size());
+  pres.values.assign(m.nodes.size(), 0.0);
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    vel.values[2 * i] = solution.velocity_r[i], vel.values[2 * i + 1] = solution.velocity_z[i];
+  for (int k = 0; k < m.vertex_count; ++k) pres.values[k] = solution.pressure[k];
+  for (const auto& t : m.triangles) {
+    pres.values[t[3]] = 0.5 * (solution.pressure[t[0]] + solution.pressure[t[1]]);
+    pres.values[t[4]] = 0.5 * (solution.pressure[t[1]] + solution.pressure[t[2]]);
+    pres.values[t[5]] = 0.5 * (solution.pressure[t[2]] + solution.pressure[t[0]]);
+  }
+  return {vel, pres};
+}
+
+}  // namespace microcomp::cfd

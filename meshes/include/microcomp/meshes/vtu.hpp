@@ -1,0 +1,34 @@
+// VTK unstructured-grid (.vtu, ASCII XML) output of triangle meshes and their
+// fields, for ParaView. Linear meshes are written as VTK_TRIANGLE (5),
+// quadratic ones as VTK_QUADRATIC_TRIANGLE (22).
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "microcomp/meshes/triangle_mesh.hpp"
+
+namespace microcomp::meshes {
+
+/// One field: `components` values per node (point data) or per triangle (cell
+/// data), stored entity-major: values[entity * components + c]. Units are the
+/// caller's (say them in the name, e.g. "pressure_Pa").
+struct VtuField {
+  std::string name;
+  int components = 1;  ///< 1 (scalar) or 2/3 (vector; 2 is padded with z = 0)
+  std::vector<double> values;
+};
+
+/// Writes the mesh (z = 0 plane) with its region tags as cell data "region" and
+/// the given fields. Throws InputError ("vtu.point_data[k]", "vtu.cell_data[k]")
+/// if a field has the wrong size, and ("vtu.path") if the file cannot be written.
+void write_vtu(const std::filesystem::path& path, const TriangleMesh& mesh,
+               std::span<const VtuField> point_data, std::span<const VtuField> cell_data = {});
+
+/// Same for a quadratic mesh: point data has one entry per node (vertices and midside nodes).
+void write_vtu(const std::filesystem::path& path, const QuadraticTriangleMesh& mesh,
+               std::span<const VtuField> point_data, std::span<const VtuField> cell_data = {});
+
+}  // namespace microcomp::meshes

@@ -1,0 +1,130 @@
+// PlanarDomain helpers, mesh quality and quadratic (P2) triangles. The CGAL
+// mesher itself is in triangle_mesh_cgal.cpp.
+#include "microcomp/meshes/triangle_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <string>
+#include <utility>
+
+#include "microcomp/core/errors.hpp"
+
+namespace microcomp::meshes {
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
+
+int PlanarDomain::add_point(Point2 p) {
+  points.push_back(p);
+  return static_cast<int>(points.size()) - 1;
+}
+
+int PlanarDomain::add_polygon(std::span<const Point2> vertices, std::span<const int> segment_tags) {
+  require(vertices.size() >= 3, "domain.polygon", "needs at least 3 vertices");
+  require(segment_tags.size() == vertices.size(), "domain.polygon",
+          "needs one tag per segment (" + std::to_string(vertices.size()) + "), got " +
+              std::to_string(segment_tags.size()));
+  const int first = static_cast<int>(points.size());
+  const int n = static_cast<int>(vertices.size());
+  for (const Point2& p : vertices) points.push_back(p);
+  for (int k = 0; k < n; ++k) segments.push_back({first + k, first + (k + 1) % n, segment_tags[k]});
+  return first;
+}
+
+void PlanarDomain::validate() const {
+  require(points.size() >= 3, "domain.points", "needs at least 3 points");
+  for (std::size_t k = 0; k < points.size(); ++k)
+    require(std::isfinite(points[k].x) && std::isfinite(points[k].y),
+            "domain.points[" + std::to_string(k) + "]", "must be finite");
+  const int n = static_cast<int>(points.size());
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const TaggedSegment& s = segments[k];
+    const std::string f = "domain.segments[" + std::to_string(k) + "]";
+    require(s.a >= 0 && s.a < n && s.b >= 0 && s.b < n, f,
+            "point index out of range [0, " + std::to_string(n) + ")");
+    require(std::hypot(points[s.a].x - points[s.b].x, points[s.a].y - points[s.b].y) > 0.0, f,
+            "has zero length");
+  }
+  require(!segments.empty(), "domain.segments", "needs a closed boundary");
+  require(!regions.empty(), "domain.regions", "needs at least one region seed");
+}
+
+void MeshSizeCriteria::validate() const {
+  require(
+      min_angle_degrees > 0.0 && min_angle_degrees <= 20.7, "mesh.min_angle_degrees",
+      "must be in (0, 20.7] for Delaunay refinement to terminate, got " + num(min_angle_degrees));
+  require(std::isfinite(max_size) && max_size >= 0.0, "mesh.max_size",
+          "must be >= 0 m, got " + num(max_size));
+  for (std::size_t k = 0; k < refine_near.size(); ++k) {
+    require(refine_near[k].size > 0.0, "mesh.refine_near[" + std::to_string(k) + "].size",
+            "must be > 0 m, got " + num(refine_near[k].size));
+    require(refine_near[k].growth >= 0.0, "mesh.refine_near[" + std::to_string(k) + "].growth",
+            "must be >= 0, got " + num(refine_near[k].growth));
+  }
+}
+
+MeshQuality mesh_quality(const TriangleMesh& mesh) {
+  MeshQuality q;
+  q.vertices = mesh.vertex_count();
+  q.triangles = mesh.triangle_count();
+  q.min_angle_degrees = 180.0;
+  q.min_edge = std::numeric_limits<double>::max();
+  for (const auto& t : mesh.triangles) {
+    const Point2 p[3] = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    for (int i = 0; i < 3; ++i) {
+      const Point2 a = p[i], b = p[(i + 1) % 3], c = p[(i + 2) % 3];
+      const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - a.x, vy = c.y - a.y;
+      const double angle =
+          std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy) * 180.0 / std::numbers::pi;
+      q.min_angle_degrees = std::min(q.min_angle_degrees, angle);
+      q.max_angle_degrees = std::max(q.max_angle_degrees, angle);
+      const double len = std::hypot(ux, uy);
+      q.min_edge = std::min(q.min_edge, len);
+      q.max_edge = std::max(q.max_edge, len);
+    }
+    q.area += 0.5 * ((p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y));
+  }
+  if (mesh.triangles.empty()) q.min_angle_degrees = q.min_edge = 0.0;
+  return q;
+}
+
+QuadraticTriangleMesh make_quadratic(const TriangleMesh& mesh) {
+  QuadraticTriangleMesh q;
+  q.nodes = mesh.vertices;
+  q.vertex_count = mesh.vertex_count();
+  q.triangle_region = mesh.triangle_region;
+  std::map<std::pair<int, int>, int> midside;
+  auto mid = [&](int a, int b) {
+    const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+    auto it = midside.find(key);
+    if (it != midside.end()) return it->second;
+    const int id = static_cast<int>(q.nodes.size());
+    q.nodes.push_back(Point2{0.5 * (mesh.vertices[a].x + mesh.vertices[b].x),
+                             0.5 * (mesh.vertices[a].y + mesh.vertices[b].y)});
+    midside.emplace(key, id);
+    return id;
+  };
+  q.triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    q.triangles.push_back({t[0], t[1], t[2], mid(t[0], t[1]), mid(t[1], t[2]), mid(t[2], t[0])});
+  for (const TaggedEdge& e : mesh.edges) {
+    QuadraticTriangleMesh::Edge qe;
+    qe.a = e.a;
+    qe.b = e.b;
+    qe.mid = mid(e.a, e.b);
+    qe.tag = e.tag;
+    qe.boundary = e.boundary;
+    q.edges.push_back(qe);
+  }
+  return q;
+}
+
+}  // namespace microcomp::meshes

@@ -1,0 +1,631 @@
+#include "microcomp/pipeline/fit_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <regex>
+#include <sstream>
+
+#include "extract/model_inputs.hpp"
+#include "microcomp/core/errors.hpp"
+#include "microcomp/fit/leak.hpp"
+#include "microcomp/fit/least_squares.hpp"
+#include "microcomp/fit/loss_factors.hpp"
+#include "microcomp/fit/ring_down.hpp"
+#include "microcomp/fit/valve_curve.hpp"
+#include "microcomp/lumped/performance.hpp"
+#include "microcomp/pipeline/csv.hpp"
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/units.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+// ---- reading the CSV ----------------------------------------------------
+
+void require_column(const CsvTable& t, const std::string& name, const std::string& kind) {
+  if (!t.has_column(name))
+    throw InputError(name, "missing column (the '" + kind + "' fit needs it)",
+                     t.name() + ":header");
+}
+
+void require_rows(const CsvTable& t) {
+  if (t.rows() == 0) throw InputError("", "no data rows", t.name());
+}
+
+/// The cell in SI, checked finite; errors name file:row.
+double finite_cell(const CsvTable& t, std::size_t row, const std::string& column,
+                   const Dimension& d) {
+  const double v = t.number_as(row, column, d);
+  if (!std::isfinite(v))
+    throw InputError(column, "must be a finite number, got '" + t.text(row, column) + "'",
+                     t.where(row));
+  return v;
+}
+
+/// A flow cell as a volume flow (m^3/s): the column may hold a volume flow or a
+/// mass flow (sccm, kg/s), the latter converted with the gas density, Q = m / rho.
+double volume_flow_cell(const CsvTable& t, std::size_t row, const std::string& column,
+                        double density) {
+  try {
+    return finite_cell(t, row, column, Dimension::volume() / Dimension::time());
+  } catch (const InputError& e) {
+    if (e.location() != t.name() + ":header") throw;
+  }
+  try {
+    return finite_cell(t, row, column, Dimension::mass_flow()) / density;
+  } catch (const InputError& e) {
+    if (e.location() != t.name() + ":header") throw;
+  }
+  throw InputError(column,
+                   "column unit is neither a volume flow (m^3/s, mL/min) nor a mass flow "
+                   "(sccm, kg/s)",
+                   t.name() + ":header");
+}
+
+/// The optional 1-sigma column "<column>_sigma" (same dimension), 0 if absent.
+double sigma_cell(const CsvTable& t, std::size_t row, const std::string& column,
+                  const Dimension& d) {
+  const std::string name = column + "_sigma";
+  return t.has_column(name) ? finite_cell(t, row, name, d) : 0.0;
+}
+
+double flow_sigma_cell(const CsvTable& t, std::size_t row, const std::string& column,
+                       double density) {
+  const std::string name = column + "_sigma";
+  return t.has_column(name) ? volume_flow_cell(t, row, name, density) : 0.0;
+}
+
+/// A fit's InputError on "points[i]..." or "record.*[i]" re-located at the CSV
+/// row rows[i]; others at the file.
+InputError located_in(const InputError& e, const CsvTable& t,
+                      const std::vector<std::size_t>& rows) {
+  static const std::regex index_re(R"(\[(\d+)\])");
+  std::smatch m;
+  const std::string field = e.field();
+  if (std::regex_search(field, m, index_re)) {
+    const std::size_t i = std::stoul(m[1].str());
+    if (i < rows.size()) return e.located(t.where(rows[i]));
+  }
+  return e.located(t.name());
+}
+
+std::vector<std::size_t> identity_rows(std::size_t n) {
+  std::vector<std::size_t> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = i;
+  return r;
+}
+
+fit::FitOptions fit_options(const std::string& loss) {
+  fit::FitOptions o;
+  if (loss == "none") {
+    o.loss = fit::RobustLoss::none;
+  } else if (loss == "huber") {
+    o.loss = fit::RobustLoss::huber;
+    o.loss_scale = 1.345;
+  } else if (loss == "cauchy") {
+    o.loss = fit::RobustLoss::cauchy;
+    o.loss_scale = 2.385;
+  } else {
+    throw InputError("--loss", "must be none, huber or cauchy, got '" + loss + "'", "command line");
+  }
+  return o;
+}
+
+// ---- the device ---------------------------------------------------------
+
+const Valve& valve_of(const Device& device, const std::string& name) {
+  if (device.valves.empty()) throw InputError("valves", "the device has no valve", device.source);
+  if (name.empty()) return device.valves.front();
+  const Valve* v = device.find_valve(name);
+  if (!v)
+    throw InputError("--valve", "no valve named '" + name + "' in " + device.name, "command line");
+  return *v;
+}
+
+fit::RadialGapGeometry geometry_of(const Valve& v) { return {v.seat_hole_radius, v.plate_radius}; }
+
+fit::GasProperties gas_of(const Device& d) { return {d.gas.viscosity, d.gas.density}; }
+
+// ---- output -------------------------------------------------------------
+
+nlohmann::ordered_json estimates_json(const std::vector<fit::Estimate>& es) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& e : es) j[e.name] = {{"value", e.value}, {"sigma", e.sigma}, {"unit", e.unit}};
+  return j;
+}
+
+nlohmann::ordered_json fit_json(const NamedFit& nf) {
+  const auto& r = nf.result;
+  nlohmann::ordered_json names = nlohmann::ordered_json::array();
+  for (const auto& p : r.parameters) names.push_back(p.name);
+  nlohmann::ordered_json j = {
+      {"model", nf.model},
+      {"converged", r.converged},
+      {"termination", r.termination},
+      {"message", r.message},
+      {"iterations", r.iterations},
+      {"points", r.points},
+      {"weighted", r.weighted},
+      {"residual_rms", r.residual_rms},
+      {"residual_sigma", r.residual_sigma},
+      {"residual_unit", r.residual_unit},
+      {"covariance_ok", r.covariance_ok},
+      {"at_bound", r.at_bound},
+      {"sigma_note", r.weighted ? "from the data sigmas"
+                                : "covariance scaled by s^2 = SSR/(N-p) (data sigmas unknown)"},
+      {"parameters", estimates_json(r.parameters)},
+      {"derived", estimates_json(r.derived)},
+      {"correlation", {{"names", names}, {"matrix", r.correlation}}},
+  };
+  if (!nf.cross_checks.empty()) j["cross_checks"] = estimates_json(nf.cross_checks);
+  return j;
+}
+
+// A unit a reader knows, for the printed table (the JSON stays SI).
+struct DisplayUnit {
+  std::string unit;
+  double per_si;
+};
+DisplayUnit display_unit(const std::string& si) {
+  static const std::map<std::string, DisplayUnit> m = {
+      {"m", {"um", 1e6}},
+      {"Pa", {"kPa", 1e-3}},
+      {"Hz", {"kHz", 1e-3}},
+      {"kg", {"ug", 1e9}},
+      {"kg/s", {"sccm", 1.0 / kSccmInKgPerSecond}},
+      {"kg/(s Pa)", {"sccm/kPa", 1e3 / kSccmInKgPerSecond}},
+      {"m^3/s", {"mL/min", 6e7}},
+  };
+  const auto it = m.find(si);
+  return it == m.end() ? DisplayUnit{si, 1.0} : it->second;
+}
+
+std::string line(const fit::Estimate& e, const char* tag) {
+  const auto d = display_unit(e.unit);
+  return fmt::format("  {:<10} {:<8} {:>13.6g} +- {:<11.4g} {:<10} = {:>11.5g} +- {:<10.3g} {}\n",
+                     e.name, tag, e.value, e.sigma, e.unit, e.value * d.per_si, e.sigma * d.per_si,
+                     d.unit);
+}
+
+// ---- the fits -----------------------------------------------------------
+
+FitCommandOutput fit_loss_factors_csv(const CsvTable& t, const Device& device, const Valve& valve,
+                                      const fit::FitOptions& options) {
+  require_column(t, "flow", "loss-factors");
+  require_column(t, "pressure_drop", "loss-factors");
+  require_rows(t);
+  const bool has_gap = t.has_column("gap_height");
+  const auto gas = gas_of(device);
+  // Group the rows by gap height, in order of first appearance.
+  std::vector<double> heights;
+  std::vector<std::vector<fit::PressureFlowPoint>> groups;
+  std::vector<std::vector<std::size_t>> group_rows;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    const double h =
+        has_gap ? finite_cell(t, row, "gap_height", Dimension::length()) : valve.initial_gap;
+    fit::PressureFlowPoint p{volume_flow_cell(t, row, "flow", gas.density),
+                             finite_cell(t, row, "pressure_drop", Dimension::pressure()),
+                             sigma_cell(t, row, "pressure_drop", Dimension::pressure())};
+    std::size_t k = 0;
+    while (k < heights.size() && heights[k] != h) ++k;
+    if (k == heights.size()) {
+      heights.push_back(h);
+      groups.emplace_back();
+      group_rows.emplace_back();
+    }
+    groups[k].push_back(p);
+    group_rows[k].push_back(row);
+  }
+  FitCommandOutput out;
+  out.curve.file_name = "fit_curve.csv";
+  out.curve.columns = {"gap_height [m]", "volume_flow [m^3/s]", "pressure_drop [Pa]",
+                       "model_pressure_drop [Pa]"};
+  for (std::size_t k = 0; k < heights.size(); ++k) {
+    fit::LossFactorFit f;
+    try {
+      f = fit::fit_loss_factors(groups[k], geometry_of(valve), gas, heights[k], options);
+    } catch (const InputError& e) {
+      throw located_in(e, t, group_rows[k]);
+    }
+    out.fits.push_back(
+        {fmt::format("loss_factors (Eq. 3-22 to 3-24) at h = {:.6g} um", heights[k] * 1e6),
+         f.fit,
+         {}});
+    for (const auto& p : groups[k])
+      out.curve.rows.push_back(
+          {heights[k], p.volume_flow, p.pressure_drop,
+           fit::loss_factor_pressure_drop(geometry_of(valve), gas, heights[k], f.xi1.value,
+                                          f.xi2.value, p.volume_flow)});
+  }
+  return out;
+}
+
+FitCommandOutput fit_ring_down_csv(const CsvTable& t, const Valve& valve,
+                                   const fit::FitOptions& options) {
+  require_column(t, "time", "ring-down");
+  require_column(t, "displacement", "ring-down");
+  require_rows(t);
+  fit::RingDownRecord rec;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    rec.time.push_back(finite_cell(t, row, "time", Dimension::time()));
+    rec.displacement.push_back(finite_cell(t, row, "displacement", Dimension::length()));
+  }
+  fit::RingDownOptions o;
+  o.fit = options;
+  o.stiffness = valve.lumped.stiffness;
+  fit::RingDownFit f;
+  try {
+    f = fit::fit_ring_down(rec, o);
+  } catch (const InputError& e) {
+    throw located_in(e, t, identity_rows(t.rows()));
+  }
+  FitCommandOutput out;
+  NamedFit nf{"ring_down x(t) = A exp(-zeta omega t) cos(omega_d t + phi) + x_inf (Eq. 3-33, 3-36)",
+              f.fit,
+              {}};
+  if (f.log_decrement.ok) {
+    nf.cross_checks = {{"delta", "-", f.log_decrement.delta, 0.0},
+                       {"zeta_logdec", "-", f.log_decrement.damping_ratio, 0.0},
+                       {"f_d_peaks", "Hz", f.log_decrement.damped_frequency, 0.0},
+                       {"f_logdec", "Hz", f.log_decrement.natural_frequency, 0.0}};
+  }
+  out.fits.push_back(nf);
+  out.curve.file_name = "fit_curve.csv";
+  out.curve.columns = {"time [s]", "displacement [m]", "model_displacement [m]"};
+  const double t0 = rec.time.front();
+  for (std::size_t i = 0; i < rec.time.size(); ++i)
+    out.curve.rows.push_back(
+        {rec.time[i], rec.displacement[i],
+         fit::damped_sinusoid(rec.time[i] - t0, f.amplitude.value, f.damping_ratio.value,
+                              f.natural_frequency.value, f.phase.value, f.offset.value)});
+  return out;
+}
+
+FitCommandOutput fit_leak_csv(const CsvTable& t, const fit::FitOptions& options, bool offset) {
+  require_column(t, "back_pressure", "leak");
+  require_column(t, "leak_flow", "leak");
+  require_rows(t);
+  std::vector<fit::LeakPoint> pts;
+  for (std::size_t row = 0; row < t.rows(); ++row)
+    pts.push_back({finite_cell(t, row, "back_pressure", Dimension::pressure()),
+                   finite_cell(t, row, "leak_flow", Dimension::mass_flow()),
+                   sigma_cell(t, row, "leak_flow", Dimension::mass_flow())});
+  fit::LeakOptions o;
+  o.fit = options;
+  o.offset = offset;
+  fit::LeakFit f;
+  try {
+    f = fit::fit_leak(pts, o);
+  } catch (const InputError& e) {
+    throw located_in(e, t, identity_rows(t.rows()));
+  }
+  FitCommandOutput out;
+  out.fits.push_back(
+      {offset ? "leak M = beta dP + M_0 (Eq. 3-28)" : "leak M = beta dP (Eq. 3-28)", f.fit, {}});
+  out.curve.file_name = "fit_curve.csv";
+  out.curve.columns = {"back_pressure [Pa]", "leak_flow [kg/s]", "model_leak_flow [kg/s]"};
+  for (const auto& p : pts)
+    out.curve.rows.push_back(
+        {p.back_pressure, p.mass_flow, f.beta.value * p.back_pressure + f.offset.value});
+  return out;
+}
+
+FitCommandOutput fit_valve_curve_csv(const CsvTable& t, const Device& device, const Valve& valve,
+                                     const fit::FitOptions& options) {
+  require_column(t, "pressure", "valve-curve");
+  require_column(t, "flow", "valve-curve");
+  require_rows(t);
+  const auto gas = gas_of(device);
+  const auto geom = geometry_of(valve);
+  std::vector<fit::ValveCurvePoint> pts;
+  for (std::size_t row = 0; row < t.rows(); ++row)
+    pts.push_back({finite_cell(t, row, "pressure", Dimension::pressure()),
+                   volume_flow_cell(t, row, "flow", gas.density),
+                   flow_sigma_cell(t, row, "flow", gas.density)});
+  if (!valve.lumped.stiffness)
+    throw InputError("valves." + valve.name + ".lumped.stiffness",
+                     "the flexible-plate and two-regime fits need the valve stiffness k_v",
+                     device.source);
+  const double k_v = *valve.lumped.stiffness;
+  const auto rows = identity_rows(pts.size());
+  FitCommandOutput out;
+  try {
+    fit::FixedPlateOptions fo;
+    fo.fit = options;
+    fo.loss_factor = 1.0;
+    const auto fixed = fit::fit_fixed_plate(pts, geom, gas, fo);
+    out.fits.push_back(
+        {"fixed_plate Q = pi h^3 p / (6 xi1 mu ln(r2/r1)), xi1 = 1 (Eq. 3-21)", fixed.fit, {}});
+    fit::FlexiblePlateOptions xo;
+    xo.fit = options;
+    xo.stiffness = k_v;
+    const auto flex = fit::fit_flexible_plate(pts, geom, gas, xo);
+    out.fits.push_back(
+        {fmt::format("flexible_plate h = S p/(xi k_v), k_v = {:.6g} N/m (Eq. 3-26, 3-27)", k_v),
+         flex.fit,
+         {}});
+    fit::TwoRegimeOptions to;
+    to.fit = options;
+    to.stiffness = k_v;
+    to.loss_factor = 1.0;
+    const auto two = fit::fit_two_regime(pts, geom, gas, to);
+    out.fits.push_back(
+        {fmt::format("two_regime (Figure 3-32): gap h0 until p_lift, then S (p - p_lift)/(xi "
+                     "k_v), k_v = {:.6g} N/m, xi1 = 1",
+                     k_v),
+         two.fit,
+         {}});
+    out.curve.file_name = "fit_curve.csv";
+    out.curve.columns = {"pressure [Pa]", "volume_flow [m^3/s]", "fixed_plate [m^3/s]",
+                         "flexible_plate [m^3/s]", "two_regime [m^3/s]"};
+    const auto& fp = fixed.fit.parameters;
+    const auto& xp = flex.fit.parameters;
+    const auto& tp = two.fit.parameters;
+    for (const auto& p : pts)
+      out.curve.rows.push_back(
+          {p.pressure, p.volume_flow,
+           fit::fixed_plate_flow(geom, gas, fp[0].value, 1.0, p.pressure),
+           fit::flexible_plate_flow(geom, gas, k_v, xp[0].value, 0.0, p.pressure),
+           fit::two_regime_flow(geom, gas, tp[0].value, 1.0, tp[1].value, k_v, tp[2].value,
+                                p.pressure)});
+  } catch (const InputError& e) {
+    throw located_in(e, t, rows);
+  }
+  return out;
+}
+
+// The lumped compressor with the free parameters x applied (names as in `free`).
+lumped::Compressor calibrated(const lumped::Compressor& base, const std::vector<std::string>& free,
+                              const std::vector<double>& x) {
+  lumped::Compressor c = base;
+  auto each_valve = [&c](auto&& f) {
+    if (c.valves.empty()) f(c.valve);
+    for (auto& v : c.valves) f(v);
+  };
+  for (std::size_t j = 0; j < free.size(); ++j) {
+    if (free[j] == "beta") each_valve([&](lumped::Valve& v) { v.leak_coefficient = x[j]; });
+    if (free[j] == "C_f") each_valve([&](lumped::Valve& v) { v.flow_coefficient = x[j]; });
+    if (free[j] == "k_v") each_valve([&](lumped::Valve& v) { v.stiffness = x[j]; });
+    if (free[j] == "m_eff") each_valve([&](lumped::Valve& v) { v.effective_mass = x[j]; });
+    if (free[j] == "stroke")
+      for (std::size_t s = 0; s < c.stages.size(); ++s)
+        c.stages[s].stroke_volume = base.stages[s].stroke_volume * x[j];
+  }
+  return c;
+}
+
+/// Cycle-mean outlet flow (kg/s) at each back pressure; false if a point failed.
+bool model_flows(const lumped::Compressor& c, const std::vector<double>& back_pressures,
+                 std::vector<double>& flows) {
+  try {
+    const auto points = lumped::performance_curve(c, back_pressures);
+    flows.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!points[i].converged) return false;
+      flows[i] = points[i].outlet_mass_flow;
+    }
+    return true;
+  } catch (const SolverError&) {
+    return false;
+  }
+}
+
+FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
+                                     const fit::FitOptions& options, const std::string& free_list,
+                                     const std::string& predict_device) {
+  require_column(t, "back_pressure", "performance");
+  require_column(t, "flow", "performance");
+  require_rows(t);
+  std::vector<double> bp, flow, sigma;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    bp.push_back(finite_cell(t, row, "back_pressure", Dimension::pressure()));
+    flow.push_back(finite_cell(t, row, "flow", Dimension::mass_flow()));
+    sigma.push_back(sigma_cell(t, row, "flow", Dimension::mass_flow()));
+  }
+  const bool weighted = sigma.front() > 0.0;
+  for (std::size_t i = 0; i < sigma.size(); ++i)
+    if ((sigma[i] > 0.0) != weighted)
+      throw InputError("flow_sigma", "give a sigma for every row or for none", t.where(i));
+
+  const lumped::Compressor base = compressor_of(device);
+  const lumped::Valve& v0 = base.valves.empty() ? base.valve : base.valves.front();
+  std::vector<std::string> free;
+  fit::BlackBoxProblem problem;
+  std::stringstream list(free_list);
+  for (std::string name; std::getline(list, name, ',');) {
+    if (name == "beta")
+      problem.parameters.push_back({"beta", "kg/(s Pa)", v0.leak_coefficient,
+                                    v0.leak_coefficient > 0.0 ? v0.leak_coefficient : 1e-11, 0.0});
+    else if (name == "C_f")
+      problem.parameters.push_back(
+          {"C_f", "-", v0.flow_coefficient, v0.flow_coefficient, 0.01, 5.0});
+    else if (name == "k_v")
+      problem.parameters.push_back({"k_v", "N/m", v0.stiffness, v0.stiffness, 20.0, 2e4});
+    else if (name == "m_eff")
+      problem.parameters.push_back(
+          {"m_eff", "kg", v0.effective_mass, v0.effective_mass, 1e-9, 1e-4});
+    else if (name == "stroke")
+      problem.parameters.push_back({"stroke", "-", 1.0, 1.0, 0.1, 10.0});
+    else
+      throw InputError("--free", "unknown parameter '" + name + "' (beta, C_f, k_v, m_eff, stroke)",
+                       "command line");
+    free.push_back(name);
+  }
+  if (free.empty()) throw InputError("--free", "no parameter to fit", "command line");
+  if (bp.size() < free.size())
+    throw InputError(
+        "", std::to_string(bp.size()) + " rows for " + std::to_string(free.size()) + " parameters",
+        t.name());
+
+  problem.residual_count = bp.size();
+  problem.residuals_are_weighted = weighted;
+  problem.residual_unit = weighted ? "-" : "kg/s";
+  problem.relative_step = 0.02;  // the periodic solve is converged to ~1e-6: a wider step
+  problem.residuals = [&](const std::vector<double>& x, std::vector<double>& r) {
+    std::vector<double> m;
+    if (!model_flows(calibrated(base, free, x), bp, m)) return false;
+    for (std::size_t i = 0; i < bp.size(); ++i)
+      r[i] = (m[i] - flow[i]) / (weighted ? sigma[i] : 1.0);
+    return true;
+  };
+  FitCommandOutput out;
+  NamedFit nf;
+  nf.model = "lumped calibration: lumped::performance_curve of the device, free " + free_list;
+  // Does the model with the device's own values pump forward? (the first guess)
+  std::vector<double> initial;
+  const bool initial_ok = model_flows(base, bp, initial);
+  if (initial_ok)
+    for (std::size_t i = 0; i < bp.size(); ++i)
+      nf.cross_checks.push_back(
+          {fmt::format("flow_device_values_at_{:.4g}_kPa", bp[i] * 1e-3), "kg/s", initial[i], 0.0});
+  fit::FitOptions o = options;
+  o.max_iterations = std::min(o.max_iterations, 40);
+  // Each iteration costs 2p + 1 performance curves. Looser tolerances (1e-4 on
+  // the parameters) stop the single-stage calibration early on a plateau of the
+  // backward-pumping region, so these stay tight.
+  o.function_tolerance = 1e-8;
+  o.parameter_tolerance = 1e-6;
+  o.gradient_tolerance = 1e-10;
+  nf.result = fit::fit_black_box(problem, o);
+  std::vector<double> x;
+  for (const auto& p : nf.result.parameters) x.push_back(p.value);
+  const lumped::Compressor fitted = calibrated(base, free, x);
+  std::vector<double> final_flows;
+  const bool final_ok = model_flows(fitted, bp, final_flows);
+  // End points of the calibrated model as a check.
+  try {
+    const auto mp = lumped::max_pressure_rise(fitted);
+    if (mp.converged) {
+      nf.cross_checks.push_back({"max_pressure_rise_fitted", "Pa", mp.max_pressure_rise, 0.0});
+      nf.cross_checks.push_back(
+          {"flow_at_zero_back_pressure_fitted", "kg/s", mp.flow_at_zero_back_pressure, 0.0});
+    }
+  } catch (const SolverError&) {
+  }
+  if (!predict_device.empty()) {
+    // The same calibrated values on another device (k_v, m_eff, C_f, beta set
+    // on every valve; stroke as a factor on every stage's stroke volume).
+    const Device other = load_device(predict_device);
+    const lumped::Compressor predicted = calibrated(compressor_of(other), free, x);
+    const auto mp = lumped::max_pressure_rise(predicted);
+    nf.cross_checks.push_back(
+        {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});
+    nf.cross_checks.push_back({"predicted_" + other.name + "_flow_at_zero_back_pressure", "kg/s",
+                               mp.flow_at_zero_back_pressure, 0.0});
+    if (other.measured.max_pressure_rise)
+      nf.cross_checks.push_back({"measured_" + other.name + "_max_pressure_rise", "Pa",
+                                 *other.measured.max_pressure_rise, 0.0});
+    if (other.measured.max_flow)
+      nf.cross_checks.push_back(
+          {"measured_" + other.name + "_max_flow", "kg/s", *other.measured.max_flow, 0.0});
+  }
+  out.fits.push_back(nf);
+  out.curve.file_name = "fit_curve.csv";
+  // Model columns only where the model could be evaluated (never a made-up 0).
+  out.curve.columns = {"back_pressure [Pa]", "flow [kg/s]"};
+  if (initial_ok) out.curve.columns.push_back("model_device_values [kg/s]");
+  if (final_ok) out.curve.columns.push_back("model_fitted [kg/s]");
+  for (std::size_t i = 0; i < bp.size(); ++i) {
+    std::vector<double> row{bp[i], flow[i]};
+    if (initial_ok) row.push_back(initial[i]);
+    if (final_ok) row.push_back(final_flows[i]);
+    out.curve.rows.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace
+
+FitCommandOutput run_fit(const FitCommandArgs& args) {
+  const fit::FitOptions options = fit_options(args.loss);
+  const Device device = args.device.empty() ? default_device() : load_device(args.device);
+  const CsvTable table = CsvTable::load(args.data);
+  FitCommandOutput out;
+  std::string valve_name;
+  if (args.kind == "loss-factors") {
+    const Valve& v = valve_of(device, args.valve);
+    valve_name = v.name;
+    out = fit_loss_factors_csv(table, device, v, options);
+  } else if (args.kind == "ring-down") {
+    const Valve& v = valve_of(device, args.valve);
+    valve_name = v.name;
+    out = fit_ring_down_csv(table, v, options);
+  } else if (args.kind == "leak") {
+    out = fit_leak_csv(table, options, args.offset);
+  } else if (args.kind == "valve-curve") {
+    const Valve& v = valve_of(device, args.valve);
+    valve_name = v.name;
+    out = fit_valve_curve_csv(table, device, v, options);
+  } else if (args.kind == "performance") {
+    out = fit_performance_csv(table, device, options, args.free, args.predict_device);
+  } else {
+    throw InputError("kind",
+                     "must be loss-factors, ring-down, leak, valve-curve or performance, got '" +
+                         args.kind + "'",
+                     "command line");
+  }
+  out.all_converged = true;
+  nlohmann::ordered_json fits = nlohmann::ordered_json::array();
+  for (const auto& f : out.fits) {
+    out.all_converged = out.all_converged && f.result.converged;
+    fits.push_back(fit_json(f));
+  }
+  out.json = {{"command", "fit " + args.kind},
+              {"data", args.data},
+              {"device", device.name},
+              {"valve", valve_name},
+              {"loss", args.loss},
+              {"units", "SI"},
+              {"all_converged", out.all_converged},
+              {"fits", fits}};
+  return out;
+}
+
+std::string format_fit_table(const FitCommandOutput& output) {
+  std::string s;
+  for (const auto& f : output.fits) {
+    const auto& r = f.result;
+    s += fmt::format("{}\n  {} after {} iterations, N = {}, residual RMS {:.4g} {}{}\n", f.model,
+                     r.converged ? "converged" : "NOT CONVERGED (" + r.message + ")", r.iterations,
+                     r.points, r.residual_rms, r.residual_unit,
+                     r.covariance_ok ? "" : "; no covariance: " + r.message);
+    for (const auto& e : r.parameters) s += line(e, "fitted");
+    for (const auto& e : r.derived) s += line(e, "derived");
+    for (const auto& e : f.cross_checks) s += line(e, "check");
+    if (r.parameters.size() > 1 && r.covariance_ok) {
+      s += "  correlation:";
+      for (std::size_t a = 0; a < r.parameters.size(); ++a)
+        for (std::size_t b = a + 1; b < r.parameters.size(); ++b)
+          s += fmt::format(" {}/{} {:+.3f}", r.parameters[a].name, r.parameters[b].name,
+                           r.correlation[a][b]);
+      s += "\n";
+    }
+  }
+  return s;
+}
+
+int run_fit_command(const FitCommandArgs& args, std::ostream& out) {
+  const FitCommandOutput result = run_fit(args);
+  const std::filesystem::path dir = args.output.empty()
+                                        ? std::filesystem::path("results") / ("fit-" + args.kind)
+                                        : std::filesystem::path(args.output);
+  ResultsDirectory folder(dir);
+  {
+    std::ofstream json(folder.path("fit.json"));
+    json << result.json.dump(2) << '\n';
+    if (!json)
+      throw InputError("-o", "cannot write " + folder.path("fit.json").string(), "command line");
+  }
+  write_csv(result.curve, folder.path("fit_curve.csv"));
+  folder.commit();
+  out << format_fit_table(result)
+      << fmt::format("results: {}/fit.json, {}/fit_curve.csv\n", dir.string(), dir.string());
+  return result.all_converged ? 0 : 3;
+}
+
+}  // namespace microcomp::pipeline

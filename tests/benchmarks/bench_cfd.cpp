@@ -1,0 +1,71 @@
+// cfd benchmarks: the default loss-factor table (8 heights x 8 pressure drops,
+// Table 3-6 geometry; target < 60 s on 2 cores) and the time of one valve
+// Navier-Stokes point against the mesh size. Prints the regenerated table.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "microcomp/cfd/loss_factors.hpp"
+#include "microcomp/cfd/navier_stokes.hpp"
+
+namespace cfd = microcomp::cfd;
+
+static void BM_DefaultLossFactorTable(benchmark::State& state) {
+  const cfd::ValveGapGeometry geometry;  // Table 3-6
+  const cfd::GasProperties air;
+  cfd::LossFactorTable table;
+  for (auto _ : state) {
+    table = cfd::generate_loss_factor_table(geometry, air);
+    benchmark::DoNotOptimize(table);
+  }
+  int failed = 0;
+  std::printf(
+      "\n h_um  a1_total    a2_total    xi1_tot xi2_tot | a1_gap      a2_gap      xi1_gap xi2_gap "
+      "| "
+      "maxRe  maxMa  warn failed  vel_dofs\n");
+  for (const auto& r : table.rows) {
+    failed += r.failed_points;
+    std::printf(
+        "%5.0f  %.3e  %.3e  %6.3f %7.3f | %.3e  %.3e  %6.3f %7.3f | %6.1f %5.3f  %d    %d      "
+        "%d\n",
+        r.gap_height * 1e6, r.total.a1, r.total.a2, r.total.xi1, r.total.xi2, r.gap.a1, r.gap.a2,
+        r.gap.xi1, r.gap.xi2, r.max_reynolds, r.max_mach, r.mach_warning ? 1 : 0, r.failed_points,
+        r.velocity_dofs);
+  }
+  for (const auto& r : table.rows)
+    for (const auto& p : r.points)
+      std::printf(
+          "point h %4.0f um dp %8.1f Pa conv %d Q %.5e m^3/s gap_dp %9.2f Pa Re %7.2f Ma %.3f it "
+          "%d\n",
+          r.gap_height * 1e6, p.pressure_drop, p.converged ? 1 : 0, p.volume_flow,
+          p.gap_pressure_drop, p.reynolds, p.mach, p.newton_iterations);
+  state.counters["points"] = 64;
+  state.counters["failed"] = failed;
+}
+BENCHMARK(BM_DefaultLossFactorTable)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// One point (h = 10 um, dp = 5 kPa, from rest) against elements across the gap.
+static void BM_ValvePointVsMesh(benchmark::State& state) {
+  cfd::ValveGapGeometry geometry;
+  geometry.gap_height = 10e-6;
+  cfd::ValveFlowOptions options;
+  options.mesh.elements_across_gap = static_cast<int>(state.range(0));
+  const std::vector<double> dps = {5000.0};
+  cfd::ValveFlowSweep sweep;
+  for (auto _ : state) {
+    sweep = cfd::solve_valve_gap_flow(geometry, cfd::GasProperties{}, dps, options);
+    benchmark::DoNotOptimize(sweep);
+  }
+  state.counters["dofs"] = sweep.velocity_dofs + sweep.pressure_dofs;
+  state.counters["newton"] = sweep.points[0].newton_iterations;
+  state.counters["Q_m3_s"] = sweep.points[0].volume_flow;
+}
+BENCHMARK(BM_ValvePointVsMesh)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();

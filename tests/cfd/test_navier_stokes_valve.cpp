@@ -1,0 +1,115 @@
+// Valve-gap Navier-Stokes on Table 3-6's geometry: the mesh resolves the gap,
+// the lubrication limit (h = 5 um, Re < 1) matches the Reynolds solution, the
+// flow is conserved, the field is written as VTU, bad input is rejected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "microcomp/cfd/navier_stokes.hpp"
+#include "microcomp/cfd/radial_gap.hpp"
+#include "microcomp/cfd/radial_reynolds.hpp"
+#include "microcomp/core/errors.hpp"
+#include "microcomp/meshes/vtu.hpp"
+
+namespace cfd = microcomp::cfd;
+namespace mm = microcomp::meshes;
+
+namespace {
+const cfd::GasProperties kAir{};  // mu = 1.983e-5 Pa s, rho = 1.225 kg/m^3 (Appendix B)
+
+cfd::ValveGapGeometry table_3_6(double h) {
+  cfd::ValveGapGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
+  g.gap_height = h;
+  return g;
+}
+}  // namespace
+
+TEST(ValveGapMesh, AtLeastEightElementsAcrossTheGap) {
+  for (double h : {5e-6, 40e-6}) {
+    const cfd::ValveGapGeometry g = table_3_6(h);
+    const mm::TriangleMesh m = cfd::make_valve_gap_mesh(g);
+    // Triangles crossed by the vertical line r = (r1 + r2)/2 inside the gap.
+    const double rc = 0.5 * (g.hole_radius + g.plate_radius) + 1.234e-9;
+    int crossed = 0;
+    double max_edge = 0;
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      if (m.triangle_region[t] != cfd::valve_region_gap) continue;
+      const auto& v = m.triangles[t];
+      double lo = 1e9, hi = -1e9;
+      for (int i = 0; i < 3; ++i) {
+        lo = std::min(lo, m.vertices[v[i]].x), hi = std::max(hi, m.vertices[v[i]].x);
+        const auto a = m.vertices[v[i]], b = m.vertices[v[(i + 1) % 3]];
+        max_edge = std::max(max_edge, std::hypot(a.x - b.x, a.y - b.y));
+      }
+      if (lo < rc && rc < hi) ++crossed;
+    }
+    const mm::MeshQuality q = mm::mesh_quality(m);
+    std::printf(
+        "h = %g um: %d triangles, %d vertices, min angle %.1f deg, %d triangles across the gap\n",
+        h * 1e6, q.triangles, q.vertices, q.min_angle_degrees, crossed);
+    EXPECT_GE(crossed, 8);  // the resolution requirement
+    // Size bound h / elements_across_gap in z, times the radial stretch in r.
+    EXPECT_LE(max_edge, 4.0 * h / 8 * (1 + 1e-9));
+  }
+}
+
+TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
+  // h = 5 um, dp = 500 Pa: Re ~ 0.14 at r1, so inertia is negligible and the gap
+  // alone (r1 to r2) must follow the lubrication (Reynolds) relation.
+  const cfd::ValveGapGeometry g = table_3_6(5e-6);
+  const std::vector<double> dps = {500.0};
+  const cfd::ValveFlowSweep s = cfd::solve_valve_gap_flow(g, kAir, dps);
+  const cfd::ValveFlowPoint& p = s.points.at(0);
+  ASSERT_TRUE(p.converged) << p.message;
+  EXPECT_LT(p.reynolds, 1.0);
+  // Reynolds (radial FV solver of radial_reynolds.hpp) driven by the NS gap drop.
+  cfd::RadialReynoldsProblem r;
+  r.inner_radius = g.hole_radius;
+  r.outer_radius = g.plate_radius;
+  r.gap_height = [h = g.gap_height](double) { return h; };
+  r.inlet_pressure = kAir.ambient_pressure + p.gap_pressure_drop;
+  r.outlet_pressure = kAir.ambient_pressure;
+  const cfd::RadialReynoldsSolution rs = cfd::solve_radial_reynolds(r, kAir);
+  const double dp_reynolds = cfd::viscous_coefficient(g.radial_gap(), kAir) * p.volume_flow;
+  std::printf(
+      "lubrication limit: Re %.3f, NS gap drop %.2f Pa, Reynolds drop for the NS flow %.2f Pa "
+      "(%.3f %%), Q_NS %.5e, Q_Reynolds %.5e m^3/s\n",
+      p.reynolds, p.gap_pressure_drop, dp_reynolds, 100 * (p.gap_pressure_drop / dp_reynolds - 1),
+      p.volume_flow, rs.inlet_volume_flow);
+  EXPECT_NEAR(p.gap_pressure_drop / dp_reynolds, 1.0,
+              0.02);  // the 2 % (entrance/exit effects)
+  EXPECT_NEAR(p.volume_flow / rs.inlet_volume_flow, 1.0, 0.02);
+  // The gap takes nearly all of the total drop in this limit (hole and exit are cheap).
+  EXPECT_GT(p.gap_pressure_drop / p.pressure_drop, 0.95);
+}
+
+TEST(ValveGapFlow, MassIsConservedAndTheFieldIsWrittenAsVtu) {
+  const cfd::ValveGapGeometry g = table_3_6(20e-6);
+  const std::vector<double> dps = {2000.0};
+  const cfd::ValveFlowSweep s = cfd::solve_valve_gap_flow(g, kAir, dps);
+  ASSERT_TRUE(s.points.at(0).converged) << s.points.at(0).message;
+  // The constant pressure test function makes int div(u) r dA = 0 exactly (the
+  // quadratures are exact for these polynomials): in = out to the Newton tolerance.
+  const double q_out = cfd::boundary_flux(s.problem, s.last_solution, cfd::valve_outlet);
+  EXPECT_NEAR(q_out / s.points[0].volume_flow, 1.0, 1e-7);
+  EXPECT_GT(s.points[0].volume_flow, 0.0);
+  const auto path = std::filesystem::temp_directory_path() / "microcomp_test_valve_flow.vtu";
+  const auto fields = cfd::flow_vtu_fields(s.problem, s.last_solution);
+  mm::write_vtu(path, s.problem.mesh, fields);
+  EXPECT_GT(std::filesystem::file_size(path), 100000u);
+  std::filesystem::remove(path);
+}
+
+TEST(ValveGapFlow, BadInputThrowsInputError) {
+  const std::vector<double> dps = {1000.0};
+  cfd::ValveGapGeometry g = table_3_6(0.0);
+  EXPECT_THROW(cfd::solve_valve_gap_flow(g, kAir, dps), microcomp::InputError);  // h <= 0
+  g = table_3_6(10e-6);
+  g.plate_radius = g.hole_radius;
+  EXPECT_THROW(cfd::solve_valve_gap_flow(g, kAir, dps), microcomp::InputError);  // r1 >= r2
+  const std::vector<double> bad = {1000.0, -5.0};
+  EXPECT_THROW(cfd::solve_valve_gap_flow(table_3_6(10e-6), kAir, bad), microcomp::InputError);
+}

@@ -1,0 +1,183 @@
+// Single-stage compressor: quasi-static limit against Eq. 4-1, mass
+// conservation over a periodic cycle, traces, stroke model (b), and the OpenMP
+// curve against a serial run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "microcomp/lumped/compressor.hpp"
+#include "microcomp/lumped/performance.hpp"
+#include "microcomp/lumped/theory.hpp"
+#include "microcomp/lumped/units.hpp"
+
+namespace ml = microcomp::lumped;
+
+namespace {
+
+constexpr double kN = 1.401;
+
+ml::Compressor single(double f) {
+  ml::Compressor c;
+  ml::Stage s;  // V_s = 3e-9, V_d = 1e-8 m^3 (Section 4.1.1)
+  s.frequency = f;
+  c.stages = {s};
+  return c;
+}
+
+}  // namespace
+
+TEST(LumpedCompressor, SccmConversion) {
+  // 1 sccm = 1e-6 m^3/min of air at 0 degC, 101.325 kPa (1.2929 kg/m^3) = 2.15483e-8 kg/s
+  EXPECT_NEAR(ml::sccm_to_kg_per_s(1.0), 2.15483e-8, 1e-13);  // 6 printed digits
+  EXPECT_NEAR(ml::kg_per_s_to_sccm(ml::sccm_to_kg_per_s(32.0)), 32.0, 1e-12);
+  // beta 2.45 sccm/kPa in kg/(s Pa); 1e-6 relative: 2.15483e-8 is rounded
+  EXPECT_NEAR(ml::sccm_per_kpa_to_si(2.45), 2.45 * 2.15483e-8 / 1000.0, 2e-6 * 5.28e-11);
+}
+
+TEST(LumpedCompressor, QuasiStaticDynamicValveReachesEq41) {
+  // 10 Hz is 400x below the valve's 4 kHz resonance: the plate follows the
+  // pressure, the chamber fills to P_in at V_max and the zero-flow ratio is
+  // ((V_s + V_d)/V_d)^n = 1.44422 (Eq. 4-1); issue bar 0.5%
+  const auto r = ml::max_pressure_rise(single(10.0));
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.max_pressure_ratio, ml::stage_pressure_ratio({3e-9, 1e-8}, kN), 0.005 * 1.44422);
+}
+
+TEST(LumpedCompressor, QuasiStaticIdealValveReachesEq41) {
+  ml::Compressor c = single(10.0);
+  c.valve.response = ml::ValveResponse::ideal;
+  const auto r = ml::max_pressure_rise(c);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.max_pressure_ratio, 1.4442242620, 0.005 * 1.44422);  // issue bar 0.5%
+}
+
+TEST(LumpedCompressor, MassConservedOverPeriodicCycle) {
+  // Over one periodic cycle the inlet and outlet masses agree (the chamber holds
+  // the same gas at both ends). Mass form (Eq. 4-7, default): BDF preserves the
+  // linear invariant, so only the periodicity residual is left.
+  ml::SolverOptions o;
+  o.relative_tolerance = 1e-8;
+  o.periodic_tolerance = 1e-10;
+  o.max_cycles = 500;
+  const auto op = ml::solve_periodic(single(1000.0), 20000.0, o);
+  ASSERT_TRUE(op.converged) << op.message;
+  EXPECT_LT(op.inlet_outlet_mismatch, 1e-6);         // issue bar at rtol 1e-8
+  EXPECT_LT(op.nodes[0].mass_balance_error, 1e-11);  // round-off + Newton tolerance
+  // Pressure form (Eq. 4-10): mass conserved only to the integration error,
+  // which falls with rtol (measured 5e-4, 1e-5, 3e-8 at 1e-6, 1e-8, 1e-10)
+  std::vector<double> err;
+  for (double rt : {1e-6, 1e-8, 1e-10}) {
+    ml::SolverOptions p = o;
+    p.chamber_state = ml::ChamberState::pressure;
+    p.relative_tolerance = rt;
+    p.max_cycles = 30;  // the mass error floor, not periodicity, is measured here
+    p.min_cycles = 30;
+    err.push_back(ml::solve_periodic(single(1000.0), 20000.0, p).nodes[0].mass_balance_error);
+  }
+  EXPECT_GT(err[0], 10.0 * err[1]);
+  EXPECT_GT(err[1], 10.0 * err[2]);
+  EXPECT_LT(err[2], 1e-6);
+}
+
+TEST(LumpedCompressor, BothChamberFormsAgree) {
+  // Eq. 4-7 (mass) and Eq. 4-10 (pressure) are the same ODE: at rtol 1e-10 the
+  // cycle-mean flows agree to the pressure form's mass error (3e-8): 1e-6
+  ml::SolverOptions o;
+  o.relative_tolerance = 1e-10;
+  o.periodic_tolerance = 1e-7;
+  const auto a = ml::solve_periodic(single(1000.0), 20000.0, o);
+  o.chamber_state = ml::ChamberState::pressure;
+  o.max_cycles = 40;
+  const auto b = ml::solve_periodic(single(1000.0), 20000.0, o);
+  EXPECT_NEAR(a.outlet_mass_flow, b.outlet_mass_flow, 1e-6 * a.outlet_mass_flow);
+  EXPECT_NEAR(a.nodes[0].max_pressure, b.nodes[0].max_pressure, 1e-6 * a.nodes[0].max_pressure);
+}
+
+TEST(LumpedCompressor, FlowBoundedByDisplacementAndEfficiencyEq43) {
+  // At zero back pressure the outlet flow is positive and below the displaced
+  // mass rho0 V_s f (volumetric efficiency < 1); eps_f (Eq. 4-3) in (0, 1]; the
+  // curve falls with back pressure and is zero beyond the Eq. 4-1 limit.
+  const auto c = single(1000.0);
+  const auto pts = ml::performance_curve(c, {0.0, 15000.0, 30000.0, 50000.0}, {}, 1);
+  const double displaced = 1.225 * 3e-9 * 1000.0;
+  EXPECT_GT(pts[0].outlet_mass_flow, 0.1 * displaced);
+  EXPECT_LT(pts[0].outlet_mass_flow, displaced);
+  EXPECT_GT(pts[0].rectification_efficiency[0], 0.0);
+  EXPECT_LE(pts[0].rectification_efficiency[0], 1.0 + 1e-9);
+  for (int i = 0; i < 3; ++i) EXPECT_GT(pts[i].outlet_mass_flow, pts[i + 1].outlet_mass_flow);
+  EXPECT_EQ(pts[3].outlet_mass_flow, 0.0);  // 50 kPa > 44.4 kPa: the outlet never opens
+  for (const auto& p : pts) EXPECT_TRUE(p.converged) << p.message;
+}
+
+TEST(LumpedCompressor, ParallelCurveIdenticalToSerial) {
+  // every point is an independent deterministic solve with no shared state, so
+  // the results are bitwise equal whatever the thread count
+  std::vector<double> bps = {0.0, 8000.0, 16000.0, 24000.0, 32000.0, 40000.0};
+  const auto s = ml::performance_curve(single(1000.0), bps, {}, 1);
+  const auto p = ml::performance_curve(single(1000.0), bps, {}, 2);
+  for (std::size_t i = 0; i < bps.size(); ++i) {
+    EXPECT_EQ(s[i].outlet_mass_flow, p[i].outlet_mass_flow);
+    EXPECT_EQ(s[i].nodes[0].max_pressure, p[i].nodes[0].max_pressure);
+    EXPECT_EQ(s[i].cycles, p[i].cycles);
+  }
+}
+
+TEST(LumpedCompressor, TraceMatchesPeriodicSolution) {
+  ml::TraceOptions to;
+  to.samples_per_cycle = 4000;
+  const auto tr = ml::simulate(single(1000.0), 10000.0, {}, to);
+  ASSERT_TRUE(tr.periodic.converged);
+  ASSERT_EQ(tr.time.size(), 4001u);
+  // starts from the periodic state (P -> m -> P round trip: round-off)
+  EXPECT_NEAR(tr.node_pressures[0][0], tr.periodic.state.node_pressures[0], 1e-9 * 101325.0);
+  // volume follows Eq. 4-11; round-off only
+  for (std::size_t i = 0; i < tr.time.size(); i += 500) {
+    const double v = 1e-8 + 1.5e-9 * (1 - std::cos(2 * std::numbers::pi * 1000.0 * tr.time[i]));
+    EXPECT_NEAR(tr.node_volumes[0][i], v, 1e-22);
+  }
+  // trapezoid of the sampled outlet flow over the cycle vs the solver's quadrature;
+  // 4000 samples with kinks at valve events: 1% (measured much closer)
+  double m = 0.0;
+  for (std::size_t i = 1; i < tr.time.size(); ++i)
+    m += 0.5 * (tr.valve_mass_flows[1][i] + tr.valve_mass_flows[1][i - 1]) *
+         (tr.time[i] - tr.time[i - 1]);
+  m /= tr.time.back();
+  EXPECT_NEAR(m, tr.periodic.valves[1].forward_mass_flow - tr.periodic.valves[1].reverse_mass_flow,
+              0.01 * tr.periodic.outlet_mass_flow);
+  // and the pressure at the end equals the start (periodic): 1e-5 of P0
+  EXPECT_NEAR(tr.node_pressures[0].back(), tr.node_pressures[0].front(), 1e-5 * 101325.0);
+}
+
+TEST(LumpedCompressor, DiaphragmStrokeModel) {
+  // (1) C_P = 0 and C_E U_a = V_s/2: the same chamber as the constant stroke
+  ml::Compressor a = single(1000.0);
+  ml::Compressor b = a;
+  b.stages[0].stroke_model = ml::StrokeModel::diaphragm;
+  b.stages[0].drive_amplitude = 30.0;  // 60 Vpp
+  b.stages[0].electrical_compliance = 1.5e-9 / 30.0;
+  const auto ra = ml::solve_periodic(a, 10000.0);
+  const auto rb = ml::solve_periodic(b, 10000.0);
+  EXPECT_NEAR(ra.outlet_mass_flow, rb.outlet_mass_flow, 1e-9 * ra.outlet_mass_flow);  // round-off
+  // (2) C_P > 0: the trapped gas obeys P V^n = P_in (V_d + V_s)^n with
+  // V = V_d + C_P (P - P_in) at the end of the drive stroke; solve that by
+  // bisection and compare the quasi-static (10 Hz) maximum ratio; bar 0.5%
+  ml::Compressor c = single(10.0);
+  c.stages[0].stroke_model = ml::StrokeModel::diaphragm;
+  c.stages[0].drive_amplitude = 30.0;
+  c.stages[0].electrical_compliance = 1.5e-9 / 30.0;
+  c.stages[0].pressure_compliance = 2e-14;  // m^3/Pa: 0.9e-9 m^3 at 45 kPa
+  c.stages[0].reference_pressure = 101325.0;
+  double lo = 101325.0, hi = 2e5;
+  for (int i = 0; i < 200; ++i) {
+    const double p = 0.5 * (lo + hi);
+    const double v = 1e-8 + 2e-14 * (p - 101325.0);
+    (p * std::pow(v, kN) > 101325.0 * std::pow(1.3e-8, kN) ? hi : lo) = p;
+  }
+  const double closed = lo / 101325.0;
+  EXPECT_LT(closed, 1.40);  // the compliance costs a noticeable part of 1.444
+  const auto r = ml::max_pressure_rise(c);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.max_pressure_ratio, closed, 0.005 * closed);
+}
