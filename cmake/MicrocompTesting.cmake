@@ -14,14 +14,20 @@ function(microcomp_add_test)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  # A list property must reach set_tests_properties as one escaped argument.
-  string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
-  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS "${labels}" TIMEOUT 600)
+  # Labels are set by a file ctest includes after the discovered tests: CMake
+  # 3.25's gtest_discover_tests drops list-valued PROPERTIES ("validation;slow").
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600
+                       TEST_LIST ${target}_TESTS)
+  set(label_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(WRITE ${label_file}
+       "foreach(t IN LISTS ${target}_TESTS)\n"
+       "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${ARG_LABELS}\")\n"
+       "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_file})
 endfunction()
 
 # microcomp_add_benchmark(NAME <name> SOURCES ... LIBS ...): a Google Benchmark
-# program bench_<name>; not run by ctest (run it by hand or `microcomp bench`).
+# program bench_<name>; not run by ctest (run it by hand: build/tests/benchmarks/bench_<name>).
 function(microcomp_add_benchmark)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
   if(NOT MICROCOMP_BUILD_BENCHMARKS)

@@ -37,6 +37,8 @@ microcomp_add_module(NAME pipeline
     src/extract/valve_flow_stage.cpp
     src/extract/diaphragm_stage.cpp
     src/extract/performance_stage.cpp
+    src/extract/loss_factor_stage.cpp
+    src/loss_factors.cpp
     src/extract/model_inputs.cpp
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit

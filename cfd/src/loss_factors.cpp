@@ -11,14 +11,11 @@
 #include <string>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 void LossFactorOptions::validate() const {

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 namespace {
@@ -20,11 +21,7 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Vec2 = std::array<double, 2>;
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 
 // 7-point Gauss rule on the triangle, exact for degree 5 (Dunavant / Strang-Fix).
 // Barycentric coordinates and weights (summing to 1; multiply by the area).

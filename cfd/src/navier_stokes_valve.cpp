@@ -9,15 +9,12 @@
 
 #include "microcomp/cfd/navier_stokes.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 
 std::string point_context(double h, double dp) {
   return "h = " + num(h * 1e6) + " um, dp = " + num(dp) + " Pa";

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::fem {
 namespace {
@@ -14,11 +15,7 @@ std::string layer_field(std::size_t k, const char* what) {
   return "laminate.layers[" + std::to_string(k) + "]." + what;
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v); }
 
 }  // namespace
 

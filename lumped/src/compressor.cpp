@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "network.hpp"
 
 namespace microcomp::lumped {
@@ -19,12 +20,7 @@ constexpr int kNoiseCycles = 10;
 constexpr int kMaxPlenumJumps = 40;     // secant jumps per periodic solve
 constexpr int kSubharmonicProbe = 400;  // cycles before subharmonic periods are tried
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v); }
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }

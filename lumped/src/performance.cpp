@@ -9,17 +9,13 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "microcomp/lumped/theory.hpp"
 
 namespace microcomp::lumped {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v); }
 
 int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 

@@ -6,17 +6,13 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "network.hpp"
 
 namespace microcomp::lumped {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v); }
 
 void check_valves(const std::vector<Valve>& valves) {
   require(!valves.empty(), "valves", "at least one valve is needed");

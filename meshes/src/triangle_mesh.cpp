@@ -12,14 +12,11 @@
 #include <utility>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::meshes {
 namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 int PlanarDomain::add_point(Point2 p) {

@@ -1,5 +1,5 @@
 # Performance targets are measured here, never in timed tests.
-# Run: build/tests/benchmarks/bench_<module>  (or `microcomp bench`).
+# Run: build/tests/benchmarks/bench_<module>
 foreach(mod fem lumped cfd fit meshes pipeline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${mod}.cpp)
     microcomp_add_benchmark(NAME ${mod} SOURCES bench_${mod}.cpp LIBS microcomp::${mod})

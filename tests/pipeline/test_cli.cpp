@@ -90,6 +90,15 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
       doc["parameters"]["valve.fixed_plate_flow_per_pascal"]["value"].get<double>() / q_per_pa, 1.0,
       1e-12);
   EXPECT_TRUE(fs::exists(dir_ / "out/valve_pressure_flow.csv"));
+  // Navier-Stokes at the 10 um working gap (Re ~ 15): the gap-alone drop is in the
+  // lubrication limit, xi1 = 1 within 2%; the total includes the hole and the turns.
+  const auto& xi1 = doc["parameters"]["valve.loss_factor_viscous"];
+  EXPECT_NEAR(xi1["settings"]["gap_alone_xi1"].get<double>(), 1.0, 0.02);
+  EXPECT_GT(xi1["value"].get<double>(), xi1["settings"]["gap_alone_xi1"].get<double>());
+  EXPECT_TRUE(fs::exists(dir_ / "out/loss_factors.csv"));
+  // The lumped stage: performance.* present (the model does not pump at 5.8 kHz).
+  EXPECT_TRUE(doc["parameters"].contains("performance.max_pressure_rise"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/frequency_sweep.csv"));
   EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
 }
 
@@ -111,7 +120,7 @@ TEST_F(CliTest, KilledExtractLeavesNothingThatLooksComplete) {
   for (const char* delay : {"0.05", "0.15", "0.3", "0.6"}) {
     fs::remove_all(dir_ / "out");
     run(std::string("--version >/dev/null; timeout -s KILL ") + delay +
-        " '" MICROCOMP_EXE "' extract -o out -q --no-plots; true");
+        " '" MICROCOMP_EXE "' extract -o out -q --no-plots --no-navier-stokes; true");
     if (fs::exists(dir_ / "out")) {
       EXPECT_TRUE(fs::exists(dir_ / "out/parameters.json")) << delay;
       EXPECT_TRUE(fs::exists(dir_ / "out/performance_curve.csv")) << delay;
@@ -125,9 +134,28 @@ TEST_F(CliTest, KilledExtractLeavesNothingThatLooksComplete) {
   }
 }
 
+TEST_F(CliTest, ReadmeFitAndLossFactorExamplesRun) {
+  const CliRun fit =
+      run("fit ring-down '" MICROCOMP_SOURCE_DIR "/validation/examples/fit/ring_down.csv' -o fit");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "fit/fit.json"));
+  EXPECT_FALSE(doc.empty());
+  // Thin gap, low Re: the Navier-Stokes loss factor of the total drop is close
+  // to lubrication theory's 1 (hole and turns add a few per cent).
+  const CliRun loss = run("loss-factors --heights '5 um' --pressures '0.5 kPa' '1 kPa' -o lf -q");
+  ASSERT_EQ(loss.exit_code, 0) << loss.err;
+  const std::string csv = slurp(dir_ / "lf/loss_factors.csv");
+  const auto line = csv.substr(csv.find('\n') + 1);
+  double h = 0, a1 = 0, a2 = 0, xi1 = 0;
+  ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &h, &a1, &a2, &xi1), 4) << csv;
+  EXPECT_NEAR(h, 5e-6, 1e-12);
+  EXPECT_NEAR(xi1, 1.0, 0.05);
+}
+
 TEST_F(CliTest, ExtractTwoStageDevice) {
-  const CliRun r = run("extract '" MICROCOMP_SOURCE_DIR
-                       "/validation/devices/le-two-stage.yaml' -o out -q --no-plots");
+  const CliRun r =
+      run("extract '" MICROCOMP_SOURCE_DIR
+          "/validation/devices/le-two-stage.yaml' -o out -q --no-plots --no-navier-stokes");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   // Table 5-2: 3.8 for two fabricated stages.

@@ -43,14 +43,16 @@ Device with_derived_strokes(const Device& device, ExtractOutput& out) {
 
 }  // namespace
 
-ExtractOutput run_extract(const Device& device, const ExtractOptions& /*options*/,
-                          Progress& progress) {
+ExtractOutput run_extract(const Device& device, const ExtractOptions& options, Progress& progress) {
   ExtractOutput out;
   run_stage(device, progress, "diaphragm", [&] { extract_diaphragm(device, out); });
   const Device resolved = with_derived_strokes(device, out);
   run_stage(resolved, progress, "theoretical pressure ratios",
             [&] { extract_theoretical_ratios(resolved, out); });
   run_stage(resolved, progress, "valve gap flow", [&] { extract_valve_flow(resolved, out); });
+  if (options.navier_stokes)
+    run_stage(resolved, progress, "valve loss factors (Navier-Stokes)",
+              [&] { extract_loss_factors(resolved, out); });
   run_stage(resolved, progress, "lumped performance", [&] { extract_performance(resolved, out); });
   return out;
 }

@@ -15,6 +15,9 @@ void extract_diaphragm(const Device& device, ExtractOutput& out);
 /// Lubrication-limit pressure-flow curves of each valve (Eq. 3-19 to 3-27).
 void extract_valve_flow(const Device& device, ExtractOutput& out);
 
+/// Navier-Stokes loss factors xi1, xi2 at each valve's working gap (Eq. 3-22..3-24).
+void extract_loss_factors(const Device& device, ExtractOutput& out);
+
 /// Lumped compressor: max pressure rise, max flow, performance curve.
 void extract_performance(const Device& device, ExtractOutput& out);
 

@@ -2,7 +2,10 @@
 // 3-6's valve (validation/data/valve_geometry.csv), at Section 3.2.6's 7 kPa.
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "../validation_cases.hpp"
+#include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/radial_reynolds.hpp"
 #include "microcomp/pipeline/csv.hpp"
@@ -38,10 +41,61 @@ std::vector<ValidationCase> gap_flow_cases() {
                   "pressure integrated over hole and gap; " + where)};
 }
 
+/// Navier-Stokes on Table 3-6's valve at 5 and 10 um: the lubrication limit
+/// (judged) and the regenerated loss factors beside Table 3-7 (reported).
+std::vector<ValidationCase> navier_stokes_cases() {
+  const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
+  const CsvTable printed = CsvTable::embedded("validation/data/loss_factors_table_3_7.csv");
+  cfd::ValveGapGeometry geometry;
+  geometry.hole_radius = quantity(t, "inlet_radius_r1");
+  geometry.plate_radius = quantity(t, "plate_radius_r2");
+  geometry.plate_thickness = quantity(t, "plate_thickness_tv");
+  cfd::GasProperties gas;
+  gas.viscosity = quantity(t, "air_viscosity");
+  gas.density = quantity(t, "air_density");
+  gas.ambient_pressure = quantity(t, "atmospheric_pressure");
+  cfd::LossFactorOptions options;
+  options.gap_heights = {5e-6, 10e-6};
+  options.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};
+  const cfd::LossFactorTable table = cfd::generate_loss_factor_table(geometry, gas, options);
+
+  std::vector<ValidationCase> cases;
+  const cfd::LossFactorRow& thin = table.rows.front();
+  cases.push_back(compare(
+      "gap_flow.navier_stokes.lubrication_limit_5um.xi1_gap_alone", "Reynolds theory: xi1 = 1", 1.0,
+      thin.gap.xi1, "-", Tolerance::relative(0.02),
+      fmt::format("axisymmetric Taylor-Hood Navier-Stokes, h = 5 um, max Re {:.2g}: the gap-alone "
+                  "drop p(r1) - p(r2) must follow lubrication theory; {} of {} points converged",
+                  thin.max_reynolds, thin.gap.points, options.pressure_drops.size())));
+  for (const cfd::LossFactorRow& row : table.rows) {
+    const double h_um = row.gap_height * 1e6;
+    for (std::size_t r = 0; r < printed.rows(); ++r) {
+      if (std::abs(printed.number(r, "h_um") - h_um) > 1e-9) continue;
+      const cfd::RadialGap gap{geometry.hole_radius, geometry.plate_radius, row.gap_height};
+      const double xi1_from_printed_a1 =
+          printed.number(r, "a1") / cfd::viscous_coefficient(gap, gas);
+      const std::string why = fmt::format(
+          "Table 3-7's xi do not follow from its own a1, a2 with r1 = 0.5 mm, r2 = 0.8 mm "
+          "(its a1 gives xi1 = {:.2f}, above the lubrication limit 1 even at Re < 5); "
+          "regenerated from the total drop (hole entrance to ambient), which the lumped valve "
+          "uses; gap alone: xi1 = {:.3f}, xi2 = {:.3f}",
+          xi1_from_printed_a1, row.gap.xi1, row.gap.xi2);
+      cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.xi1", h_um),
+                                  "Table 3-7", printed.number(r, "xi1"), row.total.xi1, "-", why));
+      cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.xi2", h_um),
+                                  "Table 3-7", printed.number(r, "xi2"), row.total.xi2, "-", why));
+      cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.a1", h_um), "Table 3-7",
+                                  printed.number(r, "a1"), row.total.a1, "Pa s/m^3", why));
+    }
+  }
+  return cases;
+}
+
 }  // namespace
 
 void register_gap_flow_cases(std::vector<ValidationGroup>& groups) {
   groups.push_back({"valve gap flow (lubrication)", gap_flow_cases});
+  groups.push_back({"valve gap flow (Navier-Stokes)", navier_stokes_cases});
 }
 
 }  // namespace microcomp::pipeline

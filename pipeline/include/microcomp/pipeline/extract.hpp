@@ -4,6 +4,7 @@
 //   theory      zero-flow pressure ratios per stage and in total (Eq. 4-1/4-5/4-24)
 //   diaphragm   C_E, C_P (Eq. 3-2), modes, harmonic response (plate FE + CLPT)
 //   valve flow  lubrication pressure-flow curves of each valve (Eq. 3-19 to 3-27)
+//   loss factors Navier-Stokes xi1, xi2 at the working gap (Eq. 3-22 to 3-24)
 //   performance lumped compressor: max pressure rise, max flow, performance curve
 // and later issues add their stages (diaphragm, valve, lumped, ...).
 // write_extract_results() then writes parameters.json, the CSV tables and their
@@ -21,7 +22,8 @@
 namespace microcomp::pipeline {
 
 struct ExtractOptions {
-  bool plots = true;  // render PNG/SVG with gnuplot (skipped with a warning if absent)
+  bool plots = true;          // render PNG/SVG with gnuplot (skipped with a warning if absent)
+  bool navier_stokes = true;  // loss factors at the working gap (a few seconds)
 };
 
 struct ExtractOutput {

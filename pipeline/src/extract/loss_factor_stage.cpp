@@ -1,0 +1,75 @@
+// The valve's loss factors at its working gap from the axisymmetric
+// Navier-Stokes reference (Eq. 3-22 to 3-24): what the lumped lubrication valve
+// model takes in place of Reynolds theory's xi1 = 1, xi2 = 0.
+#include <fmt/format.h>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/fit/loss_factors.hpp"
+#include "microcomp/pipeline/loss_factors.hpp"
+#include "stages.hpp"
+
+namespace microcomp::pipeline {
+
+void extract_loss_factors(const Device& device, ExtractOutput& out) {
+  for (const Valve& valve : device.valves) {
+    if (!(valve.initial_gap > 0.0)) continue;  // no working gap to evaluate
+    const std::string prefix = valve_prefix(device, valve);
+    cfd::LossFactorOptions options;
+    options.gap_heights = {valve.initial_gap};
+    options.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
+    const cfd::LossFactorTable table =
+        cfd::generate_loss_factor_table(valve_gap_geometry(valve), gas_properties(device), options);
+    const cfd::LossFactorRow& row = table.rows.front();
+    if (!row.total.valid)
+      throw SolverError(
+          "Navier-Stokes loss-factor points at the working gap",
+          fmt::format("h = {:g} um: {} of {} points converged ({})", valve.initial_gap * 1e6,
+                      row.total.points, options.pressure_drops.size(), row.message));
+    const nlohmann::ordered_json settings = {
+        {"model", "axisymmetric Navier-Stokes (Taylor-Hood P2-P1), fit p = a1 Q + a2 Q^2"},
+        {"gap_height", row.gap_height},
+        {"pressure_drops", options.pressure_drops},
+        {"converged_points", row.total.points},
+        {"fit_rms_residual", row.total.rms_residual},
+        {"velocity_dofs", row.velocity_dofs},
+        {"min_angle_deg", row.mesh_quality.min_angle_degrees},
+        {"gap_alone_xi1", row.gap.xi1},
+        {"gap_alone_xi2", row.gap.xi2},
+        {"max_reynolds", row.max_reynolds},
+        {"max_mach", row.max_mach},
+        {"drop", "total: hole entrance to ambient (what the lumped valve model relates)"}};
+    // The same Eq. 3-22 fit by Ceres, which gives each loss factor its sigma
+    // (from the scatter of the Navier-Stokes points about the quadratic law).
+    std::vector<fit::PressureFlowPoint> points;
+    for (const auto& p : row.points)
+      if (p.converged) points.push_back({p.volume_flow, p.pressure_drop, 0.0});
+    const fit::LossFactorFit ceres =
+        fit::fit_loss_factors(points, {valve.seat_hole_radius, valve.plate_radius},
+                              {device.gas.viscosity, device.gas.density}, row.gap_height);
+    if (!ceres.fit.converged)
+      throw SolverError("loss-factor fit (Eq. 3-22) to the Navier-Stokes points",
+                        ceres.fit.message);
+    nlohmann::ordered_json fitted = settings;
+    fitted["linear_least_squares_xi1"] = row.total.xi1;
+    fitted["linear_least_squares_xi2"] = row.total.xi2;
+    fitted["fit"] = "Ceres, sigma from the residual variance";
+    out.parameters.add(
+        prefix + "loss_factor_viscous",
+        {ceres.xi1.value, "-", "xi1 of Eq. 3-23 at the working gap", ceres.xi1.sigma, fitted});
+    out.parameters.add(prefix + "loss_factor_inertial",
+                       {ceres.xi2.value, "-",
+                        "xi2 of Eq. 3-24 at the working gap (> 0: the Q^2 term adds to the drop)",
+                        ceres.xi2.sigma, fitted});
+    if (row.mach_warning)
+      out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
+                                         options.flow.mach_warning));
+    const std::string stem = device.valves.size() == 1 ? std::string("") : valve.name + "_";
+    Table summary = loss_factor_csv(table);
+    summary.file_name = stem + "loss_factors.csv";
+    out.tables.push_back(std::move(summary));
+    out.tables.push_back(
+        loss_factor_points_csv(table, stem + "valve_pressure_flow_navier_stokes.csv"));
+  }
+}
+
+}  // namespace microcomp::pipeline
