@@ -53,16 +53,11 @@ ValidationCase compare(std::string name, std::string source, double reference, d
 
 ValidationCase report_only(std::string name, std::string source, double reference, double computed,
                            std::string unit, std::string note) {
-  ValidationCase c;
-  c.name = std::move(name);
-  c.source = std::move(source);
-  c.reference = reference;
-  c.computed = computed;
-  c.unit = std::move(unit);
+  ValidationCase c = compare(std::move(name), std::move(source), reference, computed,
+                             std::move(unit), Tolerance::absolute(0.0), std::move(note));
   c.tolerance = std::nan("");
   c.tolerance_rule = "reported, not judged";
   c.pass = false;
-  c.note = std::move(note);
   c.informational = true;
   return c;
 }

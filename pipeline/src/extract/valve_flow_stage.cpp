@@ -9,20 +9,13 @@
 
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/radial_reynolds.hpp"
+#include "microcomp/pipeline/loss_factors.hpp"
 #include "stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {
 
 constexpr double kMachWarning = 0.3;  // above it the incompressible model is doubtful
-
-cfd::GasProperties gas_of(const Device& device) {
-  cfd::GasProperties g;
-  g.viscosity = device.gas.viscosity;
-  g.density = device.gas.density;
-  g.ambient_pressure = device.gas.ambient_pressure;
-  return g;  // mean free path and sound speed: air at ~20 degC (cfd defaults)
-}
 
 }  // namespace
 
@@ -31,7 +24,7 @@ std::string valve_prefix(const Device& device, const Valve& valve) {
 }
 
 void extract_valve_flow(const Device& device, ExtractOutput& out) {
-  const cfd::GasProperties gas = gas_of(device);
+  const cfd::GasProperties gas = gas_properties(device);
   for (const Valve& valve : device.valves) {
     const std::string prefix = valve_prefix(device, valve);
     const std::string file_stem =
