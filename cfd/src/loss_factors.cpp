@@ -68,6 +68,33 @@ LossFactorFit fit_loss_factors(const RadialGap& gap, const GasProperties& gas,
   return f;
 }
 
+LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, const ValveGapGeometry& g,
+                              const GasProperties& gas) {
+  LossFactorRow row;
+  row.gap_height = g.gap_height;
+  row.points = sweep.points;
+  row.mesh_quality = sweep.mesh_quality;
+  row.velocity_dofs = sweep.velocity_dofs;
+  row.pressure_dofs = sweep.pressure_dofs;
+  std::vector<double> q, p_total, p_gap;
+  for (const ValveFlowPoint& pt : row.points) {
+    if (!pt.converged) {
+      ++row.failed_points;
+      continue;
+    }
+    q.push_back(pt.volume_flow);
+    p_total.push_back(pt.pressure_drop);
+    p_gap.push_back(pt.gap_pressure_drop);
+    row.max_reynolds = std::max(row.max_reynolds, pt.reynolds);
+    row.max_mach = std::max(row.max_mach, pt.mach);
+    row.mach_warning = row.mach_warning || pt.mach_warning;
+  }
+  row.total = fit_loss_factors(g.radial_gap(), gas, q, p_total);
+  row.gap = fit_loss_factors(g.radial_gap(), gas, q, p_gap);
+  row.message = "ok";
+  return row;
+}
+
 LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
                                            const GasProperties& gas,
                                            const LossFactorOptions& options) {
@@ -89,27 +116,8 @@ LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
     ValveGapGeometry g = geometry;
     g.gap_height = row.gap_height;
     try {
-      ValveFlowSweep sweep = solve_valve_gap_flow(g, gas, options.pressure_drops, options.flow);
-      row.points = std::move(sweep.points);
-      row.mesh_quality = sweep.mesh_quality;
-      row.velocity_dofs = sweep.velocity_dofs;
-      row.pressure_dofs = sweep.pressure_dofs;
-      std::vector<double> q, p_total, p_gap;
-      for (const ValveFlowPoint& pt : row.points) {
-        if (!pt.converged) {
-          ++row.failed_points;
-          continue;
-        }
-        q.push_back(pt.volume_flow);
-        p_total.push_back(pt.pressure_drop);
-        p_gap.push_back(pt.gap_pressure_drop);
-        row.max_reynolds = std::max(row.max_reynolds, pt.reynolds);
-        row.max_mach = std::max(row.max_mach, pt.mach);
-        row.mach_warning = row.mach_warning || pt.mach_warning;
-      }
-      row.total = fit_loss_factors(g.radial_gap(), gas, q, p_total);
-      row.gap = fit_loss_factors(g.radial_gap(), gas, q, p_gap);
-      row.message = "ok";
+      row = loss_factor_row(solve_valve_gap_flow(g, gas, options.pressure_drops, options.flow), g,
+                            gas);
     } catch (const std::exception& e) {  // keep the other rows; this one says why
       row.message = e.what();
       row.failed_points = static_cast<int>(options.pressure_drops.size());

@@ -96,6 +96,7 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_NEAR(xi1["settings"]["gap_alone_xi1"].get<double>(), 1.0, 0.02);
   EXPECT_GT(xi1["value"].get<double>(), xi1["settings"]["gap_alone_xi1"].get<double>());
   EXPECT_TRUE(fs::exists(dir_ / "out/loss_factors.csv"));
+  EXPECT_NE(slurp(dir_ / "out/valve_flow_field.vtu").find("velocity_m_s"), std::string::npos);
   // The lumped stage: performance.* present (the model does not pump at 5.8 kHz).
   EXPECT_TRUE(doc["parameters"].contains("performance.max_pressure_rise"));
   EXPECT_TRUE(fs::exists(dir_ / "out/frequency_sweep.csv"));

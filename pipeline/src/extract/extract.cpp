@@ -64,6 +64,7 @@ void write_extract_results(const Device& device, const ExtractOutput& output,
   doc["device_file"] = device.source;
   std::ofstream(folder.path("parameters.json")) << doc.dump(2) << '\n';
   for (const Table& t : output.tables) write_csv(t, folder.path(t.file_name));
+  for (const auto& [name, write] : output.files) write(folder.path(name));
   if (options.plots)
     for (const PlotSpec& p : output.plots) render_plot(p, folder.path(""));
 }

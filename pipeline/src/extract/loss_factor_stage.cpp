@@ -3,8 +3,12 @@
 // model takes in place of Reynolds theory's xi1 = 1, xi2 = 0.
 #include <fmt/format.h>
 
+#include <memory>
+
+#include "microcomp/cfd/navier_stokes.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fit/loss_factors.hpp"
+#include "microcomp/meshes/vtu.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "stages.hpp"
 
@@ -17,8 +21,15 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     cfd::LossFactorOptions options;
     options.gap_heights = {valve.initial_gap};
     options.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
-    const cfd::LossFactorTable table =
-        cfd::generate_loss_factor_table(valve_gap_geometry(valve), gas_properties(device), options);
+    // One sweep at the working gap: the row of the table and the field for VTU.
+    const cfd::ValveGapGeometry geometry = valve_gap_geometry(valve);
+    const cfd::GasProperties gas = gas_properties(device);
+    auto sweep = std::make_shared<cfd::ValveFlowSweep>(
+        cfd::solve_valve_gap_flow(geometry, gas, options.pressure_drops, options.flow));
+    cfd::LossFactorTable table;
+    table.geometry = geometry;
+    table.gas = gas;
+    table.rows.push_back(cfd::loss_factor_row(*sweep, geometry, gas));
     const cfd::LossFactorRow& row = table.rows.front();
     if (!row.total.valid)
       throw SolverError(
@@ -69,6 +80,15 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     out.tables.push_back(std::move(summary));
     out.tables.push_back(
         loss_factor_points_csv(table, stem + "valve_pressure_flow_navier_stokes.csv"));
+
+    // The flow field at the largest drop, for ParaView (velocity and pressure on
+    // the P2 mesh of the r-z plane).
+    if (sweep->points.back().converged)
+      out.files.emplace_back(
+          stem + "valve_flow_field.vtu", [sweep](const std::filesystem::path& p) {
+            const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
+            meshes::write_vtu(p, sweep->problem.mesh, fields);
+          });
   }
 }
 

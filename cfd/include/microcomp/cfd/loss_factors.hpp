@@ -85,6 +85,11 @@ struct LossFactorTable {
   std::string lumped_model_uses = "total";  ///< the fit the lumped valve model takes
 };
 
+/// One row from a solved sweep at geometry.gap_height: both Eq. 3-22 fits (total
+/// and gap alone) over the converged points, max Re and Mach, failed points.
+LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, const ValveGapGeometry& geometry,
+                              const GasProperties& gas);
+
 /// Builds the table; heights run in parallel (OpenMP, one sweep per thread, each
 /// result in its own row: the output does not depend on the thread count).
 /// Throws InputError for h <= 0, r1 >= r2, a non-positive pressure or bad

@@ -11,6 +11,8 @@
 // plots into a ResultsDirectory, which the caller commits.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,8 @@ struct ExtractOutput {
   ParameterSet parameters;
   std::vector<Table> tables;
   std::vector<PlotSpec> plots;
+  /// Other files (VTU fields, ...): a name and the function that writes it there.
+  std::vector<std::pair<std::string, std::function<void(const std::filesystem::path&)>>> files;
   std::vector<std::string> notes;     // printed after the summary table
   std::vector<std::string> warnings;  // printed with the summary, never fatal
 };
