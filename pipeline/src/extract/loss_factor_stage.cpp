@@ -8,6 +8,7 @@
 #include "microcomp/cfd/navier_stokes.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fit/loss_factors.hpp"
+#include "microcomp/fit/valve_curve.hpp"
 #include "microcomp/meshes/vtu.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "stages.hpp"
@@ -71,6 +72,33 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
                        {ceres.xi2.value, "-",
                         "xi2 of Eq. 3-24 at the working gap (> 0: the Q^2 term adds to the drop)",
                         ceres.xi2.sigma, fitted});
+    // The lumped Bernoulli valve's C_f (Eq. 4-12..4-17, curtain area pi D z at the
+    // working gap) that best reproduces the resolved flow: how far a viscous gap
+    // flow (m ~ dp) is from the orifice law (m ~ sqrt(dp)) shows in its sigma.
+    if (valve.lumped.orifice_diameter) {
+      std::vector<fit::OrificeFlowPoint> orifice;
+      for (const auto& p : row.points)
+        if (p.converged)
+          orifice.push_back(
+              {p.pressure_drop, row.gap_height, p.volume_flow * device.gas.density, 0.0});
+      const fit::ValveCurveFit cf =
+          fit::fit_flow_coefficient(orifice, *valve.lumped.orifice_diameter, device.gas.density);
+      if (cf.fit.converged) {
+        nlohmann::ordered_json cf_settings = settings;
+        cf_settings["orifice_diameter"] = *valve.lumped.orifice_diameter;
+        cf_settings["residual_rms"] = cf.fit.residual_rms;
+        if (valve.lumped.flow_coefficient)
+          cf_settings["device_flow_coefficient"] = *valve.lumped.flow_coefficient;
+        out.parameters.add(prefix + "flow_coefficient_navier_stokes",
+                           {cf.fit.parameters.front().value, "-",
+                            "C_f of the Bernoulli valve fitted (Ceres) to the Navier-Stokes "
+                            "mass flow at the working gap",
+                            cf.fit.parameters.front().sigma, cf_settings});
+      } else {
+        out.warnings.push_back(valve.name +
+                               ": C_f fit to the Navier-Stokes points failed: " + cf.fit.message);
+      }
+    }
     if (row.mach_warning)
       out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
                                          options.flow.mach_warning));
