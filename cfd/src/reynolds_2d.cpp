@@ -2,7 +2,10 @@
 #include "microcomp/cfd/reynolds_2d.hpp"
 
 #include <Eigen/Sparse>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -23,10 +26,124 @@ void PlanformReynoldsProblem::validate() const {
   }
 }
 
+void PlanformReynoldsOptions::validate() const {
+  require(rel_tol > 0.0, "reynolds2d.options.rel_tol", "must be > 0");
+  require(max_newton >= 1, "reynolds2d.options.max_newton", "must be >= 1");
+}
+
+namespace {
+
+constexpr double kL3[3][3] = {
+    {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+
+// Geometry and the gap at the 3 Gauss points of one triangle.
+struct Element {
+  std::array<int, 3> v;
+  double area;
+  double g[3][2];  // gradients of the barycentric functions
+  double h[3];     // gap at the Gauss points, m
+  double hdot[3];  // dh/dt at the Gauss points, m/s
+};
+
+// Constitutive law: rho(P) and c(P, h) = rho h^3 F / (12 mu) with derivatives in P.
+struct Law {
+  const GasProperties& gas;
+  bool compressible;
+  bool slip;
+  void eval(double P, double h, double& rho, double& drho, double& c, double& dc) const {
+    const double h3 = h * h * h / (12.0 * gas.viscosity);
+    if (!compressible) {
+      rho = gas.density;
+      drho = 0.0;
+      c = rho * h3 * (slip ? 1.0 + 6.0 * gas.mean_free_path / h : 1.0);
+      dc = 0.0;
+      return;
+    }
+    const double s = gas.density / gas.ambient_pressure;
+    rho = s * P;
+    drho = s;
+    // rho F = s (P + 6 lambda_amb p_amb / h) with lambda = lambda_amb p_amb / P.
+    const double slip_p = slip ? 6.0 * gas.mean_free_path * gas.ambient_pressure / h : 0.0;
+    c = s * (P + slip_p) * h3;
+    dc = s * h3;
+  }
+};
+
+// Residual R_i = int c grad p . grad phi_i + int rho dh/dt phi_i (the mass flow into
+// the film at vertex i) and its Jacobian, at the gauge pressures p.
+void assemble(const std::vector<Element>& elems, const Law& law, const Eigen::VectorXd& p,
+              double p_ref, Eigen::VectorXd& R, Eigen::SparseMatrix<double>* J) {
+  R.setZero(p.size());
+  std::vector<Eigen::Triplet<double>> trip;
+  if (J) trip.reserve(elems.size() * 9 * 2);
+  for (const auto& e : elems) {
+    const double pv[3] = {p[e.v[0]], p[e.v[1]], p[e.v[2]]};
+    double gp[2] = {0, 0};
+    for (int i = 0; i < 3; ++i)
+      for (int d = 0; d < 2; ++d) gp[d] += pv[i] * e.g[i][d];
+    double gg[3][3], gpg[3];
+    for (int i = 0; i < 3; ++i) {
+      gpg[i] = gp[0] * e.g[i][0] + gp[1] * e.g[i][1];
+      for (int j = 0; j < 3; ++j) gg[i][j] = e.g[i][0] * e.g[j][0] + e.g[i][1] * e.g[j][1];
+    }
+    double jac[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int q = 0; q < 3; ++q) {
+      const double w = e.area / 3.0;
+      const double P = p_ref + kL3[q][0] * pv[0] + kL3[q][1] * pv[1] + kL3[q][2] * pv[2];
+      double rho, drho, c, dc;
+      law.eval(P, e.h[q], rho, drho, c, dc);
+      for (int i = 0; i < 3; ++i) {
+        R[e.v[i]] += w * (c * gpg[i] + rho * e.hdot[q] * kL3[q][i]);
+        if (J)
+          for (int j = 0; j < 3; ++j)
+            jac[i][j] += w * (c * gg[i][j] + dc * kL3[q][j] * gpg[i] +
+                              drho * e.hdot[q] * kL3[q][j] * kL3[q][i]);
+      }
+    }
+    if (J)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) trip.emplace_back(e.v[i], e.v[j], jac[i][j]);
+  }
+  if (J) {
+    J->resize(p.size(), p.size());
+    J->setFromTriplets(trip.begin(), trip.end());
+  }
+}
+
+// Restriction of J to the free vertices.
+Eigen::SparseMatrix<double> reduce(const Eigen::SparseMatrix<double>& J,
+                                   const std::vector<int>& free_index, int nf) {
+  std::vector<Eigen::Triplet<double>> red;
+  for (int col = 0; col < J.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(J, col); it; ++it) {
+      const int r = free_index[it.row()], c = free_index[it.col()];
+      if (r >= 0 && c >= 0) red.emplace_back(r, c, it.value());
+    }
+  Eigen::SparseMatrix<double> A(nf, nf);
+  A.setFromTriplets(red.begin(), red.end());
+  return A;
+}
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", x);
+  return buf;
+}
+
+}  // namespace
+
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
-                                                 const GasProperties& gas) {
+                                                 const GasProperties& gas,
+                                                 const PlanformReynoldsOptions& options) {
   problem.validate();
   validate(gas);
+  options.validate();
+  const bool compressible = options.gas_model == GasModel::isothermal_compressible;
+  if (compressible)
+    for (const auto& b : problem.pressure_boundaries)
+      require(b.pressure + gas.ambient_pressure > 0.0, "reynolds2d.pressure_boundaries",
+              "absolute pressure must be > 0 Pa for the compressible model, got " +
+                  std::to_string(b.pressure + gas.ambient_pressure));
   const auto& m = problem.mesh;
   const int n = m.vertex_count();
   // Dirichlet vertices: which pressure boundary (index) fixes them.
@@ -36,89 +153,116 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
       if (e.boundary && e.tag == problem.pressure_boundaries[b].tag)
         fixed[e.a] = fixed[e.b] = static_cast<int>(b);
 
-  // Full (unconstrained) stiffness K and load f: K p = f with
-  // K_ij = int k grad phi_i . grad phi_j, f_i = - int dh/dt phi_i, k = h^3 / (12 mu).
-  std::vector<Eigen::Triplet<double>> trip;
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
-  const double l3[3][3] = {
-      {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+  std::vector<Element> elems(m.triangle_count());
   for (int t = 0; t < m.triangle_count(); ++t) {
-    const auto& v = m.triangles[t];
-    const meshes::Point2 a = m.vertices[v[0]], b = m.vertices[v[1]], c = m.vertices[v[2]];
+    Element& el = elems[t];
+    el.v = m.triangles[t];
+    const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
     const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    const double area = 0.5 * det;
+    el.area = 0.5 * det;
     const double g[3][2] = {{(b.y - c.y) / det, (c.x - b.x) / det},
                             {(c.y - a.y) / det, (a.x - c.x) / det},
                             {(a.y - b.y) / det, (b.x - a.x) / det}};
-    double k = 0.0, rate[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i)
+      for (int d = 0; d < 2; ++d) el.g[i][d] = g[i][d];
     for (int q = 0; q < 3; ++q) {  // 3-point rule (degree 2)
-      const double x = l3[q][0] * a.x + l3[q][1] * b.x + l3[q][2] * c.x;
-      const double y = l3[q][0] * a.y + l3[q][1] * b.y + l3[q][2] * c.y;
+      const double x = kL3[q][0] * a.x + kL3[q][1] * b.x + kL3[q][2] * c.x;
+      const double y = kL3[q][0] * a.y + kL3[q][1] * b.y + kL3[q][2] * c.y;
       const double h = problem.gap_height(x, y);
       if (!(h > 0.0))
         throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + std::to_string(h) +
                                                       " at (" + std::to_string(x) + ", " +
                                                       std::to_string(y) + ")");
-      k += h * h * h / (12.0 * gas.viscosity) / 3.0;
-      const double hdot = problem.gap_rate ? problem.gap_rate(x, y) : 0.0;
-      for (int i = 0; i < 3; ++i) rate[i] += hdot * l3[q][i] / 3.0;
-    }
-    for (int i = 0; i < 3; ++i) {
-      f[v[i]] -= area * rate[i];  // - int dh/dt phi_i
-      for (int j = 0; j < 3; ++j)
-        trip.emplace_back(v[i], v[j], area * k * (g[i][0] * g[j][0] + g[i][1] * g[j][1]));
+      el.h[q] = h;
+      el.hdot[q] = problem.gap_rate ? problem.gap_rate(x, y) : 0.0;
     }
   }
-  Eigen::SparseMatrix<double> K(n, n);
-  K.setFromTriplets(trip.begin(), trip.end());
 
-  // Reduced system on the free vertices.
   std::vector<int> free_index(n, -1);
   int nf = 0;
   for (int i = 0; i < n; ++i)
     if (fixed[i] < 0) free_index[i] = nf++;
-  Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(n);  // gauge
   for (int i = 0; i < n; ++i)
     if (fixed[i] >= 0) p[i] = problem.pressure_boundaries[fixed[i]].pressure;
-  std::vector<Eigen::Triplet<double>> red;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
-  for (int i = 0; i < n; ++i)
-    if (free_index[i] >= 0) rhs[free_index[i]] = f[i];
-  for (int col = 0; col < K.outerSize(); ++col)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
-      const int r = static_cast<int>(it.row()), c = static_cast<int>(it.col());
-      if (free_index[r] < 0) continue;
-      if (free_index[c] >= 0)
-        red.emplace_back(free_index[r], free_index[c], it.value());
-      else
-        rhs[free_index[r]] -= it.value() * p[c];
-    }
+  const double p_amb = gas.ambient_pressure;
+  Eigen::VectorXd R;
+  Eigen::SparseMatrix<double> J;
+  auto free_part = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd r(nf);
+    for (int i = 0; i < n; ++i)
+      if (free_index[i] >= 0) r[free_index[i]] = v[i];
+    return r;
+  };
+
   PlanformReynoldsSolution sol;
+  // Linear (incompressible) step: exact for the incompressible model, the initial
+  // guess of Newton for the compressible one. One Newton step from p = boundary values.
+  const Law linear{gas, false, options.slip};
   if (nf > 0) {
-    Eigen::SparseMatrix<double> A(nf, nf);
-    A.setFromTriplets(red.begin(), red.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    assemble(elems, linear, p, p_amb, R, &J);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(reduce(J, free_index, nf));
     if (ldlt.info() != Eigen::Success)
       throw SolverError("factorising the 2-D Reynolds system", std::to_string(nf) + " unknowns");
-    const Eigen::VectorXd x = ldlt.solve(rhs);
+    const Eigen::VectorXd dp = ldlt.solve(-free_part(R));
     for (int i = 0; i < n; ++i)
-      if (free_index[i] >= 0) p[i] = x[free_index[i]];
+      if (free_index[i] >= 0) p[i] += dp[free_index[i]];
   }
-  // Nodal reactions r = K p - f: at a Dirichlet vertex, the volume flow into the film there.
-  const Eigen::VectorXd reaction = K * p - f;
-  sol.boundary_inflow.assign(problem.pressure_boundaries.size(), 0.0);
+  const Law law{gas, compressible, options.slip};
+  if (compressible && nf > 0) {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    bool ok = false;
+    int it = 0;
+    double update = 0.0;
+    while (it < options.max_newton) {
+      ++it;
+      assemble(elems, law, p, p_amb, R, &J);
+      lu.compute(reduce(J, free_index, nf));
+      if (lu.info() != Eigen::Success)
+        throw SolverError(
+            "factorising the 2-D compressible Reynolds Jacobian",
+            "Newton iteration " + std::to_string(it) + ", " + std::to_string(nf) + " unknowns");
+      const Eigen::VectorXd dp = lu.solve(-free_part(R));
+      double pmax = 0.0;
+      for (int i = 0; i < n; ++i) {
+        if (free_index[i] >= 0) p[i] += dp[free_index[i]];
+        pmax = std::max(pmax, std::abs(p[i] + p_amb));
+      }
+      update = dp.size() > 0 ? dp.cwiseAbs().maxCoeff() / pmax : 0.0;
+      if (!std::isfinite(update) || (p.array() + p_amb).minCoeff() <= 0.0)
+        throw SolverError("Newton iteration of the 2-D compressible Reynolds equation",
+                          "iteration " + std::to_string(it) + ": relative update " + fmt(update) +
+                              " left a non-positive or non-finite absolute pressure");
+      if (update < options.rel_tol) {
+        ok = true;
+        break;
+      }
+    }
+    sol.newton_iterations = it;
+    sol.newton_update = update;
+    if (!ok)
+      throw SolverError("Newton iteration of the 2-D compressible Reynolds equation",
+                        "not converged after iteration " + std::to_string(it) +
+                            ": relative update " + fmt(update) + " > rel_tol " +
+                            fmt(options.rel_tol));
+  }
+  // Residual at the converged p: at a Dirichlet vertex, the mass flow into the film there
+  // (the weak form tested with the hat function of that vertex).
+  assemble(elems, law, p, p_amb, R, nullptr);
+  sol.boundary_mass_inflow.assign(problem.pressure_boundaries.size(), 0.0);
   for (int i = 0; i < n; ++i)
-    if (fixed[i] >= 0) sol.boundary_inflow[fixed[i]] += reaction[i];
+    if (fixed[i] >= 0) sol.boundary_mass_inflow[fixed[i]] += R[i];
+  sol.boundary_inflow.resize(sol.boundary_mass_inflow.size());
+  for (std::size_t b = 0; b < sol.boundary_inflow.size(); ++b)
+    sol.boundary_inflow[b] = sol.boundary_mass_inflow[b] / gas.density;
   double w = 0, mx = 0, my = 0;
-  for (int t = 0; t < m.triangle_count(); ++t) {  // exact for linear p times linear x
-    const auto& v = m.triangles[t];
-    const meshes::Point2 a = m.vertices[v[0]], b = m.vertices[v[1]], c = m.vertices[v[2]];
-    const double area = 0.5 * ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
-    const double pa = p[v[0]], pb = p[v[1]], pc = p[v[2]];
-    w += area * (pa + pb + pc) / 3.0;
+  for (const auto& e : elems) {  // exact for linear p times linear x
+    const meshes::Point2 a = m.vertices[e.v[0]], b = m.vertices[e.v[1]], c = m.vertices[e.v[2]];
+    const double pa = p[e.v[0]], pb = p[e.v[1]], pc = p[e.v[2]];
+    w += e.area * (pa + pb + pc) / 3.0;
     // int x p over a triangle = area/12 (sum x_i p_i + (sum x)(sum p))
-    mx += area / 12.0 * (a.y * pa + b.y * pb + c.y * pc + (a.y + b.y + c.y) * (pa + pb + pc));
-    my += area / 12.0 * (a.x * pa + b.x * pb + c.x * pc + (a.x + b.x + c.x) * (pa + pb + pc));
+    mx += e.area / 12.0 * (a.y * pa + b.y * pb + c.y * pc + (a.y + b.y + c.y) * (pa + pb + pc));
+    my += e.area / 12.0 * (a.x * pa + b.x * pb + c.x * pc + (a.x + b.x + c.x) * (pa + pb + pc));
   }
   sol.pressure.assign(p.data(), p.data() + n);
   sol.load = w;
@@ -127,7 +271,10 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
   sol.center_x = w != 0.0 ? my / w : 0.0;
   sol.center_y = w != 0.0 ? mx / w : 0.0;
   sol.converged = true;
-  sol.message = "solved (" + std::to_string(nf) + " unknowns)";
+  sol.message = "solved (" + std::to_string(nf) + " unknowns" +
+                (compressible ? ", " + std::to_string(sol.newton_iterations) + " Newton iterations"
+                              : std::string()) +
+                ")";
   return sol;
 }
 

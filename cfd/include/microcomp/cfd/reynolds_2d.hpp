@@ -1,19 +1,38 @@
 // Two-dimensional Reynolds (lubrication) equation on a triangle mesh of the
 // valve-plate planform, for any gap field h(x, y) (tilted or deflected plate)
-// and a moving plate (squeeze film). Incompressible gas.
+// and a moving plate (squeeze film); incompressible or isothermal compressible
+// gas, with or without first-order slip (the options of radial_reynolds.hpp).
 //
-//   div( h^3 / (12 mu) grad p ) = dh/dt          (Reynolds, x-y plane)
+//   div( rho h^3 F / (12 mu) grad p ) = rho dh/dt     (Reynolds, x-y plane)
+//
+//   incompressible:           rho = gas.density,                  F = 1 + 6 lambda_amb / h
+//   isothermal compressible:  rho = gas.density p / p_amb (p abs), F = 1 + 6 lambda / h,
+//                             lambda = lambda_amb p_amb / p
+//   (F = 1 without slip; lambda_amb = gas.mean_free_path, p_amb = gas.ambient_pressure).
+// As in the radial solver the squeeze term is quasi-steady (d rho/dt neglected).
 //
 // Weak form with linear (P1) triangles, v vanishing on pressure boundaries:
-//   integral of h^3/(12 mu) grad p . grad v dA  =  - integral of dh/dt v dA
-// (stiffness with h^3 evaluated at 3 Gauss points per triangle; squeeze load).
+//   integral of c(p) grad p . grad v dA  =  - integral of rho(p) dh/dt v dA,
+//   c = rho h^3 F / (12 mu)
+// (coefficients evaluated at 3 Gauss points per triangle, p interpolated there).
+// The incompressible form is linear (one SPD solve, sparse LDLT); the
+// compressible form is solved by Newton (sparse LU on the exact Jacobian),
+// started from the incompressible pressure field.
 // Boundary edges with a prescribed pressure are Dirichlet; every other
 // boundary edge is closed (no flux, the natural condition).
 //
-// Outputs: pressure at the vertices; the volume flow through each pressure
-// boundary from the consistent nodal reactions (flux-conservative, converges
-// faster than differentiating p); the load W = integral of p dA (gauge), its
-// centre and its moments about the origin.
+// Outputs: pressure at the vertices; the flow through each pressure boundary
+// from the discrete residual at its vertices (the weak form tested with the
+// P1 function equal to 1 on that boundary and 0 at every other vertex). This
+// flux is conservative and variationally consistent: its error is of the
+// order of the energy error squared, O(h^2) for P1 (it equals the discrete
+// dissipation for a two-boundary incompressible problem, bounded below by the
+// exact one). On a polygonal mesh of a curved domain the flux converges to the
+// flux of the polygonal domain; the polygon itself differs from the curve by
+// O(h^2) as well, with the opposite sign for inscribed polygons, so comparing
+// with the curved domain's closed form mixes two partly cancelling errors (an
+// observed order below 2 on unstructured meshes). The load W = integral of p dA
+// (p gauge), its centre and its moments about the origin.
 #pragma once
 
 #include <functional>
@@ -21,6 +40,7 @@
 #include <vector>
 
 #include "microcomp/cfd/radial_gap.hpp"
+#include "microcomp/cfd/radial_reynolds.hpp"
 #include "microcomp/meshes/triangle_mesh.hpp"
 
 namespace microcomp::cfd {
@@ -41,23 +61,44 @@ struct PlanformReynoldsProblem {
   void validate() const;
 };
 
+/// Gas model of the 2-D solver (the radial solver's cfd::GasModel and slip flag).
+struct PlanformReynoldsOptions {
+  GasModel gas_model = GasModel::incompressible;
+  bool slip = false;       ///< first-order slip, F = 1 + 6 lambda/h
+  double rel_tol = 1e-10;  ///< Newton: stop when max |dp| / max p (absolute) is below this
+  int max_newton = 50;     ///< Newton iterations (>= 1) before SolverError
+
+  /// Throws InputError ("reynolds2d.options.rel_tol", "reynolds2d.options.max_newton").
+  void validate() const;
+};
+
 struct PlanformReynoldsSolution {
   bool converged = false;
   std::string message = "not solved";
-  std::vector<double> pressure;  ///< Pa (gauge) at every vertex
+  std::vector<double> pressure;  ///< Pa (gauge, p_abs - gas.ambient_pressure) at every vertex
   /// m^3/s into the film through each entry of problem.pressure_boundaries (same order);
-  /// negative where the gas leaves.
+  /// negative where the gas leaves. Compressible: boundary_mass_inflow / gas.density
+  /// (volume at the ambient density).
   std::vector<double> boundary_inflow;
-  double load = 0.0;      ///< N, integral of p dA over the mesh (the film only)
-  double center_x = 0.0;  ///< m, centre of pressure: integral of x p dA / load
-  double center_y = 0.0;  ///< m
-  double moment_x = 0.0;  ///< N m about the x axis: integral of y p dA
-  double moment_y = 0.0;  ///< N m about the y axis: - integral of x p dA
+  /// kg/s into the film through each pressure boundary (rho as of the gas model).
+  std::vector<double> boundary_mass_inflow;
+  int newton_iterations = 0;   ///< 0 for the linear (incompressible) form
+  double newton_update = 0.0;  ///< last relative Newton update, max |dp| / max p_abs
+  double load = 0.0;           ///< N, integral of p dA over the mesh (the film only)
+  double center_x = 0.0;       ///< m, centre of pressure: integral of x p dA / load
+  double center_y = 0.0;       ///< m
+  double moment_x = 0.0;       ///< N m about the x axis: integral of y p dA
+  double moment_y = 0.0;       ///< N m about the y axis: - integral of x p dA
 };
 
-/// Assembles and solves the SPD system (sparse LDLT).
-/// Throws InputError for bad input, SolverError if the factorisation fails.
+/// Assembles and solves the Reynolds equation. Pressures in problem are gauge
+/// (Pa, relative to gas.ambient_pressure); the compressible form needs
+/// p_abs = gauge + p_amb > 0 everywhere.
+/// Throws InputError for bad input, SolverError if a factorisation fails or
+/// Newton does not converge in options.max_newton iterations (message names
+/// the iteration and the last relative update).
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
-                                                 const GasProperties& gas);
+                                                 const GasProperties& gas,
+                                                 const PlanformReynoldsOptions& options = {});
 
 }  // namespace microcomp::cfd
