@@ -21,6 +21,7 @@
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
+#include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/simulate.hpp"
 #include "microcomp/pipeline/units.hpp"
@@ -149,6 +150,17 @@ int run_loss_factors_command(const LossFactorArgs& args) {
   const mp::Table points =
       mp::loss_factor_points_csv(table, "valve_pressure_flow_navier_stokes.csv");
   mp::write_csv(points, folder.path(points.file_name));
+  mp::render_plot({"loss_factors",
+                   summary.file_name,
+                   "Loss factors from Navier-Stokes (Eq. 3-23/3-24)",
+                   "gap height [m]",
+                   "loss factor [-]",
+                   {{"xi1 (total drop)", 1, 4, "linespoints"},
+                    {"xi2 (total drop)", 1, 5, "linespoints"},
+                    {"xi1 (gap alone)", 1, 6, "linespoints"}},
+                   false,
+                   false},
+                  folder.path(""));
   folder.commit();
   std::cout << fmt::format("{:>8} {:>11} {:>11} {:>7} {:>7} {:>9} {:>9} {:>7} {:>6} {}\n", "h [um]",
                            "a1", "a2", "xi1", "xi2", "xi1 gap", "xi2 gap", "Re", "Mach", "failed");

@@ -108,6 +108,15 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     out.tables.push_back(std::move(summary));
     out.tables.push_back(
         loss_factor_points_csv(table, stem + "valve_pressure_flow_navier_stokes.csv"));
+    out.plots.push_back({stem + "valve_pressure_flow_navier_stokes",
+                         stem + "valve_pressure_flow_navier_stokes.csv",
+                         fmt::format("Valve {}: Navier-Stokes pressure-flow at h = {:g} um",
+                                     valve.name, row.gap_height * 1e6),
+                         "pressure drop [Pa]",
+                         "volume flow [m^3/s]",
+                         {{"Navier-Stokes", 2, 3, "linespoints"}},
+                         false,
+                         false});
 
     // The flow field at the largest drop, for ParaView (velocity and pressure on
     // the P2 mesh of the r-z plane).

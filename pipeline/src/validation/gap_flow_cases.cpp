@@ -41,8 +41,9 @@ std::vector<ValidationCase> gap_flow_cases() {
                   "pressure integrated over hole and gap; " + where)};
 }
 
-/// Navier-Stokes on Table 3-6's valve at 5 and 10 um: the lubrication limit
-/// (judged) and the regenerated loss factors beside Table 3-7 (reported).
+/// Navier-Stokes on Table 3-6's valve, the full Table 3-7 grid (8 heights x 8
+/// drops, ~35 s on 2 cores): the lubrication limit at 5 um and the fit quality
+/// (judged), and the regenerated loss factors beside Table 3-7 (reported).
 std::vector<ValidationCase> navier_stokes_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const CsvTable printed = CsvTable::embedded("validation/data/loss_factors_table_3_7.csv");
@@ -54,9 +55,7 @@ std::vector<ValidationCase> navier_stokes_cases() {
   gas.viscosity = quantity(t, "air_viscosity");
   gas.density = quantity(t, "air_density");
   gas.ambient_pressure = quantity(t, "atmospheric_pressure");
-  cfd::LossFactorOptions options;
-  options.gap_heights = {5e-6, 10e-6};
-  options.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};
+  const cfd::LossFactorOptions options;  // Table 3-7's heights 5..40 um, 0.5..15 kPa
   const cfd::LossFactorTable table = cfd::generate_loss_factor_table(geometry, gas, options);
 
   std::vector<ValidationCase> cases;
@@ -69,6 +68,13 @@ std::vector<ValidationCase> navier_stokes_cases() {
                   thin.max_reynolds, thin.gap.points, options.pressure_drops.size())));
   for (const cfd::LossFactorRow& row : table.rows) {
     const double h_um = row.gap_height * 1e6;
+    // Internal consistency: Eq. 3-22 describes the points it was fitted to. The
+    // worst height (40 um, Re 10x along the curve) stays within 5% of 15 kPa.
+    cases.push_back(compare(fmt::format("gap_flow.loss_factors.{:g}um.fit_rms_residual", h_um),
+                            "Eq. 3-22 fit to its own points", 0.0, row.total.rms_residual, "Pa",
+                            Tolerance::absolute(0.05 * options.pressure_drops.back()),
+                            fmt::format("{} of {} points converged (failed ones kept, marked)",
+                                        row.total.points, options.pressure_drops.size())));
     for (std::size_t r = 0; r < printed.rows(); ++r) {
       if (std::abs(printed.number(r, "h_um") - h_um) > 1e-9) continue;
       const cfd::RadialGap gap{geometry.hole_radius, geometry.plate_radius, row.gap_height};
