@@ -303,7 +303,8 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       const MapReader m(
           r.required("lumped"), r.field("lumped"), ctx,
           {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
-           "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient"});
+           "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
+           "flow_model", "loss_factor_viscous", "loss_factor_inertial"});
       ValveLumped& p = v.lumped;
       p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
       p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -313,6 +314,14 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       p.flow_coefficient = m.optional_in_range("flow_coefficient", 1e-6, 10.0);
       p.face_area = m.optional_positive("face_area", Dimension::area());
       p.orifice_diameter = m.optional_positive("orifice_diameter", Dimension::length());
+      p.flow_model = m.text_or("flow_model", "bernoulli");
+      if (p.flow_model != "bernoulli" && p.flow_model != "lubrication" &&
+          p.flow_model != "navier_stokes")
+        m.fail("flow_model", "expected 'bernoulli', 'lubrication' or 'navier_stokes', got '" +
+                                 p.flow_model + "'");
+      p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
+      if (m.has("loss_factor_inertial"))
+        p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());
       if (m.has("reverse_leak_coefficient"))
         p.reverse_leak_coefficient =
             m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
@@ -357,11 +366,14 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const MapReader r(list[i], indexed("stages", i), ctx,
                       {"name", "stroke_volume", "dead_volume", "dead_volume_parts", "inlet_valve",
-                       "outlet_valve", "drive"});
+                       "outlet_valve", "drive", "stroke_model"});
     Stage s;
     s.name = r.text_or("name", "stage" + std::to_string(i + 1));
     s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
     s.dead_volume = read_dead_volume(r, ctx);
+    s.stroke_model = r.text_or("stroke_model", "constant");
+    if (s.stroke_model != "constant" && s.stroke_model != "diaphragm")
+      r.fail("stroke_model", "expected 'constant' or 'diaphragm', got '" + s.stroke_model + "'");
     auto valve_ref = [&](const char* key) {
       const std::string name = r.text(key);
       if (!device.find_valve(name)) r.fail(key, "no valve named '" + name + "' under valves");

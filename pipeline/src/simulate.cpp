@@ -19,7 +19,7 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
   require(options.cycles >= 1, "--cycles", "must be >= 1");
   require(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
 
-  lumped::Compressor compressor = compressor_of(device);
+  lumped::Compressor compressor = compressor_of(device, compute_derived_inputs(device));
   if (options.frequency) {
     const double scale = *options.frequency / compressor.stages.front().frequency;
     for (auto& s : compressor.stages) s.frequency *= scale;

@@ -101,6 +101,29 @@ TEST_F(CliTest, ReadmeFitAndLossFactorExamplesRun) {
   EXPECT_NEAR(xi1, 1.0, 0.05);
 }
 
+TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
+  std::string text =
+      microcomp::test::mutate(microcomp::test::single_stage_text(), "      flow_coefficient: 0.7 ",
+                              "      flow_model: navier_stokes\n      flow_coefficient: 0.7 ");
+  text = microcomp::test::mutate(text, "frequency: 5.8 kHz", "frequency: 1 kHz");
+  std::ofstream(dir_ / "dev.yaml") << text;
+  const CliRun r = run("extract dev.yaml -o out -q --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  const auto& rise = doc["parameters"]["performance.max_pressure_rise"];
+  EXPECT_EQ(rise["settings"]["valve_flow_model"], "lubrication with loss factors (Eq. 3-14)");
+  // It pumps at 1 kHz, below the 4 kHz valve, and cannot beat the zero-flow theory.
+  EXPECT_GT(rise["value"].get<double>(), 0.0);
+  EXPECT_LT(rise["value"].get<double>(),
+            (doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>() - 1.0) *
+                101325.0);
+
+  // Without the Navier-Stokes stage the valve model has no loss factors: bad input.
+  const CliRun skipped = run("extract dev.yaml -o out2 -q --no-plots --no-navier-stokes");
+  EXPECT_EQ(skipped.exit_code, 2) << skipped.err;
+  EXPECT_NE(skipped.err.find("valves[0].lumped.flow_model"), std::string::npos) << skipped.err;
+}
+
 TEST_F(CliTest, ExtractTwoStageDevice) {
   const CliRun r =
       run("extract '" MICROCOMP_SOURCE_DIR

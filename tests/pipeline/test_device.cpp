@@ -111,6 +111,23 @@ TEST(DeviceFilesRead, InlineMaterialAndOverride) {
   EXPECT_DOUBLE_EQ(d.diaphragm.layers[0].material.youngs_modulus, 110e9);
 }
 
+TEST(DeviceFilesRead, ValveFlowAndStrokeModels) {
+  std::string text = mutate(single_stage_text(), "      flow_coefficient: 0.7 ",
+                            "      flow_model: lubrication\n      loss_factor_viscous: 1.04\n"
+                            "      loss_factor_inertial: 0.74\n      flow_coefficient: 0.7 ");
+  text = mutate(text, "    dead_volume: 7.86e-9 m^3",
+                "    stroke_model: diaphragm\n    dead_volume: 7.86e-9 m^3");
+  const mp::Device d = mp::parse_device(text, "dev.yaml");
+  EXPECT_EQ(d.valves[0].lumped.flow_model, "lubrication");
+  EXPECT_DOUBLE_EQ(*d.valves[0].lumped.loss_factor_viscous, 1.04);
+  EXPECT_DOUBLE_EQ(*d.valves[0].lumped.loss_factor_inertial, 0.74);
+  EXPECT_EQ(d.stages[0].stroke_model, "diaphragm");
+  EXPECT_EQ(parse_error(mutate(text, "flow_model: lubrication", "flow_model: magic")).field(),
+            "valves[0].lumped.flow_model");
+  EXPECT_EQ(parse_error(mutate(text, "stroke_model: diaphragm", "stroke_model: piston")).field(),
+            "stages[0].stroke_model");
+}
+
 // --- bad input: each names the field and file:line:column ---------------------
 
 TEST(DeviceFilesRejectBadInput, UnknownKey) {

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "microcomp/core/errors.hpp"
+#include "stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -16,7 +19,8 @@ double needed(const Device& device, std::size_t valve_index, const char* key,
                    device.location_of(fmt::format("valves[{}].plate_radius", valve_index)));
 }
 
-lumped::Valve lumped_valve(const Device& device, const std::string& name) {
+lumped::Valve lumped_valve(const Device& device, const std::string& name,
+                           const DerivedModelInputs& derived) {
   std::size_t index = 0;
   while (index < device.valves.size() && device.valves[index].name != name) ++index;
   const Valve& v = device.valves.at(index);
@@ -35,6 +39,21 @@ lumped::Valve lumped_valve(const Device& device, const std::string& name) {
   out.outer_radius = v.plate_radius;
   out.leak_coefficient = v.lumped.reverse_leak_coefficient.value_or(0.0);
   out.flow_model = lumped::ValveFlowModel::bernoulli;
+  if (v.lumped.flow_model == "lubrication") {
+    out.flow_model = lumped::ValveFlowModel::lubrication;  // Eq. 3-14
+    out.xi1 = v.lumped.loss_factor_viscous.value_or(1.0);
+    out.xi2 = v.lumped.loss_factor_inertial.value_or(0.0);
+  } else if (v.lumped.flow_model == "navier_stokes") {
+    if (index >= derived.navier_stokes_loss_factors.size() ||
+        !(derived.navier_stokes_loss_factors[index].first > 0.0))
+      throw InputError(fmt::format("valves[{}].lumped.flow_model", index),
+                       "'navier_stokes' needs the Navier-Stokes loss factors at the working gap "
+                       "(do not skip that stage)",
+                       device.location_of(fmt::format("valves[{}].plate_radius", index)));
+    out.flow_model = lumped::ValveFlowModel::lubrication;
+    out.xi1 = derived.navier_stokes_loss_factors[index].first;
+    out.xi2 = derived.navier_stokes_loss_factors[index].second;
+  }
   return out;
 }
 
@@ -66,7 +85,7 @@ fem::Laminate laminate_of(const Device& device) {
 
 fem::Face opposing_face() { return fem::Face::top; }
 
-lumped::Compressor compressor_of(const Device& device) {
+lumped::Compressor compressor_of(const Device& device, const DerivedModelInputs& derived) {
   lumped::Compressor c;
   c.gas.inlet_pressure = device.gas.ambient_pressure;
   c.gas.inlet_density = device.gas.density;
@@ -85,21 +104,66 @@ lumped::Compressor compressor_of(const Device& device) {
     st.phase = s.drive.phase;
     st.drive_amplitude = s.drive.voltage_amplitude;
     st.reference_pressure = device.gas.ambient_pressure;
+    if (s.stroke_model == "diaphragm") {
+      if (j >= derived.diaphragm_compliance.size() ||
+          !(derived.diaphragm_compliance[j].first > 0.0))
+        throw InputError(fmt::format("stages[{}].stroke_model", j),
+                         "'diaphragm' needs the diaphragm model's compliances",
+                         device.location_of(fmt::format("stages[{}].dead_volume", j)));
+      st.stroke_model = lumped::StrokeModel::diaphragm;
+      st.electrical_compliance = derived.diaphragm_compliance[j].first;
+      st.pressure_compliance = derived.diaphragm_compliance[j].second;
+    }
     c.stages.push_back(st);
   }
   // Valves in flow order: stage 1 inlet; then per stage its outlet, and after a
   // config-B plenum the next stage's inlet.
-  c.valves.push_back(lumped_valve(device, device.stages.front().inlet_valve));
+  c.valves.push_back(lumped_valve(device, device.stages.front().inlet_valve, derived));
   for (std::size_t j = 0; j < device.stages.size(); ++j) {
-    c.valves.push_back(lumped_valve(device, device.stages[j].outlet_valve));
+    c.valves.push_back(lumped_valve(device, device.stages[j].outlet_valve, derived));
     if (j + 1 < device.stages.size()) {
       const Interconnect& ic = device.interconnects[j];
       c.interconnect_volumes.push_back(ic.config == InterconnectConfig::B ? ic.volume : 0.0);
       if (ic.config == InterconnectConfig::B)
-        c.valves.push_back(lumped_valve(device, device.stages[j + 1].inlet_valve));
+        c.valves.push_back(lumped_valve(device, device.stages[j + 1].inlet_valve, derived));
     }
   }
   return c;
+}
+
+DerivedModelInputs derived_inputs_from(const Device& device, const ParameterSet& parameters) {
+  DerivedModelInputs d;
+  d.diaphragm_compliance.assign(device.stages.size(), {0.0, 0.0});
+  for (std::size_t j = 0; j < device.stages.size(); ++j) {
+    const std::string stroke = fmt::format("stage{}.diaphragm_stroke_volume", j + 1);
+    const double amplitude = device.stages[j].drive.voltage_amplitude;
+    if (device.stages[j].stroke_model == "diaphragm" && parameters.contains(stroke) &&
+        amplitude > 0.0)
+      d.diaphragm_compliance[j] = {
+          parameters.at(stroke).value / (2.0 * amplitude),
+          std::abs(parameters.at("diaphragm.stroke_volume_per_pascal").value)};
+  }
+  d.navier_stokes_loss_factors.assign(device.valves.size(), {0.0, 0.0});
+  for (std::size_t v = 0; v < device.valves.size(); ++v) {
+    const std::string prefix =
+        device.valves.size() == 1 ? std::string("valve.") : "valve." + device.valves[v].name + ".";
+    if (device.valves[v].lumped.flow_model == "navier_stokes" &&
+        parameters.contains(prefix + "loss_factor_viscous"))
+      d.navier_stokes_loss_factors[v] = {parameters.at(prefix + "loss_factor_viscous").value,
+                                         parameters.at(prefix + "loss_factor_inertial").value};
+  }
+  return d;
+}
+
+DerivedModelInputs compute_derived_inputs(const Device& device) {
+  bool needs_diaphragm = false, needs_navier_stokes = false;
+  for (const Stage& s : device.stages) needs_diaphragm |= s.stroke_model == "diaphragm";
+  for (const Valve& v : device.valves)
+    needs_navier_stokes |= v.lumped.flow_model == "navier_stokes";
+  ExtractOutput scratch;  // the extract stages, kept in memory only
+  if (needs_diaphragm) extract_diaphragm(device, scratch);
+  if (needs_navier_stokes) extract_loss_factors(device, scratch);
+  return derived_inputs_from(device, scratch.parameters);
 }
 
 }  // namespace microcomp::pipeline

@@ -6,6 +6,7 @@
 #include "microcomp/fem/laminate.hpp"
 #include "microcomp/lumped/compressor.hpp"
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/results.hpp"
 
 namespace microcomp::pipeline {
 
@@ -18,9 +19,28 @@ fem::Laminate laminate_of(const Device& device);
 /// blocking pressure use it: a chamber overpressure resisting the compression stroke.
 fem::Face opposing_face();
 
+/// What the lumped model takes from the other models when the device asks for it.
+struct DerivedModelInputs {
+  /// Per stage with stroke_model "diaphragm": C_E (m^3/V, magnitude of the
+  /// response at the stage's drive frequency) and C_P (m^3/Pa, >= 0: chamber
+  /// overpressure bulges the diaphragm out, static).
+  std::vector<std::pair<double, double>> diaphragm_compliance;
+  /// Per valve (device order) with flow_model "navier_stokes": xi1, xi2.
+  std::vector<std::pair<double, double>> navier_stokes_loss_factors;
+};
+
 /// The compressor the lumped model integrates: stages, interconnects, gas, and
-/// the valves in flow order (stage 1 inlet, stage 1 outlet, [plenum outlet], ...).
-/// Stroke model: constant, with each stage's stroke_volume.
-lumped::Compressor compressor_of(const Device& device);
+/// the valves in flow order (stage 1 inlet, stage 1 outlet, [plenum outlet], ...),
+/// each with the stroke and flow model the device names. Throws InputError if a
+/// model needs a derived input that `derived` lacks.
+lumped::Compressor compressor_of(const Device& device, const DerivedModelInputs& derived = {});
+
+/// The derived inputs from already extracted parameters (diaphragm.*, stageN.*,
+/// valve.loss_factor_*); entries the device does not need stay unset.
+DerivedModelInputs derived_inputs_from(const Device& device, const ParameterSet& parameters);
+
+/// The same computed afresh (plate FE; Navier-Stokes at the working gap), for
+/// commands that run the lumped model without `extract` (simulate).
+DerivedModelInputs compute_derived_inputs(const Device& device);
 
 }  // namespace microcomp::pipeline

@@ -27,13 +27,19 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
           {"relative_tolerance", o.relative_tolerance},
           {"periodic_tolerance", o.periodic_tolerance},
           {"stages", c.stages.size()},
-          {"stroke_model", "constant"}};
+          {"stroke_model", c.stages.front().stroke_model == lumped::StrokeModel::constant
+                               ? "constant (Eq. 4-11)"
+                               : "diaphragm: C_E U(t) + C_P (P_c - P_ref)"},
+          {"valve_flow_model", c.valve_at(0).flow_model == lumped::ValveFlowModel::bernoulli
+                                   ? "Bernoulli (Eq. 4-12..4-17)"
+                                   : "lubrication with loss factors (Eq. 3-14)"}};
 }
 
 }  // namespace
 
 void extract_performance(const Device& device, ExtractOutput& out) {
-  const lumped::Compressor compressor = compressor_of(device);
+  const lumped::Compressor compressor =
+      compressor_of(device, derived_inputs_from(device, out.parameters));
   const lumped::SolverOptions options;
   // Stages at different frequencies repeat only after their common period
   // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
@@ -49,7 +55,9 @@ void extract_performance(const Device& device, ExtractOutput& out) {
     return;
   }
   const lumped::MaxPressureResult max = lumped::max_pressure_rise(compressor, options);
-  if (!max.converged)
+  // A compressor that does not pump forward has no zero-flow back pressure to
+  // find: that is a result (reported), not a solver failure.
+  if (!max.converged && max.pumps_forward)
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
                       fmt::format("{} after {} periodic solves", max.message, max.evaluations));
   nlohmann::ordered_json settings = solver_settings(options, compressor);
@@ -130,15 +138,21 @@ void extract_performance(const Device& device, ExtractOutput& out) {
   freqs.push_back(f_drive);
   std::sort(freqs.begin(), freqs.end());
   freqs.erase(std::unique(freqs.begin(), freqs.end()), freqs.end());
-  const auto sweep = lumped::frequency_sweep(compressor, freqs, options);
+  // A survey, not the headline numbers: a point that does not settle within a
+  // few hundred cycles is left out with a warning instead of stalling extract.
+  lumped::SolverOptions survey = options;
+  survey.max_cycles = 400;
+  const auto sweep = lumped::frequency_sweep(compressor, freqs, survey);
   Table by_frequency{"frequency_sweep.csv",
                      {"frequency [Hz]", "max_pressure_rise [Pa]",
                       "flow_at_zero_back_pressure [sccm]", "pumps_forward [-]"},
                      {}};
   for (const auto& p : sweep) {
-    if (!p.result.converged)
-      throw SolverError("frequency sweep",
-                        fmt::format("{:.0f} Hz: {}", p.frequency, p.result.message));
+    if (!p.result.converged && p.result.pumps_forward) {
+      out.warnings.push_back(
+          fmt::format("frequency sweep: {:.0f} Hz left out ({})", p.frequency, p.result.message));
+      continue;
+    }
     by_frequency.rows.push_back({p.frequency, p.result.max_pressure_rise,
                                  lumped::kg_per_s_to_sccm(p.result.flow_at_zero_back_pressure),
                                  p.result.pumps_forward ? 1.0 : 0.0});

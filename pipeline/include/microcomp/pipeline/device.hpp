@@ -52,6 +52,12 @@ struct ValveLumped {
   std::optional<double> face_area;                 // m^2, A_v the pressure acts on
   std::optional<double> orifice_diameter;          // m, D of the curtain area pi*D*z
   std::optional<double> reverse_leak_coefficient;  // kg/(s Pa), beta (Eq. 5-1)
+  /// Flow through the open valve: "bernoulli" (Eq. 4-12..4-17, C_f and pi D z),
+  /// "lubrication" (Eq. 3-14 with the loss factors below), or "navier_stokes"
+  /// (Eq. 3-14 with xi1, xi2 from the Navier-Stokes loss factors at the working gap).
+  std::string flow_model = "bernoulli";
+  std::optional<double> loss_factor_viscous;   // -, xi1 (lubrication model; default 1)
+  std::optional<double> loss_factor_inertial;  // -, xi2 > 0 a loss (lubrication; default 0)
 };
 
 struct Valve {
@@ -74,8 +80,11 @@ struct Drive {
 struct Stage {
   std::string name;
   std::optional<double> stroke_volume;  // m^3, peak to peak; else from the diaphragm
-  double dead_volume = 0.0;             // m^3
-  std::string inlet_valve;              // valve name; empty where config A feeds it
+  /// "constant": the chamber sweeps stroke_volume (Eq. 4-11); "diaphragm": the
+  /// diaphragm's C_E U(t) + C_P (P_c - P_ref), so the stroke falls with back pressure.
+  std::string stroke_model = "constant";
+  double dead_volume = 0.0;  // m^3
+  std::string inlet_valve;   // valve name; empty where config A feeds it
   std::string outlet_valve;
   Drive drive;
 };
