@@ -3,6 +3,7 @@
 //   microcomp extract [DEVICE] [-o DIR]   derive every parameter of a device
 //   microcomp validate [-o DIR]           run every validation case
 //   microcomp simulate [DEVICE] [--back-pressure P] [--frequency F] [--trace FILE]
+//   microcomp phase-map TWO_STAGE_DEVICE [--f1 F] [--ratios ..] [--phases ..]
 //   microcomp loss-factors [DEVICE] [--heights ..] [--pressures ..] [-o DIR]
 //   microcomp fit KIND DATA.csv [--device DEVICE] [-o DIR]   fits with 1-sigma
 //   microcomp help | --version
@@ -61,6 +62,14 @@ struct SimulateArgs {
   std::string trace;
 };
 
+struct PhaseMapArgs {
+  std::string device;
+  std::string f1 = "1 kHz";
+  std::vector<double> ratios = {1, 2, 3};
+  std::vector<double> phases_deg = {0, 180};
+  std::string output = "phase_map.csv";
+};
+
 struct ValidateArgs {
   std::string output = "results/validation";
   bool quiet = false;
@@ -116,6 +125,24 @@ int run_simulate_command(const SimulateArgs& args) {
   std::filesystem::rename(partial, trace);
   std::cout << result.summary
             << fmt::format("trace: {} ({} samples)\n", trace.string(), result.trace.rows.size());
+  return 0;
+}
+
+/// `microcomp phase-map`: Figure 4-28 for a two-stage device.
+int run_phase_map_command(const PhaseMapArgs& args) {
+  const mp::Device device =
+      args.device.empty() ? mp::default_device() : mp::load_device(args.device);
+  mp::PhaseMapOptions options;
+  options.stage1_frequency = option_quantity(args.f1, mp::Dimension::frequency(), "--f1");
+  options.frequency_ratios = args.ratios;
+  options.phases.clear();
+  for (double d : args.phases_deg) options.phases.push_back(d * 3.14159265358979323846 / 180.0);
+  const mp::SimulateResult result = mp::run_phase_map(device, options);
+  const std::filesystem::path out = args.output;
+  const std::filesystem::path partial = out.string() + ".partial";
+  mp::write_csv(result.trace, partial);
+  std::filesystem::rename(partial, out);
+  std::cout << result.summary << "table: " << out.string() << "\n";
   return 0;
 }
 
@@ -299,6 +326,17 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--predict", fit_args.predict_device,
                       "performance: a device to predict with the calibrated values");
 
+  PhaseMapArgs phase_args;
+  auto* phase_map = app.add_subcommand(
+      "phase-map", "Two-stage zero-flow pressure ratio vs f2/f1 and phase (Figure 4-28)");
+  phase_map->add_option("device", phase_args.device, "Two-stage device file");
+  phase_map->add_option("--f1", phase_args.f1, "Stage 1 frequency with unit")
+      ->capture_default_str();
+  phase_map->add_option("--ratios", phase_args.ratios, "f2/f1 values")->capture_default_str();
+  phase_map->add_option("--phases", phase_args.phases_deg, "Stage 2 phase offsets in degrees")
+      ->capture_default_str();
+  phase_map->add_option("-o,--output", phase_args.output, "CSV to write")->capture_default_str();
+
   auto* help = app.add_subcommand("help", "Show this help");
 
   try {
@@ -313,6 +351,7 @@ int main(int argc, char** argv) {
     if (*validate) return run_validate_command(validate_args);
     if (*simulate) return run_simulate_command(simulate_args);
     if (*loss) return run_loss_factors_command(loss_args);
+    if (*phase_map) return run_phase_map_command(phase_args);
     if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "extract/model_inputs.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/compressor.hpp"
+#include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/units.hpp"
 
 namespace microcomp::pipeline {
@@ -71,6 +73,39 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
         op.valves[v].max_lift * 1e6, op.valves[v].impacts);
   s += fmt::format("  CVODE: {} steps, {} RHS evaluations, {} seat events (all cycles)\n",
                    op.stats.steps, op.stats.rhs_evaluations, op.stats.root_events);
+  result.summary = std::move(s);
+  return result;
+}
+
+SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& options) {
+  require(device.stages.size() == 2, "stages",
+          "the phase map is for two-stage devices; this one has " +
+              std::to_string(device.stages.size()));
+  require(options.stage1_frequency > 0.0, "--f1", "must be > 0 Hz");
+  for (double r : options.frequency_ratios) require(r > 0.0, "--ratios", "must be > 0");
+  const lumped::Compressor compressor = compressor_of(device, compute_derived_inputs(device));
+  const auto map = lumped::phase_frequency_map(compressor, options.stage1_frequency,
+                                               options.frequency_ratios, options.phases);
+  SimulateResult result;
+  result.trace = {"phase_map.csv",
+                  {"frequency_ratio [-]", "phase [deg]", "max_pressure_ratio [-]",
+                   "max_pressure_rise [Pa]", "pumps_forward [-]"},
+                  {}};
+  std::string s = fmt::format(
+      "microcomp phase-map: {}, stage 1 at {:g} Hz (Figure 4-28)\n  {:>8} {:>10} {:>12}\n",
+      device.name, options.stage1_frequency, "f2/f1", "phase", "P_out/P_in");
+  for (const auto& p : map) {
+    if (!p.result.converged && p.result.pumps_forward)
+      throw SolverError("phase map point",
+                        fmt::format("f2/f1 = {:g}, phase {:g} deg: {}", p.frequency_ratio,
+                                    p.phase * 180.0 / std::numbers::pi, p.result.message));
+    const double deg = p.phase * 180.0 / std::numbers::pi;
+    result.trace.rows.push_back({p.frequency_ratio, deg, p.result.max_pressure_ratio,
+                                 p.result.max_pressure_rise, p.result.pumps_forward ? 1.0 : 0.0});
+    s +=
+        fmt::format("  {:>8.4g} {:>10.4g} {:>12.5f}{}\n", p.frequency_ratio, deg,
+                    p.result.max_pressure_ratio, p.result.pumps_forward ? "" : "  (does not pump)");
+  }
   result.summary = std::move(s);
   return result;
 }

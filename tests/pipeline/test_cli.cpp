@@ -124,6 +124,27 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   EXPECT_NE(skipped.err.find("valves[0].lumped.flow_model"), std::string::npos) << skipped.err;
 }
 
+TEST_F(CliTest, PhaseMapOfTheTwoStageDevice) {
+  const CliRun r = run("phase-map '" MICROCOMP_SOURCE_DIR
+                       "/validation/devices/le-two-stage.yaml' --f1 '1 kHz' --ratios 1 "
+                       "--phases 0 180 -o map.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = slurp(dir_ / "map.csv");
+  double ratio = 0, phase = 0, in_phase = 0, opposed = 0, rise = 0, pumps = 0;
+  const auto row1 = csv.substr(csv.find('\n') + 1);
+  const auto row2 = row1.substr(row1.find('\n') + 1);
+  ASSERT_EQ(
+      std::sscanf(row1.c_str(), "%lf,%lf,%lf,%lf,%lf", &ratio, &phase, &in_phase, &rise, &pumps),
+      5);
+  ASSERT_EQ(
+      std::sscanf(row2.c_str(), "%lf,%lf,%lf,%lf,%lf", &ratio, &phase, &opposed, &rise, &pumps), 5);
+  // Section 4.3.4: stages in phase at one frequency hardly pass gas between
+  // them; 180 degrees apart they do, yet never beyond Table 5-2's 3.8 (Eq. 4-5).
+  EXPECT_LT(in_phase, opposed);
+  EXPECT_LT(opposed, 3.80229);
+  EXPECT_EQ(run("phase-map -o m.csv").exit_code, 2);  // the built-in device has one stage
+}
+
 TEST_F(CliTest, ExtractTwoStageDevice) {
   const CliRun r =
       run("extract '" MICROCOMP_SOURCE_DIR

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
@@ -26,5 +27,18 @@ struct SimulateResult {
 /// Throws InputError (bad options, missing lumped parameters, located in the
 /// device file) and SolverError (a failed step or no periodic state).
 SimulateResult run_simulate(const Device& device, const SimulateOptions& options);
+
+/// Figure 4-28 for a two-stage device: the zero-flow pressure ratio with stage 2
+/// at ratio * f1 and a phase offset against stage 1, each a max-pressure search
+/// of the lumped model (points in parallel, deterministic).
+struct PhaseMapOptions {
+  double stage1_frequency = 1000.0;                            // Hz
+  std::vector<double> frequency_ratios = {1, 2, 3};            // f2 / f1 (> 0)
+  std::vector<double> phases = {0.0, 3.14159265358979323846};  // rad, stage 2 minus stage 1
+};
+
+/// phase_map.csv (frequency_ratio, phase_deg, max_pressure_ratio, max_pressure_rise [Pa],
+/// pumps_forward) and a printed table. Throws InputError unless the device has 2 stages.
+SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& options);
 
 }  // namespace microcomp::pipeline
