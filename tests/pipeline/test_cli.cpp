@@ -145,6 +145,16 @@ TEST_F(CliTest, PhaseMapOfTheTwoStageDevice) {
   EXPECT_EQ(run("phase-map -o m.csv").exit_code, 2);  // the built-in device has one stage
 }
 
+TEST_F(CliTest, MissingGnuplotWarnsAndStillWritesResults) {
+  const CliRun r = run("--version >/dev/null; PATH=/nonexistent '" MICROCOMP_EXE
+                       "' extract -o out -q --no-navier-stokes");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: gnuplot not found"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out/parameters.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/performance_curve.gp"));  // the script, to plot later
+  EXPECT_FALSE(fs::exists(dir_ / "out/performance_curve.png"));
+}
+
 TEST_F(CliTest, ExtractTwoStageDevice) {
   const CliRun r =
       run("extract '" MICROCOMP_SOURCE_DIR
