@@ -62,6 +62,19 @@ TriangleGeometry triangle_geometry(const meshes::QuadraticTriangleMesh& m, int t
   return g;
 }
 
+/// Position of a quadrature point (barycentric l) and its integration weight,
+/// r-weighted for the axisymmetric form (int f r dr dz).
+struct QuadraturePoint {
+  double x, y, weight;
+};
+
+QuadraturePoint quadrature_point(const TriangleGeometry& geo, const double* l, double rule_weight,
+                                 bool axisymmetric) {
+  const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
+  const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
+  return {x, y, rule_weight * geo.area * (axisymmetric ? x : 1.0)};
+}
+
 // P2 shape functions (corners, then midsides 01, 12, 20) and their gradients.
 void p2_shape(const double l[3], const TriangleGeometry& g, double n[6], double dn[6][2]) {
   for (int i = 0; i < 3; ++i) {
@@ -230,9 +243,7 @@ struct NavierStokesSolver::Impl {
         const double* l = kRule.l[q];
         double n[6], dn[6][2];
         p2_shape(l, geo, n, dn);
-        const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
-        const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
-        const double w = kRule.w[q] * geo.area * (axisymmetric ? x : 1.0);
+        const auto [x, y, w] = quadrature_point(geo, l, kRule.w[q], axisymmetric);
         const double inv_r = axisymmetric ? 1.0 / x : 0.0;
         double ur = 0, uz = 0, ur_r = 0, ur_z = 0, uz_r = 0, uz_z = 0, p = 0;
         for (int a = 0; a < 6; ++a) {
@@ -526,9 +537,7 @@ FlowErrorNorms flow_error_norms(
       const double* l = kRule.l[q];
       double n[6], dn[6][2];
       p2_shape(l, geo, n, dn);
-      const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
-      const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
-      const double w = kRule.w[q] * geo.area * (axi ? x : 1.0);
+      const auto [x, y, w] = quadrature_point(geo, l, kRule.w[q], axi);
       double ur = 0, uz = 0, p = 0;
       for (int a = 0; a < 6; ++a)
         ur += n[a] * solution.velocity_r[tri[a]], uz += n[a] * solution.velocity_z[tri[a]];
