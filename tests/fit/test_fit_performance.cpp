@@ -29,7 +29,10 @@ std::string example(const std::string& name) {
 // sccm = 5% each). free = stroke, k_v: the two quantities genuinely uncertain at
 // 5.8 kHz under load (the constant stroke of Table 5-1 and the valve's natural
 // frequency, FE k_v 473 N/m -> 4 kHz, below the drive); beta stays at the device's
-// 2.45 sccm/kPa (Section 5.3.3). The two-stage device is then predicted.
+// 2.45 sccm/kPa (Section 5.3.3). The two-stage device as built (configuration B,
+// interconnect volume estimated as one chamber's dead volume, see
+// le-two-stage-interconnect.yaml) is then predicted with the same values: a
+// prediction, printed beside the measured 18 kPa, not asserted.
 void print_fit(const mp::NamedFit& f, double seconds) {
   std::printf("[measured] calibration %s: %s, %d iterations, %.1f s: %s\n", f.model.c_str(),
               f.result.converged ? "converged" : "NOT converged", f.result.iterations, seconds,
@@ -49,7 +52,7 @@ void print_fit(const mp::NamedFit& f, double seconds) {
 TEST(FitPerformance, CalibrationOfSingleStageAndTwoStagePrediction) {
   auto a = args("performance", example("performance_le_single_stage.csv"));
   a.free = "stroke,k_v";
-  a.predict_device = std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage.yaml";
+  a.predict_device = std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage-interconnect.yaml";
   const auto t0 = std::chrono::steady_clock::now();
   const auto out = mp::run_fit(a);
   const double seconds =
