@@ -15,7 +15,18 @@ namespace microcomp::cfd {
 
 void PlanformReynoldsProblem::validate() const {
   require(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
-  require(static_cast<bool>(gap_height), "reynolds2d.gap_height", "is not set");
+  require(static_cast<bool>(gap_height) || !gap_height_at_vertices.empty(), "reynolds2d.gap_height",
+          "is not set (neither the function nor vertex values)");
+  require(gap_height_at_vertices.empty() ||
+              static_cast<int>(gap_height_at_vertices.size()) == mesh.vertex_count(),
+          "reynolds2d.gap_height",
+          "vertex values: " + std::to_string(gap_height_at_vertices.size()) + " for " +
+              std::to_string(mesh.vertex_count()) + " vertices");
+  require(gap_rate_at_vertices.empty() ||
+              static_cast<int>(gap_rate_at_vertices.size()) == mesh.vertex_count(),
+          "reynolds2d.gap_rate",
+          "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
+              std::to_string(mesh.vertex_count()) + " vertices");
   require(!pressure_boundaries.empty(), "reynolds2d.pressure_boundaries",
           "needs at least one (else p is defined up to a constant)");
   for (const auto& b : pressure_boundaries) {
@@ -124,6 +135,45 @@ Eigen::SparseMatrix<double> reduce(const Eigen::SparseMatrix<double>& J,
   return A;
 }
 
+// Load, centre and moments of the P1 pressure in sol.pressure.
+void load_and_moments(const meshes::TriangleMesh& m, const std::vector<Element>& elems,
+                      PlanformReynoldsSolution& sol) {
+  const auto& p = sol.pressure;
+  double w = 0, mx = 0, my = 0;
+  for (const auto& e : elems) {  // exact for linear p times linear x
+    const meshes::Point2 a = m.vertices[e.v[0]], b = m.vertices[e.v[1]], c = m.vertices[e.v[2]];
+    const double pa = p[e.v[0]], pb = p[e.v[1]], pc = p[e.v[2]];
+    w += e.area * (pa + pb + pc) / 3.0;
+    // int x p over a triangle = area/12 (sum x_i p_i + (sum x)(sum p))
+    mx += e.area / 12.0 * (a.y * pa + b.y * pb + c.y * pc + (a.y + b.y + c.y) * (pa + pb + pc));
+    my += e.area / 12.0 * (a.x * pa + b.x * pb + c.x * pc + (a.x + b.x + c.x) * (pa + pb + pc));
+  }
+  sol.load = w;
+  sol.moment_x = mx;
+  sol.moment_y = -my;
+  sol.center_x = w != 0.0 ? my / w : 0.0;
+  sol.center_y = w != 0.0 ? mx / w : 0.0;
+}
+
+// Triangle geometry (area, barycentric gradients) of every triangle; h, hdot unset.
+std::vector<Element> element_geometry(const meshes::TriangleMesh& m) {
+  std::vector<Element> elems(m.triangle_count());
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    Element& el = elems[t];
+    el.v = m.triangles[t];
+    const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
+    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    el.area = 0.5 * det;
+    const double g[3][2] = {{(b.y - c.y) / det, (c.x - b.x) / det},
+                            {(c.y - a.y) / det, (a.x - c.x) / det},
+                            {(a.y - b.y) / det, (b.x - a.x) / det}};
+    for (int i = 0; i < 3; ++i)
+      for (int d = 0; d < 2; ++d) el.g[i][d] = g[i][d];
+    for (int q = 0; q < 3; ++q) el.h[q] = el.hdot[q] = 0.0;
+  }
+  return elems;
+}
+
 std::string fmt(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3e", x);
@@ -153,28 +203,27 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
       if (e.boundary && e.tag == problem.pressure_boundaries[b].tag)
         fixed[e.a] = fixed[e.b] = static_cast<int>(b);
 
-  std::vector<Element> elems(m.triangle_count());
+  std::vector<Element> elems = element_geometry(m);
   for (int t = 0; t < m.triangle_count(); ++t) {
     Element& el = elems[t];
-    el.v = m.triangles[t];
     const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
-    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    el.area = 0.5 * det;
-    const double g[3][2] = {{(b.y - c.y) / det, (c.x - b.x) / det},
-                            {(c.y - a.y) / det, (a.x - c.x) / det},
-                            {(a.y - b.y) / det, (b.x - a.x) / det}};
-    for (int i = 0; i < 3; ++i)
-      for (int d = 0; d < 2; ++d) el.g[i][d] = g[i][d];
     for (int q = 0; q < 3; ++q) {  // 3-point rule (degree 2)
       const double x = kL3[q][0] * a.x + kL3[q][1] * b.x + kL3[q][2] * c.x;
       const double y = kL3[q][0] * a.y + kL3[q][1] * b.y + kL3[q][2] * c.y;
-      const double h = problem.gap_height(x, y);
+      const auto& hv = problem.gap_height_at_vertices;
+      const auto& rv = problem.gap_rate_at_vertices;
+      const double h =
+          hv.empty() ? problem.gap_height(x, y)
+                     : kL3[q][0] * hv[el.v[0]] + kL3[q][1] * hv[el.v[1]] + kL3[q][2] * hv[el.v[2]];
       if (!(h > 0.0))
         throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + std::to_string(h) +
                                                       " at (" + std::to_string(x) + ", " +
                                                       std::to_string(y) + ")");
       el.h[q] = h;
-      el.hdot[q] = problem.gap_rate ? problem.gap_rate(x, y) : 0.0;
+      el.hdot[q] = !rv.empty()
+                       ? kL3[q][0] * rv[el.v[0]] + kL3[q][1] * rv[el.v[1]] + kL3[q][2] * rv[el.v[2]]
+                   : problem.gap_rate ? problem.gap_rate(x, y)
+                                      : 0.0;
     }
   }
 
@@ -255,26 +304,190 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
   sol.boundary_inflow.resize(sol.boundary_mass_inflow.size());
   for (std::size_t b = 0; b < sol.boundary_inflow.size(); ++b)
     sol.boundary_inflow[b] = sol.boundary_mass_inflow[b] / gas.density;
-  double w = 0, mx = 0, my = 0;
-  for (const auto& e : elems) {  // exact for linear p times linear x
-    const meshes::Point2 a = m.vertices[e.v[0]], b = m.vertices[e.v[1]], c = m.vertices[e.v[2]];
-    const double pa = p[e.v[0]], pb = p[e.v[1]], pc = p[e.v[2]];
-    w += e.area * (pa + pb + pc) / 3.0;
-    // int x p over a triangle = area/12 (sum x_i p_i + (sum x)(sum p))
-    mx += e.area / 12.0 * (a.y * pa + b.y * pb + c.y * pc + (a.y + b.y + c.y) * (pa + pb + pc));
-    my += e.area / 12.0 * (a.x * pa + b.x * pb + c.x * pc + (a.x + b.x + c.x) * (pa + pb + pc));
-  }
   sol.pressure.assign(p.data(), p.data() + n);
-  sol.load = w;
-  sol.moment_x = mx;
-  sol.moment_y = -my;
-  sol.center_x = w != 0.0 ? my / w : 0.0;
-  sol.center_y = w != 0.0 ? mx / w : 0.0;
+  load_and_moments(m, elems, sol);
   sol.converged = true;
   sol.message = "solved (" + std::to_string(nf) + " unknowns" +
                 (compressible ? ", " + std::to_string(sol.newton_iterations) + " Newton iterations"
                               : std::string()) +
                 ")";
+  return sol;
+}
+
+}  // namespace microcomp::cfd
+
+namespace microcomp::cfd {
+
+struct PlanformReynoldsOperator::Impl {
+  meshes::TriangleMesh mesh;
+  std::vector<Element> elems;
+  GasProperties gas;
+  bool slip = false;
+  std::vector<int> tags;
+  std::vector<int> fixed;       // pressure boundary index of each vertex, -1 = free
+  std::vector<int> free_index;  // index among the free vertices, -1 = fixed
+  int nf = 0;
+  std::vector<double> areas;      // int N_i dA
+  Eigen::SparseMatrix<double> M;  // int N_i N_j dA (all vertices)
+  Eigen::SparseMatrix<double> K;  // int c grad N_i . grad N_j dA at the current gap
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool analysed = false;
+  std::vector<double> gap;
+};
+
+PlanformReynoldsOperator::PlanformReynoldsOperator(const meshes::TriangleMesh& mesh,
+                                                   std::vector<int> pressure_tags,
+                                                   const GasProperties& gas, bool slip)
+    : impl_(std::make_unique<Impl>()) {
+  require(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
+  require(!pressure_tags.empty(), "reynolds2d.pressure_boundaries",
+          "needs at least one (else p is defined up to a constant)");
+  validate(gas);
+  for (int tag : pressure_tags) {
+    bool found = false;
+    for (const auto& e : mesh.edges) found = found || (e.boundary && e.tag == tag);
+    require(found, "reynolds2d.pressure_boundaries",
+            "no boundary edge has tag " + std::to_string(tag));
+  }
+  Impl& d = *impl_;
+  d.mesh = mesh;
+  d.elems = element_geometry(mesh);
+  d.gas = gas;
+  d.slip = slip;
+  d.tags = std::move(pressure_tags);
+  const int n = mesh.vertex_count();
+  d.fixed.assign(n, -1);  // same rule as solve_planform_reynolds: the later boundary wins
+  for (std::size_t b = 0; b < d.tags.size(); ++b)
+    for (const auto& e : mesh.edges)
+      if (e.boundary && e.tag == d.tags[b]) d.fixed[e.a] = d.fixed[e.b] = static_cast<int>(b);
+  d.free_index.assign(n, -1);
+  for (int i = 0; i < n; ++i)
+    if (d.fixed[i] < 0) d.free_index[i] = d.nf++;
+  d.areas.assign(n, 0.0);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(d.elems.size() * 9);
+  for (const auto& e : d.elems) {
+    for (int i = 0; i < 3; ++i) {
+      d.areas[e.v[i]] += e.area / 3.0;
+      // P1 mass matrix: int N_i N_j dA = area (1 + delta_ij) / 12
+      for (int j = 0; j < 3; ++j)
+        trip.emplace_back(e.v[i], e.v[j], e.area * (i == j ? 2.0 : 1.0) / 12.0);
+    }
+  }
+  d.M.resize(n, n);
+  d.M.setFromTriplets(trip.begin(), trip.end());
+}
+
+PlanformReynoldsOperator::~PlanformReynoldsOperator() = default;
+PlanformReynoldsOperator::PlanformReynoldsOperator(PlanformReynoldsOperator&&) noexcept = default;
+PlanformReynoldsOperator& PlanformReynoldsOperator::operator=(PlanformReynoldsOperator&&) noexcept =
+    default;
+
+int PlanformReynoldsOperator::vertex_count() const { return impl_->mesh.vertex_count(); }
+
+const std::vector<double>& PlanformReynoldsOperator::vertex_areas() const { return impl_->areas; }
+
+const std::vector<double>& PlanformReynoldsOperator::gap() const { return impl_->gap; }
+
+std::vector<double> PlanformReynoldsOperator::mass_times(
+    const std::vector<double>& vertex_values) const {
+  const int n = vertex_count();
+  require(
+      static_cast<int>(vertex_values.size()) == n, "reynolds2d.vertex_values",
+      "size " + std::to_string(vertex_values.size()) + " for " + std::to_string(n) + " vertices");
+  const Eigen::VectorXd r = impl_->M * Eigen::Map<const Eigen::VectorXd>(vertex_values.data(), n);
+  return {r.data(), r.data() + n};
+}
+
+void PlanformReynoldsOperator::set_gap(const std::vector<double>& gap_at_vertices) {
+  Impl& d = *impl_;
+  const int n = vertex_count();
+  require(static_cast<int>(gap_at_vertices.size()) == n, "reynolds2d.gap_height",
+          "vertex values: " + std::to_string(gap_at_vertices.size()) + " for " + std::to_string(n) +
+              " vertices");
+  for (int i = 0; i < n; ++i)
+    if (!(gap_at_vertices[i] > 0.0) || !std::isfinite(gap_at_vertices[i]))
+      throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + fmt(gap_at_vertices[i]) +
+                                                    " at vertex " + std::to_string(i) + " (" +
+                                                    fmt(d.mesh.vertices[i].x) + ", " +
+                                                    fmt(d.mesh.vertices[i].y) + ")");
+  d.gap = gap_at_vertices;
+  const Law law{d.gas, false, d.slip};
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(d.elems.size() * 9);
+  for (const auto& e : d.elems) {
+    // c at the 3 Gauss points from the P1 gap; k_ij = sum_q (A/3) c_q grad N_i . grad N_j
+    double csum = 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const double h =
+          kL3[q][0] * d.gap[e.v[0]] + kL3[q][1] * d.gap[e.v[1]] + kL3[q][2] * d.gap[e.v[2]];
+      double rho, drho, c, dc;
+      law.eval(0.0, h, rho, drho, c, dc);
+      csum += c;
+    }
+    const double w = e.area / 3.0 * csum;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        trip.emplace_back(e.v[i], e.v[j], w * (e.g[i][0] * e.g[j][0] + e.g[i][1] * e.g[j][1]));
+  }
+  d.K.resize(n, n);
+  d.K.setFromTriplets(trip.begin(), trip.end());
+  if (d.nf == 0) return;
+  const Eigen::SparseMatrix<double> A = reduce(d.K, d.free_index, d.nf);
+  if (!d.analysed) {  // the pattern does not depend on the gap: analyse it once
+    d.ldlt.analyzePattern(A);
+    d.analysed = true;
+  }
+  d.ldlt.factorize(A);
+  if (d.ldlt.info() != Eigen::Success)
+    throw SolverError("factorising the 2-D Reynolds operator",
+                      std::to_string(d.nf) + " unknowns, min gap " +
+                          fmt(*std::min_element(d.gap.begin(), d.gap.end())) + " m");
+}
+
+PlanformReynoldsSolution PlanformReynoldsOperator::solve(
+    const std::vector<double>& boundary_pressures,
+    const std::vector<double>& gap_rate_at_vertices) const {
+  const Impl& d = *impl_;
+  const int n = vertex_count();
+  if (d.gap.empty())
+    throw SolverError("solving the 2-D Reynolds operator", "set_gap was not called");
+  require(boundary_pressures.size() == d.tags.size(), "reynolds2d.pressure_boundaries",
+          std::to_string(boundary_pressures.size()) + " pressures for " +
+              std::to_string(d.tags.size()) + " boundaries");
+  require(gap_rate_at_vertices.empty() || static_cast<int>(gap_rate_at_vertices.size()) == n,
+          "reynolds2d.gap_rate",
+          "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
+              std::to_string(n) + " vertices");
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i)
+    if (d.fixed[i] >= 0) p[i] = boundary_pressures[d.fixed[i]];
+  // Squeeze source: rho int N_i dh/dt dA = rho (M hdot)_i (exact for P1 hdot)
+  Eigen::VectorXd src = Eigen::VectorXd::Zero(n);
+  if (!gap_rate_at_vertices.empty())
+    src = d.gas.density * (d.M * Eigen::Map<const Eigen::VectorXd>(gap_rate_at_vertices.data(), n));
+  if (d.nf > 0) {
+    const Eigen::VectorXd r0 = d.K * p + src;  // residual with p_free = 0
+    Eigen::VectorXd rhs(d.nf);
+    for (int i = 0; i < n; ++i)
+      if (d.free_index[i] >= 0) rhs[d.free_index[i]] = -r0[i];
+    const Eigen::VectorXd pf = d.ldlt.solve(rhs);
+    for (int i = 0; i < n; ++i)
+      if (d.free_index[i] >= 0) p[i] = pf[d.free_index[i]];
+  }
+  // Mass flow into the film at the Dirichlet vertices: the residual there.
+  const Eigen::VectorXd R = d.K * p + src;
+  PlanformReynoldsSolution sol;
+  sol.boundary_mass_inflow.assign(d.tags.size(), 0.0);
+  for (int i = 0; i < n; ++i)
+    if (d.fixed[i] >= 0) sol.boundary_mass_inflow[d.fixed[i]] += R[i];
+  sol.boundary_inflow.resize(d.tags.size());
+  for (std::size_t b = 0; b < d.tags.size(); ++b)
+    sol.boundary_inflow[b] = sol.boundary_mass_inflow[b] / d.gas.density;
+  sol.pressure.assign(p.data(), p.data() + n);
+  load_and_moments(d.mesh, d.elems, sol);
+  sol.converged = true;
+  sol.message = "solved (" + std::to_string(d.nf) + " unknowns, factorisation reused)";
   return sol;
 }
 

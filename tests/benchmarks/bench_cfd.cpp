@@ -1,13 +1,17 @@
 // cfd benchmarks: the default loss-factor table (8 heights x 8 pressure drops,
 // Table 3-6 geometry; target < 60 s on 2 cores) and the time of one valve
 // Navier-Stokes point against the mesh size. Prints the regenerated table.
+// The 7 kPa valve transient (modal plate + squeeze film) through its ring-down:
+// target < 10 s on 2 cores.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/navier_stokes.hpp"
+#include "microcomp/cfd/valve_fsi.hpp"
 
 namespace cfd = microcomp::cfd;
 
@@ -66,6 +70,42 @@ BENCHMARK(BM_ValvePointVsMesh)
     ->Arg(8)
     ->Arg(12)
     ->Arg(16)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// 7 kPa inlet step of the representative valve (r1 0.5 mm, r2 0.8 mm, h0 10 um) with the
+// synthetic 6-mode basis (cfd::synthetic_valve_basis: piston 5.76 kHz, k = 473 N/m),
+// 20 piston periods at dt = T/80 (1600 steps), trace kept every step: the record that
+// tests/cfd/test_valve_fsi_convergence.cpp fits with fit::fit_ring_down.
+// Arg: rim segments of the film mesh.
+static void BM_ValveTransient7kPa(benchmark::State& state) {
+  const cfd::ValveFilm film =
+      cfd::annular_valve_film(0.5e-3, 0.8e-3, 10e-6, static_cast<int>(state.range(0)));
+  const cfd::SyntheticValvePlate plate;
+  const cfd::ModalBasis basis = cfd::synthetic_valve_basis(film, plate, 6);
+  const double T = 1.0 / plate.piston_frequency;
+  cfd::ValveTransientOptions o;
+  o.time_step = T / 80;
+  o.end_time = 20 * T;
+  o.step_pressure = 7000.0;
+  cfd::ValveTransient tr;
+  for (auto _ : state) {
+    tr = cfd::simulate_valve_transient(film, cfd::GasProperties{}, basis, o);
+    benchmark::DoNotOptimize(tr);
+  }
+  double peak = 0.0;
+  for (const auto& s : tr.samples) peak = std::max(peak, s.lift);
+  state.counters["vertices"] = film.mesh.vertex_count();
+  state.counters["triangles"] = film.mesh.triangle_count();
+  state.counters["steps"] = tr.steps;
+  state.counters["factorisations"] = tr.factorisations;
+  state.counters["peak_lift_um"] = peak * 1e6;
+  state.counters["final_Q_m3_s"] = tr.samples.back().volume_flow;
+}
+BENCHMARK(BM_ValveTransient7kPa)
+    ->Arg(48)
+    ->Arg(96)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();

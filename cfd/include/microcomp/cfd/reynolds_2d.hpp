@@ -36,6 +36,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,10 +55,15 @@ struct PlanformReynoldsProblem {
   meshes::TriangleMesh mesh;                             ///< planform, x-y in m
   std::function<double(double x, double y)> gap_height;  ///< h, m (> 0 everywhere)
   std::function<double(double x, double y)> gap_rate;    ///< dh/dt, m/s; empty = 0
-  std::vector<PressureBoundary> pressure_boundaries;     ///< at least one
+  /// The gap as P1 vertex values (h_i at mesh.vertices[i], m; interpolated linearly
+  /// inside each triangle). When not empty it replaces gap_height (size = vertex count).
+  std::vector<double> gap_height_at_vertices;
+  /// dh/dt as P1 vertex values, m/s; when not empty it replaces gap_rate.
+  std::vector<double> gap_rate_at_vertices;
+  std::vector<PressureBoundary> pressure_boundaries;  ///< at least one
 
   /// Throws InputError ("reynolds2d.mesh", "reynolds2d.gap_height",
-  /// "reynolds2d.pressure_boundaries").
+  /// "reynolds2d.gap_rate", "reynolds2d.pressure_boundaries").
   void validate() const;
 };
 
@@ -100,5 +106,59 @@ struct PlanformReynoldsSolution {
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
                                                  const GasProperties& gas,
                                                  const PlanformReynoldsOptions& options = {});
+
+/// The incompressible Reynolds operator of one mesh, set up once for many gaps and
+/// right-hand sides (fluid-structure iterations, time steps). For a given gap h the
+/// incompressible film is linear in the boundary pressures and in dh/dt:
+///   K(h) p = - rho M dh/dt   on the free vertices,   K_ij = int c grad N_i . grad N_j dA,
+///   c = rho h^3 F / (12 mu),  M_ij = int N_i N_j dA   (the weak form above, P1, 3 Gauss points),
+/// so one factorisation of K(h) serves every boundary-pressure and gap-rate load.
+/// Geometry, the sparsity pattern and the symbolic (fill-reducing) analysis are done
+/// once in the constructor; set_gap assembles K(h) and refactorises it numerically.
+/// The results equal solve_planform_reynolds with the incompressible model and the
+/// same vertex gap values (same quadrature, same flux and load definitions).
+class PlanformReynoldsOperator {
+ public:
+  /// @param mesh            planform, x-y in m
+  /// @param pressure_tags   edge tags of the pressure (Dirichlet) boundaries, at least one;
+  ///                        the order of the boundary pressures passed to solve()
+  /// @param gas             viscosity and density (incompressible: rho = gas.density)
+  /// @param slip            first-order slip, F = 1 + 6 lambda_amb / h
+  /// Throws InputError ("reynolds2d.mesh", "reynolds2d.pressure_boundaries").
+  PlanformReynoldsOperator(const meshes::TriangleMesh& mesh, std::vector<int> pressure_tags,
+                           const GasProperties& gas, bool slip = false);
+  ~PlanformReynoldsOperator();
+  PlanformReynoldsOperator(PlanformReynoldsOperator&&) noexcept;
+  PlanformReynoldsOperator& operator=(PlanformReynoldsOperator&&) noexcept;
+
+  int vertex_count() const;
+  /// int N_i dA for every vertex, m^2 (sums to the mesh area; the film load of a
+  /// P1 pressure is sum_i area_i p_i exactly).
+  const std::vector<double>& vertex_areas() const;
+  /// int N_i v dA for the P1 field with vertex values v (the consistent mass matrix
+  /// times v), m^2 times the unit of v.
+  std::vector<double> mass_times(const std::vector<double>& vertex_values) const;
+
+  /// Assembles K(h) for the gap h_i at each vertex (m, > 0; size = vertex count) and
+  /// factorises it. Throws InputError ("reynolds2d.gap_height") for a non-positive or
+  /// non-finite gap (naming the vertex), SolverError if the factorisation fails.
+  void set_gap(const std::vector<double>& gap_at_vertices);
+  /// The gap set last (empty before the first set_gap).
+  const std::vector<double>& gap() const;
+
+  /// Solves for the pressure at the gap of the last set_gap.
+  /// @param boundary_pressures   Pa gauge, one per pressure tag (constructor order)
+  /// @param gap_rate_at_vertices dh/dt at the vertices, m/s; empty = 0 (no squeeze)
+  /// Returns pressure, boundary_inflow (m^3/s in through each pressure boundary),
+  /// boundary_mass_inflow (kg/s), load and its centre and moments, as
+  /// solve_planform_reynolds. Throws InputError for wrong sizes, SolverError if
+  /// set_gap was not called.
+  PlanformReynoldsSolution solve(const std::vector<double>& boundary_pressures,
+                                 const std::vector<double>& gap_rate_at_vertices = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace microcomp::cfd
