@@ -28,13 +28,18 @@ microcomp_add_module(NAME pipeline
     src/validation.cpp
     src/simulate.cpp
     src/fit_command.cpp
+    src/planform_meshes.cpp
     src/validation/theory_cases.cpp
     src/validation/gap_flow_cases.cpp
     src/validation/diaphragm_cases.cpp
     src/validation/lumped_cases.cpp
+    src/validation/valve_cases.cpp
     src/extract/extract.cpp
     src/extract/theory_stage.cpp
     src/extract/valve_flow_stage.cpp
+    src/extract/valve_plate_stage.cpp
+    src/extract/valve_fsi_stage.cpp
+    src/extract/valve_coupling.cpp
     src/extract/diaphragm_stage.cpp
     src/extract/performance_stage.cpp
     src/extract/loss_factor_stage.cpp

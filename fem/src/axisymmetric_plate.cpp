@@ -1,8 +1,5 @@
 #include "microcomp/fem/axisymmetric_plate.hpp"
 
-#include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/SymGEigsShiftSolver.h>
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -14,6 +11,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/clpt.hpp"
+#include "shift_invert_modes.hpp"
 
 namespace microcomp::fem {
 namespace {
@@ -106,52 +104,6 @@ Eigen::Matrix4d abd(const LaminateRegion& R) {
       R.B12, R.B11, R.D12, R.D11;
   return C;
 }
-
-// Eigen operator (K - sigma M)^{-1} for Spectra, on CHOLMOD factors. For
-// sigma = 0 it applies the plate's static solve (the factor of K in slope-increment
-// DOFs); otherwise it factorises the nodal K - sigma M.
-class CholmodShiftInvert {
- public:
-  using Scalar = double;
-  using StaticSolve = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
-  CholmodShiftInvert(const SpMat& K, const SpMat& M, StaticSolve k_solve)
-      : K_(K), M_(M), k_solve_(std::move(k_solve)) {}
-  Eigen::Index rows() const { return K_.rows(); }
-  Eigen::Index cols() const { return K_.cols(); }
-  void set_shift(double sigma) {
-    if (sigma == 0.0) {
-      active_ = nullptr;
-      return;
-    }
-    // K - sigma M may be indefinite above the first mode: LDL^T.
-    shifted_ = std::make_unique<Factor>();
-    shifted_->setMode(Eigen::CholmodLDLt);
-    const SpMat A = K_ - sigma * M_;
-    shifted_->compute(A);
-    if (shifted_->info() != Eigen::Success) {
-      std::ostringstream s;
-      s << "sigma = " << sigma << " (rad/s)^2";
-      throw SolverError("CHOLMOD factorisation of K - sigma M", s.str());
-    }
-    active_ = shifted_.get();
-  }
-  void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
-    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
-    if (active_ == nullptr) {
-      y = k_solve_(x);
-    } else {
-      y = active_->solve(x);
-    }
-  }
-
- private:
-  const SpMat& K_;
-  const SpMat& M_;
-  StaticSolve k_solve_;
-  std::unique_ptr<Factor> shifted_;
-  const Factor* active_ = nullptr;
-};
 
 }  // namespace
 
@@ -467,41 +419,22 @@ ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const 
   require(d.M.nonZeros() > 0 && d.M.diagonal().minCoeff() > 0.0, "laminate.layers",
           "modes need a positive density in every region");
 
-  const double sigma = std::pow(kTwoPi * options.shift_hz, 2);
-  CholmodShiftInvert op(d.K, d.M, [&d](const Eigen::VectorXd& v) { return d.solve_nodal(v); });
-  Spectra::SparseSymMatProd<double> bop(d.M);
+  detail::ShiftInvertOptions so;
+  so.count = options.count;
+  so.sigma = std::pow(kTwoPi * options.shift_hz, 2);
+  so.tolerance = options.tolerance;
+  so.max_iterations = options.max_iterations;
+  const detail::Eigenpairs eig = detail::shift_invert_eigenpairs(
+      d.K, d.M, [&d](const Eigen::VectorXd& v) { return d.solve_nodal(v); }, so);
   const int nev = options.count;
-  const int ncv = std::min(n, std::max(2 * nev + 1, 20));
-  Spectra::SymGEigsShiftSolver<CholmodShiftInvert, Spectra::SparseSymMatProd<double>,
-                               Spectra::GEigsMode::ShiftInvert>
-      eig(op, bop, nev, ncv, sigma);
-  eig.init();
-  const Eigen::Index nconv = eig.compute(Spectra::SortRule::LargestMagn, options.max_iterations,
-                                         options.tolerance, Spectra::SortRule::SmallestAlge);
-  if (eig.info() != Spectra::CompInfo::Successful || nconv < nev) {
-    std::ostringstream s;
-    s << nconv << " of " << nev << " modes converged after " << eig.num_iterations()
-      << " restarts (tol " << options.tolerance << ")";
-    throw SolverError("Spectra shift-invert eigen solve", s.str());
-  }
-  const Eigen::VectorXd lambda = eig.eigenvalues();
-  const Eigen::MatrixXd vecs = eig.eigenvectors();
-  std::vector<int> order(nev);
-  for (int k = 0; k < nev; ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return lambda(a) < lambda(b); });
 
   ModalSolution m;
   m.shapes.resize(n, nev);
   const int nn = d.mesh.node_count();
   for (int k = 0; k < nev; ++k) {
-    Eigen::VectorXd phi = vecs.col(order[k]);
-    phi /= std::sqrt(phi.dot(d.M * phi));            // phi^T M phi = 1
+    Eigen::VectorXd phi = eig.vectors.col(k);        // phi^T M phi = 1
     if (d.volume_vector.dot(phi) < 0.0) phi = -phi;  // sign: positive volume
-    const double lam = lambda(order[k]);
-    if (!(lam > 0.0)) {
-      throw SolverError("Spectra shift-invert eigen solve",
-                        "non-positive eigenvalue " + std::to_string(lam));
-    }
+    const double lam = eig.lambda(k);
     m.shapes.col(k) = phi;
     m.omega_squared.push_back(lam);
     m.frequency.push_back(std::sqrt(lam) / kTwoPi);

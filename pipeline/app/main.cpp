@@ -5,6 +5,7 @@
 //   microcomp simulate [DEVICE] [--back-pressure P] [--frequency F] [--trace FILE]
 //   microcomp phase-map TWO_STAGE_DEVICE [--f1 F] [--ratios ..] [--phases ..]
 //   microcomp loss-factors [DEVICE] [--heights ..] [--pressures ..] [-o DIR]
+//   microcomp mesh [DEVICE] [-o DIR]      planform meshes (VTU) and their quality
 //   microcomp fit KIND DATA.csv [--device DEVICE] [-o DIR]   fits with 1-sigma
 //   microcomp help | --version
 //
@@ -15,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "microcomp/core/errors.hpp"
@@ -22,6 +24,7 @@
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
+#include "microcomp/pipeline/planform_meshes.hpp"
 #include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/simulate.hpp"
@@ -68,6 +71,11 @@ struct PhaseMapArgs {
   std::vector<double> ratios = {1, 2, 3};
   std::vector<double> phases_deg = {0, 180};
   std::string output = "phase_map.csv";
+};
+
+struct MeshArgs {
+  std::string device;
+  std::string output;
 };
 
 struct ValidateArgs {
@@ -212,6 +220,26 @@ int run_loss_factors_command(const LossFactorArgs& args) {
   return 0;
 }
 
+/// `microcomp mesh`: every planform mesh of a device as VTU, with a quality report.
+int run_mesh_command(const MeshArgs& args) {
+  const mp::Device device =
+      args.device.empty() ? mp::default_device() : mp::load_device(args.device);
+  const std::filesystem::path out_dir =
+      args.output.empty() ? std::filesystem::path("results") / (device.name + "-meshes")
+                          : std::filesystem::path(args.output);
+  mp::ResultsDirectory folder(out_dir);
+  const std::vector<mp::WrittenMesh> written = mp::write_device_meshes(device, folder.path(""));
+  std::ofstream(folder.path("mesh_quality.json")) << mp::mesh_quality_json(written).dump(2) << '\n';
+  folder.commit();
+  std::cout << fmt::format("{:<24} {:>9} {:>10} {:>14} {:>12}  {}\n", "mesh", "vertices",
+                           "triangles", "min angle [deg]", "time [ms]", "file");
+  for (const mp::WrittenMesh& m : written)
+    std::cout << fmt::format("{:<24} {:>9} {:>10} {:>14.2f} {:>12.1f}  {}/{}\n", m.name,
+                             m.quality.vertices, m.quality.triangles, m.quality.min_angle_degrees,
+                             1e3 * m.seconds, out_dir.string(), m.file_name);
+  return 0;
+}
+
 int run_validate_command(const ValidateArgs& args) {
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   std::vector<mp::ValidationCase> cases;
@@ -277,6 +305,12 @@ int main(int argc, char** argv) {
   loss->add_option("-o,--output", loss_args.output,
                    "Results folder (default: results/<device>-loss-factors)");
   loss->add_flag("-q,--quiet", loss_args.quiet, "No progress output");
+
+  MeshArgs mesh_args;
+  auto* mesh = app.add_subcommand("mesh", "Write the device's planform meshes (VTU) only");
+  mesh->add_option("device", mesh_args.device, "Device file; default: built-in");
+  mesh->add_option("-o,--output", mesh_args.output,
+                   "Results folder (default: results/<device>-meshes)");
 
   ValidateArgs validate_args;
   auto* validate = app.add_subcommand("validate", "Run every validation case");
@@ -351,6 +385,7 @@ int main(int argc, char** argv) {
     if (*validate) return run_validate_command(validate_args);
     if (*simulate) return run_simulate_command(simulate_args);
     if (*loss) return run_loss_factors_command(loss_args);
+    if (*mesh) return run_mesh_command(mesh_args);
     if (*phase_map) return run_phase_map_command(phase_args);
     if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
     // The top-level help, also after `help` was parsed as a subcommand.

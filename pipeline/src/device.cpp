@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
 #include "microcomp/pipeline/units.hpp"
 
@@ -270,6 +271,70 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
   return d;
 }
 
+// One beam segment of a tether arm: {length, width, turn}.
+meshes::BeamSegment read_segment(const YAML::Node& node, const std::string& path,
+                                 const Context& ctx) {
+  const MapReader s(node, path, ctx, {"length", "width", "turn"});
+  meshes::BeamSegment b;
+  b.length = s.positive("length", Dimension::length());
+  b.width = s.positive("width", Dimension::length());
+  b.turn_degrees =
+      s.optional_quantity("turn", Dimension::angle()).value_or(0.0) * 180.0 / std::numbers::pi;
+  return b;
+}
+
+std::vector<meshes::BeamSegment> read_segments(const MapReader& r, const Context& ctx) {
+  std::vector<meshes::BeamSegment> segments;
+  const YAML::Node list = r.sequence("segments");
+  if (list.size() == 0) r.fail("segments", "needs at least one beam segment");
+  for (std::size_t k = 0; k < list.size(); ++k)
+    segments.push_back(read_segment(list[k], indexed(r.field("segments"), k), ctx));
+  return segments;
+}
+
+// The tether planform (Section 3.2.5): `arms: N` identical arms at equal angles
+// with one `segments` list, or `arms:` as a list of {root_angle, root_radius,
+// segments}. The geometry is checked here, so a bad arm is reported with the
+// tether's file location.
+meshes::TetheredValvePlanform read_tether(const MapReader& valve, const Valve& v,
+                                          const Context& ctx) {
+  const MapReader t(valve.required("tether"), valve.field("tether"), ctx,
+                    {"arms", "first_arm_angle", "segments", "mesh_size"});
+  meshes::TetheredValvePlanform planform;
+  const YAML::Node arms = t.required("arms");
+  if (arms.IsSequence()) {
+    if (t.has("segments") || t.has("first_arm_angle"))
+      t.fail("arms", "a list of arms carries its own segments and angles");
+    planform.plate_radius = v.plate_radius;
+    planform.seat_hole_radius = v.seat_hole_radius;
+    for (std::size_t k = 0; k < arms.size(); ++k) {
+      const MapReader a(arms[k], indexed(t.field("arms"), k), ctx,
+                        {"root_angle", "root_radius", "segments"});
+      meshes::TetherArm arm;
+      arm.root_angle_degrees =
+          a.quantity("root_angle", Dimension::angle()) * 180.0 / std::numbers::pi;
+      arm.root_radius = a.optional_positive("root_radius", Dimension::length()).value_or(0.0);
+      arm.segments = read_segments(a, ctx);
+      planform.arms.push_back(std::move(arm));
+    }
+    if (planform.arms.empty()) t.fail("arms", "needs at least one arm");
+  } else {
+    const int count = t.integer("arms", 1);
+    const double first =
+        t.optional_quantity("first_arm_angle", Dimension::angle()).value_or(std::numbers::pi / 2);
+    planform = meshes::TetheredValvePlanform::symmetric(v.plate_radius, v.seat_hole_radius, count,
+                                                        read_segments(t, ctx),
+                                                        first * 180.0 / std::numbers::pi);
+  }
+  try {
+    planform.validate(t.path());
+  } catch (const InputError& e) {
+    const auto at = ctx.device->locations.find(e.field());
+    throw e.located(at != ctx.device->locations.end() ? at->second : t.where("arms"));
+  }
+  return planform;
+}
+
 std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
   std::vector<Valve> valves;
   const YAML::Node list = top.sequence("valves");
@@ -290,14 +355,10 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
     v.material = read_material(r, "material", ctx);
     v.initial_gap = r.non_negative("initial_gap", Dimension::length());
     if (r.has("tether")) {
+      v.tether = read_tether(r, v, ctx);
       const MapReader t(r.required("tether"), r.field("tether"), ctx,
-                        {"arms", "beams_per_arm", "beam_length", "beam_width"});
-      Tether tether;
-      tether.arms = t.integer("arms", 1);
-      tether.beams_per_arm = t.integer("beams_per_arm", 1);
-      tether.beam_length = t.positive("beam_length", Dimension::length());
-      tether.beam_width = t.positive("beam_width", Dimension::length());
-      v.tether = tether;
+                        {"arms", "first_arm_angle", "segments", "mesh_size"});
+      v.tether_mesh_size = t.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
     }
     if (r.has("lumped")) {
       const MapReader m(

@@ -22,4 +22,8 @@ void register_lumped_cases(std::vector<ValidationGroup>& groups);
 /// Radial Reynolds solver vs the lubrication closed forms (Eq. 3-19, 3-21).
 void register_gap_flow_cases(std::vector<ValidationGroup>& groups);
 
+/// Tethered valve by planform FE and fluid-structure coupling vs Table 3-10,
+/// closed forms (Eq. 3-26/3-27, squeeze film) and the axisymmetric diaphragm.
+void register_valve_cases(std::vector<ValidationGroup>& groups);
+
 }  // namespace microcomp::pipeline

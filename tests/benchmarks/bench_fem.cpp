@@ -7,6 +7,7 @@
 
 #include "microcomp/fem/axisymmetric_plate.hpp"
 #include "microcomp/fem/clpt.hpp"
+#include "microcomp/fem/planform_plate.hpp"
 
 namespace mf = microcomp::fem;
 
@@ -80,3 +81,68 @@ BENCHMARK(BM_FeResolve)
     ->Complexity(benchmark::oN);
 
 }  // namespace
+
+// Planform (DKT + LST triangle) plate: the seed piezo disc meshed as concentric
+// discs (7.5 / 10 mm) with about 1e5 free DOFs at element_size = 10 mm / 34.
+// Target (issue: planform plate): assembly + factorisation + one solve under 5 s.
+namespace planform {
+
+mf::PlanformPlateModel seed_disc_model(double divisions) {
+  microcomp::meshes::PlanformMeshOptions o;
+  o.element_size = 10e-3 / divisions;
+  return mf::concentric_laminate_model(mf::seed_piezo_disc(), o);
+}
+
+mf::PlanformLoad drive_and_pressure() {
+  mf::PlanformLoad load;
+  load.layer_voltage = {{mf::seed_piezo_disc().layers[1].name, 60.0}};
+  load.region_pressure = {{0, 5e3}, {1, 5e3}};
+  return load;
+}
+
+// Assembly of K and M alone (unconstrained, all DOFs).
+void BM_PlanformAssemble(benchmark::State& state) {
+  const mf::PlanformPlateModel model = seed_disc_model(static_cast<double>(state.range(0)));
+  for (auto _ : state) {
+    const mf::PlanformMatrices m = mf::assemble_planform_matrices(model);
+    benchmark::DoNotOptimize(m.stiffness.nonZeros());
+  }
+  state.counters["triangles"] = model.mesh.triangle_count();
+}
+BENCHMARK(BM_PlanformAssemble)->Arg(34)->Unit(benchmark::kMillisecond);
+
+// PlanformPlate construction: assembly of K, M on the free DOFs + CHOLMOD factorisation.
+void BM_PlanformAssembleAndFactor(benchmark::State& state) {
+  const mf::PlanformPlateModel model = seed_disc_model(static_cast<double>(state.range(0)));
+  int dofs = 0;
+  for (auto _ : state) {
+    const mf::PlanformPlate plate(model);
+    dofs = plate.dof_count();
+    benchmark::DoNotOptimize(dofs);
+  }
+  state.counters["dofs"] = dofs;
+}
+BENCHMARK(BM_PlanformAssembleAndFactor)->Arg(34)->Unit(benchmark::kMillisecond);
+
+// Load vector + one solve on the reused factor.
+void BM_PlanformSolve(benchmark::State& state) {
+  const mf::PlanformPlate plate(seed_disc_model(static_cast<double>(state.range(0))));
+  const mf::PlanformLoad load = drive_and_pressure();
+  for (auto _ : state) benchmark::DoNotOptimize(plate.solve(load).w.data());
+  state.counters["dofs"] = plate.dof_count();
+}
+BENCHMARK(BM_PlanformSolve)->Arg(34)->Unit(benchmark::kMillisecond);
+
+// The whole static problem from mesh to solution: mesh + assemble + factor + solve.
+void BM_PlanformStaticFromMesh(benchmark::State& state) {
+  int dofs = 0;
+  for (auto _ : state) {
+    const mf::PlanformPlate plate(seed_disc_model(static_cast<double>(state.range(0))));
+    benchmark::DoNotOptimize(plate.solve(drive_and_pressure()).w.data());
+    dofs = plate.dof_count();
+  }
+  state.counters["dofs"] = dofs;
+}
+BENCHMARK(BM_PlanformStaticFromMesh)->Arg(34)->Unit(benchmark::kMillisecond);
+
+}  // namespace planform

@@ -10,3 +10,9 @@ microcomp_add_test(NAME fem_plate_fe_validation SOURCES test_plate_fe_validation
 microcomp_add_test(NAME fem_dynamics SOURCES test_dynamics.cpp LIBS microcomp::fem LABELS unit)
 microcomp_add_test(NAME fem_dynamics_validation SOURCES test_dynamics_validation.cpp
                    LIBS microcomp::fem LABELS validation)
+microcomp_add_test(NAME fem_planform_plate SOURCES test_planform_plate.cpp LIBS microcomp::fem
+                   LABELS unit)
+microcomp_add_test(NAME fem_planform_plate_validation SOURCES test_planform_plate_validation.cpp
+                   LIBS microcomp::fem LABELS validation)
+microcomp_add_test(NAME fem_valve_plate SOURCES test_valve_plate.cpp LIBS microcomp::fem
+                   LABELS slow)

@@ -49,6 +49,62 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_TRUE(doc["parameters"].contains("performance.max_pressure_rise"));
   EXPECT_TRUE(fs::exists(dir_ / "out/frequency_sweep.csv"));
   EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
+  // The valve plate by planform FE and its fluid-structure ring-down (Table 3-10 form).
+  const auto& p = doc["parameters"];
+  for (const char* name : {"valve.stiffness", "valve.effective_mass", "valve.f1",
+                           "valve.tilt_mode_frequency", "valve.stiffness_beam_formula"})
+    EXPECT_GT(p[name]["value"].get<double>(), 0.0) << name;
+  // m_eff = k_v / omega_1^2 (Eq. 3-36), to the printed digits of the two numbers.
+  const double omega = 2 * std::numbers::pi * p["valve.f1"]["value"].get<double>();
+  EXPECT_NEAR(p["valve.effective_mass"]["value"].get<double>() * omega * omega /
+                  p["valve.stiffness"]["value"].get<double>(),
+              1.0, 1e-9);
+  EXPECT_GT(p["valve.tilt_mode_frequency"]["value"].get<double>(),
+            p["valve.f1"]["value"].get<double>());
+  const auto& zeta = p["valve.damping_ratio"];
+  EXPECT_GT(zeta["value"].get<double>(), 0.0);
+  EXPECT_LT(zeta["value"].get<double>(), 1.0);
+  EXPECT_TRUE(zeta.contains("sigma") && zeta["sigma"].get<double>() > 0.0);
+  EXPECT_GT(p["valve.loaded_frequency"]["sigma"].get<double>(), 0.0);
+  // The lumped stage took the fitted zeta in place of the device file's 0.095.
+  EXPECT_EQ(p["performance.max_pressure_rise"]["settings"]["valve_damping_source"],
+            "fluid-structure ring-down");
+  EXPECT_DOUBLE_EQ(
+      p["performance.max_pressure_rise"]["settings"]["valve_damping_ratio"].get<double>(),
+      zeta["value"].get<double>());
+  for (const char* file :
+       {"valve_plate.vtu", "valve_modes.csv", "valve_ring_down.csv", "valve_flexible_curve.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "out" / file)) << file;
+  EXPECT_NE(slurp(dir_ / "out/valve_plate.vtu").find("mode1_"), std::string::npos);
+}
+
+// `microcomp mesh`: the planform meshes as VTU with a quality report; the valve
+// mesh keeps the 20 degree angle bound of Delaunay refinement.
+TEST_F(CliTest, MeshWritesPlanformMeshesAndQuality) {
+  const CliRun r = run("mesh -o meshes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "meshes/mesh_quality.json"));
+  ASSERT_EQ(doc.size(), 2u);  // the valve and the diaphragm
+  for (const auto& m : doc) {
+    EXPECT_GE(m["min_angle_degrees"].get<double>(), 20.0) << m["mesh"];
+    EXPECT_GT(m["triangles"].get<int>(), 100) << m["mesh"];
+    EXPECT_TRUE(fs::exists(dir_ / "meshes" / m["file"].get<std::string>()));
+  }
+  EXPECT_NE(r.out.find("valve su8-tether"), std::string::npos) << r.out;
+}
+
+// A tether arm of zero width: exit 2, one line naming the segment and the file.
+TEST_F(CliTest, MeshRejectsBadTetherGeometry) {
+  std::string text = microcomp::test::single_stage_text();
+  const std::string from = "{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "{length: 1.2 mm, width: 0 mm, turn: 90 deg}");
+  std::ofstream(dir_ / "bad.yaml") << text;
+  const CliRun r = run("mesh bad.yaml -o meshes");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("segments[1].width"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "meshes"));
 }
 
 TEST_F(CliTest, SimulateWritesTraceAndSummary) {

@@ -214,3 +214,41 @@ TEST(DeviceFilesRejectBadInput, ValueRangesAndReferences) {
     EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.what();
   }
 }
+
+// The tether planform: arms as read (turns in degrees, first arm at 90 deg), and
+// bad geometry reported with the arm and segment named and a file location.
+TEST(DeviceFilesRead, TetherPlanform) {
+  const mp::Device d = mp::parse_device(single_stage_text(), "dev.yaml");
+  const mp::Valve& v = d.valves.front();
+  ASSERT_TRUE(v.tether.has_value());
+  ASSERT_EQ(v.tether->arms.size(), 3u);
+  EXPECT_DOUBLE_EQ(v.tether->plate_radius, v.plate_radius);
+  EXPECT_DOUBLE_EQ(v.tether->seat_hole_radius, v.seat_hole_radius);
+  EXPECT_NEAR(v.tether->arms[1].root_angle_degrees - v.tether->arms[0].root_angle_degrees, 120.0,
+              1e-9);
+  ASSERT_EQ(v.tether->arms[0].segments.size(), 3u);
+  EXPECT_NEAR(v.tether->arms[0].segments[1].turn_degrees, 90.0, 1e-9);
+  EXPECT_NEAR(v.tether->arms[0].segments[2].turn_degrees, -90.0, 1e-9);
+}
+
+TEST(DeviceFilesRejectBadInput, TetherGeometry) {
+  const std::string base = single_stage_text();
+  struct Case {
+    std::string from, to, field_part;
+  };
+  const std::vector<Case> cases = {
+      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+       "{length: 1.2 mm, width: 0 mm, turn: 90 deg}", "segments[1].width"},
+      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+       "{length: 1.2 mm, width: 0.1 kg, turn: 90 deg}", "segments[1].width"},
+      // Arms 4 mm long turning back across the plate and each other.
+      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+       "{length: 4 mm, width: 0.1 mm, turn: 170 deg}", "valves[0].tether"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.to);
+    const auto e = parse_error(mutate(base, c.from, c.to));
+    EXPECT_NE(e.field().find(c.field_part), std::string::npos) << e.what();
+    EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.what();
+  }
+}

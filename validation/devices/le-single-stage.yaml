@@ -30,12 +30,17 @@ valves:
     plate_thickness: 100 um    # Table 3-6, t_v
     material: SU-8             # Section 3.2; density 1145 kg/m^3, Appendix B
     initial_gap: 10 um         # Table 3-6, h (gap left after release, Section 3.2.6)
-    # tether: the arm dimensions are not given in the text (Section 3.2.5 gives
-    # only 3 arms of 3 beams each); the planform issue documents a default.
+    tether:                    # Section 3.2.5: 3 arms of 3 beams in series. The text gives no
+      arms: 3                  # arm dimensions: this default is sized so that the planform FE
+      segments:                # gives k_v = 473 N/m (Section 4.1.3) with SU-8 at 4.02 GPa
+        - {length: 0.25 mm, width: 0.127 mm}                # radial, from the plate rim
+        - {length: 1.2 mm, width: 0.127 mm, turn: 90 deg}   # tangential
+        - {length: 0.25 mm, width: 0.127 mm, turn: -90 deg} # outward to the anchor
     lumped:
       stiffness: 473 N/m              # Section 4.1.3 (FEA, Figure 4-8)
       effective_mass: 7.49e-7 kg      # Table 3-10 (printed "749 ng": a unit slip, 749 ug)
-      damping_ratio: 0.095            # Table 3-10 (transient FSI)
+      damping_ratio: 0.095            # Table 3-10 (transient FSI); simulate and fit use it,
+                                      # extract replaces it by its own FSI ring-down
       restitution: 0.2                # Section 4.1.2
       discharge_coefficient: 0.7      # Appendix B, Cd (force on the plate, Eq. 4-18)
       flow_coefficient: 0.7           # Appendix B, Cd used as C_f (Eq. 4-12)

@@ -34,9 +34,9 @@ valves:
     tether:                    # Section 3.2.5: 3 arms of 3 beams in series. The text gives no
       arms: 3                  # arm dimensions: this default is sized so that the planform FE
       segments:                # gives k_v = 473 N/m (Section 4.1.3) with SU-8 at 4.02 GPa
-        - {length: 0.25 mm, width: 0.1 mm}                # radial, from the plate rim
-        - {length: 1.2 mm, width: 0.1 mm, turn: 90 deg}   # tangential
-        - {length: 0.25 mm, width: 0.1 mm, turn: -90 deg} # outward to the anchor
+        - {length: 0.25 mm, width: 0.127 mm}                # radial, from the plate rim
+        - {length: 1.2 mm, width: 0.127 mm, turn: 90 deg}   # tangential
+        - {length: 0.25 mm, width: 0.127 mm, turn: -90 deg} # outward to the anchor
     lumped:
       stiffness: 473 N/m              # Section 4.1.3
       effective_mass: 7.49e-7 kg      # Table 3-10 (corrected unit)

@@ -28,7 +28,10 @@ lumped::Valve lumped_valve(const Device& device, const std::string& name,
   out.response = lumped::ValveResponse::dynamic;
   out.effective_mass = needed(device, index, "effective_mass", v.lumped.effective_mass);
   out.stiffness = needed(device, index, "stiffness", v.lumped.stiffness);
-  out.damping_ratio = needed(device, index, "damping_ratio", v.lumped.damping_ratio);
+  out.damping_ratio =
+      index < derived.valve_damping_ratio.size() && derived.valve_damping_ratio[index]
+          ? *derived.valve_damping_ratio[index]
+          : needed(device, index, "damping_ratio", v.lumped.damping_ratio);
   out.restitution = needed(device, index, "restitution", v.lumped.restitution);
   out.force_coefficient =
       needed(device, index, "discharge_coefficient", v.lumped.discharge_coefficient);
@@ -152,6 +155,11 @@ DerivedModelInputs derived_inputs_from(const Device& device, const ParameterSet&
       d.navier_stokes_loss_factors[v] = {parameters.at(prefix + "loss_factor_viscous").value,
                                          parameters.at(prefix + "loss_factor_inertial").value};
   }
+  d.valve_damping_ratio.assign(device.valves.size(), std::nullopt);
+  for (std::size_t v = 0; v < device.valves.size(); ++v)
+    if (parameters.contains(valve_prefix(device, device.valves[v]) + "damping_ratio"))
+      d.valve_damping_ratio[v] =
+          parameters.at(valve_prefix(device, device.valves[v]) + "damping_ratio").value;
   return d;
 }
 

@@ -3,6 +3,10 @@
 // device lacks is an InputError located in the device file.
 #pragma once
 
+#include <optional>
+#include <utility>
+#include <vector>
+
 #include "microcomp/fem/laminate.hpp"
 #include "microcomp/lumped/compressor.hpp"
 #include "microcomp/pipeline/device.hpp"
@@ -27,6 +31,9 @@ struct DerivedModelInputs {
   std::vector<std::pair<double, double>> diaphragm_compliance;
   /// Per valve (device order) with flow_model "navier_stokes": xi1, xi2.
   std::vector<std::pair<double, double>> navier_stokes_loss_factors;
+  /// Per valve (device order): the damping ratio of the fluid-structure ring-down
+  /// (valve.damping_ratio of extract), used in place of the device's lumped value.
+  std::vector<std::optional<double>> valve_damping_ratio;
 };
 
 /// The compressor the lumped model integrates: stages, interconnects, gas, and

@@ -38,8 +38,21 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
 }  // namespace
 
 void extract_performance(const Device& device, ExtractOutput& out) {
-  const lumped::Compressor compressor =
-      compressor_of(device, derived_inputs_from(device, out.parameters));
+  const DerivedModelInputs derived = derived_inputs_from(device, out.parameters);
+  const lumped::Compressor compressor = compressor_of(device, derived);
+  // The valve damping comes from the fluid-structure ring-down where extract
+  // computed one (valve.damping_ratio), in place of the device's typed value.
+  for (std::size_t v = 0; v < device.valves.size(); ++v)
+    if (derived.valve_damping_ratio[v])
+      out.notes.push_back(fmt::format(
+          "lumped stage: valve {} damping ratio zeta = {:.4g} from the fluid-structure ring-down "
+          "({}damping_ratio){}",
+          device.valves[v].name, *derived.valve_damping_ratio[v],
+          valve_prefix(device, device.valves[v]),
+          device.valves[v].lumped.damping_ratio
+              ? fmt::format(", in place of the device file's {:g}",
+                            *device.valves[v].lumped.damping_ratio)
+              : std::string()));
   const lumped::SolverOptions options;
   // Stages at different frequencies repeat only after their common period
   // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
@@ -61,6 +74,9 @@ void extract_performance(const Device& device, ExtractOutput& out) {
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
                       fmt::format("{} after {} periodic solves", max.message, max.evaluations));
   nlohmann::ordered_json settings = solver_settings(options, compressor);
+  settings["valve_damping_ratio"] = compressor.valve_at(0).damping_ratio;
+  settings["valve_damping_source"] =
+      derived.valve_damping_ratio.front() ? "fluid-structure ring-down" : "device file";
   settings["evaluations"] = max.evaluations;
   settings["cycles"] = max.total_cycles;
   settings["rhs_evaluations"] = max.stats.rhs_evaluations;

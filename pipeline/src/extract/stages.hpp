@@ -12,6 +12,14 @@ void extract_theoretical_ratios(const Device& device, ExtractOutput& out);
 /// Piezo diaphragm: C_E, C_P (Eq. 3-2), modes, harmonic response, blocking pressure.
 void extract_diaphragm(const Device& device, ExtractOutput& out);
 
+/// Tethered valve plate by planform FE: k_v, m_eff, f1, tilt mode, beam formula
+/// (Eq. 3-29..3-32, 3-36), mode table and VTU.
+void extract_valve_plate(const Device& device, ExtractOutput& out);
+
+/// Valve fluid-structure: the quasi-steady flexible-valve curve (1..11 kPa) and
+/// the 7 kPa ring-down with squeeze film, fitted for zeta and the loaded frequency.
+void extract_valve_fsi(const Device& device, ExtractOutput& out);
+
 /// Lubrication-limit pressure-flow curves of each valve (Eq. 3-19 to 3-27).
 void extract_valve_flow(const Device& device, ExtractOutput& out);
 

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/materials.hpp"
 
 namespace microcomp::pipeline {
@@ -32,13 +33,6 @@ struct Diaphragm {
   std::vector<Layer> layers;            // bottom to top
   std::optional<double> damping_ratio;  // -, modal; fitted later if absent
   double plate_radius() const;          // m, Ro: the largest layer radius
-};
-
-struct Tether {
-  int arms = 3;              // Section 3.2.5
-  int beams_per_arm = 3;     // in series (Eq. 3-30)
-  double beam_length = 0.0;  // m
-  double beam_width = 0.0;   // m (beam thickness = plate thickness)
 };
 
 /// Lumped valve parameters a device may give directly (else later stages derive them).
@@ -67,7 +61,10 @@ struct Valve {
   double plate_thickness = 0.0;   // m, t_v
   Material material;
   double initial_gap = 0.0;  // m, h at rest
-  std::optional<Tether> tether;
+  /// Planform of the plate and its tether arms (Section 3.2.5); the plate FE
+  /// derives k_v, m_eff and the modes from it.
+  std::optional<meshes::TetheredValvePlanform> tether;
+  double tether_mesh_size = 0.0;  // m, element size of the planform mesh; 0 = automatic
   ValveLumped lumped;
 };
 

@@ -1,0 +1,839 @@
+#include "microcomp/fem/planform_plate.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/fem/laminate.hpp"
+#include "shift_invert_modes.hpp"
+
+namespace microcomp::fem {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Factor = Eigen::CholmodDecomposition<SpMat, Eigen::Lower>;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr int kMaxDofs = 21;  // 9 DKT + 12 LST
+using ElemVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
+using ElemMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDofs, kMaxDofs>;
+using Row9 = Eigen::Matrix<double, 1, 9>;
+
+// Quadrature in area coordinates; weights sum to 1 (multiply by the area).
+struct TriPoint {
+  std::array<double, 3> L;
+  double w;
+};
+
+// Degree 2, 3 points: exact for the quadratic B^T C B of DKT + LST.
+const std::vector<TriPoint>& rule_degree2() {
+  static const std::vector<TriPoint> r = {{{2.0 / 3, 1.0 / 6, 1.0 / 6}, 1.0 / 3},
+                                          {{1.0 / 6, 2.0 / 3, 1.0 / 6}, 1.0 / 3},
+                                          {{1.0 / 6, 1.0 / 6, 2.0 / 3}, 1.0 / 3}};
+  return r;
+}
+
+// Dunavant degree 6, 12 points: exact for the cubic x cubic w mass.
+const std::vector<TriPoint>& rule_degree6() {
+  static const std::vector<TriPoint> r = [] {
+    std::vector<TriPoint> p;
+    auto perm3 = [&](double a, double b, double w) {
+      p.push_back({{a, b, b}, w});
+      p.push_back({{b, a, b}, w});
+      p.push_back({{b, b, a}, w});
+    };
+    perm3(0.501426509658179, 0.249286745170910, 0.116786275726379);
+    perm3(0.873821971016996, 0.063089014491502, 0.050844906370207);
+    const double a = 0.053145049844817, b = 0.310352451033784, c = 0.636502499121399;
+    const double w = 0.082851075618374;
+    for (const auto& L : std::vector<std::array<double, 3>>{
+             {a, b, c}, {a, c, b}, {b, a, c}, {b, c, a}, {c, a, b}, {c, b, a}}) {
+      p.push_back({L, w});
+    }
+    return p;
+  }();
+  return r;
+}
+
+// Stiffness and mass moments of one section about z = 0 (isotropic layers:
+// X66 = (X11 - X12) / 2 for X = A, B, D).
+struct SectionData {
+  Laminate laminate;  // the stack as a one-region Laminate (reuses laminate.hpp)
+  LaminateRegion region;
+  Eigen::Matrix<double, 6, 6> C;  // [N; M] = C [eps; kappa]
+};
+
+SectionData make_section(const PlanformSection& s, int index) {
+  SectionData d;
+  d.laminate.outer_radius = 1.0;
+  d.laminate.edge = EdgeSupport::clamped;
+  for (const PlanformLayer& p : s.layers) {
+    Layer L;
+    L.name = p.name;
+    L.youngs_modulus = p.youngs_modulus;
+    L.poisson_ratio = p.poisson_ratio;
+    L.density = p.density;
+    L.thickness = p.thickness;
+    L.r_inner = 0.0;
+    L.r_outer = 1.0;
+    L.z_bottom = p.z_bottom;
+    L.piezoelectric = p.piezoelectric;
+    L.d31 = p.d31;
+    d.laminate.layers.push_back(L);
+  }
+  const std::string prefix = "model.sections[" + std::to_string(index) + "]";
+  try {
+    const std::vector<LaminateRegion> r = laminate_regions(d.laminate);
+    d.region = r.front();
+  } catch (const InputError& e) {
+    std::string f = e.field();
+    if (f.rfind("laminate", 0) == 0) f = prefix + f.substr(8);
+    throw InputError(f, e.message());
+  }
+  const LaminateRegion& R = d.region;
+  auto block = [](double x11, double x12) {
+    Eigen::Matrix3d Q;
+    Q << x11, x12, 0, x12, x11, 0, 0, 0, 0.5 * (x11 - x12);
+    return Q;
+  };
+  d.C.topLeftCorner<3, 3>() = block(R.A11, R.A12);
+  d.C.topRightCorner<3, 3>() = block(R.B11, R.B12);
+  d.C.bottomLeftCorner<3, 3>() = block(R.B11, R.B12);
+  d.C.bottomRightCorner<3, 3>() = block(R.D11, R.D12);
+  return d;
+}
+
+// Geometry and interpolation of one triangle.
+struct Element {
+  std::array<double, 3> x{}, y{};
+  double area = 0.0;
+  std::array<double, 3> b{}, c{};  // dL_i/dx = b_i / (2A), dL_i/dy = c_i / (2A)
+  // DKT: beta_x, beta_y at the 6 P2 nodes (rows 2a, 2a+1; corners, then mid-sides
+  // 01, 12, 20) from the 9 bending DOFs [w, theta_x, theta_y] x 3 corners.
+  Eigen::Matrix<double, 12, 9> T;
+  // Reduced Hermite cubic w: monomial coefficients (in xi = (x - xc)/h, eta) per DOF.
+  Eigen::Matrix<double, 10, 9> Cw;
+  double xc = 0.0, yc = 0.0, h = 1.0;
+};
+
+Eigen::Matrix<double, 1, 10> monomials(double s, double t) {
+  Eigen::Matrix<double, 1, 10> m;
+  m << 1, s, t, s * s, s * t, t * t, s * s * s, s * s * t, s * t * t, t * t * t;
+  return m;
+}
+
+Element make_element(const meshes::TriangleMesh& mesh, int e) {
+  Element E;
+  const auto& tri = mesh.triangles[e];
+  for (int i = 0; i < 3; ++i) {
+    E.x[i] = mesh.vertices[tri[i]].x;
+    E.y[i] = mesh.vertices[tri[i]].y;
+  }
+  const double two_a =
+      (E.x[1] - E.x[0]) * (E.y[2] - E.y[0]) - (E.x[2] - E.x[0]) * (E.y[1] - E.y[0]);
+  E.area = 0.5 * two_a;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    E.b[i] = (E.y[j] - E.y[k]) / two_a;
+    E.c[i] = (E.x[k] - E.x[j]) / two_a;
+  }
+  // grad w at corner i in terms of the DOFs: w_x = -theta_y, w_y = theta_x.
+  auto gx = [](int i) {
+    Row9 r = Row9::Zero();
+    r(3 * i + 2) = -1.0;
+    return r;
+  };
+  auto gy = [](int i) {
+    Row9 r = Row9::Zero();
+    r(3 * i + 1) = 1.0;
+    return r;
+  };
+  E.T.setZero();
+  for (int a = 0; a < 3; ++a) {
+    E.T(2 * a, 3 * a + 2) = 1.0;       // beta_x = -w_x = theta_y
+    E.T(2 * a + 1, 3 * a + 1) = -1.0;  // beta_y = -w_y = -theta_x
+  }
+  for (int m = 0; m < 3; ++m) {
+    const int i = m, j = (m + 1) % 3;
+    const double dx = E.x[j] - E.x[i], dy = E.y[j] - E.y[i], L = std::hypot(dx, dy);
+    const double sx = dx / L, sy = dy / L, nx = -sy, ny = sx;
+    const Row9 gs = (gx(i) + gx(j)) * sx + (gy(i) + gy(j)) * sy;
+    const Row9 gn = (gx(i) + gx(j)) * nx + (gy(i) + gy(j)) * ny;
+    Row9 dw = Row9::Zero();
+    dw(3 * j) = 1.0;
+    dw(3 * i) = -1.0;
+    // Hermite cubic along the edge: w_s(mid) = 3/(2L) (w_j - w_i) - (w_s,i + w_s,j)/4.
+    const Row9 ws = 1.5 / L * dw - 0.25 * gs;
+    // DKT: beta_s(mid) = -w_s(mid); beta_n(mid) = mean of the corner beta_n.
+    E.T.row(2 * (3 + m)) = -ws * sx - 0.5 * gn * nx;
+    E.T.row(2 * (3 + m) + 1) = -ws * sy - 0.5 * gn * ny;
+  }
+  // Reduced Hermite cubic: solve the 10 DOF functionals for the monomial
+  // coefficients, then eliminate the centroid value (exact for quadratics).
+  E.xc = (E.x[0] + E.x[1] + E.x[2]) / 3.0;
+  E.yc = (E.y[0] + E.y[1] + E.y[2]) / 3.0;
+  E.h = std::sqrt(std::abs(E.area));
+  Eigen::Matrix<double, 10, 10> G;
+  for (int i = 0; i < 3; ++i) {
+    const double s = (E.x[i] - E.xc) / E.h, t = (E.y[i] - E.yc) / E.h;
+    G.row(3 * i) = monomials(s, t);
+    Eigen::Matrix<double, 1, 10> ds, dt;
+    ds << 0, 1, 0, 2 * s, t, 0, 3 * s * s, 2 * s * t, t * t, 0;
+    dt << 0, 0, 1, 0, s, 2 * t, 0, s * s, 2 * s * t, 3 * t * t;
+    G.row(3 * i + 1) = ds / E.h;  // w_x
+    G.row(3 * i + 2) = dt / E.h;  // w_y
+  }
+  G.row(9) = monomials(0.0, 0.0);
+  const Eigen::Matrix<double, 10, 10> P = G.partialPivLu().inverse();
+  Eigen::Matrix<double, 10, 9> Pg = P.leftCols<9>();  // DOFs [w, w_x, w_y] x 3
+  for (int i = 0; i < 3; ++i) {
+    // w_c = sum_i [w_i / 3 + grad w_i . (c - x_i) / 6]
+    Pg.col(3 * i) += P.col(9) / 3.0;
+    Pg.col(3 * i + 1) += P.col(9) * (E.xc - E.x[i]) / 6.0;
+    Pg.col(3 * i + 2) += P.col(9) * (E.yc - E.y[i]) / 6.0;
+  }
+  for (int i = 0; i < 3; ++i) {
+    E.Cw.col(3 * i) = Pg.col(3 * i);
+    E.Cw.col(3 * i + 1) = Pg.col(3 * i + 2);   // theta_x = w_y
+    E.Cw.col(3 * i + 2) = -Pg.col(3 * i + 1);  // theta_y = -w_x
+  }
+  return E;
+}
+
+// P2 shape functions and their x, y derivatives at area coordinates L.
+struct P2Values {
+  std::array<double, 6> N, dx, dy;
+};
+P2Values p2(const Element& E, const std::array<double, 3>& L) {
+  P2Values v;
+  std::array<std::array<double, 3>, 6> dL{};  // dN_a / dL_i
+  for (int a = 0; a < 3; ++a) {
+    v.N[a] = L[a] * (2 * L[a] - 1);
+    dL[a] = {0, 0, 0};
+    dL[a][a] = 4 * L[a] - 1;
+  }
+  for (int m = 0; m < 3; ++m) {
+    const int i = m, j = (m + 1) % 3;
+    v.N[3 + m] = 4 * L[i] * L[j];
+    dL[3 + m] = {0, 0, 0};
+    dL[3 + m][i] = 4 * L[j];
+    dL[3 + m][j] = 4 * L[i];
+  }
+  for (int a = 0; a < 6; ++a) {
+    v.dx[a] = dL[a][0] * E.b[0] + dL[a][1] * E.b[1] + dL[a][2] * E.b[2];
+    v.dy[a] = dL[a][0] * E.c[0] + dL[a][1] * E.c[1] + dL[a][2] * E.c[2];
+  }
+  return v;
+}
+
+// Interpolation rows of one element at one point (local DOFs: 9 bending, then u, v
+// per membrane node).
+struct Rows {
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDofs> B;  // [eps; kappa]
+  ElemVec w, u, v, bx, by;
+};
+
+Rows rows_at(const Element& E, const std::array<double, 3>& L, int membrane_nodes, bool need_mass) {
+  const int nd = 9 + 2 * membrane_nodes;
+  Rows r;
+  r.B.setZero(6, nd);
+  const P2Values q = p2(E, L);
+  // Membrane: eps = [u,x, v,y, u,y + v,x].
+  for (int a = 0; a < membrane_nodes; ++a) {
+    double N, dx, dy;
+    if (membrane_nodes == 6) {
+      N = q.N[a], dx = q.dx[a], dy = q.dy[a];
+    } else {
+      N = L[a], dx = E.b[a], dy = E.c[a];
+    }
+    (void)N;
+    r.B(0, 9 + 2 * a) = dx;
+    r.B(1, 9 + 2 * a + 1) = dy;
+    r.B(2, 9 + 2 * a) = dy;
+    r.B(2, 9 + 2 * a + 1) = dx;
+  }
+  // DKT: kappa = [beta_x,x, beta_y,y, beta_x,y + beta_y,x], beta = sum_a N_a (T q)_a.
+  Row9 kxx = Row9::Zero(), kyy = Row9::Zero(), kxy = Row9::Zero();
+  for (int a = 0; a < 6; ++a) {
+    kxx += q.dx[a] * E.T.row(2 * a);
+    kyy += q.dy[a] * E.T.row(2 * a + 1);
+    kxy += q.dy[a] * E.T.row(2 * a) + q.dx[a] * E.T.row(2 * a + 1);
+  }
+  r.B.block<1, 9>(3, 0) = kxx;
+  r.B.block<1, 9>(4, 0) = kyy;
+  r.B.block<1, 9>(5, 0) = kxy;
+  if (!need_mass) return r;
+  for (ElemVec* p : {&r.w, &r.u, &r.v, &r.bx, &r.by}) p->setZero(nd);
+  const double s = (L[0] * E.x[0] + L[1] * E.x[1] + L[2] * E.x[2] - E.xc) / E.h;
+  const double t = (L[0] * E.y[0] + L[1] * E.y[1] + L[2] * E.y[2] - E.yc) / E.h;
+  r.w.head<9>() = (monomials(s, t) * E.Cw).transpose();
+  Row9 bx = Row9::Zero(), by = Row9::Zero();
+  for (int a = 0; a < 6; ++a) {
+    bx += q.N[a] * E.T.row(2 * a);
+    by += q.N[a] * E.T.row(2 * a + 1);
+  }
+  r.bx.head<9>() = bx.transpose();
+  r.by.head<9>() = by.transpose();
+  for (int a = 0; a < membrane_nodes; ++a) {
+    const double N = membrane_nodes == 6 ? q.N[a] : L[a];
+    r.u(9 + 2 * a) = N;
+    r.v(9 + 2 * a + 1) = N;
+  }
+  return r;
+}
+
+// Mesh, sections, DOF numbering and assembly of one model (shared by
+// PlanformPlate and assemble_planform_matrices).
+struct Core {
+  PlanformPlateModel model;
+  meshes::QuadraticTriangleMesh quadratic;
+  std::vector<SectionData> sections;
+  std::vector<int> element_section;  // section index of each triangle
+  std::vector<Element> elements;
+  int membrane_nodes = 6;
+  int full_dofs = 0;
+  std::vector<int> free_index;  // full DOF -> free DOF or -1
+  std::vector<int> full_index;  // free DOF -> full DOF
+  SpMat K, M;
+  Factor factor;
+  double length_scale = 1.0;  // bounding-box diagonal, m
+
+  int element_dofs() const { return 9 + 2 * membrane_nodes; }
+  // Full DOF of local DOF a of triangle e.
+  int full_dof(int e, int a) const {
+    const auto& t = quadratic.triangles[e];
+    if (a < 9) return 5 * t[a / 3] + a % 3;
+    const int node = (a - 9) / 2, comp = (a - 9) % 2;
+    const int n = t[node];
+    const int V = quadratic.vertex_count;
+    return n < V ? 5 * n + 3 + comp : 5 * V + 2 * (n - V) + comp;
+  }
+  int free_dof(int e, int a) const { return free_index[full_dof(e, a)]; }
+
+  void setup(bool with_supports);
+  SpMat pattern(bool constrained) const;
+  SpMat assemble(bool stiffness, bool constrained, const SpMat& pattern) const;
+  std::vector<char> region_mask(const std::vector<int>& regions, const std::string& field) const;
+  Eigen::VectorXd region_w_integral(const std::vector<int>& regions) const;
+};
+
+void validate_model(const PlanformPlateModel& m, bool need_supports) {
+  const meshes::TriangleMesh& mesh = m.mesh;
+  require(mesh.vertex_count() >= 3 && mesh.triangle_count() >= 1, "model.mesh",
+          "needs at least one triangle");
+  require(mesh.triangle_region.size() == mesh.triangles.size(), "model.mesh.triangle_region",
+          "needs one region tag per triangle");
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    const auto& t = mesh.triangles[e];
+    for (int v : t) {
+      require(v >= 0 && v < mesh.vertex_count(), "model.mesh.triangles",
+              "triangle " + std::to_string(e) + " has vertex index " + std::to_string(v) +
+                  " out of range");
+    }
+    const auto& p = mesh.vertices;
+    const double two_a = (p[t[1]].x - p[t[0]].x) * (p[t[2]].y - p[t[0]].y) -
+                         (p[t[2]].x - p[t[0]].x) * (p[t[1]].y - p[t[0]].y);
+    require(std::isfinite(two_a) && two_a > 0.0, "model.mesh.triangles",
+            "triangle " + std::to_string(e) +
+                " is degenerate or clockwise (2A = " + std::to_string(two_a) + " m^2)");
+  }
+  require(!m.sections.empty(), "model.sections", "needs at least one section");
+  std::set<int> covered;
+  for (std::size_t i = 0; i < m.sections.size(); ++i) {
+    const std::string f = "model.sections[" + std::to_string(i) + "]";
+    require(!m.sections[i].regions.empty(), f + ".regions", "needs at least one region tag");
+    for (int r : m.sections[i].regions) {
+      require(covered.insert(r).second, f + ".regions",
+              "region " + std::to_string(r) + " is already in another section");
+    }
+    make_section(m.sections[i], static_cast<int>(i));  // validates the layers
+  }
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    require(covered.count(mesh.triangle_region[e]) > 0, "model.mesh.triangle_region",
+            "region " + std::to_string(mesh.triangle_region[e]) + " (triangle " +
+                std::to_string(e) + ") is in no section");
+  }
+  if (need_supports) {
+    require(!m.supports.empty(), "model.supports",
+            "needs at least one edge support (a free plate has 6 rigid-body modes)");
+  }
+  for (std::size_t i = 0; i < m.supports.size(); ++i) {
+    const int tag = m.supports[i].tag;
+    const bool found = std::any_of(mesh.edges.begin(), mesh.edges.end(),
+                                   [tag](const meshes::TaggedEdge& e) { return e.tag == tag; });
+    require(found, "model.supports[" + std::to_string(i) + "].tag",
+            "no mesh edge has tag " + std::to_string(tag));
+  }
+}
+
+}  // namespace
+
+struct PlanformPlate::Impl : Core {};
+
+void PlanformPlateModel::validate() const { validate_model(*this, true); }
+
+void Core::setup(bool with_supports) {
+  validate_model(model, with_supports);
+  const meshes::TriangleMesh& mesh = model.mesh;
+  quadratic = meshes::make_quadratic(mesh);
+  membrane_nodes = model.membrane == MembraneInterpolation::quadratic ? 6 : 3;
+  const int V = mesh.vertex_count();
+  full_dofs = 5 * V + (membrane_nodes == 6 ? 2 * (quadratic.node_count() - V) : 0);
+  sections.clear();
+  for (std::size_t i = 0; i < model.sections.size(); ++i) {
+    sections.push_back(make_section(model.sections[i], static_cast<int>(i)));
+  }
+  element_section.assign(mesh.triangle_count(), -1);
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    for (std::size_t s = 0; s < model.sections.size(); ++s) {
+      const auto& r = model.sections[s].regions;
+      if (std::find(r.begin(), r.end(), mesh.triangle_region[e]) != r.end()) {
+        element_section[e] = static_cast<int>(s);
+      }
+    }
+  }
+  elements.resize(mesh.triangle_count());
+  for (int e = 0; e < mesh.triangle_count(); ++e) elements[e] = make_element(mesh, e);
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto& p : mesh.vertices) {
+    xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+  }
+  length_scale = std::hypot(xmax - xmin, ymax - ymin);
+
+  // Supports: clamped w = theta_x = theta_y = u = v = 0; simply supported w = u = v = 0.
+  std::vector<char> fixed(full_dofs, 0);
+  if (with_supports) {
+    for (const EdgeSupport2D& s : model.supports) {
+      const bool clamped = s.condition == EdgeCondition::clamped;
+      for (const auto& qe : quadratic.edges) {
+        if (qe.tag != s.tag) continue;
+        for (int v : {qe.a, qe.b}) {
+          fixed[5 * v] = 1;
+          if (clamped) fixed[5 * v + 1] = fixed[5 * v + 2] = 1;
+          fixed[5 * v + 3] = fixed[5 * v + 4] = 1;
+        }
+        if (membrane_nodes == 6) {
+          fixed[5 * V + 2 * (qe.mid - V)] = fixed[5 * V + 2 * (qe.mid - V) + 1] = 1;
+        }
+      }
+    }
+  }
+  free_index.assign(full_dofs, -1);
+  full_index.clear();
+  for (int i = 0; i < full_dofs; ++i) {
+    if (!fixed[i]) {
+      free_index[i] = static_cast<int>(full_index.size());
+      full_index.push_back(i);
+    }
+  }
+}
+
+// Compressed-column pattern of the element couplings (values zero), built once and
+// shared by K and M: avoids the memory traffic of ~nd^2 triplets per element.
+SpMat Core::pattern(bool constrained) const {
+  const int n = constrained ? static_cast<int>(full_index.size()) : full_dofs;
+  const int V = quadratic.vertex_count;
+  const int nodes = membrane_nodes == 6 ? quadratic.node_count() : V;
+  // Node adjacency (nodes sharing a triangle), sorted; DOF numbering is monotone in
+  // the node index (vertices 5 v + k first, then mid-sides), so rows come out sorted.
+  std::vector<std::vector<int>> adj(nodes);
+  for (const auto& t : quadratic.triangles) {
+    for (int a = 0; a < membrane_nodes; ++a) {
+      for (int b = 0; b < membrane_nodes; ++b) adj[t[a]].push_back(t[b]);
+    }
+  }
+  auto node_dofs = [&](int node, std::array<int, 5>& out) {
+    const int first = node < V ? 5 * node : 5 * V + 2 * (node - V);
+    const int count = node < V ? 5 : 2;
+    int k = 0;
+    for (int c = 0; c < count; ++c) {
+      const int g = constrained ? free_index[first + c] : first + c;
+      if (g >= 0) out[k++] = g;
+    }
+    return k;
+  };
+  Eigen::Index nnz = 0;
+  std::array<int, 5> d{};
+  std::vector<int> column_count(nodes, 0);  // rows per column of this node
+  for (int i = 0; i < nodes; ++i) {
+    std::sort(adj[i].begin(), adj[i].end());
+    adj[i].erase(std::unique(adj[i].begin(), adj[i].end()), adj[i].end());
+    for (int m : adj[i]) column_count[i] += node_dofs(m, d);
+    nnz += static_cast<Eigen::Index>(column_count[i]) * node_dofs(i, d);
+  }
+  SpMat A(n, n);
+  A.resizeNonZeros(nnz);
+  int* outer = A.outerIndexPtr();
+  int* inner = A.innerIndexPtr();
+  // Columns in DOF order: walk the nodes in order, each of their DOFs is a column.
+  int pos = 0, col = 0;
+  outer[0] = 0;
+  for (int i = 0; i < nodes; ++i) {
+    const int k = node_dofs(i, d);
+    for (int c = 0; c < k; ++c) {
+      for (int m : adj[i]) {
+        std::array<int, 5> r{};
+        const int kr = node_dofs(m, r);
+        for (int q = 0; q < kr; ++q) inner[pos++] = r[q];
+      }
+      outer[++col] = pos;
+    }
+  }
+  std::fill(A.valuePtr(), A.valuePtr() + nnz, 0.0);
+  return A;
+}
+
+SpMat Core::assemble(bool stiffness, bool constrained, const SpMat& pattern) const {
+  const int nd = element_dofs();
+  SpMat A = pattern;
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  double* value = A.valuePtr();
+  const auto& rule = stiffness ? rule_degree2() : rule_degree6();
+  std::array<int, kMaxDofs> idx{};
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const Element& E = elements[e];
+    const SectionData& S = sections[element_section[e]];
+    const LaminateRegion& R = S.region;
+    ElemMat me = ElemMat::Zero(nd, nd);
+    for (const TriPoint& g : rule) {
+      const Rows r = rows_at(E, g.L, membrane_nodes, !stiffness);
+      const double wa = g.w * E.area;
+      if (stiffness) {
+        me.noalias() += wa * r.B.transpose() * S.C * r.B;  // k += B^T C B dA (strain energy)
+      } else {
+        // m += [I0 (uu + vv + ww) + I1 (u bx + v by + sym.) + I2 (bx bx + by by)] dA
+        me.noalias() += (wa * R.I0) * (r.u * r.u.transpose());
+        me.noalias() += (wa * R.I0) * (r.v * r.v.transpose());
+        me.noalias() += (wa * R.I0) * (r.w * r.w.transpose());
+        me.noalias() += (wa * R.I1) * (r.u * r.bx.transpose() + r.bx * r.u.transpose());
+        me.noalias() += (wa * R.I1) * (r.v * r.by.transpose() + r.by * r.v.transpose());
+        me.noalias() += (wa * R.I2) * (r.bx * r.bx.transpose() + r.by * r.by.transpose());
+      }
+    }
+    for (int a = 0; a < nd; ++a) {
+      idx[a] = constrained ? free_dof(static_cast<int>(e), a) : full_dof(static_cast<int>(e), a);
+    }
+    for (int b = 0; b < nd; ++b) {
+      if (idx[b] < 0) continue;
+      const int* first = inner + outer[idx[b]];
+      const int* last = inner + outer[idx[b] + 1];
+      for (int a = 0; a < nd; ++a) {
+        if (idx[a] < 0) continue;
+        const int* pos = std::lower_bound(first, last, idx[a]);
+        value[pos - inner] += me(a, b);
+      }
+    }
+  }
+  return A;
+}
+
+std::vector<char> Core::region_mask(const std::vector<int>& regions,
+                                    const std::string& field) const {
+  std::vector<char> in(model.mesh.triangle_count(), 0);
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    bool any = false;
+    for (int e = 0; e < model.mesh.triangle_count(); ++e) {
+      if (model.mesh.triangle_region[e] == regions[i]) in[e] = 1, any = true;
+    }
+    require(any, field + "[" + std::to_string(i) + "]",
+            "no triangle has region tag " + std::to_string(regions[i]));
+  }
+  return in;
+}
+
+// g with g . x = int_regions w dA (cubic w; exact with the degree-6 rule).
+Eigen::VectorXd Core::region_w_integral(const std::vector<int>& regions) const {
+  const std::vector<char> in = region_mask(regions, "regions");
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(full_index.size()));
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    if (!in[e]) continue;
+    const Element& E = elements[e];
+    for (const TriPoint& q : rule_degree6()) {
+      const Rows r = rows_at(E, q.L, membrane_nodes, true);
+      for (int a = 0; a < 9; ++a) {
+        const int i = free_dof(static_cast<int>(e), a);
+        if (i >= 0) g(i) += q.w * E.area * r.w(a);
+      }
+    }
+  }
+  return g;
+}
+
+PlanformMatrices assemble_planform_matrices(const PlanformPlateModel& model) {
+  Core d;
+  d.model = model;
+  d.setup(false);
+  PlanformMatrices m;
+  const SpMat p = d.pattern(false);
+  m.stiffness = d.assemble(true, false, p);
+  m.mass = d.assemble(false, false, p);
+  return m;
+}
+
+PlanformPlateModel concentric_laminate_model(const Laminate& laminate,
+                                             const meshes::PlanformMeshOptions& mesh) {
+  const std::vector<LaminateRegion> regions = laminate_regions(laminate);  // validates
+  const std::vector<double> bottoms = layer_bottoms(laminate);
+  std::vector<double> radii;
+  for (const LaminateRegion& R : regions) radii.push_back(R.r_outer);
+  PlanformPlateModel model;
+  model.mesh = meshes::mesh_concentric_discs(radii, mesh);
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    PlanformSection s;
+    s.regions = {static_cast<int>(k)};
+    for (int j : regions[k].layers) {
+      const Layer& L = laminate.layers[j];
+      PlanformLayer p;
+      p.name = L.name;
+      p.youngs_modulus = L.youngs_modulus;
+      p.poisson_ratio = L.poisson_ratio;
+      p.density = L.density;
+      p.thickness = L.thickness;
+      p.z_bottom = bottoms[j];  // absolute: a layer absent below leaves a void
+      p.piezoelectric = L.piezoelectric;
+      p.d31 = L.d31;
+      s.layers.push_back(p);
+    }
+    model.sections.push_back(s);
+  }
+  model.supports = {{static_cast<int>(regions.size()) - 1, laminate.edge == EdgeSupport::clamped
+                                                               ? EdgeCondition::clamped
+                                                               : EdgeCondition::simply_supported}};
+  return model;
+}
+
+PlanformPlate::PlanformPlate(const PlanformPlateModel& model) : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.model = model;
+  d.setup(true);
+  {
+    const SpMat p = d.pattern(true);
+    d.K = d.assemble(true, true, p);
+    d.M = d.assemble(false, true, p);
+  }
+  d.factor.compute(d.K);
+  if (d.factor.info() != Eigen::Success) {
+    throw SolverError("CHOLMOD factorisation of the planform plate stiffness K",
+                      std::to_string(d.K.rows()) + " free DOFs, " +
+                          std::to_string(model.mesh.triangle_count()) +
+                          " triangles: K is not positive definite (a region not held by any "
+                          "support?)");
+  }
+}
+PlanformPlate::~PlanformPlate() = default;
+PlanformPlate::PlanformPlate(PlanformPlate&&) noexcept = default;
+PlanformPlate& PlanformPlate::operator=(PlanformPlate&&) noexcept = default;
+
+const meshes::TriangleMesh& PlanformPlate::mesh() const { return impl_->model.mesh; }
+int PlanformPlate::dof_count() const { return static_cast<int>(impl_->K.rows()); }
+const Eigen::SparseMatrix<double>& PlanformPlate::stiffness() const { return impl_->K; }
+const Eigen::SparseMatrix<double>& PlanformPlate::mass() const { return impl_->M; }
+
+Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
+  const Impl& d = *impl_;
+  const meshes::TriangleMesh& mesh = d.model.mesh;
+  const int nd = d.element_dofs();
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(dof_count());
+
+  // Pressure per triangle, q in Pa.
+  std::vector<double> q(mesh.triangle_count(), 0.0);
+  for (std::size_t i = 0; i < load.region_pressure.size(); ++i) {
+    const auto& [tag, p] = load.region_pressure[i];
+    const std::string field = "load.region_pressure[" + std::to_string(i) + "]";
+    require(std::isfinite(p), field, "pressure must be finite");
+    bool any = false;
+    for (int e = 0; e < mesh.triangle_count(); ++e) {
+      if (mesh.triangle_region[e] == tag) q[e] += p, any = true;
+    }
+    require(any, field, "no triangle has region tag " + std::to_string(tag));
+  }
+  // Piezo free resultants per section (laminate.hpp: N_p, M_p).
+  std::vector<PiezoResultants> pz(d.sections.size());
+  std::vector<char> used(load.layer_voltage.size(), 0);
+  bool any_voltage = false;
+  for (std::size_t s = 0; s < d.sections.size(); ++s) {
+    const Laminate& lam = d.sections[s].laminate;
+    PlateLoad pl;
+    pl.layer_voltage.assign(lam.layers.size(), 0.0);
+    for (std::size_t i = 0; i < load.layer_voltage.size(); ++i) {
+      const auto& [name, volts] = load.layer_voltage[i];
+      require(std::isfinite(volts), "load.layer_voltage[" + std::to_string(i) + "]",
+              "voltage must be finite");
+      for (std::size_t k = 0; k < lam.layers.size(); ++k) {
+        if (lam.layers[k].piezoelectric && lam.layers[k].name == name) {
+          pl.layer_voltage[k] += volts;
+          used[i] = 1;
+          any_voltage = true;
+        }
+      }
+    }
+    pz[s] = piezo_resultants(lam, d.sections[s].region, pl);
+  }
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    require(used[i], "load.layer_voltage[" + std::to_string(i) + "]",
+            "no piezoelectric layer is named '" + load.layer_voltage[i].first + "'");
+  }
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    const PiezoResultants& p = pz[d.element_section[e]];
+    const bool piezo = any_voltage && (p.N != 0.0 || p.M != 0.0);
+    if (q[e] == 0.0 && !piezo) continue;
+    const Element& E = d.elements[e];
+    ElemVec fe = ElemVec::Zero(nd);
+    Eigen::Matrix<double, 6, 1> sp;
+    sp << p.N, p.N, 0.0, p.M, p.M, 0.0;
+    for (const TriPoint& g : rule_degree6()) {
+      const Rows r = rows_at(E, g.L, d.membrane_nodes, true);
+      const double wa = g.w * E.area;
+      fe += wa * q[e] * r.w;                       // f += N_w^T q dA (pressure)
+      if (piezo) fe += wa * r.B.transpose() * sp;  // f += B^T [N_p; M_p] dA (eigenstrain)
+    }
+    for (int a = 0; a < nd; ++a) {
+      const int i = d.free_dof(e, a);
+      if (i >= 0) f(i) += fe(a);
+    }
+  }
+  // Point forces at vertices.
+  for (std::size_t i = 0; i < load.point_forces.size(); ++i) {
+    const PointForce& pf = load.point_forces[i];
+    const std::string field = "load.point_forces[" + std::to_string(i) + "]";
+    require(std::isfinite(pf.force), field + ".force", "must be finite");
+    int best = -1;
+    double dist = 1e300;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+      const double r = std::hypot(mesh.vertices[v].x - pf.point.x, mesh.vertices[v].y - pf.point.y);
+      if (r < dist) dist = r, best = v;
+    }
+    require(dist <= 1e-9 * d.length_scale, field + ".point",
+            "(" + std::to_string(pf.point.x) + ", " + std::to_string(pf.point.y) +
+                ") m is not a mesh vertex (nearest is " + std::to_string(dist) + " m away)");
+    const int k = d.free_index[5 * best];
+    if (k >= 0) f(k) += pf.force;  // a force on a supported vertex goes to the support
+  }
+  return f;
+}
+
+Eigen::SparseMatrix<double> PlanformPlate::pressure_load_matrix(
+    const std::vector<int>& regions) const {
+  const Impl& d = *impl_;
+  const std::vector<char> in = d.region_mask(regions, "regions");
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int e = 0; e < d.model.mesh.triangle_count(); ++e) {
+    if (!in[e]) continue;
+    const Element& E = d.elements[e];
+    Eigen::Matrix<double, 9, 3> le = Eigen::Matrix<double, 9, 3>::Zero();
+    for (const TriPoint& g : rule_degree6()) {
+      const Rows r = rows_at(E, g.L, d.membrane_nodes, true);
+      for (int j = 0; j < 3; ++j)
+        le.col(j) += g.w * E.area * g.L[j] * r.w.head<9>();  // N_w^T L_j dA
+    }
+    const auto& t = d.model.mesh.triangles[e];
+    for (int a = 0; a < 9; ++a) {
+      const int i = d.free_dof(e, a);
+      if (i < 0) continue;
+      for (int j = 0; j < 3; ++j) trip.emplace_back(i, t[j], le(a, j));
+    }
+  }
+  SpMat L(dof_count(), d.model.mesh.vertex_count());
+  L.setFromTriplets(trip.begin(), trip.end());
+  return L;
+}
+
+PlanformStaticSolution PlanformPlate::solve(const PlanformLoad& load) const {
+  return solve(load_vector(load));
+}
+
+PlanformStaticSolution PlanformPlate::solve(const Eigen::VectorXd& f) const {
+  const Impl& d = *impl_;
+  require(f.size() == dof_count(), "load_vector",
+          "has " + std::to_string(f.size()) + " entries, the plate has " +
+              std::to_string(dof_count()) + " free DOFs");
+  PlanformStaticSolution s;
+  s.dofs = d.factor.solve(f);
+  if (d.factor.info() != Eigen::Success || !s.dofs.allFinite()) {
+    throw SolverError("CHOLMOD solve of K x = f (planform plate)",
+                      std::to_string(dof_count()) + " DOFs: non-finite solution");
+  }
+  const int V = d.model.mesh.vertex_count();
+  for (std::vector<double>* p : {&s.w, &s.rotation_x, &s.rotation_y, &s.u, &s.v}) p->assign(V, 0.0);
+  for (int v = 0; v < V; ++v) {
+    auto value = [&](int k) {
+      const int i = d.free_index[5 * v + k];
+      return i >= 0 ? s.dofs(i) : 0.0;
+    };
+    s.w[v] = value(0);
+    s.rotation_x[v] = value(1);
+    s.rotation_y[v] = value(2);
+    s.u[v] = value(3);
+    s.v[v] = value(4);
+  }
+  return s;
+}
+
+std::vector<double> PlanformPlate::vertex_deflection(const Eigen::VectorXd& x) const {
+  const Impl& d = *impl_;
+  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  std::vector<double> w(d.model.mesh.vertex_count(), 0.0);
+  for (int v = 0; v < d.model.mesh.vertex_count(); ++v) {
+    const int i = d.free_index[5 * v];
+    if (i >= 0) w[v] = x(i);
+  }
+  return w;
+}
+
+double PlanformPlate::mean_deflection(const Eigen::VectorXd& x,
+                                      const std::vector<int>& regions) const {
+  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  return impl_->region_w_integral(regions).dot(x) / area(regions);
+}
+
+double PlanformPlate::area(const std::vector<int>& regions) const {
+  const Impl& d = *impl_;
+  const std::vector<char> in = d.region_mask(regions, "regions");
+  double a = 0.0;
+  for (std::size_t e = 0; e < d.elements.size(); ++e) {
+    if (in[e]) a += d.elements[e].area;
+  }
+  return a;
+}
+
+PlanformModes PlanformPlate::solve_modes(int count, double shift_hz) const {
+  const Impl& d = *impl_;
+  const int n = dof_count();
+  require(count >= 1 && count < n / 2, "modes.count",
+          "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " + std::to_string(count));
+  require(std::isfinite(shift_hz) && shift_hz >= 0.0, "modes.shift_hz", "must be >= 0 Hz");
+  require(d.M.diagonal().minCoeff() > 0.0, "model.sections",
+          "modes need a positive density in every section");
+  detail::ShiftInvertOptions so;
+  so.count = count;
+  so.sigma = std::pow(kTwoPi * shift_hz, 2);
+  const detail::Eigenpairs eig = detail::shift_invert_eigenpairs(
+      d.K, d.M, [&d](const Eigen::VectorXd& v) { return Eigen::VectorXd(d.factor.solve(v)); }, so);
+  PlanformModes m;
+  m.shapes.resize(n, count);
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd phi = eig.vectors.col(k);
+    std::vector<double> w = vertex_deflection(phi);
+    // Sign: the vertex of largest |w| deflects towards +z.
+    const auto it = std::max_element(w.begin(), w.end(),
+                                     [](double a, double b) { return std::abs(a) < std::abs(b); });
+    if (*it < 0.0) {
+      phi = -phi;
+      for (double& x : w) x = -x;
+    }
+    m.shapes.col(k) = phi;
+    m.omega_squared.push_back(eig.lambda(k));
+    m.frequency.push_back(std::sqrt(eig.lambda(k)) / kTwoPi);
+    m.w.push_back(std::move(w));
+  }
+  return m;
+}
+
+}  // namespace microcomp::fem

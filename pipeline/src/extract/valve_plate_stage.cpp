@@ -1,0 +1,103 @@
+// The tethered valve plate (Section 3.2.5, Table 3-10): stiffness k_v, effective
+// mass, the first modes and the beam-formula estimate (Eq. 3-29 to 3-32) from
+// the planform plate FE on the valve's tether geometry.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/fem/valve_plate.hpp"
+#include "microcomp/meshes/vtu.hpp"
+#include "microcomp/pipeline/planform_meshes.hpp"
+#include "stages.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+/// VTU of the valve: static deflection per pascal on the plate and every mode shape.
+void write_valve_vtu(const std::filesystem::path& path, const fem::ValvePlateCharacterization& c) {
+  std::vector<meshes::VtuField> fields;
+  fields.push_back({"w_per_pascal_m_per_Pa", 1, c.pressure_solution.w});
+  for (std::size_t k = 0; k < c.modal.w.size(); ++k)
+    fields.push_back(
+        {fmt::format("mode{}_{:.0f}Hz_w", k + 1, c.modal.frequency[k]), 1, c.modal.w[k]});
+  meshes::write_vtu(path, c.mesh, fields);
+}
+
+}  // namespace
+
+void extract_valve_plate(const Device& device, ExtractOutput& out) {
+  for (const Valve& valve : device.valves) {
+    const std::string prefix = valve_prefix(device, valve);
+    if (!valve.tether) {
+      out.notes.push_back(fmt::format(
+          "{}: no tether planform, so k_v, m_eff and the modes are not derived (the lumped "
+          "section's values are used)",
+          valve.name));
+      continue;
+    }
+    const std::size_t index = static_cast<std::size_t>(&valve - device.valves.data());
+    fem::ValvePlateOptions options;
+    options.mesh = valve_mesh_options(valve);
+    const fem::ValvePlateMaterial material{valve.material.youngs_modulus,
+                                           valve.material.poisson_ratio, valve.material.density};
+    fem::ValvePlateCharacterization c;
+    try {
+      c = fem::characterize_valve_plate(*valve.tether, material, valve.plate_thickness, options);
+    } catch (const InputError& e) {  // the mesher names the feature; say which valve
+      if (!e.location().empty()) throw;
+      throw e.located(device.location_of(fmt::format("valves[{}].tether", index)));
+    }
+
+    const nlohmann::ordered_json settings = {
+        {"model", "planform plate FE (DKT bending + membrane triangles), clamped at the anchors"},
+        {"triangles", c.mesh_quality.triangles},
+        {"dofs", c.dof_count},
+        {"min_angle_degrees", c.mesh_quality.min_angle_degrees},
+        {"youngs_modulus", material.youngs_modulus},
+        {"poisson_ratio", material.poisson_ratio},
+        {"density", material.density},
+        {"thickness", valve.plate_thickness},
+        {"material_source", valve.material.source}};
+    auto add = [&](const std::string& name, double value, const char* unit, const char* model) {
+      out.parameters.add(prefix + name, {value, unit, model, std::nullopt, settings});
+    };
+    add("stiffness", c.stiffness, "N/m",
+        "uniform pressure on the plate disc / mean plate deflection (planform FE)");
+    add("stiffness_point_load", c.stiffness_point_load, "N/m",
+        "central point force / centre deflection (planform FE)");
+    add("effective_mass", c.effective_mass, "kg", "k_v / omega_1^2 (Eq. 3-36), planform FE");
+    add("f1", c.f1, "Hz", "first mode, planform FE, consistent mass, unloaded");
+    add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode, planform FE");
+    add("plate_mass", c.total_mass, "kg", "mass of the plate and arms (planform area x t x rho)");
+    nlohmann::ordered_json beam = settings;
+    beam["fe_over_beam_formula"] = c.stiffness / c.beam_formula_stiffness;
+    out.parameters.add(
+        prefix + "stiffness_beam_formula",
+        {c.beam_formula_stiffness, "N/m",
+         "fixed-guided beams in series, arms in parallel (Eq. 3-29 to 3-32)", std::nullopt, beam});
+
+    const std::string stem =
+        device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
+    Table modes{stem + "_modes.csv",
+                {"mode", "frequency [Hz]", "piston_participation [-]", "tilt_participation [-]"},
+                {}};
+    std::string kinds;
+    for (std::size_t k = 0; k < c.modes.size(); ++k) {
+      modes.rows.push_back({static_cast<double>(k + 1), c.modes[k].frequency,
+                            c.modes[k].piston_participation, c.modes[k].tilt_participation});
+      kinds += fmt::format("{}{} {:.0f} Hz ({})", k ? ", " : "", k + 1, c.modes[k].frequency,
+                           fem::to_string(c.modes[k].kind));
+    }
+    out.tables.push_back(std::move(modes));
+    out.notes.push_back(fmt::format(
+        "{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} N/m, FE/beam "
+        "{:.2f}); modes {}",
+        valve.name, c.stiffness, c.beam_formula_stiffness, c.stiffness / c.beam_formula_stiffness,
+        kinds));
+    out.files.emplace_back(stem + "_plate.vtu",
+                           [c](const std::filesystem::path& path) { write_valve_vtu(path, c); });
+  }
+}
+
+}  // namespace microcomp::pipeline
