@@ -14,8 +14,11 @@ namespace mm = microcomp::meshes;
 
 namespace {
 
+// The built-in device's valve (validation/devices/le-single-stage.yaml).
+constexpr double kArmWidth = 0.127e-3;
+
 mm::TetheredValvePlanform default_valve() {
-  const double w = 0.1e-3;
+  const double w = kArmWidth;
   return mm::TetheredValvePlanform::symmetric(
       0.8e-3, 0.5e-3, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
 }
@@ -23,7 +26,7 @@ mm::TetheredValvePlanform default_valve() {
 // Disc + 3 arms: w * centreline length per arm plus the root sliver between the
 // flat root end and the rim arc (see test_planform.cpp).
 double default_valve_area() {
-  const double r = 0.8e-3, w = 0.1e-3, h = 0.5 * w;
+  const double r = 0.8e-3, w = kArmWidth, h = 0.5 * w;
   const double sliver = 2 * h * r - (h * std::sqrt(r * r - h * h) + r * r * std::asin(h / r));
   return std::numbers::pi * r * r + 3 * (w * 1.7e-3 + sliver);
 }

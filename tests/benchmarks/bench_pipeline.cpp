@@ -1,11 +1,17 @@
-// Pipeline-level benchmarks: the lumped calibration behind `microcomp fit
-// performance` (issue 6 target: under 30 s on 2 cores) on the fabricated single
-// stage's measured end points, with stroke and k_v free (beta fixed at 2.45).
+// Pipeline-level benchmarks:
+//  - the lumped calibration behind `microcomp fit performance` (issue 6 target:
+//    under 30 s on 2 cores) on the fabricated single stage's measured end points,
+//    with stroke and k_v free (beta fixed at 2.45);
+//  - the valve transient through its ring-down as extract runs it (issue 8
+//    target: under 10 s on 2 cores): planform FE, 6 modes, the 7 kPa step on the
+//    seat-land film, and the damped-sinusoid fit.
 #include <benchmark/benchmark.h>
 
 #include <string>
 
+#include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
+#include "microcomp/pipeline/valve_coupling.hpp"
 
 namespace mp = microcomp::pipeline;
 
@@ -27,3 +33,25 @@ static void BM_LumpedCalibrationSingleStage(benchmark::State& state) {
   state.counters["converged"] = converged ? 1 : 0;
 }
 BENCHMARK(BM_LumpedCalibrationSingleStage)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+static void BM_ValveRingDownDefaultDevice(benchmark::State& state) {
+  const mp::Device device = mp::default_device();
+  double zeta = 0.0, frequency = 0.0;
+  int steps = 0, film_vertices = 0, plate_dofs = 0;
+  for (auto _ : state) {
+    const mp::ValveStructure structure(device, device.valves.front());
+    const mp::ValveRingDown rd = mp::valve_ring_down(device, structure);
+    zeta = rd.fit.damping_ratio.value;
+    frequency = rd.fit.natural_frequency.value;
+    steps = rd.transient.steps;
+    film_vertices = structure.film().mesh.vertex_count();
+    plate_dofs = structure.plate().dof_count();
+    benchmark::DoNotOptimize(rd);
+  }
+  state.counters["zeta"] = zeta;
+  state.counters["f_Hz"] = frequency;
+  state.counters["steps"] = steps;
+  state.counters["film_vertices"] = film_vertices;
+  state.counters["plate_dofs"] = plate_dofs;
+}
+BENCHMARK(BM_ValveRingDownDefaultDevice)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

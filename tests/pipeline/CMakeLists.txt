@@ -15,3 +15,6 @@ microcomp_add_test(NAME pipeline_fit_command SOURCES test_fit_command.cpp
 # The lumped calibration behind `microcomp fit performance`: tens of seconds.
 microcomp_add_test(NAME pipeline_fit_performance SOURCES ../fit/test_fit_performance.cpp
                    LIBS microcomp::pipeline fmt::fmt LABELS slow)
+# The default valve's plate FE + film as extract couples them; the ring-down study (~20 s).
+microcomp_add_test(NAME pipeline_valve_dynamics SOURCES test_valve_dynamics.cpp
+                   LIBS microcomp::pipeline LABELS validation slow)

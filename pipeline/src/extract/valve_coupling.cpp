@@ -109,6 +109,7 @@ ValveRingDown valve_ring_down(const Device& device, const ValveStructure& struct
   r.options.time_step = time_step;
   r.options.end_time = kRingDownEndTime;
   r.options.step_pressure = kRingDownStepPressure;
+  r.options.output_every = kRingDownOutputEvery;
   r.mode_count = mode_count;
   r.transient = cfd::simulate_valve_transient(structure.film(), gas_properties(device),
                                               structure.modal_basis(mode_count), r.options);

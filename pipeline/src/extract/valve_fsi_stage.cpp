@@ -40,19 +40,35 @@ void extract_valve_fsi(const Device& device, ExtractOutput& out) {
     const cfd::ValveCurve curve =
         cfd::sweep_valve_curve(structure.film(), gas, structure.static_deflection(), pressures);
     const cfd::RadialGap seat{valve.seat_hole_radius, valve.plate_radius, valve.initial_gap};
-    Table table{stem + "_flexible_curve.csv",
-                {"inlet_pressure [Pa]", "lift [m]", "min_gap [m]", "tilt [rad]",
-                 "volume_flow [m^3/s]", "mass_flow [kg/s]", "load [N]", "iterations [-]",
-                 "rigid_lift [m]", "rigid_volume_flow [m^3/s]"},
-                {}};
+    Table table{
+        stem + "_flexible_curve.csv",
+        {"inlet_pressure [Pa]", "lift [m]", "min_gap [m]", "tilt [rad]", "volume_flow [m^3/s]",
+         "mass_flow [kg/s]", "load [N]", "iterations [-]", "rigid_lift [m]",
+         "rigid_volume_flow [m^3/s]", "reynolds_at_r1 [-]", "mach_at_r1 [-]"},
+        {}};
+    double valid_up_to = 0.0;  // largest inlet pressure with Mach <= 0.3 at the hole rim
+    bool beyond = false;
     for (const cfd::ValveOperatingPoint& p : curve.points) {
       // Rigid plate on the same spring (corrected Eq. 3-26/3-27, xi = 1), gap h0 + W/k.
       const double lift = cfd::lubrication_load(seat, p.inlet_pressure) / k;
       const double q = cfd::lubrication_flow(
           {seat.inner_radius, seat.outer_radius, valve.initial_gap + lift}, gas, p.inlet_pressure);
+      // Flow regime at the hole rim with the mean gap (Eq. 3-5..3-10): the film is a
+      // lubrication model, doubtful once the gas is fast (Mach > 0.3).
+      const cfd::RadialGap mean{seat.inner_radius, seat.outer_radius, valve.initial_gap + p.lift};
+      const double re = cfd::reynolds_number(mean, gas, p.volume_flow, seat.inner_radius);
+      const double mach = cfd::mach_number(mean, gas, p.volume_flow, seat.inner_radius);
+      if (mach <= 0.3 && !beyond) valid_up_to = p.inlet_pressure;
+      beyond |= mach > 0.3;
       table.rows.push_back({p.inlet_pressure, p.lift, p.min_gap, p.tilt_angle, p.volume_flow,
-                            p.mass_flow, p.load, static_cast<double>(p.iterations), lift, q});
+                            p.mass_flow, p.load, static_cast<double>(p.iterations), lift, q, re,
+                            mach});
     }
+    if (beyond)
+      out.warnings.push_back(fmt::format(
+          "{}: the flexible-valve curve ({}_flexible_curve.csv) reaches Mach > 0.3 at the hole "
+          "rim above {:g} kPa: the lubrication film is outside its validity there",
+          valve.name, stem, valid_up_to / 1e3));
     for (const cfd::ValveCurveFailure& f : curve.failures)
       out.warnings.push_back(
           fmt::format("{}: flexible-valve point at {:g} kPa did not converge: {}", valve.name,

@@ -51,11 +51,12 @@ class ValveStructure {
 
 /// The valve transient of Section 3.2.6 and its fitted ring-down.
 /// Time step and mode count: converged values of the study in
-/// tests/cfd/test_valve_fsi_convergence.cpp (synthetic plate) and the valve validation cases.
+/// tests/pipeline/test_valve_dynamics.cpp (planform FE modes of the default valve).
 inline constexpr double kRingDownTimeStep = 1e-6;     // s
 inline constexpr double kRingDownEndTime = 3e-3;      // s, > 10 periods at 4-7 kHz
 inline constexpr double kRingDownStepPressure = 7e3;  // Pa, Section 3.2.6
 inline constexpr int kRingDownModes = 6;
+inline constexpr int kRingDownOutputEvery = 2;  // trace sample every 2 steps
 
 struct ValveRingDown {
   cfd::ValveTransientOptions options;
