@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "dof_numbering.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/clpt.hpp"
 #include "shift_invert_modes.hpp"
@@ -182,14 +183,7 @@ void AxisymmetricPlate::Impl::build() {
     fixed[node_dof(ne, 0)] = 1;
     fixed[node_dof(ne, 2)] = 1;
   }
-  free_index.assign(full_dofs, -1);
-  full_index.clear();
-  for (int i = 0; i < full_dofs; ++i) {
-    if (!fixed[i]) {
-      free_index[i] = static_cast<int>(full_index.size());
-      full_index.push_back(i);
-    }
-  }
+  detail::number_free_dofs(fixed, free_index, full_index);
   const int n = static_cast<int>(full_index.size());
   center_w = free_index[node_dof(0, 1)];
 

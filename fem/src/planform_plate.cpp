@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "dof_numbering.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/laminate.hpp"
 #include "shift_invert_modes.hpp"
@@ -424,14 +425,7 @@ void Core::setup(bool with_supports) {
       }
     }
   }
-  free_index.assign(full_dofs, -1);
-  full_index.clear();
-  for (int i = 0; i < full_dofs; ++i) {
-    if (!fixed[i]) {
-      free_index[i] = static_cast<int>(full_index.size());
-      full_index.push_back(i);
-    }
-  }
+  detail::number_free_dofs(fixed, free_index, full_index);
 }
 
 // Compressed-column pattern of the element couplings (values zero), built once and

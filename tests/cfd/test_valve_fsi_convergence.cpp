@@ -13,6 +13,7 @@
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/fit/ring_down.hpp"
+#include "valve_fsi_test_helpers.hpp"
 
 namespace cfd = microcomp::cfd;
 namespace fit = microcomp::fit;
@@ -21,14 +22,7 @@ namespace {
 const cfd::GasProperties kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3;
 
-fit::RingDownFit fit_lift(const cfd::ValveTransient& tr) {
-  fit::RingDownRecord rec;
-  for (const auto& s : tr.samples) {
-    rec.time.push_back(s.time);
-    rec.displacement.push_back(s.lift);
-  }
-  return fit::fit_ring_down(rec);
-}
+using microcomp::test::fit_lift;
 }  // namespace
 
 // The 7 kPa step of the representative valve (synthetic modal basis, see

@@ -18,6 +18,7 @@
 #include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fit/ring_down.hpp"
+#include "valve_fsi_test_helpers.hpp"
 
 namespace cfd = microcomp::cfd;
 namespace fit = microcomp::fit;
@@ -28,14 +29,7 @@ const cfd::GasProperties kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3, kK = 473.0, kF = 5760.0;
 const double kMass = kK / std::pow(2 * pi * kF, 2);  // m_eff = k / omega^2 (Eq. 3-36)
 
-fit::RingDownFit fit_lift(const cfd::ValveTransient& tr) {
-  fit::RingDownRecord rec;
-  for (const auto& s : tr.samples) {
-    rec.time.push_back(s.time);
-    rec.displacement.push_back(s.lift);
-  }
-  return fit::fit_ring_down(rec);
-}
+using microcomp::test::fit_lift;
 }  // namespace
 
 TEST(ValveTransient, RigidDiscRingDownMatchesSqueezeFilmDamping) {

@@ -1,6 +1,8 @@
-// Tethered valve plate: k_v, m_eff, modes of the default valve (r2 = 0.8 mm,
-// r1 = 0.5 mm, 100 um SU-8, three arms of three segments), mesh convergence, the
-// beam formula (Eq. 3-29..3-32) and the arm width that gives FE k_v = 473 N/m.
+// Tethered valve plate: k_v, m_eff, modes of a three-arm valve like the built-in
+// device's (r2 = 0.8 mm, r1 = 0.5 mm, 100 um SU-8, three arms of three segments),
+// mesh convergence and the beam formula (Eq. 3-29..3-32). The built-in device's own
+// geometry, sized to 473 N/m, is checked in tests/pipeline/test_valve_dynamics.cpp
+// and by `microcomp validate`.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,20 +86,4 @@ TEST(ValvePlate, DefaultLikeValveConvergesAndIsSofterThanTheBeamFormula) {
   // Three-fold symmetric arms: the tilt pair is degenerate up to the mesh asymmetry (0.1 %).
   EXPECT_NEAR(c.modes[2].frequency / c.modes[1].frequency, 1.0, 1e-3);
   EXPECT_DOUBLE_EQ(c.tilt_mode_frequency, c.modes[1].frequency);
-}
-
-// The documented default: tangential segment 1.20 mm (arm width 100 um, radial
-// segments 150 um) gives FE k_v = 473 N/m (Table 3-10) with E = 4.02 GPa.
-TEST(ValvePlate, TangentialLengthOf1p2mmGivesTheDissertationStiffness) {
-  const auto c = run(100e-6, 25e-6, 1.20e-3);
-  std::printf(
-      "L_t = 1.20 mm: k_v = %.2f N/m (%d DOFs), k_point = %.2f, beam %.2f (FE/beam "
-      "%.3f), f1 = %.1f Hz, tilt %.1f Hz, m_eff = %.4e kg\n",
-      c.stiffness, c.dof_count, c.stiffness_point_load, c.beam_formula_stiffness,
-      c.stiffness / c.beam_formula_stiffness, c.f1, c.tilt_mode_frequency, c.effective_mass);
-  for (const auto& m : c.modes) {
-    std::printf("   %9.1f Hz  %-13s piston %.3f tilt %.3f\n", m.frequency, mf::to_string(m.kind),
-                m.piston_participation, m.tilt_participation);
-  }
-  EXPECT_NEAR(c.stiffness / 473.0, 1.0, 0.05);  // the brief's 5 %
 }
