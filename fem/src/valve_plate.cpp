@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "microcomp/core/errors.hpp"
 
@@ -121,15 +122,38 @@ double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double
   return k;
 }
 
-ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValvePlanform& valve,
-                                                    const ValvePlateMaterial& material,
-                                                    double thickness,
-                                                    const ValvePlateOptions& options) {
+namespace {
+
+// Checked before meshing, so a bad thickness is reported before the geometry.
+void check_plate_inputs(const ValvePlateMaterial& material, double thickness,
+                        const ValvePlateOptions& options) {
   require(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
   require(material.density > 0.0, "material.density", "must be > 0 kg/m^3 (modes)");
   require(options.mode_count >= 1, "options.mode_count", "must be >= 1");
+}
+
+}  // namespace
+
+ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
+                                                         const ValvePlateMaterial& material,
+                                                         double thickness,
+                                                         const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  require(std::any_of(mesh.triangle_region.begin(), mesh.triangle_region.end(), is_plate),
+          "mesh.triangle_region",
+          "no plate-disc triangles (regions seat_hole = " +
+              std::to_string(meshes::valve_regions::seat_hole) +
+              ", seat_land = " + std::to_string(meshes::valve_regions::seat_land) + ")");
+  // Anchors: every edge tag anchor_base + k present, ascending.
+  std::set<int> anchors;
+  for (const meshes::TaggedEdge& e : mesh.edges) {
+    if (e.tag >= meshes::valve_edges::anchor_base) anchors.insert(e.tag);
+  }
+  require(!anchors.empty(), "mesh.edges",
+          "no anchor edge (tag >= anchor_base = " +
+              std::to_string(meshes::valve_edges::anchor_base) + "): the plate would be free");
   ValvePlateCharacterization c;
-  c.mesh = meshes::mesh_tethered_valve(valve, options.mesh);
+  c.mesh = std::move(mesh);
   c.mesh_quality = meshes::mesh_quality(c.mesh);
 
   PlanformPlateModel model;
@@ -145,10 +169,7 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
   layer.thickness = thickness;
   section.layers = {layer};
   model.sections = {section};
-  for (std::size_t k = 0; k < valve.arms.size(); ++k) {
-    model.supports.push_back(
-        {meshes::valve_edges::anchor_base + static_cast<int>(k), EdgeCondition::clamped});
-  }
+  for (int tag : anchors) model.supports.push_back({tag, EdgeCondition::clamped});
   const PlanformPlate plate(model);
   c.dof_count = plate.dof_count();
 
@@ -184,11 +205,30 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
       c.tilt_mode_frequency = c.modes.back().frequency;
     }
   }
-  c.beam_formula_stiffness = beam_formula_stiffness(valve, material.youngs_modulus, thickness);
   const double total_area = c.mesh_quality.area;
   c.plate_mass = material.density * thickness * A;
   c.total_mass = material.density * thickness * total_area;
   return c;
+}
+
+ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValvePlanform& valve,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  ValvePlateCharacterization c = characterize_valve_plate_mesh(
+      meshes::mesh_tethered_valve(valve, options.mesh), material, thickness, options);
+  c.beam_formula_stiffness = beam_formula_stiffness(valve, material.youngs_modulus, thickness);
+  return c;
+}
+
+ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePlanform& valve,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  return characterize_valve_plate_mesh(meshes::mesh_polygon_valve(valve, options.mesh), material,
+                                       thickness, options);
 }
 
 }  // namespace microcomp::fem

@@ -1,7 +1,8 @@
 // Planform builders (tethered valve, concentric discs, polygon with holes) and
 // sub-mesh extraction. Geometry tests (segment intersection, point in polygon)
 // use CGAL's exact predicates, so a touching or crossing outline is detected
-// exactly, not within a tolerance; CGAL stays inside this file.
+// exactly, not within a tolerance; CGAL stays inside meshes/src. The geometry
+// helpers live in planform_internal.hpp, shared with planform_polygon_valve.cpp.
 #include "microcomp/meshes/planform.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -23,138 +24,12 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/core/format.hpp"
+#include "planform_internal.hpp"
 
 namespace microcomp::meshes {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using CPoint = Kernel::Point_2;
-using CSegment = Kernel::Segment_2;
-
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
-// Fewest edges on a full circle: the inscribed 48-gon misses (2 pi/48)^2/6 = 0.29 %
-// of the disc area, small enough for an automatic coarse mesh.
-constexpr int kMinCircleEdges = 48;
-
-std::string num(double v) { return format_number(v); }
-std::string mm(double v) { return format_number(v * 1e3) + " mm"; }
-std::string idx(const std::string& name, std::size_t k) {
-  return name + "[" + std::to_string(k) + "]";
-}
-
-CPoint cp(Point2 p) { return CPoint(p.x, p.y); }
-Point2 add(Point2 a, Point2 b) { return {a.x + b.x, a.y + b.y}; }
-Point2 scale(Point2 a, double s) { return {a.x * s, a.y * s}; }
-double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
-double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
-double norm(Point2 a) { return std::hypot(a.x, a.y); }
-
-double distance_to_origin(Point2 a, Point2 b) {
-  const Point2 d{b.x - a.x, b.y - a.y};
-  const double l2 = dot(d, d);
-  const double t = l2 > 0.0 ? std::clamp(-dot(a, d) / l2, 0.0, 1.0) : 0.0;
-  return norm(add(a, scale(d, t)));
-}
-
-/// Angular step of a polygonised circle of radius r: edges of about
-/// boundary_size, at least kMinCircleEdges per full turn.
-double circle_step(double r, double boundary_size) {
-  double step = 2.0 * kPi / kMinCircleEdges;
-  if (boundary_size > 0.0) step = std::min(step, boundary_size / r);
-  return step;
-}
-
-std::vector<Point2> circle_polygon(double r, double boundary_size) {
-  const int n = static_cast<int>(std::ceil(2.0 * kPi / circle_step(r, boundary_size) - 1e-9));
-  std::vector<Point2> p(n);
-  for (int k = 0; k < n; ++k) {
-    const double a = 2.0 * kPi * k / n;
-    p[k] = {r * std::cos(a), r * std::sin(a)};
-  }
-  return p;
-}
-
-/// Interior points of the counter-clockwise arc of radius r from angle a0 over
-/// sweep (> 0), split into equal pieces of at most `step`; end points excluded.
-std::vector<Point2> arc_interior(double r, double a0, double sweep, double step) {
-  const int n = std::max(1, static_cast<int>(std::ceil(sweep / step - 1e-9)));
-  std::vector<Point2> p;
-  for (int k = 1; k < n; ++k) {
-    const double a = a0 + sweep * k / n;
-    p.push_back({r * std::cos(a), r * std::sin(a)});
-  }
-  return p;
-}
-
-bool boxes_overlap(Point2 a, Point2 b, Point2 c, Point2 d) {
-  return std::max(a.x, b.x) >= std::min(c.x, d.x) && std::max(c.x, d.x) >= std::min(a.x, b.x) &&
-         std::max(a.y, b.y) >= std::min(c.y, d.y) && std::max(c.y, d.y) >= std::min(a.y, b.y);
-}
-
-bool segments_intersect(Point2 a, Point2 b, Point2 c, Point2 d) {
-  if (!boxes_overlap(a, b, c, d)) return false;
-  return CGAL::do_intersect(CSegment(cp(a), cp(b)), CSegment(cp(c), cp(d)));
-}
-
-/// First pair of edges (i, j), i < j, of a closed ring that meet other than at
-/// the shared vertex of two neighbours (edge k joins vertex k to k+1 mod n).
-/// Neighbours meet improperly when they fold back onto each other.
-std::optional<std::pair<int, int>> ring_self_intersection(const std::vector<Point2>& ring) {
-  const int n = static_cast<int>(ring.size());
-  auto v = [&](int k) { return ring[(k % n + n) % n]; };
-  for (int i = 0; i < n; ++i) {
-    // Neighbours i, i+1 share v(i+1): they overlap iff collinear and folding back.
-    const Point2 a = v(i), m = v(i + 1), b = v(i + 2);
-    if (CGAL::orientation(cp(a), cp(m), cp(b)) == CGAL::COLLINEAR &&
-        dot({a.x - m.x, a.y - m.y}, {b.x - m.x, b.y - m.y}) > 0.0)
-      return std::make_pair(std::min(i, (i + 1) % n), std::max(i, (i + 1) % n));
-  }
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours through vertex 0
-      if (segments_intersect(v(i), v(i + 1), v(j), v(j + 1))) return std::make_pair(i, j);
-    }
-  return std::nullopt;
-}
-
-/// Exact point-in-polygon test against a simple ring.
-CGAL::Bounded_side side_of(const std::vector<CPoint>& ring, Point2 p) {
-  return CGAL::bounded_side_2(ring.begin(), ring.end(), cp(p), Kernel());
-}
-
-std::vector<CPoint> to_cgal(const std::vector<Point2>& ring) {
-  std::vector<CPoint> c;
-  c.reserve(ring.size());
-  for (const Point2& p : ring) c.push_back(cp(p));
-  return c;
-}
-
-/// First pair (i, j) of an edge of ring a and an edge of ring b that intersect.
-std::optional<std::pair<int, int>> rings_intersect(const std::vector<Point2>& a,
-                                                   const std::vector<Point2>& b) {
-  const int na = static_cast<int>(a.size()), nb = static_cast<int>(b.size());
-  for (int i = 0; i < na; ++i)
-    for (int j = 0; j < nb; ++j)
-      if (segments_intersect(a[i], a[(i + 1) % na], b[j], b[(j + 1) % nb]))
-        return std::make_pair(i, j);
-  return std::nullopt;
-}
-
-double polygon_area(const std::vector<Point2>& ring) {
-  double a = 0.0;
-  for (std::size_t k = 0; k < ring.size(); ++k) a += cross(ring[k], ring[(k + 1) % ring.size()]);
-  return 0.5 * a;
-}
-
-void check_mesh_options(const PlanformMeshOptions& o) {
-  require(std::isfinite(o.element_size) && o.element_size >= 0.0, "mesh.element_size",
-          "must be >= 0 m (0 = automatic), got " + num(o.element_size));
-  require(o.refine_fraction > 0.0 && o.refine_fraction <= 1.0, "mesh.refine_fraction",
-          "must be in (0, 1], got " + num(o.refine_fraction));
-  require(std::isfinite(o.refine_growth) && o.refine_growth >= 0.0, "mesh.refine_growth",
-          "must be >= 0, got " + num(o.refine_growth));
-}
+using namespace planform_detail;  // the helpers shared with planform_polygon_valve.cpp
 
 // ---------------------------------------------------------------- tethered valve
 
@@ -271,12 +146,6 @@ std::vector<Point2> arm_ring(const ArmOutline& a, const std::vector<Point2>& roo
   ring.insert(ring.end(), a.left.rbegin(), a.left.rend());
   ring.insert(ring.end(), root_arc.rbegin(), root_arc.rend());
   return ring;
-}
-
-double ccw_sweep(double from, double to) {
-  double s = std::fmod(to - from, 2.0 * kPi);
-  if (s < 0.0) s += 2.0 * kPi;
-  return s;
 }
 
 struct ValveGeometry {
@@ -585,60 +454,6 @@ void check_ring(const std::vector<Point2>& ring, const std::string& f) {
   if (const auto hit = ring_self_intersection(ring))
     throw InputError(f, "self-intersects at edges " + std::to_string(hit->first) + " and " +
                             std::to_string(hit->second));
-}
-
-/// Interior point of the polygon with holes: the centroid of the largest
-/// triangle of a constrained triangulation of its rings whose nesting depth
-/// (number of rings crossed from outside) is odd, i.e. inside outer, outside holes.
-Point2 interior_point(const PolygonWithHoles& p) {
-  using Fb = CGAL::Triangulation_face_base_with_info_2<
-      int, Kernel, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
-  using Tds = CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_2<Kernel>, Fb>;
-  using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
-  Cdt cdt;
-  auto insert_ring = [&](const std::vector<Point2>& r) {
-    for (std::size_t k = 0; k < r.size(); ++k)
-      cdt.insert_constraint(cp(r[k]), cp(r[(k + 1) % r.size()]));
-  };
-  insert_ring(p.outer);
-  for (const auto& h : p.holes) insert_ring(h);
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
-  std::deque<std::pair<Cdt::Face_handle, int>> queue{{cdt.infinite_face(), 0}};
-  // Breadth-first over depths: faces reached without crossing a constraint get
-  // the same depth; crossing one adds 1.
-  while (!queue.empty()) {
-    auto [start, depth] = queue.front();
-    queue.pop_front();
-    if (start->info() != -1) continue;
-    std::deque<Cdt::Face_handle> same{start};
-    start->info() = depth;
-    while (!same.empty()) {
-      const Cdt::Face_handle f = same.front();
-      same.pop_front();
-      for (int i = 0; i < 3; ++i) {
-        const Cdt::Face_handle n = f->neighbor(i);
-        if (n->info() != -1) continue;
-        if (cdt.is_constrained(Cdt::Edge(f, i))) {
-          queue.push_back({n, depth + 1});
-        } else {
-          n->info() = depth;
-          same.push_back(n);
-        }
-      }
-    }
-  }
-  double best = -1.0;
-  Point2 seed;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (f->info() % 2 != 1) continue;
-    const CPoint a = f->vertex(0)->point(), b = f->vertex(1)->point(), c = f->vertex(2)->point();
-    const double area = std::abs(CGAL::to_double(CGAL::area(a, b, c)));
-    if (area > best) {
-      best = area;
-      seed = {(a.x() + b.x() + c.x()) / 3.0, (a.y() + b.y() + c.y()) / 3.0};
-    }
-  }
-  return seed;
 }
 
 }  // namespace

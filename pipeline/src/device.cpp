@@ -335,6 +335,61 @@ meshes::TetheredValvePlanform read_tether(const MapReader& valve, const Valve& v
   return planform;
 }
 
+// A vertex list [[x, y], ...] in `scale` metres per number.
+std::vector<meshes::Point2> read_ring(const YAML::Node& node, const std::string& path, double scale,
+                                      const Context& ctx) {
+  if (!node.IsSequence())
+    throw InputError(path, "expected a list of [x, y] vertices", ctx.where(node.Mark()));
+  std::vector<meshes::Point2> ring;
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node v = node[k];
+    const std::string f = indexed(path, k);
+    if (!v.IsSequence() || v.size() != 2)
+      throw InputError(f, "expected [x, y]", ctx.where(v.Mark()));
+    try {
+      ring.push_back({v[0].as<double>() * scale, v[1].as<double>() * scale});
+    } catch (const YAML::Exception&) {
+      throw InputError(f, "expected two numbers [x, y] (in the planform's unit)",
+                       ctx.where(v.Mark()));
+    }
+  }
+  return ring;
+}
+
+// A valve outline from CAD: plate disc and arms as one polygon with holes, the
+// anchored outer edges listed by index (edge k joins vertex k and k+1).
+meshes::PolygonValvePlanform read_outline(const MapReader& valve, const Valve& v,
+                                          const Context& ctx) {
+  const MapReader o(valve.required("planform"), valve.field("planform"), ctx,
+                    {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
+  const double scale = o.positive("unit", Dimension::length());
+  meshes::PolygonValvePlanform planform;
+  planform.plate_radius = v.plate_radius;
+  planform.seat_hole_radius = v.seat_hole_radius;
+  planform.outline.outer = read_ring(o.required("outer"), o.field("outer"), scale, ctx);
+  if (o.has("holes")) {
+    const YAML::Node holes = o.sequence("holes");
+    for (std::size_t h = 0; h < holes.size(); ++h)
+      planform.outline.holes.push_back(
+          read_ring(holes[h], indexed(o.field("holes"), h), scale, ctx));
+  }
+  const YAML::Node anchors = o.sequence("anchored_edges");
+  for (std::size_t k = 0; k < anchors.size(); ++k) {
+    try {
+      planform.anchored_edges.push_back(anchors[k].as<int>());
+    } catch (const YAML::Exception&) {
+      throw InputError(indexed(o.field("anchored_edges"), k), "expected an outer-edge index",
+                       ctx.where(anchors[k].Mark()));
+    }
+  }
+  try {
+    planform.validate(o.path());
+  } catch (const InputError& e) {
+    throw e.located(o.where("outer"));
+  }
+  return planform;
+}
+
 std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
   std::vector<Valve> valves;
   const YAML::Node list = top.sequence("valves");
@@ -342,7 +397,7 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
     const std::string path = indexed("valves", i);
     const MapReader r(list[i], path, ctx,
                       {"name", "seat_hole_radius", "plate_radius", "plate_thickness", "material",
-                       "initial_gap", "tether", "lumped"});
+                       "initial_gap", "tether", "planform", "lumped"});
     Valve v;
     v.name = r.text("name");
     for (const Valve& other : valves)
@@ -359,6 +414,13 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       const MapReader t(r.required("tether"), r.field("tether"), ctx,
                         {"arms", "first_arm_angle", "segments", "mesh_size"});
       v.tether_mesh_size = t.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
+    }
+    if (r.has("planform")) {
+      if (v.tether) r.fail("planform", "give either tether (arm chains) or planform (outline)");
+      v.outline = read_outline(r, v, ctx);
+      const MapReader o(r.required("planform"), r.field("planform"), ctx,
+                        {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
+      v.tether_mesh_size = o.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
     }
     if (r.has("lumped")) {
       const MapReader m(

@@ -16,11 +16,14 @@ meshes::PlanformMeshOptions valve_mesh_options(const Valve& valve) {
 
 meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valve) {
   const std::size_t index = static_cast<std::size_t>(&valve - device.valves.data());
-  const std::string field = "valves[" + std::to_string(index) + "].tether";
-  if (!valve.tether)
-    throw InputError(field, "valve '" + valve.name + "' has no tether planform to mesh",
+  const std::string field =
+      "valves[" + std::to_string(index) + "]." + (valve.outline ? "planform" : "tether");
+  if (!valve.has_planform())
+    throw InputError(field, "valve '" + valve.name + "' has no tether or planform to mesh",
                      device.location_of("valves[" + std::to_string(index) + "].name"));
   try {
+    if (valve.outline)
+      return meshes::mesh_polygon_valve(*valve.outline, valve_mesh_options(valve), field);
     return meshes::mesh_tethered_valve(*valve.tether, valve_mesh_options(valve), field);
   } catch (const InputError& e) {
     if (!e.location().empty()) throw;
@@ -46,7 +49,7 @@ std::vector<WrittenMesh> write_device_meshes(const Device& device,
     return std::pair{std::move(mesh), s};
   };
   for (const Valve& valve : device.valves) {
-    if (!valve.tether) continue;
+    if (!valve.has_planform()) continue;
     auto [mesh, seconds] = timed([&] { return valve_planform_mesh(device, valve); });
     const std::string file = "valve_" + valve.name + "_mesh.vtu";
     meshes::write_vtu(folder / file, mesh, {});

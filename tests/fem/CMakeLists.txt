@@ -16,3 +16,5 @@ microcomp_add_test(NAME fem_planform_plate_validation SOURCES test_planform_plat
                    LIBS microcomp::fem LABELS validation)
 microcomp_add_test(NAME fem_valve_plate SOURCES test_valve_plate.cpp LIBS microcomp::fem
                    LABELS slow)
+microcomp_add_test(NAME fem_valve_plate_polygon SOURCES test_valve_plate_polygon.cpp
+                   LIBS microcomp::fem LABELS validation)

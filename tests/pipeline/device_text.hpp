@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace microcomp::test {
 
@@ -40,6 +43,64 @@ inline std::string location_of(const std::string& text, const std::string& needl
   const auto line_start = text.rfind('\n', pos);
   const auto col = pos - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
   return name + ":" + std::to_string(line) + ":" + std::to_string(col);
+}
+
+// The built-in device with its tether replaced by an outline planform: the plate
+// rim as a 48-gon with its vertices on r2 (as the tethered builder meshes it) and
+// three straight radial arms of width w out to r_end, anchored at their ends.
+struct OutlineDevice {
+  std::string text;
+  std::vector<int> anchored_edges;
+};
+
+inline OutlineDevice outline_device(double w_mm, double r_end_mm) {
+  const double r2 = 0.8, big_r = r2, pi = std::acos(-1.0);
+  const double delta = std::asin(0.5 * w_mm / big_r);  // half the arm's root angle
+  const double arms[3] = {pi / 2, pi / 2 + 2 * pi / 3, pi / 2 + 4 * pi / 3};
+  // Counter-clockwise: plate vertices every 7.5 deg except within the arm roots,
+  // and at each arm its right root, right end, left end (anchor edge), left root.
+  std::vector<std::pair<double, bool>> events;  // angle, is an arm
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2 * pi * i / 48;
+    bool clear = true;
+    for (double t : arms) clear &= std::abs(std::remainder(a - t, 2 * pi)) > delta + 0.02;
+    if (clear) events.emplace_back(a, false);
+  }
+  for (double t : arms) events.emplace_back(t, true);
+  std::sort(events.begin(), events.end());
+  std::vector<std::pair<double, double>> ring;
+  std::vector<int> anchors;
+  const double s_root = std::sqrt(big_r * big_r - 0.25 * w_mm * w_mm);
+  for (const auto& [a, arm] : events) {
+    if (!arm) {
+      ring.emplace_back(big_r * std::cos(a), big_r * std::sin(a));
+      continue;
+    }
+    const double er[2] = {std::cos(a), std::sin(a)}, et[2] = {-std::sin(a), std::cos(a)};
+    auto at = [&](double s, double side) {
+      return std::pair{s * er[0] + side * 0.5 * w_mm * et[0],
+                       s * er[1] + side * 0.5 * w_mm * et[1]};
+    };
+    ring.push_back(at(s_root, -1));
+    ring.push_back(at(r_end_mm, -1));
+    anchors.push_back(static_cast<int>(ring.size()) - 1);  // right end -> left end
+    ring.push_back(at(r_end_mm, 1));
+    ring.push_back(at(s_root, 1));
+  }
+  std::string yaml = "    planform:\n      unit: 1 mm\n      outer: [";
+  for (std::size_t k = 0; k < ring.size(); ++k)
+    yaml += (k ? ", [" : "[") + std::to_string(ring[k].first) + ", " +
+            std::to_string(ring[k].second) + "]";
+  yaml += "]\n      anchored_edges: [";
+  for (std::size_t k = 0; k < anchors.size(); ++k)
+    yaml += (k ? ", " : "") + std::to_string(anchors[k]);
+  yaml += "]\n";
+  std::string text = single_stage_text();
+  const auto from = text.find("    tether:");
+  const auto to = text.find("    lumped:");
+  EXPECT_NE(from, std::string::npos);
+  text.replace(from, to - from, yaml);
+  return {text, anchors};
 }
 
 }  // namespace microcomp::test

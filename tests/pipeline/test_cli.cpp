@@ -93,6 +93,15 @@ TEST_F(CliTest, MeshWritesPlanformMeshesAndQuality) {
   EXPECT_NE(r.out.find("valve su8-tether"), std::string::npos) << r.out;
 }
 
+// A valve given as an outline (CAD form) meshes like the arm chains.
+TEST_F(CliTest, MeshesAnOutlineValve) {
+  std::ofstream(dir_ / "outline.yaml") << microcomp::test::outline_device(0.127, 2.0).text;
+  const CliRun r = run("mesh outline.yaml -o meshes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "meshes/mesh_quality.json"));
+  EXPECT_GE(doc[0]["min_angle_degrees"].get<double>(), 20.0);
+}
+
 // A tether arm of zero width: exit 2, one line naming the segment and the file.
 TEST_F(CliTest, MeshRejectsBadTetherGeometry) {
   std::string text = microcomp::test::single_stage_text();

@@ -3,6 +3,8 @@
 // of bad input gives an InputError naming the field and file:line:column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -251,4 +253,33 @@ TEST(DeviceFilesRejectBadInput, TetherGeometry) {
     EXPECT_NE(e.field().find(c.field_part), std::string::npos) << e.what();
     EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.what();
   }
+}
+
+// An outline valve (CAD form) reads into the same planform the FE meshes.
+TEST(DeviceFilesRead, OutlinePlanform) {
+  const microcomp::test::OutlineDevice o = microcomp::test::outline_device(0.127, 2.0);
+  const mp::Device d = mp::parse_device(o.text, "dev.yaml");
+  const mp::Valve& v = d.valves.front();
+  ASSERT_TRUE(v.outline.has_value());
+  EXPECT_FALSE(v.tether.has_value());
+  EXPECT_EQ(v.outline->anchored_edges, o.anchored_edges);
+  EXPECT_DOUBLE_EQ(v.outline->plate_radius, 0.8e-3);
+  EXPECT_NEAR(std::hypot(v.outline->outline.outer.front().x, v.outline->outline.outer.front().y),
+              0.8e-3, 1e-8);  // "unit: 1 mm"
+}
+
+TEST(DeviceFilesRejectBadInput, OutlinePlanform) {
+  const microcomp::test::OutlineDevice o = microcomp::test::outline_device(0.127, 2.0);
+  // An anchored edge index past the last outer edge.
+  const std::string bad = mutate(o.text, "anchored_edges: [" + std::to_string(o.anchored_edges[0]),
+                                 "anchored_edges: [999");
+  const auto e = parse_error(bad);
+  EXPECT_NE(e.field().find("planform.anchored_edges"), std::string::npos) << e.what();
+  EXPECT_EQ(e.location().rfind("dev.yaml:", 0), 0u) << e.what();
+  // Both forms at once.
+  std::string both = single_stage_text();
+  both.insert(both.find("    lumped:"),
+              o.text.substr(o.text.find("    planform:"),
+                            o.text.find("    lumped:") - o.text.find("    planform:")));
+  EXPECT_EQ(parse_error(both).field(), "valves[0].planform");
 }

@@ -29,9 +29,12 @@ fem::PlanformPlateModel valve_plate_model(const Device& device, const Valve& val
   layer.thickness = valve.plate_thickness;
   section.layers.push_back(layer);
   model.sections.push_back(section);
-  for (std::size_t k = 0; k < valve.tether->arms.size(); ++k)
-    model.supports.push_back(
-        {meshes::valve_edges::anchor_base + static_cast<int>(k), fem::EdgeCondition::clamped});
+  // Every anchor edge tag of the mesh is clamped (one per arm).
+  for (const meshes::TaggedEdge& e : model.mesh.edges)
+    if (e.tag >= meshes::valve_edges::anchor_base &&
+        std::none_of(model.supports.begin(), model.supports.end(),
+                     [&](const fem::EdgeSupport2D& s) { return s.tag == e.tag; }))
+      model.supports.push_back({e.tag, fem::EdgeCondition::clamped});
   return model;
 }
 

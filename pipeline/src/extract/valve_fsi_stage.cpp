@@ -22,7 +22,7 @@ namespace microcomp::pipeline {
 void extract_valve_fsi(const Device& device, ExtractOutput& out) {
   const cfd::GasProperties gas = gas_properties(device);
   for (const Valve& valve : device.valves) {
-    if (!valve.tether || !(valve.initial_gap > 0.0)) continue;
+    if (!valve.has_planform() || !(valve.initial_gap > 0.0)) continue;
     const std::string prefix = valve_prefix(device, valve);
     const std::string stem =
         device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;

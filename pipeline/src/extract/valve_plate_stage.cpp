@@ -1,6 +1,6 @@
 // The tethered valve plate (Section 3.2.5, Table 3-10): stiffness k_v, effective
 // mass, the first modes and the beam-formula estimate (Eq. 3-29 to 3-32) from
-// the planform plate FE on the valve's tether geometry.
+// the planform plate FE on the valve's tether geometry or outline polygon.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -29,25 +29,23 @@ void write_valve_vtu(const std::filesystem::path& path, const fem::ValvePlateCha
 void extract_valve_plate(const Device& device, ExtractOutput& out) {
   for (const Valve& valve : device.valves) {
     const std::string prefix = valve_prefix(device, valve);
-    if (!valve.tether) {
+    if (!valve.has_planform()) {
       out.notes.push_back(fmt::format(
           "{}: no tether planform, so k_v, m_eff and the modes are not derived (the lumped "
           "section's values are used)",
           valve.name));
       continue;
     }
-    const std::size_t index = static_cast<std::size_t>(&valve - device.valves.data());
     fem::ValvePlateOptions options;
     options.mesh = valve_mesh_options(valve);
     const fem::ValvePlateMaterial material{valve.material.youngs_modulus,
                                            valve.material.poisson_ratio, valve.material.density};
-    fem::ValvePlateCharacterization c;
-    try {
-      c = fem::characterize_valve_plate(*valve.tether, material, valve.plate_thickness, options);
-    } catch (const InputError& e) {  // the mesher names the feature; say which valve
-      if (!e.location().empty()) throw;
-      throw e.located(device.location_of(fmt::format("valves[{}].tether", index)));
-    }
+    fem::ValvePlateCharacterization c = fem::characterize_valve_plate_mesh(
+        valve_planform_mesh(device, valve), material, valve.plate_thickness, options);
+    // The beam formula needs the arm chains; an outline valve has none.
+    if (valve.tether)
+      c.beam_formula_stiffness = fem::beam_formula_stiffness(*valve.tether, material.youngs_modulus,
+                                                             valve.plate_thickness);
 
     const nlohmann::ordered_json settings = {
         {"model", "planform plate FE (DKT bending + membrane triangles), clamped at the anchors"},
@@ -70,12 +68,14 @@ void extract_valve_plate(const Device& device, ExtractOutput& out) {
     add("f1", c.f1, "Hz", "first mode, planform FE, consistent mass, unloaded");
     add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode, planform FE");
     add("plate_mass", c.total_mass, "kg", "mass of the plate and arms (planform area x t x rho)");
-    nlohmann::ordered_json beam = settings;
-    beam["fe_over_beam_formula"] = c.stiffness / c.beam_formula_stiffness;
-    out.parameters.add(
-        prefix + "stiffness_beam_formula",
-        {c.beam_formula_stiffness, "N/m",
-         "fixed-guided beams in series, arms in parallel (Eq. 3-29 to 3-32)", std::nullopt, beam});
+    if (c.beam_formula_stiffness > 0.0) {
+      nlohmann::ordered_json beam = settings;
+      beam["fe_over_beam_formula"] = c.stiffness / c.beam_formula_stiffness;
+      out.parameters.add(prefix + "stiffness_beam_formula",
+                         {c.beam_formula_stiffness, "N/m",
+                          "fixed-guided beams in series, arms in parallel (Eq. 3-29 to 3-32)",
+                          std::nullopt, beam});
+    }
 
     const std::string stem =
         device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
@@ -90,11 +90,15 @@ void extract_valve_plate(const Device& device, ExtractOutput& out) {
                            fem::to_string(c.modes[k].kind));
     }
     out.tables.push_back(std::move(modes));
-    out.notes.push_back(fmt::format(
-        "{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} N/m, FE/beam "
-        "{:.2f}); modes {}",
-        valve.name, c.stiffness, c.beam_formula_stiffness, c.stiffness / c.beam_formula_stiffness,
-        kinds));
+    out.notes.push_back(
+        c.beam_formula_stiffness > 0.0
+            ? fmt::format("{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} "
+                          "N/m, FE/beam {:.2f}); modes {}",
+                          valve.name, c.stiffness, c.beam_formula_stiffness,
+                          c.stiffness / c.beam_formula_stiffness, kinds)
+            : fmt::format("{}: planform FE k_v = {:.1f} N/m (outline valve: no beam chain for "
+                          "Eq. 3-29..3-32); modes {}",
+                          valve.name, c.stiffness, kinds));
     out.files.emplace_back(stem + "_plate.vtu",
                            [c](const std::filesystem::path& path) { write_valve_vtu(path, c); });
   }

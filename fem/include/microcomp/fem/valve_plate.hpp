@@ -83,12 +83,37 @@ double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double
                               double thickness);
 
 /// Meshes the planform (meshes::mesh_tethered_valve), clamps every anchor edge
-/// (valve_edges::anchor_base + k), and solves: uniform pressure on the plate disc
-/// (regions seat_hole + seat_land) for k_v, a central point force, and the lowest
+/// (valve_edges::anchor_base + k), and solves (characterize_valve_plate_mesh): uniform pressure on
+/// the plate disc (regions seat_hole + seat_land) for k_v, a central point force, and the lowest
 /// options.mode_count modes.
 /// @param thickness  plate and arm thickness t, m (> 0)
 /// @throws InputError (geometry, material, thickness, options); SolverError
 ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValvePlanform& valve,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options = {});
+
+/// The FE part of characterize_valve_plate on any mesh carrying the valve tags:
+/// regions seat_hole (optional) and seat_land form the plate disc (uniform pressure,
+/// k_v, plate mass, mode classification), every other region is arm; every edge tag
+/// >= valve_edges::anchor_base is clamped; the centre (0, 0) must be a mesh vertex (the
+/// point force). beam_formula_stiffness is 0 (no beam chain known); options.mesh is
+/// not used (the mesh is given).
+/// @param mesh       m, e.g. meshes::mesh_tethered_valve or meshes::mesh_polygon_valve
+/// @param thickness  plate and arm thickness t, m (> 0)
+/// @throws InputError ("mesh.triangle_region": no plate-disc triangles, "mesh.edges":
+///         no anchor edge, material, thickness, options; PlanformPlateModel::validate);
+///         SolverError
+ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
+                                                         const ValvePlateMaterial& material,
+                                                         double thickness,
+                                                         const ValvePlateOptions& options = {});
+
+/// A valve given as an outline (meshes::PolygonValvePlanform): meshes it
+/// (meshes::mesh_polygon_valve with options.mesh) and runs
+/// characterize_valve_plate_mesh; beam_formula_stiffness is 0.
+/// @throws InputError ("valve.planform..." geometry, material, thickness, options); SolverError
+ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePlanform& valve,
                                                     const ValvePlateMaterial& material,
                                                     double thickness,
                                                     const ValvePlateOptions& options = {});

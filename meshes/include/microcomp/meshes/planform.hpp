@@ -184,4 +184,70 @@ struct SubMesh {
 };
 SubMesh extract_submesh(const TriangleMesh& mesh, const std::vector<int>& regions);
 
+/// A valve given as an outline (e.g. from CAD): plate disc and arms in one polygon
+/// with holes, meshed with the same region and edge tags as the tethered valve
+/// (valve_regions, valve_edges), so the same plate FE and gas-film code apply.
+///
+/// What the outline must look like (validate):
+///  - The plate disc r <= r2 lies inside the outline: between the arms the outer ring
+///    follows the rim circle, its vertices on r = r2 (within 1e-4 r2: CAD round-off)
+///    and the chords between them at most 30 deg apart (these chords are the plate's
+///    free rim, edge tag plate_rim, as the tethered builder polygonises it). No other
+///    outline edge or vertex comes closer to the centre than r2 - 1e-4 r2.
+///  - An arm leaves the rim at a vertex on r2 (its root crossing point, where the arm
+///    side meets the rim circle: CAD unions and the tethered builder put a vertex
+///    there) and comes back to the rim at another; in between it stays outside r2.
+///    Each such chain of outline edges outside the disc is one arm, closed by the arc
+///    of r2 between its two root crossings (polygonised as in tethered_valve_domain,
+///    with vertices exactly on the crossings; edge tag plate_rim, interior).
+///    A chain that touches the rim between its ends is an error (arms touching each
+///    other or the disc at one point). An outline edge crossing r2 between its ends
+///    would bring the outline inside the disc, so every crossing of r2 with the outline
+///    is an outline vertex and no outline edge is split.
+///  - Arms are numbered by the polar angle of their root (the middle of the root arc)
+///    in [0, 360) deg: arm k is region arm_base + k, its outline edges arm_side, its
+///    anchored edges anchor_base + k. Every arm needs at least one anchored edge.
+///  - Holes are supported in the arms only (outside r2 + 1e-4 r2); their edges are
+///    free (arm_side). A hole in or across the plate disc is an error.
+/// Orientation of the rings is free; anchored edge k always joins the given outer
+/// vertices k and k+1 (mod n).
+struct PolygonValvePlanform {
+  PolygonWithHoles outline;   ///< m; its region and edge tags are ignored
+  double plate_radius = 0.0;  ///< r2, m (> 0): the disc r <= r2 must lie inside the outline
+  /// r1, m (0 <= r1 < r2, and inside the rim chords; 0 = no hole circle: the whole
+  /// disc is region seat_land)
+  double seat_hole_radius = 0.0;
+  std::vector<int> anchored_edges;  ///< >= 1 outer-edge indices, each on an arm, no repeats
+
+  /// Throws InputError under the field prefix (e.g. "valves[0].planform"):
+  ///  - `.plate_radius` <= 0, `.seat_hole_radius` < 0, >= r2 or crossing the rim chords;
+  ///  - `.outline.outer|holes[h]` as PolygonWithHoles::validate ("self-intersects at
+  ///    edges 3 and 7");
+  ///  - `.outline`: "cuts into the plate disc at edge 5 (...)", "touches the plate rim at
+  ///    vertex 9", no edge on the rim circle, no arm, the rim not gone round once;
+  ///  - `.outline.holes[h]`: in or across the plate disc;
+  ///  - `.anchored_edges` (empty, or "arm 2 (outline edges 17..24) has no anchored
+  ///    edge"), `.anchored_edges[i]`: out of range, a repeat, or an edge on the plate rim.
+  void validate(const std::string& field = "valve.planform") const;
+};
+
+/// The outline valve as a planar domain: the outline (rim chords plate_rim, arm edges
+/// arm_side or anchor_base + k, holes arm_side), the root arcs of r2 and the circle r1
+/// as interior interfaces (inscribed polygons with edges of about boundary_size, m,
+/// > 0, at least 48 per full circle), the centre as a mesh vertex, one region seed
+/// per region (seat_hole, seat_land, arm_base + k). Validates first.
+PlanarDomain polygon_valve_domain(const PolygonValvePlanform& valve, double boundary_size,
+                                  const std::string& field = "valve.planform");
+
+/// Meshes the outline valve, refined as mesh_tethered_valve: a PointRefinement of
+/// refine_fraction * element_size at both root crossings of every arm and at both ends
+/// of every anchored edge. Automatic element_size: min(w / 2.5, r2 / 8) with w the
+/// narrowest arm width estimate, min over arms of (root chord, 2 area / perimeter of
+/// the arm; the first is w for a straight root, the second w L / (L + w) for a w x L
+/// strip). The circles use
+/// element_size as boundary_size.
+TriangleMesh mesh_polygon_valve(const PolygonValvePlanform& valve,
+                                const PlanformMeshOptions& options = {},
+                                const std::string& field = "valve.planform");
+
 }  // namespace microcomp::meshes

@@ -64,7 +64,10 @@ struct Valve {
   /// Planform of the plate and its tether arms (Section 3.2.5); the plate FE
   /// derives k_v, m_eff and the modes from it.
   std::optional<meshes::TetheredValvePlanform> tether;
+  /// Or the plate and arms as one outline polygon (from CAD), anchored edges by index.
+  std::optional<meshes::PolygonValvePlanform> outline;
   double tether_mesh_size = 0.0;  // m, element size of the planform mesh; 0 = automatic
+  bool has_planform() const { return tether.has_value() || outline.has_value(); }
   ValveLumped lumped;
 };
 
