@@ -52,7 +52,8 @@ void print_fit(const mp::NamedFit& f, double seconds) {
 TEST(FitPerformance, CalibrationOfSingleStageAndTwoStagePrediction) {
   auto a = args("performance", example("performance_le_single_stage.csv"));
   a.free = "stroke,k_v";
-  a.predict_device = std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage-interconnect.yaml";
+  a.predict_device =
+      std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage-interconnect.yaml";
   const auto t0 = std::chrono::steady_clock::now();
   const auto out = mp::run_fit(a);
   const double seconds =
