@@ -14,10 +14,17 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/meshes/planform.hpp"
+#include "planform_test_helpers.hpp"
 
 namespace mm = microcomp::meshes;
 namespace vr = mm::valve_regions;
 namespace ve = mm::valve_edges;
+using microcomp::test::circle_step;
+using microcomp::test::contains;
+using microcomp::test::has_vertex_at_origin;
+using microcomp::test::input_error;
+using microcomp::test::longest_edge_at;
+using microcomp::test::region_area;
 using std::numbers::pi;
 
 namespace {
@@ -37,19 +44,6 @@ mm::TetheredValvePlanform default_valve() {
 // most `step` radians: sum (r^2/2)(theta - sin theta) <= (r^2/2)(step^2/6) * 2 pi.
 double polygon_deficit_bound(double r, double step) { return pi * r * r * step * step / 6.0; }
 
-// The builders' angular step: edges of about h, at least 48 per full circle.
-double circle_step(double r, double h) { return std::min(2.0 * pi / 48.0, h / r); }
-
-std::map<int, double> region_area(const mm::TriangleMesh& m) {
-  std::map<int, double> a;
-  for (int t = 0; t < m.triangle_count(); ++t) {
-    const auto& v = m.triangles[t];
-    const mm::Point2 p = m.vertices[v[0]], q = m.vertices[v[1]], r = m.vertices[v[2]];
-    a[m.triangle_region[t]] += 0.5 * ((q.x - p.x) * (r.y - p.y) - (r.x - p.x) * (q.y - p.y));
-  }
-  return a;
-}
-
 double edge_length(const mm::TriangleMesh& m, const mm::TaggedEdge& e) {
   return std::hypot(m.vertices[e.b].x - m.vertices[e.a].x, m.vertices[e.b].y - m.vertices[e.a].y);
 }
@@ -59,27 +53,6 @@ std::map<int, double> tagged_length(const mm::TriangleMesh& m, int boundary /* -
   for (const auto& e : m.edges)
     if (boundary < 0 || e.boundary == (boundary == 1)) len[e.tag] += edge_length(m, e);
   return len;
-}
-
-bool has_vertex_at_origin(const mm::TriangleMesh& m) {
-  return std::any_of(m.vertices.begin(), m.vertices.end(),
-                     [](mm::Point2 p) { return p.x == 0.0 && p.y == 0.0; });
-}
-
-// Runs f, expects InputError, returns it.
-template <class F>
-microcomp::InputError input_error(F f) {
-  try {
-    f();
-  } catch (const microcomp::InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return microcomp::InputError("<none>", "<none>");
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
 }
 
 // Area of one default arm outside the true rim: w * (centreline length) for a
@@ -198,23 +171,6 @@ TEST(TetheredValve, SameInputGivesIdenticalMesh) {
     EXPECT_EQ(a.edges[k].a, b.edges[k].a);
     EXPECT_EQ(a.edges[k].tag, b.edges[k].tag);
   }
-}
-
-// Longest edge of the triangles that touch the mesh vertex nearest to p.
-static double longest_edge_at(const mm::TriangleMesh& m, mm::Point2 p) {
-  int nearest = 0;
-  for (int k = 1; k < m.vertex_count(); ++k)
-    if (std::hypot(m.vertices[k].x - p.x, m.vertices[k].y - p.y) <
-        std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y))
-      nearest = k;
-  EXPECT_LT(std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y), 1e-15);
-  double longest = 0.0;
-  for (const auto& t : m.triangles)
-    if (std::find(t.begin(), t.end(), nearest) != t.end())
-      for (int i = 0; i < 3; ++i)
-        longest = std::max(longest, std::hypot(m.vertices[t[(i + 1) % 3]].x - m.vertices[t[i]].x,
-                                               m.vertices[t[(i + 1) % 3]].y - m.vertices[t[i]].y));
-  return longest;
 }
 
 TEST(TetheredValve, RefinesAtAnchorsAndRoots) {

@@ -15,11 +15,18 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/meshes/planform.hpp"
+#include "planform_test_helpers.hpp"
 #include "polygon_valve_outline.hpp"
 
 namespace mm = microcomp::meshes;
 namespace vr = mm::valve_regions;
 namespace ve = mm::valve_edges;
+using microcomp::test::circle_step;
+using microcomp::test::contains;
+using microcomp::test::has_vertex_at_origin;
+using microcomp::test::input_error;
+using microcomp::test::longest_edge_at;
+using microcomp::test::region_area;
 using polygon_valve_test::reversed;
 using polygon_valve_test::union_outline;
 using std::numbers::pi;
@@ -33,19 +40,6 @@ constexpr double kR2 = 0.8e-3, kR1 = 0.5e-3, kW = 0.127e-3;
 mm::TetheredValvePlanform default_valve() {
   return mm::TetheredValvePlanform::symmetric(
       kR2, kR1, 3, {{0.25e-3, kW, 0.0}, {1.2e-3, kW, 90.0}, {0.25e-3, kW, -90.0}});
-}
-
-// The builders' angular step on r2: edges of about h, at least 48 per full circle.
-double circle_step(double r, double h) { return std::min(2.0 * pi / 48.0, h / r); }
-
-std::map<int, double> region_area(const mm::TriangleMesh& m) {
-  std::map<int, double> a;
-  for (int t = 0; t < m.triangle_count(); ++t) {
-    const auto& v = m.triangles[t];
-    const mm::Point2 p = m.vertices[v[0]], q = m.vertices[v[1]], r = m.vertices[v[2]];
-    a[m.triangle_region[t]] += 0.5 * ((q.x - p.x) * (r.y - p.y) - (r.x - p.x) * (q.y - p.y));
-  }
-  return a;
 }
 
 // Area-weighted centroid of each region's triangles: the centroid of the region
@@ -80,43 +74,6 @@ double shoelace(const std::vector<mm::Point2>& r) {
   for (std::size_t k = 0; k < r.size(); ++k)
     a += r[k].x * r[(k + 1) % r.size()].y - r[(k + 1) % r.size()].x * r[k].y;
   return 0.5 * a;
-}
-
-bool has_vertex_at_origin(const mm::TriangleMesh& m) {
-  return std::any_of(m.vertices.begin(), m.vertices.end(),
-                     [](mm::Point2 p) { return p.x == 0.0 && p.y == 0.0; });
-}
-
-template <class F>
-microcomp::InputError input_error(F f) {
-  try {
-    f();
-  } catch (const microcomp::InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return microcomp::InputError("<none>", "<none>");
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
-
-// Longest edge of the triangles at the mesh vertex at p (which must be one).
-double longest_edge_at(const mm::TriangleMesh& m, mm::Point2 p) {
-  int nearest = 0;
-  for (int k = 1; k < m.vertex_count(); ++k)
-    if (std::hypot(m.vertices[k].x - p.x, m.vertices[k].y - p.y) <
-        std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y))
-      nearest = k;
-  EXPECT_LT(std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y), 1e-15);
-  double longest = 0.0;
-  for (const auto& t : m.triangles)
-    if (std::find(t.begin(), t.end(), nearest) != t.end())
-      for (int i = 0; i < 3; ++i)
-        longest = std::max(longest, std::hypot(m.vertices[t[(i + 1) % 3]].x - m.vertices[t[i]].x,
-                                               m.vertices[t[(i + 1) % 3]].y - m.vertices[t[i]].y));
-  return longest;
 }
 
 }  // namespace
