@@ -44,9 +44,9 @@
 // is sum L_i^3 / (w_i t^3), dominated by its longest segment (L/t ~ 10..12, 2-3 %),
 // so shear softens the arm by ~2-3 % (shear term weighted by L_i, not L_i^3), inside
 // the uncertainty of the SU-8 modulus (2-5 GPa); a Mindlin element would add shear
-// locking risk at these ratios for that. Default valve arm (150 um + 1.20 mm + 150 um,
-// valve_plate.hpp): 2.93 t^2 sum L_i / sum L_i^3 = 2.5 % (the 150 um radial segments,
-// L/t = 1.5, are shear-dominated but carry 0.4 % of the bending compliance).
+// locking risk at these ratios for that. The built-in device's arm (0.25 + 1.2 +
+// 0.25 mm, valve_plate.hpp): 2.93 t^2 sum L_i / sum L_i^3 = 2.8 % (the 0.25 mm radial
+// segments, L/t = 2.5, are shear-dominated but carry 1.8 % of the bending compliance).
 //
 // Supports on tagged mesh edges (meshes::TaggedEdge::tag):
 //   clamped:          w = theta_x = theta_y = 0 and u = v = 0 on every node of the edge;

@@ -11,12 +11,14 @@
 // root on the plate rim and the anchor are elastic (root flexibility), and the plate
 // itself bends a little. All of these add compliance the series formula omits.
 //
-// Documented default (tests/fem/test_valve_plate.cpp): r2 = 0.8 mm, r1 = 0.5 mm,
-// t = 100 um SU-8 (E = 4.02 GPa, nu = 0.22, rho = 1145 kg/m^3), three arms at 120 deg,
-// each 100 um wide: radial 150 um, turn +90 deg, tangential 1.20 mm, turn -90 deg,
-// radial 150 um to the anchor. FE (h = 25 um, 1.1e5 DOFs): k_v = 471.6 N/m (Table 3-10:
-// 473), k_point = 451.2 N/m, beam formula 695.2 N/m (FE/beam 0.678), f1 = 6.94 kHz
-// (piston), tilt pair 14.33 kHz, m_eff = 2.48e-7 kg (plate 2.30e-7 kg).
+// The built-in device's valve (validation/devices/le-single-stage.yaml,
+// docs/device-schema.md): r2 = 0.8 mm, r1 = 0.5 mm, t = 100 um SU-8 (E = 4.02 GPa,
+// nu = 0.22, rho = 1145 kg/m^3), three arms at 120 deg, each 127 um wide: radial
+// 0.25 mm, turn +90 deg, tangential 1.2 mm, turn -90 deg, radial 0.25 mm to the
+// anchor. FE: k_v = 473.3 N/m on the automatic mesh (51 um), 471.3 N/m at 25 um
+// (Table 3-10: 473), k_point = 450.1 N/m, beam formula 870.6 N/m (FE/beam 0.54),
+// f1 = 6.86 kHz (piston), tilt pair 14.62 kHz, m_eff = 2.55e-7 kg
+// (tests/pipeline/test_valve_dynamics.cpp).
 #pragma once
 
 #include <vector>
