@@ -134,11 +134,8 @@ void check_plate_inputs(const ValvePlateMaterial& material, double thickness,
 
 }  // namespace
 
-ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
-                                                         const ValvePlateMaterial& material,
-                                                         double thickness,
-                                                         const ValvePlateOptions& options) {
-  check_plate_inputs(material, thickness, options);
+PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
+                                     double thickness) {
   require(std::any_of(mesh.triangle_region.begin(), mesh.triangle_region.end(), is_plate),
           "mesh.triangle_region",
           "no plate-disc triangles (regions seat_hole = " +
@@ -152,14 +149,9 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
   require(!anchors.empty(), "mesh.edges",
           "no anchor edge (tag >= anchor_base = " +
               std::to_string(meshes::valve_edges::anchor_base) + "): the plate would be free");
-  ValvePlateCharacterization c;
-  c.mesh = std::move(mesh);
-  c.mesh_quality = meshes::mesh_quality(c.mesh);
-
   PlanformPlateModel model;
-  model.mesh = c.mesh;
   PlanformSection section;
-  const std::set<int> tags(c.mesh.triangle_region.begin(), c.mesh.triangle_region.end());
+  const std::set<int> tags(mesh.triangle_region.begin(), mesh.triangle_region.end());
   section.regions.assign(tags.begin(), tags.end());
   PlanformLayer layer;
   layer.name = "plate";
@@ -170,13 +162,26 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
   section.layers = {layer};
   model.sections = {section};
   for (int tag : anchors) model.supports.push_back({tag, EdgeCondition::clamped});
-  const PlanformPlate plate(model);
+  model.mesh = std::move(mesh);
+  return model;
+}
+
+ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  ValvePlateCharacterization c;
+  c.mesh = plate.mesh();
+  c.mesh_quality = meshes::mesh_quality(c.mesh);
   c.dof_count = plate.dof_count();
 
+  const std::set<int> tags(c.mesh.triangle_region.begin(), c.mesh.triangle_region.end());
   std::vector<int> disc;
   for (int r : tags) {
     if (is_plate(r)) disc.push_back(r);
   }
+  require(!disc.empty(), "mesh.triangle_region", "no plate-disc triangles");
   // k_v: uniform p = 1 Pa on the plate disc; k_v = p A / mean w (work-conjugate mean).
   PlanformLoad pressure;
   for (int r : disc) pressure.region_pressure.push_back({r, 1.0});
@@ -209,6 +214,15 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
   c.plate_mass = material.density * thickness * A;
   c.total_mass = material.density * thickness * total_area;
   return c;
+}
+
+ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
+                                                         const ValvePlateMaterial& material,
+                                                         double thickness,
+                                                         const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  const PlanformPlate plate(valve_plate_model(std::move(mesh), material, thickness));
+  return characterize_valve_plate(plate, material, thickness, options);
 }
 
 ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValvePlanform& valve,

@@ -49,10 +49,8 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& options, P
   const Device resolved = with_derived_strokes(device, out);
   run_stage(resolved, progress, "theoretical pressure ratios",
             [&] { extract_theoretical_ratios(resolved, out); });
-  run_stage(resolved, progress, "valve plate (planform FE)",
-            [&] { extract_valve_plate(resolved, out); });
-  run_stage(resolved, progress, "valve fluid-structure (planform FE + Reynolds film)",
-            [&] { extract_valve_fsi(resolved, out); });
+  run_stage(resolved, progress, "valve plate and fluid-structure (planform FE + Reynolds film)",
+            [&] { extract_valves(resolved, out); });
   run_stage(resolved, progress, "valve gap flow", [&] { extract_valve_flow(resolved, out); });
   if (options.navier_stokes)
     run_stage(resolved, progress, "valve loss factors (Navier-Stokes)",

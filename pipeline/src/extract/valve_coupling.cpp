@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "microcomp/pipeline/planform_meshes.hpp"
 
@@ -14,34 +15,11 @@ namespace {
 const std::vector<int> kPlateDisc = {meshes::valve_regions::seat_hole,
                                      meshes::valve_regions::seat_land};
 
-fem::PlanformPlateModel valve_plate_model(const Device& device, const Valve& valve) {
-  fem::PlanformPlateModel model;
-  model.mesh = valve_planform_mesh(device, valve);
-  fem::PlanformSection section;
-  for (int r : model.mesh.triangle_region)
-    if (std::find(section.regions.begin(), section.regions.end(), r) == section.regions.end())
-      section.regions.push_back(r);
-  fem::PlanformLayer layer;
-  layer.name = valve.material.name;
-  layer.youngs_modulus = valve.material.youngs_modulus;
-  layer.poisson_ratio = valve.material.poisson_ratio;
-  layer.density = valve.material.density;
-  layer.thickness = valve.plate_thickness;
-  section.layers.push_back(layer);
-  model.sections.push_back(section);
-  // Every anchor edge tag of the mesh is clamped (one per arm).
-  for (const meshes::TaggedEdge& e : model.mesh.edges)
-    if (e.tag >= meshes::valve_edges::anchor_base &&
-        std::none_of(model.supports.begin(), model.supports.end(),
-                     [&](const fem::EdgeSupport2D& s) { return s.tag == e.tag; }))
-      model.supports.push_back({e.tag, fem::EdgeCondition::clamped});
-  return model;
-}
-
 }  // namespace
 
 ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
-  plate_ = std::make_shared<fem::PlanformPlate>(valve_plate_model(device, valve));
+  plate_ = std::make_shared<fem::PlanformPlate>(fem::valve_plate_model(
+      valve_planform_mesh(device, valve), valve_material(valve), valve.plate_thickness));
   const meshes::TriangleMesh& mesh = plate_->mesh();
   land_ = meshes::extract_submesh(mesh, {meshes::valve_regions::seat_land});
   film_.mesh = land_.mesh;
@@ -97,6 +75,10 @@ cfd::ModalBasis ValveStructure::modal_basis(int count) const {
     basis.lift_per_mode.push_back(plate_mean_deflection(phi));
   }
   return basis;
+}
+
+fem::ValvePlateMaterial valve_material(const Valve& valve) {
+  return {valve.material.youngs_modulus, valve.material.poisson_ratio, valve.material.density};
 }
 
 double ValveStructure::stiffness() const {

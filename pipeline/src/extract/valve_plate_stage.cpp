@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/meshes/vtu.hpp"
 #include "microcomp/pipeline/planform_meshes.hpp"
+#include "microcomp/pipeline/valve_coupling.hpp"
 #include "stages.hpp"
 
 namespace microcomp::pipeline {
@@ -26,81 +28,94 @@ void write_valve_vtu(const std::filesystem::path& path, const fem::ValvePlateCha
 
 }  // namespace
 
-void extract_valve_plate(const Device& device, ExtractOutput& out) {
+void report_valve_plate(const Device& device, const Valve& valve,
+                        const fem::ValvePlateCharacterization& c, ExtractOutput& out) {
+  const std::string prefix = valve_prefix(device, valve);
+  const fem::ValvePlateMaterial material = valve_material(valve);
+  const nlohmann::ordered_json settings = {
+      {"model", "planform plate FE (DKT bending + membrane triangles), clamped at the anchors"},
+      {"triangles", c.mesh_quality.triangles},
+      {"dofs", c.dof_count},
+      {"min_angle_degrees", c.mesh_quality.min_angle_degrees},
+      {"youngs_modulus", material.youngs_modulus},
+      {"poisson_ratio", material.poisson_ratio},
+      {"density", material.density},
+      {"thickness", valve.plate_thickness},
+      {"material_source", valve.material.source}};
+  auto add = [&](const std::string& name, double value, const char* unit, const char* model) {
+    out.parameters.add(prefix + name, {value, unit, model, std::nullopt, settings});
+  };
+  add("stiffness", c.stiffness, "N/m",
+      "uniform pressure on the plate disc / mean plate deflection (planform FE)");
+  add("stiffness_point_load", c.stiffness_point_load, "N/m",
+      "central point force / centre deflection (planform FE)");
+  add("effective_mass", c.effective_mass, "kg", "k_v / omega_1^2 (Eq. 3-36), planform FE");
+  add("f1", c.f1, "Hz", "first mode, planform FE, consistent mass, unloaded");
+  add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode, planform FE");
+  add("plate_mass", c.total_mass, "kg", "mass of the plate and arms (planform area x t x rho)");
+  if (c.beam_formula_stiffness > 0.0) {
+    nlohmann::ordered_json beam = settings;
+    beam["fe_over_beam_formula"] = c.stiffness / c.beam_formula_stiffness;
+    out.parameters.add(
+        prefix + "stiffness_beam_formula",
+        {c.beam_formula_stiffness, "N/m",
+         "fixed-guided beams in series, arms in parallel (Eq. 3-29 to 3-32)", std::nullopt, beam});
+  }
+
+  const std::string stem = device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
+  Table modes{stem + "_modes.csv",
+              {"mode", "frequency [Hz]", "piston_participation [-]", "tilt_participation [-]"},
+              {}};
+  std::string kinds;
+  for (std::size_t k = 0; k < c.modes.size(); ++k) {
+    modes.rows.push_back({static_cast<double>(k + 1), c.modes[k].frequency,
+                          c.modes[k].piston_participation, c.modes[k].tilt_participation});
+    kinds += fmt::format("{}{} {:.0f} Hz ({})", k ? ", " : "", k + 1, c.modes[k].frequency,
+                         fem::to_string(c.modes[k].kind));
+  }
+  out.tables.push_back(std::move(modes));
+  out.notes.push_back(
+      c.beam_formula_stiffness > 0.0
+          ? fmt::format("{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} "
+                        "N/m, FE/beam {:.2f}); modes {}",
+                        valve.name, c.stiffness, c.beam_formula_stiffness,
+                        c.stiffness / c.beam_formula_stiffness, kinds)
+          : fmt::format("{}: planform FE k_v = {:.1f} N/m (outline valve: no beam chain for "
+                        "Eq. 3-29..3-32); modes {}",
+                        valve.name, c.stiffness, kinds));
+  out.files.emplace_back(stem + "_plate.vtu",
+                         [c](const std::filesystem::path& path) { write_valve_vtu(path, c); });
+}
+
+void extract_valves(const Device& device, ExtractOutput& out) {
   for (const Valve& valve : device.valves) {
-    const std::string prefix = valve_prefix(device, valve);
     if (!valve.has_planform()) {
       out.notes.push_back(fmt::format(
-          "{}: no tether planform, so k_v, m_eff and the modes are not derived (the lumped "
-          "section's values are used)",
+          "{}: no tether or planform, so k_v, m_eff, the modes and the ring-down are not "
+          "derived (the lumped section's values are used)",
           valve.name));
       continue;
     }
     fem::ValvePlateOptions options;
     options.mesh = valve_mesh_options(valve);
-    const fem::ValvePlateMaterial material{valve.material.youngs_modulus,
-                                           valve.material.poisson_ratio, valve.material.density};
-    fem::ValvePlateCharacterization c = fem::characterize_valve_plate_mesh(
-        valve_planform_mesh(device, valve), material, valve.plate_thickness, options);
+    // One plate FE serves the plate characterisation and the coupling (the film
+    // needs an initial gap; without one only the plate is characterised).
+    std::optional<ValveStructure> structure;
+    fem::ValvePlateCharacterization c;
+    if (valve.initial_gap > 0.0) {
+      structure.emplace(device, valve);
+      c = fem::characterize_valve_plate(structure->plate(), valve_material(valve),
+                                        valve.plate_thickness, options);
+    } else {
+      c = fem::characterize_valve_plate_mesh(valve_planform_mesh(device, valve),
+                                             valve_material(valve), valve.plate_thickness, options);
+    }
     // The beam formula needs the arm chains; an outline valve has none.
     if (valve.tether)
-      c.beam_formula_stiffness = fem::beam_formula_stiffness(*valve.tether, material.youngs_modulus,
-                                                             valve.plate_thickness);
-
-    const nlohmann::ordered_json settings = {
-        {"model", "planform plate FE (DKT bending + membrane triangles), clamped at the anchors"},
-        {"triangles", c.mesh_quality.triangles},
-        {"dofs", c.dof_count},
-        {"min_angle_degrees", c.mesh_quality.min_angle_degrees},
-        {"youngs_modulus", material.youngs_modulus},
-        {"poisson_ratio", material.poisson_ratio},
-        {"density", material.density},
-        {"thickness", valve.plate_thickness},
-        {"material_source", valve.material.source}};
-    auto add = [&](const std::string& name, double value, const char* unit, const char* model) {
-      out.parameters.add(prefix + name, {value, unit, model, std::nullopt, settings});
-    };
-    add("stiffness", c.stiffness, "N/m",
-        "uniform pressure on the plate disc / mean plate deflection (planform FE)");
-    add("stiffness_point_load", c.stiffness_point_load, "N/m",
-        "central point force / centre deflection (planform FE)");
-    add("effective_mass", c.effective_mass, "kg", "k_v / omega_1^2 (Eq. 3-36), planform FE");
-    add("f1", c.f1, "Hz", "first mode, planform FE, consistent mass, unloaded");
-    add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode, planform FE");
-    add("plate_mass", c.total_mass, "kg", "mass of the plate and arms (planform area x t x rho)");
-    if (c.beam_formula_stiffness > 0.0) {
-      nlohmann::ordered_json beam = settings;
-      beam["fe_over_beam_formula"] = c.stiffness / c.beam_formula_stiffness;
-      out.parameters.add(prefix + "stiffness_beam_formula",
-                         {c.beam_formula_stiffness, "N/m",
-                          "fixed-guided beams in series, arms in parallel (Eq. 3-29 to 3-32)",
-                          std::nullopt, beam});
-    }
-
-    const std::string stem =
-        device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
-    Table modes{stem + "_modes.csv",
-                {"mode", "frequency [Hz]", "piston_participation [-]", "tilt_participation [-]"},
-                {}};
-    std::string kinds;
-    for (std::size_t k = 0; k < c.modes.size(); ++k) {
-      modes.rows.push_back({static_cast<double>(k + 1), c.modes[k].frequency,
-                            c.modes[k].piston_participation, c.modes[k].tilt_participation});
-      kinds += fmt::format("{}{} {:.0f} Hz ({})", k ? ", " : "", k + 1, c.modes[k].frequency,
-                           fem::to_string(c.modes[k].kind));
-    }
-    out.tables.push_back(std::move(modes));
-    out.notes.push_back(
-        c.beam_formula_stiffness > 0.0
-            ? fmt::format("{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} "
-                          "N/m, FE/beam {:.2f}); modes {}",
-                          valve.name, c.stiffness, c.beam_formula_stiffness,
-                          c.stiffness / c.beam_formula_stiffness, kinds)
-            : fmt::format("{}: planform FE k_v = {:.1f} N/m (outline valve: no beam chain for "
-                          "Eq. 3-29..3-32); modes {}",
-                          valve.name, c.stiffness, kinds));
-    out.files.emplace_back(stem + "_plate.vtu",
-                           [c](const std::filesystem::path& path) { write_valve_vtu(path, c); });
+      c.beam_formula_stiffness = fem::beam_formula_stiffness(
+          *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
+    report_valve_plate(device, valve, c, out);
+    if (structure) report_valve_fsi(device, valve, *structure, out);
   }
 }
 

@@ -111,6 +111,20 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
                                                          double thickness,
                                                          const ValvePlateOptions& options = {});
 
+/// The plate model of a mesh carrying the valve tags: one isotropic layer of the
+/// given thickness on every region, clamped on every edge tag >= anchor_base.
+/// @throws InputError ("mesh.triangle_region": no plate-disc triangles, "mesh.edges":
+///         no anchor edge)
+PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
+                                     double thickness);
+
+/// characterize_valve_plate_mesh on an assembled plate of valve_plate_model (its
+/// factorisation is reused; the fluid-structure coupling shares the same plate).
+ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options = {});
+
 /// A valve given as an outline (meshes::PolygonValvePlanform): meshes it
 /// (meshes::mesh_polygon_valve with options.mesh) and runs
 /// characterize_valve_plate_mesh; beam_formula_stiffness is 0.

@@ -11,11 +11,15 @@
 
 #include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/fem/planform_plate.hpp"
+#include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/fit/ring_down.hpp"
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/device.hpp"
 
 namespace microcomp::pipeline {
+
+/// The valve's plate material (one isotropic layer: E, nu, rho).
+fem::ValvePlateMaterial valve_material(const Valve& valve);
 
 class ValveStructure {
  public:
