@@ -66,6 +66,12 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_LT(zeta["value"].get<double>(), 1.0);
   EXPECT_TRUE(zeta.contains("sigma") && zeta["sigma"].get<double>() > 0.0);
   EXPECT_GT(p["valve.loaded_frequency"]["sigma"].get<double>(), 0.0);
+  // The flexible-plate model fitted to the coupled curve gives back the FE k_v and the
+  // 10 um initial gap, within the plate's own bending and the film's P1 error (2%).
+  EXPECT_NEAR(p["valve.flexible_curve_stiffness"]["value"].get<double>() /
+                  p["valve.stiffness"]["value"].get<double>(),
+              1.0, 0.02);
+  EXPECT_NEAR(p["valve.flexible_curve_initial_gap"]["value"].get<double>() / 10e-6, 1.0, 0.02);
   // The lumped stage took the fitted zeta in place of the device file's 0.095.
   EXPECT_EQ(p["performance.max_pressure_rise"]["settings"]["valve_damping_source"],
             "fluid-structure ring-down");

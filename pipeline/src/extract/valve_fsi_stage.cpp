@@ -13,6 +13,7 @@
 
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/fit/ring_down.hpp"
+#include "microcomp/fit/valve_curve.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
 #include "stages.hpp"
@@ -97,6 +98,44 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
                          {p.mass_flow, "kg/s", "quasi-steady coupling (Figure 4-10: ~1e-6)",
                           std::nullopt, settings});
     }
+
+  // The flexible-plate valve model (corrected Eq. 3-26/3-27, xi = 1) fitted to the
+  // coupled curve for k_v and the initial gap: the fit `microcomp fit valve-curve`
+  // applies to a measured curve, here on the simulated one. It recovers the FE k_v
+  // up to the plate's own bending under the film load.
+  std::vector<fit::ValveCurvePoint> points;
+  for (const cfd::ValveOperatingPoint& p : curve.points)
+    points.push_back({p.inlet_pressure, p.volume_flow, 0.0});
+  if (points.size() >= 3) {
+    fit::FlexiblePlateOptions fo;
+    fo.fit_xi = false;
+    fo.xi = 1.0;
+    fo.fit_initial_gap = true;
+    fo.initial_gap = valve.initial_gap;
+    const fit::ValveCurveFit vf = fit::fit_flexible_plate(
+        points, {valve.seat_hole_radius, valve.plate_radius}, {gas.viscosity, gas.density}, fo);
+    nlohmann::ordered_json fs = settings;
+    fs["points"] = points.size();
+    fs["converged"] = vf.fit.converged;
+    fs["fit_message"] = vf.fit.message;
+    fs["residual_rms"] = vf.fit.residual_rms;
+    fs["fe_stiffness"] = k;
+    if (vf.fit.converged) {
+      const fit::Estimate& kv = vf.fit.estimate("k_v");
+      const fit::Estimate& h0 = vf.fit.estimate("h0");
+      out.parameters.add(prefix + "flexible_curve_stiffness",
+                         {kv.value, "N/m",
+                          "flexible-plate model (corrected Eq. 3-26/3-27, xi = 1) fitted to the "
+                          "coupled curve",
+                          kv.sigma, fs});
+      out.parameters.add(prefix + "flexible_curve_initial_gap",
+                         {h0.value, "m", "same fit: the gap at zero pressure", h0.sigma, fs});
+    } else {
+      out.warnings.push_back(
+          fmt::format("{}: the flexible-plate fit to the coupled curve did not converge: {}",
+                      valve.name, vf.fit.message));
+    }
+  }
 
   // Transient ring-down after the 7 kPa step.
   const ValveRingDown rd = valve_ring_down(device, structure);
