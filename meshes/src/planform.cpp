@@ -366,22 +366,15 @@ TriangleMesh mesh_tethered_valve(const TetheredValvePlanform& valve,
                                  const PlanformMeshOptions& options, const std::string& field) {
   check_mesh_options(options);
   valve.validate(field);  // before the automatic size reads the widths
-  double h = options.element_size;
-  if (h == 0.0) {
-    // Automatic: 2.5 elements across the narrowest arm, at least 8 across the plate radius.
-    double w = std::numeric_limits<double>::max();
-    for (const TetherArm& a : valve.arms)
-      for (const BeamSegment& s : a.segments) w = std::min(w, s.width);
-    h = std::min(w / 2.5, valve.plate_radius / 8.0);
-  }
+  double w = std::numeric_limits<double>::max();
+  for (const TetherArm& a : valve.arms)
+    for (const BeamSegment& s : a.segments) w = std::min(w, s.width);
+  const double h = valve_element_size(options, w, valve.plate_radius);
   const auto [d, g] = valve_domain(valve, h, field);
-  MeshSizeCriteria c;
-  c.min_angle_degrees = options.min_angle_degrees;
-  c.max_size = h;
+  std::vector<Point2> refine;  // arm roots and anchor corners
   for (const ArmOutline& a : g.arms)
-    for (Point2 p : {a.root_right, a.root_left, a.right.back(), a.left.back()})
-      c.refine_near.push_back({p, options.refine_fraction * h, options.refine_growth});
-  return triangulate(d, c);
+    refine.insert(refine.end(), {a.root_right, a.root_left, a.right.back(), a.left.back()});
+  return triangulate(d, valve_mesh_criteria(options, h, refine));
 }
 
 // ---------------------------------------------------------------- concentric discs

@@ -154,6 +154,26 @@ inline void check_mesh_options(const PlanformMeshOptions& o) {
           "must be >= 0, got " + num(o.refine_growth));
 }
 
+/// The valve meshers' element size: options.element_size, or automatically 2.5
+/// elements across the narrowest arm and at least 8 across the plate radius.
+inline double valve_element_size(const PlanformMeshOptions& o, double narrowest_width,
+                                 double plate_radius) {
+  return o.element_size > 0.0 ? o.element_size
+                              : std::min(narrowest_width / 2.5, plate_radius / 8.0);
+}
+
+/// Refinement criteria of a valve mesh of element size h, refined to
+/// refine_fraction * h at each point (arm roots, anchor corners).
+inline MeshSizeCriteria valve_mesh_criteria(const PlanformMeshOptions& o, double h,
+                                            const std::vector<Point2>& refine_points) {
+  MeshSizeCriteria c;
+  c.min_angle_degrees = o.min_angle_degrees;
+  c.max_size = h;
+  for (Point2 p : refine_points)
+    c.refine_near.push_back({p, o.refine_fraction * h, o.refine_growth});
+  return c;
+}
+
 /// Counter-clockwise angle from `from` to `to`, rad, in [0, 2 pi).
 inline double ccw_sweep(double from, double to) {
   double s = std::fmod(to - from, 2.0 * kPi);

@@ -247,12 +247,11 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
   return g;
 }
 
+// The domain of an already built (validated) outline valve g.
 std::pair<PlanarDomain, OutlineValve> outline_valve_domain(const PolygonValvePlanform& valve,
-                                                           double boundary_size,
-                                                           const std::string& field) {
+                                                           OutlineValve g, double boundary_size) {
   require(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
           "must be > 0 m, got " + num(boundary_size));
-  OutlineValve g = build_outline_valve(valve, field);
   const double r1 = valve.seat_hole_radius, r2 = valve.plate_radius;
   const double step = circle_step(r2, boundary_size);
   const int n = static_cast<int>(g.ring.size());
@@ -304,36 +303,27 @@ void PolygonValvePlanform::validate(const std::string& field) const {
 
 PlanarDomain polygon_valve_domain(const PolygonValvePlanform& valve, double boundary_size,
                                   const std::string& field) {
-  return outline_valve_domain(valve, boundary_size, field).first;
+  return outline_valve_domain(valve, build_outline_valve(valve, field), boundary_size).first;
 }
 
 TriangleMesh mesh_polygon_valve(const PolygonValvePlanform& valve,
                                 const PlanformMeshOptions& options, const std::string& field) {
   check_mesh_options(options);
-  double h = options.element_size;
-  if (h == 0.0) {
-    // Automatic: 2.5 elements across the narrowest arm, at least 8 across the plate radius.
-    const OutlineValve g = build_outline_valve(valve, field);
-    double w = std::numeric_limits<double>::max();
-    for (const OutlineArm& a : g.arms) w = std::min(w, a.width);
-    h = std::min(w / 2.5, valve.plate_radius / 8.0);
-  }
-  const auto [d, g] = outline_valve_domain(valve, h, field);
-  MeshSizeCriteria c;
-  c.min_angle_degrees = options.min_angle_degrees;
-  c.max_size = h;
+  OutlineValve outline = build_outline_valve(valve, field);  // once: validates, finds the arms
+  double w = std::numeric_limits<double>::max();
+  for (const OutlineArm& a : outline.arms) w = std::min(w, a.width);
+  const double h = valve_element_size(options, w, valve.plate_radius);
+  const auto [d, g] = outline_valve_domain(valve, std::move(outline), h);
   const int n = static_cast<int>(g.ring.size());
-  auto refine = [&](Point2 p) {
-    c.refine_near.push_back({p, options.refine_fraction * h, options.refine_growth});
-  };
+  std::vector<Point2> refine;  // arm roots and anchor corners
   for (const OutlineArm& a : g.arms) {
-    refine(g.ring[a.root_right]);
-    refine(g.ring[a.root_left]);
+    refine.push_back(g.ring[a.root_right]);
+    refine.push_back(g.ring[a.root_left]);
     std::set<int> corners;  // anchored edges may share an end
     for (int j : a.anchored) corners.insert(j), corners.insert((j + 1) % n);
-    for (int j : corners) refine(g.ring[j]);
+    for (int j : corners) refine.push_back(g.ring[j]);
   }
-  return triangulate(d, c);
+  return triangulate(d, valve_mesh_criteria(options, h, refine));
 }
 
 }  // namespace microcomp::meshes

@@ -42,6 +42,11 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
   fem::PlanformLoad hole;
   hole.region_pressure = {{meshes::valve_regions::seat_hole, 1.0}};
   hole_load_ = plate_->load_vector(hole);
+
+  // k_v once: a uniform pressure on the plate disc over its mean deflection.
+  fem::PlanformLoad disc;
+  for (int region : kPlateDisc) disc.region_pressure.emplace_back(region, 1.0);
+  stiffness_ = plate_->area(kPlateDisc) / plate_mean_deflection(plate_->solve(disc).dofs);
 }
 
 cfd::StaticDeflection ValveStructure::static_deflection() const {
@@ -79,13 +84,6 @@ cfd::ModalBasis ValveStructure::modal_basis(int count) const {
 
 fem::ValvePlateMaterial valve_material(const Valve& valve) {
   return {valve.material.youngs_modulus, valve.material.poisson_ratio, valve.material.density};
-}
-
-double ValveStructure::stiffness() const {
-  fem::PlanformLoad load;
-  for (int region : kPlateDisc) load.region_pressure.emplace_back(region, 1.0);
-  const fem::PlanformStaticSolution x = plate_->solve(load);
-  return plate_->area(kPlateDisc) / plate_mean_deflection(x.dofs);
 }
 
 ValveRingDown valve_ring_down(const Device& device, const ValveStructure& structure, int mode_count,

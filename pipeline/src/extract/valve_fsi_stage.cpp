@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/fit/ring_down.hpp"

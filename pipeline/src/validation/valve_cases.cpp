@@ -29,16 +29,16 @@ namespace {
 
 double quantity(const CsvTable& t, const std::string& name) { return t.lookup("quantity", name); }
 
-std::vector<ValidationCase> valve_plate_cases() {
+std::vector<ValidationCase> default_valve_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const Device device = default_device();
   const Valve& valve = device.valves.front();
-  fem::ValvePlateOptions options;
-  options.mesh = valve_mesh_options(valve);
-  const fem::ValvePlateCharacterization c = fem::characterize_valve_plate(
-      *valve.tether,
-      {valve.material.youngs_modulus, valve.material.poisson_ratio, valve.material.density},
-      valve.plate_thickness, options);
+  // One plate FE for the plate cases and the ring-down, as extract does.
+  const ValveStructure structure(device, valve);
+  fem::ValvePlateCharacterization c = fem::characterize_valve_plate(
+      structure.plate(), valve_material(valve), valve.plate_thickness);
+  c.beam_formula_stiffness = fem::beam_formula_stiffness(
+      *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
   std::vector<ValidationCase> cases;
   cases.push_back(
       compare("valve.default_geometry.stiffness", "Section 4.1.3 / Table 3-10 (COMSOL k = 473 N/m)",
@@ -62,6 +62,20 @@ std::vector<ValidationCase> valve_plate_cases() {
       "computed = beam formula, reference = FE: the formula treats every segment as "
       "fixed-guided; the turned joints twist and the root and anchor are elastic, which the "
       "FE includes"));
+
+  // The default valve's ring-down at 7 kPa (planform FE modes + film).
+  const ValveRingDown rd = valve_ring_down(device, structure);
+  cases.push_back(report_only(
+      "valve_fsi.default_valve.damping_ratio", "Table 3-10 (Ansys 2-way FSI, 7 kPa)",
+      quantity(t, "damping_ratio_transient"), rd.fit.damping_ratio.value, "-",
+      "incompressible squeeze film at the ~29 um lifted gap: c ~ 1/h^3 damps far less than the "
+      "printed 0.095, which the text does not derive"));
+  cases.push_back(report_only(
+      "valve_fsi.default_valve.loaded_frequency", "Table 3-10 (4.0 kHz under load)",
+      quantity(t, "first_mode_loaded_transient"), rd.fit.natural_frequency.value, "Hz",
+      "a lubrication film at fixed boundary pressures adds damping but no stiffness or mass, so "
+      "the loaded frequency stays at the unloaded one; the printed drop to 4.0 kHz needs gas "
+      "inertia or compressibility the Reynolds film omits"));
   return cases;
 }
 
@@ -100,7 +114,7 @@ std::vector<ValidationCase> diaphragm_triangle_cases() {
   return cases;
 }
 
-std::vector<ValidationCase> valve_coupling_cases() {
+std::vector<ValidationCase> coupling_closed_form_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const Device device = default_device();
   const Valve& valve = device.valves.front();
@@ -135,30 +149,18 @@ std::vector<ValidationCase> valve_coupling_cases() {
       3.0 * std::numbers::pi * gas.viscosity * std::pow(radius, 4) / (2.0 * h * h * h), c, "N s/m",
       Tolerance::relative(0.01), "P1 Reynolds with the squeeze term, 128 rim segments, h = 10 um"));
 
-  // The default valve's ring-down at 7 kPa (planform FE modes + film).
-  const ValveStructure structure(device, valve);
-  const ValveRingDown rd = valve_ring_down(device, structure);
-  cases.push_back(report_only(
-      "valve_fsi.default_valve.damping_ratio", "Table 3-10 (Ansys 2-way FSI, 7 kPa)",
-      quantity(t, "damping_ratio_transient"), rd.fit.damping_ratio.value, "-",
-      "incompressible squeeze film at the ~35 um lifted gap: c ~ 1/h^3 damps far less than the "
-      "printed 0.095, which the text does not derive"));
-  cases.push_back(report_only(
-      "valve_fsi.default_valve.loaded_frequency", "Table 3-10 (4.0 kHz under load)",
-      quantity(t, "first_mode_loaded_transient"), rd.fit.natural_frequency.value, "Hz",
-      "a lubrication film at fixed boundary pressures adds damping but no stiffness or mass, so "
-      "the loaded frequency stays at the unloaded one; the printed drop to 4.0 kHz needs gas "
-      "inertia or compressibility the Reynolds film omits"));
   return cases;
 }
 
 }  // namespace
 
 void register_valve_cases(std::vector<ValidationGroup>& groups) {
-  groups.push_back({"valve plate (planform FE, Table 3-10)", valve_plate_cases});
+  groups.push_back(
+      {"default valve (planform FE and fluid-structure, Table 3-10)", default_valve_cases});
   groups.push_back(
       {"diaphragm as triangles (planform FE vs axisymmetric)", diaphragm_triangle_cases});
-  groups.push_back({"valve fluid-structure (Section 3.2.6)", valve_coupling_cases});
+  groups.push_back({"valve fluid-structure closed forms (Eq. 3-26/3-27, squeeze film)",
+                    coupling_closed_form_cases});
 }
 
 }  // namespace microcomp::pipeline

@@ -43,7 +43,7 @@ class ValveStructure {
 
   /// k_v: a uniform pressure on the plate disc times its area over the mean
   /// plate deflection, N/m (the same definition as fem::characterize_valve_plate).
-  double stiffness() const;
+  double stiffness() const { return stiffness_; }
 
  private:
   std::shared_ptr<fem::PlanformPlate> plate_;
@@ -51,6 +51,7 @@ class ValveStructure {
   cfd::ValveFilm film_;
   Eigen::SparseMatrix<double> film_load_;  // free DOFs x film vertices
   Eigen::VectorXd hole_load_;              // free DOFs, unit pressure on the seat hole
+  double stiffness_ = 0.0;                 // k_v, N/m
 };
 
 /// The valve transient of Section 3.2.6 and its fitted ring-down.
