@@ -23,6 +23,7 @@ microcomp_add_module(NAME pipeline
     src/device.cpp
     src/csv.cpp
     src/results.cpp
+    src/output.cpp
     src/progress.cpp
     src/plot.cpp
     src/validation.cpp

@@ -2,7 +2,6 @@
 #include "microcomp/meshes/vtu.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <string>
 
@@ -38,15 +37,13 @@ void write_field(std::ostream& out, const VtuField& f, std::size_t entities) {
 }
 
 template <std::size_t NodesPerCell>
-void write(const std::filesystem::path& path, const std::vector<Point2>& nodes,
+void write(std::ostream& out, const std::vector<Point2>& nodes,
            const std::vector<std::array<int, NodesPerCell>>& cells, const std::vector<int>& region,
            int vtk_type, std::span<const VtuField> point_data,
            std::span<const VtuField> cell_data) {
   check_fields(point_data, nodes.size(), "point_data");
   check_fields(cell_data, cells.size(), "cell_data");
-  std::ofstream out(path);
-  require(static_cast<bool>(out), "vtu.path", "cannot open '" + path.string() + "' for writing");
-  out << std::setprecision(12);
+  const auto precision = out.precision(12);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
          "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
       << nodes.size() << "\" NumberOfCells=\"" << cells.size() << "\">\n";
@@ -71,19 +68,19 @@ void write(const std::filesystem::path& path, const std::vector<Point2>& nodes,
   out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t k = 0; k < cells.size(); ++k) out << vtk_type << '\n';
   out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  require(static_cast<bool>(out), "vtu.path", "write to '" + path.string() + "' failed");
+  out.precision(precision);
 }
 
 }  // namespace
 
-void write_vtu(const std::filesystem::path& path, const TriangleMesh& mesh,
-               std::span<const VtuField> point_data, std::span<const VtuField> cell_data) {
-  write(path, mesh.vertices, mesh.triangles, mesh.triangle_region, 5, point_data, cell_data);
+void write_vtu(std::ostream& out, const TriangleMesh& mesh, std::span<const VtuField> point_data,
+               std::span<const VtuField> cell_data) {
+  write(out, mesh.vertices, mesh.triangles, mesh.triangle_region, 5, point_data, cell_data);
 }
 
-void write_vtu(const std::filesystem::path& path, const QuadraticTriangleMesh& mesh,
+void write_vtu(std::ostream& out, const QuadraticTriangleMesh& mesh,
                std::span<const VtuField> point_data, std::span<const VtuField> cell_data) {
-  write(path, mesh.nodes, mesh.triangles, mesh.triangle_region, 22, point_data, cell_data);
+  write(out, mesh.nodes, mesh.triangles, mesh.triangle_region, 22, point_data, cell_data);
 }
 
 }  // namespace microcomp::meshes

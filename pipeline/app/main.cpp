@@ -10,7 +10,8 @@
 //   microcomp help | --version
 //
 // Exit codes: 0 success; 1 a validation case failed; 2 bad input (the message
-// names file:line:column and field); 3 a solver failed; 4 internal error.
+// names file:line:column and field); 3 a solver failed, or its results could not be
+// written (the message names the file; nothing half-written is left); 4 internal error.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -18,12 +19,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
+#include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/planform_meshes.hpp"
 #include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
@@ -41,12 +44,16 @@ constexpr int kExitInputError = 2;
 constexpr int kExitSolverError = 3;
 constexpr int kExitInternal = 4;
 
+constexpr const char* kForceFolderHelp =
+    "Replace a non-empty folder at -o that microcomp did not write (never a file)";
+
 struct ExtractArgs {
   std::string device;
   std::string output;
   bool quiet = false;
   bool no_plots = false;
   bool no_navier_stokes = false;
+  bool force = false;
 };
 
 struct LossFactorArgs {
@@ -54,6 +61,7 @@ struct LossFactorArgs {
   std::string output;
   std::vector<std::string> heights, pressures;
   bool quiet = false;
+  bool force = false;
 };
 
 struct SimulateArgs {
@@ -63,6 +71,7 @@ struct SimulateArgs {
   int cycles = 2;
   int samples = 400;
   std::string trace;
+  bool force = false;
 };
 
 struct PhaseMapArgs {
@@ -71,31 +80,40 @@ struct PhaseMapArgs {
   std::vector<double> ratios = {1, 2, 3};
   std::vector<double> phases_deg = {0, 180};
   std::string output = "phase_map.csv";
+  bool force = false;
 };
 
 struct MeshArgs {
   std::string device;
   std::string output;
+  bool force = false;
 };
 
 struct ValidateArgs {
   std::string output = "results/validation";
   bool quiet = false;
+  bool force = false;
 };
+
+/// The results folder of a command: -o if given, else results/<default_name>.
+/// The output is checked (and its work folder made) before any computation.
+std::filesystem::path output_folder(const std::string& option_value,
+                                    const std::string& default_name) {
+  return option_value.empty() ? std::filesystem::path("results") / default_name
+                              : std::filesystem::path(option_value);
+}
 
 int run_extract_command(const ExtractArgs& args) {
   const mp::Device device =
       args.device.empty() ? mp::default_device() : mp::load_device(args.device);
-  const std::filesystem::path out_dir = args.output.empty()
-                                            ? std::filesystem::path("results") / device.name
-                                            : std::filesystem::path(args.output);
+  const std::filesystem::path out_dir = output_folder(args.output, device.name);
+  mp::ResultsDirectory folder(out_dir, {.option = "-o", .command = "extract", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   mp::ExtractOptions options;
   options.plots = !args.no_plots;
   options.navier_stokes = !args.no_navier_stokes;
   const mp::ExtractOutput output = mp::run_extract(device, options, progress);
 
-  mp::ResultsDirectory folder(out_dir);
   mp::write_extract_results(device, output, options, folder, microcomp::kVersion);
   folder.commit();
   std::cout << mp::format_summary(device, output)
@@ -123,16 +141,15 @@ int run_simulate_command(const SimulateArgs& args) {
     options.frequency = option_quantity(args.frequency, mp::Dimension::frequency(), "--frequency");
   options.cycles = args.cycles;
   options.samples_per_cycle = args.samples;
+  mp::ResultFile trace(args.trace.empty() ? device.name + "-trace.csv" : args.trace,
+                       std::string(mp::kTraceFirstColumn),
+                       {.option = "--trace", .command = "simulate", .force = args.force});
   const mp::SimulateResult result = mp::run_simulate(device, options);
-  const std::filesystem::path trace = args.trace.empty()
-                                          ? std::filesystem::path(device.name + "-trace.csv")
-                                          : std::filesystem::path(args.trace);
-  // Written beside its final name and renamed: never a half-written trace.
-  const std::filesystem::path partial = trace.string() + ".partial";
-  mp::write_csv(result.trace, partial);
-  std::filesystem::rename(partial, trace);
+  mp::write_csv(result.trace, trace.path());
+  trace.commit();
   std::cout << result.summary
-            << fmt::format("trace: {} ({} samples)\n", trace.string(), result.trace.rows.size());
+            << fmt::format("trace: {} ({} samples)\n", trace.final_path().string(),
+                           result.trace.rows.size());
   return 0;
 }
 
@@ -145,12 +162,12 @@ int run_phase_map_command(const PhaseMapArgs& args) {
   options.frequency_ratios = args.ratios;
   options.phases.clear();
   for (double d : args.phases_deg) options.phases.push_back(d * 3.14159265358979323846 / 180.0);
+  mp::ResultFile table(args.output, std::string(mp::kPhaseMapFirstColumn),
+                       {.option = "-o", .command = "phase-map", .force = args.force});
   const mp::SimulateResult result = mp::run_phase_map(device, options);
-  const std::filesystem::path out = args.output;
-  const std::filesystem::path partial = out.string() + ".partial";
-  mp::write_csv(result.trace, partial);
-  std::filesystem::rename(partial, out);
-  std::cout << result.summary << "table: " << out.string() << "\n";
+  mp::write_csv(result.trace, table.path());
+  table.commit();
+  std::cout << result.summary << "table: " << table.final_path().string() << "\n";
   return 0;
 }
 
@@ -171,15 +188,14 @@ int run_loss_factors_command(const LossFactorArgs& args) {
       options.pressure_drops.push_back(
           option_quantity(p, mp::Dimension::pressure(), "--pressures"));
   }
+  const std::filesystem::path out_dir = output_folder(args.output, device.name + "-loss-factors");
+  mp::ResultsDirectory folder(out_dir,
+                              {.option = "-o", .command = "loss-factors", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   progress.begin("loss factors (Navier-Stokes)");
   const auto table = microcomp::cfd::generate_loss_factor_table(
       mp::valve_gap_geometry(valve), mp::gas_properties(device), options);
   progress.end();
-  const std::filesystem::path out_dir =
-      args.output.empty() ? std::filesystem::path("results") / (device.name + "-loss-factors")
-                          : std::filesystem::path(args.output);
-  mp::ResultsDirectory folder(out_dir);
   const mp::Table summary = mp::loss_factor_csv(table);
   mp::write_csv(summary, folder.path(summary.file_name));
   const mp::Table points =
@@ -224,12 +240,10 @@ int run_loss_factors_command(const LossFactorArgs& args) {
 int run_mesh_command(const MeshArgs& args) {
   const mp::Device device =
       args.device.empty() ? mp::default_device() : mp::load_device(args.device);
-  const std::filesystem::path out_dir =
-      args.output.empty() ? std::filesystem::path("results") / (device.name + "-meshes")
-                          : std::filesystem::path(args.output);
-  mp::ResultsDirectory folder(out_dir);
+  const std::filesystem::path out_dir = output_folder(args.output, device.name + "-meshes");
+  mp::ResultsDirectory folder(out_dir, {.option = "-o", .command = "mesh", .force = args.force});
   const std::vector<mp::WrittenMesh> written = mp::write_device_meshes(device, folder.path(""));
-  std::ofstream(folder.path("mesh_quality.json")) << mp::mesh_quality_json(written).dump(2) << '\n';
+  mp::write_file(folder.path("mesh_quality.json"), mp::mesh_quality_json(written).dump(2) + "\n");
   folder.commit();
   std::cout << fmt::format("{:<24} {:>9} {:>10} {:>14} {:>12}  {}\n", "mesh", "vertices",
                            "triangles", "min angle [deg]", "time [ms]", "file");
@@ -241,6 +255,8 @@ int run_mesh_command(const MeshArgs& args) {
 }
 
 int run_validate_command(const ValidateArgs& args) {
+  mp::ResultsDirectory folder(args.output,
+                              {.option = "-o", .command = "validate", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   std::vector<mp::ValidationCase> cases;
   const auto groups = mp::validation_groups();
@@ -262,7 +278,6 @@ int run_validate_command(const ValidateArgs& args) {
                                              : "FAIL",
                              c.name, c.reference, c.computed, c.unit, c.tolerance_rule, c.source);
   }
-  mp::ResultsDirectory folder(args.output);
   mp::write_validation_report(cases, folder.path(""), microcomp::kVersion);
   folder.commit();
   std::cout << fmt::format(
@@ -283,7 +298,7 @@ int main(int argc, char** argv) {
       "  microcomp extract                          # the built-in le-single-stage device\n"
       "  microcomp extract my-device.yaml -o out    # results in out/\n"
       "  microcomp validate                         # report in results/validation/\n"
-      "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 solver failure.");
+      "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 a solve or a write failed.");
 
   ExtractArgs extract_args;
   auto* extract = app.add_subcommand("extract", "Derive every parameter of a device");
@@ -292,6 +307,7 @@ int main(int argc, char** argv) {
   extract->add_option("-o,--output", extract_args.output,
                       "Results folder (default: results/<device name>)");
   extract->add_flag("-q,--quiet", extract_args.quiet, "No progress output");
+  extract->add_flag("--force", extract_args.force, kForceFolderHelp);
   extract->add_flag("--no-plots", extract_args.no_plots, "Skip the gnuplot plots");
   extract->add_flag("--no-navier-stokes", extract_args.no_navier_stokes,
                     "Skip the Navier-Stokes loss factors (the slowest stage)");
@@ -305,17 +321,20 @@ int main(int argc, char** argv) {
   loss->add_option("-o,--output", loss_args.output,
                    "Results folder (default: results/<device>-loss-factors)");
   loss->add_flag("-q,--quiet", loss_args.quiet, "No progress output");
+  loss->add_flag("--force", loss_args.force, kForceFolderHelp);
 
   MeshArgs mesh_args;
   auto* mesh = app.add_subcommand("mesh", "Write the device's planform meshes (VTU) only");
   mesh->add_option("device", mesh_args.device, "Device file; default: built-in");
   mesh->add_option("-o,--output", mesh_args.output,
                    "Results folder (default: results/<device>-meshes)");
+  mesh->add_flag("--force", mesh_args.force, kForceFolderHelp);
 
   ValidateArgs validate_args;
   auto* validate = app.add_subcommand("validate", "Run every validation case");
   validate->add_option("-o,--output", validate_args.output, "Report folder")->capture_default_str();
   validate->add_flag("-q,--quiet", validate_args.quiet, "No progress output");
+  validate->add_flag("--force", validate_args.force, kForceFolderHelp);
 
   SimulateArgs simulate_args;
   auto* simulate =
@@ -333,6 +352,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   simulate->add_option("--trace", simulate_args.trace,
                        "Trace CSV to write (default: <device name>-trace.csv)");
+  simulate->add_flag("--force", simulate_args.force,
+                     "Replace an existing file at --trace that is not a microcomp trace");
 
   mp::FitCommandArgs fit_args;
   auto* fit_cmd = app.add_subcommand(
@@ -353,6 +374,7 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--loss", fit_args.loss, "Robust loss: none | huber | cauchy")
       ->capture_default_str();
   fit_cmd->add_flag("--offset", fit_args.offset, "leak: also fit a flow offset M_0");
+  fit_cmd->add_flag("--force", fit_args.force, kForceFolderHelp);
   fit_cmd
       ->add_option("--free", fit_args.free,
                    "performance: free parameters, of beta,C_f,k_v,m_eff,stroke")
@@ -370,6 +392,8 @@ int main(int argc, char** argv) {
   phase_map->add_option("--phases", phase_args.phases_deg, "Stage 2 phase offsets in degrees")
       ->capture_default_str();
   phase_map->add_option("-o,--output", phase_args.output, "CSV to write")->capture_default_str();
+  phase_map->add_flag("--force", phase_args.force,
+                      "Replace an existing file at -o that is not a microcomp phase map");
 
   auto* help = app.add_subcommand("help", "Show this help");
 
@@ -396,6 +420,13 @@ int main(int argc, char** argv) {
     return kExitInputError;
   } catch (const microcomp::SolverError& e) {
     std::cerr << "microcomp: solver failed: " << e.what() << '\n';
+    return kExitSolverError;
+  } catch (const microcomp::WriteError& e) {
+    // Named as the user will look for it: "out/x.vtu", not the hidden work folder.
+    static const std::regex work_folder(R"(\.([^/]+)\.partial-[0-9]+)");
+    std::cerr << "microcomp: cannot write " << std::regex_replace(e.file(), work_folder, "$1")
+              << ": " << e.reason()
+              << " (nothing was committed; an earlier result there is as it was)\n";
     return kExitSolverError;
   } catch (const std::exception& e) {
     std::cerr << "microcomp: internal error: " << e.what() << '\n';

@@ -587,6 +587,28 @@ Measured read_measured(const MapReader& top, const Context& ctx) {
   return m;
 }
 
+/// Why `name` cannot name a device, or "" if it can. The name becomes the
+/// default results folder (results/<name>), so it is a plain file name: letters,
+/// digits and "-_.", not starting with a dot, at most 128 characters.
+std::string device_name_problem(const std::string& name) {
+  if (name.empty()) return "the device name is empty";
+  if (name.size() > 128)
+    return "the name is " + std::to_string(name.size()) + " characters long (at most 128)";
+  if (name.front() == '.') return "'" + name + "' starts with a dot (a hidden name)";
+  for (char c : name) {
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                         (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+    if (allowed) continue;
+    const std::string shown =
+        (c > ' ' && c < 127) ? std::string("'") + c + "'"
+                             : "character code " + std::to_string(static_cast<unsigned char>(c));
+    return "holds " + shown +
+           "; a device name uses letters, digits and -_. only (it names "
+           "the results folder)";
+  }
+  return "";
+}
+
 }  // namespace
 
 double Diaphragm::plate_radius() const {
@@ -629,6 +651,8 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
   if (device.schema != 1)
     top.fail("schema", "this microcomp reads schema 1, got " + std::to_string(device.schema));
   device.name = top.text("name");
+  if (const std::string problem = device_name_problem(device.name); !problem.empty())
+    top.fail("name", problem);
   device.description = top.text_or("description", "");
   device.diaphragm = read_diaphragm(top, ctx);
   device.valves = read_valves(top, ctx);

@@ -20,6 +20,7 @@
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::pipeline {
@@ -610,17 +611,13 @@ std::string format_fit_table(const FitCommandOutput& output) {
 }
 
 int run_fit_command(const FitCommandArgs& args, std::ostream& out) {
-  const FitCommandOutput result = run_fit(args);
   const std::filesystem::path dir = args.output.empty()
                                         ? std::filesystem::path("results") / ("fit-" + args.kind)
                                         : std::filesystem::path(args.output);
-  ResultsDirectory folder(dir);
-  {
-    std::ofstream json(folder.path("fit.json"));
-    json << result.json.dump(2) << '\n';
-    if (!json)
-      throw InputError("-o", "cannot write " + folder.path("fit.json").string(), "command line");
-  }
+  ResultsDirectory folder(dir,
+                          {.option = "-o", .command = "fit " + args.kind, .force = args.force});
+  const FitCommandOutput result = run_fit(args);
+  write_file(folder.path("fit.json"), result.json.dump(2) + "\n");
   write_csv(result.curve, folder.path("fit_curve.csv"));
   folder.commit();
   out << format_fit_table(result)

@@ -5,6 +5,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/meshes/vtu.hpp"
+#include "microcomp/pipeline/output.hpp"
 
 namespace microcomp::pipeline {
 
@@ -52,11 +53,12 @@ std::vector<WrittenMesh> write_device_meshes(const Device& device,
     if (!valve.has_planform()) continue;
     auto [mesh, seconds] = timed([&] { return valve_planform_mesh(device, valve); });
     const std::string file = "valve_" + valve.name + "_mesh.vtu";
-    meshes::write_vtu(folder / file, mesh, {});
+    write_file(folder / file, [&](std::ostream& out) { meshes::write_vtu(out, mesh, {}); });
     written.push_back({"valve " + valve.name, file, meshes::mesh_quality(mesh), seconds});
   }
   auto [mesh, seconds] = timed([&] { return diaphragm_planform_mesh(device); });
-  meshes::write_vtu(folder / "diaphragm_mesh.vtu", mesh, {});
+  write_file(folder / "diaphragm_mesh.vtu",
+             [&](std::ostream& out) { meshes::write_vtu(out, mesh, {}); });
   written.push_back({"diaphragm", "diaphragm_mesh.vtu", meshes::mesh_quality(mesh), seconds});
   return written;
 }

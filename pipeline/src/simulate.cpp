@@ -39,7 +39,7 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
   SimulateResult result;
   Table& t = result.trace;
   t.file_name = "trace.csv";
-  t.columns.push_back("time [s]");
+  t.columns.push_back(std::string(kTraceFirstColumn));
   for (const auto& name : trace.node_names) t.columns.push_back(name + "_pressure [Pa]");
   for (std::size_t v = 0; v < trace.valve_lifts.size(); ++v)
     t.columns.push_back(fmt::format("valve{}_lift [m]", v + 1));
@@ -88,7 +88,7 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
                                                options.frequency_ratios, options.phases);
   SimulateResult result;
   result.trace = {"phase_map.csv",
-                  {"frequency_ratio [-]", "phase [deg]", "max_pressure_ratio [-]",
+                  {std::string(kPhaseMapFirstColumn), "phase [deg]", "max_pressure_ratio [-]",
                    "max_pressure_rise [Pa]", "pumps_forward [-]"},
                   {}};
   std::string s = fmt::format(

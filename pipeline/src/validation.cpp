@@ -3,9 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "microcomp/pipeline/output.hpp"
 #include "validation_cases.hpp"
 
 namespace microcomp::pipeline {
@@ -105,9 +106,9 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
   }
   doc["passed"] = passed;
   doc["failed"] = judged - passed;
-  std::ofstream(folder / "validation.json") << doc.dump(2) << '\n';
+  write_file(folder / "validation.json", doc.dump(2) + "\n");
 
-  std::ofstream md(folder / "validation.md");
+  std::ostringstream md;
   md << "# microcomp validation\n\n"
      << fmt::format("microcomp {}: {} of {} cases pass.\n\n", version, passed, judged)
      << "| case | source | reference | computed | unit | tolerance | result |\n"
@@ -128,6 +129,7 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
   md << "\n## Notes\n\n";
   for (const auto& c : cases)
     if (!c.note.empty()) md << "- **" << c.name << "**: " << c.note << "\n";
+  write_file(folder / "validation.md", md.str());
 }
 
 }  // namespace microcomp::pipeline

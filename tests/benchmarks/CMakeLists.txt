@@ -6,5 +6,7 @@ foreach(mod fem lumped cfd fit meshes pipeline)
   endif()
 endforeach()
 if(TARGET bench_pipeline)
-  target_compile_definitions(bench_pipeline PRIVATE MICROCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(bench_pipeline PRIVATE MICROCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
+  add_dependencies(bench_pipeline microcomp)
 endif()

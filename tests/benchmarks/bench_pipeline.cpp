@@ -4,9 +4,17 @@
 //    with stroke and k_v free (beta fixed at 2.45);
 //  - the valve transient through its ring-down as extract runs it (issue 8
 //    target: under 10 s on 2 cores): planform FE, 6 modes, the 7 kPa step on the
-//    seat-land film, and the damped-sinusoid fit.
+//    seat-land film, and the damped-sinusoid fit;
+//  - the program refusing an output location that cannot hold the result
+//    (`extract -o FILE`): the whole process, from start to exit 2, which shows
+//    the check comes before any computation.
 #include <benchmark/benchmark.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "microcomp/pipeline/device.hpp"
@@ -55,3 +63,20 @@ static void BM_ValveRingDownDefaultDevice(benchmark::State& state) {
   state.counters["plate_dofs"] = plate_dofs;
 }
 BENCHMARK(BM_ValveRingDownDefaultDevice)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+static void BM_ExtractRefusesAFileAsOutput(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("microcomp-bench-refuse-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "notes.txt") << "a file the user keeps";
+  const std::string cmd =
+      "'" MICROCOMP_EXE "' extract -o '" + (dir / "notes.txt").string() + "' >/dev/null 2>&1";
+  int exit_code = -1;
+  for (auto _ : state) {
+    const int status = std::system(cmd.c_str());
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  state.counters["exit_code"] = exit_code;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_ExtractRefusesAFileAsOutput)->Unit(benchmark::kMillisecond)->UseRealTime();

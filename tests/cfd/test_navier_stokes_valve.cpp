@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <vector>
 
 #include "microcomp/cfd/navier_stokes.hpp"
@@ -96,11 +97,10 @@ TEST(ValveGapFlow, MassIsConservedAndTheFieldIsWrittenAsVtu) {
   const double q_out = cfd::boundary_flux(s.problem, s.last_solution, cfd::valve_outlet);
   EXPECT_NEAR(q_out / s.points[0].volume_flow, 1.0, 1e-7);
   EXPECT_GT(s.points[0].volume_flow, 0.0);
-  const auto path = std::filesystem::temp_directory_path() / "microcomp_test_valve_flow.vtu";
   const auto fields = cfd::flow_vtu_fields(s.problem, s.last_solution);
-  mm::write_vtu(path, s.problem.mesh, fields);
-  EXPECT_GT(std::filesystem::file_size(path), 100000u);
-  std::filesystem::remove(path);
+  std::ostringstream vtu;
+  mm::write_vtu(vtu, s.problem.mesh, fields);
+  EXPECT_GT(vtu.str().size(), 100000u);
 }
 
 TEST(ValveGapFlow, BadInputThrowsInputError) {

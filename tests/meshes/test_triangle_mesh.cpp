@@ -124,19 +124,18 @@ TEST(TriangleMesh, QuadraticMeshHasOneNodePerEdgeAndVtuIsWritten) {
     EXPECT_NEAR(q.nodes[t[3]].x, 0.5 * (q.nodes[t[0]].x + q.nodes[t[1]].x), 1e-15);
     EXPECT_NEAR(q.nodes[t[4]].y, 0.5 * (q.nodes[t[1]].y + q.nodes[t[2]].y), 1e-15);
   }
-  const auto path = std::filesystem::temp_directory_path() / "microcomp_test_triangle_mesh.vtu";
   std::vector<double> xs;
   for (const auto& p : q.nodes) xs.push_back(p.x);
   const mm::VtuField fields[] = {{"x_m", 1, xs}};
-  mm::write_vtu(path, q, fields);
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::ostringstream ss;
+  mm::write_vtu(ss, q, fields);
   EXPECT_NE(ss.str().find("NumberOfCells=\"" + std::to_string(q.triangle_count()) + "\""),
             std::string::npos);
-  std::filesystem::remove(path);
+  EXPECT_TRUE(ss.str().ends_with("</VTKFile>\n"));
   const mm::VtuField bad[] = {{"x_m", 1, {1.0, 2.0}}};
-  EXPECT_THROW(mm::write_vtu(path, q, bad), microcomp::InputError);
+  std::ostringstream rejected;
+  EXPECT_THROW(mm::write_vtu(rejected, q, bad), microcomp::InputError);
+  EXPECT_TRUE(rejected.str().empty()) << "a field of the wrong size is caught before any output";
 }
 
 TEST(TriangleMesh, BadInputThrowsInputError) {

@@ -1,12 +1,19 @@
 microcomp_add_test(NAME pipeline_units SOURCES test_units.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_device SOURCES test_device.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_results SOURCES test_results.cpp LIBS microcomp::pipeline LABELS unit)
+microcomp_add_test(NAME pipeline_output SOURCES test_output.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_validation SOURCES test_validation.cpp
                    LIBS microcomp::pipeline LABELS validation)
 microcomp_add_test(NAME pipeline_cli SOURCES test_cli.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_cli_validate SOURCES test_cli_validate.cpp LIBS microcomp::pipeline
                    LABELS validation slow)
-foreach(t test_pipeline_cli test_pipeline_cli_validate)
+microcomp_add_test(NAME pipeline_cli_output SOURCES test_cli_output.cpp LIBS microcomp::pipeline
+                   LABELS unit)
+# Every command on a disk too small for its result, at several sizes (~1 min).
+microcomp_add_test(NAME pipeline_cli_full_disk SOURCES test_cli_full_disk.cpp
+                   LIBS microcomp::pipeline LABELS slow)
+foreach(t test_pipeline_cli test_pipeline_cli_validate test_pipeline_cli_output
+          test_pipeline_cli_full_disk)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)
 endforeach()

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "device_text.hpp"
 #include "microcomp/core/errors.hpp"
@@ -282,4 +283,21 @@ TEST(DeviceFilesRejectBadInput, OutlinePlanform) {
               o.text.substr(o.text.find("    planform:"),
                             o.text.find("    lumped:") - o.text.find("    planform:")));
   EXPECT_EQ(parse_error(both).field(), "valves[0].planform");
+}
+
+// The name becomes the default results folder: a plain file name, located when not.
+TEST(DeviceFilesRead, NameIsAPlainFileName) {
+  for (const char* good : {"le-single-stage", "v2.1_test", "A"}) {
+    const auto d = mp::parse_device(
+        mutate(single_stage_text(), "name: le-single-stage", std::string("name: ") + good),
+        "dev.yaml");
+    EXPECT_EQ(d.name, good);
+  }
+  for (const std::string& bad : std::vector<std::string>{
+           "../victim", "/abs/path", "\"\"", ".hidden", "a b", "a\\\\b", std::string(129, 'n')}) {
+    const std::string text = mutate(single_stage_text(), "name: le-single-stage", "name: " + bad);
+    const auto e = parse_error(text);
+    EXPECT_EQ(e.field(), "name") << bad;
+    EXPECT_EQ(e.location(), location_of(text, bad)) << bad;
+  }
 }

@@ -64,9 +64,9 @@ void write_extract_results(const Device& device, const ExtractOutput& output,
                            const std::string& version) {
   nlohmann::ordered_json doc = output.parameters.to_json(device.name, version);
   doc["device_file"] = device.source;
-  std::ofstream(folder.path("parameters.json")) << doc.dump(2) << '\n';
+  write_file(folder.path("parameters.json"), doc.dump(2) + "\n");
   for (const Table& t : output.tables) write_csv(t, folder.path(t.file_name));
-  for (const auto& [name, write] : output.files) write(folder.path(name));
+  for (const auto& [name, write] : output.files) write_file(folder.path(name), write);
   if (options.plots)
     for (const PlotSpec& p : output.plots) render_plot(p, folder.path(""));
 }

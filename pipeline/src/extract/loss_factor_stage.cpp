@@ -121,11 +121,10 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     // The flow field at the largest drop, for ParaView (velocity and pressure on
     // the P2 mesh of the r-z plane).
     if (sweep->points.back().converged)
-      out.files.emplace_back(
-          stem + "valve_flow_field.vtu", [sweep](const std::filesystem::path& p) {
-            const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
-            meshes::write_vtu(p, sweep->problem.mesh, fields);
-          });
+      out.files.emplace_back(stem + "valve_flow_field.vtu", [sweep](std::ostream& out) {
+        const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
+        meshes::write_vtu(out, sweep->problem.mesh, fields);
+      });
   }
 }
 

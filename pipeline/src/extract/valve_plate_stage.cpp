@@ -17,13 +17,13 @@ namespace microcomp::pipeline {
 namespace {
 
 /// VTU of the valve: static deflection per pascal on the plate and every mode shape.
-void write_valve_vtu(const std::filesystem::path& path, const fem::ValvePlateCharacterization& c) {
+void write_valve_vtu(std::ostream& out, const fem::ValvePlateCharacterization& c) {
   std::vector<meshes::VtuField> fields;
   fields.push_back({"w_per_pascal_m_per_Pa", 1, c.pressure_solution.w});
   for (std::size_t k = 0; k < c.modal.w.size(); ++k)
     fields.push_back(
         {fmt::format("mode{}_{:.0f}Hz_w", k + 1, c.modal.frequency[k]), 1, c.modal.w[k]});
-  meshes::write_vtu(path, c.mesh, fields);
+  meshes::write_vtu(out, c.mesh, fields);
 }
 
 }  // namespace
@@ -84,7 +84,7 @@ void report_valve_plate(const Device& device, const Valve& valve,
                         "Eq. 3-29..3-32); modes {}",
                         valve.name, c.stiffness, kinds));
   out.files.emplace_back(stem + "_plate.vtu",
-                         [c](const std::filesystem::path& path) { write_valve_vtu(path, c); });
+                         [c](std::ostream& stream) { write_valve_vtu(stream, c); });
 }
 
 void extract_valves(const Device& device, ExtractOutput& out) {

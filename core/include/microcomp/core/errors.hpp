@@ -6,6 +6,8 @@
 //    it to exit code 2.
 //  - SolverError: the input was accepted but a solve failed. It says what was
 //    being done and how far it got. Exit code 3.
+//  - WriteError: a result file could not be written (disk full, I/O error).
+//    It names the file and the system's reason. Exit code 3.
 //
 // Library modules take plain structs, so they usually know only the field
 // name; the pipeline, which knows the file, rethrows with the location added.
@@ -65,6 +67,22 @@ class SolverError : public std::runtime_error {
 
  private:
   std::string what_failed_, progress_;
+};
+
+class WriteError : public std::runtime_error {
+ public:
+  /// @param file    the file that could not be written
+  /// @param reason  the system's reason, e.g. "No space left on device"
+  WriteError(std::string file, std::string reason)
+      : std::runtime_error("cannot write " + file + ": " + reason),
+        file_(std::move(file)),
+        reason_(std::move(reason)) {}
+
+  const std::string& file() const noexcept { return file_; }
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string file_, reason_;
 };
 
 /// Throws InputError(field, message) unless condition holds. Always on.

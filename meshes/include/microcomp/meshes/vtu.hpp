@@ -3,7 +3,7 @@
 // quadratic ones as VTK_QUADRATIC_TRIANGLE (22).
 #pragma once
 
-#include <filesystem>
+#include <ostream>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,14 +21,15 @@ struct VtuField {
   std::vector<double> values;
 };
 
-/// Writes the mesh (z = 0 plane) with its region tags as cell data "region" and
-/// the given fields. Throws InputError ("vtu.point_data[k]", "vtu.cell_data[k]")
-/// if a field has the wrong size, and ("vtu.path") if the file cannot be written.
-void write_vtu(const std::filesystem::path& path, const TriangleMesh& mesh,
-               std::span<const VtuField> point_data, std::span<const VtuField> cell_data = {});
+/// Writes the mesh (z = 0 plane) as one VTU document to `out`, with its region
+/// tags as cell data "region" and the given fields. The caller owns the file (and
+/// checks that it was written to the end). Throws InputError ("vtu.point_data[k]",
+/// "vtu.cell_data[k]") if a field has the wrong size, before anything is written.
+void write_vtu(std::ostream& out, const TriangleMesh& mesh, std::span<const VtuField> point_data,
+               std::span<const VtuField> cell_data = {});
 
 /// Same for a quadratic mesh: point data has one entry per node (vertices and midside nodes).
-void write_vtu(const std::filesystem::path& path, const QuadraticTriangleMesh& mesh,
+void write_vtu(std::ostream& out, const QuadraticTriangleMesh& mesh,
                std::span<const VtuField> point_data, std::span<const VtuField> cell_data = {});
 
 }  // namespace microcomp::meshes

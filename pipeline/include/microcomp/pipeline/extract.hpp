@@ -13,10 +13,12 @@
 
 #include <filesystem>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/progress.hpp"
 #include "microcomp/pipeline/results.hpp"
@@ -32,8 +34,8 @@ struct ExtractOutput {
   ParameterSet parameters;
   std::vector<Table> tables;
   std::vector<PlotSpec> plots;
-  /// Other files (VTU fields, ...): a name and the function that writes it there.
-  std::vector<std::pair<std::string, std::function<void(const std::filesystem::path&)>>> files;
+  /// Other files (VTU fields, ...): a name and the function that writes its content.
+  std::vector<std::pair<std::string, std::function<void(std::ostream&)>>> files;
   std::vector<std::string> notes;     // printed after the summary table
   std::vector<std::string> warnings;  // printed with the summary, never fatal
 };

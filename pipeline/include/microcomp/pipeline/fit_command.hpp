@@ -48,6 +48,7 @@ struct FitCommandArgs {
   std::string device;             // device file; empty = built-in default
   std::string valve;              // valve name; empty = the device's first valve
   std::string output;             // results folder; empty = results/fit-<kind>
+  bool force = false;             // replace a non-empty folder that is not a microcomp result
   std::string loss = "none";      // none | huber | cauchy
   bool offset = false;            // leak: also fit the offset M_0
   std::string free = "beta,C_f";  // performance: comma-separated of beta, C_f, k_v, m_eff, stroke

@@ -31,7 +31,8 @@ bool gnuplot_available();
 
 /// Writes NAME.gp into folder and, if gnuplot is available, runs it to make
 /// NAME.png and NAME.svg. Returns false (and warns once on stderr) if gnuplot
-/// is missing or fails; the CSV is the result, the picture a convenience.
+/// is missing or fails; the CSV is the result, the picture a convenience. A
+/// picture gnuplot could not write to the end (a full disk) is a WriteError.
 bool render_plot(const PlotSpec& plot, const std::filesystem::path& folder);
 
 }  // namespace microcomp::pipeline

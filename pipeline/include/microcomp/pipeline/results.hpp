@@ -1,10 +1,8 @@
 // What `microcomp extract` produces and how it reaches the disk:
 //  - ParameterSet: the named numbers of parameters.json, each with unit, model,
 //    uncertainty and the settings that produced it;
-//  - Table: a CSV table with units in its header ("r [m]");
-//  - ResultsDirectory: a folder written under a hidden temporary name and
-//    renamed into place only when complete, so an interrupted run never leaves
-//    a results folder that looks finished (ARCHITECTURE.md).
+//  - Table: a CSV table with units in its header ("r [m]").
+// Where they are written, and how safely, is output.hpp.
 #pragma once
 
 #include <filesystem>
@@ -49,27 +47,8 @@ struct Table {
   std::vector<std::vector<double>> rows;
 };
 
-/// Writes a Table as CSV (full double precision, '.' decimal point).
+/// Writes a Table as CSV (10 significant digits, '.' decimal point). Throws
+/// WriteError naming the file if it cannot be written to the end.
 void write_csv(const Table& table, const std::filesystem::path& path);
-
-class ResultsDirectory {
- public:
-  /// Prepares a hidden sibling ".NAME.partial-PID" of final_path to write into.
-  explicit ResultsDirectory(std::filesystem::path final_path);
-  ResultsDirectory(const ResultsDirectory&) = delete;
-  ResultsDirectory& operator=(const ResultsDirectory&) = delete;
-  /// Removes the temporary folder unless commit() succeeded.
-  ~ResultsDirectory();
-
-  /// Where to write a file now (inside the temporary folder).
-  std::filesystem::path path(const std::string& file_name) const;
-  /// Moves the folder into place, replacing a previous results folder.
-  void commit();
-  const std::filesystem::path& final_path() const { return final_; }
-
- private:
-  std::filesystem::path final_, temporary_;
-  bool committed_ = false;
-};
 
 }  // namespace microcomp::pipeline

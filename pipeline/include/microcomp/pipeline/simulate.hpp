@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "microcomp/pipeline/device.hpp"
@@ -18,6 +19,11 @@ struct SimulateOptions {
   int cycles = 2;                   // periodic cycles to record (>= 1)
   int samples_per_cycle = 400;      // (>= 8)
 };
+
+/// The first column of the trace and of the phase map: how an earlier output of
+/// the same command is recognised, so that a rerun may replace it.
+inline constexpr std::string_view kTraceFirstColumn = "time [s]";
+inline constexpr std::string_view kPhaseMapFirstColumn = "frequency_ratio [-]";
 
 struct SimulateResult {
   Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s]
