@@ -46,6 +46,8 @@ microcomp_add_module(NAME pipeline
     src/extract/loss_factor_stage.cpp
     src/loss_factors.cpp
     src/extract/model_inputs.cpp
+    src/extract/lumped_inputs.cpp
+    src/extract/valve_names.cpp
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json

@@ -72,6 +72,8 @@ struct SimulateArgs {
   int samples = 400;
   std::string trace;
   bool force = false;
+  bool no_navier_stokes = false;
+  bool quiet = false;
 };
 
 struct PhaseMapArgs {
@@ -117,8 +119,14 @@ int run_extract_command(const ExtractArgs& args) {
   mp::write_extract_results(device, output, options, folder, microcomp::kVersion);
   folder.commit();
   std::cout << mp::format_summary(device, output)
-            << fmt::format("\nresults: {}/parameters.json (+ {} tables)\n", out_dir.string(),
-                           output.tables.size());
+            << fmt::format("\nresults: {}/parameters.json (+ {} tables){}\n", out_dir.string(),
+                           output.tables.size(), output.failure ? ", INCOMPLETE" : "");
+  if (output.failure) {
+    std::cerr << "microcomp: solver failed in the " << output.failure->stage
+              << " stage: " << output.failure->error << " (the results before it are in "
+              << out_dir.string() << ")\n";
+    return kExitSolverError;
+  }
   return 0;
 }
 
@@ -141,6 +149,8 @@ int run_simulate_command(const SimulateArgs& args) {
     options.frequency = option_quantity(args.frequency, mp::Dimension::frequency(), "--frequency");
   options.cycles = args.cycles;
   options.samples_per_cycle = args.samples;
+  options.navier_stokes = !args.no_navier_stokes;
+  options.quiet = args.quiet;
   mp::ResultFile trace(args.trace.empty() ? device.name + "-trace.csv" : args.trace,
                        std::string(mp::kTraceFirstColumn),
                        {.option = "--trace", .command = "simulate", .force = args.force});
@@ -352,6 +362,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   simulate->add_option("--trace", simulate_args.trace,
                        "Trace CSV to write (default: <device name>-trace.csv)");
+  simulate->add_flag("--no-navier-stokes", simulate_args.no_navier_stokes,
+                     "Skip the Navier-Stokes stage (C_f from the device file)");
+  simulate->add_flag("-q,--quiet", simulate_args.quiet, "No progress output");
   simulate->add_flag("--force", simulate_args.force,
                      "Replace an existing file at --trace that is not a microcomp trace");
 

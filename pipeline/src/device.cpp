@@ -153,6 +153,31 @@ class MapReader {
     }
   }
 
+  /// A list of keys of this same mapping, each one of `allowed` and given here
+  /// ("use: [stiffness, effective_mass]"); absent = empty.
+  std::vector<std::string> key_list(const char* key,
+                                    std::initializer_list<const char*> allowed) const {
+    std::vector<std::string> keys;
+    if (!has(key)) return keys;
+    const YAML::Node list = node_[key];
+    if (!list.IsSequence()) fail(key, "expected a list of keys, e.g. [stiffness, effective_mass]");
+    for (const YAML::Node& item : list) {
+      const std::string name = scalar(item, key);
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; });
+      std::string options;
+      for (const char* a : allowed) options += std::string(options.empty() ? "" : ", ") + a;
+      if (!known)
+        throw InputError(field(key), "'" + name + "' cannot be pinned (one of: " + options + ")",
+                         ctx_.where(item.Mark()));
+      if (!has(name.c_str()))
+        throw InputError(field(key), "pins '" + name + "', which this block does not give",
+                         ctx_.where(item.Mark()));
+      keys.push_back(name);
+    }
+    return keys;
+  }
+
   YAML::Node sequence(const char* key) const {
     const YAML::Node v = required(key);
     if (!v.IsSequence()) fail(key, "expected a list ('- ...' entries)");
@@ -427,7 +452,7 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
           r.required("lumped"), r.field("lumped"), ctx,
           {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
            "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
-           "flow_model", "loss_factor_viscous", "loss_factor_inertial"});
+           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "use"});
       ValveLumped& p = v.lumped;
       p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
       p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -437,17 +462,26 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       p.flow_coefficient = m.optional_in_range("flow_coefficient", 1e-6, 10.0);
       p.face_area = m.optional_positive("face_area", Dimension::area());
       p.orifice_diameter = m.optional_positive("orifice_diameter", Dimension::length());
-      p.flow_model = m.text_or("flow_model", "bernoulli");
-      if (p.flow_model != "bernoulli" && p.flow_model != "lubrication" &&
-          p.flow_model != "navier_stokes")
-        m.fail("flow_model", "expected 'bernoulli', 'lubrication' or 'navier_stokes', got '" +
-                                 p.flow_model + "'");
+      const std::string flow = m.text_or("flow_model", "bernoulli");
+      if (flow == "bernoulli")
+        p.flow_model = ValveFlowModel::bernoulli;
+      else if (flow == "lubrication")
+        p.flow_model = ValveFlowModel::lubrication;
+      else if (flow == "navier_stokes")
+        p.flow_model = ValveFlowModel::navier_stokes;
+      else
+        m.fail("flow_model",
+               "expected 'bernoulli', 'lubrication' or 'navier_stokes', got '" + flow + "'");
       p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
       if (m.has("loss_factor_inertial"))
         p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());
       if (m.has("reverse_leak_coefficient"))
         p.reverse_leak_coefficient =
             m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
+      p.use = m.key_list("use", {"stiffness", "effective_mass", "damping_ratio",
+                                 "discharge_coefficient", "flow_coefficient"});
+      if (p.pinned("discharge_coefficient") && !m.has("face_area"))
+        m.fail("use", "pins 'discharge_coefficient' (the force C_d A_v): give face_area too");
     }
     valves.push_back(std::move(v));
   }
@@ -489,14 +523,19 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const MapReader r(list[i], indexed("stages", i), ctx,
                       {"name", "stroke_volume", "dead_volume", "dead_volume_parts", "inlet_valve",
-                       "outlet_valve", "drive", "stroke_model"});
+                       "outlet_valve", "drive", "stroke_model", "use"});
     Stage s;
     s.name = r.text_or("name", "stage" + std::to_string(i + 1));
     s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
     s.dead_volume = read_dead_volume(r, ctx);
-    s.stroke_model = r.text_or("stroke_model", "constant");
-    if (s.stroke_model != "constant" && s.stroke_model != "diaphragm")
-      r.fail("stroke_model", "expected 'constant' or 'diaphragm', got '" + s.stroke_model + "'");
+    const std::string stroke = r.text_or("stroke_model", "constant");
+    if (stroke == "constant")
+      s.stroke_model = StrokeModel::constant;
+    else if (stroke == "diaphragm")
+      s.stroke_model = StrokeModel::diaphragm;
+    else
+      r.fail("stroke_model", "expected 'constant' or 'diaphragm', got '" + stroke + "'");
+    s.use = r.key_list("use", {"stroke_volume"});
     auto valve_ref = [&](const char* key) {
       const std::string name = r.text(key);
       if (!device.find_valve(name)) r.fail(key, "no valve named '" + name + "' under valves");
@@ -615,6 +654,14 @@ double Diaphragm::plate_radius() const {
   double r = 0.0;
   for (const Layer& l : layers) r = std::max(r, l.radius);
   return r;
+}
+
+bool ValveLumped::pinned(std::string_view key) const {
+  return std::find(use.begin(), use.end(), key) != use.end();
+}
+
+bool Stage::pinned(std::string_view key) const {
+  return std::find(use.begin(), use.end(), key) != use.end();
 }
 
 const Valve* Device::find_valve(std::string_view valve_name) const {

@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-#include "extract/model_inputs.hpp"
+#include "extract/lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fit/leak.hpp"
 #include "microcomp/fit/least_squares.hpp"
@@ -416,6 +416,15 @@ bool model_flows(const lumped::Compressor& c, const std::vector<double>& back_pr
   }
 }
 
+}  // namespace
+
+lumped::Compressor fit_performance_base_model(const Device& device) {
+  Progress quiet(false);
+  return derive_lumped_model(device, {}, quiet).compressor;
+}
+
+namespace {
+
 FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
                                      const fit::FitOptions& options, const std::string& free_list,
                                      const std::string& predict_device) {
@@ -433,7 +442,8 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
     if ((sigma[i] > 0.0) != weighted)
       throw InputError("flow_sigma", "give a sigma for every row or for none", t.where(i));
 
-  const lumped::Compressor base = compressor_of(device);
+  const lumped::Compressor base = fit_performance_base_model(device);
+
   const lumped::Valve& v0 = base.valves.empty() ? base.valve : base.valves.front();
   std::vector<std::string> free;
   fit::BlackBoxProblem problem;
@@ -475,6 +485,7 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
     return true;
   };
   FitCommandOutput out;
+  out.lumped_model = base;
   NamedFit nf;
   nf.model = "lumped calibration: lumped::performance_curve of the device, free " + free_list;
   // Does the model with the device's own values pump forward? (the first guess)
@@ -512,7 +523,7 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
     // The same calibrated values on another device (k_v, m_eff, C_f, beta set
     // on every valve; stroke as a factor on every stage's stroke volume).
     const Device other = load_device(predict_device);
-    const lumped::Compressor predicted = calibrated(compressor_of(other), free, x);
+    const lumped::Compressor predicted = calibrated(fit_performance_base_model(other), free, x);
     const auto mp = lumped::max_pressure_rise(predicted);
     nf.cross_checks.push_back(
         {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});

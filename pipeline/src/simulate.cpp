@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "extract/model_inputs.hpp"
+#include "extract/lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/compressor.hpp"
 #include "microcomp/lumped/performance.hpp"
@@ -21,7 +21,11 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
   require(options.cycles >= 1, "--cycles", "must be >= 1");
   require(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
 
-  lumped::Compressor compressor = compressor_of(device, compute_derived_inputs(device));
+  Progress progress = Progress::for_terminal(options.quiet);
+  lumped::Compressor compressor =
+      derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},
+                          progress)
+          .compressor;
   if (options.frequency) {
     const double scale = *options.frequency / compressor.stages.front().frequency;
     for (auto& s : compressor.stages) s.frequency *= scale;
@@ -37,6 +41,7 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
                       fmt::format("{} after {} cycles", op.message, op.cycles));
 
   SimulateResult result;
+  result.compressor = compressor;
   Table& t = result.trace;
   t.file_name = "trace.csv";
   t.columns.push_back(std::string(kTraceFirstColumn));
@@ -83,7 +88,11 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
               std::to_string(device.stages.size()));
   require(options.stage1_frequency > 0.0, "--f1", "must be > 0 Hz");
   for (double r : options.frequency_ratios) require(r > 0.0, "--ratios", "must be > 0");
-  const lumped::Compressor compressor = compressor_of(device, compute_derived_inputs(device));
+  Progress progress = Progress::for_terminal(options.quiet);
+  const lumped::Compressor compressor =
+      derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},
+                          progress)
+          .compressor;
   const auto map = lumped::phase_frequency_map(compressor, options.stage1_frequency,
                                                options.frequency_ratios, options.phases);
   SimulateResult result;

@@ -6,8 +6,8 @@
 //    target: under 10 s on 2 cores): planform FE, 6 modes, the 7 kPa step on the
 //    seat-land film, and the damped-sinusoid fit;
 //  - the program refusing an output location that cannot hold the result
-//    (`extract -o FILE`): the whole process, from start to exit 2, which shows
-//    the check comes before any computation.
+//    (`extract -o FILE`) and a device missing lumped inputs: the whole process,
+//    from start to exit 2, which shows the checks come before any computation.
 #include <benchmark/benchmark.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "microcomp/pipeline/device.hpp"
@@ -80,3 +81,28 @@ static void BM_ExtractRefusesAFileAsOutput(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_ExtractRefusesAFileAsOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A device whose valve has no planform and lacks three lumped values: the one
+// error naming all three, from start to exit 2, before any solver runs.
+static void BM_ExtractNamesMissingLumpedInputs(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("microcomp-bench-missing-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-single-stage.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.erase(text.find("    tether:"), text.find("    lumped:") - text.find("    tether:"));
+  for (const std::string key :
+       {"      stiffness:", "      effective_mass:", "      damping_ratio:"})
+    text.replace(text.find(key), key.size(), "      # removed:");
+  std::ofstream(dir / "missing.yaml") << text;
+  const std::string cmd = "'" MICROCOMP_EXE "' extract '" + (dir / "missing.yaml").string() +
+                          "' -o '" + (dir / "out").string() + "' >/dev/null 2>&1";
+  int exit_code = -1;
+  for (auto _ : state) {
+    const int status = std::system(cmd.c_str());
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  state.counters["exit_code"] = exit_code;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_ExtractNamesMissingLumpedInputs)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -26,10 +26,12 @@ std::string example(const std::string& name) {
 
 // Lumped calibration to the measured end points of the fabricated single stage
 // (Section 6.2: 9.5 kPa at zero flow, 32 sccm at zero back pressure; sigma 1.6
-// sccm = 5% each). free = stroke, k_v: the two quantities genuinely uncertain at
-// 5.8 kHz under load (the constant stroke of Table 5-1 and the valve's natural
-// frequency, FE k_v 473 N/m -> 4 kHz, below the drive); beta stays at the device's
-// 2.45 sccm/kPa (Section 5.3.3). The two-stage device as built (configuration B,
+// sccm = 5% each), starting from the model extract builds (every input the
+// solvers derive). free = stroke, k_v: the two quantities genuinely uncertain at
+// 5.8 kHz under load (the diaphragm model's stroke at a drive above its clamped
+// f1 of 4.7 kHz, where the mounted device resonates at 5.8 kHz, and the valve's
+// k_v, the arms' geometry being assumed); beta stays at the device's 2.45
+// sccm/kPa (Section 5.3.3). The two-stage device as built (configuration B,
 // interconnect volume estimated as one chamber's dead volume, see
 // le-two-stage-interconnect.yaml) is then predicted with the same values: a
 // prediction, printed beside the measured 18 kPa, not asserted.
@@ -61,10 +63,12 @@ TEST(FitPerformance, CalibrationOfSingleStageAndTwoStagePrediction) {
   ASSERT_EQ(out.fits.size(), 1u);
   const auto& f = out.fits.front();
   print_fit(f, seconds);
-  // The device's own values at 5.8 kHz pump backwards (the first cross-check is
-  // the flow at zero back pressure with them): the reason a calibration is needed.
+  // The derived model pumps forward at 5.8 kHz but well short of the measured
+  // 32 sccm (the first cross-check is its flow at zero back pressure, before the
+  // calibration): the reason a calibration is needed.
   ASSERT_GE(f.cross_checks.size(), 4u);
-  EXPECT_LT(f.cross_checks[0].value, 0.0);
+  EXPECT_GT(f.cross_checks[0].value, 0.0);
+  EXPECT_LT(f.cross_checks[0].value, (32.0 - 3 * 1.6) * 2.15483e-8);
   ASSERT_TRUE(f.result.converged) << f.result.message;
   EXPECT_TRUE(f.result.at_bound.empty()) << f.result.message;
   // Each measured end point reproduced within its 1.6 sccm sigma (2 data, 2 parameters).

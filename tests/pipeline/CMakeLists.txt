@@ -12,8 +12,14 @@ microcomp_add_test(NAME pipeline_cli_output SOURCES test_cli_output.cpp LIBS mic
 # Every command on a disk too small for its result, at several sizes (~1 min).
 microcomp_add_test(NAME pipeline_cli_full_disk SOURCES test_cli_full_disk.cpp
                    LIBS microcomp::pipeline LABELS slow)
+# One chain: extract, simulate and fit performance on one model (~30 s); the
+# chain from the command line (~30 s).
+microcomp_add_test(NAME pipeline_chain SOURCES test_chain.cpp LIBS microcomp::pipeline
+                   LABELS slow)
+microcomp_add_test(NAME pipeline_cli_chain SOURCES test_cli_chain.cpp LIBS microcomp::pipeline
+                   LABELS slow)
 foreach(t test_pipeline_cli test_pipeline_cli_validate test_pipeline_cli_output
-          test_pipeline_cli_full_disk)
+          test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)
 endforeach()

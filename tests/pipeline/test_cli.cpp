@@ -45,7 +45,7 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   EXPECT_GT(xi1["value"].get<double>(), xi1["settings"]["gap_alone_xi1"].get<double>());
   EXPECT_TRUE(fs::exists(dir_ / "out/loss_factors.csv"));
   EXPECT_NE(slurp(dir_ / "out/valve_flow_field.vtu").find("velocity_m_s"), std::string::npos);
-  // The lumped stage: performance.* present (the model does not pump at 5.8 kHz).
+  // The lumped stage: performance.* present.
   EXPECT_TRUE(doc["parameters"].contains("performance.max_pressure_rise"));
   EXPECT_TRUE(fs::exists(dir_ / "out/frequency_sweep.csv"));
   EXPECT_NE(r.out.find("stage1.theoretical_pressure_ratio"), std::string::npos);
@@ -72,12 +72,13 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
                   p["valve.stiffness"]["value"].get<double>(),
               1.0, 0.02);
   EXPECT_NEAR(p["valve.flexible_curve_initial_gap"]["value"].get<double>() / 10e-6, 1.0, 0.02);
-  // The lumped stage took the fitted zeta in place of the device file's 0.095.
-  EXPECT_EQ(p["performance.max_pressure_rise"]["settings"]["valve_damping_source"],
-            "fluid-structure ring-down");
-  EXPECT_DOUBLE_EQ(
-      p["performance.max_pressure_rise"]["settings"]["valve_damping_ratio"].get<double>(),
-      zeta["value"].get<double>());
+  // The lumped stage took the fitted zeta (for both valves, in flow order), not
+  // the device file's 0.095, and says where it came from.
+  for (const auto& v : p["performance.max_pressure_rise"]["settings"]["valves"]) {
+    EXPECT_EQ(v["damping_ratio"].get<double>(), zeta["value"].get<double>());
+    EXPECT_TRUE(v["damping_source"].get<std::string>().starts_with("derived: valve.damping_ratio"))
+        << v;
+  }
   for (const char* file :
        {"valve_plate.vtu", "valve_modes.csv", "valve_ring_down.csv", "valve_flexible_curve.csv"})
     EXPECT_TRUE(fs::exists(dir_ / "out" / file)) << file;
@@ -182,7 +183,8 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   const auto& rise = doc["parameters"]["performance.max_pressure_rise"];
-  EXPECT_EQ(rise["settings"]["valve_flow_model"], "lubrication with loss factors (Eq. 3-14)");
+  EXPECT_EQ(rise["settings"]["valves"][0]["flow_model"],
+            "lubrication with loss factors (Eq. 3-14)");
   // It pumps at 1 kHz, below the 4 kHz valve, and cannot beat the zero-flow theory.
   EXPECT_GT(rise["value"].get<double>(), 0.0);
   EXPECT_LT(rise["value"].get<double>(),

@@ -121,10 +121,10 @@ TEST(DeviceFilesRead, ValveFlowAndStrokeModels) {
   text = mutate(text, "    dead_volume: 7.86e-9 m^3",
                 "    stroke_model: diaphragm\n    dead_volume: 7.86e-9 m^3");
   const mp::Device d = mp::parse_device(text, "dev.yaml");
-  EXPECT_EQ(d.valves[0].lumped.flow_model, "lubrication");
+  EXPECT_EQ(d.valves[0].lumped.flow_model, mp::ValveFlowModel::lubrication);
   EXPECT_DOUBLE_EQ(*d.valves[0].lumped.loss_factor_viscous, 1.04);
   EXPECT_DOUBLE_EQ(*d.valves[0].lumped.loss_factor_inertial, 0.74);
-  EXPECT_EQ(d.stages[0].stroke_model, "diaphragm");
+  EXPECT_EQ(d.stages[0].stroke_model, mp::StrokeModel::diaphragm);
   EXPECT_EQ(parse_error(mutate(text, "flow_model: lubrication", "flow_model: magic")).field(),
             "valves[0].lumped.flow_model");
   EXPECT_EQ(parse_error(mutate(text, "stroke_model: diaphragm", "stroke_model: piston")).field(),

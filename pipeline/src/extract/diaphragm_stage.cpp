@@ -1,6 +1,8 @@
 // The piezo unimorph diaphragm (Section 3.1): stroke coefficients C_E, C_P
 // (Eq. 3-2) by plate FE with the CLPT closed form beside them, modes, the
 // harmonic response at stage 1's drive, and the blocking pressure.
+#include "diaphragm_stage.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "microcomp/fem/axisymmetric_plate.hpp"
 #include "microcomp/fem/clpt.hpp"
 #include "model_inputs.hpp"
-#include "stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -31,12 +32,14 @@ nlohmann::ordered_json fe_settings(const fem::AxisymmetricPlate& plate,
 
 }  // namespace
 
-void extract_diaphragm(const Device& device, ExtractOutput& out) {
+DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
+  DiaphragmStroke derived;
   const fem::Laminate laminate = laminate_of(device);
   const fem::PlateFeOptions fe;
   const fem::AxisymmetricPlate plate(laminate, fe);
   const fem::Face face = opposing_face();
   const fem::StrokeCoefficients c = plate.stroke_coefficients(face);
+  derived.volume_per_pascal = c.stroke_volume_per_pascal;
   const fem::StrokeCoefficients clpt = fem::clpt_stroke_coefficients(laminate, face);
   const nlohmann::ordered_json settings = fe_settings(plate, fe);
   const std::string convention =
@@ -103,6 +106,7 @@ void extract_diaphragm(const Device& device, ExtractOutput& out) {
     const Drive& d = device.stages[j].drive;
     const double f = d.frequency;
     const auto r = plate.harmonic_response(modes, unit_drive, std::span<const double>(&f, 1), ho);
+    derived.volume_per_volt_at_drive.push_back(r.stroke_volume[0]);
     nlohmann::ordered_json s = harmonic_settings;
     s["frequency"] = f;
     s["voltage_amplitude"] = d.voltage_amplitude;
@@ -152,6 +156,7 @@ void extract_diaphragm(const Device& device, ExtractOutput& out) {
        {{"plate FE", 1, 2, "lines"}},
        false,
        true});
+  return derived;
 }
 
 }  // namespace microcomp::pipeline

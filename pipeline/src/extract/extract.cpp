@@ -2,11 +2,17 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <cmath>
 #include <functional>
 
+#include "diaphragm_stage.hpp"
+#include "loss_factor_stage.hpp"
+#include "lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
-#include "stages.hpp"
+#include "performance_stage.hpp"
+#include "theory_stage.hpp"
+#include "valve_flow_stage.hpp"
+#include "valve_stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -26,37 +32,101 @@ void run_stage(const Device& device, Progress& progress, const std::string& name
   progress.end();
 }
 
-/// A stage without a stroke_volume gets the diaphragm FE's peak-to-peak volume
-/// at its drive amplitude and frequency ("geometry to derive it"), said in a note.
-Device with_derived_strokes(const Device& device, ExtractOutput& out) {
+/// The zero-flow theory of a stage without a stroke_volume takes the diaphragm
+/// model's peak-to-peak volume at its drive amplitude and frequency, said in a note.
+Device with_derived_strokes(const Device& device, const DiaphragmStroke& diaphragm,
+                            ExtractOutput& out) {
   Device resolved = device;
   for (std::size_t j = 0; j < resolved.stages.size(); ++j) {
     if (resolved.stages[j].stroke_volume) continue;
-    const std::string name = fmt::format("stage{}.diaphragm_stroke_volume", j + 1);
-    resolved.stages[j].stroke_volume = out.parameters.at(name).value;
-    out.notes.push_back(
-        fmt::format("stage {}: no stroke_volume given; using the diaphragm model's {:.4g} m^3 ({})",
-                    j + 1, *resolved.stages[j].stroke_volume, name));
+    resolved.stages[j].stroke_volume = 2.0 * std::abs(diaphragm.volume_per_volt_at_drive[j]) *
+                                       resolved.stages[j].drive.voltage_amplitude;
+    out.notes.push_back(fmt::format(
+        "stage {}: no stroke_volume given; the zero-flow theory uses the diaphragm model's "
+        "{:.4g} m^3 (stage{}.diaphragm_stroke_volume)",
+        j + 1, *resolved.stages[j].stroke_volume, j + 1));
   }
   return resolved;
+}
+
+/// One extraction stage: what it is called, whether the lumped model takes what
+/// it derives, whether it runs with these options, and the stage itself.
+struct ExtractionStage {
+  const char* name;
+  bool feeds_lumped;
+  bool (*enabled)(const ExtractOptions&);
+  void (*run)(const Device&, DerivedModel&, ExtractOutput&);
+};
+
+bool always(const ExtractOptions&) { return true; }
+
+/// The stages in the order they run. The lumped stage follows them.
+const std::vector<ExtractionStage>& extraction_stages() {
+  static const std::vector<ExtractionStage> stages = {
+      {"diaphragm", true, always,
+       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
+         m.diaphragm = extract_diaphragm(d, o);
+       }},
+      {"theoretical pressure ratios", false, always,
+       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
+         extract_theoretical_ratios(with_derived_strokes(d, *m.diaphragm, o), o);
+       }},
+      {"valve plate and fluid-structure (planform FE + Reynolds film)", true, always,
+       [](const Device& d, DerivedModel& m, ExtractOutput& o) { m.valves = extract_valves(d, o); }},
+      {"valve gap flow", false, always,
+       [](const Device& d, DerivedModel&, ExtractOutput& o) { extract_valve_flow(d, o); }},
+      {"valve loss factors (Navier-Stokes)", true,
+       [](const ExtractOptions& options) { return options.navier_stokes; },
+       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
+         extract_loss_factors(d, m.valves, o);
+       }},
+  };
+  return stages;
+}
+
+/// Runs the stages (all, or those the lumped model takes). With `keep_going`, a
+/// stage whose solver fails after the first is recorded in out.failure and the
+/// rest are skipped (they may need its results); without, the error propagates.
+DerivedModel run_stages(const Device& device, const ExtractOptions& options, bool lumped_only,
+                        bool keep_going, Progress& progress, ExtractOutput& out) {
+  check_lumped_inputs(device, {options.navier_stokes});
+  DerivedModel derived;
+  bool first = true;
+  for (const ExtractionStage& stage : extraction_stages()) {
+    if (!stage.enabled(options) || (lumped_only && !stage.feeds_lumped)) continue;
+    try {
+      run_stage(device, progress, stage.name, [&] { stage.run(device, derived, out); });
+    } catch (const SolverError& e) {
+      if (!keep_going || first) throw;
+      out.failure = ExtractFailure{stage.name, e.what()};
+      break;
+    }
+    first = false;
+  }
+  return derived;
 }
 
 }  // namespace
 
 ExtractOutput run_extract(const Device& device, const ExtractOptions& options, Progress& progress) {
   ExtractOutput out;
-  run_stage(device, progress, "diaphragm", [&] { extract_diaphragm(device, out); });
-  const Device resolved = with_derived_strokes(device, out);
-  run_stage(resolved, progress, "theoretical pressure ratios",
-            [&] { extract_theoretical_ratios(resolved, out); });
-  run_stage(resolved, progress, "valve plate and fluid-structure (planform FE + Reynolds film)",
-            [&] { extract_valves(resolved, out); });
-  run_stage(resolved, progress, "valve gap flow", [&] { extract_valve_flow(resolved, out); });
-  if (options.navier_stokes)
-    run_stage(resolved, progress, "valve loss factors (Navier-Stokes)",
-              [&] { extract_loss_factors(resolved, out); });
-  run_stage(resolved, progress, "lumped performance", [&] { extract_performance(resolved, out); });
+  const DerivedModel derived = run_stages(device, options, false, true, progress, out);
+  if (out.failure) return out;
+  try {
+    run_stage(device, progress, "lumped performance",
+              [&] { extract_performance(device, derived, out); });
+  } catch (const SolverError& e) {
+    // What was computed before stays: the folder is committed, and says so.
+    out.failure = ExtractFailure{"lumped performance", e.what()};
+  }
   return out;
+}
+
+LumpedModel derive_lumped_model(const Device& device, const ExtractOptions& options,
+                                Progress& progress) {
+  ExtractOutput reports;  // the stages' tables and plots are not wanted here
+  const DerivedModel derived = run_stages(device, options, true, false, progress, reports);
+  return lumped_model_of(device, derived);
 }
 
 void write_extract_results(const Device& device, const ExtractOutput& output,
@@ -64,6 +134,11 @@ void write_extract_results(const Device& device, const ExtractOutput& output,
                            const std::string& version) {
   nlohmann::ordered_json doc = output.parameters.to_json(device.name, version);
   doc["device_file"] = device.source;
+  doc["status"] = output.failure ? nlohmann::ordered_json{{"complete", false},
+                                                          {"failed_stage", output.failure->stage},
+                                                          {"error", output.failure->error}}
+                                 : nlohmann::ordered_json{{"complete", true}};
+  doc["lumped_inputs"] = output.lumped_inputs;
   write_file(folder.path("parameters.json"), doc.dump(2) + "\n");
   for (const Table& t : output.tables) write_csv(t, folder.path(t.file_name));
   for (const auto& [name, write] : output.files) write_file(folder.path(name), write);
@@ -83,6 +158,11 @@ std::string format_summary(const Device& device, const ExtractOutput& output) {
   if (!output.notes.empty()) s += "\n";
   for (const std::string& n : output.notes) s += n + "\n";
   for (const std::string& w : output.warnings) s += "warning: " + w + "\n";
+  if (output.failure)
+    s += fmt::format(
+        "\nINCOMPLETE: the {} stage failed: {}\neverything before it is in the "
+        "results folder\n",
+        output.failure->stage, output.failure->error);
   return s;
 }
 

@@ -1,6 +1,8 @@
 // The valve's loss factors at its working gap from the axisymmetric
 // Navier-Stokes reference (Eq. 3-22 to 3-24): what the lumped lubrication valve
 // model takes in place of Reynolds theory's xi1 = 1, xi2 = 0.
+#include "loss_factor_stage.hpp"
+
 #include <fmt/format.h>
 
 #include <memory>
@@ -11,12 +13,15 @@
 #include "microcomp/fit/valve_curve.hpp"
 #include "microcomp/meshes/vtu.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
-#include "stages.hpp"
+#include "valve_names.hpp"
 
 namespace microcomp::pipeline {
 
-void extract_loss_factors(const Device& device, ExtractOutput& out) {
-  for (const Valve& valve : device.valves) {
+void extract_loss_factors(const Device& device, std::vector<ValveDerivation>& valves,
+                          ExtractOutput& out) {
+  valves.resize(device.valves.size());
+  for (std::size_t v = 0; v < device.valves.size(); ++v) {
+    const Valve& valve = device.valves[v];
     if (!(valve.initial_gap > 0.0)) continue;  // no working gap to evaluate
     const std::string prefix = valve_prefix(device, valve);
     cfd::LossFactorOptions options;
@@ -61,6 +66,7 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     if (!ceres.fit.converged)
       throw SolverError("loss-factor fit (Eq. 3-22) to the Navier-Stokes points",
                         ceres.fit.message);
+    valves[v].loss_factors = ceres;
     nlohmann::ordered_json fitted = settings;
     fitted["linear_least_squares_xi1"] = row.total.xi1;
     fitted["linear_least_squares_xi2"] = row.total.xi2;
@@ -75,17 +81,20 @@ void extract_loss_factors(const Device& device, ExtractOutput& out) {
     // The lumped Bernoulli valve's C_f (Eq. 4-12..4-17, curtain area pi D z at the
     // working gap) that best reproduces the resolved flow: how far a viscous gap
     // flow (m ~ dp) is from the orifice law (m ~ sqrt(dp)) shows in its sigma.
-    if (valve.lumped.orifice_diameter) {
+    {
+      // Curtain diameter: the device's, else the seat hole's (as the lumped model).
+      const double diameter = valve.lumped.orifice_diameter.value_or(2.0 * valve.seat_hole_radius);
       std::vector<fit::OrificeFlowPoint> orifice;
       for (const auto& p : row.points)
         if (p.converged)
           orifice.push_back(
               {p.pressure_drop, row.gap_height, p.volume_flow * device.gas.density, 0.0});
       const fit::ValveCurveFit cf =
-          fit::fit_flow_coefficient(orifice, *valve.lumped.orifice_diameter, device.gas.density);
+          fit::fit_flow_coefficient(orifice, diameter, device.gas.density);
       if (cf.fit.converged) {
         nlohmann::ordered_json cf_settings = settings;
-        cf_settings["orifice_diameter"] = *valve.lumped.orifice_diameter;
+        cf_settings["orifice_diameter"] = diameter;
+        valves[v].flow_coefficient = cf.fit.parameters.front();
         cf_settings["residual_rms"] = cf.fit.residual_rms;
         if (valve.lumped.flow_coefficient)
           cf_settings["device_flow_coefficient"] = *valve.lumped.flow_coefficient;

@@ -1,17 +1,20 @@
 // The lumped compressor (Chapter 4, Section 5.3): maximum pressure rise at zero
 // flow, flow at zero back pressure, and the performance curve between them,
 // each at the periodic steady state of the CVODE-integrated model.
+#include "performance_stage.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
+#include "lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/units.hpp"
-#include "model_inputs.hpp"
-#include "stages.hpp"
+#include "valve_names.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -19,8 +22,28 @@ namespace {
 constexpr int kCurvePoints = 16;
 constexpr double kMaxStrokesPerPeriod = 4.0;  // see extract_performance
 
-nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
-                                       const lumped::Compressor& c) {
+/// Per flow-order valve: its flow model and where its damping came from.
+nlohmann::ordered_json valve_settings(const LumpedModel& model) {
+  nlohmann::ordered_json valves = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < model.compressor.valves.size(); ++i) {
+    const lumped::Valve& v = model.compressor.valves[i];
+    nlohmann::ordered_json entry = {
+        {"flow_model", v.flow_model == lumped::ValveFlowModel::bernoulli
+                           ? "Bernoulli (Eq. 4-12..4-17)"
+                           : "lubrication with loss factors (Eq. 3-14)"},
+        {"damping_ratio", v.damping_ratio}};
+    for (const LumpedInput& in : model.inputs)
+      if (in.component.starts_with(fmt::format("valve {} (", i + 1))) {
+        if (entry.find("component") == entry.end()) entry["component"] = in.component;
+        if (in.quantity == "damping_ratio") entry["damping_source"] = in.source;
+      }
+    valves.push_back(std::move(entry));
+  }
+  return valves;
+}
+
+nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o, const LumpedModel& model) {
+  const lumped::Compressor& c = model.compressor;
   return {{"model",
            "lumped chambers (Eq. 4-7..4-11), dynamic valves with seat events (Eq. 4-18..4-20), "
            "Bernoulli flow (Eq. 4-12..4-17), sealed-reverse leak (Eq. 5-1..5-3); CVODE BDF"},
@@ -30,29 +53,81 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o,
           {"stroke_model", c.stages.front().stroke_model == lumped::StrokeModel::constant
                                ? "constant (Eq. 4-11)"
                                : "diaphragm: C_E U(t) + C_P (P_c - P_ref)"},
-          {"valve_flow_model", c.valve_at(0).flow_model == lumped::ValveFlowModel::bernoulli
-                                   ? "Bernoulli (Eq. 4-12..4-17)"
-                                   : "lubrication with loss factors (Eq. 3-14)"}};
+          {"valves", valve_settings(model)},
+          {"inputs", "lumped_inputs of parameters.json: every input with its source"}};
+}
+
+/// One line per valve: the plate and damping inputs and where they came from.
+void note_valve_inputs(const LumpedModel& model, ExtractOutput& out) {
+  std::map<std::string, std::string> lines;
+  std::vector<std::string> order;
+  for (const LumpedInput& in : model.inputs) {
+    if (!in.component.starts_with("valve")) continue;
+    if (in.quantity != "stiffness" && in.quantity != "effective_mass" &&
+        in.quantity != "damping_ratio")
+      continue;
+    if (!lines.count(in.component)) order.push_back(in.component);
+    // A pinned value shows the derived one beside it (its reason says both).
+    const auto derived = in.reason.find("derived: ");
+    lines[in.component] +=
+        fmt::format("{}{} = {:.4g} {} [{}{}]", lines[in.component].empty() ? "" : ", ", in.quantity,
+                    in.value, in.unit, in.source,
+                    derived == std::string::npos ? "" : "; pinned, " + in.reason.substr(derived));
+  }
+  for (const std::string& c : order)
+    out.notes.push_back(fmt::format("lumped stage, {}: {}", c, lines[c]));
+}
+
+/// The same device with every valve value its lumped block gives for k_v, m_eff
+/// and zeta pinned (e.g. Table 3-10's): what the typed values would predict,
+/// beside what the derived ones do. Skipped when the device gives none.
+void report_with_device_valve_values(const Device& device, const DerivedModel& derived,
+                                     const lumped::SolverOptions& options, ExtractOutput& out) {
+  Device pinned = device;
+  std::string what;
+  for (Valve& v : pinned.valves)
+    for (const auto& [key, given] : {std::pair{"stiffness", v.lumped.stiffness},
+                                     std::pair{"effective_mass", v.lumped.effective_mass},
+                                     std::pair{"damping_ratio", v.lumped.damping_ratio}})
+      if (given && !v.lumped.pinned(key)) {
+        v.lumped.use.emplace_back(key);
+        what += fmt::format("{}{} {} = {:.4g}", what.empty() ? "" : ", ", v.name, key, *given);
+      }
+  if (what.empty()) return;
+  const lumped::MaxPressureResult max =
+      lumped::max_pressure_rise(lumped_model_of(pinned, derived).compressor, options);
+  if (!max.converged && max.pumps_forward) {
+    out.warnings.push_back(
+        "with the device file's valve values pinned the maximum-pressure "
+        "search did not converge: " +
+        max.message);
+    return;
+  }
+  const nlohmann::ordered_json settings = {{"pinned", what}, {"pumps_forward", max.pumps_forward}};
+  out.parameters.add("performance.device_valve_values.max_pressure_rise",
+                     {max.max_pressure_rise, "Pa",
+                      "as performance.max_pressure_rise, with the device file's k_v, m_eff, zeta "
+                      "pinned in place of the derived ones",
+                      std::nullopt, settings});
+  out.parameters.add("performance.device_valve_values.max_mass_flow",
+                     {max.flow_at_zero_back_pressure, "kg/s",
+                      "as performance.max_mass_flow, with the device file's k_v, m_eff, zeta "
+                      "pinned in place of the derived ones",
+                      std::nullopt, settings});
+  out.notes.push_back(fmt::format(
+      "performance with the device file's valve values pinned ({}): max pressure rise {:.3f} kPa, "
+      "max flow {:.3f} sccm",
+      what, max.max_pressure_rise / 1e3, lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure)));
 }
 
 }  // namespace
 
-void extract_performance(const Device& device, ExtractOutput& out) {
-  const DerivedModelInputs derived = derived_inputs_from(device, out.parameters);
-  const lumped::Compressor compressor = compressor_of(device, derived);
-  // The valve damping comes from the fluid-structure ring-down where extract
-  // computed one (valve.damping_ratio), in place of the device's typed value.
-  for (std::size_t v = 0; v < device.valves.size(); ++v)
-    if (derived.valve_damping_ratio[v])
-      out.notes.push_back(fmt::format(
-          "lumped stage: valve {} damping ratio zeta = {:.4g} from the fluid-structure ring-down "
-          "({}damping_ratio){}",
-          device.valves[v].name, *derived.valve_damping_ratio[v],
-          valve_prefix(device, device.valves[v]),
-          device.valves[v].lumped.damping_ratio
-              ? fmt::format(", in place of the device file's {:g}",
-                            *device.valves[v].lumped.damping_ratio)
-              : std::string()));
+void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out) {
+  const LumpedModel model = lumped_model_of(device, derived);
+  const lumped::Compressor& compressor = model.compressor;
+  out.lumped_inputs = lumped_inputs_json(model.inputs);
+  out.lumped_model = compressor;
+  note_valve_inputs(model, out);
   const lumped::SolverOptions options;
   // Stages at different frequencies repeat only after their common period
   // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
@@ -73,10 +148,7 @@ void extract_performance(const Device& device, ExtractOutput& out) {
   if (!max.converged && max.pumps_forward)
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
                       fmt::format("{} after {} periodic solves", max.message, max.evaluations));
-  nlohmann::ordered_json settings = solver_settings(options, compressor);
-  settings["valve_damping_ratio"] = compressor.valve_at(0).damping_ratio;
-  settings["valve_damping_source"] =
-      derived.valve_damping_ratio.front() ? "fluid-structure ring-down" : "device file";
+  nlohmann::ordered_json settings = solver_settings(options, model);
   settings["evaluations"] = max.evaluations;
   settings["cycles"] = max.total_cycles;
   settings["rhs_evaluations"] = max.stats.rhs_evaluations;
@@ -90,7 +162,7 @@ void extract_performance(const Device& device, ExtractOutput& out) {
       "performance.max_pressure_ratio",
       {max.max_pressure_ratio, "-", "(P_in + max pressure rise) / P_in", std::nullopt, settings});
   const double rho0 = compressor.gas.inlet_density;
-  nlohmann::ordered_json flow_settings = solver_settings(options, compressor);
+  nlohmann::ordered_json flow_settings = solver_settings(options, model);
   flow_settings["sccm"] = lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure);
   if (device.measured.max_flow)
     flow_settings["measured_sccm"] = lumped::kg_per_s_to_sccm(*device.measured.max_flow);
@@ -115,6 +187,8 @@ void extract_performance(const Device& device, ExtractOutput& out) {
     out.warnings.push_back(
         "the lumped model does not pump forward at this drive: the outlet flow at zero back "
         "pressure is not positive (see performance_curve.csv and `microcomp simulate`)");
+
+  report_with_device_valve_values(device, derived, options, out);
 
   // The curve from zero back pressure to the maximum.
   std::vector<double> back_pressures;

@@ -1,8 +1,9 @@
+#include "theory_stage.hpp"
+
 #include <fmt/format.h>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/theory.hpp"
-#include "stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {

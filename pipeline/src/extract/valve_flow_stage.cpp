@@ -3,6 +3,8 @@
 // Reynolds solver and the closed forms it reproduces (Eq. 3-19 to 3-27).
 // Loss factors xi1 = 1, xi2 = 0 here: their Navier-Stokes values come with the
 // loss-factor table generator.
+#include "valve_flow_stage.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,7 +12,7 @@
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/radial_reynolds.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
-#include "stages.hpp"
+#include "valve_names.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -18,10 +20,6 @@ namespace {
 constexpr double kMachWarning = 0.3;  // above it the incompressible model is doubtful
 
 }  // namespace
-
-std::string valve_prefix(const Device& device, const Valve& valve) {
-  return device.valves.size() == 1 ? std::string("valve.") : "valve." + valve.name + ".";
-}
 
 void extract_valve_flow(const Device& device, ExtractOutput& out) {
   const cfd::GasProperties gas = gas_properties(device);

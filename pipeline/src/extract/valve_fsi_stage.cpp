@@ -15,12 +15,13 @@
 #include "microcomp/fit/valve_curve.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
-#include "stages.hpp"
+#include "valve_names.hpp"
+#include "valve_reports.hpp"
 
 namespace microcomp::pipeline {
 
 void report_valve_fsi(const Device& device, const Valve& valve, const ValveStructure& structure,
-                      ExtractOutput& out) {
+                      ValveDerivation& derived, ExtractOutput& out) {
   const cfd::GasProperties gas = gas_properties(device);
   const std::string prefix = valve_prefix(device, valve);
   const std::string stem = device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
@@ -69,6 +70,22 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
   for (const cfd::ValveCurveFailure& f : curve.failures)
     out.warnings.push_back(fmt::format("{}: flexible-valve point at {:g} kPa did not converge: {}",
                                        valve.name, f.inlet_pressure / 1e3, f.message));
+  // The force on the plate per pascal at the lowest pressure, where the plate is
+  // nearest its rest gap: C_d A_v of Eq. 4-18 (the film's log pressure profile
+  // over the seat land plus the full pressure on the hole).
+  if (!curve.points.empty()) {
+    derived.film_load_per_pascal = curve.points.front().load / curve.points.front().inlet_pressure;
+    derived.film_load_pressure = curve.points.front().inlet_pressure;
+    nlohmann::ordered_json fs = settings;
+    fs["inlet_pressure"] = derived.film_load_pressure;
+    fs["rigid_plate_closed_form"] =
+        cfd::lubrication_load(seat, derived.film_load_pressure) / derived.film_load_pressure;
+    out.parameters.add(prefix + "film_load_per_pascal",
+                       {*derived.film_load_per_pascal, "m^2",
+                        "film load on the plate per pascal of inlet pressure (quasi-steady "
+                        "coupling): the force area C_d A_v of Eq. 4-18",
+                        std::nullopt, fs});
+  }
   out.tables.push_back(std::move(table));
   out.plots.push_back({stem + "_flexible_lift",
                        stem + "_flexible_curve.csv",
@@ -138,6 +155,7 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
 
   // Transient ring-down after the 7 kPa step.
   const ValveRingDown rd = valve_ring_down(device, structure);
+  derived.ring_down = rd.fit;
   nlohmann::ordered_json ts = settings;
   ts["time_step"] = rd.options.time_step;
   ts["end_time"] = rd.options.end_time;
@@ -183,7 +201,7 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
        false});
   out.notes.push_back(fmt::format(
       "{}: FSI ring-down at {:g} kPa: zeta = {:.4f} +- {:.2g}, loaded f = {:.0f} Hz (Table 3-10: "
-      "0.095, 4.0 kHz); the lumped stage uses this zeta",
+      "0.095, 4.0 kHz); the lumped stage uses this zeta unless the device pins damping_ratio",
       valve.name, rd.options.step_pressure / 1e3, e.damping_ratio.value, e.damping_ratio.sigma,
       e.natural_frequency.value));
 }

@@ -11,7 +11,9 @@
 #include "microcomp/meshes/vtu.hpp"
 #include "microcomp/pipeline/planform_meshes.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
-#include "stages.hpp"
+#include "valve_names.hpp"
+#include "valve_reports.hpp"
+#include "valve_stages.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -87,12 +89,14 @@ void report_valve_plate(const Device& device, const Valve& valve,
                          [c](std::ostream& stream) { write_valve_vtu(stream, c); });
 }
 
-void extract_valves(const Device& device, ExtractOutput& out) {
-  for (const Valve& valve : device.valves) {
+std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput& out) {
+  std::vector<ValveDerivation> derived(device.valves.size());
+  for (std::size_t v = 0; v < device.valves.size(); ++v) {
+    const Valve& valve = device.valves[v];
     if (!valve.has_planform()) {
       out.notes.push_back(fmt::format(
           "{}: no tether or planform, so k_v, m_eff, the modes and the ring-down are not "
-          "derived (the lumped section's values are used)",
+          "derived (the lumped block's values are used)",
           valve.name));
       continue;
     }
@@ -115,8 +119,10 @@ void extract_valves(const Device& device, ExtractOutput& out) {
       c.beam_formula_stiffness = fem::beam_formula_stiffness(
           *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
     report_valve_plate(device, valve, c, out);
-    if (structure) report_valve_fsi(device, valve, *structure, out);
+    derived[v].plate = std::make_shared<const fem::ValvePlateCharacterization>(std::move(c));
+    if (structure) report_valve_fsi(device, valve, *structure, derived[v], out);
   }
+  return derived;
 }
 
 }  // namespace microcomp::pipeline

@@ -19,6 +19,16 @@ enum class EdgeCondition { clamped, simply_supported };
 enum class ChamberFace { bottom, top };  // bottom = free face of the first layer
 enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve each side
 
+/// Flow through the open valve in the lumped model: "bernoulli" (Eq. 4-12..4-17,
+/// C_f and pi D z), "lubrication" (Eq. 3-14 with the device's loss factors), or
+/// "navier_stokes" (Eq. 3-14 with xi1, xi2 from the Navier-Stokes loss factors at
+/// the working gap).
+enum class ValveFlowModel { bernoulli, lubrication, navier_stokes };
+/// How a stage's chamber volume follows the drive in the lumped model:
+/// "constant" (Eq. 4-11, a fixed stroke) or "diaphragm" (C_E U(t) + C_P (P_c -
+/// P_ref): the stroke falls with back pressure).
+enum class StrokeModel { constant, diaphragm };
+
 struct Layer {
   std::string name;
   Material material;
@@ -35,7 +45,9 @@ struct Diaphragm {
   double plate_radius() const;          // m, Ro: the largest layer radius
 };
 
-/// Lumped valve parameters a device may give directly (else later stages derive them).
+/// Lumped valve parameters a device may give. Where a solver derives one (k_v,
+/// m_eff, zeta, the force C_d A_v, C_f or the loss factors) the solver's value is
+/// used, unless the key is listed in `use`: then the device's value is pinned.
 struct ValveLumped {
   std::optional<double> stiffness;                 // N/m, k_v
   std::optional<double> effective_mass;            // kg, m_eff
@@ -46,12 +58,14 @@ struct ValveLumped {
   std::optional<double> face_area;                 // m^2, A_v the pressure acts on
   std::optional<double> orifice_diameter;          // m, D of the curtain area pi*D*z
   std::optional<double> reverse_leak_coefficient;  // kg/(s Pa), beta (Eq. 5-1)
-  /// Flow through the open valve: "bernoulli" (Eq. 4-12..4-17, C_f and pi D z),
-  /// "lubrication" (Eq. 3-14 with the loss factors below), or "navier_stokes"
-  /// (Eq. 3-14 with xi1, xi2 from the Navier-Stokes loss factors at the working gap).
-  std::string flow_model = "bernoulli";
+  ValveFlowModel flow_model = ValveFlowModel::bernoulli;
   std::optional<double> loss_factor_viscous;   // -, xi1 (lubrication model; default 1)
   std::optional<double> loss_factor_inertial;  // -, xi2 > 0 a loss (lubrication; default 0)
+  /// Keys of this block whose device value overrides the derived one ("stiffness",
+  /// "effective_mass", "damping_ratio", "discharge_coefficient" (with face_area:
+  /// the force C_d A_v), "flow_coefficient").
+  std::vector<std::string> use;
+  bool pinned(std::string_view key) const;
 };
 
 struct Valve {
@@ -79,10 +93,12 @@ struct Drive {
 
 struct Stage {
   std::string name;
-  std::optional<double> stroke_volume;  // m^3, peak to peak; else from the diaphragm
-  /// "constant": the chamber sweeps stroke_volume (Eq. 4-11); "diaphragm": the
-  /// diaphragm's C_E U(t) + C_P (P_c - P_ref), so the stroke falls with back pressure.
-  std::string stroke_model = "constant";
+  /// m^3, peak to peak. The lumped model takes the diaphragm model's stroke at the
+  /// drive unless `use` lists "stroke_volume"; the zero-flow theory takes this one.
+  std::optional<double> stroke_volume;
+  StrokeModel stroke_model = StrokeModel::constant;
+  std::vector<std::string> use;  // "stroke_volume": pin it for the lumped model
+  bool pinned(std::string_view key) const;
   double dead_volume = 0.0;  // m^3
   std::string inlet_valve;   // valve name; empty where config A feeds it
   std::string outlet_valve;

@@ -13,10 +13,13 @@
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "microcomp/lumped/compressor.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/plot.hpp"
@@ -30,8 +33,20 @@ struct ExtractOptions {
   bool navier_stokes = true;  // loss factors at the working gap (a few seconds)
 };
 
+/// A stage that failed after the earlier ones had produced their results.
+struct ExtractFailure {
+  std::string stage;
+  std::string error;
+};
+
 struct ExtractOutput {
   ParameterSet parameters;
+  /// Every input of the lumped model: component, quantity, value, unit, source, reason.
+  nlohmann::ordered_json lumped_inputs = nlohmann::ordered_json::array();
+  /// The compressor the lumped stage integrated (absent if it did not run).
+  std::optional<lumped::Compressor> lumped_model;
+  /// Set when a late stage failed: the results are incomplete and say so.
+  std::optional<ExtractFailure> failure;
   std::vector<Table> tables;
   std::vector<PlotSpec> plots;
   /// Other files (VTU fields, ...): a name and the function that writes its content.
@@ -40,8 +55,10 @@ struct ExtractOutput {
   std::vector<std::string> warnings;  // printed with the summary, never fatal
 };
 
-/// Runs every extraction stage on the device. Library InputErrors come back
-/// with the device file's location of the field attached.
+/// Checks that every lumped input will be derived or given (one InputError naming
+/// all that will not), then runs every extraction stage on the device. Library
+/// InputErrors come back with the device file's location of the field attached.
+/// A failure of the lumped stage is kept in `failure`, with everything before it.
 ExtractOutput run_extract(const Device& device, const ExtractOptions& options, Progress& progress);
 
 /// Writes parameters.json, the tables and (if options.plots) the plots.

@@ -38,6 +38,8 @@
 #include <vector>
 
 #include "microcomp/fit/fit_result.hpp"
+#include "microcomp/lumped/compressor.hpp"
+#include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
 
 namespace microcomp::pipeline {
@@ -72,7 +74,13 @@ struct FitCommandOutput {
   Table curve;                  // fit_curve.csv: data and each fitted model, SI units
   nlohmann::ordered_json json;  // fit.json
   bool all_converged = false;
+  /// performance: the lumped model the calibration started from (as extract builds it).
+  std::optional<lumped::Compressor> lumped_model;
 };
+
+/// The lumped model `fit performance` calibrates, before any parameter is
+/// freed: the one extract builds (the same stages and adapter).
+lumped::Compressor fit_performance_base_model(const Device& device);
 
 /// Runs the fits of args.kind on args.data (reads files, writes nothing).
 /// Throws InputError naming the file and row (or header) for bad data: a

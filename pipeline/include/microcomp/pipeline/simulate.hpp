@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "microcomp/lumped/compressor.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
 
@@ -18,6 +19,8 @@ struct SimulateOptions {
   std::optional<double> frequency;  // Hz for stage 1; the other stages keep their ratio to it
   int cycles = 2;                   // periodic cycles to record (>= 1)
   int samples_per_cycle = 400;      // (>= 8)
+  bool navier_stokes = true;        // derive C_f / xi by Navier-Stokes, as extract does
+  bool quiet = false;               // no progress of the deriving stages
 };
 
 /// The first column of the trace and of the phase map: how an earlier output of
@@ -26,6 +29,7 @@ inline constexpr std::string_view kTraceFirstColumn = "time [s]";
 inline constexpr std::string_view kPhaseMapFirstColumn = "frequency_ratio [-]";
 
 struct SimulateResult {
+  lumped::Compressor compressor;  // the model it ran on (as extract builds it)
   Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s]
   std::string summary;  // the operating point, for the terminal
 };
@@ -38,6 +42,8 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
 /// at ratio * f1 and a phase offset against stage 1, each a max-pressure search
 /// of the lumped model (points in parallel, deterministic).
 struct PhaseMapOptions {
+  bool navier_stokes = true;
+  bool quiet = false;
   double stage1_frequency = 1000.0;                            // Hz
   std::vector<double> frequency_ratios = {1, 2, 3};            // f2 / f1 (> 0)
   std::vector<double> phases = {0.0, 3.14159265358979323846};  // rad, stage 2 minus stage 1

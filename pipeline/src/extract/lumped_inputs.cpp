@@ -1,0 +1,499 @@
+#include "lumped_inputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <complex>
+#include <map>
+#include <numbers>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/fem/valve_plate.hpp"
+#include "valve_names.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+constexpr double kDefaultRestitution = 0.2;  // Section 4.1.2 (SU-8 plate on its seat)
+
+/// One lumped input before its source is chosen: what a solver derived (or, when
+/// only checking, whether one will), what the device gives, and the fallback.
+struct Candidate {
+  std::string quantity;
+  std::string unit;
+  bool derivable = false;          // a solver derives it for this device
+  std::optional<double> derived;   // its value, once derived
+  std::string derived_name;        // "valve.stiffness (planform plate FE)"
+  std::string not_derived;         // why no solver derives it here
+  std::optional<double> given;     // the device's value
+  std::string field;               // "valves[0].lumped.stiffness"
+  bool pinned = false;             // listed in `use`
+  std::optional<double> fallback;  // a documented default
+  std::string fallback_reason;
+};
+
+struct Choice {
+  bool missing = false;
+  double value = 0.0;
+  std::string source, reason;
+};
+
+std::string device_source(const Device& device, const std::string& field) {
+  return "device: " + device.location_of(field);
+}
+
+/// The rule of lumped_inputs.hpp: pinned, derived, given, default, missing.
+Choice choose(const Candidate& c, const Device& device) {
+  if (c.pinned && c.given) {
+    const std::string beside =
+        c.derived ? fmt::format("; derived: {:.6g} {} ({})", *c.derived, c.unit, c.derived_name)
+                  : std::string();
+    return {false, *c.given, device_source(device, c.field), "pinned by `use`" + beside};
+  }
+  if (c.derivable)
+    return {false, c.derived.value_or(0.0), "derived: " + c.derived_name,
+            c.given ? fmt::format("the device's {:.6g} {} is not used (list {} under `use` to "
+                                  "pin it)",
+                                  *c.given, c.unit, c.quantity)
+                    : std::string()};
+  if (c.given) return {false, *c.given, device_source(device, c.field), c.not_derived};
+  if (c.fallback) return {false, *c.fallback, "default", c.fallback_reason};
+  return {true, 0.0, "", c.not_derived};
+}
+
+/// Which of a valve's derivations will exist (before the stages run) or exist.
+struct ValveAvailability {
+  bool plate = false, film = false, navier_stokes = false;
+};
+
+ValveAvailability will_derive(const Valve& v, const DerivationScope& scope) {
+  return {v.has_planform(), v.has_planform() && v.initial_gap > 0.0,
+          scope.navier_stokes && v.initial_gap > 0.0};
+}
+
+/// Every input of one valve, from its derivation `d` (null when only checking).
+std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
+                                        const ValveDerivation* d, const ValveAvailability& will) {
+  const Valve& v = device.valves[index];
+  const ValveLumped& l = v.lumped;
+  const std::string f = fmt::format("valves[{}].lumped.", index);
+  const std::string p = valve_prefix(device, v);
+  const std::string no_planform = "no tether or planform: the plate FE derives nothing";
+  const std::string no_film =
+      v.has_planform() ? "no initial gap: no fluid-structure coupling" : no_planform;
+  const std::string no_ns = v.initial_gap > 0.0
+                                ? "the Navier-Stokes stage was skipped (--no-navier-stokes)"
+                                : "no initial gap: no Navier-Stokes working gap";
+  auto derived = [&](auto member, bool available) -> std::pair<bool, std::optional<double>> {
+    if (!d) return {available, std::nullopt};
+    const std::optional<double> value = member();
+    return {value.has_value(), value};
+  };
+  std::vector<Candidate> out;
+  auto add = [&](Candidate c, std::pair<bool, std::optional<double>> dv) {
+    c.derivable = dv.first;
+    c.derived = dv.second;
+    out.push_back(std::move(c));
+  };
+  add({"stiffness",
+       "N/m",
+       {},
+       {},
+       p + "stiffness (planform plate FE)",
+       no_planform,
+       l.stiffness,
+       f + "stiffness",
+       l.pinned("stiffness"),
+       {},
+       {}},
+      derived(
+          [&]() -> std::optional<double> {
+            return d->plate ? std::optional(d->plate->stiffness) : std::nullopt;
+          },
+          will.plate));
+  add({"effective_mass",
+       "kg",
+       {},
+       {},
+       p + "effective_mass (k_v / omega_1^2, planform plate FE: the modal mass the ring-down's "
+           "zeta belongs to; the Reynolds film adds no mass)",
+       no_planform,
+       l.effective_mass,
+       f + "effective_mass",
+       l.pinned("effective_mass"),
+       {},
+       {}},
+      derived(
+          [&]() -> std::optional<double> {
+            return d->plate ? std::optional(d->plate->effective_mass) : std::nullopt;
+          },
+          will.plate));
+  add({"damping_ratio",
+       "-",
+       {},
+       {},
+       p + "damping_ratio (fluid-structure ring-down)",
+       no_film,
+       l.damping_ratio,
+       f + "damping_ratio",
+       l.pinned("damping_ratio"),
+       {},
+       {}},
+      derived(
+          [&]() -> std::optional<double> {
+            return d->ring_down ? std::optional(d->ring_down->damping_ratio.value) : std::nullopt;
+          },
+          will.film));
+  const std::optional<double> given_force =
+      l.discharge_coefficient && l.face_area
+          ? std::optional(*l.discharge_coefficient * *l.face_area)
+          : std::nullopt;
+  add({"force_area",
+       "m^2",
+       {},
+       {},
+       p + "film_load_per_pascal (plate FE + Reynolds film; C_d = 1, A_v = this)",
+       no_film,
+       given_force,
+       f + (l.discharge_coefficient ? "face_area" : "discharge_coefficient"),
+       l.pinned("discharge_coefficient"),
+       {},
+       {}},
+      derived([&]() { return d->film_load_per_pascal; }, will.film));
+  switch (l.flow_model) {
+    case ValveFlowModel::bernoulli:
+      add({"flow_coefficient",
+           "-",
+           {},
+           {},
+           p + "flow_coefficient_navier_stokes (Bernoulli C_f fitted to the Navier-Stokes flow)",
+           no_ns,
+           l.flow_coefficient,
+           f + "flow_coefficient",
+           l.pinned("flow_coefficient"),
+           {},
+           {}},
+          derived(
+              [&]() -> std::optional<double> {
+                return d->flow_coefficient ? std::optional(d->flow_coefficient->value)
+                                           : std::nullopt;
+              },
+              will.navier_stokes));
+      break;
+    case ValveFlowModel::lubrication:
+      add({"xi1",
+           "-",
+           false,
+           {},
+           "",
+           "the lubrication model takes the device's loss factors",
+           l.loss_factor_viscous,
+           f + "loss_factor_viscous",
+           false,
+           1.0,
+           "Reynolds theory (Eq. 3-14 with xi1 = 1)"},
+          {false, std::nullopt});
+      add({"xi2",
+           "-",
+           false,
+           {},
+           "",
+           "the lubrication model takes the device's loss factors",
+           l.loss_factor_inertial,
+           f + "loss_factor_inertial",
+           false,
+           0.0,
+           "Reynolds theory (no quadratic loss)"},
+          {false, std::nullopt});
+      break;
+    case ValveFlowModel::navier_stokes:
+      add({"xi1",
+           "-",
+           {},
+           {},
+           p + "loss_factor_viscous (Navier-Stokes, Eq. 3-23)",
+           no_ns,
+           {},
+           f + "flow_model",
+           false,
+           {},
+           {}},
+          derived(
+              [&]() -> std::optional<double> {
+                return d->loss_factors ? std::optional(d->loss_factors->xi1.value) : std::nullopt;
+              },
+              will.navier_stokes));
+      add({"xi2",
+           "-",
+           {},
+           {},
+           p + "loss_factor_inertial (Navier-Stokes, Eq. 3-24)",
+           no_ns,
+           {},
+           f + "flow_model",
+           false,
+           {},
+           {}},
+          derived(
+              [&]() -> std::optional<double> {
+                return d->loss_factors ? std::optional(d->loss_factors->xi2.value) : std::nullopt;
+              },
+              will.navier_stokes));
+      break;
+  }
+  add({"port_diameter",
+       "m",
+       false,
+       {},
+       "",
+       "geometry of the device",
+       l.orifice_diameter,
+       f + "orifice_diameter",
+       false,
+       2.0 * v.seat_hole_radius,
+       "the seat hole's diameter 2 r1 (curtain area pi D z)"},
+      {false, std::nullopt});
+  add({"restitution",
+       "-",
+       false,
+       {},
+       "",
+       "no solver models the seat impact",
+       l.restitution,
+       f + "restitution",
+       false,
+       kDefaultRestitution,
+       "Section 4.1.2's value"},
+      {false, std::nullopt});
+  add({"leak_coefficient",
+       "kg/(s Pa)",
+       false,
+       {},
+       "",
+       "a measured property of the seat",
+       l.reverse_leak_coefficient,
+       f + "reverse_leak_coefficient",
+       false,
+       0.0,
+       "a sealed valve: no reverse leak"},
+      {false, std::nullopt});
+  return out;
+}
+
+/// The stroke of stage j from the diaphragm: the peak-to-peak volume 2 |S| U_a,
+/// C_E = |S| and the phase the volume has against the drive (see lumped_stage).
+std::vector<Candidate> stage_candidates(const Device& device, std::size_t j,
+                                        const DiaphragmStroke* d) {
+  const Stage& s = device.stages[j];
+  const std::string f = fmt::format("stages[{}].", j);
+  const bool derivable = d != nullptr;  // the diaphragm stage ran
+  const std::complex<double> per_volt = derivable ? d->volume_per_volt_at_drive.at(j) : 0.0;
+  const double ua = s.drive.voltage_amplitude;
+  auto derived = [&](auto value) -> std::optional<double> {
+    return derivable ? std::optional<double>(value(per_volt)) : std::nullopt;
+  };
+  std::vector<Candidate> out;
+  const std::string drive_name = fmt::format(
+      "stage{}.diaphragm_stroke_volume (diaphragm plate FE, harmonic response at the drive)",
+      j + 1);
+  if (s.stroke_model == StrokeModel::constant) {
+    out.push_back({"stroke_volume",
+                   "m^3",
+                   derivable,
+                   derived([&](std::complex<double> c) { return 2.0 * std::abs(c) * ua; }),
+                   drive_name,
+                   "",
+                   s.stroke_volume,
+                   f + "stroke_volume",
+                   s.pinned("stroke_volume"),
+                   {},
+                   {}});
+  } else {
+    out.push_back({"electrical_compliance",
+                   "m^3/V",
+                   derivable,
+                   derived([](std::complex<double> c) { return std::abs(c); }),
+                   drive_name + ": C_E = |S|",
+                   "",
+                   {},
+                   f + "stroke_model",
+                   false,
+                   {},
+                   {}});
+    // The chamber's own pressure always enlarges it (the plate's compliance is
+    // positive): the FE value is for a pressure on the opposing (top) face, the
+    // chamber side sees its negative, whichever side the chamber is on.
+    out.push_back({"pressure_compliance",
+                   "m^3/Pa",
+                   derivable,
+                   d ? std::optional(-d->volume_per_pascal) : std::nullopt,
+                   "diaphragm.stroke_volume_per_pascal with the chamber's sign (C_P of Eq. 3-2)",
+                   "",
+                   {},
+                   f + "stroke_model",
+                   false,
+                   {},
+                   {}});
+  }
+  // The volume lags the drive by arg S; on a top-side chamber it swells when the
+  // plate moves down, half a period later.
+  out.push_back({"phase",
+                 "rad",
+                 derivable,
+                 derived([&](std::complex<double> c) {
+                   return s.drive.phase + std::arg(c) +
+                          (device.diaphragm.chamber_face == ChamberFace::top ? std::numbers::pi
+                                                                             : 0.0);
+                 }),
+                 "drive phase + arg of the diaphragm's volume response at the drive",
+                 "",
+                 s.drive.phase,
+                 f + "drive.phase",
+                 false,
+                 {},
+                 {}});
+  return out;
+}
+
+std::string valve_role(std::size_t stage, bool inlet) {
+  return fmt::format("stage {} {}", stage + 1, inlet ? "inlet" : "outlet");
+}
+
+/// Flow-order valves: (device index, role) for stage 1 inlet, then each
+/// stage's outlet and after a config-B plenum the next stage's inlet.
+std::vector<std::pair<std::size_t, std::string>> valves_in_flow_order(const Device& device) {
+  auto index_of = [&](const std::string& name) {
+    return static_cast<std::size_t>(device.find_valve(name) - device.valves.data());
+  };
+  std::vector<std::pair<std::size_t, std::string>> order;
+  order.emplace_back(index_of(device.stages.front().inlet_valve), valve_role(0, true));
+  for (std::size_t j = 0; j < device.stages.size(); ++j) {
+    order.emplace_back(index_of(device.stages[j].outlet_valve), valve_role(j, false));
+    if (j + 1 < device.stages.size() && device.interconnects[j].config == InterconnectConfig::B)
+      order.emplace_back(index_of(device.stages[j + 1].inlet_valve), valve_role(j + 1, true));
+  }
+  return order;
+}
+
+[[noreturn]] void throw_missing(const std::vector<std::string>& missing) {
+  std::string list;
+  for (const std::string& m : missing) list += (list.empty() ? "" : "; ") + m;
+  throw InputError("lumped", fmt::format("{} input(s) of the lumped model are neither derived "
+                                         "nor given: {}",
+                                         missing.size(), list));
+}
+
+/// "valves[0].lumped.stiffness at dev.yaml:12:23 (why no solver derives it)",
+/// located at the valve's block (a missing key has no place of its own).
+std::string missing_entry(const Device& device, const Candidate& c) {
+  const std::string valve = c.field.substr(0, c.field.find('.'));
+  return fmt::format("{} at {} ({})", c.field, device.location_of(valve + ".plate_radius"),
+                     c.not_derived);
+}
+
+}  // namespace
+
+void check_lumped_inputs(const Device& device, const DerivationScope& scope) {
+  std::vector<std::string> missing;
+  for (std::size_t v = 0; v < device.valves.size(); ++v)
+    for (const Candidate& c :
+         valve_candidates(device, v, nullptr, will_derive(device.valves[v], scope)))
+      if (choose(c, device).missing) missing.push_back(missing_entry(device, c));
+  if (!missing.empty()) throw_missing(missing);
+}
+
+LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
+  LumpedModel model;
+  lumped::Compressor& c = model.compressor;
+  c.gas.inlet_pressure = device.gas.ambient_pressure;
+  c.gas.inlet_density = device.gas.density;
+  c.gas.polytropic_index = device.gas.polytropic_index;
+  c.gas.viscosity = device.gas.viscosity;
+  std::vector<std::string> missing;
+  auto resolve = [&](const std::string& component, const std::vector<Candidate>& candidates) {
+    std::map<std::string, double> values;
+    for (const Candidate& cand : candidates) {
+      const Choice choice = choose(cand, device);
+      if (choice.missing) {
+        missing.push_back(missing_entry(device, cand));
+        continue;
+      }
+      values[cand.quantity] = choice.value;
+      model.inputs.push_back(
+          {component, cand.quantity, choice.value, cand.unit, choice.source, choice.reason});
+    }
+    return values;
+  };
+
+  for (const auto& [index, role] : valves_in_flow_order(device)) {
+    const Valve& v = device.valves[index];
+    const ValveDerivation* d = index < derived.valves.size() ? &derived.valves[index] : nullptr;
+    const ValveDerivation none;
+    const std::string component =
+        fmt::format("valve {} ({}, {})", c.valves.size() + 1, role, v.name);
+    auto x = resolve(component, valve_candidates(device, index, d ? d : &none, {}));
+    lumped::Valve lv;
+    lv.response = lumped::ValveResponse::dynamic;
+    lv.stiffness = x["stiffness"];
+    lv.effective_mass = x["effective_mass"];
+    lv.damping_ratio = x["damping_ratio"];
+    lv.force_coefficient = 1.0;  // C_d A_v enters Eq. 4-18 as one product
+    lv.face_area = x["force_area"];
+    lv.restitution = x["restitution"];
+    lv.port_diameter = x["port_diameter"];
+    lv.leak_coefficient = x["leak_coefficient"];
+    lv.inner_radius = v.seat_hole_radius;
+    lv.outer_radius = v.plate_radius;
+    if (v.lumped.flow_model == ValveFlowModel::bernoulli) {
+      lv.flow_model = lumped::ValveFlowModel::bernoulli;
+      lv.flow_coefficient = x["flow_coefficient"];
+    } else {
+      lv.flow_model = lumped::ValveFlowModel::lubrication;  // Eq. 3-14
+      lv.xi1 = x["xi1"];
+      lv.xi2 = x["xi2"];
+    }
+    c.valves.push_back(lv);
+  }
+  if (!missing.empty()) throw_missing(missing);
+
+  for (std::size_t j = 0; j < device.stages.size(); ++j) {
+    const Stage& s = device.stages[j];
+    auto x =
+        resolve(fmt::format("stage {}", j + 1),
+                stage_candidates(device, j, derived.diaphragm ? &*derived.diaphragm : nullptr));
+    lumped::Stage st;
+    st.dead_volume = s.dead_volume;
+    st.frequency = s.drive.frequency;
+    st.phase = x["phase"];
+    st.drive_amplitude = s.drive.voltage_amplitude;
+    st.reference_pressure = device.gas.ambient_pressure;
+    if (s.stroke_model == StrokeModel::constant) {
+      st.stroke_volume = x["stroke_volume"];
+    } else {
+      st.stroke_model = lumped::StrokeModel::diaphragm;
+      st.electrical_compliance = x["electrical_compliance"];
+      st.pressure_compliance = x["pressure_compliance"];
+      st.stroke_volume = 2.0 * st.electrical_compliance * st.drive_amplitude;
+    }
+    c.stages.push_back(st);
+    if (j + 1 < device.stages.size()) {
+      const Interconnect& ic = device.interconnects[j];
+      c.interconnect_volumes.push_back(ic.config == InterconnectConfig::B ? ic.volume : 0.0);
+    }
+  }
+  return model;
+}
+
+nlohmann::ordered_json lumped_inputs_json(const std::vector<LumpedInput>& inputs) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const LumpedInput& i : inputs)
+    list.push_back({{"component", i.component},
+                    {"quantity", i.quantity},
+                    {"value", i.value},
+                    {"unit", i.unit},
+                    {"source", i.source},
+                    {"reason", i.reason}});
+  return list;
+}
+
+}  // namespace microcomp::pipeline

@@ -1,0 +1,181 @@
+// One chain: extract, simulate and fit performance build the same lumped
+// compressor for one device, field by field, and the inputs the solvers derive
+// (k_v, m_eff, zeta, force area, C_f, stroke) are the ones it runs on, each
+// recorded with its source.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/extract.hpp"
+#include "microcomp/pipeline/fit_command.hpp"
+#include "microcomp/pipeline/progress.hpp"
+#include "microcomp/pipeline/simulate.hpp"
+
+namespace mp = microcomp::pipeline;
+namespace ml = microcomp::lumped;
+
+namespace {
+
+// The three builds run the same computations in the same order on one thread
+// count, so the models agree to the bit: exact comparison is the claim tested.
+void expect_same_valve(const ml::Valve& a, const ml::Valve& b, std::size_t i) {
+  SCOPED_TRACE("valve " + std::to_string(i));
+  EXPECT_EQ(a.response, b.response);
+  EXPECT_EQ(a.effective_mass, b.effective_mass);
+  EXPECT_EQ(a.stiffness, b.stiffness);
+  EXPECT_EQ(a.damping_ratio, b.damping_ratio);
+  EXPECT_EQ(a.damping_coefficient, b.damping_coefficient);
+  EXPECT_EQ(a.restitution, b.restitution);
+  EXPECT_EQ(a.force_coefficient, b.force_coefficient);
+  EXPECT_EQ(a.face_area, b.face_area);
+  EXPECT_EQ(a.flow_model, b.flow_model);
+  EXPECT_EQ(a.flow_coefficient, b.flow_coefficient);
+  EXPECT_EQ(a.port_diameter, b.port_diameter);
+  EXPECT_EQ(a.inner_radius, b.inner_radius);
+  EXPECT_EQ(a.outer_radius, b.outer_radius);
+  EXPECT_EQ(a.xi1, b.xi1);
+  EXPECT_EQ(a.xi2, b.xi2);
+  EXPECT_EQ(a.loss_table.size(), b.loss_table.size());
+  EXPECT_EQ(a.leak_coefficient, b.leak_coefficient);
+  EXPECT_EQ(a.ideal_open_area, b.ideal_open_area);
+}
+
+void expect_same_compressor(const ml::Compressor& a, const ml::Compressor& b) {
+  EXPECT_EQ(a.gas.inlet_pressure, b.gas.inlet_pressure);
+  EXPECT_EQ(a.gas.inlet_density, b.gas.inlet_density);
+  EXPECT_EQ(a.gas.polytropic_index, b.gas.polytropic_index);
+  EXPECT_EQ(a.gas.viscosity, b.gas.viscosity);
+  ASSERT_EQ(a.stages.size(), b.stages.size());
+  for (std::size_t j = 0; j < a.stages.size(); ++j) {
+    SCOPED_TRACE("stage " + std::to_string(j));
+    const ml::Stage &s = a.stages[j], &t = b.stages[j];
+    EXPECT_EQ(s.stroke_volume, t.stroke_volume);
+    EXPECT_EQ(s.dead_volume, t.dead_volume);
+    EXPECT_EQ(s.frequency, t.frequency);
+    EXPECT_EQ(s.phase, t.phase);
+    EXPECT_EQ(s.stroke_model, t.stroke_model);
+    EXPECT_EQ(s.electrical_compliance, t.electrical_compliance);
+    EXPECT_EQ(s.drive_amplitude, t.drive_amplitude);
+    EXPECT_EQ(s.pressure_compliance, t.pressure_compliance);
+    EXPECT_EQ(s.reference_pressure, t.reference_pressure);
+  }
+  EXPECT_EQ(a.interconnect_volumes, b.interconnect_volumes);
+  ASSERT_EQ(a.valve_count(), b.valve_count());
+  for (std::size_t i = 0; i < a.valve_count(); ++i)
+    expect_same_valve(a.valve_at(i), b.valve_at(i), i);
+}
+
+const nlohmann::ordered_json& input(const nlohmann::ordered_json& inputs,
+                                    const std::string& component_start,
+                                    const std::string& quantity) {
+  for (const auto& i : inputs)
+    if (i["component"].get<std::string>().starts_with(component_start) && i["quantity"] == quantity)
+      return i;
+  ADD_FAILURE() << "no lumped input " << quantity << " of " << component_start;
+  static const nlohmann::ordered_json none = nlohmann::ordered_json::object();
+  return none;
+}
+
+}  // namespace
+
+TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
+  const mp::Device device = mp::default_device();
+  mp::Progress quiet(false);
+  mp::ExtractOptions options;
+  options.plots = false;
+  const mp::ExtractOutput extracted = mp::run_extract(device, options, quiet);
+  ASSERT_TRUE(extracted.lumped_model.has_value());
+  ASSERT_FALSE(extracted.failure.has_value());
+
+  mp::SimulateOptions so;
+  so.cycles = 1;
+  so.samples_per_cycle = 8;
+  so.quiet = true;
+  const mp::SimulateResult simulated = mp::run_simulate(device, so);
+  expect_same_compressor(*extracted.lumped_model, simulated.compressor);
+
+  const ml::Compressor fitted = mp::fit_performance_base_model(device);
+  expect_same_compressor(*extracted.lumped_model, fitted);
+
+  // The derived inputs are the ones it runs on, each saying where it came from.
+  const auto& p = extracted.parameters;
+  const auto& inputs = extracted.lumped_inputs;
+  for (const char* valve : {"valve 1 (", "valve 2 ("}) {
+    SCOPED_TRACE(valve);
+    for (const auto& [quantity, parameter] :
+         {std::pair{"stiffness", "valve.stiffness"},
+          std::pair{"effective_mass", "valve.effective_mass"},
+          std::pair{"damping_ratio", "valve.damping_ratio"},
+          std::pair{"force_area", "valve.film_load_per_pascal"},
+          std::pair{"flow_coefficient", "valve.flow_coefficient_navier_stokes"}}) {
+      const auto& in = input(inputs, valve, quantity);
+      EXPECT_EQ(in["value"].get<double>(), p.at(parameter).value) << quantity;
+      EXPECT_TRUE(in["source"].get<std::string>().starts_with(std::string("derived: ") + parameter))
+          << in["source"];
+    }
+    EXPECT_TRUE(
+        input(inputs, valve, "restitution")["source"].get<std::string>().starts_with("device: "));
+  }
+  const auto& stroke = input(inputs, "stage 1", "stroke_volume");
+  EXPECT_EQ(stroke["value"].get<double>(), p.at("stage1.diaphragm_stroke_volume").value);
+  EXPECT_EQ(extracted.lumped_model->stages[0].stroke_volume,
+            p.at("stage1.diaphragm_stroke_volume").value);
+  EXPECT_EQ(extracted.lumped_model->valve_at(0).face_area *
+                extracted.lumped_model->valve_at(0).force_coefficient,
+            p.at("valve.film_load_per_pascal").value);
+}
+
+// Pinned by `use`, the device's values replace the derived ones; what is not
+// pinned is still derived.
+TEST(OneChain, PinnedValuesReplaceDerivedOnes) {
+  const mp::Device device = mp::parse_device(
+      R"(schema: 1
+name: pinned
+diaphragm:
+  layers:
+    - {name: plate, material: brass, thickness: 0.21 mm, radius: 10 mm}
+    - {name: piezo, material: PZT-5A, thickness: 0.21 mm, radius: 7.5 mm, piezo: true}
+valves:
+  - name: v
+    seat_hole_radius: 0.5 mm
+    plate_radius: 0.8 mm
+    plate_thickness: 100 um
+    material: SU-8
+    initial_gap: 10 um
+    tether:
+      arms: 3
+      segments:
+        - {length: 0.25 mm, width: 0.127 mm}
+        - {length: 1.2 mm, width: 0.127 mm, turn: 90 deg}
+        - {length: 0.25 mm, width: 0.127 mm, turn: -90 deg}
+    lumped:
+      stiffness: 500 N/m
+      effective_mass: 7.49e-7 kg
+      flow_coefficient: 0.7
+      use: [stiffness, effective_mass, flow_coefficient]
+stages:
+  - stroke_volume: 4.8e-9 m^3
+    use: [stroke_volume]
+    dead_volume: 7.86e-9 m^3
+    inlet_valve: v
+    outlet_valve: v
+    drive: {voltage_amplitude: 30 V, frequency: 1 kHz}
+gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
+      ambient_pressure: 101.325 kPa}
+)",
+      "pinned.yaml");
+  mp::SimulateOptions so;
+  so.cycles = 1;
+  so.samples_per_cycle = 8;
+  so.quiet = true;
+  so.navier_stokes = false;
+  const mp::SimulateResult r = mp::run_simulate(device, so);
+  EXPECT_EQ(r.compressor.valve_at(0).stiffness, 500.0);
+  EXPECT_EQ(r.compressor.valve_at(0).effective_mass, 7.49e-7);
+  EXPECT_EQ(r.compressor.valve_at(0).flow_coefficient, 0.7);
+  EXPECT_EQ(r.compressor.stages[0].stroke_volume, 4.8e-9);
+  // Not pinned: derived by the ring-down, not the 0.095 a device might type.
+  EXPECT_GT(r.compressor.valve_at(0).damping_ratio, 0.0);
+  EXPECT_LT(r.compressor.valve_at(0).damping_ratio, 0.05);
+}
