@@ -1,10 +1,9 @@
 // Pipeline-level benchmarks:
-//  - the lumped calibration behind `microcomp fit performance` (issue 6 target:
-//    under 30 s on 2 cores) on the fabricated single stage's measured end points,
-//    with stroke and k_v free (beta fixed at 2.45);
-//  - the valve transient through its ring-down as extract runs it (issue 8
-//    target: under 10 s on 2 cores): planform FE, 6 modes, the 7 kPa step on the
-//    seat-land film, and the damped-sinusoid fit;
+//  - the lumped calibration behind `microcomp fit performance` on the fabricated
+//    single stage's measured end points, with stroke and k_v free (beta fixed at
+//    2.45);
+//  - the valve transient through its ring-down as extract runs it: planform FE,
+//    6 modes, the 7 kPa step on the seat-land film, and the damped-sinusoid fit;
 //  - the program refusing an output location that cannot hold the result
 //    (`extract -o FILE`) and a device missing lumped inputs: the whole process,
 //    from start to exit 2, which shows the checks come before any computation.
@@ -65,13 +64,17 @@ static void BM_ValveRingDownDefaultDevice(benchmark::State& state) {
 }
 BENCHMARK(BM_ValveRingDownDefaultDevice)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-static void BM_ExtractRefusesAFileAsOutput(benchmark::State& state) {
+/// Runs the program with `args` in a fresh folder prepared by `prepare`, once per
+/// iteration, and reports its exit code.
+template <typename Prepare>
+void time_program(benchmark::State& state, const std::string& tag, Prepare prepare,
+                  const std::string& args) {
   const auto dir = std::filesystem::temp_directory_path() /
-                   ("microcomp-bench-refuse-" + std::to_string(::getpid()));
+                   ("microcomp-bench-" + tag + "-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "notes.txt") << "a file the user keeps";
+  prepare(dir);
   const std::string cmd =
-      "'" MICROCOMP_EXE "' extract -o '" + (dir / "notes.txt").string() + "' >/dev/null 2>&1";
+      "cd '" + dir.string() + "' && '" MICROCOMP_EXE "' " + args + " >/dev/null 2>&1";
   int exit_code = -1;
   for (auto _ : state) {
     const int status = std::system(cmd.c_str());
@@ -80,29 +83,32 @@ static void BM_ExtractRefusesAFileAsOutput(benchmark::State& state) {
   state.counters["exit_code"] = exit_code;
   std::filesystem::remove_all(dir);
 }
+
+static void BM_ExtractRefusesAFileAsOutput(benchmark::State& state) {
+  time_program(
+      state, "refuse",
+      [](const std::filesystem::path& dir) {
+        std::ofstream(dir / "notes.txt") << "a file the user keeps";
+      },
+      "extract -o notes.txt");
+}
 BENCHMARK(BM_ExtractRefusesAFileAsOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A device whose valve has no planform and lacks three lumped values: the one
 // error naming all three, from start to exit 2, before any solver runs.
 static void BM_ExtractNamesMissingLumpedInputs(benchmark::State& state) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("microcomp-bench-missing-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ifstream in(std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-single-stage.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text.erase(text.find("    tether:"), text.find("    lumped:") - text.find("    tether:"));
-  for (const std::string key :
-       {"      stiffness:", "      effective_mass:", "      damping_ratio:"})
-    text.replace(text.find(key), key.size(), "      # removed:");
-  std::ofstream(dir / "missing.yaml") << text;
-  const std::string cmd = "'" MICROCOMP_EXE "' extract '" + (dir / "missing.yaml").string() +
-                          "' -o '" + (dir / "out").string() + "' >/dev/null 2>&1";
-  int exit_code = -1;
-  for (auto _ : state) {
-    const int status = std::system(cmd.c_str());
-    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  state.counters["exit_code"] = exit_code;
-  std::filesystem::remove_all(dir);
+  time_program(
+      state, "missing",
+      [](const std::filesystem::path& dir) {
+        std::ifstream in(std::string(MICROCOMP_SOURCE_DIR) +
+                         "/validation/devices/le-single-stage.yaml");
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        text.erase(text.find("    tether:"), text.find("    lumped:") - text.find("    tether:"));
+        for (const std::string key :
+             {"      stiffness:", "      effective_mass:", "      damping_ratio:"})
+          text.replace(text.find(key), key.size(), "      # removed:");
+        std::ofstream(dir / "missing.yaml") << text;
+      },
+      "extract missing.yaml -o out");
 }
 BENCHMARK(BM_ExtractNamesMissingLumpedInputs)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -36,11 +36,13 @@ valves:
         - {length: 0.25 mm, width: 0.127 mm}                # radial, from the plate rim
         - {length: 1.2 mm, width: 0.127 mm, turn: 90 deg}   # tangential
         - {length: 0.25 mm, width: 0.127 mm, turn: -90 deg} # outward to the anchor
-    lumped:
+    lumped:                           # The dissertation's values. Those a solver derives (k_v,
+                                      # m_eff, zeta, C_d A_v, C_f) are replaced by the derived
+                                      # ones unless listed under `use:`; extract reports the
+                                      # performance with k_v, m_eff, zeta pinned beside it.
       stiffness: 473 N/m              # Section 4.1.3 (FEA, Figure 4-8)
       effective_mass: 7.49e-7 kg      # Table 3-10 (printed "749 ng": a unit slip, 749 ug)
-      damping_ratio: 0.095            # Table 3-10 (transient FSI); simulate and fit use it,
-                                      # extract replaces it by its own FSI ring-down
+      damping_ratio: 0.095            # Table 3-10 (transient FSI)
       restitution: 0.2                # Section 4.1.2
       discharge_coefficient: 0.7      # Appendix B, Cd (force on the plate, Eq. 4-18)
       flow_coefficient: 0.7           # Appendix B, Cd used as C_f (Eq. 4-12)
@@ -51,7 +53,8 @@ valves:
 
 stages:
   - name: stage1
-    stroke_volume: 4.8e-9 m^3    # Table 5-1
+    stroke_volume: 4.8e-9 m^3    # Table 5-1: the zero-flow theory (Table 5-2) uses it; the lumped
+                                 # model takes the diaphragm FE stroke at the drive instead
     dead_volume: 7.86e-9 m^3     # Table 5-1 (inlet/outlet holes, Figure 5-6)
     inlet_valve: su8-tether
     outlet_valve: su8-tether

@@ -71,212 +71,161 @@ ValveAvailability will_derive(const Valve& v, const DerivationScope& scope) {
           scope.navier_stokes && v.initial_gap > 0.0};
 }
 
+/// Reads one derived value of a valve's derivation, if its stage produced it.
+using Reader = std::optional<double> (*)(const ValveDerivation&);
+
+/// A valve input a solver derives. With `d` null (only checking) it is derivable
+/// where `will` says its stage will run; else where the stage produced a value.
+Candidate derived_input(std::string quantity, std::string unit, std::string derived_name,
+                        std::string not_derived, std::optional<double> given, std::string field,
+                        bool pinned, const ValveDerivation* d, bool will, Reader read) {
+  Candidate c{std::move(quantity),
+              std::move(unit),
+              will,
+              std::nullopt,
+              std::move(derived_name),
+              std::move(not_derived),
+              given,
+              std::move(field),
+              pinned,
+              std::nullopt,
+              {}};
+  if (d) {
+    c.derived = read(*d);
+    c.derivable = c.derived.has_value();
+  }
+  return c;
+}
+
+/// A valve input no solver derives: the device's value, else a documented default.
+Candidate given_input(std::string quantity, std::string unit, std::string why,
+                      std::optional<double> given, std::string field, double fallback,
+                      std::string fallback_reason) {
+  return {std::move(quantity),
+          std::move(unit),
+          false,
+          std::nullopt,
+          {},
+          std::move(why),
+          given,
+          std::move(field),
+          false,
+          fallback,
+          std::move(fallback_reason)};
+}
+
+/// Why nothing derives a valve's plate, film or flow inputs, in the user's terms.
+struct NotDerived {
+  std::string plate, film, navier_stokes;
+};
+
+NotDerived why_not_derived(const Valve& v) {
+  const std::string no_planform = "no tether or planform: the plate FE derives nothing";
+  return {no_planform,
+          v.has_planform() ? "no initial gap: no fluid-structure coupling" : no_planform,
+          v.initial_gap > 0.0 ? "the Navier-Stokes stage was skipped (--no-navier-stokes)"
+                              : "no initial gap: no Navier-Stokes working gap"};
+}
+
+/// The plate's dynamics and the force on it: k_v, m_eff, zeta, C_d A_v.
+void plate_inputs(const Device& device, std::size_t index, const ValveDerivation* d,
+                  const ValveAvailability& will, std::vector<Candidate>& out) {
+  const Valve& v = device.valves[index];
+  const ValveLumped& l = v.lumped;
+  const std::string f = fmt::format("valves[{}].lumped.", index);
+  const std::string p = valve_prefix(device, v);
+  const NotDerived why = why_not_derived(v);
+  out.push_back(derived_input("stiffness", "N/m", p + "stiffness (planform plate FE)", why.plate,
+                              l.stiffness, f + "stiffness", l.pinned("stiffness"), d, will.plate,
+                              [](const ValveDerivation& x) {
+                                return x.plate ? std::optional(x.plate->stiffness) : std::nullopt;
+                              }));
+  out.push_back(derived_input(
+      "effective_mass", "kg",
+      p + "effective_mass (k_v / omega_1^2, planform plate FE: the modal mass the ring-down's "
+          "zeta belongs to; the Reynolds film adds no mass)",
+      why.plate, l.effective_mass, f + "effective_mass", l.pinned("effective_mass"), d, will.plate,
+      [](const ValveDerivation& x) {
+        return x.plate ? std::optional(x.plate->effective_mass) : std::nullopt;
+      }));
+  out.push_back(derived_input(
+      "damping_ratio", "-", p + "damping_ratio (fluid-structure ring-down)", why.film,
+      l.damping_ratio, f + "damping_ratio", l.pinned("damping_ratio"), d, will.film,
+      [](const ValveDerivation& x) {
+        return x.ring_down ? std::optional(x.ring_down->damping_ratio.value) : std::nullopt;
+      }));
+  const std::optional<double> given_force =
+      l.discharge_coefficient && l.face_area
+          ? std::optional(*l.discharge_coefficient * *l.face_area)
+          : std::nullopt;
+  out.push_back(derived_input(
+      "force_area", "m^2",
+      p + "film_load_per_pascal (plate FE + Reynolds film; C_d = 1, A_v = this)", why.film,
+      given_force, f + (l.discharge_coefficient ? "face_area" : "discharge_coefficient"),
+      l.pinned("discharge_coefficient"), d, will.film,
+      [](const ValveDerivation& x) { return x.film_load_per_pascal; }));
+}
+
+/// The flow through the open valve, by its flow model: C_f, or xi1 and xi2.
+void flow_inputs(const Device& device, std::size_t index, const ValveDerivation* d,
+                 const ValveAvailability& will, std::vector<Candidate>& out) {
+  const Valve& v = device.valves[index];
+  const ValveLumped& l = v.lumped;
+  const std::string f = fmt::format("valves[{}].lumped.", index);
+  const std::string p = valve_prefix(device, v);
+  const std::string why = why_not_derived(v).navier_stokes;
+  switch (l.flow_model) {
+    case ValveFlowModel::bernoulli:
+      out.push_back(derived_input(
+          "flow_coefficient", "-",
+          p + "flow_coefficient_navier_stokes (Bernoulli C_f fitted to the Navier-Stokes flow)",
+          why, l.flow_coefficient, f + "flow_coefficient", l.pinned("flow_coefficient"), d,
+          will.navier_stokes, [](const ValveDerivation& x) -> std::optional<double> {
+            return x.flow_coefficient ? std::optional(x.flow_coefficient->value) : std::nullopt;
+          }));
+      break;
+    case ValveFlowModel::lubrication: {
+      const std::string from_device = "the lubrication model takes the device's loss factors";
+      out.push_back(given_input("xi1", "-", from_device, l.loss_factor_viscous,
+                                f + "loss_factor_viscous", 1.0,
+                                "Reynolds theory (Eq. 3-14 with xi1 = 1)"));
+      out.push_back(given_input("xi2", "-", from_device, l.loss_factor_inertial,
+                                f + "loss_factor_inertial", 0.0,
+                                "Reynolds theory (no quadratic loss)"));
+      break;
+    }
+    case ValveFlowModel::navier_stokes:
+      out.push_back(derived_input(
+          "xi1", "-", p + "loss_factor_viscous (Navier-Stokes, Eq. 3-23)", why, std::nullopt,
+          f + "flow_model", false, d, will.navier_stokes, [](const ValveDerivation& x) {
+            return x.loss_factors ? std::optional(x.loss_factors->xi1.value) : std::nullopt;
+          }));
+      out.push_back(derived_input(
+          "xi2", "-", p + "loss_factor_inertial (Navier-Stokes, Eq. 3-24)", why, std::nullopt,
+          f + "flow_model", false, d, will.navier_stokes, [](const ValveDerivation& x) {
+            return x.loss_factors ? std::optional(x.loss_factors->xi2.value) : std::nullopt;
+          }));
+      break;
+  }
+}
+
 /// Every input of one valve, from its derivation `d` (null when only checking).
 std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
                                         const ValveDerivation* d, const ValveAvailability& will) {
   const Valve& v = device.valves[index];
   const ValveLumped& l = v.lumped;
   const std::string f = fmt::format("valves[{}].lumped.", index);
-  const std::string p = valve_prefix(device, v);
-  const std::string no_planform = "no tether or planform: the plate FE derives nothing";
-  const std::string no_film =
-      v.has_planform() ? "no initial gap: no fluid-structure coupling" : no_planform;
-  const std::string no_ns = v.initial_gap > 0.0
-                                ? "the Navier-Stokes stage was skipped (--no-navier-stokes)"
-                                : "no initial gap: no Navier-Stokes working gap";
-  auto derived = [&](auto member, bool available) -> std::pair<bool, std::optional<double>> {
-    if (!d) return {available, std::nullopt};
-    const std::optional<double> value = member();
-    return {value.has_value(), value};
-  };
   std::vector<Candidate> out;
-  auto add = [&](Candidate c, std::pair<bool, std::optional<double>> dv) {
-    c.derivable = dv.first;
-    c.derived = dv.second;
-    out.push_back(std::move(c));
-  };
-  add({"stiffness",
-       "N/m",
-       {},
-       {},
-       p + "stiffness (planform plate FE)",
-       no_planform,
-       l.stiffness,
-       f + "stiffness",
-       l.pinned("stiffness"),
-       {},
-       {}},
-      derived(
-          [&]() -> std::optional<double> {
-            return d->plate ? std::optional(d->plate->stiffness) : std::nullopt;
-          },
-          will.plate));
-  add({"effective_mass",
-       "kg",
-       {},
-       {},
-       p + "effective_mass (k_v / omega_1^2, planform plate FE: the modal mass the ring-down's "
-           "zeta belongs to; the Reynolds film adds no mass)",
-       no_planform,
-       l.effective_mass,
-       f + "effective_mass",
-       l.pinned("effective_mass"),
-       {},
-       {}},
-      derived(
-          [&]() -> std::optional<double> {
-            return d->plate ? std::optional(d->plate->effective_mass) : std::nullopt;
-          },
-          will.plate));
-  add({"damping_ratio",
-       "-",
-       {},
-       {},
-       p + "damping_ratio (fluid-structure ring-down)",
-       no_film,
-       l.damping_ratio,
-       f + "damping_ratio",
-       l.pinned("damping_ratio"),
-       {},
-       {}},
-      derived(
-          [&]() -> std::optional<double> {
-            return d->ring_down ? std::optional(d->ring_down->damping_ratio.value) : std::nullopt;
-          },
-          will.film));
-  const std::optional<double> given_force =
-      l.discharge_coefficient && l.face_area
-          ? std::optional(*l.discharge_coefficient * *l.face_area)
-          : std::nullopt;
-  add({"force_area",
-       "m^2",
-       {},
-       {},
-       p + "film_load_per_pascal (plate FE + Reynolds film; C_d = 1, A_v = this)",
-       no_film,
-       given_force,
-       f + (l.discharge_coefficient ? "face_area" : "discharge_coefficient"),
-       l.pinned("discharge_coefficient"),
-       {},
-       {}},
-      derived([&]() { return d->film_load_per_pascal; }, will.film));
-  switch (l.flow_model) {
-    case ValveFlowModel::bernoulli:
-      add({"flow_coefficient",
-           "-",
-           {},
-           {},
-           p + "flow_coefficient_navier_stokes (Bernoulli C_f fitted to the Navier-Stokes flow)",
-           no_ns,
-           l.flow_coefficient,
-           f + "flow_coefficient",
-           l.pinned("flow_coefficient"),
-           {},
-           {}},
-          derived(
-              [&]() -> std::optional<double> {
-                return d->flow_coefficient ? std::optional(d->flow_coefficient->value)
-                                           : std::nullopt;
-              },
-              will.navier_stokes));
-      break;
-    case ValveFlowModel::lubrication:
-      add({"xi1",
-           "-",
-           false,
-           {},
-           "",
-           "the lubrication model takes the device's loss factors",
-           l.loss_factor_viscous,
-           f + "loss_factor_viscous",
-           false,
-           1.0,
-           "Reynolds theory (Eq. 3-14 with xi1 = 1)"},
-          {false, std::nullopt});
-      add({"xi2",
-           "-",
-           false,
-           {},
-           "",
-           "the lubrication model takes the device's loss factors",
-           l.loss_factor_inertial,
-           f + "loss_factor_inertial",
-           false,
-           0.0,
-           "Reynolds theory (no quadratic loss)"},
-          {false, std::nullopt});
-      break;
-    case ValveFlowModel::navier_stokes:
-      add({"xi1",
-           "-",
-           {},
-           {},
-           p + "loss_factor_viscous (Navier-Stokes, Eq. 3-23)",
-           no_ns,
-           {},
-           f + "flow_model",
-           false,
-           {},
-           {}},
-          derived(
-              [&]() -> std::optional<double> {
-                return d->loss_factors ? std::optional(d->loss_factors->xi1.value) : std::nullopt;
-              },
-              will.navier_stokes));
-      add({"xi2",
-           "-",
-           {},
-           {},
-           p + "loss_factor_inertial (Navier-Stokes, Eq. 3-24)",
-           no_ns,
-           {},
-           f + "flow_model",
-           false,
-           {},
-           {}},
-          derived(
-              [&]() -> std::optional<double> {
-                return d->loss_factors ? std::optional(d->loss_factors->xi2.value) : std::nullopt;
-              },
-              will.navier_stokes));
-      break;
-  }
-  add({"port_diameter",
-       "m",
-       false,
-       {},
-       "",
-       "geometry of the device",
-       l.orifice_diameter,
-       f + "orifice_diameter",
-       false,
-       2.0 * v.seat_hole_radius,
-       "the seat hole's diameter 2 r1 (curtain area pi D z)"},
-      {false, std::nullopt});
-  add({"restitution",
-       "-",
-       false,
-       {},
-       "",
-       "no solver models the seat impact",
-       l.restitution,
-       f + "restitution",
-       false,
-       kDefaultRestitution,
-       "Section 4.1.2's value"},
-      {false, std::nullopt});
-  add({"leak_coefficient",
-       "kg/(s Pa)",
-       false,
-       {},
-       "",
-       "a measured property of the seat",
-       l.reverse_leak_coefficient,
-       f + "reverse_leak_coefficient",
-       false,
-       0.0,
-       "a sealed valve: no reverse leak"},
-      {false, std::nullopt});
+  plate_inputs(device, index, d, will, out);
+  flow_inputs(device, index, d, will, out);
+  out.push_back(given_input("port_diameter", "m", "geometry of the device", l.orifice_diameter,
+                            f + "orifice_diameter", 2.0 * v.seat_hole_radius,
+                            "the seat hole's diameter 2 r1 (curtain area pi D z)"));
+  out.push_back(given_input("restitution", "-", "no solver models the seat impact", l.restitution,
+                            f + "restitution", kDefaultRestitution, "Section 4.1.2's value"));
+  out.push_back(given_input("leak_coefficient", "kg/(s Pa)", "a measured property of the seat",
+                            l.reverse_leak_coefficient, f + "reverse_leak_coefficient", 0.0,
+                            "a sealed valve: no reverse leak"));
   return out;
 }
 
