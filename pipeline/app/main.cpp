@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <regex>
 
@@ -297,137 +298,115 @@ int run_validate_command(const ValidateArgs& args) {
   return failed == 0 ? 0 : kExitValidationFailed;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"microcomp: piezo micro gas compressor, from geometry to performance curve"};
-  app.set_version_flag("--version", std::string("microcomp ") + microcomp::kVersion);
-  app.require_subcommand(0, 1);
-  app.footer(
-      "Examples:\n"
-      "  microcomp extract                          # the built-in le-single-stage device\n"
-      "  microcomp extract my-device.yaml -o out    # results in out/\n"
-      "  microcomp validate                         # report in results/validation/\n"
-      "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 a solve or a write failed.");
-
-  ExtractArgs extract_args;
-  auto* extract = app.add_subcommand("extract", "Derive every parameter of a device");
-  extract->add_option("device", extract_args.device,
+CLI::App* add_extract(CLI::App& app, ExtractArgs& args) {
+  CLI::App* extract = app.add_subcommand("extract", "Derive every parameter of a device");
+  extract->add_option("device", args.device,
                       "Device file (YAML, schema 1); default: the built-in le-single-stage");
-  extract->add_option("-o,--output", extract_args.output,
+  extract->add_option("-o,--output", args.output,
                       "Results folder (default: results/<device name>)");
-  extract->add_flag("-q,--quiet", extract_args.quiet, "No progress output");
-  extract->add_flag("--force", extract_args.force, kForceFolderHelp);
-  extract->add_flag("--no-plots", extract_args.no_plots, "Skip the gnuplot plots");
-  extract->add_flag("--no-navier-stokes", extract_args.no_navier_stokes,
+  extract->add_flag("-q,--quiet", args.quiet, "No progress output");
+  extract->add_flag("--force", args.force, kForceFolderHelp);
+  extract->add_flag("--no-plots", args.no_plots, "Skip the gnuplot plots");
+  extract->add_flag("--no-navier-stokes", args.no_navier_stokes,
                     "Skip the Navier-Stokes loss factors (the slowest stage)");
+  return extract;
+}
 
-  LossFactorArgs loss_args;
-  auto* loss = app.add_subcommand(
+CLI::App* add_loss_factors(CLI::App& app, LossFactorArgs& args) {
+  CLI::App* loss = app.add_subcommand(
       "loss-factors", "Regenerate the valve's loss-factor table (Table 3-7) by Navier-Stokes");
-  loss->add_option("device", loss_args.device, "Device file; default: built-in");
-  loss->add_option("--heights", loss_args.heights, "Gap heights with unit, e.g. '5 um' '10 um'");
-  loss->add_option("--pressures", loss_args.pressures, "Pressure drops with unit, e.g. '1 kPa'");
-  loss->add_option("-o,--output", loss_args.output,
+  loss->add_option("device", args.device, "Device file; default: built-in");
+  loss->add_option("--heights", args.heights, "Gap heights with unit, e.g. '5 um' '10 um'");
+  loss->add_option("--pressures", args.pressures, "Pressure drops with unit, e.g. '1 kPa'");
+  loss->add_option("-o,--output", args.output,
                    "Results folder (default: results/<device>-loss-factors)");
-  loss->add_flag("-q,--quiet", loss_args.quiet, "No progress output");
-  loss->add_flag("--force", loss_args.force, kForceFolderHelp);
+  loss->add_flag("-q,--quiet", args.quiet, "No progress output");
+  loss->add_flag("--force", args.force, kForceFolderHelp);
+  return loss;
+}
 
-  MeshArgs mesh_args;
-  auto* mesh = app.add_subcommand("mesh", "Write the device's planform meshes (VTU) only");
-  mesh->add_option("device", mesh_args.device, "Device file; default: built-in");
-  mesh->add_option("-o,--output", mesh_args.output,
-                   "Results folder (default: results/<device>-meshes)");
-  mesh->add_flag("--force", mesh_args.force, kForceFolderHelp);
+CLI::App* add_mesh(CLI::App& app, MeshArgs& args) {
+  CLI::App* mesh = app.add_subcommand("mesh", "Write the device's planform meshes (VTU) only");
+  mesh->add_option("device", args.device, "Device file; default: built-in");
+  mesh->add_option("-o,--output", args.output, "Results folder (default: results/<device>-meshes)");
+  mesh->add_flag("--force", args.force, kForceFolderHelp);
+  return mesh;
+}
 
-  ValidateArgs validate_args;
-  auto* validate = app.add_subcommand("validate", "Run every validation case");
-  validate->add_option("-o,--output", validate_args.output, "Report folder")->capture_default_str();
-  validate->add_flag("-q,--quiet", validate_args.quiet, "No progress output");
-  validate->add_flag("--force", validate_args.force, kForceFolderHelp);
+CLI::App* add_validate(CLI::App& app, ValidateArgs& args) {
+  CLI::App* validate = app.add_subcommand("validate", "Run every validation case");
+  validate->add_option("-o,--output", args.output, "Report folder")->capture_default_str();
+  validate->add_flag("-q,--quiet", args.quiet, "No progress output");
+  validate->add_flag("--force", args.force, kForceFolderHelp);
+  return validate;
+}
 
-  SimulateArgs simulate_args;
-  auto* simulate =
+CLI::App* add_simulate(CLI::App& app, SimulateArgs& args) {
+  CLI::App* simulate =
       app.add_subcommand("simulate", "One operating point of the lumped model, with time traces");
-  simulate->add_option("device", simulate_args.device, "Device file; default: built-in");
+  simulate->add_option("device", args.device, "Device file; default: built-in");
   simulate
-      ->add_option("--back-pressure", simulate_args.back_pressure,
+      ->add_option("--back-pressure", args.back_pressure,
                    "Outlet gauge pressure with unit, e.g. '5 kPa'")
       ->capture_default_str();
-  simulate->add_option("--frequency", simulate_args.frequency,
+  simulate->add_option("--frequency", args.frequency,
                        "Stage 1 drive frequency with unit, e.g. '1 kHz' (other stages scale)");
-  simulate->add_option("--cycles", simulate_args.cycles, "Periodic cycles to record")
-      ->capture_default_str();
-  simulate->add_option("--samples", simulate_args.samples, "Samples per cycle")
-      ->capture_default_str();
-  simulate->add_option("--trace", simulate_args.trace,
+  simulate->add_option("--cycles", args.cycles, "Periodic cycles to record")->capture_default_str();
+  simulate->add_option("--samples", args.samples, "Samples per cycle")->capture_default_str();
+  simulate->add_option("--trace", args.trace,
                        "Trace CSV to write (default: <device name>-trace.csv)");
-  simulate->add_flag("--no-navier-stokes", simulate_args.no_navier_stokes,
+  simulate->add_flag("--no-navier-stokes", args.no_navier_stokes,
                      "Skip the Navier-Stokes stage (C_f from the device file)");
-  simulate->add_flag("-q,--quiet", simulate_args.quiet, "No progress output");
-  simulate->add_flag("--force", simulate_args.force,
+  simulate->add_flag("-q,--quiet", args.quiet, "No progress output");
+  simulate->add_flag("--force", args.force,
                      "Replace an existing file at --trace that is not a microcomp trace");
+  return simulate;
+}
 
-  mp::FitCommandArgs fit_args;
-  auto* fit_cmd = app.add_subcommand(
+CLI::App* add_fit(CLI::App& app, mp::FitCommandArgs& args) {
+  CLI::App* fit_cmd = app.add_subcommand(
       "fit",
       "Fit model parameters, each with its 1-sigma, to a CSV curve with units in the header");
   fit_cmd
-      ->add_option("kind", fit_args.kind,
-                   "loss-factors | ring-down | leak | valve-curve | performance")
+      ->add_option("kind", args.kind, "loss-factors | ring-down | leak | valve-curve | performance")
       ->required()
       ->check(CLI::IsMember({"loss-factors", "ring-down", "leak", "valve-curve", "performance"}));
-  fit_cmd->add_option("data", fit_args.data, "CSV, e.g. 'back_pressure [kPa],leak_flow [sccm]'")
+  fit_cmd->add_option("data", args.data, "CSV, e.g. 'back_pressure [kPa],leak_flow [sccm]'")
       ->required();
-  fit_cmd->add_option("--device", fit_args.device,
-                      "Device file (geometry, gas); default: built-in");
-  fit_cmd->add_option("--valve", fit_args.valve, "Valve name; default: the device's first");
-  fit_cmd->add_option("-o,--output", fit_args.output,
-                      "Results folder (default: results/fit-<kind>)");
-  fit_cmd->add_option("--loss", fit_args.loss, "Robust loss: none | huber | cauchy")
+  fit_cmd->add_option("--device", args.device, "Device file (geometry, gas); default: built-in");
+  fit_cmd->add_option("--valve", args.valve, "Valve name; default: the device's first");
+  fit_cmd->add_option("-o,--output", args.output, "Results folder (default: results/fit-<kind>)");
+  fit_cmd->add_option("--loss", args.loss, "Robust loss: none | huber | cauchy")
       ->capture_default_str();
-  fit_cmd->add_flag("--offset", fit_args.offset, "leak: also fit a flow offset M_0");
-  fit_cmd->add_flag("--force", fit_args.force, kForceFolderHelp);
+  fit_cmd->add_flag("--offset", args.offset, "leak: also fit a flow offset M_0");
+  fit_cmd->add_flag("--force", args.force, kForceFolderHelp);
   fit_cmd
-      ->add_option("--free", fit_args.free,
+      ->add_option("--free", args.free,
                    "performance: free parameters, of beta,C_f,k_v,m_eff,stroke")
       ->capture_default_str();
-  fit_cmd->add_option("--predict", fit_args.predict_device,
+  fit_cmd->add_option("--predict", args.predict_device,
                       "performance: a device to predict with the calibrated values");
+  return fit_cmd;
+}
 
-  PhaseMapArgs phase_args;
-  auto* phase_map = app.add_subcommand(
+CLI::App* add_phase_map(CLI::App& app, PhaseMapArgs& args) {
+  CLI::App* phase_map = app.add_subcommand(
       "phase-map", "Two-stage zero-flow pressure ratio vs f2/f1 and phase (Figure 4-28)");
-  phase_map->add_option("device", phase_args.device, "Two-stage device file");
-  phase_map->add_option("--f1", phase_args.f1, "Stage 1 frequency with unit")
+  phase_map->add_option("device", args.device, "Two-stage device file");
+  phase_map->add_option("--f1", args.f1, "Stage 1 frequency with unit")->capture_default_str();
+  phase_map->add_option("--ratios", args.ratios, "f2/f1 values")->capture_default_str();
+  phase_map->add_option("--phases", args.phases_deg, "Stage 2 phase offsets in degrees")
       ->capture_default_str();
-  phase_map->add_option("--ratios", phase_args.ratios, "f2/f1 values")->capture_default_str();
-  phase_map->add_option("--phases", phase_args.phases_deg, "Stage 2 phase offsets in degrees")
-      ->capture_default_str();
-  phase_map->add_option("-o,--output", phase_args.output, "CSV to write")->capture_default_str();
-  phase_map->add_flag("--force", phase_args.force,
+  phase_map->add_option("-o,--output", args.output, "CSV to write")->capture_default_str();
+  phase_map->add_flag("--force", args.force,
                       "Replace an existing file at -o that is not a microcomp phase map");
+  return phase_map;
+}
 
-  auto* help = app.add_subcommand("help", "Show this help");
-
+/// Runs a command and maps what it throws to the documented exit codes, one line each.
+int run_reporting_errors(const std::function<int()>& command) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitInputError;
-  }
-
-  try {
-    if (*extract) return run_extract_command(extract_args);
-    if (*validate) return run_validate_command(validate_args);
-    if (*simulate) return run_simulate_command(simulate_args);
-    if (*loss) return run_loss_factors_command(loss_args);
-    if (*mesh) return run_mesh_command(mesh_args);
-    if (*phase_map) return run_phase_map_command(phase_args);
-    if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
-    // The top-level help, also after `help` was parsed as a subcommand.
-    std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);
-    return *help ? 0 : kExitInputError;
+    return command();
   } catch (const microcomp::InputError& e) {
     std::cerr << "microcomp: error: " << e.what() << '\n';
     return kExitInputError;
@@ -445,4 +424,54 @@ int main(int argc, char** argv) {
     std::cerr << "microcomp: internal error: " << e.what() << '\n';
     return kExitInternal;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"microcomp: piezo micro gas compressor, from geometry to performance curve"};
+  app.set_version_flag("--version", std::string("microcomp ") + microcomp::kVersion);
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Examples:\n"
+      "  microcomp extract                          # the built-in le-single-stage device\n"
+      "  microcomp extract my-device.yaml -o out    # results in out/\n"
+      "  microcomp validate                         # report in results/validation/\n"
+      "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 a solve or a write failed.");
+
+  ExtractArgs extract_args;
+  CLI::App* extract = add_extract(app, extract_args);
+  LossFactorArgs loss_args;
+  CLI::App* loss = add_loss_factors(app, loss_args);
+  MeshArgs mesh_args;
+  CLI::App* mesh = add_mesh(app, mesh_args);
+  ValidateArgs validate_args;
+  CLI::App* validate = add_validate(app, validate_args);
+  SimulateArgs simulate_args;
+  CLI::App* simulate = add_simulate(app, simulate_args);
+  mp::FitCommandArgs fit_args;
+  CLI::App* fit_cmd = add_fit(app, fit_args);
+  PhaseMapArgs phase_args;
+  CLI::App* phase_map = add_phase_map(app, phase_args);
+  auto* help = app.add_subcommand("help", "Show this help");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitInputError;
+  }
+
+  return run_reporting_errors([&] {
+    if (*extract) return run_extract_command(extract_args);
+    if (*validate) return run_validate_command(validate_args);
+    if (*simulate) return run_simulate_command(simulate_args);
+    if (*loss) return run_loss_factors_command(loss_args);
+    if (*mesh) return run_mesh_command(mesh_args);
+    if (*phase_map) return run_phase_map_command(phase_args);
+    if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
+    // The top-level help, also after `help` was parsed as a subcommand.
+    std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);
+    return *help ? 0 : kExitInputError;
+  });
 }

@@ -39,7 +39,6 @@ struct ValveDerivation {
   /// The film's load on the plate per pascal of inlet pressure at the lowest
   /// pressure of the coupled curve, m^2: the force area C_d A_v of Eq. 4-18.
   std::optional<double> film_load_per_pascal;
-  double film_load_pressure = 0.0;                 // Pa, where it was taken
   std::optional<fit::LossFactorFit> loss_factors;  // xi1, xi2 at the working gap
   std::optional<fit::Estimate> flow_coefficient;   // C_f of the Bernoulli law, Navier-Stokes
 };

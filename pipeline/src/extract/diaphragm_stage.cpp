@@ -21,50 +21,88 @@ namespace {
 /// at 20 Vpp over the static 0.87 um per 10 V implies zeta ~ 0.016.
 constexpr double kDefaultDamping = 0.02;
 
-nlohmann::ordered_json fe_settings(const fem::AxisymmetricPlate& plate,
-                                   const fem::PlateFeOptions& fe) {
-  return {{"model", "axisymmetric laminate plate FE (Kirchhoff, Hermite w, quadratic u)"},
-          {"elements", plate.mesh().element_count()},
-          {"elements_per_region", fe.mesh.elements_per_region},
-          {"mesh_grading", fe.mesh.grading},
-          {"dofs", plate.dof_count()}};
+/// What the diaphragm models computed: the stroke coefficients by plate FE and
+/// CLPT, the modes, the response at each stage's drive, the static profiles and
+/// a frequency sweep at stage 1's amplitude.
+struct DiaphragmCharacterization {
+  fem::PlateFeOptions fe;
+  int elements = 0, dofs = 0;
+  fem::StrokeCoefficients c, clpt;
+  fem::ModalSolution modes;
+  double damping_ratio = kDefaultDamping;
+  std::vector<std::complex<double>> volume_per_volt_at_drive;  // per stage, m^3/V
+  fem::StaticSolution per_volt, per_pascal;
+  std::vector<double> sweep_frequencies;  // Hz, 0.2 f1 .. 2 f1
+  fem::FrequencyResponse sweep;           // at stage 1's drive amplitude
+};
+
+DiaphragmCharacterization characterize_diaphragm(const Device& device) {
+  const fem::Laminate laminate = laminate_of(device);
+  DiaphragmCharacterization d;
+  const fem::AxisymmetricPlate plate(laminate, d.fe);
+  d.elements = plate.mesh().element_count();
+  d.dofs = plate.dof_count();
+  const fem::Face face = opposing_face();
+  d.c = plate.stroke_coefficients(face);
+  d.clpt = fem::clpt_stroke_coefficients(laminate, face);
+  fem::ModalOptions mo;
+  mo.count = 5;
+  d.modes = plate.solve_modes(mo);
+  d.damping_ratio = device.diaphragm.damping_ratio.value_or(kDefaultDamping);
+  fem::HarmonicOptions ho;  // modal damping
+  ho.damping_ratio = d.damping_ratio;
+  const fem::PlateLoad unit_drive = fem::voltage_load(laminate, 1.0);
+  for (const Stage& stage : device.stages) {
+    const double f = stage.drive.frequency;
+    d.volume_per_volt_at_drive.push_back(
+        plate.harmonic_response(d.modes, unit_drive, std::span<const double>(&f, 1), ho)
+            .stroke_volume[0]);
+  }
+  d.per_volt = plate.solve_static(unit_drive);
+  d.per_pascal = plate.solve_static(fem::pressure_load(1.0, face));
+  const double f1 = d.modes.frequency.front();
+  for (int i = 0; i < 400; ++i)
+    d.sweep_frequencies.push_back(0.2 * f1 + (2.0 * f1 - 0.2 * f1) * i / 399.0);
+  d.sweep = plate.harmonic_response(
+      d.modes, fem::voltage_load(laminate, device.stages.front().drive.voltage_amplitude),
+      d.sweep_frequencies, ho);
+  return d;
 }
 
-}  // namespace
+nlohmann::ordered_json fe_settings(const DiaphragmCharacterization& d) {
+  return {{"model", "axisymmetric laminate plate FE (Kirchhoff, Hermite w, quadratic u)"},
+          {"elements", d.elements},
+          {"elements_per_region", d.fe.mesh.elements_per_region},
+          {"mesh_grading", d.fe.mesh.grading},
+          {"dofs", d.dofs}};
+}
 
-DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
-  DiaphragmStroke derived;
-  const fem::Laminate laminate = laminate_of(device);
-  const fem::PlateFeOptions fe;
-  const fem::AxisymmetricPlate plate(laminate, fe);
-  const fem::Face face = opposing_face();
-  const fem::StrokeCoefficients c = plate.stroke_coefficients(face);
-  derived.volume_per_pascal = c.stroke_volume_per_pascal;
-  const fem::StrokeCoefficients clpt = fem::clpt_stroke_coefficients(laminate, face);
-  const nlohmann::ordered_json settings = fe_settings(plate, fe);
+/// C_E, C_P and the static deflections per volt and per pascal, CLPT beside each.
+void report_stroke_coefficients(const Device& device, const DiaphragmCharacterization& d,
+                                ExtractOutput& out) {
+  const nlohmann::ordered_json settings = fe_settings(d);
   const std::string convention =
       "; + along the voltage bulge (towards the piezo side), pressure opposing it";
-
   auto with_clpt = [&](double clpt_value) {
     nlohmann::ordered_json s = settings;
     s["clpt_closed_form"] = clpt_value;
     return s;
   };
+  const fem::StrokeCoefficients& c = d.c;
   out.parameters.add("diaphragm.center_deflection_per_volt",
                      {c.center_deflection_per_volt, "m/V", "plate FE, static" + convention,
-                      std::nullopt, with_clpt(clpt.center_deflection_per_volt)});
+                      std::nullopt, with_clpt(d.clpt.center_deflection_per_volt)});
   out.parameters.add("diaphragm.center_deflection_per_pascal",
                      {c.center_deflection_per_pascal, "m/Pa", "plate FE, static" + convention,
-                      std::nullopt, with_clpt(clpt.center_deflection_per_pascal)});
+                      std::nullopt, with_clpt(d.clpt.center_deflection_per_pascal)});
   out.parameters.add("diaphragm.stroke_volume_per_volt",
                      {c.stroke_volume_per_volt, "m^3/V", "C_E of Eq. 3-2, plate FE" + convention,
-                      std::nullopt, with_clpt(clpt.stroke_volume_per_volt)});
+                      std::nullopt, with_clpt(d.clpt.stroke_volume_per_volt)});
   out.parameters.add("diaphragm.stroke_volume_per_pascal",
                      {c.stroke_volume_per_pascal, "m^3/Pa", "C_P of Eq. 3-2, plate FE" + convention,
-                      std::nullopt, with_clpt(clpt.stroke_volume_per_pascal)});
+                      std::nullopt, with_clpt(d.clpt.stroke_volume_per_pascal)});
 
-  const Drive& drive = device.stages.front().drive;
-  const double amplitude = drive.voltage_amplitude;
+  const double amplitude = device.stages.front().drive.voltage_amplitude;
   nlohmann::ordered_json drive_settings = settings;
   drive_settings["voltage_amplitude"] = amplitude;
   out.parameters.add("diaphragm.blocking_pressure_at_drive",
@@ -80,49 +118,44 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
                      {fem::stroke_volume(c, amplitude, 0.0), "m^3",
                       "static displaced volume C_E U_a at the drive amplitude (Eq. 3-2, P = 0)",
                       std::nullopt, drive_settings});
+}
 
-  // Modes and the harmonic response (modal damping).
-  fem::ModalOptions mo;
-  mo.count = 5;
-  const fem::ModalSolution modes = plate.solve_modes(mo);
-  const double zeta = device.diaphragm.damping_ratio.value_or(kDefaultDamping);
+/// The modes and each stage's peak-to-peak stroke at its drive (modal superposition).
+void report_dynamics(const Device& device, const DiaphragmCharacterization& d, ExtractOutput& out) {
+  const nlohmann::ordered_json settings = fe_settings(d);
   nlohmann::ordered_json modal_settings = settings;
   modal_settings["densities"] = nlohmann::ordered_json::array();
-  for (const fem::Layer& l : laminate.layers) modal_settings["densities"].push_back(l.density);
-  for (std::size_t k = 0; k < modes.frequency.size(); ++k)
+  for (const Layer& l : device.diaphragm.layers)
+    modal_settings["densities"].push_back(l.material.density);
+  for (std::size_t k = 0; k < d.modes.frequency.size(); ++k)
     out.parameters.add(
         fmt::format("diaphragm.f{}", k + 1),
-        {modes.frequency[k], "Hz", "axisymmetric mode, consistent mass from the layer densities",
+        {d.modes.frequency[k], "Hz", "axisymmetric mode, consistent mass from the layer densities",
          std::nullopt, modal_settings});
-
-  fem::HarmonicOptions ho;
-  ho.damping_ratio = zeta;
   nlohmann::ordered_json harmonic_settings = settings;
-  harmonic_settings["damping_ratio"] = zeta;
+  harmonic_settings["damping_ratio"] = d.damping_ratio;
   harmonic_settings["damping_source"] =
       device.diaphragm.damping_ratio ? "device file" : "assumed default (no measured value)";
-  const fem::PlateLoad unit_drive = fem::voltage_load(laminate, 1.0);
   for (std::size_t j = 0; j < device.stages.size(); ++j) {
-    const Drive& d = device.stages[j].drive;
-    const double f = d.frequency;
-    const auto r = plate.harmonic_response(modes, unit_drive, std::span<const double>(&f, 1), ho);
-    derived.volume_per_volt_at_drive.push_back(r.stroke_volume[0]);
+    const Drive& drive = device.stages[j].drive;
     nlohmann::ordered_json s = harmonic_settings;
-    s["frequency"] = f;
-    s["voltage_amplitude"] = d.voltage_amplitude;
-    out.parameters.add(fmt::format("stage{}.diaphragm_stroke_volume", j + 1),
-                       {2.0 * std::abs(r.stroke_volume[0]) * d.voltage_amplitude, "m^3",
-                        "peak-to-peak displaced volume at the stage's drive amplitude and "
-                        "frequency (plate FE, modal superposition)",
-                        std::nullopt, s});
+    s["frequency"] = drive.frequency;
+    s["voltage_amplitude"] = drive.voltage_amplitude;
+    s["phase_deg"] = std::arg(d.volume_per_volt_at_drive[j]) * 180.0 / std::numbers::pi;
+    out.parameters.add(
+        fmt::format("stage{}.diaphragm_stroke_volume", j + 1),
+        {2.0 * std::abs(d.volume_per_volt_at_drive[j]) * drive.voltage_amplitude, "m^3",
+         "peak-to-peak displaced volume at the stage's drive amplitude and "
+         "frequency (plate FE, modal superposition)",
+         std::nullopt, s});
   }
+}
 
-  // Tables: the static profile per volt and per pascal, and a frequency sweep.
-  const fem::StaticSolution per_volt = plate.solve_static(unit_drive);
-  const fem::StaticSolution per_pa = plate.solve_static(fem::pressure_load(1.0, face));
+/// The static profile per volt and per pascal, and the frequency sweep.
+void report_curves(const Device& device, const DiaphragmCharacterization& d, ExtractOutput& out) {
   Table profile{"diaphragm_profile.csv", {"r [m]", "w_per_volt [m/V]", "w_per_pascal [m/Pa]"}, {}};
-  for (std::size_t i = 0; i < per_volt.r.size(); ++i)
-    profile.rows.push_back({per_volt.r[i], per_volt.w[i], per_pa.w[i]});
+  for (std::size_t i = 0; i < d.per_volt.r.size(); ++i)
+    profile.rows.push_back({d.per_volt.r[i], d.per_volt.w[i], d.per_pascal.w[i]});
   out.tables.push_back(std::move(profile));
   out.plots.push_back({"diaphragm_profile",
                        "diaphragm_profile.csv",
@@ -132,31 +165,34 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
                        {{"w per volt", 1, 2, "lines"}},
                        false,
                        false});
-
-  const double f1 = modes.frequency.front();
-  std::vector<double> freqs;
-  for (int i = 0; i < 400; ++i) freqs.push_back(0.2 * f1 + (2.0 * f1 - 0.2 * f1) * i / 399.0);
-  const auto sweep =
-      plate.harmonic_response(modes, fem::voltage_load(laminate, amplitude), freqs, ho);
   Table response{"diaphragm_frequency_response.csv",
                  {"frequency [Hz]", "center_deflection_amplitude [m]",
                   "center_deflection_phase [deg]", "stroke_volume_amplitude [m^3]"},
                  {}};
-  for (std::size_t i = 0; i < freqs.size(); ++i)
-    response.rows.push_back({freqs[i], std::abs(sweep.center_deflection[i]),
-                             std::arg(sweep.center_deflection[i]) * 180.0 / std::numbers::pi,
-                             std::abs(sweep.stroke_volume[i])});
+  for (std::size_t i = 0; i < d.sweep_frequencies.size(); ++i)
+    response.rows.push_back({d.sweep_frequencies[i], std::abs(d.sweep.center_deflection[i]),
+                             std::arg(d.sweep.center_deflection[i]) * 180.0 / std::numbers::pi,
+                             std::abs(d.sweep.stroke_volume[i])});
   out.tables.push_back(std::move(response));
-  out.plots.push_back(
-      {"diaphragm_frequency_response",
-       "diaphragm_frequency_response.csv",
-       fmt::format("Center deflection amplitude at {:g} V (zeta = {:g})", amplitude, zeta),
-       "frequency [Hz]",
-       "center deflection amplitude [m]",
-       {{"plate FE", 1, 2, "lines"}},
-       false,
-       true});
-  return derived;
+  out.plots.push_back({"diaphragm_frequency_response",
+                       "diaphragm_frequency_response.csv",
+                       fmt::format("Center deflection amplitude at {:g} V (zeta = {:g})",
+                                   device.stages.front().drive.voltage_amplitude, d.damping_ratio),
+                       "frequency [Hz]",
+                       "center deflection amplitude [m]",
+                       {{"plate FE", 1, 2, "lines"}},
+                       false,
+                       true});
+}
+
+}  // namespace
+
+DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
+  const DiaphragmCharacterization d = characterize_diaphragm(device);
+  report_stroke_coefficients(device, d, out);
+  report_dynamics(device, d, out);
+  report_curves(device, d, out);
+  return {d.c.stroke_volume_per_pascal, d.volume_per_volt_at_drive};
 }
 
 }  // namespace microcomp::pipeline

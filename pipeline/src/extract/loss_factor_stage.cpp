@@ -17,123 +17,145 @@
 
 namespace microcomp::pipeline {
 
+namespace {
+
+/// What the Navier-Stokes reference computed at one valve's working gap.
+struct WorkingGapFlow {
+  std::vector<double> pressure_drops;          // Pa
+  std::shared_ptr<cfd::ValveFlowSweep> sweep;  // the solved points and the last field (VTU)
+  cfd::LossFactorTable table;                  // one row, at the working gap
+  fit::LossFactorFit loss_factors;             // Ceres: xi1, xi2 with sigma
+  double curtain_diameter = 0.0;               // m, D of the Bernoulli law
+  fit::ValveCurveFit flow_coefficient;         // Ceres: C_f with sigma
+};
+
+WorkingGapFlow compute_working_gap_flow(const Device& device, const Valve& valve) {
+  WorkingGapFlow w;
+  cfd::LossFactorOptions options;
+  w.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
+  // One sweep at the working gap: the row of the table and the field for VTU.
+  const cfd::ValveGapGeometry geometry = valve_gap_geometry(valve);
+  const cfd::GasProperties gas = gas_properties(device);
+  w.sweep = std::make_shared<cfd::ValveFlowSweep>(
+      cfd::solve_valve_gap_flow(geometry, gas, w.pressure_drops, options.flow));
+  w.table.geometry = geometry;
+  w.table.gas = gas;
+  w.table.rows.push_back(cfd::loss_factor_row(*w.sweep, geometry, gas));
+  const cfd::LossFactorRow& row = w.table.rows.front();
+  if (!row.total.valid)
+    throw SolverError(
+        "Navier-Stokes loss-factor points at the working gap",
+        fmt::format("h = {:g} um: {} of {} points converged ({})", valve.initial_gap * 1e6,
+                    row.total.points, w.pressure_drops.size(), row.message));
+  // The same Eq. 3-22 fit by Ceres, which gives each loss factor its sigma
+  // (from the scatter of the Navier-Stokes points about the quadratic law).
+  std::vector<fit::PressureFlowPoint> points;
+  for (const auto& p : row.points)
+    if (p.converged) points.push_back({p.volume_flow, p.pressure_drop, 0.0});
+  w.loss_factors =
+      fit::fit_loss_factors(points, {valve.seat_hole_radius, valve.plate_radius},
+                            {device.gas.viscosity, device.gas.density}, row.gap_height);
+  if (!w.loss_factors.fit.converged)
+    throw SolverError("loss-factor fit (Eq. 3-22) to the Navier-Stokes points",
+                      w.loss_factors.fit.message);
+  // The lumped Bernoulli valve's C_f (Eq. 4-12..4-17, curtain area pi D z at the
+  // working gap) that best reproduces the resolved flow: how far a viscous gap
+  // flow (m ~ dp) is from the orifice law (m ~ sqrt(dp)) shows in its sigma. The
+  // curtain diameter is the device's, else the seat hole's (as the lumped model).
+  w.curtain_diameter = valve.lumped.orifice_diameter.value_or(2.0 * valve.seat_hole_radius);
+  std::vector<fit::OrificeFlowPoint> orifice;
+  for (const auto& p : row.points)
+    if (p.converged)
+      orifice.push_back({p.pressure_drop, row.gap_height, p.volume_flow * device.gas.density, 0.0});
+  w.flow_coefficient = fit::fit_flow_coefficient(orifice, w.curtain_diameter, device.gas.density);
+  return w;
+}
+
+void report_working_gap_flow(const Device& device, const Valve& valve, const WorkingGapFlow& w,
+                             ExtractOutput& out) {
+  const std::string prefix = valve_prefix(device, valve);
+  const cfd::LossFactorRow& row = w.table.rows.front();
+  const nlohmann::ordered_json settings = {
+      {"model", "axisymmetric Navier-Stokes (Taylor-Hood P2-P1), fit p = a1 Q + a2 Q^2"},
+      {"gap_height", row.gap_height},
+      {"pressure_drops", w.pressure_drops},
+      {"converged_points", row.total.points},
+      {"fit_rms_residual", row.total.rms_residual},
+      {"velocity_dofs", row.velocity_dofs},
+      {"min_angle_deg", row.mesh_quality.min_angle_degrees},
+      {"gap_alone_xi1", row.gap.xi1},
+      {"gap_alone_xi2", row.gap.xi2},
+      {"max_reynolds", row.max_reynolds},
+      {"max_mach", row.max_mach},
+      {"drop", "total: hole entrance to ambient (what the lumped valve model relates)"}};
+  nlohmann::ordered_json fitted = settings;
+  fitted["linear_least_squares_xi1"] = row.total.xi1;
+  fitted["linear_least_squares_xi2"] = row.total.xi2;
+  fitted["fit"] = "Ceres, sigma from the residual variance";
+  const fit::LossFactorFit& ceres = w.loss_factors;
+  out.parameters.add(
+      prefix + "loss_factor_viscous",
+      {ceres.xi1.value, "-", "xi1 of Eq. 3-23 at the working gap", ceres.xi1.sigma, fitted});
+  out.parameters.add(prefix + "loss_factor_inertial",
+                     {ceres.xi2.value, "-",
+                      "xi2 of Eq. 3-24 at the working gap (> 0: the Q^2 term adds to the drop)",
+                      ceres.xi2.sigma, fitted});
+  const fit::ValveCurveFit& cf = w.flow_coefficient;
+  if (cf.fit.converged) {
+    nlohmann::ordered_json cf_settings = settings;
+    cf_settings["orifice_diameter"] = w.curtain_diameter;
+    cf_settings["residual_rms"] = cf.fit.residual_rms;
+    if (valve.lumped.flow_coefficient)
+      cf_settings["device_flow_coefficient"] = *valve.lumped.flow_coefficient;
+    out.parameters.add(prefix + "flow_coefficient_navier_stokes",
+                       {cf.fit.parameters.front().value, "-",
+                        "C_f of the Bernoulli valve fitted (Ceres) to the Navier-Stokes "
+                        "mass flow at the working gap",
+                        cf.fit.parameters.front().sigma, cf_settings});
+  } else {
+    out.warnings.push_back(valve.name +
+                           ": C_f fit to the Navier-Stokes points failed: " + cf.fit.message);
+  }
+  if (row.mach_warning)
+    out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
+                                       cfd::LossFactorOptions{}.flow.mach_warning));
+  const std::string stem = device.valves.size() == 1 ? std::string("") : valve.name + "_";
+  Table summary = loss_factor_csv(w.table);
+  summary.file_name = stem + "loss_factors.csv";
+  out.tables.push_back(std::move(summary));
+  out.tables.push_back(
+      loss_factor_points_csv(w.table, stem + "valve_pressure_flow_navier_stokes.csv"));
+  out.plots.push_back({stem + "valve_pressure_flow_navier_stokes",
+                       stem + "valve_pressure_flow_navier_stokes.csv",
+                       fmt::format("Valve {}: Navier-Stokes pressure-flow at h = {:g} um",
+                                   valve.name, row.gap_height * 1e6),
+                       "pressure drop [Pa]",
+                       "volume flow [m^3/s]",
+                       {{"Navier-Stokes", 2, 3, "linespoints"}},
+                       false,
+                       false});
+  // The flow field at the largest drop, for ParaView (velocity and pressure on
+  // the P2 mesh of the r-z plane).
+  if (w.sweep->points.back().converged)
+    out.files.emplace_back(stem + "valve_flow_field.vtu", [sweep = w.sweep](std::ostream& stream) {
+      const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
+      meshes::write_vtu(stream, sweep->problem.mesh, fields);
+    });
+}
+
+}  // namespace
+
 void extract_loss_factors(const Device& device, std::vector<ValveDerivation>& valves,
                           ExtractOutput& out) {
   valves.resize(device.valves.size());
   for (std::size_t v = 0; v < device.valves.size(); ++v) {
     const Valve& valve = device.valves[v];
     if (!(valve.initial_gap > 0.0)) continue;  // no working gap to evaluate
-    const std::string prefix = valve_prefix(device, valve);
-    cfd::LossFactorOptions options;
-    options.gap_heights = {valve.initial_gap};
-    options.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
-    // One sweep at the working gap: the row of the table and the field for VTU.
-    const cfd::ValveGapGeometry geometry = valve_gap_geometry(valve);
-    const cfd::GasProperties gas = gas_properties(device);
-    auto sweep = std::make_shared<cfd::ValveFlowSweep>(
-        cfd::solve_valve_gap_flow(geometry, gas, options.pressure_drops, options.flow));
-    cfd::LossFactorTable table;
-    table.geometry = geometry;
-    table.gas = gas;
-    table.rows.push_back(cfd::loss_factor_row(*sweep, geometry, gas));
-    const cfd::LossFactorRow& row = table.rows.front();
-    if (!row.total.valid)
-      throw SolverError(
-          "Navier-Stokes loss-factor points at the working gap",
-          fmt::format("h = {:g} um: {} of {} points converged ({})", valve.initial_gap * 1e6,
-                      row.total.points, options.pressure_drops.size(), row.message));
-    const nlohmann::ordered_json settings = {
-        {"model", "axisymmetric Navier-Stokes (Taylor-Hood P2-P1), fit p = a1 Q + a2 Q^2"},
-        {"gap_height", row.gap_height},
-        {"pressure_drops", options.pressure_drops},
-        {"converged_points", row.total.points},
-        {"fit_rms_residual", row.total.rms_residual},
-        {"velocity_dofs", row.velocity_dofs},
-        {"min_angle_deg", row.mesh_quality.min_angle_degrees},
-        {"gap_alone_xi1", row.gap.xi1},
-        {"gap_alone_xi2", row.gap.xi2},
-        {"max_reynolds", row.max_reynolds},
-        {"max_mach", row.max_mach},
-        {"drop", "total: hole entrance to ambient (what the lumped valve model relates)"}};
-    // The same Eq. 3-22 fit by Ceres, which gives each loss factor its sigma
-    // (from the scatter of the Navier-Stokes points about the quadratic law).
-    std::vector<fit::PressureFlowPoint> points;
-    for (const auto& p : row.points)
-      if (p.converged) points.push_back({p.volume_flow, p.pressure_drop, 0.0});
-    const fit::LossFactorFit ceres =
-        fit::fit_loss_factors(points, {valve.seat_hole_radius, valve.plate_radius},
-                              {device.gas.viscosity, device.gas.density}, row.gap_height);
-    if (!ceres.fit.converged)
-      throw SolverError("loss-factor fit (Eq. 3-22) to the Navier-Stokes points",
-                        ceres.fit.message);
-    valves[v].loss_factors = ceres;
-    nlohmann::ordered_json fitted = settings;
-    fitted["linear_least_squares_xi1"] = row.total.xi1;
-    fitted["linear_least_squares_xi2"] = row.total.xi2;
-    fitted["fit"] = "Ceres, sigma from the residual variance";
-    out.parameters.add(
-        prefix + "loss_factor_viscous",
-        {ceres.xi1.value, "-", "xi1 of Eq. 3-23 at the working gap", ceres.xi1.sigma, fitted});
-    out.parameters.add(prefix + "loss_factor_inertial",
-                       {ceres.xi2.value, "-",
-                        "xi2 of Eq. 3-24 at the working gap (> 0: the Q^2 term adds to the drop)",
-                        ceres.xi2.sigma, fitted});
-    // The lumped Bernoulli valve's C_f (Eq. 4-12..4-17, curtain area pi D z at the
-    // working gap) that best reproduces the resolved flow: how far a viscous gap
-    // flow (m ~ dp) is from the orifice law (m ~ sqrt(dp)) shows in its sigma.
-    {
-      // Curtain diameter: the device's, else the seat hole's (as the lumped model).
-      const double diameter = valve.lumped.orifice_diameter.value_or(2.0 * valve.seat_hole_radius);
-      std::vector<fit::OrificeFlowPoint> orifice;
-      for (const auto& p : row.points)
-        if (p.converged)
-          orifice.push_back(
-              {p.pressure_drop, row.gap_height, p.volume_flow * device.gas.density, 0.0});
-      const fit::ValveCurveFit cf =
-          fit::fit_flow_coefficient(orifice, diameter, device.gas.density);
-      if (cf.fit.converged) {
-        nlohmann::ordered_json cf_settings = settings;
-        cf_settings["orifice_diameter"] = diameter;
-        valves[v].flow_coefficient = cf.fit.parameters.front();
-        cf_settings["residual_rms"] = cf.fit.residual_rms;
-        if (valve.lumped.flow_coefficient)
-          cf_settings["device_flow_coefficient"] = *valve.lumped.flow_coefficient;
-        out.parameters.add(prefix + "flow_coefficient_navier_stokes",
-                           {cf.fit.parameters.front().value, "-",
-                            "C_f of the Bernoulli valve fitted (Ceres) to the Navier-Stokes "
-                            "mass flow at the working gap",
-                            cf.fit.parameters.front().sigma, cf_settings});
-      } else {
-        out.warnings.push_back(valve.name +
-                               ": C_f fit to the Navier-Stokes points failed: " + cf.fit.message);
-      }
-    }
-    if (row.mach_warning)
-      out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
-                                         options.flow.mach_warning));
-    const std::string stem = device.valves.size() == 1 ? std::string("") : valve.name + "_";
-    Table summary = loss_factor_csv(table);
-    summary.file_name = stem + "loss_factors.csv";
-    out.tables.push_back(std::move(summary));
-    out.tables.push_back(
-        loss_factor_points_csv(table, stem + "valve_pressure_flow_navier_stokes.csv"));
-    out.plots.push_back({stem + "valve_pressure_flow_navier_stokes",
-                         stem + "valve_pressure_flow_navier_stokes.csv",
-                         fmt::format("Valve {}: Navier-Stokes pressure-flow at h = {:g} um",
-                                     valve.name, row.gap_height * 1e6),
-                         "pressure drop [Pa]",
-                         "volume flow [m^3/s]",
-                         {{"Navier-Stokes", 2, 3, "linespoints"}},
-                         false,
-                         false});
-
-    // The flow field at the largest drop, for ParaView (velocity and pressure on
-    // the P2 mesh of the r-z plane).
-    if (sweep->points.back().converged)
-      out.files.emplace_back(stem + "valve_flow_field.vtu", [sweep](std::ostream& out) {
-        const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
-        meshes::write_vtu(out, sweep->problem.mesh, fields);
-      });
+    const WorkingGapFlow w = compute_working_gap_flow(device, valve);
+    report_working_gap_flow(device, valve, w, out);
+    valves[v].loss_factors = w.loss_factors;
+    if (w.flow_coefficient.fit.converged)
+      valves[v].flow_coefficient = w.flow_coefficient.fit.parameters.front();
   }
 }
 

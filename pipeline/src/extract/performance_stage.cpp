@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include "lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
@@ -79,12 +80,10 @@ void note_valve_inputs(const LumpedModel& model, ExtractOutput& out) {
 }
 
 /// The same device with every valve value its lumped block gives for k_v, m_eff
-/// and zeta pinned (e.g. Table 3-10's): what the typed values would predict,
-/// beside what the derived ones do. Skipped when the device gives none.
-void report_with_device_valve_values(const Device& device, const DerivedModel& derived,
-                                     const lumped::SolverOptions& options, ExtractOutput& out) {
+/// and zeta pinned (e.g. Table 3-10's), or nothing when it gives none; `what`
+/// lists the pins.
+std::optional<Device> with_device_valve_values(const Device& device, std::string& what) {
   Device pinned = device;
-  std::string what;
   for (Valve& v : pinned.valves)
     for (const auto& [key, given] : {std::pair{"stiffness", v.lumped.stiffness},
                                      std::pair{"effective_mass", v.lumped.effective_mass},
@@ -93,62 +92,82 @@ void report_with_device_valve_values(const Device& device, const DerivedModel& d
         v.lumped.use.emplace_back(key);
         what += fmt::format("{}{} {} = {:.4g}", what.empty() ? "" : ", ", v.name, key, *given);
       }
-  if (what.empty()) return;
-  const lumped::MaxPressureResult max =
-      lumped::max_pressure_rise(lumped_model_of(pinned, derived).compressor, options);
-  if (!max.converged && max.pumps_forward) {
-    out.warnings.push_back(
-        "with the device file's valve values pinned the maximum-pressure "
-        "search did not converge: " +
-        max.message);
-    return;
-  }
-  const nlohmann::ordered_json settings = {{"pinned", what}, {"pumps_forward", max.pumps_forward}};
-  out.parameters.add("performance.device_valve_values.max_pressure_rise",
-                     {max.max_pressure_rise, "Pa",
-                      "as performance.max_pressure_rise, with the device file's k_v, m_eff, zeta "
-                      "pinned in place of the derived ones",
-                      std::nullopt, settings});
-  out.parameters.add("performance.device_valve_values.max_mass_flow",
-                     {max.flow_at_zero_back_pressure, "kg/s",
-                      "as performance.max_mass_flow, with the device file's k_v, m_eff, zeta "
-                      "pinned in place of the derived ones",
-                      std::nullopt, settings});
-  out.notes.push_back(fmt::format(
-      "performance with the device file's valve values pinned ({}): max pressure rise {:.3f} kPa, "
-      "max flow {:.3f} sccm",
-      what, max.max_pressure_rise / 1e3, lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure)));
+  if (what.empty()) return std::nullopt;
+  return pinned;
 }
 
-}  // namespace
+/// What the lumped stage computed on the adapter's model.
+struct LumpedPerformance {
+  LumpedModel model;
+  lumped::SolverOptions options;
+  std::string skipped;  // why the runs were left out, or empty
+  lumped::MaxPressureResult max;
+  std::vector<lumped::OperatingPoint> curve;  // 0 .. max pressure rise
+  std::vector<lumped::FrequencyPoint> sweep;  // zero-flow rise and free flow vs drive
+  /// The same maximum with the device file's valve values pinned, and the pins.
+  std::optional<lumped::MaxPressureResult> with_device_valves;
+  std::string device_valve_pins;
+};
 
-void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out) {
-  const LumpedModel model = lumped_model_of(device, derived);
-  const lumped::Compressor& compressor = model.compressor;
-  out.lumped_inputs = lumped_inputs_json(model.inputs);
-  out.lumped_model = compressor;
-  note_valve_inputs(model, out);
-  const lumped::SolverOptions options;
+/// The frequencies of the survey: a decade grid and the drive itself.
+std::vector<double> survey_frequencies(double drive) {
+  std::vector<double> freqs = {100, 200, 500, 1000, 2000, 3000, 4000, 5000, 7000, 10000};
+  freqs.push_back(drive);
+  std::sort(freqs.begin(), freqs.end());
+  freqs.erase(std::unique(freqs.begin(), freqs.end()), freqs.end());
+  return freqs;
+}
+
+LumpedPerformance compute_performance(const Device& device, const DerivedModel& derived,
+                                      LumpedModel model) {
+  LumpedPerformance r;
+  r.model = std::move(model);
+  const lumped::Compressor& compressor = r.model.compressor;
   // Stages at different frequencies repeat only after their common period
   // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
   // strokes per cycle of the periodic search takes minutes, not seconds, so
   // extract leaves such a device to `microcomp simulate` and says so.
-  const double strokes_per_period =
-      lumped::common_period(compressor.stages) * compressor.stages.front().frequency;
+  const double period = lumped::common_period(compressor.stages);
+  const double strokes_per_period = period * compressor.stages.front().frequency;
   if (strokes_per_period > kMaxStrokesPerPeriod + 1e-9) {
-    out.warnings.push_back(fmt::format(
+    r.skipped = fmt::format(
         "lumped performance skipped: the stage frequencies repeat only every {:.0f} strokes of "
         "stage 1 (common period {:.3g} s); run `microcomp simulate` for an operating point",
-        strokes_per_period, lumped::common_period(compressor.stages)));
-    return;
+        strokes_per_period, period);
+    return r;
   }
-  const lumped::MaxPressureResult max = lumped::max_pressure_rise(compressor, options);
+  r.max = lumped::max_pressure_rise(compressor, r.options);
   // A compressor that does not pump forward has no zero-flow back pressure to
   // find: that is a result (reported), not a solver failure.
-  if (!max.converged && max.pumps_forward)
+  if (!r.max.converged && r.max.pumps_forward)
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
-                      fmt::format("{} after {} periodic solves", max.message, max.evaluations));
-  nlohmann::ordered_json settings = solver_settings(options, model);
+                      fmt::format("{} after {} periodic solves", r.max.message, r.max.evaluations));
+  if (const auto pinned = with_device_valve_values(device, r.device_valve_pins))
+    r.with_device_valves =
+        lumped::max_pressure_rise(lumped_model_of(*pinned, derived).compressor, r.options);
+  // The curve from zero back pressure to the maximum.
+  std::vector<double> back_pressures;
+  const double top = r.max.pumps_forward ? r.max.max_pressure_rise : 0.0;
+  for (int i = 0; i < kCurvePoints; ++i) back_pressures.push_back(top * i / (kCurvePoints - 1));
+  if (!r.max.pumps_forward) back_pressures.resize(1);
+  r.curve = lumped::performance_curve(compressor, back_pressures, r.options);
+  for (const auto& p : r.curve)
+    if (!p.converged)
+      throw SolverError("performance curve point",
+                        fmt::format("back pressure {:.1f} Pa: {}", p.back_pressure, p.message));
+  // A survey, not the headline numbers: a point that does not settle within a
+  // few hundred cycles is left out with a warning instead of stalling extract.
+  lumped::SolverOptions survey = r.options;
+  survey.max_cycles = 400;
+  r.sweep = lumped::frequency_sweep(
+      compressor, survey_frequencies(compressor.stages.front().frequency), survey);
+  return r;
+}
+
+/// The headline numbers: max pressure rise and ratio, flow at zero back pressure.
+void report_maximum(const Device& device, const LumpedPerformance& r, ExtractOutput& out) {
+  const lumped::MaxPressureResult& max = r.max;
+  nlohmann::ordered_json settings = solver_settings(r.options, r.model);
   settings["evaluations"] = max.evaluations;
   settings["cycles"] = max.total_cycles;
   settings["rhs_evaluations"] = max.stats.rhs_evaluations;
@@ -161,8 +180,8 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
   out.parameters.add(
       "performance.max_pressure_ratio",
       {max.max_pressure_ratio, "-", "(P_in + max pressure rise) / P_in", std::nullopt, settings});
-  const double rho0 = compressor.gas.inlet_density;
-  nlohmann::ordered_json flow_settings = solver_settings(options, model);
+  const double rho0 = r.model.compressor.gas.inlet_density;
+  nlohmann::ordered_json flow_settings = solver_settings(r.options, r.model);
   flow_settings["sccm"] = lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure);
   if (device.measured.max_flow)
     flow_settings["measured_sccm"] = lumped::kg_per_s_to_sccm(*device.measured.max_flow);
@@ -187,34 +206,53 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
     out.warnings.push_back(
         "the lumped model does not pump forward at this drive: the outlet flow at zero back "
         "pressure is not positive (see performance_curve.csv and `microcomp simulate`)");
+}
 
-  report_with_device_valve_values(device, derived, options, out);
+/// What the device file's own valve values would predict, beside the derived ones.
+void report_device_valve_values(const LumpedPerformance& r, ExtractOutput& out) {
+  if (!r.with_device_valves) return;
+  const lumped::MaxPressureResult& max = *r.with_device_valves;
+  if (!max.converged && max.pumps_forward) {
+    out.warnings.push_back(
+        "with the device file's valve values pinned the maximum-pressure search did not "
+        "converge: " +
+        max.message);
+    return;
+  }
+  const nlohmann::ordered_json settings = {{"pinned", r.device_valve_pins},
+                                           {"pumps_forward", max.pumps_forward}};
+  out.parameters.add("performance.device_valve_values.max_pressure_rise",
+                     {max.max_pressure_rise, "Pa",
+                      "as performance.max_pressure_rise, with the device file's k_v, m_eff, zeta "
+                      "pinned in place of the derived ones",
+                      std::nullopt, settings});
+  out.parameters.add("performance.device_valve_values.max_mass_flow",
+                     {max.flow_at_zero_back_pressure, "kg/s",
+                      "as performance.max_mass_flow, with the device file's k_v, m_eff, zeta "
+                      "pinned in place of the derived ones",
+                      std::nullopt, settings});
+  out.notes.push_back(fmt::format(
+      "performance with the device file's valve values pinned ({}): max pressure rise {:.3f} kPa, "
+      "max flow {:.3f} sccm",
+      r.device_valve_pins, max.max_pressure_rise / 1e3,
+      lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure)));
+}
 
-  // The curve from zero back pressure to the maximum.
-  std::vector<double> back_pressures;
-  const double top = max.pumps_forward ? max.max_pressure_rise : 0.0;
-  for (int i = 0; i < kCurvePoints; ++i) back_pressures.push_back(top * i / (kCurvePoints - 1));
-  if (!max.pumps_forward) back_pressures.resize(1);
-  const auto points = lumped::performance_curve(compressor, back_pressures, options);
+/// performance_curve.csv and frequency_sweep.csv with their plots, and the
+/// stage-1 inlet valve's natural frequency they are read against.
+void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
   Table curve{"performance_curve.csv",
               {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
                "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]"},
               {}};
-  for (const auto& p : points) {
-    if (!p.converged)
-      throw SolverError("performance curve point",
-                        fmt::format("back pressure {:.1f} Pa: {}", p.back_pressure, p.message));
+  for (const auto& p : r.curve)
     curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
                           lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
                           p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
                           double(p.cycles)});
-  }
   out.tables.push_back(std::move(curve));
-
-  // Where the device pumps: the zero-flow pressure and the free flow against
-  // drive frequency (all stages scaled with stage 1), beside the valve's own
-  // natural frequency sqrt(k/m)/(2 pi).
-  const lumped::Valve& inlet = compressor.valve_at(0);
+  // Where the device pumps, beside the valve's own natural frequency sqrt(k/m)/(2 pi).
+  const lumped::Valve& inlet = r.model.compressor.valve_at(0);
   const double valve_f =
       std::sqrt(inlet.stiffness / inlet.effective_mass) / (2.0 * std::numbers::pi);
   out.parameters.add("valve.natural_frequency",
@@ -223,21 +261,11 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
                       "sqrt(k_v / m_eff) / (2 pi) of the stage-1 inlet valve",
                       std::nullopt,
                       {{"stiffness", inlet.stiffness}, {"effective_mass", inlet.effective_mass}}});
-  const double f_drive = compressor.stages.front().frequency;
-  std::vector<double> freqs = {100, 200, 500, 1000, 2000, 3000, 4000, 5000, 7000, 10000};
-  freqs.push_back(f_drive);
-  std::sort(freqs.begin(), freqs.end());
-  freqs.erase(std::unique(freqs.begin(), freqs.end()), freqs.end());
-  // A survey, not the headline numbers: a point that does not settle within a
-  // few hundred cycles is left out with a warning instead of stalling extract.
-  lumped::SolverOptions survey = options;
-  survey.max_cycles = 400;
-  const auto sweep = lumped::frequency_sweep(compressor, freqs, survey);
   Table by_frequency{"frequency_sweep.csv",
                      {"frequency [Hz]", "max_pressure_rise [Pa]",
                       "flow_at_zero_back_pressure [sccm]", "pumps_forward [-]"},
                      {}};
-  for (const auto& p : sweep) {
+  for (const auto& p : r.sweep) {
     if (!p.result.converged && p.result.pumps_forward) {
       out.warnings.push_back(
           fmt::format("frequency sweep: {:.0f} Hz left out ({})", p.frequency, p.result.message));
@@ -274,6 +302,25 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
                        {{"lumped model", 1, 3, "linespoints"}},
                        false,
                        false});
+}
+
+}  // namespace
+
+void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out) {
+  // The model and its inputs are reported before the runs, so a failed run
+  // still leaves what it ran on.
+  LumpedModel model = lumped_model_of(device, derived);
+  out.lumped_inputs = lumped_inputs_json(model.inputs);
+  out.lumped_model = model.compressor;
+  note_valve_inputs(model, out);
+  const LumpedPerformance r = compute_performance(device, derived, std::move(model));
+  if (!r.skipped.empty()) {
+    out.warnings.push_back(r.skipped);
+    return;
+  }
+  report_maximum(device, r, out);
+  report_device_valve_values(r, out);
+  report_curves(r, out);
 }
 
 }  // namespace microcomp::pipeline

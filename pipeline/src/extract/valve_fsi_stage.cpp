@@ -19,24 +19,22 @@
 #include "valve_reports.hpp"
 
 namespace microcomp::pipeline {
+namespace {
 
-void report_valve_fsi(const Device& device, const Valve& valve, const ValveStructure& structure,
-                      ValveDerivation& derived, ExtractOutput& out) {
+nlohmann::ordered_json coupling_settings(const Valve& valve, const ValveStructure& structure) {
+  return {{"model", "planform plate FE + 2-D Reynolds film (incompressible, squeeze term)"},
+          {"film_vertices", structure.film().mesh.vertex_count()},
+          {"plate_dofs", structure.plate().dof_count()},
+          {"initial_gap", valve.initial_gap}};
+}
+
+/// valve_flexible_curve.csv beside the rigid plate on the same spring (corrected
+/// Eq. 3-26/3-27, xi = 1), with the flow regime at the hole rim; warns where the
+/// gas is too fast (Mach > 0.3) for a lubrication film.
+void report_flexible_curve(const Device& device, const Valve& valve, double k,
+                           const cfd::ValveCurve& curve, const std::string& stem,
+                           ExtractOutput& out) {
   const cfd::GasProperties gas = gas_properties(device);
-  const std::string prefix = valve_prefix(device, valve);
-  const std::string stem = device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
-  const double k = structure.stiffness();
-  const nlohmann::ordered_json settings = {
-      {"model", "planform plate FE + 2-D Reynolds film (incompressible, squeeze term)"},
-      {"film_vertices", structure.film().mesh.vertex_count()},
-      {"plate_dofs", structure.plate().dof_count()},
-      {"initial_gap", valve.initial_gap}};
-
-  // Quasi-steady flexible-valve curve.
-  std::vector<double> pressures;
-  for (int i = 1; i <= 11; ++i) pressures.push_back(1000.0 * i);
-  const cfd::ValveCurve curve =
-      cfd::sweep_valve_curve(structure.film(), gas, structure.static_deflection(), pressures);
   const cfd::RadialGap seat{valve.seat_hole_radius, valve.plate_radius, valve.initial_gap};
   Table table{
       stem + "_flexible_curve.csv",
@@ -70,22 +68,6 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
   for (const cfd::ValveCurveFailure& f : curve.failures)
     out.warnings.push_back(fmt::format("{}: flexible-valve point at {:g} kPa did not converge: {}",
                                        valve.name, f.inlet_pressure / 1e3, f.message));
-  // The force on the plate per pascal at the lowest pressure, where the plate is
-  // nearest its rest gap: C_d A_v of Eq. 4-18 (the film's log pressure profile
-  // over the seat land plus the full pressure on the hole).
-  if (!curve.points.empty()) {
-    derived.film_load_per_pascal = curve.points.front().load / curve.points.front().inlet_pressure;
-    derived.film_load_pressure = curve.points.front().inlet_pressure;
-    nlohmann::ordered_json fs = settings;
-    fs["inlet_pressure"] = derived.film_load_pressure;
-    fs["rigid_plate_closed_form"] =
-        cfd::lubrication_load(seat, derived.film_load_pressure) / derived.film_load_pressure;
-    out.parameters.add(prefix + "film_load_per_pascal",
-                       {*derived.film_load_per_pascal, "m^2",
-                        "film load on the plate per pascal of inlet pressure (quasi-steady "
-                        "coupling): the force area C_d A_v of Eq. 4-18",
-                        std::nullopt, fs});
-  }
   out.tables.push_back(std::move(table));
   out.plots.push_back({stem + "_flexible_lift",
                        stem + "_flexible_curve.csv",
@@ -105,7 +87,14 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
                         {"rigid plate on k_v (Eq. 3-27)", 1, 10, "lines"}},
                        false,
                        false});
-  for (const cfd::ValveOperatingPoint& p : curve.points)
+}
+
+/// The operating point at 7 kPa, the force area, and the flexible-plate fit.
+void report_curve_parameters(const Device& device, const Valve& valve, double k,
+                             const ValveFsi& fsi, const nlohmann::ordered_json& settings,
+                             ExtractOutput& out) {
+  const std::string prefix = valve_prefix(device, valve);
+  for (const cfd::ValveOperatingPoint& p : fsi.curve.points)
     if (std::abs(p.inlet_pressure - 7000.0) < 1.0) {
       out.parameters.add(prefix + "lift_at_7kPa",
                          {p.lift, "m", "quasi-steady coupling, seat-land mean deflection",
@@ -114,48 +103,48 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
                          {p.mass_flow, "kg/s", "quasi-steady coupling (Figure 4-10: ~1e-6)",
                           std::nullopt, settings});
     }
-
-  // The flexible-plate valve model (corrected Eq. 3-26/3-27, xi = 1) fitted to the
-  // coupled curve for k_v and the initial gap: the fit `microcomp fit valve-curve`
-  // applies to a measured curve, here on the simulated one. It recovers the FE k_v
-  // up to the plate's own bending under the film load.
-  std::vector<fit::ValveCurvePoint> points;
-  for (const cfd::ValveOperatingPoint& p : curve.points)
-    points.push_back({p.inlet_pressure, p.volume_flow, 0.0});
-  if (points.size() >= 3) {
-    fit::FlexiblePlateOptions fo;
-    fo.fit_xi = false;
-    fo.xi = 1.0;
-    fo.fit_initial_gap = true;
-    fo.initial_gap = valve.initial_gap;
-    const fit::ValveCurveFit vf = fit::fit_flexible_plate(
-        points, {valve.seat_hole_radius, valve.plate_radius}, {gas.viscosity, gas.density}, fo);
+  if (fsi.film_load_per_pascal) {
+    const cfd::RadialGap seat{valve.seat_hole_radius, valve.plate_radius, valve.initial_gap};
+    const double p_in = fsi.curve.points.front().inlet_pressure;
     nlohmann::ordered_json fs = settings;
-    fs["points"] = points.size();
-    fs["converged"] = vf.fit.converged;
-    fs["fit_message"] = vf.fit.message;
-    fs["residual_rms"] = vf.fit.residual_rms;
-    fs["fe_stiffness"] = k;
-    if (vf.fit.converged) {
-      const fit::Estimate& kv = vf.fit.estimate("k_v");
-      const fit::Estimate& h0 = vf.fit.estimate("h0");
-      out.parameters.add(prefix + "flexible_curve_stiffness",
-                         {kv.value, "N/m",
-                          "flexible-plate model (corrected Eq. 3-26/3-27, xi = 1) fitted to the "
-                          "coupled curve",
-                          kv.sigma, fs});
-      out.parameters.add(prefix + "flexible_curve_initial_gap",
-                         {h0.value, "m", "same fit: the gap at zero pressure", h0.sigma, fs});
-    } else {
-      out.warnings.push_back(
-          fmt::format("{}: the flexible-plate fit to the coupled curve did not converge: {}",
-                      valve.name, vf.fit.message));
-    }
+    fs["inlet_pressure"] = p_in;
+    fs["rigid_plate_closed_form"] = cfd::lubrication_load(seat, p_in) / p_in;
+    out.parameters.add(prefix + "film_load_per_pascal",
+                       {*fsi.film_load_per_pascal, "m^2",
+                        "film load on the plate per pascal of inlet pressure (quasi-steady "
+                        "coupling): the force area C_d A_v of Eq. 4-18",
+                        std::nullopt, fs});
   }
+  if (!fsi.flexible_fit) return;
+  const fit::ValveCurveFit& vf = *fsi.flexible_fit;
+  nlohmann::ordered_json fs = settings;
+  fs["points"] = fsi.curve.points.size();
+  fs["converged"] = vf.fit.converged;
+  fs["fit_message"] = vf.fit.message;
+  fs["residual_rms"] = vf.fit.residual_rms;
+  fs["fe_stiffness"] = k;
+  if (!vf.fit.converged) {
+    out.warnings.push_back(
+        fmt::format("{}: the flexible-plate fit to the coupled curve did not converge: {}",
+                    valve.name, vf.fit.message));
+    return;
+  }
+  const fit::Estimate& kv = vf.fit.estimate("k_v");
+  const fit::Estimate& h0 = vf.fit.estimate("h0");
+  out.parameters.add(prefix + "flexible_curve_stiffness",
+                     {kv.value, "N/m",
+                      "flexible-plate model (corrected Eq. 3-26/3-27, xi = 1) fitted to the "
+                      "coupled curve",
+                      kv.sigma, fs});
+  out.parameters.add(prefix + "flexible_curve_initial_gap",
+                     {h0.value, "m", "same fit: the gap at zero pressure", h0.sigma, fs});
+}
 
-  // Transient ring-down after the 7 kPa step.
-  const ValveRingDown rd = valve_ring_down(device, structure);
-  derived.ring_down = rd.fit;
+/// zeta, the loaded frequency and m_eff of the ring-down; its trace and plot.
+void report_ring_down(const Device& device, const Valve& valve, const ValveRingDown& rd,
+                      const nlohmann::ordered_json& settings, const std::string& stem,
+                      ExtractOutput& out) {
+  const std::string prefix = valve_prefix(device, valve);
   nlohmann::ordered_json ts = settings;
   ts["time_step"] = rd.options.time_step;
   ts["end_time"] = rd.options.end_time;
@@ -204,6 +193,52 @@ void report_valve_fsi(const Device& device, const Valve& valve, const ValveStruc
       "0.095, 4.0 kHz); the lumped stage uses this zeta unless the device pins damping_ratio",
       valve.name, rd.options.step_pressure / 1e3, e.damping_ratio.value, e.damping_ratio.sigma,
       e.natural_frequency.value));
+}
+
+}  // namespace
+
+ValveFsi compute_valve_fsi(const Device& device, const Valve& valve,
+                           const ValveStructure& structure) {
+  const cfd::GasProperties gas = gas_properties(device);
+  ValveFsi fsi;
+  std::vector<double> pressures;
+  for (int i = 1; i <= 11; ++i) pressures.push_back(1000.0 * i);
+  fsi.curve =
+      cfd::sweep_valve_curve(structure.film(), gas, structure.static_deflection(), pressures);
+  // The force on the plate per pascal at the lowest pressure, where the plate is
+  // nearest its rest gap: C_d A_v of Eq. 4-18 (the film's log pressure profile
+  // over the seat land plus the full pressure on the hole).
+  if (!fsi.curve.points.empty())
+    fsi.film_load_per_pascal =
+        fsi.curve.points.front().load / fsi.curve.points.front().inlet_pressure;
+
+  // The flexible-plate valve model (corrected Eq. 3-26/3-27, xi = 1) fitted to the
+  // coupled curve for k_v and the initial gap: the fit `microcomp fit valve-curve`
+  // applies to a measured curve, here on the simulated one. It recovers the FE k_v
+  // up to the plate's own bending under the film load.
+  std::vector<fit::ValveCurvePoint> points;
+  for (const cfd::ValveOperatingPoint& p : fsi.curve.points)
+    points.push_back({p.inlet_pressure, p.volume_flow, 0.0});
+  if (points.size() >= 3) {
+    fit::FlexiblePlateOptions fo;
+    fo.fit_xi = false;
+    fo.xi = 1.0;
+    fo.fit_initial_gap = true;
+    fo.initial_gap = valve.initial_gap;
+    fsi.flexible_fit = fit::fit_flexible_plate(points, {valve.seat_hole_radius, valve.plate_radius},
+                                               {gas.viscosity, gas.density}, fo);
+  }
+  fsi.ring_down = valve_ring_down(device, structure);  // the 7 kPa step
+  return fsi;
+}
+
+void report_valve_fsi(const Device& device, const Valve& valve, const ValveStructure& structure,
+                      const ValveFsi& fsi, ExtractOutput& out) {
+  const std::string stem = device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
+  const nlohmann::ordered_json settings = coupling_settings(valve, structure);
+  report_flexible_curve(device, valve, structure.stiffness(), fsi.curve, stem, out);
+  report_curve_parameters(device, valve, structure.stiffness(), fsi, settings, out);
+  report_ring_down(device, valve, fsi.ring_down, settings, stem, out);
 }
 
 }  // namespace microcomp::pipeline

@@ -120,7 +120,11 @@ std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput&
           *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
     report_valve_plate(device, valve, c, out);
     derived[v].plate = std::make_shared<const fem::ValvePlateCharacterization>(std::move(c));
-    if (structure) report_valve_fsi(device, valve, *structure, derived[v], out);
+    if (!structure) continue;
+    const ValveFsi fsi = compute_valve_fsi(device, valve, *structure);
+    report_valve_fsi(device, valve, *structure, fsi, out);
+    derived[v].ring_down = fsi.ring_down.fit;
+    derived[v].film_load_per_pascal = fsi.film_load_per_pascal;
   }
   return derived;
 }

@@ -2,8 +2,12 @@
 // fluid-structure coupling with the film.
 #pragma once
 
+#include <optional>
+
 #include "derived_model.hpp"
+#include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/fem/valve_plate.hpp"
+#include "microcomp/fit/valve_curve.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
 
@@ -14,10 +18,22 @@ namespace microcomp::pipeline {
 void report_valve_plate(const Device& device, const Valve& valve,
                         const fem::ValvePlateCharacterization& plate, ExtractOutput& out);
 
-/// Valve fluid-structure: the quasi-steady flexible-valve curve (1..11 kPa) and
-/// the 7 kPa ring-down with squeeze film, fitted for zeta and the loaded frequency.
-/// Fills the ring-down and the film load per pascal of `derived`.
+/// What the fluid-structure coupling of one valve computed.
+struct ValveFsi {
+  cfd::ValveCurve curve;                           // quasi-steady, inlet pressure 1..11 kPa
+  std::optional<double> film_load_per_pascal;      // m^2, at the curve's lowest pressure
+  std::optional<fit::ValveCurveFit> flexible_fit;  // k_v, h0 of the flexible-plate model
+  ValveRingDown ring_down;                         // the 7 kPa step, fitted
+};
+
+/// Valve fluid-structure: the quasi-steady flexible-valve curve (1..11 kPa), the
+/// flexible-plate model fitted to it, and the 7 kPa ring-down with squeeze film,
+/// fitted for zeta and the loaded frequency.
+ValveFsi compute_valve_fsi(const Device& device, const Valve& valve,
+                           const ValveStructure& structure);
+
+/// Its parameters, tables, plots and notes.
 void report_valve_fsi(const Device& device, const Valve& valve, const ValveStructure& structure,
-                      ValveDerivation& derived, ExtractOutput& out);
+                      const ValveFsi& fsi, ExtractOutput& out);
 
 }  // namespace microcomp::pipeline
