@@ -63,9 +63,8 @@ TEST_F(CliTest, MissingLumpedInputsAreNamedTogetherBeforeAnySolver) {
 // A valve of 1e-14 kg without damping: its natural frequency (~35 MHz) exhausts
 // the integrator's step budget in the lumped stage. Everything before it is kept.
 TEST_F(CliTest, FailedLumpedStageKeepsEarlierResultsAndSaysIncomplete) {
-  std::string text =
-      mutate(single_stage_text(), "      stiffness: 473 N/m",
-             "      use: [effective_mass, damping_ratio]\n      stiffness: 473 N/m");
+  std::string text = mutate(single_stage_text(), "      stiffness: 473 N/m",
+                            "      use: [effective_mass, damping_ratio]\n      stiffness: 473 N/m");
   text = mutate(text, "effective_mass: 7.49e-7 kg", "effective_mass: 1e-14 kg");
   text = mutate(text, "damping_ratio: 0.095 ", "damping_ratio: 0.0 ");
   std::ofstream(dir_ / "dev.yaml") << text;
