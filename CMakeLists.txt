@@ -20,7 +20,7 @@ include(MicrocompDependencies)
 include(MicrocompModule)
 include(MicrocompTesting)
 
-# Modules, in dependency order (ARCHITECTURE.md): core <- meshes <- fem, cfd;
+# Modules, in dependency order (docs/architecture.md): core <- meshes <- fem, cfd;
 # fit and lumped depend on core only; pipeline on all.
 add_subdirectory(core)
 add_subdirectory(meshes)

@@ -2,7 +2,7 @@
 #
 # One library per module: target microcomp_<mod>, alias microcomp::<mod>,
 # public headers under <mod>/include/microcomp/<mod>/. The link lines are the
-# dependency rules of ARCHITECTURE.md: a module links only what it may use, so a
+# dependency rules of docs/architecture.md: a module links only what it may use, so a
 # forbidden #include fails to compile.
 function(microcomp_add_module)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})

@@ -1,6 +1,7 @@
-// fem benchmarks (Google Benchmark). Targets (issue 3): a full diaphragm
-// characterization (static, 5 modes, 400-point sweep) at the default mesh under
-// 50 ms; the FE solve cost growing about linearly with the element count up to 1e5.
+// fem benchmarks (Google Benchmark). Budgets: a full diaphragm characterization
+// (static, 5 modes, 400-point sweep) at the default mesh under 50 ms, so extract
+// stays interactive; the FE solve cost growing about linearly with the element
+// count up to 1e5 (a banded factorisation would grow faster).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -84,7 +85,7 @@ BENCHMARK(BM_FeResolve)
 
 // Planform (DKT + LST triangle) plate: the seed piezo disc meshed as concentric
 // discs (7.5 / 10 mm) with about 1e5 free DOFs at element_size = 10 mm / 34.
-// Target (issue: planform plate): assembly + factorisation + one solve under 5 s.
+// Budget: assembly + factorisation + one solve under 5 s on 2 cores.
 namespace planform {
 
 mf::PlanformPlateModel seed_disc_model(double divisions) {

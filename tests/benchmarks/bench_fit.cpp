@@ -1,4 +1,4 @@
-// Fit performance targets (issue 6), measured here and not in timed tests:
+// Fit performance budgets, measured here and not in timed tests:
 // the loss-factor table fit over the 8 gap heights of Table 3-7 (20 points
 // each, 1% noise) < 10 ms. Also timed: one ring-down fit (8 periods x 50
 // samples) and one leak fit, for scale.

@@ -1,4 +1,4 @@
-// Lumped solver performance targets (issue 4), measured here and not in timed
+// Lumped solver performance budgets, measured here and not in timed
 // tests: one maximum-pressure search (single stage, 1 kHz, periodic states
 // converged) < 0.1 s; a 16-point performance curve < 0.3 s on 2 cores.
 // Counters: RHS evaluations per cycle (incl. the difference-quotient Jacobian),

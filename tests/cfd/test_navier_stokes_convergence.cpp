@@ -37,6 +37,6 @@ TEST(ValveGapFlowConvergence, VolumeFlowChangesLessThanHalfAPercentAtTheNextRefi
     const double change = std::abs(q[1] / q[0] - 1);
     std::printf("h = %g um: Q %.6e -> %.6e m^3/s at refinement 1 -> 1.5: change %.3f %%\n", h * 1e6,
                 q[0], q[1], 100 * change);
-    EXPECT_LT(change, 0.005);  // the 0.5 %
+    EXPECT_LT(change, 0.005);  // 0.5 %: below the digits Table 3-7 prints its xi to
   }
 }

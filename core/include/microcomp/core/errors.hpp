@@ -1,4 +1,4 @@
-// The two failures a user can see (ARCHITECTURE.md, "Errors").
+// The failures a user can see (docs/architecture.md, "Errors").
 //
 //  - InputError: the input is wrong. It names the field (dotted path, e.g.
 //    "diaphragm.layers[1].thickness") and where the value came from
