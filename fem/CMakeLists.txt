@@ -10,6 +10,8 @@ microcomp_add_module(NAME fem
     src/axisymmetric_plate.cpp
     src/shift_invert_modes.cpp
     src/planform_plate.cpp
+    src/extruded_solid.cpp
+    src/bar_section.cpp
     src/valve_plate.cpp
   PUBLIC_DEPS microcomp::meshes microcomp::core Eigen3::Eigen
   PRIVATE_DEPS SuiteSparse::cholmod Spectra::Spectra)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -107,6 +108,22 @@ SectionData make_section(const PlanformSection& s, int index) {
   d.C.bottomLeftCorner<3, 3>() = block(R.B11, R.B12);
   d.C.bottomRightCorner<3, 3>() = block(R.D11, R.D12);
   return d;
+}
+
+// The section stiffness with a strip's twisting stiffness scaled (StripTorsion).
+// Engineering strains in axes rotated by phi: e' = T e, with the same T for
+// [eps_ss, eps_nn, gamma_sn] and [kappa_ss, kappa_nn, kappa_sn]; the twist row is
+// t = [-2 c s, 2 c s, c^2 - s^2]. C is isotropic in the plane, so only the
+// twisting terms change: C' = C - delta (t_kappa t_kappa^T) with
+// delta = (1 - ratio) (D66 - B66^2 / A66), a rank-one update in the global axes.
+Eigen::Matrix<double, 6, 6> strip_torsion_stiffness(const Eigen::Matrix<double, 6, 6>& C,
+                                                    const StripTorsion& st) {
+  const double c = std::cos(st.direction), s = std::sin(st.direction);
+  Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+  twist.tail<3>() << -2.0 * c * s, 2.0 * c * s, c * c - s * s;
+  const double A66 = C(2, 2), B66 = C(2, 5), D66 = C(5, 5);
+  const double midplane = A66 > 0.0 ? D66 - B66 * B66 / A66 : D66;
+  return C - (1.0 - st.torsion_ratio) * midplane * (twist * twist.transpose());
 }
 
 // Geometry and interpolation of one triangle.
@@ -295,6 +312,8 @@ struct Core {
   meshes::QuadraticTriangleMesh quadratic;
   std::vector<SectionData> sections;
   std::vector<int> element_section;  // section index of each triangle
+  // Per triangle: the section stiffness with its strip torsion (empty = the section's).
+  std::vector<std::optional<Eigen::Matrix<double, 6, 6>>> element_stiffness;
   std::vector<Element> elements;
   int membrane_nodes = 6;
   int full_dofs = 0;
@@ -370,6 +389,18 @@ void validate_model(const PlanformPlateModel& m, bool need_supports) {
     require(found, "model.supports[" + std::to_string(i) + "].tag",
             "no mesh edge has tag " + std::to_string(tag));
   }
+  std::vector<char> twisted(mesh.triangle_count(), 0);
+  for (std::size_t i = 0; i < m.strip_torsion.size(); ++i) {
+    const StripTorsion& st = m.strip_torsion[i];
+    const std::string f = "model.strip_torsion[" + std::to_string(i) + "]";
+    require(st.triangle >= 0 && st.triangle < mesh.triangle_count(), f + ".triangle",
+            "out of range");
+    require(!twisted[st.triangle], f + ".triangle", "has a strip torsion already");
+    twisted[st.triangle] = 1;
+    require(std::isfinite(st.direction), f + ".direction", "must be finite");
+    require(st.torsion_ratio > 0.0 && st.torsion_ratio <= 1.0, f + ".torsion_ratio",
+            "must be in (0, 1]");
+  }
 }
 
 }  // namespace
@@ -400,6 +431,11 @@ void Core::setup(bool with_supports) {
   }
   elements.resize(mesh.triangle_count());
   for (int e = 0; e < mesh.triangle_count(); ++e) elements[e] = make_element(mesh, e);
+  element_stiffness.assign(mesh.triangle_count(), std::nullopt);
+  for (const StripTorsion& st : model.strip_torsion) {
+    element_stiffness[st.triangle] =
+        strip_torsion_stiffness(sections[element_section[st.triangle]].C, st);
+  }
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const auto& p : mesh.vertices) {
     xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
@@ -500,7 +536,8 @@ SpMat Core::assemble(bool stiffness, bool constrained, const SpMat& pattern) con
       const Rows r = rows_at(E, g.L, membrane_nodes, !stiffness);
       const double wa = g.w * E.area;
       if (stiffness) {
-        me.noalias() += wa * r.B.transpose() * S.C * r.B;  // k += B^T C B dA (strain energy)
+        const auto& C = element_stiffness[e] ? *element_stiffness[e] : S.C;
+        me.noalias() += wa * r.B.transpose() * C * r.B;  // k += B^T C B dA (strain energy)
       } else {
         // m += [I0 (uu + vv + ww) + I1 (u bx + v by + sym.) + I2 (bx bx + by by)] dA
         me.noalias() += (wa * R.I0) * (r.u * r.u.transpose());
@@ -626,6 +663,7 @@ PlanformPlate::PlanformPlate(PlanformPlate&&) noexcept = default;
 PlanformPlate& PlanformPlate::operator=(PlanformPlate&&) noexcept = default;
 
 const meshes::TriangleMesh& PlanformPlate::mesh() const { return impl_->model.mesh; }
+const PlanformPlateModel& PlanformPlate::model() const { return impl_->model; }
 int PlanformPlate::dof_count() const { return static_cast<int>(impl_->K.rows()); }
 const Eigen::SparseMatrix<double>& PlanformPlate::stiffness() const { return impl_->K; }
 const Eigen::SparseMatrix<double>& PlanformPlate::mass() const { return impl_->M; }
@@ -785,6 +823,33 @@ double PlanformPlate::mean_deflection(const Eigen::VectorXd& x,
                                       const std::vector<int>& regions) const {
   require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
   return impl_->region_w_integral(regions).dot(x) / area(regions);
+}
+
+double PlanformPlate::out_of_plane_fraction(const Eigen::VectorXd& x) const {
+  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  const Impl& d = *impl_;
+  // phi^T M phi = int [I0 (u_m^2 + v_m^2) + I0 w^2 + (I2 - I1^2 / I0) |beta|^2] dA with
+  // u_m = u + (I1 / I0) beta_x the motion of the section's mass centre: the first term
+  // is the in-plane share, the rest (translation along z, rotation) out of plane.
+  double in_plane = 0.0;
+  for (std::size_t e = 0; e < d.elements.size(); ++e) {
+    const Element& E = d.elements[e];
+    const LaminateRegion& R = d.sections[d.element_section[e]].region;
+    if (R.I0 <= 0.0) continue;
+    ElemVec xe = ElemVec::Zero(d.element_dofs());
+    for (int a = 0; a < d.element_dofs(); ++a) {
+      const int i = d.free_dof(static_cast<int>(e), a);
+      if (i >= 0) xe(a) = x(i);
+    }
+    for (const TriPoint& q : rule_degree6()) {
+      const Rows r = rows_at(E, q.L, d.membrane_nodes, true);
+      const double um = r.u.dot(xe) + R.I1 / R.I0 * r.bx.dot(xe);
+      const double vm = r.v.dot(xe) + R.I1 / R.I0 * r.by.dot(xe);
+      in_plane += q.w * E.area * R.I0 * (um * um + vm * vm);
+    }
+  }
+  const double total = x.dot(d.M * x);
+  return total > 0.0 ? std::clamp(1.0 - in_plane / total, 0.0, 1.0) : 0.0;
 }
 
 double PlanformPlate::area(const std::vector<int>& regions) const {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/fem/bar_section.hpp"
 
 namespace microcomp::fem {
 namespace {
@@ -51,10 +52,22 @@ PlateMoments plate_moments(const meshes::TriangleMesh& mesh, const std::vector<d
   return m;
 }
 
-ValveMode classify(const meshes::TriangleMesh& mesh, const std::vector<double>& w,
-                   double frequency) {
+// What the classification needs of one mode, whatever the structural model.
+struct ModeMotion {
+  double frequency = 0.0, omega_squared = 0.0;
+  std::vector<double> w;  // vertex w over the planform (the solid's mid-plane), m
+  double out_of_plane = 0.0;
+  double disc_amplitude = 0.0;
+};
+
+ValveMode classify(const meshes::TriangleMesh& mesh, const ModeMotion& motion, double stiffness) {
   ValveMode mode;
-  mode.frequency = frequency;
+  mode.frequency = motion.frequency;
+  mode.out_of_plane_fraction = motion.out_of_plane;
+  mode.disc_amplitude = motion.disc_amplitude;
+  mode.compliance_share =
+      stiffness * motion.disc_amplitude * motion.disc_amplitude / motion.omega_squared;
+  const std::vector<double>& w = motion.w;
   const PlateMoments m = plate_moments(mesh, w);
   const double norm = std::sqrt(m.ww);
   double plate_max = 0.0, all_max = 0.0;
@@ -69,9 +82,12 @@ ValveMode classify(const meshes::TriangleMesh& mesh, const std::vector<double>& 
   }
   const double rest = 1.0 - mode.piston_participation * mode.piston_participation -
                       mode.tilt_participation * mode.tilt_participation;
-  // Thresholds: 0.9 = 81 % of the plate's w in that rigid shape; an "arm" mode moves the
-  // plate less than a fifth of the largest arm motion.
-  if (plate_max < 0.2 * all_max) {
+  // Thresholds: half the kinetic energy in the plane makes an in-plane mode (its w
+  // cosines then describe a by-product); 0.9 = 81 % of the plate's w in that rigid
+  // shape; an "arm" mode moves the plate less than a fifth of the largest arm motion.
+  if (motion.out_of_plane < 0.5) {
+    mode.kind = ValveModeKind::in_plane;
+  } else if (plate_max < 0.2 * all_max) {
     mode.kind = ValveModeKind::arm;
   } else if (mode.piston_participation > 0.9) {
     mode.kind = ValveModeKind::piston;
@@ -83,6 +99,54 @@ ValveMode classify(const meshes::TriangleMesh& mesh, const std::vector<double>& 
     mode.kind = ValveModeKind::other;
   }
   return mode;
+}
+
+// Modes, f1, the piston mode and m_eff = 1 / a_p^2, the tilt mode, the in-plane flag.
+void summarize_modes(ValvePlateCharacterization& c, const std::vector<ModeMotion>& motions) {
+  int piston = -1;
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    c.modes.push_back(classify(c.mesh, motions[k], c.stiffness));
+    const ValveMode& m = c.modes.back();
+    if (c.tilt_mode_frequency == 0.0 && m.kind == ValveModeKind::tilt)
+      c.tilt_mode_frequency = m.frequency;
+    if (m.kind != ValveModeKind::in_plane &&
+        (piston < 0 || m.compliance_share > c.modes[piston].compliance_share))
+      piston = static_cast<int>(k);
+  }
+  c.f1 = c.modes.front().frequency;
+  if (piston < 0) {
+    throw SolverError("valve mode classification",
+                      "none of the " + std::to_string(motions.size()) +
+                          " lowest modes moves out of the plane: ask for more modes");
+  }
+  const ValveMode& p = c.modes[piston];
+  c.piston_mode_frequency = p.frequency;
+  c.piston_compliance_share = p.compliance_share;
+  c.effective_mass = 1.0 / (p.disc_amplitude * p.disc_amplitude);
+  for (int k = 0; k < piston; ++k)
+    if (c.modes[k].kind == ValveModeKind::in_plane) c.in_plane_mode_below_piston = true;
+}
+
+const std::vector<int>& plate_disc_regions() {
+  static const std::vector<int> disc = {meshes::valve_regions::seat_hole,
+                                        meshes::valve_regions::seat_land};
+  return disc;
+}
+
+std::vector<int> disc_regions_of(const meshes::TriangleMesh& mesh) {
+  const std::set<int> tags(mesh.triangle_region.begin(), mesh.triangle_region.end());
+  std::vector<int> disc;
+  for (int r : plate_disc_regions())
+    if (tags.count(r)) disc.push_back(r);
+  require(!disc.empty(), "mesh.triangle_region", "no plate-disc triangles");
+  return disc;
+}
+
+double point_segment_distance(meshes::Point2 p, meshes::Point2 a, meshes::Point2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  const double s =
+      l2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - a.x - s * dx, p.y - a.y - s * dy);
 }
 
 }  // namespace
@@ -97,10 +161,61 @@ const char* to_string(ValveModeKind kind) {
       return "plate_bending";
     case ValveModeKind::arm:
       return "arm";
+    case ValveModeKind::in_plane:
+      return "in_plane";
     case ValveModeKind::other:
       break;
   }
   return "other";
+}
+
+const char* to_string(ValveStructureModel model) {
+  switch (model) {
+    case ValveStructureModel::kirchhoff_plate:
+      return "kirchhoff_plate";
+    case ValveStructureModel::solid:
+      return "solid";
+    case ValveStructureModel::plate:
+      break;
+  }
+  return "plate";
+}
+
+std::vector<ArmStrip> arm_strips(const meshes::TetheredValvePlanform& valve) {
+  valve.validate();
+  std::vector<ArmStrip> strips;
+  for (std::size_t k = 0; k < valve.arms.size(); ++k) {
+    const std::vector<meshes::Point2> line = meshes::arm_centerline(valve, static_cast<int>(k));
+    for (std::size_t i = 0; i < valve.arms[k].segments.size(); ++i)
+      strips.push_back(
+          {static_cast<int>(k), line[i], line[i + 1], valve.arms[k].segments[i].width});
+  }
+  return strips;
+}
+
+std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
+                                            const std::vector<ArmStrip>& strips, double thickness) {
+  std::vector<StripTorsion> out;
+  if (strips.empty()) return out;
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    const int arm = mesh.triangle_region[e] - meshes::valve_regions::arm_base;
+    if (arm < 0) continue;
+    const auto& t = mesh.triangles[e];
+    const meshes::Point2 c = {
+        (mesh.vertices[t[0]].x + mesh.vertices[t[1]].x + mesh.vertices[t[2]].x) / 3.0,
+        (mesh.vertices[t[0]].y + mesh.vertices[t[1]].y + mesh.vertices[t[2]].y) / 3.0};
+    const ArmStrip* best = nullptr;
+    double best_distance = 0.0;
+    for (const ArmStrip& s : strips) {
+      if (s.arm != arm) continue;
+      const double d = point_segment_distance(c, s.start, s.end);
+      if (!best || d < best_distance) best = &s, best_distance = d;
+    }
+    if (!best) continue;
+    out.push_back({e, std::atan2(best->end.y - best->start.y, best->end.x - best->start.x),
+                   std::min(1.0, strip_torsion_ratio(best->width, thickness))});
+  }
+  return out;
 }
 
 double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double youngs_modulus,
@@ -134,14 +249,15 @@ void check_plate_inputs(const ValvePlateMaterial& material, double thickness,
 
 }  // namespace
 
-PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
-                                     double thickness) {
+namespace {
+
+// The anchor edge tags of a valve mesh, ascending.
+std::vector<int> anchor_tags(const meshes::TriangleMesh& mesh) {
   require(std::any_of(mesh.triangle_region.begin(), mesh.triangle_region.end(), is_plate),
           "mesh.triangle_region",
           "no plate-disc triangles (regions seat_hole = " +
               std::to_string(meshes::valve_regions::seat_hole) +
               ", seat_land = " + std::to_string(meshes::valve_regions::seat_land) + ")");
-  // Anchors: every edge tag anchor_base + k present, ascending.
   std::set<int> anchors;
   for (const meshes::TaggedEdge& e : mesh.edges) {
     if (e.tag >= meshes::valve_edges::anchor_base) anchors.insert(e.tag);
@@ -149,6 +265,31 @@ PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlate
   require(!anchors.empty(), "mesh.edges",
           "no anchor edge (tag >= anchor_base = " +
               std::to_string(meshes::valve_edges::anchor_base) + "): the plate would be free");
+  return {anchors.begin(), anchors.end()};
+}
+
+// What every structural model reports first: the model, the mesh and its size.
+ValvePlateCharacterization start_characterization(ValveStructureModel model,
+                                                  const meshes::TriangleMesh& mesh, int dof_count) {
+  ValvePlateCharacterization c;
+  c.model = model;
+  c.mesh = mesh;
+  c.mesh_quality = meshes::mesh_quality(c.mesh);
+  c.dof_count = dof_count;
+  return c;
+}
+
+void finish_masses(ValvePlateCharacterization& c, const ValvePlateMaterial& material,
+                   double thickness, double disc_area) {
+  c.plate_mass = material.density * thickness * disc_area;
+  c.total_mass = material.density * thickness * c.mesh_quality.area;
+}
+
+}  // namespace
+
+PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
+                                     double thickness, const std::vector<ArmStrip>& strips) {
+  const std::vector<int> anchors = anchor_tags(mesh);
   PlanformPlateModel model;
   PlanformSection section;
   const std::set<int> tags(mesh.triangle_region.begin(), mesh.triangle_region.end());
@@ -162,7 +303,20 @@ PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlate
   section.layers = {layer};
   model.sections = {section};
   for (int tag : anchors) model.supports.push_back({tag, EdgeCondition::clamped});
+  model.strip_torsion = arm_strip_torsion(mesh, strips, thickness);
   model.mesh = std::move(mesh);
+  return model;
+}
+
+ExtrudedSolidModel valve_solid_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
+                                     double thickness, int layers) {
+  const std::vector<int> anchors = anchor_tags(mesh);
+  ExtrudedSolidModel model;
+  model.thickness = thickness;
+  model.layers = layers;
+  model.material = {material.youngs_modulus, material.poisson_ratio, material.density};
+  for (int tag : anchors) model.supports.push_back(SolidFaceSupport::clamped(tag));
+  model.planform = std::move(mesh);
   return model;
 }
 
@@ -171,17 +325,15 @@ ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  ValvePlateCharacterization c;
-  c.mesh = plate.mesh();
-  c.mesh_quality = meshes::mesh_quality(c.mesh);
-  c.dof_count = plate.dof_count();
+  require(options.model != ValveStructureModel::solid, "options.model",
+          "an assembled plate cannot be characterised as a solid");
+  ValvePlateCharacterization c = start_characterization(plate.model().strip_torsion.empty()
+                                                            ? ValveStructureModel::kirchhoff_plate
+                                                            : ValveStructureModel::plate,
+                                                        plate.mesh(), plate.dof_count());
+  c.torsion_corrected_triangles = static_cast<int>(plate.model().strip_torsion.size());
+  const std::vector<int> disc = disc_regions_of(c.mesh);
 
-  const std::set<int> tags(c.mesh.triangle_region.begin(), c.mesh.triangle_region.end());
-  std::vector<int> disc;
-  for (int r : tags) {
-    if (is_plate(r)) disc.push_back(r);
-  }
-  require(!disc.empty(), "mesh.triangle_region", "no plate-disc triangles");
   // k_v: uniform p = 1 Pa on the plate disc; k_v = p A / mean w (work-conjugate mean).
   PlanformLoad pressure;
   for (int r : disc) pressure.region_pressure.push_back({r, 1.0});
@@ -202,26 +354,68 @@ ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
   c.stiffness_point_load = 1.0 / ps.w[centre];
 
   c.modal = plate.solve_modes(options.mode_count);
-  c.f1 = c.modal.frequency.front();
-  c.effective_mass = c.stiffness / c.modal.omega_squared.front();  // Eq. 3-36
+  std::vector<ModeMotion> motions;
   for (int k = 0; k < options.mode_count; ++k) {
-    c.modes.push_back(classify(c.mesh, c.modal.w[k], c.modal.frequency[k]));
-    if (c.tilt_mode_frequency == 0.0 && c.modes.back().kind == ValveModeKind::tilt) {
-      c.tilt_mode_frequency = c.modes.back().frequency;
-    }
+    const Eigen::VectorXd phi = c.modal.shapes.col(k);
+    motions.push_back({c.modal.frequency[k], c.modal.omega_squared[k], c.modal.w[k],
+                       plate.out_of_plane_fraction(phi), plate.mean_deflection(phi, disc)});
   }
-  const double total_area = c.mesh_quality.area;
-  c.plate_mass = material.density * thickness * A;
-  c.total_mass = material.density * thickness * total_area;
+  summarize_modes(c, motions);
+  finish_masses(c, material, thickness, A);
+  return c;
+}
+
+ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options) {
+  check_plate_inputs(material, thickness, options);
+  ValvePlateCharacterization c =
+      start_characterization(ValveStructureModel::solid, solid.model().planform, solid.dof_count());
+  c.solid_layers = solid.model().layers;
+  const std::vector<int> disc = disc_regions_of(c.mesh);
+  const int mid = solid.levels() / 2;
+
+  // k_v: 1 Pa on the bottom face of the plate disc (the seat side), along +z.
+  const SolidDisplacement x = solid.solve(solid.face_load(
+      disc, SolidFace::bottom, [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1.0); }));
+  const double A = solid.area(disc);
+  c.stiffness = A / solid.mean_face_deflection(x, disc, SolidFace::bottom);
+  c.pressure_solution.w = solid.vertex_w(x, mid);
+
+  const SolidModes modes = solid.solve_modes(options.mode_count);
+  c.modal.frequency = modes.frequency;
+  c.modal.omega_squared = modes.omega_squared;
+  std::vector<ModeMotion> motions;
+  for (int k = 0; k < options.mode_count; ++k) {
+    const Eigen::VectorXd phi = modes.shapes.col(k);
+    const SolidDisplacement shape = solid.expand(phi);
+    c.modal.w.push_back(solid.vertex_w(shape, mid));
+    motions.push_back({modes.frequency[k], modes.omega_squared[k], c.modal.w.back(),
+                       solid.out_of_plane_fraction(phi),
+                       solid.mean_face_deflection(shape, disc, SolidFace::bottom)});
+  }
+  summarize_modes(c, motions);
+  finish_masses(c, material, thickness, A);
   return c;
 }
 
 ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
                                                          const ValvePlateMaterial& material,
                                                          double thickness,
-                                                         const ValvePlateOptions& options) {
+                                                         const ValvePlateOptions& options,
+                                                         const std::vector<ArmStrip>& strips) {
   check_plate_inputs(material, thickness, options);
-  const PlanformPlate plate(valve_plate_model(std::move(mesh), material, thickness));
+  if (options.model == ValveStructureModel::solid) {
+    require(options.solid_layers >= 1, "options.solid_layers", "must be >= 1");
+    const ExtrudedSolid solid(
+        valve_solid_model(std::move(mesh), material, thickness, options.solid_layers));
+    return characterize_valve_plate(solid, material, thickness, options);
+  }
+  const std::vector<ArmStrip> none;
+  const PlanformPlate plate(
+      valve_plate_model(std::move(mesh), material, thickness,
+                        options.model == ValveStructureModel::plate ? strips : none));
   return characterize_valve_plate(plate, material, thickness, options);
 }
 
@@ -230,8 +424,9 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  ValvePlateCharacterization c = characterize_valve_plate_mesh(
-      meshes::mesh_tethered_valve(valve, options.mesh), material, thickness, options);
+  ValvePlateCharacterization c =
+      characterize_valve_plate_mesh(meshes::mesh_tethered_valve(valve, options.mesh), material,
+                                    thickness, options, arm_strips(valve));
   c.beam_formula_stiffness = beam_formula_stiffness(valve, material.youngs_modulus, thickness);
   return c;
 }

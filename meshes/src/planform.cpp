@@ -52,7 +52,9 @@ struct ArmOutline {
 /// (turn 0) with unequal widths get a step perpendicular to the centreline.
 /// First segment: its side lines start where they leave the rim circle (the
 /// larger root of |p + t d| = r2), extended back inward if the root point is on
-/// the rim, so the arm meets the disc without a sliver.
+/// the rim, so the arm meets the disc without a sliver. A side line that misses the
+/// rim altogether (a first segment leaving a rim root tangentially) starts with the
+/// segment's start cap, from the root point on the rim.
 ArmOutline build_arm(const TetheredValvePlanform& v, int k, const std::string& field) {
   const TetherArm& arm = v.arms[k];
   const std::string af = field + "." + idx("arms", k);
@@ -79,10 +81,22 @@ ArmOutline build_arm(const TetheredValvePlanform& v, int k, const std::string& f
     std::vector<Point2>& side = s > 0 ? out.left : out.right;
     std::vector<int>& seg = s > 0 ? out.left_segment : out.right_segment;
     const std::string sname = s > 0 ? "left" : "right";
-    const std::optional<double> t0 = rim_parameter(s);
+    std::optional<double> t0 = rim_parameter(s);
+    // A first segment leaving the rim tangentially (or nearly): the side on the
+    // outer side of the turn runs outside the disc and never meets the rim. The arm
+    // is then closed by the first segment's start cap, from the root point on the
+    // rim out to that side line.
+    const Point2 side_start = add(c[0], scale(n[0], s * 0.5 * arm.segments[0].width));
+    const bool root_on_rim = std::abs(norm(c[0]) - r2) <= 1e-9 * r2;
+    const bool capped = !t0 && root_on_rim && norm(side_start) > r2;
+    if (capped) t0 = 0.0;
     require(t0.has_value(), af + ".segments[0]",
             "the " + sname + " side line of the first segment misses the plate rim (heading " +
                 "too oblique to the radius: turn " + num(arm.segments[0].turn_degrees) + " deg)");
+    if (capped) {
+      side.push_back(c[0]);
+      seg.push_back(0);
+    }
     double t_start = *t0;
     for (int i = 0; i < ns; ++i) {
       const double hi = 0.5 * arm.segments[i].width;
@@ -374,7 +388,7 @@ TriangleMesh mesh_tethered_valve(const TetheredValvePlanform& valve,
   std::vector<Point2> refine;  // arm roots and anchor corners
   for (const ArmOutline& a : g.arms)
     refine.insert(refine.end(), {a.root_right, a.root_left, a.right.back(), a.left.back()});
-  return triangulate(d, valve_mesh_criteria(options, h, refine));
+  return triangulate(d, valve_mesh_criteria(options, h, valve.plate_radius, refine));
 }
 
 // ---------------------------------------------------------------- concentric discs

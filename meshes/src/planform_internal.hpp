@@ -152,6 +152,9 @@ inline void check_mesh_options(const PlanformMeshOptions& o) {
           "must be in (0, 1], got " + num(o.refine_fraction));
   require(std::isfinite(o.refine_growth) && o.refine_growth >= 0.0, "mesh.refine_growth",
           "must be >= 0, got " + num(o.refine_growth));
+  require(std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0,
+          "mesh.plate_element_size",
+          "must be >= 0 m (0 = element_size), got " + num(o.plate_element_size));
 }
 
 /// The valve meshers' element size: options.element_size, or automatically 2.5
@@ -164,11 +167,19 @@ inline double valve_element_size(const PlanformMeshOptions& o, double narrowest_
 
 /// Refinement criteria of a valve mesh of element size h, refined to
 /// refine_fraction * h at each point (arm roots, anchor corners).
+/// On the plate disc (r < plate_radius) the bound is o.plate_element_size if given.
 inline MeshSizeCriteria valve_mesh_criteria(const PlanformMeshOptions& o, double h,
+                                            double plate_radius,
                                             const std::vector<Point2>& refine_points) {
   MeshSizeCriteria c;
   c.min_angle_degrees = o.min_angle_degrees;
-  c.max_size = h;
+  c.max_size = std::max(h, o.plate_element_size);
+  if (o.plate_element_size > 0.0) {
+    const double disc = o.plate_element_size;
+    c.size_field = [h, disc, plate_radius](Point2 p) {
+      return std::hypot(p.x, p.y) < plate_radius ? disc : h;
+    };
+  }
   for (Point2 p : refine_points)
     c.refine_near.push_back({p, o.refine_fraction * h, o.refine_growth});
   return c;

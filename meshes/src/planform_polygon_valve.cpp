@@ -323,7 +323,7 @@ TriangleMesh mesh_polygon_valve(const PolygonValvePlanform& valve,
     for (int j : a.anchored) corners.insert(j), corners.insert((j + 1) % n);
     for (int j : corners) refine.push_back(g.ring[j]);
   }
-  return triangulate(d, valve_mesh_criteria(options, h, refine));
+  return triangulate(d, valve_mesh_criteria(options, h, valve.plate_radius, refine));
 }
 
 }  // namespace microcomp::meshes

@@ -422,7 +422,7 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
     const std::string path = indexed("valves", i);
     const MapReader r(list[i], path, ctx,
                       {"name", "seat_hole_radius", "plate_radius", "plate_thickness", "material",
-                       "initial_gap", "tether", "planform", "lumped"});
+                       "initial_gap", "tether", "planform", "model", "solid_layers", "lumped"});
     Valve v;
     v.name = r.text("name");
     for (const Valve& other : valves)
@@ -447,6 +447,16 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
                         {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
       v.tether_mesh_size = o.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
     }
+    const std::string model = r.text_or("model", "plate");
+    if (model == "plate")
+      v.structure_model = fem::ValveStructureModel::plate;
+    else if (model == "kirchhoff_plate")
+      v.structure_model = fem::ValveStructureModel::kirchhoff_plate;
+    else if (model == "solid")
+      v.structure_model = fem::ValveStructureModel::solid;
+    else
+      r.fail("model", "expected 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
+    if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1);
     if (r.has("lumped")) {
       const MapReader m(
           r.required("lumped"), r.field("lumped"), ctx,

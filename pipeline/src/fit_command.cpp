@@ -164,6 +164,7 @@ nlohmann::ordered_json fit_json(const NamedFit& nf) {
       {"correlation", {{"names", names}, {"matrix", r.correlation}}},
   };
   if (!nf.cross_checks.empty()) j["cross_checks"] = estimates_json(nf.cross_checks);
+  if (!nf.notes.empty()) j["notes"] = nf.notes;
   return j;
 }
 
@@ -517,18 +518,24 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
       nf.cross_checks.push_back(
           {"flow_at_zero_back_pressure_fitted", "kg/s", mp.flow_at_zero_back_pressure, 0.0});
     }
-  } catch (const SolverError&) {
+  } catch (const SolverError& e) {
+    nf.notes.push_back(std::string("max_pressure_rise_fitted not computed: ") + e.what());
   }
   if (!predict_device.empty()) {
     // The same calibrated values on another device (k_v, m_eff, C_f, beta set
     // on every valve; stroke as a factor on every stage's stroke volume).
     const Device other = load_device(predict_device);
     const lumped::Compressor predicted = calibrated(fit_performance_base_model(other), free, x);
-    const auto mp = lumped::max_pressure_rise(predicted);
-    nf.cross_checks.push_back(
-        {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});
-    nf.cross_checks.push_back({"predicted_" + other.name + "_flow_at_zero_back_pressure", "kg/s",
-                               mp.flow_at_zero_back_pressure, 0.0});
+    try {
+      const auto mp = lumped::max_pressure_rise(predicted);
+      nf.cross_checks.push_back(
+          {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});
+      nf.cross_checks.push_back({"predicted_" + other.name + "_flow_at_zero_back_pressure", "kg/s",
+                                 mp.flow_at_zero_back_pressure, 0.0});
+    } catch (const SolverError& e) {
+      // The calibration stands; the prediction on the other device failed.
+      nf.notes.push_back("prediction on " + other.name + " not computed: " + e.what());
+    }
     if (other.measured.max_pressure_rise)
       nf.cross_checks.push_back({"measured_" + other.name + "_max_pressure_rise", "Pa",
                                  *other.measured.max_pressure_rise, 0.0});
@@ -609,6 +616,7 @@ std::string format_fit_table(const FitCommandOutput& output) {
     for (const auto& e : r.parameters) s += line(e, "fitted");
     for (const auto& e : r.derived) s += line(e, "derived");
     for (const auto& e : f.cross_checks) s += line(e, "check");
+    for (const auto& note : f.notes) s += "  note: " + note + "\n";
     if (r.parameters.size() > 1 && r.covariance_ok) {
       s += "  correlation:";
       for (std::size_t a = 0; a < r.parameters.size(); ++a)

@@ -16,6 +16,11 @@ meshes::PlanformMeshOptions valve_mesh_options(const Valve& valve) {
 }
 
 meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valve) {
+  return valve_planform_mesh(device, valve, valve_mesh_options(valve));
+}
+
+meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valve,
+                                         const meshes::PlanformMeshOptions& options) {
   const std::size_t index = static_cast<std::size_t>(&valve - device.valves.data());
   const std::string field =
       "valves[" + std::to_string(index) + "]." + (valve.outline ? "planform" : "tether");
@@ -23,9 +28,8 @@ meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valv
     throw InputError(field, "valve '" + valve.name + "' has no tether or planform to mesh",
                      device.location_of("valves[" + std::to_string(index) + "].name"));
   try {
-    if (valve.outline)
-      return meshes::mesh_polygon_valve(*valve.outline, valve_mesh_options(valve), field);
-    return meshes::mesh_tethered_valve(*valve.tether, valve_mesh_options(valve), field);
+    if (valve.outline) return meshes::mesh_polygon_valve(*valve.outline, options, field);
+    return meshes::mesh_tethered_valve(*valve.tether, options, field);
   } catch (const InputError& e) {
     if (!e.location().empty()) throw;
     throw e.located(device.location_of(field));

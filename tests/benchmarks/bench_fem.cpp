@@ -1,7 +1,9 @@
 // fem benchmarks (Google Benchmark). Budgets: a full diaphragm characterization
 // (static, 5 modes, 400-point sweep) at the default mesh under 50 ms, so extract
 // stays interactive; the FE solve cost growing about linearly with the element
-// count up to 1e5 (a banded factorisation would grow faster).
+// count up to 1e5 (a banded factorisation would grow faster); the built-in valve
+// (k_v + 6 modes) under 2 s on the production plate and under 60 s on the solid
+// reference at its default mesh.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -9,8 +11,10 @@
 #include "microcomp/fem/axisymmetric_plate.hpp"
 #include "microcomp/fem/clpt.hpp"
 #include "microcomp/fem/planform_plate.hpp"
+#include "microcomp/fem/valve_plate.hpp"
 
 namespace mf = microcomp::fem;
+namespace mm = microcomp::meshes;
 
 namespace {
 
@@ -145,5 +149,32 @@ void BM_PlanformStaticFromMesh(benchmark::State& state) {
   state.counters["dofs"] = dofs;
 }
 BENCHMARK(BM_PlanformStaticFromMesh)->Arg(34)->Unit(benchmark::kMillisecond);
+
+// The built-in device's valve (validation/devices/le-single-stage.yaml): r2 0.8 mm,
+// r1 0.5 mm, 100 um SU-8, three Z-folded arms 0.163 mm wide; k_v and 6 classified
+// modes from the planform (meshing included), on each structural model.
+void BM_BuiltInValve(benchmark::State& state) {
+  const double w = 0.163e-3;
+  const auto valve = mm::TetheredValvePlanform::symmetric(
+      0.8e-3, 0.5e-3, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
+  mf::ValvePlateOptions o;
+  o.model = static_cast<mf::ValveStructureModel>(state.range(0));
+  if (o.model == mf::ValveStructureModel::solid) o.mesh.plate_element_size = 100e-6;
+  double k = 0.0;
+  int dofs = 0;
+  for (auto _ : state) {
+    const auto c = mf::characterize_valve_plate(valve, {4.02e9, 0.22, 1145.0}, 100e-6, o);
+    k = c.stiffness;
+    dofs = c.dof_count;
+  }
+  state.counters["k_v_N_per_m"] = k;
+  state.counters["dofs"] = dofs;
+  state.SetLabel(mf::to_string(o.model));
+}
+BENCHMARK(BM_BuiltInValve)
+    ->Arg(static_cast<int>(mf::ValveStructureModel::plate))
+    ->Arg(static_cast<int>(mf::ValveStructureModel::solid))
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace planform

@@ -53,7 +53,7 @@ static void BM_ValveRingDownDefaultDevice(benchmark::State& state) {
     frequency = rd.fit.natural_frequency.value;
     steps = rd.transient.steps;
     film_vertices = structure.film().mesh.vertex_count();
-    plate_dofs = structure.plate().dof_count();
+    plate_dofs = structure.dof_count();
     benchmark::DoNotOptimize(rd);
   }
   state.counters["zeta"] = zeta;

@@ -18,3 +18,7 @@ microcomp_add_test(NAME fem_valve_plate SOURCES test_valve_plate.cpp LIBS microc
                    LABELS slow)
 microcomp_add_test(NAME fem_valve_plate_polygon SOURCES test_valve_plate_polygon.cpp
                    LIBS microcomp::fem LABELS validation)
+microcomp_add_test(NAME fem_extruded_solid SOURCES test_extruded_solid.cpp LIBS microcomp::fem
+                   LABELS unit)
+microcomp_add_test(NAME fem_valve_models SOURCES test_valve_models.cpp LIBS microcomp::fem
+                   LABELS slow)

@@ -71,8 +71,9 @@ TEST(ValvePlate, DefaultLikeValveConvergesAndIsSofterThanTheBeamFormula) {
   // Mesh convergence: O(h^2) DKT; the last halving changes k_v by < 1 % (measured 0.55 %).
   EXPECT_LT(std::abs(k[2] / k[1] - 1.0), 0.01);
   EXPECT_LT(std::abs(k[2] / k[1] - 1.0), std::abs(k[1] / k[0] - 1.0));
-  // Joint torsion and root flexibility make the arms softer than fixed-guided beams.
-  EXPECT_GT(c.stiffness / c.beam_formula_stiffness, 0.5);
+  // Joint torsion (Saint-Venant J of the 100 um square arms, 0.42 of the plate's) and
+  // root flexibility make the arms softer than fixed-guided beams: measured 0.49.
+  EXPECT_GT(c.stiffness / c.beam_formula_stiffness, 0.3);
   EXPECT_LT(c.stiffness / c.beam_formula_stiffness, 0.8);
   // A point load at the centre also bends the plate: softer than the pressure k_v.
   EXPECT_LT(c.stiffness_point_load, c.stiffness);
@@ -86,4 +87,32 @@ TEST(ValvePlate, DefaultLikeValveConvergesAndIsSofterThanTheBeamFormula) {
   // Three-fold symmetric arms: the tilt pair is degenerate up to the mesh asymmetry (0.1 %).
   EXPECT_NEAR(c.modes[2].frequency / c.modes[1].frequency, 1.0, 1e-3);
   EXPECT_DOUBLE_EQ(c.tilt_mode_frequency, c.modes[1].frequency);
+  // The arms swing sideways in modes 4 and 5: nearly all their kinetic energy is in
+  // the plane, though the small w they drag along looks like a tilt to the disc's w
+  // alone (its tilt cosine is above 0.85).
+  for (int k : {3, 4}) {
+    EXPECT_EQ(c.modes[k].kind, mf::ValveModeKind::in_plane) << k;
+    EXPECT_LT(c.modes[k].out_of_plane_fraction, 0.05) << k;
+  }
+  EXPECT_EQ(c.piston_mode_frequency, c.modes[0].frequency);
+  EXPECT_FALSE(c.in_plane_mode_below_piston);
+}
+
+// Arms leaving the rim tangentially (0.8 mm along the rim, then 0.3 mm out): the
+// beam formula takes the segments as they are, and every arm triangle gets the
+// Saint-Venant torsion of the segment it lies on.
+TEST(ValvePlate, TangentialFirstSegmentsHaveTheBeamFormulaAndArmTorsion) {
+  const double w = 100e-6;
+  const auto tv = mm::TetheredValvePlanform::symmetric(0.8e-3, 0.5e-3, 3,
+                                                       {{0.8e-3, w, 90.0}, {0.3e-3, w, -90.0}});
+  const auto c = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT);
+  const double Ewt3 = kE * w * std::pow(kT, 3);
+  const double per_arm = 1.0 / ((std::pow(0.8e-3, 3) + std::pow(0.3e-3, 3)) / Ewt3);
+  EXPECT_NEAR(c.beam_formula_stiffness / (3 * per_arm), 1.0, 1e-14);
+  int arm_triangles = 0;
+  for (int r : c.mesh.triangle_region) arm_triangles += r >= mm::valve_regions::arm_base;
+  EXPECT_EQ(c.torsion_corrected_triangles, arm_triangles);
+  EXPECT_EQ(c.modes[0].kind, mf::ValveModeKind::piston);
+  EXPECT_GT(c.stiffness, 0.0);
+  EXPECT_LT(c.stiffness, c.beam_formula_stiffness);
 }

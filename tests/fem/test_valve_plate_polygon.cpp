@@ -27,14 +27,16 @@ constexpr double kR2 = 0.8e-3, kR1 = 0.5e-3;
 // The builders' angular step on r2: edges of about h, at least 48 per full circle.
 double circle_step(double r, double h) { return std::min(2.0 * std::acos(-1.0) / 48.0, h / r); }
 
-// Characterises the tethered valve and its union outline on the same element size;
-// k_v, f1 and m_eff must agree within 1 % (the brief's bound; the geometry is the same,
-// so only the triangulation of the outline differs).
+// Characterises the tethered valve and its union outline on the same element size with
+// the Kirchhoff plate (an outline has no arm axes for the Saint-Venant torsion); k_v, f1
+// and m_eff agree within 1 %: the geometry is the same, only the triangulation of the
+// outline differs, and the plate converges to 0.4 % at this size.
 void expect_same_valve(const char* name, const mm::TetheredValvePlanform& tv, double width,
                        double h) {
   mf::ValvePlateOptions o;
   o.mesh.element_size = h;
   o.mode_count = 3;
+  o.model = mf::ValveStructureModel::kirchhoff_plate;
   const auto t = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
   const auto p = mf::characterize_valve_plate(union_outline(tv, width, circle_step(kR2, h)),
                                               {kE, kNu, kRho}, kT, o);
@@ -87,7 +89,7 @@ TEST(ValvePlatePolygon, MeshLevelCharacterizationIsTheTetheredOneWithoutTheBeamF
   o.mode_count = 3;
   const auto a = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
   const auto b = mf::characterize_valve_plate_mesh(mm::mesh_tethered_valve(tv, o.mesh),
-                                                   {kE, kNu, kRho}, kT, o);
+                                                   {kE, kNu, kRho}, kT, o, mf::arm_strips(tv));
   EXPECT_EQ(a.stiffness, b.stiffness);  // bitwise: deterministic mesh, same operations
   EXPECT_EQ(a.f1, b.f1);
   EXPECT_EQ(a.effective_mass, b.effective_mass);

@@ -63,6 +63,7 @@ TEST(FitPerformance, CalibrationOfSingleStageAndTwoStagePrediction) {
   ASSERT_EQ(out.fits.size(), 1u);
   const auto& f = out.fits.front();
   print_fit(f, seconds);
+  for (const auto& note : f.notes) std::printf("[measured]   note: %s\n", note.c_str());
   // The derived model pumps forward at 5.8 kHz but well short of the measured
   // 32 sccm (the first cross-check is its flow at zero back pressure, before the
   // calibration): the reason a calibration is needed.

@@ -283,10 +283,11 @@ TEST(TetheredValve, BadGeometryNamesTheFeature) {
     expect(v, f + ".arms[1]", "overlaps arm 0");
   }
   {
-    // A first segment 89 deg off the radius: the right side line misses the rim.
+    // Rooted inside the plate and heading 89 deg off the radius: the right side line
+    // misses the rim, and a root off the rim has no start cap to close it with.
     mm::TetheredValvePlanform v;
     v.plate_radius = kR2;
-    v.arms = {{0.0, 0.0, {{0.5e-3, kW, 89.0}}}};
+    v.arms = {{0.0, kR2 - 0.25 * kW, {{0.5e-3, kW, 89.0}}}};
     expect(v, f + ".arms[0].segments[0]", "misses the plate rim");
   }
   // The domain and mesh builders validate too, under the caller's prefix.
@@ -300,6 +301,31 @@ TEST(TetheredValve, BadGeometryNamesTheFeature) {
   o.element_size = -1.0;
   EXPECT_EQ(input_error([&] { mm::mesh_tethered_valve(default_valve(), o); }).field(),
             "mesh.element_size");
+}
+
+// Arms leaving the rim tangentially (a common drawing): 0.8 mm along the rim, then
+// -90 deg out for 0.3 mm. The outer side line misses the rim, so the start cap
+// closes the arm; the inner half of the first segment overlaps the disc near the
+// root, and the meshed area is the exact union less the free rim's chord deficit.
+TEST(TetheredValve, TangentialFirstSegmentIsClosedByItsStartCap) {
+  const double L1 = 0.8e-3, L2 = 0.3e-3;
+  const auto v =
+      mm::TetheredValvePlanform::symmetric(kR2, kR1, 3, {{L1, kW, 90.0}, {L2, kW, -90.0}}, 0.0);
+  const mm::TriangleMesh m = mm::mesh_tethered_valve(v);
+  const double h = std::min(kW / 2.5, kR2 / 8.0);
+  // Overlap of the half-strip [0, L1] x [0, w/2 inward] with the disc:
+  // int_0^t* (w/2 - r2 + sqrt(r2^2 - t^2)) dt, t* where the inner side line meets the rim.
+  const double half = 0.5 * kW, ts = std::sqrt(kR2 * kR2 - (kR2 - half) * (kR2 - half));
+  const double overlap = (half - kR2) * ts + 0.5 * (ts * std::sqrt(kR2 * kR2 - ts * ts) +
+                                                    kR2 * kR2 * std::asin(ts / kR2));
+  const double exact = pi * kR2 * kR2 + 3 * (kW * (L1 + L2) - overlap);
+  const double area = mm::mesh_quality(m).area;
+  EXPECT_GT(exact - area, 0.0);
+  EXPECT_LE(exact - area, polygon_deficit_bound(kR2, circle_step(kR2, h)));
+  const auto regions = region_area(m);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(regions.at(vr::arm_base + k), 0.0) << k;
+  // The cap is a free edge of the arm and the anchors are there.
+  for (int k = 0; k < 3; ++k) EXPECT_GT(tagged_length(m, 1)[ve::anchor_base + k], 0.0) << k;
 }
 
 TEST(TetheredValve, RootInsidePlateAndUnequalWidths) {

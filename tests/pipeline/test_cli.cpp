@@ -54,9 +54,12 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
   for (const char* name : {"valve.stiffness", "valve.effective_mass", "valve.f1",
                            "valve.tilt_mode_frequency", "valve.stiffness_beam_formula"})
     EXPECT_GT(p[name]["value"].get<double>(), 0.0) << name;
-  // m_eff = k_v / omega_1^2 (Eq. 3-36), to the printed digits of the two numbers.
-  const double omega = 2 * std::numbers::pi * p["valve.f1"]["value"].get<double>();
-  EXPECT_NEAR(p["valve.effective_mass"]["value"].get<double>() * omega * omega /
+  // m_eff = 1 / a_p^2 and the piston mode's compliance share k_v a_p^2 / omega_p^2
+  // multiply to k_v / omega_p^2: an identity of the printed numbers.
+  const double omega =
+      2 * std::numbers::pi * p["valve.piston_mode_frequency"]["value"].get<double>();
+  EXPECT_NEAR(p["valve.effective_mass"]["value"].get<double>() * omega * omega *
+                  p["valve.piston_compliance_share"]["value"].get<double>() /
                   p["valve.stiffness"]["value"].get<double>(),
               1.0, 1e-9);
   EXPECT_GT(p["valve.tilt_mode_frequency"]["value"].get<double>(),
@@ -112,7 +115,7 @@ TEST_F(CliTest, MeshesAnOutlineValve) {
 // A tether arm of zero width: exit 2, one line naming the segment and the file.
 TEST_F(CliTest, MeshRejectsBadTetherGeometry) {
   std::string text = microcomp::test::single_stage_text();
-  const std::string from = "{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}";
+  const std::string from = "{length: 1.2 mm, width: 0.163 mm, turn: 90 deg}";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "{length: 1.2 mm, width: 0 mm, turn: 90 deg}");
   std::ofstream(dir_ / "bad.yaml") << text;

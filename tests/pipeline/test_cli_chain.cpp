@@ -81,7 +81,8 @@ TEST_F(CliTest, FailedLumpedStageKeepsEarlierResultsAndSaysIncomplete) {
   EXPECT_TRUE(fs::exists(dir_ / "out/valve_plate.vtu"));
   EXPECT_TRUE(fs::exists(dir_ / "out/manifest.json"));
   // The inputs it ran on are recorded: the pinned mass with its line in the file
-  // and the plate FE's mass beside it; the stiffness, not pinned, derived.
+  // and the derived mass beside it; the stiffness, not pinned, derived (the built-in
+  // valve runs on the solid model).
   const std::string mass_at = microcomp::test::location_of(text, "1e-14 kg", "dev.yaml");
   bool mass_seen = false, stiffness_seen = false;
   for (const auto& in : doc["lumped_inputs"]) {
@@ -94,7 +95,7 @@ TEST_F(CliTest, FailedLumpedStageKeepsEarlierResultsAndSaysIncomplete) {
     }
     if (in["quantity"] == "stiffness") {
       stiffness_seen = true;
-      EXPECT_EQ(in["source"], "derived: valve.stiffness (planform plate FE)");
+      EXPECT_EQ(in["source"], "derived: valve.stiffness (solid model)");
       EXPECT_EQ(in["value"].get<double>(),
                 doc["parameters"]["valve.stiffness"]["value"].get<double>());
     }

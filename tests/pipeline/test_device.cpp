@@ -240,12 +240,12 @@ TEST(DeviceFilesRejectBadInput, TetherGeometry) {
     std::string from, to, field_part;
   };
   const std::vector<Case> cases = {
-      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+      {"{length: 1.2 mm, width: 0.163 mm, turn: 90 deg}",
        "{length: 1.2 mm, width: 0 mm, turn: 90 deg}", "segments[1].width"},
-      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+      {"{length: 1.2 mm, width: 0.163 mm, turn: 90 deg}",
        "{length: 1.2 mm, width: 0.1 kg, turn: 90 deg}", "segments[1].width"},
       // Arms 4 mm long turning back across the plate and each other.
-      {"{length: 1.2 mm, width: 0.127 mm, turn: 90 deg}",
+      {"{length: 1.2 mm, width: 0.163 mm, turn: 90 deg}",
        "{length: 4 mm, width: 0.1 mm, turn: 170 deg}", "valves[0].tether"},
   };
   for (const Case& c : cases) {

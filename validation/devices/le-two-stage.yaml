@@ -28,12 +28,15 @@ valves:
     plate_thickness: 100 um    # Table 3-6, t_v
     material: SU-8             # Section 3.2
     initial_gap: 10 um         # Table 3-6, h
+    model: solid               # 3-D elasticity for k_v, m_eff and the modes: the arms are about
+                               # as wide as thick, where the plate models are 12-30 % too stiff
     tether:                    # Section 3.2.5: 3 arms of 3 beams in series. The text gives no
-      arms: 3                  # arm dimensions: this default is sized so that the planform FE
+      arms: 3                  # arm dimensions: this default is sized so that the solid model
       segments:                # gives k_v = 473 N/m (Section 4.1.3) with SU-8 at 4.02 GPa
-        - {length: 0.25 mm, width: 0.127 mm}                # radial, from the plate rim
-        - {length: 1.2 mm, width: 0.127 mm, turn: 90 deg}   # tangential
-        - {length: 0.25 mm, width: 0.127 mm, turn: -90 deg} # outward to the anchor
+                               # (0.127 mm, sized with the Kirchhoff plate, gives 336 N/m)
+        - {length: 0.25 mm, width: 0.163 mm}                # radial, from the plate rim
+        - {length: 1.2 mm, width: 0.163 mm, turn: 90 deg}   # tangential
+        - {length: 0.25 mm, width: 0.163 mm, turn: -90 deg} # outward to the anchor
     lumped:
       stiffness: 473 N/m              # Section 4.1.3
       effective_mass: 7.49e-7 kg      # Table 3-10 (corrected unit)

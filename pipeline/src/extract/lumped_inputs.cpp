@@ -135,15 +135,16 @@ void plate_inputs(const Device& device, std::size_t index, const ValveDerivation
   const std::string f = fmt::format("valves[{}].lumped.", index);
   const std::string p = valve_prefix(device, v);
   const NotDerived why = why_not_derived(v);
-  out.push_back(derived_input("stiffness", "N/m", p + "stiffness (planform plate FE)", why.plate,
+  const std::string model = fem::to_string(v.structure_model) + std::string(" model");
+  out.push_back(derived_input("stiffness", "N/m", p + "stiffness (" + model + ")", why.plate,
                               l.stiffness, f + "stiffness", l.pinned("stiffness"), d, will.plate,
                               [](const ValveDerivation& x) {
                                 return x.plate ? std::optional(x.plate->stiffness) : std::nullopt;
                               }));
   out.push_back(derived_input(
       "effective_mass", "kg",
-      p + "effective_mass (k_v / omega_1^2, planform plate FE: the modal mass the ring-down's "
-          "zeta belongs to; the Reynolds film adds no mass)",
+      p + "effective_mass (1 / a_p^2 of the piston mode, " + model +
+          ": the modal mass the ring-down's zeta belongs to; the Reynolds film adds no mass)",
       why.plate, l.effective_mass, f + "effective_mass", l.pinned("effective_mass"), d, will.plate,
       [](const ValveDerivation& x) {
         return x.plate ? std::optional(x.plate->effective_mass) : std::nullopt;

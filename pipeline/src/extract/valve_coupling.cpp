@@ -17,10 +17,47 @@ const std::vector<int> kPlateDisc = {meshes::valve_regions::seat_hole,
 
 }  // namespace
 
+namespace {
+
+// The planform mesh options of a valve on its structural model: the solid meshes the
+// plate disc no finer than the plate thickness (it is stiff and thick beside the arms).
+meshes::PlanformMeshOptions structure_mesh_options(const Valve& valve) {
+  meshes::PlanformMeshOptions options = valve_mesh_options(valve);
+  if (valve.structure_model == fem::ValveStructureModel::solid)
+    options.plate_element_size = std::max(options.element_size, valve.plate_thickness);
+  return options;
+}
+
+// The plate FE with Saint-Venant torsion on the arm segments (a tether gives their
+// axes), unless the valve asks for the Kirchhoff plate.
+std::vector<fem::ArmStrip> torsion_strips(const Valve& valve) {
+  return valve.tether && valve.structure_model != fem::ValveStructureModel::kirchhoff_plate
+             ? fem::arm_strips(*valve.tether)
+             : std::vector<fem::ArmStrip>{};
+}
+
+}  // namespace
+
 ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
-  plate_ = std::make_shared<fem::PlanformPlate>(fem::valve_plate_model(
-      valve_planform_mesh(device, valve), valve_material(valve), valve.plate_thickness));
-  const meshes::TriangleMesh& mesh = plate_->mesh();
+  meshes::TriangleMesh planform = valve_planform_mesh(device, valve, structure_mesh_options(valve));
+  Eigen::SparseMatrix<double> land_load;
+  if (valve.structure_model == fem::ValveStructureModel::solid) {
+    solid_ = std::make_shared<const fem::ExtrudedSolid>(fem::valve_solid_model(
+        std::move(planform), valve_material(valve), valve.plate_thickness, valve.solid_layers));
+    // The gas film wets the bottom face (the seat side); the inlet pushes it along +z.
+    land_load =
+        solid_->pressure_load_matrix({meshes::valve_regions::seat_land}, fem::SolidFace::bottom);
+    hole_load_ = solid_->face_load({meshes::valve_regions::seat_hole}, fem::SolidFace::bottom,
+                                   [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1); });
+  } else {
+    plate_ = std::make_shared<const fem::PlanformPlate>(fem::valve_plate_model(
+        std::move(planform), valve_material(valve), valve.plate_thickness, torsion_strips(valve)));
+    land_load = plate_->pressure_load_matrix({meshes::valve_regions::seat_land});
+    fem::PlanformLoad hole;
+    hole.region_pressure = {{meshes::valve_regions::seat_hole, 1.0}};
+    hole_load_ = plate_->load_vector(hole);
+  }
+  const meshes::TriangleMesh& mesh = plate_ ? plate_->mesh() : solid_->model().planform;
   land_ = meshes::extract_submesh(mesh, {meshes::valve_regions::seat_land});
   film_.mesh = land_.mesh;
   film_.inlet_tag = meshes::valve_edges::hole_rim;
@@ -29,57 +66,103 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
   film_.initial_gap = valve.initial_gap;
   film_.validate();
 
-  // Film load: the parent's P1 pressure-load matrix, columns of the land's vertices.
-  const Eigen::SparseMatrix<double> full =
-      plate_->pressure_load_matrix({meshes::valve_regions::seat_land});
+  // Film load: the P1 pressure-load matrix, columns of the land's vertices.
   std::vector<Eigen::Triplet<double>> entries;
-  const Eigen::SparseMatrix<double, Eigen::ColMajor> columns = full;
+  const Eigen::SparseMatrix<double, Eigen::ColMajor> columns = land_load;
   for (std::size_t i = 0; i < land_.parent_vertex.size(); ++i)
     for (Eigen::SparseMatrix<double>::InnerIterator it(columns, land_.parent_vertex[i]); it; ++it)
       entries.emplace_back(static_cast<int>(it.row()), static_cast<int>(i), it.value());
-  film_load_.resize(plate_->dof_count(), static_cast<int>(land_.parent_vertex.size()));
+  film_load_.resize(dof_count(), static_cast<int>(land_.parent_vertex.size()));
   film_load_.setFromTriplets(entries.begin(), entries.end());
-  fem::PlanformLoad hole;
-  hole.region_pressure = {{meshes::valve_regions::seat_hole, 1.0}};
-  hole_load_ = plate_->load_vector(hole);
 
   // k_v once: a uniform pressure on the plate disc over its mean deflection.
-  fem::PlanformLoad disc;
-  for (int region : kPlateDisc) disc.region_pressure.emplace_back(region, 1.0);
-  stiffness_ = plate_->area(kPlateDisc) / plate_mean_deflection(plate_->solve(disc).dofs);
+  const Eigen::VectorXd disc = hole_load_ + land_load * Eigen::VectorXd::Ones(land_load.cols());
+  const double area = plate_ ? plate_->area(kPlateDisc) : solid_->area(kPlateDisc);
+  stiffness_ = area / disc_mean_deflection(solve(disc));
+}
+
+int ValveStructure::dof_count() const { return plate_ ? plate_->dof_count() : solid_->dof_count(); }
+
+Eigen::VectorXd ValveStructure::solve(const Eigen::VectorXd& load) const {
+  return plate_ ? plate_->solve(load).dofs : solid_->solve(load).dofs;
+}
+
+std::vector<double> ValveStructure::vertex_w(const Eigen::VectorXd& dofs) const {
+  if (plate_) return plate_->vertex_deflection(dofs);
+  return solid_->vertex_w(solid_->expand(dofs), 0);
+}
+
+double ValveStructure::disc_mean_deflection(const Eigen::VectorXd& dofs) const {
+  if (plate_) return plate_->mean_deflection(dofs, kPlateDisc);
+  return solid_->mean_face_deflection(solid_->expand(dofs), kPlateDisc, fem::SolidFace::bottom);
 }
 
 cfd::StaticDeflection ValveStructure::static_deflection() const {
-  return [plate = plate_, load = film_load_, hole = hole_load_, parent = land_.parent_vertex](
-             const std::vector<double>& film_pressure, double inlet_pressure) {
+  // A copy of what it needs (the models are shared), so it may outlive this object.
+  return [self = *this](const std::vector<double>& film_pressure, double inlet_pressure) {
     const Eigen::Map<const Eigen::VectorXd> p(film_pressure.data(),
                                               static_cast<Eigen::Index>(film_pressure.size()));
-    const Eigen::VectorXd f = load * p + inlet_pressure * hole;
-    const fem::PlanformStaticSolution x = plate->solve(f);
-    std::vector<double> w(parent.size());
-    for (std::size_t i = 0; i < parent.size(); ++i) w[i] = x.w[parent[i]];
+    const std::vector<double> all =
+        self.vertex_w(self.solve(self.film_load_ * p + inlet_pressure * self.hole_load_));
+    std::vector<double> w(self.land_.parent_vertex.size());
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = all[self.land_.parent_vertex[i]];
     return w;
   };
 }
 
 cfd::ModalBasis ValveStructure::modal_basis(int count) const {
-  const fem::PlanformModes modes = plate_->solve_modes(count);
-  const std::size_t n = modes.frequency.size(), v = land_.parent_vertex.size();
   cfd::ModalBasis basis;
-  basis.omega_squared = modes.omega_squared;
+  Eigen::MatrixXd shapes;
+  if (plate_) {
+    const fem::PlanformModes modes = plate_->solve_modes(count);
+    basis.omega_squared = modes.omega_squared;
+    shapes = modes.shapes;
+  } else {
+    const fem::SolidModes modes = solid_->solve_modes(count);
+    basis.omega_squared = modes.omega_squared;
+    shapes = modes.shapes;
+  }
+  const std::size_t n = basis.omega_squared.size(), v = land_.parent_vertex.size();
   basis.shapes.resize(n * v);
   basis.film_load.resize(n * v);
   for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::VectorXd phi = modes.shapes.col(static_cast<Eigen::Index>(k));
+    const Eigen::VectorXd phi = shapes.col(static_cast<Eigen::Index>(k));
     const Eigen::VectorXd film = film_load_.transpose() * phi;  // phi^T L
+    const std::vector<double> w = vertex_w(phi);
     for (std::size_t i = 0; i < v; ++i) {
-      basis.shapes[k * v + i] = modes.w[k][land_.parent_vertex[i]];
+      basis.shapes[k * v + i] = w[land_.parent_vertex[i]];
       basis.film_load[k * v + i] = film[static_cast<Eigen::Index>(i)];
     }
     basis.inlet_load.push_back(hole_load_.dot(phi));
-    basis.lift_per_mode.push_back(plate_mean_deflection(phi));
+    basis.lift_per_mode.push_back(disc_mean_deflection(phi));
   }
   return basis;
+}
+
+fem::ValvePlateCharacterization characterize_valve(const Device& device, const Valve& valve,
+                                                   const ValveStructure* structure) {
+  fem::ValvePlateOptions options;
+  options.mesh = structure_mesh_options(valve);
+  options.model = valve.structure_model;
+  options.solid_layers = valve.solid_layers;
+  const fem::ValvePlateMaterial material = valve_material(valve);
+  fem::ValvePlateCharacterization c;
+  if (structure && structure->plate()) {
+    c = fem::characterize_valve_plate(*structure->plate(), material, valve.plate_thickness,
+                                      options);
+  } else if (structure && structure->solid()) {
+    c = fem::characterize_valve_plate(*structure->solid(), material, valve.plate_thickness,
+                                      options);
+  } else {
+    c = fem::characterize_valve_plate_mesh(valve_planform_mesh(device, valve, options.mesh),
+                                           material, valve.plate_thickness, options,
+                                           torsion_strips(valve));
+  }
+  // The beam formula needs the arm chains; an outline valve has none.
+  if (valve.tether)
+    c.beam_formula_stiffness = fem::beam_formula_stiffness(
+        *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
+  return c;
 }
 
 fem::ValvePlateMaterial valve_material(const Valve& valve) {
@@ -105,10 +188,6 @@ ValveRingDown valve_ring_down(const Device& device, const ValveStructure& struct
   options.stiffness = structure.stiffness();
   r.fit = fit::fit_ring_down(record, options);
   return r;
-}
-
-double ValveStructure::plate_mean_deflection(const Eigen::VectorXd& dofs) const {
-  return plate_->mean_deflection(dofs, kPlateDisc);
 }
 
 }  // namespace microcomp::pipeline

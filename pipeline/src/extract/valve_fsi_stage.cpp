@@ -24,7 +24,7 @@ namespace {
 nlohmann::ordered_json coupling_settings(const Valve& valve, const ValveStructure& structure) {
   return {{"model", "planform plate FE + 2-D Reynolds film (incompressible, squeeze term)"},
           {"film_vertices", structure.film().mesh.vertex_count()},
-          {"plate_dofs", structure.plate().dof_count()},
+          {"structure_dofs", structure.dof_count()},
           {"initial_gap", valve.initial_gap}};
 }
 

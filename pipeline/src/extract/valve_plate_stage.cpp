@@ -1,6 +1,7 @@
 // The tethered valve plate (Section 3.2.5, Table 3-10): stiffness k_v, effective
 // mass, the first modes and the beam-formula estimate (Eq. 3-29 to 3-32) from
-// the planform plate FE on the valve's tether geometry or outline polygon.
+// the valve's structural model (valves[].model: plate, kirchhoff_plate or solid) on
+// its tether geometry or outline polygon.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -30,30 +31,63 @@ void write_valve_vtu(std::ostream& out, const fem::ValvePlateCharacterization& c
 
 }  // namespace
 
+namespace {
+
+/// What each structural model is, for the parameters' model strings.
+std::string structure_description(const fem::ValvePlateCharacterization& c) {
+  switch (c.model) {
+    case fem::ValveStructureModel::solid:
+      return fmt::format(
+          "3-D solid FE (18-node quadratic wedges, {} layers through the "
+          "thickness), clamped anchor faces",
+          c.solid_layers);
+    case fem::ValveStructureModel::kirchhoff_plate:
+      return "planform plate FE (DKT bending + membrane triangles, Kirchhoff torsion), clamped "
+             "at the anchors";
+    case fem::ValveStructureModel::plate:
+      break;
+  }
+  return fmt::format(
+      "planform plate FE (DKT bending + membrane triangles) with Saint-Venant "
+      "torsion on {} arm triangles, clamped at the anchors",
+      c.torsion_corrected_triangles);
+}
+
+}  // namespace
+
 void report_valve_plate(const Device& device, const Valve& valve,
                         const fem::ValvePlateCharacterization& c, ExtractOutput& out) {
   const std::string prefix = valve_prefix(device, valve);
   const fem::ValvePlateMaterial material = valve_material(valve);
-  const nlohmann::ordered_json settings = {
-      {"model", "planform plate FE (DKT bending + membrane triangles), clamped at the anchors"},
-      {"triangles", c.mesh_quality.triangles},
-      {"dofs", c.dof_count},
-      {"min_angle_degrees", c.mesh_quality.min_angle_degrees},
-      {"youngs_modulus", material.youngs_modulus},
-      {"poisson_ratio", material.poisson_ratio},
-      {"density", material.density},
-      {"thickness", valve.plate_thickness},
-      {"material_source", valve.material.source}};
-  auto add = [&](const std::string& name, double value, const char* unit, const char* model) {
+  const std::string structure = structure_description(c);
+  const nlohmann::ordered_json settings = {{"model", structure},
+                                           {"structure_model", fem::to_string(c.model)},
+                                           {"triangles", c.mesh_quality.triangles},
+                                           {"dofs", c.dof_count},
+                                           {"min_angle_degrees", c.mesh_quality.min_angle_degrees},
+                                           {"youngs_modulus", material.youngs_modulus},
+                                           {"poisson_ratio", material.poisson_ratio},
+                                           {"density", material.density},
+                                           {"thickness", valve.plate_thickness},
+                                           {"material_source", valve.material.source}};
+  auto add = [&](const std::string& name, double value, const char* unit,
+                 const std::string& model) {
     out.parameters.add(prefix + name, {value, unit, model, std::nullopt, settings});
   };
+  const std::string fe = fem::to_string(c.model) + std::string(" model");
   add("stiffness", c.stiffness, "N/m",
-      "uniform pressure on the plate disc / mean plate deflection (planform FE)");
-  add("stiffness_point_load", c.stiffness_point_load, "N/m",
-      "central point force / centre deflection (planform FE)");
-  add("effective_mass", c.effective_mass, "kg", "k_v / omega_1^2 (Eq. 3-36), planform FE");
-  add("f1", c.f1, "Hz", "first mode, planform FE, consistent mass, unloaded");
-  add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode, planform FE");
+      "uniform pressure on the plate disc / mean plate deflection (" + fe + ")");
+  if (c.stiffness_point_load > 0.0)
+    add("stiffness_point_load", c.stiffness_point_load, "N/m",
+        "central point force / centre deflection (" + fe + ")");
+  add("effective_mass", c.effective_mass, "kg",
+      "1 / a_p^2: modal mass of the piston mode seen from the plate disc's mean lift (" + fe + ")");
+  add("f1", c.f1, "Hz", "lowest mode of any kind, consistent mass, unloaded (" + fe + ")");
+  add("piston_mode_frequency", c.piston_mode_frequency, "Hz",
+      "the mode carrying most of the static disc compliance (" + fe + ")");
+  add("piston_compliance_share", c.piston_compliance_share, "-",
+      "k_v a_p^2 / omega_p^2: the piston mode's share of the static disc compliance");
+  add("tilt_mode_frequency", c.tilt_mode_frequency, "Hz", "lowest tilt mode (" + fe + ")");
   add("plate_mass", c.total_mass, "kg", "mass of the plate and arms (planform area x t x rho)");
   if (c.beam_formula_stiffness > 0.0) {
     nlohmann::ordered_json beam = settings;
@@ -66,25 +100,32 @@ void report_valve_plate(const Device& device, const Valve& valve,
 
   const std::string stem = device.valves.size() == 1 ? std::string("valve") : "valve_" + valve.name;
   Table modes{stem + "_modes.csv",
-              {"mode", "frequency [Hz]", "piston_participation [-]", "tilt_participation [-]"},
+              {"mode", "frequency [Hz]", "piston_participation [-]", "tilt_participation [-]",
+               "out_of_plane_fraction [-]", "compliance_share [-]"},
               {}};
   std::string kinds;
   for (std::size_t k = 0; k < c.modes.size(); ++k) {
-    modes.rows.push_back({static_cast<double>(k + 1), c.modes[k].frequency,
-                          c.modes[k].piston_participation, c.modes[k].tilt_participation});
-    kinds += fmt::format("{}{} {:.0f} Hz ({})", k ? ", " : "", k + 1, c.modes[k].frequency,
-                         fem::to_string(c.modes[k].kind));
+    const fem::ValveMode& m = c.modes[k];
+    modes.rows.push_back({static_cast<double>(k + 1), m.frequency, m.piston_participation,
+                          m.tilt_participation, m.out_of_plane_fraction, m.compliance_share});
+    kinds += fmt::format("{}{} {:.0f} Hz ({})", k ? ", " : "", k + 1, m.frequency,
+                         fem::to_string(m.kind));
   }
   out.tables.push_back(std::move(modes));
   out.notes.push_back(
       c.beam_formula_stiffness > 0.0
-          ? fmt::format("{}: planform FE k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} "
+          ? fmt::format("{}: {} k_v = {:.1f} N/m (beam formula Eq. 3-29..3-32: {:.1f} "
                         "N/m, FE/beam {:.2f}); modes {}",
-                        valve.name, c.stiffness, c.beam_formula_stiffness,
+                        valve.name, fe, c.stiffness, c.beam_formula_stiffness,
                         c.stiffness / c.beam_formula_stiffness, kinds)
-          : fmt::format("{}: planform FE k_v = {:.1f} N/m (outline valve: no beam chain for "
-                        "Eq. 3-29..3-32); modes {}",
-                        valve.name, c.stiffness, kinds));
+          : fmt::format("{}: {} k_v = {:.1f} N/m (outline valve: no beam chain for "
+                        "Eq. 3-29..3-32, no arm axes for the Saint-Venant torsion); modes {}",
+                        valve.name, fe, c.stiffness, kinds));
+  if (c.in_plane_mode_below_piston)
+    out.warnings.push_back(fmt::format(
+        "{}: an in-plane mode lies below the piston mode ({:.0f} Hz); the lumped valve, a "
+        "piston oscillator, does not see it",
+        valve.name, c.piston_mode_frequency));
   out.files.emplace_back(stem + "_plate.vtu",
                          [c](std::ostream& stream) { write_valve_vtu(stream, c); });
 }
@@ -100,24 +141,13 @@ std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput&
           valve.name));
       continue;
     }
-    fem::ValvePlateOptions options;
-    options.mesh = valve_mesh_options(valve);
     // One plate FE serves the plate characterisation and the coupling (the film
-    // needs an initial gap; without one only the plate is characterised).
+    // needs an initial gap; without one only the plate is characterised). The solid
+    // model characterises the plate on its own mesh; the coupling stays on the plate.
     std::optional<ValveStructure> structure;
-    fem::ValvePlateCharacterization c;
-    if (valve.initial_gap > 0.0) {
-      structure.emplace(device, valve);
-      c = fem::characterize_valve_plate(structure->plate(), valve_material(valve),
-                                        valve.plate_thickness, options);
-    } else {
-      c = fem::characterize_valve_plate_mesh(valve_planform_mesh(device, valve),
-                                             valve_material(valve), valve.plate_thickness, options);
-    }
-    // The beam formula needs the arm chains; an outline valve has none.
-    if (valve.tether)
-      c.beam_formula_stiffness = fem::beam_formula_stiffness(
-          *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
+    if (valve.initial_gap > 0.0) structure.emplace(device, valve);
+    fem::ValvePlateCharacterization c =
+        characterize_valve(device, valve, structure ? &*structure : nullptr);
     report_valve_plate(device, valve, c, out);
     derived[v].plate = std::make_shared<const fem::ValvePlateCharacterization>(std::move(c));
     if (!structure) continue;

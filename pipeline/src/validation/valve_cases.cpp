@@ -1,11 +1,12 @@
-// The tethered valve (Sections 3.2.5, 3.2.6, Table 3-10) by planform plate FE
-// and fluid-structure coupling, on the built-in device's default geometry:
+// The tethered valve (Sections 3.2.5, 3.2.6, Table 3-10) on its structural model
+// (the built-in device's: the 3-D solid) and the fluid-structure coupling (plate FE),
+// on the built-in device's default geometry:
 //  - judged: the default geometry's FE k_v against the 473 N/m it was sized to
 //    (5%), the diaphragm meshed as triangles against the axisymmetric FE (1%),
 //    the coupling's rigid plate on a spring against the corrected Eq. 3-26/3-27
 //    (1%), the film's squeeze damping of a rigid disc against 3 pi mu R^4/(2 h^3) (1%);
-//  - reported: m_eff, f1, zeta and the loaded frequency beside Table 3-10, and the
-//    beam formula (Eq. 3-29..3-32) beside the FE.
+//  - reported: m_eff, f1, zeta and the loaded frequency beside Table 3-10, the
+//    beam formula (Eq. 3-29..3-32) and the production plate model beside the FE.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -35,25 +36,23 @@ std::vector<ValidationCase> default_valve_cases() {
   const Valve& valve = device.valves.front();
   // One plate FE for the plate cases and the ring-down, as extract does.
   const ValveStructure structure(device, valve);
-  fem::ValvePlateCharacterization c = fem::characterize_valve_plate(
-      structure.plate(), valve_material(valve), valve.plate_thickness);
-  c.beam_formula_stiffness = fem::beam_formula_stiffness(
-      *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
+  const fem::ValvePlateCharacterization c = characterize_valve(device, valve, &structure);
   std::vector<ValidationCase> cases;
   cases.push_back(
       compare("valve.default_geometry.stiffness", "Section 4.1.3 / Table 3-10 (COMSOL k = 473 N/m)",
               quantity(t, "spring_stiffness_fea"), c.stiffness, "N/m", Tolerance::relative(0.05),
-              "the default arm geometry (le-single-stage.yaml) is sized to this k_v with SU-8 at "
-              "4.02 GPa; the text gives no arm dimensions"));
-  cases.push_back(report_only(
-      "valve.default_geometry.f1", "Table 3-10 (static, 5.76 kHz)",
-      quantity(t, "first_mode_static"), c.f1, "Hz",
-      "first (piston) mode of the FE plate with SU-8 1145 kg/m^3; the dissertation's CAD mass "
-      "and arm layout are unknown"));
+              "the default arm geometry (le-single-stage.yaml) is sized to this k_v on its "
+              "structural model (model: solid) with SU-8 at 4.02 GPa; the text gives no arm "
+              "dimensions"));
+  cases.push_back(
+      report_only("valve.default_geometry.f1", "Table 3-10 (static, 5.76 kHz)",
+                  quantity(t, "first_mode_static"), c.f1, "Hz",
+                  "first (piston) mode of the valve's structural model with SU-8 1145 kg/m^3; the "
+                  "dissertation's CAD mass and arm layout are unknown"));
   cases.push_back(report_only(
       "valve.default_geometry.effective_mass", "Table 3-10 (749 ng, read 7.49e-7 kg)",
       quantity(t, "effective_mass"), c.effective_mass, "kg",
-      "k_v / omega_1^2 of the FE: 7.49e-7 kg is k / (2 pi 4.0 kHz)^2, i.e. the loaded "
+      "1 / a_p^2 of the piston mode: 7.49e-7 kg is k / (2 pi 4.0 kHz)^2, i.e. the loaded "
       "frequency; with the unloaded 5.76 kHz Table 3-10's k gives 3.6e-7 kg, so its 'same "
       "mass' for both columns cannot hold"));
   cases.push_back(report_only(
@@ -62,6 +61,13 @@ std::vector<ValidationCase> default_valve_cases() {
       "computed = beam formula, reference = FE: the formula treats every segment as "
       "fixed-guided; the turned joints twist and the root and anchor are elastic, which the "
       "FE includes"));
+  if (c.model == fem::ValveStructureModel::solid)
+    cases.push_back(report_only(
+        "valve.default_geometry.plate_model_stiffness", "the solid model's k_v (3-D elasticity)",
+        c.stiffness, structure.stiffness(), "N/m",
+        "computed = production plate (Saint-Venant torsion on the arms), reference = solid: the "
+        "plate omits the transverse shear and the through-thickness flexibility of the joints, "
+        "roots and anchors of arms about as wide as thick"));
 
   // The default valve's ring-down at 7 kPa (planform FE modes + film).
   const ValveRingDown rd = valve_ring_down(device, structure);

@@ -100,16 +100,31 @@ enum class MembraneInterpolation {
   quadratic,  ///< LST: u, v at corners and mid-sides (consistent with the linear DKT curvature)
 };
 
+/// Saint-Venant torsion of a narrow strip on one triangle. A Kirchhoff plate strip
+/// of width w twists with G w t^3 / 3 whatever w / t; a bar has G J(w, t)
+/// (bar_section.hpp), up to 8x less for w / t = 0.4. On this triangle the section's
+/// twisting stiffness about its mid-plane in the strip's axes (s along the strip,
+/// n across) is scaled: D_sn' = B_sn^2 / A_sn + ratio (D_sn - B_sn^2 / A_sn), so a
+/// uniform twist of the strip stores ratio times the plate's torsion energy;
+/// bending along and across the strip and the membrane are unchanged.
+struct StripTorsion {
+  int triangle = 0;            ///< index into mesh.triangles
+  double direction = 0.0;      ///< strip axis s, rad from +x
+  double torsion_ratio = 1.0;  ///< J / (w t^3 / 3), in (0, 1]
+};
+
 struct PlanformPlateModel {
   meshes::TriangleMesh mesh;              ///< m; every triangle region in exactly one section
   std::vector<PlanformSection> sections;  ///< >= 1
   std::vector<EdgeSupport2D> supports;    ///< >= 1 (a free plate has 6 rigid modes)
   MembraneInterpolation membrane = MembraneInterpolation::quadratic;
+  std::vector<StripTorsion> strip_torsion;  ///< at most one per triangle; none = Kirchhoff
 
   /// Throws InputError: "model.mesh" (empty, degenerate or clockwise triangle),
   /// "model.sections[i].layers[j].thickness" etc., "model.sections[i].regions"
   /// (a region in two sections), "model.mesh.triangle_region" (a region in none),
-  /// "model.supports[i].tag" (no such edge tag), "model.supports".
+  /// "model.supports[i].tag" (no such edge tag), "model.supports",
+  /// "model.strip_torsion[i]" (triangle out of range or twice, ratio outside (0, 1]).
   void validate() const;
 };
 
@@ -182,6 +197,7 @@ class PlanformPlate {
   PlanformPlate& operator=(const PlanformPlate&) = delete;
 
   const meshes::TriangleMesh& mesh() const;
+  const PlanformPlateModel& model() const;
   int dof_count() const;                                 ///< free DOFs
   const Eigen::SparseMatrix<double>& stiffness() const;  ///< K on the free DOFs
   const Eigen::SparseMatrix<double>& mass() const;       ///< M on the free DOFs
@@ -203,6 +219,9 @@ class PlanformPlate {
   /// Work-conjugate mean deflection on `regions`: (int_regions w dA) / area, with the
   /// element's cubic w (so that p * area * mean is the work of a uniform p there), m.
   double mean_deflection(const Eigen::VectorXd& dofs, const std::vector<int>& regions) const;
+  /// Share of phi^T M phi that is not the in-plane motion of the sections' mass
+  /// centres (translation along z and rotation of the sections), in [0, 1].
+  double out_of_plane_fraction(const Eigen::VectorXd& dofs) const;
   /// Area of the triangles of `regions`, m^2.
   double area(const std::vector<int>& regions) const;
 

@@ -1,28 +1,40 @@
-// The tethered valve plate (MODELS.md section 2): an SU-8 disc held by arms of
-// straight beam segments, clamped at the arm anchors. From the planform FE
-// (planform_plate.hpp, DKT + LST) it extracts the valve spring constant k_v, the
-// effective mass m_eff = k_v / omega_1^2 (Eq. 3-36) and the lowest modes, and
-// compares k_v with the fixed-guided beam formula of Eq. 3-29..3-32.
+// The tethered valve plate: an SU-8 disc held by arms of straight beam
+// segments, clamped at the arm anchors. It extracts the valve spring constant
+// k_v, the effective mass m_eff, the lowest modes (classified by their whole
+// motion) and the fixed-guided beam formula of Eq. 3-29..3-32, on one of three
+// structural models:
 //
-// Why the beam formula overestimates k_v (FE/beam < 1 for turned arms): each
-// segment is modelled as a fixed-guided beam, but the joints between segments are
-// neither fixed nor guided: a turned segment's end moment twists the next one
-// (torsion, GJ ~ (1/3) G w t^3 (1 - 0.63 t/w) is comparable to EI for w ~ t), the
-// root on the plate rim and the anchor are elastic (root flexibility), and the plate
-// itself bends a little. All of these add compliance the series formula omits.
+//  - solid: 3-D elasticity (extruded_solid.hpp), quadratic wedges through the
+//    thickness, the anchor side faces clamped, the pressure on the bottom face of
+//    the plate disc. It assumes nothing about the arms' width-to-thickness ratio
+//    and is the reference the others are judged against.
+//  - plate (production): the planform plate FE (DKT + LST, planform_plate.hpp)
+//    with Saint-Venant torsion on the arms (StripTorsion): each arm triangle's
+//    twisting stiffness along its segment is scaled by J(w, t) / (w t^3 / 3)
+//    (bar_section.hpp). A Kirchhoff strip twists with G w t^3 / 3 whatever its
+//    width; a bar with w / t = 1.27 (the built-in arm) has half that, with
+//    w / t = 0.4 an eighth. Folded arms carry the plate's load largely in
+//    torsion, so this is the correction that matters; the transverse shear a
+//    Kirchhoff element omits is 2.93 (t / L)^2 of a segment's bending compliance
+//    (2 % for L / t = 12, 33 % for the short L / t = 3 legs, which carry little
+//    of the compliance). Outline valves have no segment axes: they get the
+//    Kirchhoff plate and a note.
+//  - kirchhoff_plate: the same plate FE without the torsion correction.
 //
-// The built-in device's valve (validation/devices/le-single-stage.yaml,
-// docs/device-schema.md): r2 = 0.8 mm, r1 = 0.5 mm, t = 100 um SU-8 (E = 4.02 GPa,
-// nu = 0.22, rho = 1145 kg/m^3), three arms at 120 deg, each 127 um wide: radial
-// 0.25 mm, turn +90 deg, tangential 1.2 mm, turn -90 deg, radial 0.25 mm to the
-// anchor. FE: k_v = 473.3 N/m on the automatic mesh (51 um), 471.3 N/m at 25 um
-// (Table 3-10: 473), k_point = 450.1 N/m, beam formula 870.6 N/m (FE/beam 0.54),
-// f1 = 6.86 kHz (piston), tilt pair 14.62 kHz, m_eff = 2.55e-7 kg
-// (tests/pipeline/test_valve_dynamics.cpp).
+// Modes are told apart by their whole motion: the share of the modal kinetic
+// energy out of the plane, the disc's mean deflection a_k of the mass-normalised
+// mode (its participation in the lumped coordinate, the plate disc's mean
+// lift), and the cosines of the disc's w with the rigid piston and tilt shapes.
+// The static disc compliance is 1/k_v = sum_k a_k^2 / omega_k^2; the piston mode
+// is the out-of-plane mode with the largest share k_v a_k^2 / omega_k^2 of it,
+// and m_eff = 1 / a_p^2 is its modal mass seen from the lumped coordinate (the
+// single-degree-of-freedom oscillator that has the piston mode's force
+// response). An in-plane mode below the piston mode is flagged.
 #pragma once
 
 #include <vector>
 
+#include "microcomp/fem/extruded_solid.hpp"
 #include "microcomp/fem/planform_plate.hpp"
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/meshes/triangle_mesh.hpp"
@@ -36,9 +48,17 @@ struct ValvePlateMaterial {
   double density = 0.0;         ///< kg/m^3 (> 0)
 };
 
+enum class ValveStructureModel {
+  plate,            ///< planform plate FE with Saint-Venant torsion on the arms (production)
+  kirchhoff_plate,  ///< planform plate FE, Kirchhoff torsion everywhere
+  solid,            ///< 3-D elasticity, quadratic wedges (the reference)
+};
+
 struct ValvePlateOptions {
   meshes::PlanformMeshOptions mesh;  ///< element_size 0 = automatic (2.5 per arm width)
   int mode_count = 6;                ///< modes computed and classified (>= 1)
+  ValveStructureModel model = ValveStructureModel::plate;
+  int solid_layers = 2;  ///< solid: quadratic element layers through the thickness
 };
 
 enum class ValveModeKind {
@@ -46,37 +66,67 @@ enum class ValveModeKind {
   tilt,           ///< the plate disc rotates: first moments of w dominate, mean ~ 0
   plate_bending,  ///< the plate disc deforms (neither rigid motion dominates)
   arm,            ///< the arms move, the plate disc hardly
+  in_plane,       ///< most of the kinetic energy is in the plane (the arms swing sideways)
   other,
 };
 
-/// One mode with its classification from the vertex w over the plate disc.
-/// Participations are cosines of w (P1 over the plate disc, L2 inner product) with the
-/// rigid-plate shapes: piston = <w, 1> / (|w| |1|); tilt = |(<w, x>/|x|, <w, y>/|y|)| / |w|
-/// (1, x, y are orthogonal on the disc, so piston^2 + tilt^2 <= 1).
+/// One mode and what its motion is. Piston and tilt participations are cosines
+/// of the disc's w (P1 over the plate disc, L2 inner product) with the rigid-plate
+/// shapes: piston = <w, 1> / (|w| |1|); tilt = |(<w, x>/|x|, <w, y>/|y|)| / |w|
+/// (1, x, y are orthogonal on the disc, so piston^2 + tilt^2 <= 1). For the solid,
+/// w is the mid-plane's.
 struct ValveMode {
   double frequency = 0.0;  ///< Hz
   ValveModeKind kind = ValveModeKind::other;
-  double piston_participation = 0.0;  ///< in [0, 1]
-  double tilt_participation = 0.0;    ///< in [0, 1]
+  double piston_participation = 0.0;   ///< in [0, 1]
+  double tilt_participation = 0.0;     ///< in [0, 1]
+  double out_of_plane_fraction = 0.0;  ///< share of phi^T M phi out of the plane, in [0, 1]
+  /// a_k: mean plate-disc deflection of the mass-normalised mode, m / sqrt(kg)
+  double disc_amplitude = 0.0;
+  /// k_v a_k^2 / omega_k^2: share of the static plate-disc compliance, in [0, 1]
+  double compliance_share = 0.0;
 };
 
 struct ValvePlateCharacterization {
-  double stiffness =
-      0;  ///< k_v = p A_plate / mean plate deflection under uniform p on the plate disc (N/m)
-  double stiffness_point_load = 0;    ///< F / w(centre) under a central point force (N/m)
-  double effective_mass = 0;          ///< k_v / omega_1^2 (Eq. 3-36), kg
-  double f1 = 0;                      ///< lowest frequency, Hz
-  double tilt_mode_frequency = 0;     ///< lowest tilt mode, Hz (0 if none among the modes)
-  std::vector<ValveMode> modes;       ///< the first mode_count
-  double beam_formula_stiffness = 0;  ///< Eq. 3-29..3-32, N/m
-  double plate_mass = 0;              ///< rho t A_plate, kg
-  double total_mass = 0;              ///< rho t (plate + arms), kg
+  ValveStructureModel model = ValveStructureModel::plate;
+  /// k_v = p A_plate / mean plate deflection under uniform p on the plate disc (N/m)
+  double stiffness = 0;
+  /// F / w(centre) under a central point force (N/m); 0 for the solid (a point
+  /// force has no finite deflection in 3-D elasticity)
+  double stiffness_point_load = 0;
+  double effective_mass = 0;           ///< 1 / a_p^2 of the piston mode, kg
+  double f1 = 0;                       ///< lowest frequency (any kind), Hz
+  double piston_mode_frequency = 0;    ///< the piston mode, Hz
+  double piston_compliance_share = 0;  ///< its share of the static compliance
+  double tilt_mode_frequency = 0;      ///< lowest tilt mode, Hz (0 if none among the modes)
+  /// An in-plane mode lies below the piston mode (it would be a lumped model's blind spot).
+  bool in_plane_mode_below_piston = false;
+  std::vector<ValveMode> modes;         ///< the first mode_count
+  double beam_formula_stiffness = 0;    ///< Eq. 3-29..3-32, N/m
+  double plate_mass = 0;                ///< rho t A_plate, kg
+  double total_mass = 0;                ///< rho t (plate + arms), kg
+  int torsion_corrected_triangles = 0;  ///< plate: arm triangles with Saint-Venant torsion
+  int solid_layers = 0;                 ///< solid: element layers through the thickness
   meshes::MeshQuality mesh_quality;
   int dof_count = 0;                         ///< free DOFs
-  PlanformStaticSolution pressure_solution;  ///< under 1 Pa on the plate disc (for VTU output)
+  PlanformStaticSolution pressure_solution;  ///< w under 1 Pa on the plate disc (VTU output)
+  /// Frequencies and vertex w of the modes (the solid's mid-plane w; shapes empty for it)
   PlanformModes modal;
   meshes::TriangleMesh mesh;
 };
+
+/// The segments of a tethered valve's arms as strips: centreline ends and width.
+struct ArmStrip {
+  int arm = 0;
+  meshes::Point2 start, end;  ///< m
+  double width = 0.0;         ///< m
+};
+std::vector<ArmStrip> arm_strips(const meshes::TetheredValvePlanform& valve);
+
+/// Saint-Venant torsion on every arm triangle (region arm_base + k): the strip of
+/// arm k nearest to the triangle's centroid gives the axis and J(w, t) / (w t^3 / 3).
+std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
+                                            const std::vector<ArmStrip>& strips, double thickness);
 
 /// Eq. 3-29..3-32 for any arm list: k_v = sum over arms of 1 / sum_i L_i^3 / (E w_i t^3)
 /// (fixed-guided beams in series, arms in parallel), N/m.
@@ -85,9 +135,10 @@ double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double
                               double thickness);
 
 /// Meshes the planform (meshes::mesh_tethered_valve), clamps every anchor edge
-/// (valve_edges::anchor_base + k), and solves (characterize_valve_plate_mesh): uniform pressure on
-/// the plate disc (regions seat_hole + seat_land) for k_v, a central point force, and the lowest
-/// options.mode_count modes.
+/// (valve_edges::anchor_base + k), and solves on options.model
+/// (characterize_valve_plate_mesh with the arms' strips): uniform pressure on the
+/// plate disc (regions seat_hole + seat_land) for k_v, a central point force (plate
+/// models), and the lowest options.mode_count modes; sets beam_formula_stiffness.
 /// @param thickness  plate and arm thickness t, m (> 0)
 /// @throws InputError (geometry, material, thickness, options); SolverError
 ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValvePlanform& valve,
@@ -99,8 +150,9 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
 /// regions seat_hole (optional) and seat_land form the plate disc (uniform pressure,
 /// k_v, plate mass, mode classification), every other region is arm; every edge tag
 /// >= valve_edges::anchor_base is clamped; the centre (0, 0) must be a mesh vertex (the
-/// point force). beam_formula_stiffness is 0 (no beam chain known); options.mesh is
-/// not used (the mesh is given).
+/// point force). The plate model puts Saint-Venant torsion on the arms of `strips`
+/// (none given: no arm axes known, Kirchhoff torsion). beam_formula_stiffness is 0
+/// (no beam chain known); options.mesh is not used (the mesh is given).
 /// @param mesh       m, e.g. meshes::mesh_tethered_valve or meshes::mesh_polygon_valve
 /// @param thickness  plate and arm thickness t, m (> 0)
 /// @throws InputError ("mesh.triangle_region": no plate-disc triangles, "mesh.edges":
@@ -109,18 +161,34 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
 ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh mesh,
                                                          const ValvePlateMaterial& material,
                                                          double thickness,
-                                                         const ValvePlateOptions& options = {});
+                                                         const ValvePlateOptions& options = {},
+                                                         const std::vector<ArmStrip>& strips = {});
 
 /// The plate model of a mesh carrying the valve tags: one isotropic layer of the
-/// given thickness on every region, clamped on every edge tag >= anchor_base.
+/// given thickness on every region, clamped on every edge tag >= anchor_base, with
+/// Saint-Venant torsion on the arms of the given strips (none: Kirchhoff plate).
 /// @throws InputError ("mesh.triangle_region": no plate-disc triangles, "mesh.edges":
 ///         no anchor edge)
 PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
-                                     double thickness);
+                                     double thickness, const std::vector<ArmStrip>& strips = {});
+
+/// The solid model of a mesh carrying the valve tags: the planform extruded through
+/// the thickness in `layers` quadratic layers, every anchor side face clamped.
+ExtrudedSolidModel valve_solid_model(meshes::TriangleMesh mesh, const ValvePlateMaterial& material,
+                                     double thickness, int layers);
 
 /// characterize_valve_plate_mesh on an assembled plate of valve_plate_model (its
 /// factorisation is reused; the fluid-structure coupling shares the same plate).
+/// options.model must be a plate model (the plate decides its torsion).
 ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
+                                                    const ValvePlateMaterial& material,
+                                                    double thickness,
+                                                    const ValvePlateOptions& options = {});
+
+/// characterize_valve_plate_mesh on an assembled solid of valve_solid_model (its
+/// factorisation is reused; the fluid-structure coupling may share the same solid).
+/// No point-force stiffness (0): a point force has no finite deflection in 3-D.
+ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
                                                     const ValvePlateMaterial& material,
                                                     double thickness,
                                                     const ValvePlateOptions& options = {});
@@ -134,7 +202,9 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePl
                                                     double thickness,
                                                     const ValvePlateOptions& options = {});
 
-/// "piston", "tilt", "plate_bending", "arm", "other".
+/// "piston", "tilt", "plate_bending", "arm", "in_plane", "other".
 const char* to_string(ValveModeKind kind);
+/// "plate", "kirchhoff_plate", "solid".
+const char* to_string(ValveStructureModel model);
 
 }  // namespace microcomp::fem

@@ -57,7 +57,9 @@ struct BeamSegment {
 /// One arm. At the root, the first segment's side lines run (extended back
 /// inward if the root is on the rim) to where they leave the rim circle r2, so
 /// arm and disc meet without slivers; the rim arc between those two crossing
-/// points is an interior interface (edge tag plate_rim). The end cap of the last
+/// points is an interior interface (edge tag plate_rim). A side line that misses
+/// the rim (a first segment leaving a rim root tangentially) starts with the
+/// segment's start cap from the root point, a free edge. The end cap of the last
 /// segment is the anchor (edge tag anchor_base + k).
 struct TetherArm {
   double root_angle_degrees = 0.0;  ///< polar angle of the root point (centreline start)
@@ -83,7 +85,9 @@ struct TetheredValvePlanform {
   ///  - `.plate_radius` <= 0, `.seat_hole_radius` < 0 or >= plate_radius, no `.arms`;
   ///  - `.arms[k].segments[i].length|width` <= 0, `.turn_degrees` outside (-180, 180);
   ///  - `.arms[k]`: "does not reach the plate: root radius 0.9 mm > plate radius 0.8 mm";
-  ///  - `.arms[k].segments[0]`: a side line that misses the rim (heading too oblique);
+  ///  - `.arms[k].segments[0]`: a side line that misses the rim (heading too oblique)
+  ///    for an arm rooted inside the plate (a root on the rim closes such a side with
+  ///    the segment's start cap, so tangential first segments are allowed there);
   ///  - `.arms[k].segments[i]`: a side that folds back, or "re-enters the plate disc";
   ///  - `.arms[k]`: "self-intersects (edges a and b of its outline)";
   ///  - `.arms[j]`: "overlaps arm i" (i < j; touching counts as overlap).
@@ -105,6 +109,10 @@ struct PlanformMeshOptions {
   /// fraction of element_size, in (0, 1]; growth rate (>= 0) away from them.
   double refine_fraction = 0.35;
   double refine_growth = 0.3;
+  /// Valve meshers only: bound on the edge length over the plate disc (r < r2), m;
+  /// 0 = element_size. The disc is stiff and thick next to narrow arms, so a solid
+  /// model can mesh it coarser than the arms.
+  double plate_element_size = 0.0;
 };
 
 /// The valve planform as a planar domain: outer boundary (plate rim arcs and

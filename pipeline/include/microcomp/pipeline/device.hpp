@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/materials.hpp"
 
@@ -81,6 +82,10 @@ struct Valve {
   /// Or the plate and arms as one outline polygon (from CAD), anchored edges by index.
   std::optional<meshes::PolygonValvePlanform> outline;
   double tether_mesh_size = 0.0;  // m, element size of the planform mesh; 0 = automatic
+  /// Structural model of the plate and arms for k_v, m_eff and the modes (valve_plate.hpp);
+  /// the fluid-structure coupling always runs on the plate FE.
+  fem::ValveStructureModel structure_model = fem::ValveStructureModel::plate;
+  int solid_layers = 2;  // quadratic layers through the thickness (model: solid)
   bool has_planform() const { return tether.has_value() || outline.has_value(); }
   ValveLumped lumped;
 };

@@ -67,6 +67,8 @@ struct NamedFit {
   /// Values computed without the fit, reported beside it (sigma 0), e.g. the
   /// log decrement of a ring-down (Eq. 3-34/3-35).
   std::vector<fit::Estimate> cross_checks;
+  /// Cross-checks that could not be computed, and why (the fit itself stands).
+  std::vector<std::string> notes{};
 };
 
 struct FitCommandOutput {

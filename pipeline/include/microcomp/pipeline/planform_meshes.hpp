@@ -21,6 +21,9 @@ meshes::PlanformMeshOptions valve_mesh_options(const Valve& valve);
 /// The valve's tethered planform mesh. Throws InputError (located in the device
 /// file) if the valve has no tether.
 meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valve);
+/// The same with other meshing options (the solid model meshes the disc coarser).
+meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valve,
+                                         const meshes::PlanformMeshOptions& options);
 
 /// The diaphragm as concentric discs at every layer radius (regions: disc 0 the
 /// centre, then annuli; the last circle is the clamped edge).

@@ -1,5 +1,6 @@
-// The tethered valve as the fluid-structure coupling sees it: the planform
-// plate FE (fem/) of the valve, its gas film under the seat land (cfd/), and the
+// The tethered valve as the fluid-structure coupling sees it: the structural
+// model (fem/: plate FE or 3-D solid) of the valve, its gas film under the seat
+// land (cfd/), and the
 // two views of the plate the coupling takes as plain data (cfd/valve_fsi.hpp):
 // a static deflection callback and a mass-normalised modal basis at the film
 // vertices. Only pipeline/ knows both sides.
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "microcomp/cfd/valve_fsi.hpp"
+#include "microcomp/fem/extruded_solid.hpp"
 #include "microcomp/fem/planform_plate.hpp"
 #include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/fit/ring_down.hpp"
@@ -23,36 +25,54 @@ fem::ValvePlateMaterial valve_material(const Valve& valve);
 
 class ValveStructure {
  public:
-  /// Meshes the valve's planform, builds the plate FE (clamped at the anchors,
-  /// one SU-8 layer of the plate thickness) and the film on the seat land
-  /// (inlet = hole rim, outlet = plate rim, gap = the valve's initial_gap).
+  /// Meshes the valve's planform, builds its structural model (valves[].model: the
+  /// plate FE, or the 3-D solid; clamped at the anchors, one SU-8 layer of the plate
+  /// thickness) and the film on the seat land (inlet = hole rim, outlet = plate rim,
+  /// gap = the valve's initial_gap). The solid meshes the plate disc no finer than
+  /// the plate thickness.
   /// @throws InputError if the valve has no tether or no initial gap
   ValveStructure(const Device& device, const Valve& valve);
 
-  const fem::PlanformPlate& plate() const { return *plate_; }
+  /// The plate FE, or nullptr for a solid structure.
+  const fem::PlanformPlate* plate() const { return plate_.get(); }
+  /// The solid FE, or nullptr for a plate structure.
+  const fem::ExtrudedSolid* solid() const { return solid_.get(); }
+  int dof_count() const;
   const cfd::ValveFilm& film() const { return film_; }
 
-  /// w at the film vertices under the film pressure (film vertices) and p_in on the hole.
+  /// w at the film vertices (the plate's, or the solid's bottom face, which the gas
+  /// film wets) under the film pressure (film vertices) and p_in on the hole.
   cfd::StaticDeflection static_deflection() const;
 
-  /// The first `count` plate modes at the film vertices (cfd::ModalBasis).
+  /// The first `count` modes at the film vertices (cfd::ModalBasis).
   cfd::ModalBasis modal_basis(int count) const;
-
-  /// Plate-disc mean deflection of a free-DOF vector (seat hole + seat land), m.
-  double plate_mean_deflection(const Eigen::VectorXd& dofs) const;
 
   /// k_v: a uniform pressure on the plate disc times its area over the mean
   /// plate deflection, N/m (the same definition as fem::characterize_valve_plate).
   double stiffness() const { return stiffness_; }
 
  private:
-  std::shared_ptr<fem::PlanformPlate> plate_;
+  // Free-DOF vector -> w at every planform vertex, and the plate disc's mean w.
+  std::vector<double> vertex_w(const Eigen::VectorXd& dofs) const;
+  double disc_mean_deflection(const Eigen::VectorXd& dofs) const;
+  Eigen::VectorXd solve(const Eigen::VectorXd& load) const;
+
+  std::shared_ptr<const fem::PlanformPlate> plate_;
+  std::shared_ptr<const fem::ExtrudedSolid> solid_;
   meshes::SubMesh land_;
   cfd::ValveFilm film_;
   Eigen::SparseMatrix<double> film_load_;  // free DOFs x film vertices
   Eigen::VectorXd hole_load_;              // free DOFs, unit pressure on the seat hole
   double stiffness_ = 0.0;                 // k_v, N/m
 };
+
+/// k_v, m_eff and the modes of a valve on its structural model (valves[].model), with
+/// the beam formula for a tether: on the coupling's plate when one is given and the
+/// model is a plate (one factorisation for both), else on a mesh of its own (the solid
+/// meshes the plate disc no finer than the plate thickness).
+/// @throws InputError (geometry, material); SolverError
+fem::ValvePlateCharacterization characterize_valve(const Device& device, const Valve& valve,
+                                                   const ValveStructure* structure);
 
 /// The valve transient of Section 3.2.6 and its fitted ring-down.
 /// Time step and mode count: converged values of the study in
