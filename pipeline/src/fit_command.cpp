@@ -426,28 +426,13 @@ lumped::Compressor fit_performance_base_model(const Device& device) {
 
 namespace {
 
-FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
-                                     const fit::FitOptions& options, const std::string& free_list,
-                                     const std::string& predict_device) {
-  require_column(t, "back_pressure", "performance");
-  require_column(t, "flow", "performance");
-  require_rows(t);
-  std::vector<double> bp, flow, sigma;
-  for (std::size_t row = 0; row < t.rows(); ++row) {
-    bp.push_back(finite_cell(t, row, "back_pressure", Dimension::pressure()));
-    flow.push_back(finite_cell(t, row, "flow", Dimension::mass_flow()));
-    sigma.push_back(sigma_cell(t, row, "flow", Dimension::mass_flow()));
-  }
-  const bool weighted = sigma.front() > 0.0;
-  for (std::size_t i = 0; i < sigma.size(); ++i)
-    if ((sigma[i] > 0.0) != weighted)
-      throw InputError("flow_sigma", "give a sigma for every row or for none", t.where(i));
-
-  const lumped::Compressor base = fit_performance_base_model(device);
-
+// The free parameters of a performance calibration (--free beta,C_f,k_v,m_eff,stroke),
+// each starting from the base model's value; appends them to the problem.
+std::vector<std::string> performance_parameters(const std::string& free_list,
+                                                const lumped::Compressor& base,
+                                                fit::BlackBoxProblem& problem) {
   const lumped::Valve& v0 = base.valves.empty() ? base.valve : base.valves.front();
   std::vector<std::string> free;
-  fit::BlackBoxProblem problem;
   std::stringstream list(free_list);
   for (std::string name; std::getline(list, name, ',');) {
     if (name == "beta")
@@ -468,6 +453,67 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
                        "command line");
     free.push_back(name);
   }
+  return free;
+}
+
+// End points of the calibrated model as a check.
+void add_end_point_checks(const lumped::Compressor& fitted, NamedFit& nf) {
+  try {
+    const auto mp = lumped::max_pressure_rise(fitted);
+    if (mp.converged) {
+      nf.cross_checks.push_back({"max_pressure_rise_fitted", "Pa", mp.max_pressure_rise, 0.0});
+      nf.cross_checks.push_back(
+          {"flow_at_zero_back_pressure_fitted", "kg/s", mp.flow_at_zero_back_pressure, 0.0});
+    }
+  } catch (const SolverError& e) {
+    nf.notes.push_back(std::string("max_pressure_rise_fitted not computed: ") + e.what());
+  }
+}
+
+// The same calibrated values on another device (k_v, m_eff, C_f, beta set on every
+// valve; stroke as a factor on every stage's stroke volume).
+void add_prediction(const Device& other, const std::vector<std::string>& free,
+                    const std::vector<double>& x, NamedFit& nf) {
+  const lumped::Compressor predicted = calibrated(fit_performance_base_model(other), free, x);
+  try {
+    const auto mp = lumped::max_pressure_rise(predicted);
+    nf.cross_checks.push_back(
+        {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});
+    nf.cross_checks.push_back({"predicted_" + other.name + "_flow_at_zero_back_pressure", "kg/s",
+                               mp.flow_at_zero_back_pressure, 0.0});
+  } catch (const SolverError& e) {
+    // The calibration stands; the prediction on the other device failed.
+    nf.notes.push_back("prediction on " + other.name + " not computed: " + e.what());
+  }
+  if (other.measured.max_pressure_rise)
+    nf.cross_checks.push_back({"measured_" + other.name + "_max_pressure_rise", "Pa",
+                               *other.measured.max_pressure_rise, 0.0});
+  if (other.measured.max_flow)
+    nf.cross_checks.push_back(
+        {"measured_" + other.name + "_max_flow", "kg/s", *other.measured.max_flow, 0.0});
+}
+
+FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
+                                     const fit::FitOptions& options, const std::string& free_list,
+                                     const std::string& predict_device) {
+  require_column(t, "back_pressure", "performance");
+  require_column(t, "flow", "performance");
+  require_rows(t);
+  std::vector<double> bp, flow, sigma;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    bp.push_back(finite_cell(t, row, "back_pressure", Dimension::pressure()));
+    flow.push_back(finite_cell(t, row, "flow", Dimension::mass_flow()));
+    sigma.push_back(sigma_cell(t, row, "flow", Dimension::mass_flow()));
+  }
+  const bool weighted = sigma.front() > 0.0;
+  for (std::size_t i = 0; i < sigma.size(); ++i)
+    if ((sigma[i] > 0.0) != weighted)
+      throw InputError("flow_sigma", "give a sigma for every row or for none", t.where(i));
+
+  const lumped::Compressor base = fit_performance_base_model(device);
+
+  fit::BlackBoxProblem problem;
+  const std::vector<std::string> free = performance_parameters(free_list, base, problem);
   if (free.empty()) throw InputError("--free", "no parameter to fit", "command line");
   if (bp.size() < free.size())
     throw InputError(
@@ -510,39 +556,8 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
   const lumped::Compressor fitted = calibrated(base, free, x);
   std::vector<double> final_flows;
   const bool final_ok = model_flows(fitted, bp, final_flows);
-  // End points of the calibrated model as a check.
-  try {
-    const auto mp = lumped::max_pressure_rise(fitted);
-    if (mp.converged) {
-      nf.cross_checks.push_back({"max_pressure_rise_fitted", "Pa", mp.max_pressure_rise, 0.0});
-      nf.cross_checks.push_back(
-          {"flow_at_zero_back_pressure_fitted", "kg/s", mp.flow_at_zero_back_pressure, 0.0});
-    }
-  } catch (const SolverError& e) {
-    nf.notes.push_back(std::string("max_pressure_rise_fitted not computed: ") + e.what());
-  }
-  if (!predict_device.empty()) {
-    // The same calibrated values on another device (k_v, m_eff, C_f, beta set
-    // on every valve; stroke as a factor on every stage's stroke volume).
-    const Device other = load_device(predict_device);
-    const lumped::Compressor predicted = calibrated(fit_performance_base_model(other), free, x);
-    try {
-      const auto mp = lumped::max_pressure_rise(predicted);
-      nf.cross_checks.push_back(
-          {"predicted_" + other.name + "_max_pressure_rise", "Pa", mp.max_pressure_rise, 0.0});
-      nf.cross_checks.push_back({"predicted_" + other.name + "_flow_at_zero_back_pressure", "kg/s",
-                                 mp.flow_at_zero_back_pressure, 0.0});
-    } catch (const SolverError& e) {
-      // The calibration stands; the prediction on the other device failed.
-      nf.notes.push_back("prediction on " + other.name + " not computed: " + e.what());
-    }
-    if (other.measured.max_pressure_rise)
-      nf.cross_checks.push_back({"measured_" + other.name + "_max_pressure_rise", "Pa",
-                                 *other.measured.max_pressure_rise, 0.0});
-    if (other.measured.max_flow)
-      nf.cross_checks.push_back(
-          {"measured_" + other.name + "_max_flow", "kg/s", *other.measured.max_flow, 0.0});
-  }
+  add_end_point_checks(fitted, nf);
+  if (!predict_device.empty()) add_prediction(load_device(predict_device), free, x, nf);
   out.fits.push_back(nf);
   out.curve.file_name = "fit_curve.csv";
   // Model columns only where the model could be evaluated (never a made-up 0).

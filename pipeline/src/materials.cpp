@@ -9,7 +9,7 @@ const std::vector<Material>& builtin_materials() {
   static const std::vector<Material> table = {
       {"brass", 110e9, 0.27, 8500.0, std::nullopt, std::nullopt,
        "E: dissertation Table 3-2; nu: Appendix A; density: 8500 kg/m^3, typical of "
-       "CuZn37 (8.4-8.7 g/cm^3), the value MODELS.md states"},
+       "CuZn37 (8.4-8.7 g/cm^3)"},
       {"PZT-5A", 63e9, 0.30, 7750.0, 175e-12, 1700.0 * kVacuumPermittivity,
        "E, d31 (magnitude as printed, 175e-12 C/N): Table 3-2; nu: Appendix A; density "
        "7750 kg/m^3 and eps33^T = 1700 eps0: PZT-5A (Navy II) datasheet values"},

@@ -51,7 +51,7 @@ TEST(ValveGapMesh, AtLeastEightElementsAcrossTheGap) {
     std::printf(
         "h = %g um: %d triangles, %d vertices, min angle %.1f deg, %d triangles across the gap\n",
         h * 1e6, q.triangles, q.vertices, q.min_angle_degrees, crossed);
-    EXPECT_GE(crossed, 8);  // the resolution requirement
+    EXPECT_GE(crossed, 8);  // the mesher's guarantee: elements_across_gap = 8
     // Size bound h / elements_across_gap in z, times the radial stretch in r.
     EXPECT_LE(max_edge, 4.0 * h / 8 * (1 + 1e-9));
   }
@@ -81,7 +81,7 @@ TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
       p.reynolds, p.gap_pressure_drop, dp_reynolds, 100 * (p.gap_pressure_drop / dp_reynolds - 1),
       p.volume_flow, rs.inlet_volume_flow);
   EXPECT_NEAR(p.gap_pressure_drop / dp_reynolds, 1.0,
-              0.02);  // the 2 % (entrance/exit effects)
+              0.02);  // 2 %: entrance/exit losses, absent from the fully developed Reynolds flow
   EXPECT_NEAR(p.volume_flow / rs.inlet_volume_flow, 1.0, 0.02);
   // The gap takes nearly all of the total drop in this limit (hole and exit are cheap).
   EXPECT_GT(p.gap_pressure_drop / p.pressure_drop, 0.95);

@@ -11,7 +11,7 @@ namespace mf = microcomp::fem;
 
 namespace {
 
-// The dissertation prints CLPT values truncated, not rounded (MODELS.md): the exact
+// The dissertation prints CLPT values truncated, not rounded: the exact
 // value lies between the printed one and the printed one plus one unit of its last
 // digit, on the side away from zero.
 void expect_truncates_to(double value, double printed, double last_digit) {
@@ -31,7 +31,7 @@ TEST(FemClptValidation, Table3_3CenterDeflectionVersusVoltage) {
   for (std::size_t i = 0; i < volts.size(); ++i) {
     const double w_um =
         mf::solve_clpt(lam, mf::voltage_load(lam, volts[i])).center_deflection() * 1e6;
-    // Issue bar: 1%; the table truncates to 3-4 digits.
+    // 1%: the table truncates to 3-4 digits, up to 0.6% of a value (17.4 um at 200 V).
     EXPECT_NEAR(w_um / printed_um[i], 1.0, 0.01) << volts[i] << " V";
     expect_truncates_to(w_um, printed_um[i], last_digit_um[i]);
   }
@@ -49,10 +49,13 @@ TEST(FemClptValidation, Table3_4CenterDeflectionUnderOpposingPressure) {
     load.pressure = kpa[i] * 1e3;
     load.pressure_face = mf::Face::top;
     const double w_um = mf::solve_clpt(lam, load).center_deflection() * 1e6;
-    EXPECT_NEAR(w_um / printed_um[i], 1.0, 0.02) << kpa[i] << " kPa";  // issue bar: 2%
+    // 2%: truncation is up to 0.8% of the small 10 kPa value (-0.128 um, last digit 0.001).
+    EXPECT_NEAR(w_um / printed_um[i], 1.0, 0.02) << kpa[i] << " kPa";
     expect_truncates_to(w_um, printed_um[i], last_digit_um[i]);
     if (kpa[i] == 10) {
-      EXPECT_NEAR(w_um, printed_um[i], 0.03);  // issue bar: 0.03 um at 10 kPa
+      // Near the blocking pressure w is a small difference of two ~5 um deflections, so
+      // it is bounded absolutely: 0.03 um, ~0.6% of the 5.23 um voltage deflection.
+      EXPECT_NEAR(w_um, printed_um[i], 0.03);
     }
   }
   // Blocking pressure at 60 V: between the 6 and 10 kPa rows, near 10 kPa (Fig. 3-10);

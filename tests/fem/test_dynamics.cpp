@@ -53,8 +53,8 @@ TEST(FemDynamics, ClampedPlateModesMatchBesselRoots) {
   const HomogeneousPlate p;
   const auto m = mf::AxisymmetricPlate(p.laminate(mf::EdgeSupport::clamped)).solve_modes();
   ASSERT_EQ(m.frequency.size(), 5u);
-  // Issue bar 0.1% against (10.2158/a^2) sqrt(D/(rho t)); the FE includes rotary
-  // inertia (t/a = 0.01 lowers f1 by ~3e-5), which the classical formula omits.
+  // 0.1% against (10.2158/a^2) sqrt(D/(rho t)), well above the FE's rotary inertia
+  // (t/a = 0.01 lowers f1 by ~3e-5), which the classical formula omits.
   EXPECT_NEAR(lambda2(p, m.frequency[0]) / 10.2158, 1.0, 1e-3);
   EXPECT_NEAR(lambda2(p, m.frequency[0]) / mf::testing::clamped_lambda2(2.5, 3.5), 1.0, 1e-3);
   // Second axisymmetric mode (root near 6.306): same bar.

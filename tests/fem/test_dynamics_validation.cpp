@@ -10,11 +10,14 @@
 
 namespace mf = microcomp::fem;
 
-// Densities: brass 8500 kg/m^3, PZT-5A 7750 kg/m^3 (MODELS.md); clamped at Ro.
+// Densities: brass 8500 kg/m^3, PZT-5A 7750 kg/m^3 (pipeline/src/materials.cpp); clamped
+// at Ro.
 TEST(FemDynamicsValidation, SeedDiscFirstModeVersusTable3_5) {
   const auto m = mf::AxisymmetricPlate(mf::seed_piezo_disc()).solve_modes();
   std::printf("seed disc f1 = %.1f Hz (Table 3-5: FEA 4700, measured 4300)\n", m.frequency[0]);
-  EXPECT_NEAR(m.frequency[0] / 4700.0, 1.0, 0.10);  // issue bar: 10% of the FEA value
+  // 10%: Table 3-5 is a 3-D FEA whose static deflections already sit ~4% below CLPT
+  // (Table 3-3), and the densities here are datasheet values.
+  EXPECT_NEAR(m.frequency[0] / 4700.0, 1.0, 0.10);
   // The measured 4.3 kHz is lower: the real mount (O-ring, clamp ring) is softer than
   // a fixed edge (Section 3.1.6.1). Clamped FE must stay above it.
   EXPECT_GT(m.frequency[0], 4300.0);
@@ -32,7 +35,7 @@ TEST(FemDynamicsValidation, HalfStrokeVolumeAt13umCenterDeflection) {
   const double v_mode = 13e-6 * m.volume[0] / m.center_deflection[0];
   std::printf("half stroke at 13 um: static profile %.4g m^3, mode-1 shape %.4g m^3\n", v_static,
               v_mode);
-  EXPECT_NEAR(v_static / 1.5e-9, 1.0, 0.15);  // issue bar 15% (graph read-off)
+  EXPECT_NEAR(v_static / 1.5e-9, 1.0, 0.15);  // 15%: read off a graph (Figure 3-12)
   EXPECT_NEAR(v_mode / 1.5e-9, 1.0, 0.15);
 }
 

@@ -177,7 +177,7 @@ TEST(PlanformPlate, CantileverStripMatchesBeamTheoryAndConverges) {
   }
   // DKT represents the beam's linear curvature, but its discrete Kirchhoff
   // constraints on the diagonal edges leave an O(h^2) error.
-  EXPECT_LT(err.back(), 0.01);  // the brief's bound
+  EXPECT_LT(err.back(), 0.01);  // the O(h^2) DKT error at h = L/64 (printed above)
   for (std::size_t i = 1; i < err.size(); ++i) {
     if (err[i] < 1e-10) continue;  // exact to round-off: no order to measure
     const double p = observed_order(err[i - 1], err[i], h[i - 1], h[i]);
@@ -216,7 +216,7 @@ TEST(PlanformPlate, FixedGuidedStripMatchesTwelveEIOverLCubed) {
     h.push_back(2 * L / nx);
     std::printf("fixed-guided nx = %2d: k / (12EI/L^3) - 1 = %+.3e\n", nx, k / k_ref - 1.0);
   }
-  EXPECT_LT(err.back(), 0.02);  // the brief's bound
+  EXPECT_LT(err.back(), 0.02);  // the O(h^2) DKT error in k at h = 2L/128 (printed above)
   for (std::size_t i = 1; i < err.size(); ++i) {
     if (err[i] < 1e-10) continue;
     const double p = observed_order(err[i - 1], err[i], h[i - 1], h[i]);
@@ -249,7 +249,8 @@ TEST(PlanformPlate, ClampedCircularPlateUnderPressureConverges) {
     std::printf("clamped disc h = a/%2d (%5d DOFs): w0 / (qa^4/64D) - 1 = %+.3e\n", div,
                 plate.dof_count(), w0 / ref - 1.0);
   }
-  EXPECT_LT(err.back(), 0.005);  // the brief's bound
+  // 0.5%: O(h^2) DKT and polygonal-boundary error at h = a/16 (-4.8e-4 already at a/12).
+  EXPECT_LT(err.back(), 0.005);
   // Below a/8 the error changes sign (pre-asymptotic: +2.0e-3 at a/6, -4.8e-4 at a/12);
   // the order is asserted on the pairs whose errors share a sign.
   int pairs = 0;

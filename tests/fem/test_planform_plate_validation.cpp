@@ -60,7 +60,7 @@ TEST(PlanformPlateValidation, SeedPiezoDiscMatchesAxisymmetricFeAndClpt) {
               r.dofs, r.w_volt, clpt_v, axi_v);
   std::printf("                              w(10 kPa) = %.6e m (CLPT %.6e, axi FE %.6e)\n",
               r.w_pressure, clpt_p, axi_p);
-  // The brief's 1 %; the measured deviation is ~0.1 % at this mesh (O(h^2) DKT error).
+  // 1 % for the O(h^2) DKT error at h = 0.5 mm; the measured deviation is ~0.1 %.
   EXPECT_NEAR(r.w_volt / clpt_v, 1.0, 0.01);
   EXPECT_NEAR(r.w_volt / axi_v, 1.0, 0.01);
   EXPECT_NEAR(r.w_pressure / clpt_p, 1.0, 0.01);
@@ -82,7 +82,7 @@ TEST(PlanformPlateValidation, SeedPiezoDiscFirstFrequencyMatchesAxisymmetricMode
       "seed disc f1: planform %.2f Hz, axisymmetric FE %.2f Hz; planform f2, f3 = %.1f, "
       "%.1f Hz (the (1,1) pair, equal by symmetry)\n",
       pm.frequency[0], am.frequency[0], pm.frequency[1], pm.frequency[2]);
-  EXPECT_NEAR(pm.frequency[0] / am.frequency[0], 1.0, 0.01);  // the brief's 1 %
+  EXPECT_NEAR(pm.frequency[0] / am.frequency[0], 1.0, 0.01);  // O(h^2) DKT error, h = 0.5 mm
   // The first non-axisymmetric pair (one nodal diameter) is degenerate: equal to the
   // mesh asymmetry, 0.5 % here.
   EXPECT_NEAR(pm.frequency[2] / pm.frequency[1], 1.0, 0.005);

@@ -22,7 +22,7 @@ TEST(FemPlateFe, ClampedHomogeneousPlateMatchesClosedForm) {
   const mf::AxisymmetricPlate fe(p.laminate(mf::EdgeSupport::clamped));
   const double P = 1000.0, w0 = P * std::pow(p.a, 4) / (64 * p.D());
   const auto s = fe.solve_static(mf::pressure_load(P, mf::Face::bottom));
-  EXPECT_NEAR(s.center_deflection / w0, 1.0, 1e-5);  // issue bar; measured 1.7e-6
+  EXPECT_NEAR(s.center_deflection / w0, 1.0, 1e-5);  // O(h^4) FE error; measured 1.7e-6
   EXPECT_NEAR(s.displaced_volume / (std::numbers::pi * p.a * p.a * w0 / 3), 1.0, 1e-5);
 }
 

@@ -24,7 +24,8 @@ TEST(FemPlateFeValidation, SeedDiscMatchesClptAtDefaultMesh) {
   const double err = max_coefficient_error(f, c);
   std::printf("seed disc, default mesh (%d elements): max |FE/CLPT - 1| = %.2e\n",
               fe.mesh().element_count(), err);
-  EXPECT_LT(err, 1e-3);  // issue bar 0.1% on center deflection and volume
+  // 0.1% on deflection and volume is loose: the O(h^4) FE is within ~3e-7 of CLPT here.
+  EXPECT_LT(err, 1e-3);
   // Whole profile at 60 V against the closed form, relative to w(0).
   const auto s = fe.solve_static(mf::voltage_load(lam, 60.0));
   const auto ref = mf::solve_clpt(lam, mf::voltage_load(lam, 60.0));

@@ -20,7 +20,7 @@ using polygon_valve_test::union_outline;
 
 namespace {
 
-// SU-8 (MODELS.md section 2): E = 4.02 GPa, nu = 0.22, rho = 1145 kg/m^3, t = 100 um.
+// SU-8 (docs/device-schema.md): E = 4.02 GPa, nu = 0.22, rho = 1145 kg/m^3, t = 100 um.
 constexpr double kE = 4.02e9, kNu = 0.22, kRho = 1145.0, kT = 100e-6;
 constexpr double kR2 = 0.8e-3, kR1 = 0.5e-3;
 

@@ -33,7 +33,8 @@ std::vector<mf::LeakPoint> make_points(std::size_t n, unsigned seed, double offs
 TEST(Leak, RecoversBetaFrom1PercentNoise) {
   const auto r = mf::fit_leak(make_points(20, 11u));
   ASSERT_TRUE(r.fit.converged) << r.fit.message;
-  // 3 sigma: a correct covariance covers the truth 99.7% of the time; 2%: the target.
+  // 3 sigma: a correct covariance covers the truth 99.7% of the time. 2%: ~5 sigma
+  // (sigma_beta / beta ~ 0.37% for 1% full-scale noise on 20 points).
   EXPECT_LT(std::abs(r.beta.value - kBeta), 3.0 * r.beta.sigma);
 
   std::printf("[measured] beta = %.5f +- %.5f sccm/kPa (2.45)\n", r.beta.value / kSccm * 1e3,

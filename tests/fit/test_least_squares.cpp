@@ -48,7 +48,7 @@ TEST(BlackBox, RecoversDecayWithinThreeSigma) {
   const auto r = mf::fit_black_box(decay_problem(d));
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_TRUE(r.covariance_ok);
-  // 3 sigma: covariance coverage; 2%: the recovery target.
+  // 3 sigma: covariance coverage; 2%: ~3 sigma_tau (0.7% for 1% noise on 60 points).
   EXPECT_LT(std::abs(r.estimate("a").value - 3e3), 3.0 * r.estimate("a").sigma);
   EXPECT_LT(std::abs(r.estimate("tau").value - 1.2e-3), 3.0 * r.estimate("tau").sigma);
   EXPECT_LT(rel_err(r.estimate("tau").value, 1.2e-3), 0.02);

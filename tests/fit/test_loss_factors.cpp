@@ -56,7 +56,8 @@ TEST(LossFactors, RecoversXi1Xi2From1PercentNoise) {
   ASSERT_TRUE(r.fit.converged) << r.fit.message;
   ASSERT_TRUE(r.fit.covariance_ok) << r.fit.message;
   EXPECT_TRUE(r.fit.weighted);
-  // 3 sigma: a correct covariance covers the truth 99.7% of the time; 2%: the target.
+  // 3 sigma: a correct covariance covers the truth 99.7% of the time. 2%: ~4 sigma
+  // (sigma_xi / xi ~ 0.5% for 1% noise on 40 weighted points).
   EXPECT_LT(std::abs(r.xi1.value - kXi1), 3.0 * r.xi1.sigma);
   EXPECT_LT(std::abs(r.xi2.value - kXi2), 3.0 * r.xi2.sigma);
   EXPECT_LT(rel_err(r.xi1.value, kXi1), 0.02);
@@ -79,7 +80,7 @@ TEST(LossFactors, RecoversXi1Xi2WithUnknownWeights) {
   EXPECT_FALSE(r.fit.weighted);
   EXPECT_LT(std::abs(r.xi1.value - kXi1), 3.0 * r.xi1.sigma);  // covariance coverage
   EXPECT_LT(std::abs(r.xi2.value - kXi2), 3.0 * r.xi2.sigma);
-  EXPECT_LT(rel_err(r.xi1.value, kXi1), 0.02);  // the target
+  EXPECT_LT(rel_err(r.xi1.value, kXi1), 0.02);  // ~3 sigma at sigma ~0.7% (above)
   EXPECT_LT(rel_err(r.xi2.value, kXi2), 0.02);
   // The residual sigma estimates the RMS noise, 1% of the RMS pressure, within
   // 15% (198 dof: ~5% one-sigma spread of s).

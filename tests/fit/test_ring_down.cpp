@@ -41,7 +41,8 @@ TEST(RingDown, RecoversZetaFrequencyAndMassFrom1PercentNoise) {
   const auto r = mf::fit_ring_down(make_record(8, 50, 0.01, 42u), opt);
   ASSERT_TRUE(r.fit.converged) << r.fit.message;
   ASSERT_TRUE(r.fit.covariance_ok);
-  // 3 sigma: a correct covariance covers the truth 99.7% of the time; 2%: the target.
+  // 3 sigma: a correct covariance covers the truth 99.7% of the time. 2%: ~4.5 sigma of
+  // zeta (sigma_zeta / zeta ~ 0.45% at 1% noise, 401 samples); f and m_eff are tighter.
   EXPECT_LT(std::abs(r.damping_ratio.value - kZeta), 3.0 * r.damping_ratio.sigma);
   EXPECT_LT(std::abs(r.natural_frequency.value - kF), 3.0 * r.natural_frequency.sigma);
   EXPECT_LT(rel_err(r.damping_ratio.value, kZeta), 0.02);
@@ -66,7 +67,7 @@ TEST(RingDown, RecoversZetaFrequencyAndMassFrom1PercentNoise) {
 
 TEST(RingDown, LogDecrementAgreesWithFitOnCleanRecord) {
   // Clean record, 100 samples per period: the extrema (parabola-refined) give
-  // delta to ~1e-4, so the 2% is a loose bound on the method, not the data.
+  // delta to ~1e-4; with no noise, 2% is a loose bound on the method's bias.
   mf::RingDownOptions opt;
   const auto r = mf::fit_ring_down(make_record(8, 100, 0.0, 1u), opt);
   ASSERT_TRUE(r.fit.converged) << r.fit.message;

@@ -48,7 +48,8 @@ TEST(ValveCurve, FlexibleModelMatchesCorrectedEquation3_26) {
 
 TEST(ValveCurve, Table3_9FixedPlateRoundTrip) {
   // h = 7 um, xi1 = 0.3 (Table 3-9, fixed-plate model). Only h^3/xi1 is identifiable,
-  // so each is refitted with the other given. 1%: the round-trip target.
+  // so each is refitted with the other given. 1%: 1% noise on 20 points gives sigma ~0.3%
+  // on h^3/xi1, i.e. ~3 sigma on xi1 and ~10 on h (which enters cubed).
   for (double noise : {0.0, 0.01}) {
     const auto pts = make_curve(
         [](double p) { return mf::fixed_plate_flow(kHole05, kAir, 7e-6, 0.3, p); }, 20, noise, 8u);
@@ -124,7 +125,8 @@ TEST(ValveCurve, TwoRegimeCurveOfFigure3_32) {
     o.loss_factor = 0.3;
     const auto r = mf::fit_two_regime(make_curve(model, 40, noise, 12u), kHole05, kAir, o);
     ASSERT_TRUE(r.fit.converged) << r.fit.message;
-    // 1% noise-free (solver only), 2% with noise (the recovery target).
+    // 1e-4 noise-free (solver convergence only); 2% at 1% noise: ~2 sigma of p_lift
+    // (sigma ~1%, the kink is the least determined), several sigma of h0 and xi.
     const double tol = noise > 0 ? 0.02 : 1e-4;
     EXPECT_LT(rel_err(r.fit.estimate("h0").value, 7e-6), tol);
     EXPECT_LT(rel_err(r.fit.estimate("p_lift").value, 3e3), tol);

@@ -1,4 +1,5 @@
-// Parameter studies for issue 4, printed as tables next to the dissertation's
+// Parameter studies of the lumped compressor model (quasi-static limits, phase maps,
+// valve response, fabricated stage), printed as tables next to the dissertation's
 // values. Not a test: run by hand (a few minutes on 2 cores).
 #include <algorithm>
 #include <chrono>

@@ -39,7 +39,8 @@ TEST(LumpedCompressor, SccmConversion) {
 TEST(LumpedCompressor, QuasiStaticDynamicValveReachesEq41) {
   // 10 Hz is 400x below the valve's 4 kHz resonance: the plate follows the
   // pressure, the chamber fills to P_in at V_max and the zero-flow ratio is
-  // ((V_s + V_d)/V_d)^n = 1.44422 (Eq. 4-1); issue bar 0.5%
+  // ((V_s + V_d)/V_d)^n = 1.44422 (Eq. 4-1); 0.5% for the small pressure drop the
+  // valves still need to fill the chamber at 10 Hz
   const auto r = ml::max_pressure_rise(single(10.0));
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.max_pressure_ratio, ml::stage_pressure_ratio({3e-9, 1e-8}, kN), 0.005 * 1.44422);
@@ -50,7 +51,8 @@ TEST(LumpedCompressor, QuasiStaticIdealValveReachesEq41) {
   c.valve.response = ml::ValveResponse::ideal;
   const auto r = ml::max_pressure_rise(c);
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_NEAR(r.max_pressure_ratio, 1.4442242620, 0.005 * 1.44422);  // issue bar 0.5%
+  // 0.5%: the finite open area still needs a small pressure drop to fill the chamber.
+  EXPECT_NEAR(r.max_pressure_ratio, 1.4442242620, 0.005 * 1.44422);
 }
 
 TEST(LumpedCompressor, MassConservedOverPeriodicCycle) {
@@ -63,7 +65,7 @@ TEST(LumpedCompressor, MassConservedOverPeriodicCycle) {
   o.max_cycles = 500;
   const auto op = ml::solve_periodic(single(1000.0), 20000.0, o);
   ASSERT_TRUE(op.converged) << op.message;
-  EXPECT_LT(op.inlet_outlet_mismatch, 1e-6);         // issue bar at rtol 1e-8
+  EXPECT_LT(op.inlet_outlet_mismatch, 1e-6);         // 100 rtol: seat-event timing scatter
   EXPECT_LT(op.nodes[0].mass_balance_error, 1e-11);  // round-off + Newton tolerance
   // Pressure form (Eq. 4-10): mass conserved only to the integration error,
   // which falls with rtol (measured 5e-4, 1e-5, 3e-8 at 1e-6, 1e-8, 1e-10)

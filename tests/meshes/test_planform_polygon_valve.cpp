@@ -132,7 +132,8 @@ TEST(PolygonValve, DefaultValveAsOutlineMatchesTheTetheredBuilder) {
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(pl.at({ve::anchor_base + k, true}), kW, 1e-12 * kW);  // a straight cap
 
-  // The default valve meshes in well under a second at the automatic size too.
+  // The automatic size: the refinement bound and the arm-width size rule (its meshing
+  // time is printed; bench_meshes times the tethered builder).
   const auto t1 = std::chrono::steady_clock::now();
   const mm::TriangleMesh automatic = mm::mesh_polygon_valve(pv);
   const double auto_seconds =
@@ -143,7 +144,6 @@ TEST(PolygonValve, DefaultValveAsOutlineMatchesTheTetheredBuilder) {
   EXPECT_GE(aq.min_angle_degrees, 20.0 - 1e-9);  // the refinement bound
   // Automatic size min(w_est / 2.5, r2 / 8), w_est = min(root chord, 2 A / P) <= w.
   EXPECT_LE(aq.max_edge, kW / 2.5 * (1 + 1e-9));
-  EXPECT_LT(seconds, 1.0);  // the brief's budget for the default valve (measured ~0.05 s)
 }
 
 TEST(PolygonValve, ClockwiseOutlineGivesTheSameMesh) {

@@ -74,7 +74,7 @@ TEST(FitCommand, RingDownExampleRecoversZetaFrequencyMass) {
   const auto out = mp::run_fit(args("ring-down", example("ring_down.csv")));
   ASSERT_TRUE(out.all_converged);
   const auto& f = out.fits.front();
-  expect_recovered(find(f, "zeta"), 0.095, 0.02);  // the 2%
+  expect_recovered(find(f, "zeta"), 0.095, 0.02);  // ~4.5 sigma (1% noise, 401 samples)
   expect_recovered(find(f, "f"), 4000.0, 0.02);
   // m_eff from the device's k_v = 473 N/m (Eq. 3-36): 473 / (2 pi 4 kHz)^2.
   expect_recovered(find(f, "m_eff"), 473.0 / std::pow(2.0 * std::numbers::pi * 4000.0, 2), 0.02);

@@ -61,13 +61,18 @@ std::vector<ValidationCase> default_valve_cases() {
       "computed = beam formula, reference = FE: the formula treats every segment as "
       "fixed-guided; the turned joints twist and the root and anchor are elastic, which the "
       "FE includes"));
-  if (c.model == fem::ValveStructureModel::solid)
+  if (c.model == fem::ValveStructureModel::solid) {
+    Device as_plate = device;  // the same valve on the production plate
+    as_plate.valves.front().structure_model = fem::ValveStructureModel::plate;
+    const double plate_stiffness =
+        characterize_valve(as_plate, as_plate.valves.front(), nullptr).stiffness;
     cases.push_back(report_only(
         "valve.default_geometry.plate_model_stiffness", "the solid model's k_v (3-D elasticity)",
-        c.stiffness, structure.stiffness(), "N/m",
+        c.stiffness, plate_stiffness, "N/m",
         "computed = production plate (Saint-Venant torsion on the arms), reference = solid: the "
         "plate omits the transverse shear and the through-thickness flexibility of the joints, "
         "roots and anchors of arms about as wide as thick"));
+  }
 
   // The default valve's ring-down at 7 kPa (planform FE modes + film).
   const ValveRingDown rd = valve_ring_down(device, structure);

@@ -1,5 +1,5 @@
 // Fluid-structure coupling of the valve plate and the gas film under it
-// (Section 3.2, Eq. 3-19 to 3-27 and 3-33; MODELS.md sections 2 to 4).
+// (Section 3.2, Eq. 3-19 to 3-27 and 3-33).
 //
 // The valve: a plate disc (radius r2) over a seat with a hole (radius r1). Gas at the
 // inlet pressure p_in (gauge) fills the hole and pushes on the plate over the hole
@@ -18,7 +18,7 @@
 // Vectors over modes x film vertices are row-major (index k * vertex_count + i).
 // SI units throughout: m, Pa, s, kg.
 //
-// Two rigid-plate references this module is tested against (MODELS.md section 3):
+// Two rigid-plate references this module is tested against:
 //  - Rigid plate on a spring k (corrected Eq. 3-26, 3-27, xi = 1): the load on the
 //    plate W = pi p_in (r2^2 - r1^2) / (2 ln(r2/r1)) (film + hole, Eq. 3-19) does not
 //    depend on a uniform h for an incompressible film at fixed boundary pressures (the
@@ -205,7 +205,7 @@ struct AnalyticMode {
 /// = P1 mass matrix times the sampled shape (phi^T L with L_ij = int N_i N_j dA).
 ModalBasis modal_basis_from_shapes(const ValveFilm& film, const std::vector<AnalyticMode>& modes);
 
-/// Synthetic stand-in for the plate FE of the tethered valve (MODELS.md section 2) on a
+/// Synthetic stand-in for the plate FE of the tethered valve (docs/valve-structure.md) on a
 /// circular plate of radius R: mode_count (1..6) of
 ///  1 piston, f = piston_frequency, mass k / omega^2 (k = piston_stiffness), shape 1/sqrt(m);
 ///  2, 3 tilt about y and x, f = tilt_frequency, shape x / sqrt(I), y / sqrt(I),

@@ -1,5 +1,5 @@
 // Lumped model of an M-stage piezo micro gas compressor (dissertation Ch. 4,
-// Section 5.3; MODELS.md section 5). SI units everywhere; pressures absolute
+// Section 5.3). SI units everywhere; pressures absolute
 // unless a name says "gauge" ("back pressure" and "pressure rise" are gauge,
 // relative to the inlet reservoir).
 //

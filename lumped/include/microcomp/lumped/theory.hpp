@@ -27,7 +27,7 @@ double total_pressure_ratio(const std::vector<ChamberVolumes>& stages, double po
 
 /// Configuration B: an interconnect chamber of volume V_I between stage j and
 /// j+1 counts as dead volume of stage j (corrected Eq. 4-24, with the exponent n
-/// on each factor, as MODELS.md notes). interconnect_volumes[j] sits after
+/// on each factor). interconnect_volumes[j] sits after
 /// stage j; it has stages.size() - 1 entries (zero means configuration A).
 /// This assumes the plenum is part of stage j's chamber: it is compressed with
 /// it every cycle, with no valve between them.

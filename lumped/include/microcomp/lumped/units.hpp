@@ -1,4 +1,4 @@
-// Unit conversions at the edges (MODELS.md, "Units that trip people").
+// Unit conversions at the edges, for the units that trip people.
 // sccm is a MASS flow: standard cubic centimetres per minute at 0 degC and
 // 101.325 kPa, air density 1.2929 kg/m^3, so 1 sccm = 1e-6 m^3 * 1.2929 / 60 s
 // = 2.15483e-8 kg/s.
