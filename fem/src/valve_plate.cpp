@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <string>
@@ -189,6 +190,69 @@ std::vector<ArmStrip> arm_strips(const meshes::TetheredValvePlanform& valve) {
     for (std::size_t i = 0; i < valve.arms[k].segments.size(); ++i)
       strips.push_back(
           {static_cast<int>(k), line[i], line[i + 1], valve.arms[k].segments[i].width});
+  }
+  return strips;
+}
+
+std::vector<ArmStrip> mesh_arm_strips(const meshes::TriangleMesh& mesh) {
+  // Free sides of each arm: arm_side boundary edges, assigned to the arm of the
+  // triangle that has them.
+  std::map<std::pair<int, int>, int> edge_region;
+  for (int e = 0; e < mesh.triangle_count(); ++e)
+    for (int i = 0; i < 3; ++i) {
+      const int a = mesh.triangles[e][i], b = mesh.triangles[e][(i + 1) % 3];
+      edge_region[{std::min(a, b), std::max(a, b)}] = mesh.triangle_region[e];
+    }
+  struct Side {
+    meshes::Point2 a, b;
+  };
+  std::map<int, std::vector<Side>> sides;  // by arm region
+  for (const meshes::TaggedEdge& e : mesh.edges) {
+    if (e.tag != meshes::valve_edges::arm_side || !e.boundary) continue;
+    const auto it = edge_region.find({std::min(e.a, e.b), std::max(e.a, e.b)});
+    if (it != edge_region.end())
+      sides[it->second].push_back({mesh.vertices[e.a], mesh.vertices[e.b]});
+  }
+  std::vector<ArmStrip> strips;
+  for (int e = 0; e < mesh.triangle_count(); ++e) {
+    const int region = mesh.triangle_region[e];
+    if (region < meshes::valve_regions::arm_base || !sides.count(region)) continue;
+    const auto& t = mesh.triangles[e];
+    const meshes::Point2 c = {
+        (mesh.vertices[t[0]].x + mesh.vertices[t[1]].x + mesh.vertices[t[2]].x) / 3.0,
+        (mesh.vertices[t[0]].y + mesh.vertices[t[1]].y + mesh.vertices[t[2]].y) / 3.0};
+    const std::vector<Side>& list = sides.at(region);
+    const Side* nearest = nullptr;
+    double d1 = 0.0;
+    for (const Side& sd : list) {
+      const double d = point_segment_distance(c, sd.a, sd.b);
+      if (!nearest || d < d1) nearest = &sd, d1 = d;
+    }
+    const double lx = nearest->b.x - nearest->a.x, ly = nearest->b.y - nearest->a.y;
+    const double len = std::hypot(lx, ly);
+    const double ux = lx / len, uy = ly / len;
+    // Offsets along the nearest side's normal n: of the centroid, s_c, and of another
+    // side's start, s_o. The facing side is parallel within 25 deg, lies beyond the
+    // centroid (same sign, |s_o| > |s_c|) with the centroid's foot on it; the width is
+    // the distance between the two lines.
+    const double nx = -uy, ny = ux;
+    const double s_c = (c.x - nearest->a.x) * nx + (c.y - nearest->a.y) * ny;
+    double width = -1.0;
+    for (const Side& sd : list) {
+      const double sx = sd.b.x - sd.a.x, sy = sd.b.y - sd.a.y, sl = std::hypot(sx, sy);
+      if (std::abs(sx * ux + sy * uy) < std::cos(25.0 * std::numbers::pi / 180.0) * sl) continue;
+      const double s_o = 0.5 * ((sd.a.x + sd.b.x) - 2.0 * nearest->a.x) * nx +
+                         0.5 * ((sd.a.y + sd.b.y) - 2.0 * nearest->a.y) * ny;
+      if (s_o * s_c <= 0.0 || std::abs(s_o) <= std::abs(s_c)) continue;
+      const double gap = std::abs(s_o - s_c);
+      if (point_segment_distance(c, sd.a, sd.b) > 1.25 * gap) continue;
+      if (width < 0.0 || std::abs(s_o) < width) width = std::abs(s_o);
+    }
+    if (width < 0.0) continue;
+    strips.push_back({region - meshes::valve_regions::arm_base,
+                      {c.x - 0.5 * len * ux, c.y - 0.5 * len * uy},
+                      {c.x + 0.5 * len * ux, c.y + 0.5 * len * uy},
+                      width});
   }
   return strips;
 }
@@ -412,10 +476,11 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
         valve_solid_model(std::move(mesh), material, thickness, options.solid_layers));
     return characterize_valve_plate(solid, material, thickness, options);
   }
-  const std::vector<ArmStrip> none;
-  const PlanformPlate plate(
-      valve_plate_model(std::move(mesh), material, thickness,
-                        options.model == ValveStructureModel::plate ? strips : none));
+  // The production plate needs the arms' axes: the given strips, else read off the mesh.
+  std::vector<ArmStrip> axes;
+  if (options.model == ValveStructureModel::plate)
+    axes = strips.empty() ? mesh_arm_strips(mesh) : strips;
+  const PlanformPlate plate(valve_plate_model(std::move(mesh), material, thickness, axes));
   return characterize_valve_plate(plate, material, thickness, options);
 }
 

@@ -70,6 +70,31 @@ TEST(ValvePlatePolygon, DefaultValveAsOutlineMatchesTheTetheredBuilder) {
   expect_same_valve("default valve", tv, w, 40e-6);
 }
 
+// The production plate on the outline reads the arms' axes and widths off the mesh;
+// on the tether it takes them from the segments. They differ only in the joints'
+// miter squares (about w^2 of 0.17 mm^2 per arm), so k_v and f1 agree closely.
+TEST(ValvePlatePolygon, OutlineArmsGetTheSaintVenantTorsionOfTheirSegments) {
+  const double w = 0.127e-3, h = 40e-6;
+  const auto tv = mm::TetheredValvePlanform::symmetric(
+      kR2, kR1, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
+  mf::ValvePlateOptions o;
+  o.mesh.element_size = h;
+  o.mode_count = 3;
+  const auto t = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
+  const auto p = mf::characterize_valve_plate(union_outline(tv, w, circle_step(kR2, h)),
+                                              {kE, kNu, kRho}, kT, o);
+  int arm_triangles = 0;
+  for (int r : p.mesh.triangle_region) arm_triangles += r >= mm::valve_regions::arm_base;
+  std::printf(
+      "production plate: tethered k_v %.3f N/m, outline %.3f N/m (%+.2e), f1 %+.2e; "
+      "%d of %d outline arm triangles with torsion\n",
+      t.stiffness, p.stiffness, p.stiffness / t.stiffness - 1, p.f1 / t.f1 - 1,
+      p.torsion_corrected_triangles, arm_triangles);
+  EXPECT_NEAR(p.stiffness / t.stiffness, 1.0, 0.01);
+  EXPECT_NEAR(p.f1 / t.f1, 1.0, 0.01);
+  EXPECT_GT(p.torsion_corrected_triangles, arm_triangles * 9 / 10);
+}
+
 // A square-symmetric cross: four straight radial arms (0.4 mm x 0.15 mm) at 0, 90,
 // 180, 270 deg, which the arm-chain builder makes as well.
 TEST(ValvePlatePolygon, FourRadialArmsAsOutlineMatchTheTetheredBuilder) {

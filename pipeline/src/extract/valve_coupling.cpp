@@ -29,11 +29,11 @@ meshes::PlanformMeshOptions structure_mesh_options(const Valve& valve) {
 }
 
 // The plate FE with Saint-Venant torsion on the arm segments (a tether gives their
-// axes), unless the valve asks for the Kirchhoff plate.
-std::vector<fem::ArmStrip> torsion_strips(const Valve& valve) {
-  return valve.tether && valve.structure_model != fem::ValveStructureModel::kirchhoff_plate
-             ? fem::arm_strips(*valve.tether)
-             : std::vector<fem::ArmStrip>{};
+// axes, an outline's are read off its mesh), unless the valve asks for the Kirchhoff
+// plate.
+std::vector<fem::ArmStrip> torsion_strips(const Valve& valve, const meshes::TriangleMesh& mesh) {
+  if (valve.structure_model == fem::ValveStructureModel::kirchhoff_plate) return {};
+  return valve.tether ? fem::arm_strips(*valve.tether) : fem::mesh_arm_strips(mesh);
 }
 
 }  // namespace
@@ -50,8 +50,9 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
     hole_load_ = solid_->face_load({meshes::valve_regions::seat_hole}, fem::SolidFace::bottom,
                                    [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1); });
   } else {
+    std::vector<fem::ArmStrip> strips = torsion_strips(valve, planform);
     plate_ = std::make_shared<const fem::PlanformPlate>(fem::valve_plate_model(
-        std::move(planform), valve_material(valve), valve.plate_thickness, torsion_strips(valve)));
+        std::move(planform), valve_material(valve), valve.plate_thickness, strips));
     land_load = plate_->pressure_load_matrix({meshes::valve_regions::seat_land});
     fem::PlanformLoad hole;
     hole.region_pressure = {{meshes::valve_regions::seat_hole, 1.0}};
@@ -154,9 +155,10 @@ fem::ValvePlateCharacterization characterize_valve(const Device& device, const V
     c = fem::characterize_valve_plate(*structure->solid(), material, valve.plate_thickness,
                                       options);
   } else {
-    c = fem::characterize_valve_plate_mesh(valve_planform_mesh(device, valve, options.mesh),
-                                           material, valve.plate_thickness, options,
-                                           torsion_strips(valve));
+    meshes::TriangleMesh mesh = valve_planform_mesh(device, valve, options.mesh);
+    std::vector<fem::ArmStrip> strips = torsion_strips(valve, mesh);
+    c = fem::characterize_valve_plate_mesh(std::move(mesh), material, valve.plate_thickness,
+                                           options, strips);
   }
   // The beam formula needs the arm chains; an outline valve has none.
   if (valve.tether)

@@ -119,7 +119,7 @@ void report_valve_plate(const Device& device, const Valve& valve,
                         valve.name, fe, c.stiffness, c.beam_formula_stiffness,
                         c.stiffness / c.beam_formula_stiffness, kinds)
           : fmt::format("{}: {} k_v = {:.1f} N/m (outline valve: no beam chain for "
-                        "Eq. 3-29..3-32, no arm axes for the Saint-Venant torsion); modes {}",
+                        "Eq. 3-29..3-32); modes {}",
                         valve.name, fe, c.stiffness, kinds));
   if (c.in_plane_mode_below_piston)
     out.warnings.push_back(fmt::format(

@@ -17,8 +17,8 @@
 //    torsion, so this is the correction that matters; the transverse shear a
 //    Kirchhoff element omits is 2.93 (t / L)^2 of a segment's bending compliance
 //    (2 % for L / t = 12, 33 % for the short L / t = 3 legs, which carry little
-//    of the compliance). Outline valves have no segment axes: they get the
-//    Kirchhoff plate and a note.
+//    of the compliance). Outline valves have no segment list: their strips'
+//    axes and widths are read off the mesh (mesh_arm_strips).
 //  - kirchhoff_plate: the same plate FE without the torsion correction.
 //
 // Modes are told apart by their whole motion: the share of the modal kinetic
@@ -123,6 +123,12 @@ struct ArmStrip {
 };
 std::vector<ArmStrip> arm_strips(const meshes::TetheredValvePlanform& valve);
 
+/// The same read off a mesh (an outline valve has no segment list): for every arm
+/// triangle, a strip through its centroid along the nearest free side of its arm
+/// (edge tag arm_side), as wide as the distance between that side and the nearest
+/// side facing it. Triangles with no facing side (an arm end) get none.
+std::vector<ArmStrip> mesh_arm_strips(const meshes::TriangleMesh& mesh);
+
 /// Saint-Venant torsion on every arm triangle (region arm_base + k): the strip of
 /// arm k nearest to the triangle's centroid gives the axis and J(w, t) / (w t^3 / 3).
 std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
@@ -151,7 +157,7 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
 /// k_v, plate mass, mode classification), every other region is arm; every edge tag
 /// >= valve_edges::anchor_base is clamped; the centre (0, 0) must be a mesh vertex (the
 /// point force). The plate model puts Saint-Venant torsion on the arms of `strips`
-/// (none given: no arm axes known, Kirchhoff torsion). beam_formula_stiffness is 0
+/// (none given: mesh_arm_strips of the mesh). beam_formula_stiffness is 0
 /// (no beam chain known); options.mesh is not used (the mesh is given).
 /// @param mesh       m, e.g. meshes::mesh_tethered_valve or meshes::mesh_polygon_valve
 /// @param thickness  plate and arm thickness t, m (> 0)
