@@ -297,7 +297,21 @@ struct NavierStokesSolver::Impl {
       }
     }
 
-    // Boundary edges: traction (natural) and backflow stabilisation.
+    assemble_boundary_edges(u, res, want_jacobian);
+
+    for (int i = 0; i < ndof; ++i) {
+      if (!fixed[i]) continue;
+      res[i] = u[i] - fixed_value[i];
+      if (want_jacobian) jv[diagonal_pos[i]] = 1.0;
+    }
+  }
+
+  // Boundary edges: traction (natural) and backflow stabilisation, added to R and
+  // (if want_jacobian) to the Jacobian values.
+  void assemble_boundary_edges(const Eigen::VectorXd& u, Eigen::VectorXd& res, bool want_jacobian) {
+    const auto& m = problem.mesh;
+    const double rho = problem.density;
+    double* jv = jacobian.valuePtr();
     for (std::size_t e = 0; e < m.edges.size(); ++e) {
       if (edge_bc[e] < 0) continue;
       const FlowBoundaryCondition& bc = problem.boundary_conditions[edge_bc[e]];
@@ -338,12 +352,6 @@ struct NavierStokesSolver::Impl {
           }
         }
       }
-    }
-
-    for (int i = 0; i < ndof; ++i) {
-      if (!fixed[i]) continue;
-      res[i] = u[i] - fixed_value[i];
-      if (want_jacobian) jv[diagonal_pos[i]] = 1.0;
     }
   }
 

@@ -180,6 +180,34 @@ std::string fmt(double x) {
   return buf;
 }
 
+// Gap height and rate at the 3-point quadrature points of every element: from the
+// vertex fields if given, else from the callbacks. @throws InputError for h <= 0.
+void sample_gap(const PlanformReynoldsProblem& problem, std::vector<Element>& elems) {
+  const auto& m = problem.mesh;
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    Element& el = elems[t];
+    const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
+    for (int q = 0; q < 3; ++q) {  // 3-point rule (degree 2)
+      const double x = kL3[q][0] * a.x + kL3[q][1] * b.x + kL3[q][2] * c.x;
+      const double y = kL3[q][0] * a.y + kL3[q][1] * b.y + kL3[q][2] * c.y;
+      const auto& hv = problem.gap_height_at_vertices;
+      const auto& rv = problem.gap_rate_at_vertices;
+      const double h =
+          hv.empty() ? problem.gap_height(x, y)
+                     : kL3[q][0] * hv[el.v[0]] + kL3[q][1] * hv[el.v[1]] + kL3[q][2] * hv[el.v[2]];
+      if (!(h > 0.0))
+        throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + std::to_string(h) +
+                                                      " at (" + std::to_string(x) + ", " +
+                                                      std::to_string(y) + ")");
+      el.h[q] = h;
+      el.hdot[q] = !rv.empty()
+                       ? kL3[q][0] * rv[el.v[0]] + kL3[q][1] * rv[el.v[1]] + kL3[q][2] * rv[el.v[2]]
+                   : problem.gap_rate ? problem.gap_rate(x, y)
+                                      : 0.0;
+    }
+  }
+}
+
 }  // namespace
 
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
@@ -204,28 +232,7 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
         fixed[e.a] = fixed[e.b] = static_cast<int>(b);
 
   std::vector<Element> elems = element_geometry(m);
-  for (int t = 0; t < m.triangle_count(); ++t) {
-    Element& el = elems[t];
-    const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
-    for (int q = 0; q < 3; ++q) {  // 3-point rule (degree 2)
-      const double x = kL3[q][0] * a.x + kL3[q][1] * b.x + kL3[q][2] * c.x;
-      const double y = kL3[q][0] * a.y + kL3[q][1] * b.y + kL3[q][2] * c.y;
-      const auto& hv = problem.gap_height_at_vertices;
-      const auto& rv = problem.gap_rate_at_vertices;
-      const double h =
-          hv.empty() ? problem.gap_height(x, y)
-                     : kL3[q][0] * hv[el.v[0]] + kL3[q][1] * hv[el.v[1]] + kL3[q][2] * hv[el.v[2]];
-      if (!(h > 0.0))
-        throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + std::to_string(h) +
-                                                      " at (" + std::to_string(x) + ", " +
-                                                      std::to_string(y) + ")");
-      el.h[q] = h;
-      el.hdot[q] = !rv.empty()
-                       ? kL3[q][0] * rv[el.v[0]] + kL3[q][1] * rv[el.v[1]] + kL3[q][2] * rv[el.v[2]]
-                   : problem.gap_rate ? problem.gap_rate(x, y)
-                                      : 0.0;
-    }
-  }
+  sample_gap(problem, elems);
 
   std::vector<int> free_index(n, -1);
   int nf = 0;

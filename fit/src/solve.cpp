@@ -122,16 +122,13 @@ void require_enough_points(std::size_t points, std::size_t parameters, const std
               std::to_string(parameters) + " parameters, got " + std::to_string(points));
 }
 
-FitResult solve(const ProblemSpec& spec, const FitOptions& options) {
-  validate(options);
-  const std::size_t p = spec.parameters.size();
-  const std::size_t n = spec.points;
-  const bool weighted = !spec.sigmas.empty();
-  FitResult result;
-  result.points = n;
-  result.weighted = weighted;
-  result.residual_unit = spec.residual_unit;
+namespace {
 
+// The scaled unknowns u = x / scale at the first guess and the residual scales
+// (1 / sigma, or 1 / data_scale); checks the guess and that the model is finite there.
+Stage initial_stage(const ProblemSpec& spec) {
+  const std::size_t p = spec.parameters.size(), n = spec.points;
+  const bool weighted = !spec.sigmas.empty();
   Stage stage;
   stage.u.resize(p);
   for (std::size_t j = 0; j < p; ++j) {
@@ -154,6 +151,71 @@ FitResult solve(const ProblemSpec& spec, const FitOptions& options) {
       require(std::isfinite(r0[i]), "initial_guess",
               "the model is not finite at the first guess (residual " + std::to_string(i) + ")");
   }
+  return stage;
+}
+
+// Covariance of u, then of x: sigmas and correlations into result (or a message
+// saying why there are none).
+void add_covariance(const ProblemSpec& spec, Stage& stage, ceres::Problem& problem,
+                    const std::vector<double>& raw, FitResult& result) {
+  const std::size_t p = spec.parameters.size(), n = spec.points;
+  const bool weighted = !spec.sigmas.empty();
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;  // a singular J^T J fails: the parameters are not identifiable
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{stage.u.data(), stage.u.data()}};
+  Eigen::MatrixXd cu(p, p);
+  // Weighted data fix the noise level themselves, so N = p still has a covariance;
+  // unweighted data need N > p to estimate s^2.
+  const bool enough = weighted ? n >= p : n > p;
+  bool cov_ok = enough && covariance.Compute(blocks, &problem) &&
+                covariance.GetCovarianceBlock(stage.u.data(), stage.u.data(), cu.data());
+  if (!cov_ok) {
+    result.message += enough ? "; covariance singular: parameters not identifiable from these data"
+                             : "; no degrees of freedom (N = p): no covariance";
+    return;
+  }
+  // Ceres stores the block row-major; cu is symmetric so the layout does not matter.
+  double factor = 1.0;  // weighted: residuals are already in sigma units
+  if (!weighted) {
+    double ssr_problem = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = raw[i] * stage.inverse_scale[i];
+      ssr_problem += r * r;
+    }
+    factor = ssr_problem / static_cast<double>(n - p);  // s^2 = SSR / (N - p)
+  }
+  std::vector<double> sigma(p);
+  for (std::size_t j = 0; j < p; ++j) {
+    const double var = cu(j, j) * factor * spec.parameters[j].scale * spec.parameters[j].scale;
+    sigma[j] = std::sqrt(std::max(var, 0.0));
+    result.parameters[j].sigma = sigma[j];
+  }
+  for (std::size_t a = 0; a < p; ++a)
+    for (std::size_t b = 0; b < p; ++b) {
+      const double d = std::sqrt(cu(a, a) * cu(b, b));
+      result.correlation[a][b] = d > 0.0 ? cu(a, b) / d : (a == b ? 1.0 : 0.0);
+    }
+  result.covariance_ok =
+      std::all_of(sigma.begin(), sigma.end(), [](double s) { return std::isfinite(s); });
+  if (!result.covariance_ok) result.message += "; covariance not finite";
+}
+
+}  // namespace
+
+FitResult solve(const ProblemSpec& spec, const FitOptions& options) {
+  validate(options);
+  const std::size_t p = spec.parameters.size();
+  const std::size_t n = spec.points;
+  const bool weighted = !spec.sigmas.empty();
+  FitResult result;
+  result.points = n;
+  result.weighted = weighted;
+  result.residual_unit = spec.residual_unit;
+
+  Stage stage = initial_stage(spec);
 
   // Stage 1: plain least squares.
   std::unique_ptr<ceres::Problem> problem;
@@ -226,48 +288,7 @@ FitResult solve(const ProblemSpec& spec, const FitOptions& options) {
     }
   }
 
-  // Covariance of u, then of x.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;  // a singular J^T J fails: the parameters are not identifiable
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{stage.u.data(), stage.u.data()}};
-  Eigen::MatrixXd cu(p, p);
-  // Weighted data fix the noise level themselves, so N = p still has a covariance;
-  // unweighted data need N > p to estimate s^2.
-  const bool enough = weighted ? n >= p : n > p;
-  bool cov_ok = enough && covariance.Compute(blocks, problem.get()) &&
-                covariance.GetCovarianceBlock(stage.u.data(), stage.u.data(), cu.data());
-  if (!cov_ok) {
-    result.message += enough ? "; covariance singular: parameters not identifiable from these data"
-                             : "; no degrees of freedom (N = p): no covariance";
-    return result;
-  }
-  // Ceres stores the block row-major; cu is symmetric so the layout does not matter.
-  double factor = 1.0;  // weighted: residuals are already in sigma units
-  if (!weighted) {
-    double ssr_problem = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = raw[i] * stage.inverse_scale[i];
-      ssr_problem += r * r;
-    }
-    factor = ssr_problem / static_cast<double>(n - p);  // s^2 = SSR / (N - p)
-  }
-  std::vector<double> sigma(p);
-  for (std::size_t j = 0; j < p; ++j) {
-    const double var = cu(j, j) * factor * spec.parameters[j].scale * spec.parameters[j].scale;
-    sigma[j] = std::sqrt(std::max(var, 0.0));
-    result.parameters[j].sigma = sigma[j];
-  }
-  for (std::size_t a = 0; a < p; ++a)
-    for (std::size_t b = 0; b < p; ++b) {
-      const double d = std::sqrt(cu(a, a) * cu(b, b));
-      result.correlation[a][b] = d > 0.0 ? cu(a, b) / d : (a == b ? 1.0 : 0.0);
-    }
-  result.covariance_ok =
-      std::all_of(sigma.begin(), sigma.end(), [](double s) { return std::isfinite(s); });
-  if (!result.covariance_ok) result.message += "; covariance not finite";
+  add_covariance(spec, stage, *problem, raw, result);
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -65,6 +66,66 @@ void MaxPressureOptions::validate() const {
   require(std::isfinite(upper_bound) && upper_bound >= 0.0, "search.upper_bound",
           "must be >= 0 Pa, got " + num(upper_bound));
 }
+
+namespace {
+
+// Brent's method on a bracket fa > 0 >= fb (Brent 1973, zero): b ends at the root
+// within tol; returns false if max_iterations ran out first.
+bool brent_root(const std::function<double(double)>& g, double& a, double& fa, double& b,
+                double& fb, double tol, int max_iterations) {
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < max_iterations; ++it) {
+    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
+      c = a;
+      fc = fa;
+      d = b - a;
+      e = d;
+    }
+    if (std::abs(fc) < std::abs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= tol || fb == 0.0) {
+      return true;
+    }
+    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+      double p, q;
+      const double s = fb / fa;
+      if (a == c) {
+        p = 2.0 * m * s;
+        q = 1.0 - s;
+      } else {
+        const double qq = fa / fc, rr = fb / fc;
+        p = s * (2.0 * m * qq * (qq - rr) - (b - a) * (rr - 1.0));
+        q = (qq - 1.0) * (rr - 1.0) * (s - 1.0);
+      }
+      if (p > 0.0) q = -q;
+      p = std::abs(p);
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = d;
+      }
+    } else {
+      d = m;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+    fb = g(b);
+  }
+  return false;
+}
+
+}  // namespace
 
 MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOptions& options,
                                     const MaxPressureOptions& search) {
@@ -147,58 +208,8 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
     return r;
   }
   // Brent's method (bracketing: fa > 0 >= fb)
-  double c = a, fc = fa, d = b - a, e = d;
-  bool done = false;
-  for (int it = 0; it < search.max_iterations; ++it) {
-    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
-      c = a;
-      fc = fa;
-      d = b - a;
-      e = d;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 0.5 * search.pressure_tolerance;
-    const double m = 0.5 * (c - b);
-    if (std::abs(m) <= tol || fb == 0.0) {
-      done = true;
-      break;
-    }
-    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-      double p, q;
-      const double s = fb / fa;
-      if (a == c) {
-        p = 2.0 * m * s;
-        q = 1.0 - s;
-      } else {
-        const double qq = fa / fc, rr = fb / fc;
-        p = s * (2.0 * m * qq * (qq - rr) - (b - a) * (rr - 1.0));
-        q = (qq - 1.0) * (rr - 1.0) * (s - 1.0);
-      }
-      if (p > 0.0) q = -q;
-      p = std::abs(p);
-      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = m;
-        e = d;
-      }
-    } else {
-      d = m;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-    fb = g(b);
-  }
+  const bool done =
+      brent_root(g, a, fa, b, fb, 0.5 * search.pressure_tolerance, search.max_iterations);
   // report the bracket end on the flowing side's neighbour: b is the best estimate
   r.max_pressure_rise = b;
   r.max_pressure_ratio = (p0 + b) / p0;

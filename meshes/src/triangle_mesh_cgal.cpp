@@ -100,6 +100,72 @@ double distance_to_segment(Point2 p, Point2 a, Point2 b) {
   return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
+// Region tags: flood fill from each seed across unconstrained edges; faces no seed
+// reaches stay at INT_MIN.
+std::vector<int> flood_fill_regions(const Cdt& cdt, const std::vector<Cdt::Face_handle>& faces,
+                                    const PlanarDomain& domain) {
+  std::vector<int> region(faces.size(), std::numeric_limits<int>::min());
+  std::map<Cdt::Face_handle, int> index_of;
+  for (std::size_t k = 0; k < faces.size(); ++k) index_of[faces[k]] = static_cast<int>(k);
+  for (const RegionSeed& seed : domain.regions) {
+    const Cdt::Face_handle f0 = cdt.locate(CgalPoint(seed.point.x, seed.point.y));
+    auto it = index_of.find(f0);
+    if (it == index_of.end() || region[it->second] != std::numeric_limits<int>::min()) continue;
+    std::deque<Cdt::Face_handle> queue{f0};
+    region[it->second] = seed.tag;
+    while (!queue.empty()) {
+      const Cdt::Face_handle f = queue.front();
+      queue.pop_front();
+      for (int i = 0; i < 3; ++i) {
+        if (f->is_constrained(i)) continue;
+        const Cdt::Face_handle n = f->neighbor(i);
+        auto jt = index_of.find(n);
+        if (jt == index_of.end() || region[jt->second] != std::numeric_limits<int>::min()) continue;
+        region[jt->second] = seed.tag;
+        queue.push_back(n);
+      }
+    }
+  }
+  return region;
+}
+
+// Tagged edges: constrained edges, oriented with an in-domain face on the left, each
+// with the tag of the input segment it lies on (within tol).
+void tag_constrained_edges(const Cdt& cdt, const PlanarDomain& domain, double tol,
+                           TriangleMesh& mesh) {
+  for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
+    Cdt::Face_handle f = e->first;
+    int i = e->second;
+    if (!f->is_constrained(i)) continue;
+    Cdt::Face_handle g = f->neighbor(i);
+    const bool f_in = !cdt.is_infinite(f) && f->is_in_domain();
+    const bool g_in = !cdt.is_infinite(g) && g->is_in_domain();
+    if (!f_in && !g_in) continue;
+    if (!f_in) {
+      const int j = g->index(f);
+      f = g;
+      i = j;
+    }
+    TaggedEdge te;
+    te.a = f->vertex(Cdt::ccw(i))->info();
+    te.b = f->vertex(Cdt::cw(i))->info();
+    te.boundary = f_in != g_in;
+    const Point2 pa = mesh.vertices[te.a], pb = mesh.vertices[te.b];
+    te.tag = std::numeric_limits<int>::min();
+    for (const TaggedSegment& s : domain.segments) {
+      const Point2 sa = domain.points[s.a], sb = domain.points[s.b];
+      if (distance_to_segment(pa, sa, sb) < tol && distance_to_segment(pb, sa, sb) < tol) {
+        te.tag = s.tag;
+        break;
+      }
+    }
+    if (te.tag == std::numeric_limits<int>::min())
+      throw SolverError("tagging the constrained edges of the refined mesh",
+                        "an edge lies on no input segment");
+    mesh.edges.push_back(te);
+  }
+}
+
 }  // namespace
 
 TriangleMesh triangulate(const PlanarDomain& domain, const MeshSizeCriteria& criteria) {
@@ -160,29 +226,7 @@ TriangleMesh triangulate(const PlanarDomain& domain, const MeshSizeCriteria& cri
   }
   require(!faces.empty(), "domain.regions", "the seeded regions contain no triangle");
 
-  // Region tags: flood fill from each seed across unconstrained edges.
-  std::vector<int> region(faces.size(), std::numeric_limits<int>::min());
-  std::map<Cdt::Face_handle, int> index_of;
-  for (std::size_t k = 0; k < faces.size(); ++k) index_of[faces[k]] = static_cast<int>(k);
-  for (const RegionSeed& seed : domain.regions) {
-    const Cdt::Face_handle f0 = cdt.locate(CgalPoint(seed.point.x, seed.point.y));
-    auto it = index_of.find(f0);
-    if (it == index_of.end() || region[it->second] != std::numeric_limits<int>::min()) continue;
-    std::deque<Cdt::Face_handle> queue{f0};
-    region[it->second] = seed.tag;
-    while (!queue.empty()) {
-      const Cdt::Face_handle f = queue.front();
-      queue.pop_front();
-      for (int i = 0; i < 3; ++i) {
-        if (f->is_constrained(i)) continue;
-        const Cdt::Face_handle n = f->neighbor(i);
-        auto jt = index_of.find(n);
-        if (jt == index_of.end() || region[jt->second] != std::numeric_limits<int>::min()) continue;
-        region[jt->second] = seed.tag;
-        queue.push_back(n);
-      }
-    }
-  }
+  const std::vector<int> region = flood_fill_regions(cdt, faces, domain);
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const Cdt::Face_handle f = faces[k];
     mesh.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
@@ -192,38 +236,7 @@ TriangleMesh triangulate(const PlanarDomain& domain, const MeshSizeCriteria& cri
         region[k] == std::numeric_limits<int>::min() ? domain.regions[0].tag : region[k]);
   }
 
-  // Tagged edges: constrained edges, oriented with an in-domain face on the left.
-  for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
-    Cdt::Face_handle f = e->first;
-    int i = e->second;
-    if (!f->is_constrained(i)) continue;
-    Cdt::Face_handle g = f->neighbor(i);
-    const bool f_in = !cdt.is_infinite(f) && f->is_in_domain();
-    const bool g_in = !cdt.is_infinite(g) && g->is_in_domain();
-    if (!f_in && !g_in) continue;
-    if (!f_in) {
-      const int j = g->index(f);
-      f = g;
-      i = j;
-    }
-    TaggedEdge te;
-    te.a = f->vertex(Cdt::ccw(i))->info();
-    te.b = f->vertex(Cdt::cw(i))->info();
-    te.boundary = f_in != g_in;
-    const Point2 pa = mesh.vertices[te.a], pb = mesh.vertices[te.b];
-    te.tag = std::numeric_limits<int>::min();
-    for (const TaggedSegment& s : domain.segments) {
-      const Point2 sa = domain.points[s.a], sb = domain.points[s.b];
-      if (distance_to_segment(pa, sa, sb) < tol && distance_to_segment(pb, sa, sb) < tol) {
-        te.tag = s.tag;
-        break;
-      }
-    }
-    if (te.tag == std::numeric_limits<int>::min())
-      throw SolverError("tagging the constrained edges of the refined mesh",
-                        "an edge lies on no input segment");
-    mesh.edges.push_back(te);
-  }
+  tag_constrained_edges(cdt, domain, tol, mesh);
   return mesh;
 }
 

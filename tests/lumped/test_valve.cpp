@@ -54,7 +54,7 @@ TEST(LumpedValve, SevenKpaStepLiftsToStaticDeflection) {
   const double z_static = 0.7 * 2.01e-6 * 7000.0 / 473.0;
   EXPECT_NEAR(v.static_lift(7000.0), z_static, 1e-18);
   // after 8 ms the ring-down has decayed by exp(-zeta w_n t) = e^-19; the ODE is
-  // linear and solved at rtol 1e-9, so 1e-4 relative is generous (issue asks 1%)
+  // linear and solved at rtol 1e-9, so 1e-4 relative is generous
   EXPECT_NEAR(tr.lift[0].back(), z_static, 1e-4 * z_static);
   // Bernoulli flow at that lift, Eq. 4-12/4-16: C_f pi D z sqrt(2 rho_up dp), rho_up
   // from Eq. 4-9 at the upstream pressure; 1e-4 relative: the lift's own tolerance
@@ -75,7 +75,7 @@ TEST(LumpedValve, RingDownAtDampedNaturalFrequencyAndZetaByLogDecrement) {
   const int n = 10;
   // damped natural frequency from the peak spacing (Eq. 3-37) vs
   // sqrt(k/m)/(2 pi) sqrt(1 - zeta^2) = 3981.4 Hz; peaks are sampled every 0.25 us
-  // (1/1000 period) and refined by parabolas: 1e-3 relative (issue asks 1%)
+  // (1/1000 period) and refined by parabolas: 1e-3 relative
   const double fd = n / (pk[n].t - pk[0].t);
   const double fd_closed = std::sqrt(473.0 / 7.49e-7) / (2 * kPi) * std::sqrt(1 - 0.095 * 0.095);
   EXPECT_NEAR(fd, fd_closed, 1e-3 * fd_closed);
