@@ -68,6 +68,90 @@ std::vector<Point2> arm_ring(const OutlineArm& a, double r2, double step) {
 
 /// Validates the outline valve and splits it into disc and arms (validate and the
 /// domain builder share this one truth).
+// The anchored-edge list: not empty, every index an outer edge, no repeats.
+void check_anchored_edge_list(const std::vector<int>& anchored, int n, const std::string& af) {
+  require(!anchored.empty(), af, "needs at least one anchored (clamped) outer edge");
+  for (std::size_t i = 0; i < anchored.size(); ++i) {
+    const int e = anchored[i];
+    require(e >= 0 && e < n, idx(af, i),
+            "edge " + std::to_string(e) + " out of range [0, " + std::to_string(n) +
+                ") of the outer ring");
+    for (std::size_t j = 0; j < i; ++j)
+      require(anchored[j] != e, idx(af, i),
+              "edge " + std::to_string(e) + " repeats anchored_edges[" + std::to_string(j) + "]");
+  }
+}
+
+// Numbers the arms by the polar angle of their root, marks each outline edge with its
+// arm, and closes each arm's ring by the coarsest root arc (for containment, seeds and
+// the width estimate).
+void number_arms(std::vector<OutlineArm>& arms, OutlineValve& g, double r2) {
+  const int n = static_cast<int>(g.ring.size());
+  std::stable_sort(arms.begin(), arms.end(), [](const OutlineArm& a, const OutlineArm& b) {
+    return a.root_angle < b.root_angle;
+  });
+  // Arm rings (closed by the coarsest root arc, for containment and seeds).
+  const double coarse_step = circle_step(r2, 0.0);
+  for (std::size_t k = 0; k < arms.size(); ++k) {
+    OutlineArm& a = arms[k];
+    a.name = "arm " + std::to_string(k) + " " + a.name;
+    for (int j = a.root_right; j != a.root_left; j = (j + 1) % n)
+      g.edge_arm[j] = static_cast<int>(k);
+    a.ring = arm_ring(a, r2, coarse_step);
+    double perimeter = 0.0;
+    for (std::size_t i = 0; i < a.ring.size(); ++i) {
+      const Point2 p = a.ring[i], q = a.ring[(i + 1) % a.ring.size()];
+      perimeter += norm({q.x - p.x, q.y - p.y});
+    }
+    const Point2 pr = g.ring[a.root_right], pl = g.ring[a.root_left];
+    // 2 A / P = w L / (L + w) for a w x L strip; the root chord is w for a straight root.
+    a.width = std::min(norm({pl.x - pr.x, pl.y - pr.y}), 2.0 * polygon_area(a.ring) / perimeter);
+  }
+}
+
+// Holes: supported in the arms only; each goes to the arm that contains it.
+void place_holes(const std::vector<std::vector<Point2>>& holes, double r2, double tol,
+                 const std::string& of, std::vector<OutlineArm>& arms) {
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    const std::vector<Point2>& hole = holes[h];
+    const std::string hf = of + "." + idx("holes", h);
+    for (std::size_t i = 0; i < hole.size(); ++i) {
+      const double d = distance_to_origin(hole[i], hole[(i + 1) % hole.size()]);
+      require(d > r2 + tol, hf,
+              "cuts into the plate disc at its edge " + std::to_string(i) + " (it comes within " +
+                  mm(d) + " of the centre): holes are supported in the arms only, outside r2");
+    }
+    require(side_of(to_cgal(hole), {0.0, 0.0}) == CGAL::ON_UNBOUNDED_SIDE, hf,
+            "surrounds the plate disc: holes are supported in the arms only");
+    bool placed = false;
+    for (OutlineArm& a : arms) {
+      if (side_of(to_cgal(a.ring), hole[0]) != CGAL::ON_BOUNDED_SIDE) continue;
+      a.holes.push_back(static_cast<int>(h));
+      placed = true;
+      break;
+    }
+    require(placed, hf, "lies in no arm (between the plate rim and the root arcs)");
+  }
+}
+
+// Anchors: on arms, at least one per arm (user edge e is ccw edge e or n - 1 - e).
+void assign_anchors(const std::vector<int>& anchored, bool ccw, const std::vector<char>& rim,
+                    const std::string& af, const OutlineValve& g, std::vector<OutlineArm>& arms) {
+  const int n = static_cast<int>(g.ring.size());
+  for (std::size_t i = 0; i < anchored.size(); ++i) {
+    const int e = anchored[i];
+    const int j = ccw ? e : n - 1 - e;
+    require(!rim[j], idx(af, i),
+            "edge " + std::to_string(e) +
+                " lies on the plate rim (a chord of r2 between the arms), not on an arm");
+    arms[g.edge_arm[j]].anchored.push_back(j);
+  }
+  for (const OutlineArm& a : arms)
+    require(!a.anchored.empty(), af,
+            a.name + " has no anchored edge: every arm must be clamped (root at " +
+                num(degrees(a.root_angle)) + " deg)");
+}
+
 OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::string& field) {
   const double r2 = v.plate_radius, r1 = v.seat_hole_radius;
   require(std::isfinite(r2) && r2 > 0.0, field + ".plate_radius", "must be > 0 m, got " + num(r2));
@@ -80,16 +164,7 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
   const std::vector<Point2>& outer = v.outline.outer;
   const int n = static_cast<int>(outer.size());
   const std::string af = field + ".anchored_edges";
-  require(!v.anchored_edges.empty(), af, "needs at least one anchored (clamped) outer edge");
-  for (std::size_t i = 0; i < v.anchored_edges.size(); ++i) {
-    const int e = v.anchored_edges[i];
-    require(e >= 0 && e < n, idx(af, i),
-            "edge " + std::to_string(e) + " out of range [0, " + std::to_string(n) +
-                ") of the outer ring");
-    for (std::size_t j = 0; j < i; ++j)
-      require(v.anchored_edges[j] != e, idx(af, i),
-              "edge " + std::to_string(e) + " repeats anchored_edges[" + std::to_string(j) + "]");
-  }
+  check_anchored_edge_list(v.anchored_edges, n, af);
 
   // Work on the counter-clockwise ring (the disc to the left of every edge); ccw edge
   // j is user edge original[j], ccw vertex j user vertex (ccw ? j : (n - j) mod n).
@@ -179,63 +254,12 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
   require(side_of(to_cgal(outer), {0.0, 0.0}) == CGAL::ON_BOUNDED_SIDE, of,
           "does not contain the plate centre");
 
-  // Number the arms by the polar angle of their root.
-  std::stable_sort(arms.begin(), arms.end(), [](const OutlineArm& a, const OutlineArm& b) {
-    return a.root_angle < b.root_angle;
-  });
-  // Arm rings (closed by the coarsest root arc, for containment and seeds).
+  number_arms(arms, g, r2);
   const double coarse_step = circle_step(r2, 0.0);
-  for (std::size_t k = 0; k < arms.size(); ++k) {
-    OutlineArm& a = arms[k];
-    a.name = "arm " + std::to_string(k) + " " + a.name;
-    for (int j = a.root_right; j != a.root_left; j = (j + 1) % n)
-      g.edge_arm[j] = static_cast<int>(k);
-    a.ring = arm_ring(a, r2, coarse_step);
-    double perimeter = 0.0;
-    for (std::size_t i = 0; i < a.ring.size(); ++i) {
-      const Point2 p = a.ring[i], q = a.ring[(i + 1) % a.ring.size()];
-      perimeter += norm({q.x - p.x, q.y - p.y});
-    }
-    const Point2 pr = g.ring[a.root_right], pl = g.ring[a.root_left];
-    // 2 A / P = w L / (L + w) for a w x L strip; the root chord is w for a straight root.
-    a.width = std::min(norm({pl.x - pr.x, pl.y - pr.y}), 2.0 * polygon_area(a.ring) / perimeter);
-  }
 
-  // Holes: supported in the arms only.
-  for (std::size_t h = 0; h < v.outline.holes.size(); ++h) {
-    const std::vector<Point2>& hole = v.outline.holes[h];
-    const std::string hf = of + "." + idx("holes", h);
-    for (std::size_t i = 0; i < hole.size(); ++i) {
-      const double d = distance_to_origin(hole[i], hole[(i + 1) % hole.size()]);
-      require(d > r2 + tol, hf,
-              "cuts into the plate disc at its edge " + std::to_string(i) + " (it comes within " +
-                  mm(d) + " of the centre): holes are supported in the arms only, outside r2");
-    }
-    require(side_of(to_cgal(hole), {0.0, 0.0}) == CGAL::ON_UNBOUNDED_SIDE, hf,
-            "surrounds the plate disc: holes are supported in the arms only");
-    bool placed = false;
-    for (OutlineArm& a : arms) {
-      if (side_of(to_cgal(a.ring), hole[0]) != CGAL::ON_BOUNDED_SIDE) continue;
-      a.holes.push_back(static_cast<int>(h));
-      placed = true;
-      break;
-    }
-    require(placed, hf, "lies in no arm (between the plate rim and the root arcs)");
-  }
+  place_holes(v.outline.holes, r2, tol, of, arms);
 
-  // Anchors: on arms, at least one per arm.
-  for (std::size_t i = 0; i < v.anchored_edges.size(); ++i) {
-    const int e = v.anchored_edges[i];
-    const int j = ccw ? e : n - 1 - e;
-    require(!rim[j], idx(af, i),
-            "edge " + std::to_string(e) +
-                " lies on the plate rim (a chord of r2 between the arms), not on an arm");
-    arms[g.edge_arm[j]].anchored.push_back(j);
-  }
-  for (const OutlineArm& a : arms)
-    require(!a.anchored.empty(), af,
-            a.name + " has no anchored edge: every arm must be clamped (root at " +
-                num(degrees(a.root_angle)) + " deg)");
+  assign_anchors(v.anchored_edges, ccw, rim, af, g, arms);
 
   // The hole circle (an inscribed polygon, inside r1) must clear the disc polygon:
   // the rim chords and the root-arc chords (>= r2 cos(step / 2), coarsest step).

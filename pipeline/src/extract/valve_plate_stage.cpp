@@ -29,10 +29,6 @@ void write_valve_vtu(std::ostream& out, const fem::ValvePlateCharacterization& c
   meshes::write_vtu(out, c.mesh, fields);
 }
 
-}  // namespace
-
-namespace {
-
 /// What each structural model is, for the parameters' model strings.
 std::string structure_description(const fem::ValvePlateCharacterization& c) {
   switch (c.model) {
