@@ -4,4 +4,4 @@ microcomp_add_module(NAME lumped
   SOURCES src/theory.cpp src/compressor.cpp src/network.cpp src/performance.cpp
           src/valve_response.cpp
   PUBLIC_DEPS microcomp::core
-  PRIVATE_DEPS SUNDIALS::cvode OpenMP::OpenMP_CXX Eigen3::Eigen)
+  PRIVATE_DEPS SUNDIALS::cvodes OpenMP::OpenMP_CXX Eigen3::Eigen)

@@ -34,6 +34,7 @@ microcomp_add_module(NAME pipeline
     src/validation/gap_flow_cases.cpp
     src/validation/diaphragm_cases.cpp
     src/validation/lumped_cases.cpp
+    src/validation/dynamic_cases.cpp
     src/validation/valve_cases.cpp
     src/extract/extract.cpp
     src/extract/theory_stage.cpp

@@ -179,10 +179,8 @@ void AxisymmetricPlate::Impl::build() {
   fixed[node_dof(0, 0)] = 1;
   fixed[node_dof(0, 2)] = 1;
   fixed[node_dof(ne, 1)] = 1;
-  if (laminate.edge == EdgeSupport::clamped) {
-    fixed[node_dof(ne, 0)] = 1;
-    fixed[node_dof(ne, 2)] = 1;
-  }
+  if (laminate.edge != EdgeSupport::simply_supported) fixed[node_dof(ne, 0)] = 1;  // u(Ro) = 0
+  if (laminate.edge == EdgeSupport::clamped) fixed[node_dof(ne, 2)] = 1;           // w'(Ro) = 0
   detail::number_free_dofs(fixed, free_index, full_index);
   const int n = static_cast<int>(full_index.size());
   center_w = free_index[node_dof(0, 1)];
@@ -265,6 +263,14 @@ void AxisymmetricPlate::Impl::build() {
         M.valuePtr()[pos] += me(a, b);
       }
     }
+  }
+  if (laminate.edge == EdgeSupport::elastic) {
+    // the mount's strain energy 1/2 k_theta w'(Ro)^2 2 pi Ro: on the edge slope's
+    // diagonal (the slope DOF is the same in nodal and increment form)
+    const int s = free_index[node_dof(ne, 2)];
+    const double k = kTwoPi * laminate.outer_radius * laminate.edge_rotational_stiffness;
+    K.coeffRef(s, s) += k;
+    Kd.coeffRef(s, s) += k;
   }
   factor.compute(Kd);
   if (factor.info() != Eigen::Success) {
@@ -352,6 +358,16 @@ double AxisymmetricPlate::condition_estimate() const {
     x = y;
   }
   return lmax * lmin_inv;
+}
+
+double AxisymmetricPlate::static_capacitance() const {
+  const Impl& d = *impl_;
+  const Eigen::VectorXd f = load_vector(voltage_load(d.laminate, 1.0));
+  const Eigen::VectorXd x = d.solve_nodal(f);
+  if (d.factor.info() != Eigen::Success || !x.allFinite())
+    throw SolverError("CHOLMOD solve of K x = f (capacitance)",
+                      std::to_string(dof_count()) + " DOFs");
+  return clamped_capacitance(d.laminate) + f.dot(x);  // Q = C0 U + f^T x, x = K^-1 f U
 }
 
 StaticSolution AxisymmetricPlate::solve_static(const PlateLoad& load) const {

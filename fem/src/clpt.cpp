@@ -155,13 +155,24 @@ ClptSolution solve_clpt(const Laminate& laminate, const PlateLoad& load) {
   // Edge conditions at Ro.
   {
     const Fields fe = fields(regs[n - 1], piezo[n - 1], q, laminate.outer_radius);
-    std::array<Functional Fields::*, 3> edge_rows =
-        laminate.edge == EdgeSupport::clamped
-            ? std::array<Functional Fields::*, 3>{&Fields::w, &Fields::phi, &Fields::u}
-            : std::array<Functional Fields::*, 3>{&Fields::w, &Fields::Mr, &Fields::Nr};
-    for (auto member : edge_rows) {
-      add(n - 1, 1.0, fe.*member);
+    if (laminate.edge == EdgeSupport::elastic) {
+      // w = 0, u = 0, M_r - k_theta w' = 0 (the spring's moment balances the plate's)
+      for (auto member : {&Fields::w, &Fields::u}) {
+        add(n - 1, 1.0, fe.*member);
+        ++row;
+      }
+      add(n - 1, 1.0, fe.Mr);
+      add(n - 1, -laminate.edge_rotational_stiffness, fe.phi);
       ++row;
+    } else {
+      std::array<Functional Fields::*, 3> edge_rows =
+          laminate.edge == EdgeSupport::clamped
+              ? std::array<Functional Fields::*, 3>{&Fields::w, &Fields::phi, &Fields::u}
+              : std::array<Functional Fields::*, 3>{&Fields::w, &Fields::Mr, &Fields::Nr};
+      for (auto member : edge_rows) {
+        add(n - 1, 1.0, fe.*member);
+        ++row;
+      }
     }
   }
 

@@ -31,6 +31,11 @@ std::vector<double> layer_bottoms(const Laminate& lam) {
 void validate(const Laminate& lam) {
   require(std::isfinite(lam.outer_radius) && lam.outer_radius > 0.0, "laminate.outer_radius",
           "must be > 0 m, got " + num(lam.outer_radius));
+  if (lam.edge == EdgeSupport::elastic)
+    require(
+        std::isfinite(lam.edge_rotational_stiffness) && lam.edge_rotational_stiffness > 0.0,
+        "laminate.edge_rotational_stiffness",
+        "must be > 0 N m/rad per m for an elastic edge, got " + num(lam.edge_rotational_stiffness));
   require(!lam.layers.empty(), "laminate.layers", "need at least one layer");
   for (std::size_t k = 0; k < lam.layers.size(); ++k) {
     const Layer& L = lam.layers[k];
@@ -189,7 +194,7 @@ PlateLoad pressure_load(double pressure, Face face) {
   return load;
 }
 
-double piezo_capacitance(const Laminate& lam, int layer) {
+double piezo_free_capacitance(const Laminate& lam, int layer) {
   validate(lam);
   require(layer >= 0 && layer < static_cast<int>(lam.layers.size()), "layer",
           "index " + std::to_string(layer) + " out of range");
@@ -199,6 +204,24 @@ double piezo_capacitance(const Laminate& lam, int layer) {
           "needed for the capacitance");
   const double area = std::numbers::pi * (L.r_outer * L.r_outer - L.r_inner * L.r_inner);
   return *L.permittivity * area / L.thickness;
+}
+
+double piezo_clamped_capacitance(const Laminate& lam, int layer) {
+  const double free = piezo_free_capacitance(lam, layer);
+  const Layer& L = lam.layers[layer];
+  const double d31 = *L.d31;
+  // e31 d31 with e31 = d31 E / (1 - nu): the permittivity lost to the blocked strain
+  const double blocked = 2.0 * d31 * d31 * L.youngs_modulus / (1.0 - L.poisson_ratio);
+  require(blocked < *L.permittivity, layer_field(layer, "permittivity"),
+          "eps33^T must exceed 2 d31^2 E / (1 - nu) (planar coupling k_p < 1)");
+  return free * (1.0 - blocked / *L.permittivity);
+}
+
+double clamped_capacitance(const Laminate& lam) {
+  double c = 0.0;
+  for (std::size_t k = 0; k < lam.layers.size(); ++k)
+    if (lam.layers[k].piezoelectric) c += piezo_clamped_capacitance(lam, static_cast<int>(k));
+  return c;
 }
 
 Laminate seed_piezo_disc() {

@@ -27,9 +27,15 @@ bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 /// Stroke volume peak to peak of a stage at constant pressure (m^3).
 double nominal_stroke(const Stage& s) {
-  return s.stroke_model == StrokeModel::constant
-             ? s.stroke_volume
-             : 2.0 * s.electrical_compliance * s.drive_amplitude;
+  switch (s.stroke_model) {
+    case StrokeModel::constant:
+      return s.stroke_volume;
+    case StrokeModel::diaphragm:
+      return 2.0 * s.electrical_compliance * s.drive_amplitude;
+    case StrokeModel::dynamic:
+      break;
+  }
+  return 2.0 * std::abs(s.modal_electrical_compliance()) * s.drive_amplitude;
 }
 
 }  // namespace
@@ -71,6 +77,12 @@ void Valve::validate(const std::string& field) const {
             "must be > 0 N/m, got " + num(stiffness));
     require(std::isfinite(restitution) && restitution >= 0.0 && restitution <= 1.0,
             field + ".restitution", "must be in [0, 1], got " + num(restitution));
+    require(finite_nonnegative(initial_gap), field + ".initial_gap",
+            "must be >= 0 m, got " + num(initial_gap));
+    require(std::isfinite(lift_stop) && (lift_stop == 0.0 || lift_stop > initial_gap),
+            field + ".lift_stop",
+            "must be 0 (none) or above the initial gap (" + num(initial_gap) + " m), got " +
+                num(lift_stop));
     if (damping_coefficient < 0.0)
       require(finite_nonnegative(damping_ratio), field + ".damping_ratio",
               "must be >= 0, got " + num(damping_ratio));
@@ -121,6 +133,27 @@ void Stage::validate(const std::string& field) const {
   if (stroke_model == StrokeModel::constant) {
     require(finite_nonnegative(stroke_volume), field + ".stroke_volume",
             "must be >= 0 m^3, got " + num(stroke_volume));
+  } else if (stroke_model == StrokeModel::dynamic) {
+    require(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
+            "must be >= 0 V, got " + num(drive_amplitude));
+    require(finite_positive(reference_pressure), field + ".reference_pressure",
+            "must be > 0 Pa (absolute), got " + num(reference_pressure));
+    require(!diaphragm_modes.empty(), field + ".diaphragm_modes",
+            "the dynamic stroke model needs at least one diaphragm mode");
+    for (std::size_t k = 0; k < diaphragm_modes.size(); ++k) {
+      const DiaphragmMode& m = diaphragm_modes[k];
+      const std::string f = field + ".diaphragm_modes[" + std::to_string(k) + "]";
+      require(finite_positive(m.modal_mass), f + ".modal_mass",
+              "must be > 0, got " + num(m.modal_mass));
+      require(finite_positive(m.modal_stiffness), f + ".modal_stiffness",
+              "must be > 0, got " + num(m.modal_stiffness));
+      require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0.0, f + ".damping_ratio",
+              "must be >= 0, got " + num(m.damping_ratio));
+      require(std::isfinite(m.force_per_volt), f + ".force_per_volt",
+              "must be finite, got " + num(m.force_per_volt));
+      require(std::isfinite(m.volume_per_coordinate), f + ".volume_per_coordinate",
+              "must be finite, got " + num(m.volume_per_coordinate));
+    }
   } else {
     require(std::isfinite(electrical_compliance), field + ".electrical_compliance",
             "must be finite m^3/V, got " + num(electrical_compliance));
@@ -131,6 +164,46 @@ void Stage::validate(const std::string& field) const {
     require(finite_positive(reference_pressure), field + ".reference_pressure",
             "must be > 0 Pa (absolute), got " + num(reference_pressure));
   }
+}
+
+double DiaphragmMode::natural_frequency() const {
+  return std::sqrt(modal_stiffness / modal_mass) / (2.0 * kPi);
+}
+
+double Stage::drive_voltage(double t) const {
+  return -drive_amplitude * std::cos(2.0 * kPi * frequency * t + phase);
+}
+
+double Stage::modal_electrical_compliance() const {
+  double c = 0.0;
+  for (const DiaphragmMode& m : diaphragm_modes)
+    c += m.volume_per_coordinate * m.force_per_volt / m.modal_stiffness;
+  return c;
+}
+
+double Stage::modal_pressure_compliance() const {
+  double c = 0.0;
+  for (const DiaphragmMode& m : diaphragm_modes)
+    c += m.volume_per_coordinate * m.volume_per_coordinate / m.modal_stiffness;
+  return c;
+}
+
+double Stage::rest_volume() const {
+  return dead_volume + std::abs(modal_electrical_compliance()) * drive_amplitude;
+}
+
+double Stage::sealed_chamber_frequency(const Gas& gas) const {
+  require(!diaphragm_modes.empty(), "diaphragm_modes", "needs at least one mode");
+  const DiaphragmMode& m = diaphragm_modes.front();
+  const double c_gas = rest_volume() / (gas.polytropic_index * gas.inlet_pressure);
+  return m.natural_frequency() * std::sqrt(1.0 + m.volume_per_coordinate * m.volume_per_coordinate /
+                                                     (m.modal_stiffness * c_gas));
+}
+
+void Stage::scale_stroke(double factor) {
+  stroke_volume *= factor;
+  electrical_compliance *= factor;
+  for (DiaphragmMode& m : diaphragm_modes) m.force_per_volt *= factor;
 }
 
 double Stage::volume(double t, double pressure) const {
@@ -206,6 +279,23 @@ SolverStats& SolverStats::operator+=(const SolverStats& o) {
   impacts += o.impacts;
   lift_offs += o.lift_offs;
   return *this;
+}
+
+double oscillation_frequency(const std::vector<double>& time, const std::vector<double>& signal) {
+  require(time.size() == signal.size() && time.size() >= 3, "signal",
+          "needs as many samples as times, at least 3");
+  const auto [lo, hi] = std::minmax_element(signal.begin(), signal.end());
+  const double mid = 0.5 * (*lo + *hi);
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < signal.size(); ++i)
+    if (signal[i - 1] < mid && signal[i] >= mid) {
+      const double w = (mid - signal[i - 1]) / (signal[i] - signal[i - 1]);
+      crossings.push_back(time[i - 1] + w * (time[i] - time[i - 1]));
+    }
+  if (crossings.size() < 2)
+    throw SolverError("oscillation frequency", "fewer than two upward crossings in " +
+                                                   std::to_string(signal.size()) + " samples");
+  return double(crossings.size() - 1) / (crossings.back() - crossings.front());
 }
 
 double common_period(const std::vector<Stage>& stages) {
@@ -287,6 +377,12 @@ detail::IntegratorSettings settings_for(const SolverOptions& o, const Built& b) 
   s.max_steps = o.max_steps_per_cycle;
   s.max_events = o.max_events_per_cycle;
   s.quadrature_scale = b.flow_scale * b.period;  // mass displaced per cycle
+  // work per cycle: 1% of P0 over the swept volume (or 1e-3 of the dead volume)
+  double swept = 0.0;
+  for (const detail::Node& n : b.net.nodes())
+    if (n.kind == detail::Node::Kind::chamber)
+      swept = std::max({swept, nominal_stroke(n.stage), 1e-3 * n.stage.dead_volume});
+  s.work_scale = 1e-2 * b.net.gas().inlet_pressure * swept;
   // the drive of the fastest stage, resolved with >= 40 steps per its period
   double fmax = 0.0;
   for (const detail::Node& n : b.net.nodes())
@@ -296,13 +392,24 @@ detail::IntegratorSettings settings_for(const SolverOptions& o, const Built& b) 
 }
 
 /// Initial state: the warm start if it fits, else start-up from rest.
-std::vector<double> initial_state(const Built& b, const Compressor& c, double back_pressure,
-                                  const PeriodicState* warm) {
+std::vector<double> initial_state(const Built& b, const Compressor& c, const PeriodicState* warm) {
   std::vector<double> y(b.net.state_size(), 0.0);
   const auto& links = b.net.links();
+  std::size_t modal_states = 0;
+  for (int node : b.net.dynamic_chambers())
+    modal_states += b.net.nodes()[node].stage.diaphragm_modes.size();
   if (warm && warm->node_pressures.size() == b.internal.size() &&
       warm->lifts.size() == links.size() && warm->velocities.size() == links.size() &&
-      warm->seated.size() == links.size()) {
+      warm->seated.size() == links.size() && warm->modal_coordinates.size() == modal_states &&
+      warm->modal_velocities.size() == modal_states) {
+    std::size_t q = 0;
+    for (int node : b.net.dynamic_chambers()) {
+      const detail::Node& n = b.net.nodes()[node];
+      for (std::size_t k = 0; k < n.stage.diaphragm_modes.size(); ++k, ++q) {
+        y[n.mode_state + 2 * k] = warm->modal_coordinates[q];
+        y[n.mode_state + 2 * k + 1] = warm->modal_velocities[q];
+      }
+    }
     for (std::size_t i = 0; i < b.internal.size(); ++i)
       b.net.set_pressure(b.internal[i], 0.0, warm->node_pressures[i], y.data());
     for (std::size_t k = 0; k < links.size(); ++k)
@@ -314,17 +421,132 @@ std::vector<double> initial_state(const Built& b, const Compressor& c, double ba
   }
   // start-up from rest: every node at the inlet pressure, so no node holds more
   // gas than the pump can put there (gas trapped behind a closed outlet valve
-  // would otherwise stay and fake a pressure)
-  (void)back_pressure;
+  // would otherwise stay and fake a pressure); diaphragms on their sealed-chamber
+  // harmonic motion
+  b.net.set_harmonic_diaphragms(0.0, y.data());
   for (int idx : b.internal) b.net.set_pressure(idx, 0.0, c.gas.inlet_pressure, y.data());
   return y;
 }
 
+/// The state at a cycle start as a PeriodicState (warm start of the next solve).
+PeriodicState periodic_state_of(const Built& b, const std::vector<double>& y) {
+  const detail::Network& net = b.net;
+  const auto& links = net.links();
+  PeriodicState st;
+  for (int idx : b.internal) st.node_pressures.push_back(net.pressure(idx, 0.0, y.data()));
+  st.lifts.assign(links.size(), 0.0);
+  st.velocities.assign(links.size(), 0.0);
+  st.seated = net.seated;
+  for (std::size_t k = 0; k < links.size(); ++k)
+    if (links[k].state >= 0) {
+      st.lifts[k] = y[links[k].state];
+      st.velocities[k] = y[links[k].state + 1];
+    }
+  for (int node : net.dynamic_chambers()) {
+    const detail::Node& n = net.nodes()[node];
+    for (std::size_t k = 0; k < n.stage.diaphragm_modes.size(); ++k) {
+      st.modal_coordinates.push_back(y[n.mode_state + 2 * k]);
+      st.modal_velocities.push_back(y[n.mode_state + 2 * k + 1]);
+    }
+  }
+  return st;
+}
+
+/// Range of a smooth signal sampled at the integrator's steps: each sample, and
+/// at a local extremum of three consecutive samples the vertex of the parabola
+/// through them (the steps are up to 1/40 of a drive period apart: the samples
+/// alone miss a cosine's peak by up to (2 pi/40)^2/8 = 0.3%, the parabola by
+/// O(h^3)).
+struct RangeTracker {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  double t0 = 0.0, x0 = 0.0, t1 = 0.0, x1 = 0.0;
+  int count = 0;
+  void add(double t, double x) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    if (count >= 2 && t > t1 && t1 > t0 && ((x1 > x0 && x1 >= x) || (x1 < x0 && x1 <= x))) {
+      // divided differences of the parabola through (t0,x0), (t1,x1), (t,x)
+      const double d01 = (x1 - x0) / (t1 - t0), d12 = (x - x1) / (t - t1);
+      const double a = (d12 - d01) / (t - t0);
+      if (a != 0.0) {
+        const double tv = 0.5 * (t0 + t1) - d01 / (2.0 * a);
+        const double xv = x0 + d01 * (tv - t0) + a * (tv - t0) * (tv - t1);
+        if (tv > t0 && tv < t) {
+          lo = std::min(lo, xv);
+          hi = std::max(hi, xv);
+        }
+      }
+    }
+    t0 = t1;
+    x0 = x1;
+    t1 = t;
+    x1 = x;
+    ++count;
+  }
+  double span() const { return count > 0 ? hi - lo : 0.0; }
+};
+
 struct CycleRecord {
   std::vector<double> forward, reverse;               // kg per cycle per link
   std::vector<double> pmin, pmax, pmean;              // per internal node
+  std::vector<RangeTracker> volume, deflection;       // per internal node: V, w(0)
+  std::vector<double> imax;                           // per internal node: max |I|
   std::vector<double> zmax, zmin, open_time, t_zmax;  // per link
 };
+
+/// w(0) = sum phi_k(0) q_k of a dynamic chamber's diaphragm, m.
+double center_deflection(const detail::Node& n, const double* y) {
+  double w = 0.0;
+  for (std::size_t k = 0; k < n.stage.diaphragm_modes.size(); ++k)
+    w += n.stage.diaphragm_modes[k].center_deflection_per_coordinate * y[n.mode_state + 2 * k];
+  return w;
+}
+
+/// I = C0 dU/dt + sum theta_k q_k' of a dynamic chamber's piezo, A.
+double electrode_current(const detail::Network& net, int node, double t, const double* y) {
+  const Stage& s = net.nodes()[node].stage;
+  const double omega = 2.0 * kPi * s.frequency;
+  const double du = s.drive_amplitude * omega * std::sin(omega * t + s.phase);  // d/dt of -U_a cos
+  return s.clamped_capacitance * du + net.motional_current(node, y);
+}
+
+/// The diaphragm's cycle means from the work quadratures (`work`, per dynamic
+/// chamber) and the electrical powers:
+///   real      P = mean(U sum theta q') + omega C0 U_a^2 tan_d / 2
+///   reactive  Q = omega mean(U (C0 U + sum theta q)) = omega (C0 U_a^2/2 + mean(U sum theta q))
+/// and the pneumatic power and efficiency of OperatingPoint.
+void report_diaphragm_energy(const Built& b, const std::vector<double>& work,
+                             const std::vector<double>& current_max, double period,
+                             OperatingPoint& res) {
+  const detail::Network& net = b.net;
+  constexpr int nw = detail::Network::kWorkRates;
+  res.electrical_power = 0.0;
+  for (std::size_t j = 0; j < net.dynamic_chambers().size(); ++j) {
+    const int node = net.dynamic_chambers()[j];
+    const std::size_t slot =
+        std::size_t(std::find(b.internal.begin(), b.internal.end(), node) - b.internal.begin());
+    const Stage& s = net.nodes()[node].stage;
+    const double omega = 2.0 * kPi * s.frequency;
+    const double c0_power =
+        0.5 * omega * s.clamped_capacitance * s.drive_amplitude * s.drive_amplitude;
+    NodeResult& n = res.nodes[slot];
+    n.drive_power = work[nw * j] / period;
+    n.damping_power = work[nw * j + 1] / period;
+    n.gas_power = work[nw * j + 2] / period;
+    n.electrical_power = n.drive_power + c0_power * s.dielectric_loss_tangent;
+    n.reactive_power = c0_power + omega * work[nw * j + 3] / period;
+    n.current_amplitude = current_max[slot];
+    res.electrical_power += n.electrical_power;
+  }
+  const Gas& gas = net.gas();
+  const double p_out = gas.inlet_pressure + res.back_pressure;
+  res.pneumatic_power = res.outlet_mass_flow > 0.0 && p_out > gas.inlet_pressure
+                            ? res.outlet_mass_flow * gas.inlet_pressure / gas.inlet_density *
+                                  std::log(p_out / gas.inlet_pressure)
+                            : 0.0;
+  res.efficiency = res.electrical_power > 0.0 ? res.pneumatic_power / res.electrical_power : 0.0;
+}
 
 }  // namespace
 
@@ -348,7 +570,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   int in_noise_band = 0;  // consecutive cycles with change below the noise floor
   bool noise_limited = false;
 
-  std::vector<double> y = initial_state(b, compressor, back_pressure, warm_start);
+  std::vector<double> y = initial_state(b, compressor, warm_start);
   if (warm_start && warm_start->seated.size() == nl)
     for (std::size_t k = 0; k < nl; ++k) net.seated[k] = warm_start->seated[k];
 
@@ -368,7 +590,8 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   for (std::size_t i = 0; i < ni; ++i) {
     const detail::Node& nd = nodes[b.internal[i]];
     if (nd.kind == detail::Node::Kind::plenum && i > 0 &&
-        nd.volume > 10.0 * net.volume(b.internal[i - 1], 0.5 * period, p0))
+        nd.volume > 10.0 * (nodes[b.internal[i - 1]].stage.dead_volume +
+                            0.5 * nominal_stroke(nodes[b.internal[i - 1]].stage)))
       plenum_slots.push_back(int(i));
   }
   int last_jump = 0;
@@ -388,6 +611,9 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
     rec.pmin.assign(ni, std::numeric_limits<double>::infinity());
     rec.pmax.assign(ni, -std::numeric_limits<double>::infinity());
     rec.pmean.assign(ni, 0.0);
+    rec.volume.assign(ni, {});
+    rec.deflection.assign(ni, {});
+    rec.imax.assign(ni, 0.0);
     rec.zmax.assign(nl, 0.0);
     rec.zmin.assign(nl, std::numeric_limits<double>::infinity());
     rec.open_time.assign(nl, 0.0);
@@ -405,6 +631,13 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
         rec.pmax[i] = std::max(rec.pmax[i], p);
         rec.pmean[i] += 0.5 * (p + last_p[i]) * dt;
         last_p[i] = p;
+        const double v = net.volume(b.internal[i], tb, p, yy);
+        rec.volume[i].add(tb, v);
+        if (nodes[b.internal[i]].dynamic()) {
+          rec.imax[i] =
+              std::max(rec.imax[i], std::abs(electrode_current(net, b.internal[i], tb, yy)));
+          rec.deflection[i].add(tb, center_deflection(nodes[b.internal[i]], yy));
+        }
       }
       for (std::size_t k = 0; k < nl; ++k) {
         double z;
@@ -426,6 +659,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
       }
     };
     const std::vector<long> impacts_before = integ.events().impacts;
+    const std::vector<long> stops_before = integ.events().stop_impacts;
     integ.run(0.0, period, y, rec.forward, rec.reverse, observer,
               "cycle " + std::to_string(cycle + 1) + " of max " +
                   std::to_string(options.max_cycles) + ", back pressure " + num(back_pressure) +
@@ -484,6 +718,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
       v.open_fraction = rec.open_time[k] / period;
       v.phase_of_max_lift = 2.0 * kPi * rec.t_zmax[k] / period;
       v.impacts = impacts_cycle[k];
+      v.stop_impacts = integ.events().stop_impacts[k] - stops_before[k];
     }
     res.nodes.assign(ni, {});
     for (std::size_t i = 0; i < ni; ++i) {
@@ -493,7 +728,11 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
       n.max_pressure = rec.pmax[i];
       n.mean_pressure = rec.pmean[i] / period;
       n.mass_balance_error = node_mass_err[i];
+      n.min_volume = rec.volume[i].lo;
+      n.max_volume = rec.volume[i].hi;
+      n.center_deflection_amplitude = 0.5 * rec.deflection[i].span();
     }
+    report_diaphragm_energy(b, integ.diaphragm_work(), rec.imax, period, res);
     const double in_net = rec.forward[0] - rec.reverse[0];
     const double out_net = rec.forward[nl - 1] - rec.reverse[nl - 1];
     res.inlet_outlet_mismatch =
@@ -588,17 +827,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   }
   // state at the end of the last cycle: the start of the next one (for a warm
   // start); for a periodic solution it equals the last cycle's start
-  res.state.node_pressures.resize(ni);
-  for (std::size_t i = 0; i < ni; ++i)
-    res.state.node_pressures[i] = net.pressure(b.internal[i], 0.0, y.data());
-  res.state.lifts.assign(nl, 0.0);
-  res.state.velocities.assign(nl, 0.0);
-  res.state.seated = net.seated;
-  for (std::size_t k = 0; k < nl; ++k)
-    if (links[k].state >= 0) {
-      res.state.lifts[k] = y[links[k].state];
-      res.state.velocities[k] = y[links[k].state + 1];
-    }
+  res.state = periodic_state_of(b, y);
   // Eq. 4-3 per chamber: (phi1+ - phi2-) / (phi2+ - phi1-)
   for (std::size_t j = 0; j < b.chamber_in.size(); ++j) {
     const ValveResult& vin = res.valves[b.chamber_in[j]];
@@ -667,7 +896,7 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
   require(trace.samples_per_cycle >= 2, "trace.samples_per_cycle",
           "must be >= 2, got " + std::to_string(trace.samples_per_cycle));
   Trace out;
-  const PeriodicState* warm = nullptr;
+  const PeriodicState* warm = trace.from_periodic_state ? nullptr : trace.initial_state;
   SolverOptions o = options;
   if (trace.from_periodic_state) {
     out.periodic = solve_periodic(compressor, back_pressure, options);
@@ -677,7 +906,7 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
   Built b = build(compressor, back_pressure, o);
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(o, b));
-  std::vector<double> y = initial_state(b, compressor, back_pressure, warm);
+  std::vector<double> y = initial_state(b, compressor, warm);
   if (warm)
     for (std::size_t k = 0; k < net.links().size(); ++k) net.seated[k] = warm->seated[k];
   const auto& nodes = net.nodes();
@@ -686,6 +915,7 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
   for (int idx : b.internal) out.node_names.push_back(nodes[idx].name);
   out.node_pressures.assign(ni, {});
   out.node_volumes.assign(ni, {});
+  out.drive_voltages.assign(ni, {});
   out.valve_lifts.assign(nl, {});
   out.valve_mass_flows.assign(nl, {});
   const double period = b.period;
@@ -696,7 +926,12 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
     for (std::size_t i = 0; i < ni; ++i) {
       const double p = net.pressure(b.internal[i], tcycle, state);
       out.node_pressures[i].push_back(p);
-      out.node_volumes[i].push_back(net.volume(b.internal[i], tcycle, p));
+      out.node_volumes[i].push_back(net.volume(b.internal[i], tcycle, p, state));
+      const detail::Node& n = nodes[b.internal[i]];
+      out.drive_voltages[i].push_back(n.kind == detail::Node::Kind::chamber &&
+                                              n.stage.stroke_model != StrokeModel::constant
+                                          ? n.stage.drive_voltage(tcycle)
+                                          : 0.0);
     }
     for (std::size_t k = 0; k < nl; ++k) {
       out.valve_lifts[k].push_back(net.lift(int(k), state));

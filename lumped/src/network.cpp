@@ -1,6 +1,6 @@
 #include "network.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -33,15 +33,17 @@ double signed_root(double dp, double rp) { return dp / std::sqrt(std::sqrt(dp * 
 Network::Network(Gas gas, double regularization_pressure, bool mass_states)
     : gas_(std::move(gas)), rp_(regularization_pressure), mass_states_(mass_states) {}
 
-double Network::pressure_from_mass(const Node& n, double t, double m) const {
+double Network::pressure_from_mass(const Node& n, double t, double m, const double* y) const {
   // Eq. 4-8/4-9: m = rho0 (P/P0)^(1/n) V  =>  P = P0 (m/(rho0 V))^n
   const double n_poly = gas_.polytropic_index;
-  if (n.kind == Node::Kind::plenum)
-    return gas_.inlet_pressure * std::pow(m / (gas_.inlet_density * n.volume), n_poly);
+  const auto from_volume = [&](double v) {
+    return gas_.inlet_pressure * std::pow(m / (gas_.inlet_density * v), n_poly);
+  };
+  if (n.kind == Node::Kind::plenum) return from_volume(n.volume);
+  if (n.dynamic()) return from_volume(volume(int(&n - nodes_.data()), t, 0.0, y));
   const Stage& s = n.stage;
   // constant stroke, or no pressure compliance: V = V(t) does not depend on P
-  double p = gas_.inlet_pressure *
-             std::pow(m / (gas_.inlet_density * s.volume(t, s.reference_pressure)), n_poly);
+  double p = from_volume(s.volume(t, s.reference_pressure));
   if (s.stroke_model == StrokeModel::constant || s.pressure_compliance == 0.0) return p;
   // diaphragm compliance: V depends on P; Newton on g(P) = rho(P) V(t, P) - m
   // (g increasing in P, convex enough that Newton from this start converges)
@@ -59,18 +61,21 @@ double Network::pressure_from_mass(const Node& n, double t, double m) const {
 
 void Network::set_pressure(int node, double t, double p, double* y) const {
   const Node& n = nodes_[node];
-  y[n.state] = mass_states_ ? gas_.density(p) * volume(node, t, p) : p;
+  y[n.state] = mass_states_ ? gas_.density(p) * volume(node, t, p, y) : p;
 }
 
 double Network::state_scale(int node) const {
   const Node& n = nodes_[node];
   if (!mass_states_) return gas_.inlet_pressure;
-  const double v = n.kind == Node::Kind::plenum
-                       ? n.volume
-                       : n.stage.dead_volume +
-                             (n.stage.stroke_model == StrokeModel::constant
-                                  ? n.stage.stroke_volume
-                                  : 2.0 * n.stage.electrical_compliance * n.stage.drive_amplitude);
+  double v = n.volume;
+  if (n.kind == Node::Kind::chamber)
+    v = n.stage.dead_volume +
+        (n.stage.stroke_model == StrokeModel::constant
+             ? n.stage.stroke_volume
+             : 2.0 *
+                   std::abs(n.dynamic() ? n.stage.modal_electrical_compliance()
+                                        : n.stage.electrical_compliance) *
+                   n.stage.drive_amplitude);
   return gas_.inlet_density * v;
 }
 
@@ -92,6 +97,12 @@ int Network::add_chamber(const std::string& name, const Stage& stage) {
   n.name = name;
   n.stage = stage;
   n.state = n_states_++;
+  if (stage.stroke_model == StrokeModel::dynamic) {
+    n.mode_state = n_states_;
+    n_states_ += 2 * static_cast<int>(stage.diaphragm_modes.size());
+    n.rest_volume = stage.rest_volume();
+    dynamic_chambers_.push_back(static_cast<int>(nodes_.size()));
+  }
   nodes_.push_back(n);
   return static_cast<int>(nodes_.size()) - 1;
 }
@@ -122,30 +133,94 @@ int Network::add_link(const Valve& valve, int up, int down) {
     ++n_dynamic_;
   }
   links_.push_back(l);
-  seated.push_back(1);
+  seated.push_back(valve.initial_gap > 0.0 ? 0 : 1);  // a plate with a rest gap starts open
   return static_cast<int>(links_.size()) - 1;
 }
 
 double Network::pressure(int node, double t, const double* y) const {
   const Node& n = nodes_[node];
   if (n.kind != Node::Kind::reservoir)
-    return mass_states_ ? pressure_from_mass(n, t, y[n.state]) : y[n.state];
+    return mass_states_ ? pressure_from_mass(n, t, y[n.state], y) : y[n.state];
   double p = n.base_pressure;
   if (n.sine_amplitude != 0.0 && n.sine_frequency > 0.0)
     p += n.sine_amplitude * std::sin(2.0 * kPi * n.sine_frequency * t);
   return p;
 }
 
-double Network::volume(int node, double t, double p) const {
+double Network::volume(int node, double t, double p, const double* y) const {
   const Node& n = nodes_[node];
   if (n.kind == Node::Kind::plenum) return n.volume;
-  if (n.kind == Node::Kind::chamber) return n.stage.volume(t, p);
-  return 0.0;
+  if (n.kind != Node::Kind::chamber) return 0.0;
+  if (!n.dynamic()) return n.stage.volume(t, p);
+  double v = n.rest_volume;  // V = V_rest + sum Gamma_k q_k
+  const auto& modes = n.stage.diaphragm_modes;
+  for (std::size_t k = 0; k < modes.size(); ++k)
+    v += modes[k].volume_per_coordinate * y[n.mode_state + 2 * k];
+  return v;
+}
+
+double Network::volume_rate(int node, const double* y) const {
+  const Node& n = nodes_[node];
+  double dv = 0.0;
+  const auto& modes = n.stage.diaphragm_modes;
+  for (std::size_t k = 0; k < modes.size(); ++k)
+    dv += modes[k].volume_per_coordinate * y[n.mode_state + 2 * k + 1];
+  return dv;
+}
+
+void Network::work_rates(int node, double t, const double* y, double* rates) const {
+  const Node& n = nodes_[node];
+  const Stage& s = n.stage;
+  const double u = s.drive_voltage(t);
+  double drive = 0.0, damping = 0.0, charge = 0.0;
+  for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
+    const DiaphragmMode& m = s.diaphragm_modes[k];
+    const double q = y[n.mode_state + 2 * k], qd = y[n.mode_state + 2 * k + 1];
+    drive += u * m.force_per_volt * qd;
+    damping += 2.0 * m.damping_ratio * std::sqrt(m.modal_stiffness * m.modal_mass) * qd * qd;
+    charge += u * m.force_per_volt * q;
+  }
+  rates[0] = drive;
+  rates[1] = damping;
+  // the plate compresses the gas: -(P - P_ref) dV/dt (P_ref acts on its other face)
+  rates[2] = -(pressure(node, t, y) - s.reference_pressure) * volume_rate(node, y);
+  rates[3] = charge;
+}
+
+double Network::motional_current(int node, const double* y) const {
+  const Node& n = nodes_[node];
+  double i = 0.0;
+  for (std::size_t k = 0; k < n.stage.diaphragm_modes.size(); ++k)
+    i += n.stage.diaphragm_modes[k].force_per_volt * y[n.mode_state + 2 * k + 1];
+  return i;
+}
+
+void Network::set_harmonic_diaphragms(double t, double* y) const {
+  for (int node : dynamic_chambers_) {
+    const Node& n = nodes_[node];
+    const Stage& s = n.stage;
+    const double omega = 2.0 * kPi * s.frequency;
+    // the chamber gas at rest as a spring on the plate: C_gas = V_rest / (n P0)
+    const double c_gas = n.rest_volume / (gas_.polytropic_index * gas_.inlet_pressure);
+    const double theta = omega * t + s.phase;
+    for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
+      const DiaphragmMode& m = s.diaphragm_modes[k];
+      const double gamma = m.volume_per_coordinate;
+      const double c = 2.0 * m.damping_ratio * std::sqrt(m.modal_stiffness * m.modal_mass);
+      // m q'' + c q' + k_eff q = -theta U_a cos(theta): q = A cos(theta - lag)
+      const double re = m.modal_stiffness + gamma * gamma / c_gas - m.modal_mass * omega * omega;
+      const double im = c * omega;
+      const double amplitude = -m.force_per_volt * s.drive_amplitude / std::hypot(re, im);
+      const double lag = std::atan2(im, re);
+      y[n.mode_state + 2 * k] = amplitude * std::cos(theta - lag);
+      y[n.mode_state + 2 * k + 1] = -amplitude * omega * std::sin(theta - lag);
+    }
+  }
 }
 
 double Network::mass(int node, double t, const double* y) const {
   const double p = pressure(node, t, y);
-  return gas_.density(p) * volume(node, t, p);  // Eq. 4-8
+  return gas_.density(p) * volume(node, t, p, y);  // Eq. 4-8
 }
 
 double Network::force(int link, double t, const double* y) const {
@@ -226,15 +301,16 @@ void Network::rhs(double t, const double* y, double* ydot) const {
       } else {
         const double z = y[l.state], zd = y[l.state + 1];
         ydot[l.state] = zd;
-        // Eq. 4-18: m_v z'' = C_d A_v dP - c z' - k_v z
-        ydot[l.state + 1] =
-            (force(static_cast<int>(k), t, y) - l.damping * zd - l.valve.stiffness * z) /
-            l.valve.effective_mass;
+        // Eq. 4-18 about the rest gap h0: m_v z'' = C_d A_v dP - c z' - k_v (z - h0)
+        ydot[l.state + 1] = (force(static_cast<int>(k), t, y) - l.damping * zd -
+                             l.valve.stiffness * (z - l.valve.initial_gap)) /
+                            l.valve.effective_mass;
       }
     }
   }
   for (const Node& node : nodes_) {
     if (node.state < 0) continue;
+    if (node.dynamic()) diaphragm_rhs(node, t, y, ydot);
     const double net = ydot[node.state];
     if (mass_states_) continue;  // Eq. 4-7: dm/dt = m_in - m_out (already in ydot)
     const double p = y[node.state];
@@ -244,15 +320,20 @@ void Network::rhs(double t, const double* y, double* ydot) const {
       continue;
     }
     const Stage& s = node.stage;
-    const double omega = 2.0 * kPi * s.frequency;
-    const double theta = omega * t + s.phase;
-    const double v = s.volume(t, p);
-    double dv_drive, compliance = 0.0;
-    if (s.stroke_model == StrokeModel::constant) {
-      dv_drive = 0.5 * s.stroke_volume * omega * std::sin(theta);  // d/dt of Eq. 4-11
+    const int index = int(&node - nodes_.data());
+    const double v = volume(index, t, p, y);
+    double dv_drive = 0.0, compliance = 0.0;
+    if (node.dynamic()) {
+      dv_drive = volume_rate(index, y);
     } else {
-      dv_drive = s.electrical_compliance * s.drive_amplitude * omega * std::sin(theta);
-      compliance = s.pressure_compliance;
+      const double omega = 2.0 * kPi * s.frequency;
+      const double theta = omega * t + s.phase;
+      if (s.stroke_model == StrokeModel::constant) {
+        dv_drive = 0.5 * s.stroke_volume * omega * std::sin(theta);  // d/dt of Eq. 4-11
+      } else {
+        dv_drive = s.electrical_compliance * s.drive_amplitude * omega * std::sin(theta);
+        compliance = s.pressure_compliance;
+      }
     }
     // Eq. 4-10 with V = V_drive(t) + C_P (P - P_ref):
     // dP/dt (1 + n P C_P / V) = -n P/V dV_drive/dt + n P/(rho V) (m_in - m_out)
@@ -261,21 +342,48 @@ void Network::rhs(double t, const double* y, double* ydot) const {
   }
 }
 
+void Network::diaphragm_rhs(const Node& node, double t, const double* y, double* ydot) const {
+  const Stage& s = node.stage;
+  const double u = s.drive_voltage(t);
+  const double load = pressure(int(&node - nodes_.data()), t, y) - s.reference_pressure;
+  for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
+    const DiaphragmMode& m = s.diaphragm_modes[k];
+    const int i = node.mode_state + 2 * static_cast<int>(k);
+    const double c = 2.0 * m.damping_ratio * std::sqrt(m.modal_stiffness * m.modal_mass);
+    // m q'' + c q' + k q = theta U(t) + Gamma (P - P_ref)
+    ydot[i] = y[i + 1];
+    ydot[i + 1] = (m.force_per_volt * u + m.volume_per_coordinate * load - c * y[i + 1] -
+                   m.modal_stiffness * y[i]) /
+                  m.modal_mass;
+  }
+}
+
 void Network::roots(double t, const double* y, double* g) const {
   int k = 0;
   for (std::size_t i = 0; i < links_.size(); ++i) {
-    if (links_[i].state < 0) continue;
-    // seated: lift-off when the force exceeds lift_force (a root exactly at the
-    // restart time would not be reported, so the threshold is slightly positive)
-    g[k++] = seated[i] ? force(static_cast<int>(i), t, y) - lift_force(static_cast<int>(i))
-                       : y[links_[i].state];
+    const Link& l = links_[i];
+    if (l.state < 0) continue;
+    // seated: lift-off when the force exceeds what holds it down (a root exactly
+    // at the restart time would not be reported, so the threshold is slightly
+    // positive); free: the seat at z = 0 and the stop at z = lift_stop
+    g[k++] = seated[i] ? unseating_force(static_cast<int>(i), t, y) : y[l.state];
+    g[k++] = !seated[i] && l.valve.lift_stop > 0.0 ? l.valve.lift_stop - y[l.state] : 1.0;
   }
+}
+
+double Network::unseating_force(int link, double t, const double* y) const {
+  // pressure plus the spring's pull towards the rest gap, k_v h0, less the threshold
+  const Link& l = links_[link];
+  return force(link, t, y) + l.valve.stiffness * l.valve.initial_gap - lift_force(link);
 }
 
 std::vector<int> Network::root_directions() const {
   std::vector<int> d;
   for (std::size_t i = 0; i < links_.size(); ++i)
-    if (links_[i].state >= 0) d.push_back(seated[i] ? +1 : -1);
+    if (links_[i].state >= 0) {
+      d.push_back(seated[i] ? +1 : -1);
+      d.push_back(-1);  // stop: lift_stop - z falls through zero
+    }
   return d;
 }
 
@@ -286,7 +394,7 @@ void Network::settle_modes(double t, std::vector<double>& y) {
     if (y[l.state] <= 0.0 && y[l.state + 1] <= 0.0) {
       y[l.state] = 0.0;
       y[l.state + 1] = 0.0;
-      seated[i] = force(static_cast<int>(i), t, y.data()) > lift_force(static_cast<int>(i)) ? 0 : 1;
+      seated[i] = unseating_force(static_cast<int>(i), t, y.data()) > 0.0 ? 0 : 1;
     } else {
       seated[i] = 0;
     }
@@ -314,6 +422,8 @@ struct Integrator::Impl {
   void* mem = nullptr;
   N_Vector y = nullptr;
   N_Vector atol = nullptr;
+  N_Vector yq = nullptr;  // work quadratures (CVODES: outside the Newton system)
+  N_Vector atolq = nullptr;
   SUNMatrix a = nullptr;
   SUNLinearSolver ls = nullptr;
   bool initialized = false;
@@ -321,6 +431,7 @@ struct Integrator::Impl {
   Network* net = nullptr;
   int n = 0;   // network states
   int nq = 0;  // quadrature states appended: forward, reverse mass per link
+  int nw = 0;  // CVODES quadratures: Network::kWorkRates per dynamic chamber
   mutable std::vector<double> dky_buffer;
 
   ~Impl() {
@@ -329,6 +440,8 @@ struct Integrator::Impl {
     if (a) SUNMatDestroy(a);
     if (y) N_VDestroy(y);
     if (atol) N_VDestroy(atol);
+    if (yq) N_VDestroy(yq);
+    if (atolq) N_VDestroy(atolq);
     if (ctx) SUNContext_Free(&ctx);
   }
 
@@ -339,7 +452,9 @@ struct Integrator::Impl {
       if (nd.state >= 0 && !(yy[nd.state] > 0.0)) return 1;  // recoverable: P <= 0 or NaN
     double* yd = N_VGetArrayPointer(ydot);
     self->net->rhs(t, yy, yd);
-    // quadratures: cumulative forward and reverse mass through each link
+    // cumulative forward and reverse mass through each link, in the BDF system
+    // itself: with mass states, sum(m) + the integrated flows is a linear
+    // invariant that BDF keeps to round-off
     double* q = yd + self->n;
     for (std::size_t k = 0; k < self->net->links().size(); ++k) {
       const double m = self->net->flow(static_cast<int>(k), t, yy);
@@ -348,6 +463,20 @@ struct Integrator::Impl {
     }
     for (int i = 0; i < self->n + self->nq; ++i)
       if (!std::isfinite(yd[i])) return 1;
+    return 0;
+  }
+  /// The work rates of each dynamic chamber's diaphragm: CVODES quadratures,
+  /// outside the Newton system (they feed nothing back).
+  static int work_rhs(sunrealtype t, N_Vector y, N_Vector wdot, void* ud) {
+    auto* self = static_cast<Impl*>(ud);
+    const double* yy = N_VGetArrayPointer(y);
+    double* w = N_VGetArrayPointer(wdot);
+    for (int node : self->net->dynamic_chambers()) {
+      self->net->work_rates(node, t, yy, w);
+      w += Network::kWorkRates;
+    }
+    for (int i = 0; i < self->nw; ++i)
+      if (!std::isfinite(N_VGetArrayPointer(wdot)[i])) return 1;
     return 0;
   }
   static int root(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
@@ -367,6 +496,22 @@ void check(int flag, const char* call) {
     throw SolverError(std::string("CVODE setup call ") + call + " failed",
                       "flag " + std::to_string(flag));
 }
+/// Absolute tolerances of a diaphragm's modal states: the coordinate of its
+/// static deflection at the drive amplitude, floored at the coordinate that
+/// changes the chamber volume by 1e-3 of its rest volume (a drive of 0 V).
+void set_modal_tolerances(const Node& nd, double rtol, double* at) {
+  const Stage& s = nd.stage;
+  for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
+    const DiaphragmMode& mode = s.diaphragm_modes[k];
+    const double driven = std::abs(mode.force_per_volt) * s.drive_amplitude / mode.modal_stiffness;
+    const double gamma = std::abs(mode.volume_per_coordinate);
+    const double floor = gamma > 0.0 ? 1e-3 * nd.rest_volume / gamma : driven;
+    const double q = std::max(driven, floor) > 0.0 ? std::max(driven, floor) : 1.0;
+    const double omega = std::sqrt(mode.modal_stiffness / mode.modal_mass);
+    at[nd.mode_state + 2 * k] = rtol * q;
+    at[nd.mode_state + 2 * k + 1] = rtol * q * omega;
+  }
+}
 }  // namespace
 
 Integrator::Integrator(Network& network, const IntegratorSettings& settings)
@@ -375,9 +520,12 @@ Integrator::Integrator(Network& network, const IntegratorSettings& settings)
   m.net = &net_;
   m.n = net_.state_size();
   m.nq = 2 * static_cast<int>(net_.links().size());
+  m.nw = Network::kWorkRates * static_cast<int>(net_.dynamic_chambers().size());
+  work_.assign(Network::kWorkRates * net_.dynamic_chambers().size(), 0.0);
   const std::size_t nl = net_.links().size();
   events_.impacts.assign(nl, 0);
   events_.lift_offs.assign(nl, 0);
+  events_.stop_impacts.assign(nl, 0);
   events_.impact_times.assign(nl, {});
   if (m.n == 0) return;  // reservoirs only with ideal valves: nothing to integrate
   const int nt = m.n + m.nq;
@@ -385,6 +533,10 @@ Integrator::Integrator(Network& network, const IntegratorSettings& settings)
   check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
   m.y = N_VNew_Serial(nt, m.ctx);
   m.atol = N_VNew_Serial(nt, m.ctx);
+  if (m.nw > 0) {
+    m.yq = N_VNew_Serial(m.nw, m.ctx);
+    m.atolq = N_VNew_Serial(m.nw, m.ctx);
+  }
   double* at = N_VGetArrayPointer(m.atol);
   const double rtol = settings_.relative_tolerance;
   for (const Node& nd : net_.nodes())
@@ -394,7 +546,13 @@ Integrator::Integrator(Network& network, const IntegratorSettings& settings)
       at[l.state] = rtol * 1e-5;     // 10 um lift scale
       at[l.state + 1] = rtol * 0.1;  // 0.1 m/s velocity scale
     }
+  for (const Node& nd : net_.nodes())
+    if (nd.dynamic()) set_modal_tolerances(nd, rtol, at);
   for (int i = 0; i < m.nq; ++i) at[m.n + i] = rtol * settings_.quadrature_scale;
+  if (m.nw > 0) {
+    double* atq = N_VGetArrayPointer(m.atolq);
+    for (int i = 0; i < m.nw; ++i) atq[i] = rtol * settings_.work_scale;
+  }
   m.mem = CVodeCreate(CV_BDF, m.ctx);
   if (!m.mem) throw SolverError("CVodeCreate failed", "setup");
   N_VConst(0.0, m.y);
@@ -402,13 +560,19 @@ Integrator::Integrator(Network& network, const IntegratorSettings& settings)
   check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
   check(CVodeSetErrHandlerFn(m.mem, Impl::err, &m), "CVodeSetErrHandlerFn");
   check(CVodeSVtolerances(m.mem, rtol, m.atol), "CVodeSVtolerances");
+  if (m.nw > 0) {
+    N_VConst(0.0, m.yq);
+    check(CVodeQuadInit(m.mem, Impl::work_rhs, m.yq), "CVodeQuadInit");
+    check(CVodeQuadSVtolerances(m.mem, rtol, m.atolq), "CVodeQuadSVtolerances");
+    check(CVodeSetQuadErrCon(m.mem, SUNTRUE), "CVodeSetQuadErrCon");
+  }
   m.a = SUNDenseMatrix(nt, nt, m.ctx);
   m.ls = SUNLinSol_Dense(m.y, m.a, m.ctx);
   check(CVodeSetLinearSolver(m.mem, m.ls, m.a), "CVodeSetLinearSolver");
   check(CVodeSetMaxNumSteps(m.mem, -1), "CVodeSetMaxNumSteps");  // we count steps
   check(CVodeSetMaxHnilWarns(m.mem, -1), "CVodeSetMaxHnilWarns");
   if (net_.dynamic_link_count() > 0) {
-    check(CVodeRootInit(m.mem, net_.dynamic_link_count(), Impl::root), "CVodeRootInit");
+    check(CVodeRootInit(m.mem, 2 * net_.dynamic_link_count(), Impl::root), "CVodeRootInit");
     check(CVodeSetNoInactiveRootWarn(m.mem), "CVodeSetNoInactiveRootWarn");
   }
 }
@@ -418,6 +582,7 @@ Integrator::~Integrator() = default;
 void Integrator::reset_events() {
   for (auto& v : events_.impacts) v = 0;
   for (auto& v : events_.lift_offs) v = 0;
+  for (auto& v : events_.stop_impacts) v = 0;
   for (auto& v : events_.impact_times) v.clear();
 }
 
@@ -457,14 +622,18 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
   const std::size_t nl = net_.links().size();
   forward.assign(nl, 0.0);
   reverse.assign(nl, 0.0);
+  std::fill(work_.begin(), work_.end(), 0.0);
   if (m.n == 0) return;
   double* yy = N_VGetArrayPointer(m.y);
-  // quadrature states start at zero and run through event restarts
+  double* ww = m.nw > 0 ? N_VGetArrayPointer(m.yq) : nullptr;
+  // quadratures start at zero and run through event restarts
   std::fill(yy + m.n, yy + m.n + m.nq, 0.0);
+  if (ww) std::fill(ww, ww + m.nw, 0.0);
   auto restart = [&](double t) {
     if (m.initialized) base_ = stats();
     std::copy(y.begin(), y.end(), yy);
     check(CVodeReInit(m.mem, t, m.y), "CVodeReInit");
+    if (ww) check(CVodeQuadReInit(m.mem, m.yq), "CVodeQuadReInit");
     m.initialized = true;
     if (net_.dynamic_link_count() > 0) {
       std::vector<int> dirs = net_.root_directions();
@@ -481,13 +650,17 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
       forward[k] = yy[m.n + 2 * k];
       reverse[k] = yy[m.n + 2 * k + 1];
     }
+    if (!ww) return;
+    double tq = 0.0;
+    check(CVodeGetQuad(m.mem, &tq, m.yq), "CVodeGetQuad");
+    std::copy(ww, ww + m.nw, work_.begin());
   };
   net_.settle_modes(t0, y);
   restart(t0);
   double t = t0;
   long steps = 0;
   int events = 0;
-  std::vector<int> found(std::max(net_.dynamic_link_count(), 1));
+  std::vector<int> found(std::max(2 * net_.dynamic_link_count(), 1));
   while (true) {
     double tret = t;
     m.last_error.clear();
@@ -512,7 +685,15 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
       for (std::size_t i = 0; i < nl; ++i) {
         const Link& l = net_.links()[i];
         if (l.state < 0) continue;
-        if (found[k++] == 0) continue;
+        const bool seat_root = found[k++] != 0, stop_root = found[k++] != 0;
+        if (stop_root && !net_.seated[i]) {
+          // the plate hits its lift stop: z'(t+) = -r z'(t-), as at the seat
+          y[l.state] = l.valve.lift_stop;
+          y[l.state + 1] = -l.valve.restitution * std::max(y[l.state + 1], 0.0);
+          ++events_.stop_impacts[i];
+          ++events;
+        }
+        if (!seat_root) continue;
         if (!net_.seated[i]) {
           // seat impact, Eq. 4-20: z'(t+) = -r z'(t-)
           const double v_after = -l.valve.restitution * y[l.state + 1];
@@ -521,8 +702,7 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
           if (settings_.record_impact_times) events_.impact_times[i].push_back(t);
           if (v_after < settings_.seat_velocity_threshold) {
             y[l.state + 1] = 0.0;
-            net_.seated[i] =
-                net_.force(static_cast<int>(i), t, y.data()) > net_.lift_force(int(i)) ? 0 : 1;
+            net_.seated[i] = net_.unseating_force(static_cast<int>(i), t, y.data()) > 0.0 ? 0 : 1;
           } else {
             y[l.state + 1] = v_after;
           }

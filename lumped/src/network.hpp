@@ -25,6 +25,10 @@ struct Node {
   // plenum
   double volume = 0.0;
   int state = -1;  // index of P in the state vector (chamber, plenum)
+  // dynamic diaphragm: q_k at mode_state + 2k, q_k' at mode_state + 2k + 1
+  int mode_state = -1;
+  double rest_volume = 0.0;
+  bool dynamic() const { return mode_state >= 0; }
 };
 
 /// A valve joining node `up` (forward side) to node `down`.
@@ -66,7 +70,26 @@ class Network {
   std::vector<int> seated;
 
   double pressure(int node, double t, const double* y) const;
-  double volume(int node, double t, double p) const;
+  /// Volume of an internal node at pressure p: the dynamic diaphragm's from its
+  /// modal coordinates in y, the kinematic models' from t and p.
+  double volume(int node, double t, double p, const double* y) const;
+  /// dV/dt of a dynamic chamber: sum Gamma_k q_k'.
+  double volume_rate(int node, const double* y) const;
+  /// Work rates of a dynamic chamber's diaphragm (kWorkRates of them): the
+  /// drive's U sum theta_k q_k', the damping's sum c_k q_k'^2 and the plate's on
+  /// the gas -(P - P_ref) dV/dt, W; and U sum theta_k q_k, the motional charge's
+  /// part of the reactive power over omega, V C.
+  static constexpr int kWorkRates = 4;
+  void work_rates(int node, double t, const double* y, double* rates) const;
+  /// Motional current sum theta_k q_k' of a dynamic chamber's piezo, A.
+  double motional_current(int node, const double* y) const;
+  /// Internal nodes with a dynamic diaphragm, in node order.
+  const std::vector<int>& dynamic_chambers() const { return dynamic_chambers_; }
+  /// Puts the diaphragm of each dynamic chamber on its steady harmonic motion
+  /// under U(t) with the chamber sealed (each mode on the gas spring of the
+  /// chamber at rest, Gamma^2 / C_gas added to k): a start near the periodic
+  /// state, whose transient would otherwise decay only at the modal damping.
+  void set_harmonic_diaphragms(double t, double* y) const;
   /// Mass in an internal node, rho(P) V.
   double mass(int node, double t, const double* y) const;
   /// Net force on a plate C_d A_v (P_up - P_down), N.
@@ -74,6 +97,9 @@ class Network {
   /// Mass flow through a link, forward (up -> down) positive, kg/s.
   double flow(int link, double t, const double* y) const;
   double lift(int link, const double* y) const;
+  /// Pressure force plus the spring's k_v h0 towards the rest gap, less
+  /// lift_force: a seated plate lifts off when this turns positive.
+  double unseating_force(int link, double t, const double* y) const;
   /// Force above which a seated plate lifts off: C_d A_v * 1e-3 Pa (negligible,
   /// but keeps the lift-off root away from a restart at exactly zero force).
   double lift_force(int link) const {
@@ -81,7 +107,8 @@ class Network {
   }
 
   void rhs(double t, const double* y, double* ydot) const;
-  /// One root function per dynamic link: z (free) or force (seated).
+  /// Two root functions per dynamic link: z (free) or the unseating force
+  /// (seated); lift_stop - z (free, with a stop; else the constant 1).
   void roots(double t, const double* y, double* g) const;
   /// Root directions matching the current modes (-1 impact, +1 lift-off).
   std::vector<int> root_directions() const;
@@ -91,7 +118,9 @@ class Network {
   std::string describe_state(double t, const double* y) const;
 
  private:
-  double pressure_from_mass(const Node& n, double t, double m) const;
+  double pressure_from_mass(const Node& n, double t, double m, const double* y) const;
+  /// The modal equations of a dynamic chamber's diaphragm into ydot.
+  void diaphragm_rhs(const Node& node, double t, const double* y, double* ydot) const;
   Gas gas_;
   double rp_;
   bool mass_states_ = true;
@@ -99,12 +128,14 @@ class Network {
   std::vector<Link> links_;
   int n_states_ = 0;
   int n_dynamic_ = 0;
+  std::vector<int> dynamic_chambers_;
 };
 
 /// Counters for one integration run.
 struct EventCounts {
   std::vector<long> impacts;
   std::vector<long> lift_offs;
+  std::vector<long> stop_impacts;
   std::vector<std::vector<double>> impact_times;
 };
 
@@ -115,6 +146,7 @@ struct IntegratorSettings {
   long max_steps = 200000;
   int max_events = 20000;
   double quadrature_scale = 1e-9;  // kg, absolute mass scale for quadrature atol
+  double work_scale = 1e-9;        // J, absolute scale of the diaphragm work quadratures
   bool record_impact_times = false;
   double max_step = 0.0;  // s; > 0 caps the step so no drive feature is stepped over
 };
@@ -144,6 +176,9 @@ class Integrator {
 
   SolverStats stats() const;  // accumulated over all runs
   const EventCounts& events() const { return events_; }
+  /// Work of the last run per dynamic chamber (Network::dynamic_chambers order),
+  /// Network::kWorkRates entries each: drive, damping, gas (J), U Q (V C s).
+  const std::vector<double>& diaphragm_work() const { return work_; }
   void reset_events();
 
  private:
@@ -152,6 +187,7 @@ class Integrator {
   Network& net_;
   IntegratorSettings settings_;
   EventCounts events_;
+  std::vector<double> work_;
   SolverStats base_;  // counters before the last CVodeInit
 };
 

@@ -245,6 +245,77 @@ std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
   return out;
 }
 
+double objective_value(const FrequencyPoint& point, SweepObjective objective) {
+  const MaxPressureResult& r = point.result;
+  if (!r.converged && r.pumps_forward) return -std::numeric_limits<double>::infinity();
+  return objective == SweepObjective::pressure_rise ? r.max_pressure_rise
+                                                    : r.flow_at_zero_back_pressure;
+}
+
+namespace {
+
+std::size_t best_index(const std::vector<FrequencyPoint>& points, SweepObjective objective) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < points.size(); ++i)
+    if (objective_value(points[i], objective) > objective_value(points[best], objective)) best = i;
+  return best;
+}
+
+/// Vertex of the parabola through three points (x ascending), clamped to [x0, x2].
+double parabola_vertex(double x0, double y0, double x1, double y1, double x2, double y2) {
+  const double d = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+  if (!(std::abs(d) > 0.0)) return x1;
+  const double n = (x1 - x0) * (x1 - x0) * (y1 - y2) - (x1 - x2) * (x1 - x2) * (y1 - y0);
+  return std::clamp(x1 - 0.5 * n / d, x0, x2);
+}
+
+}  // namespace
+
+FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<FrequencyPoint> grid,
+                                    SweepObjective objective, int rounds, int points,
+                                    const SolverOptions& options, const MaxPressureOptions& search,
+                                    int threads) {
+  require(!grid.empty(), "grid", "needs at least one evaluated frequency");
+  require(rounds >= 0 && points >= 1, "rounds", "rounds >= 0 and points >= 1 are needed");
+  auto by_frequency = [](const FrequencyPoint& a, const FrequencyPoint& b) {
+    return a.frequency < b.frequency;
+  };
+  std::sort(grid.begin(), grid.end(), by_frequency);
+  FrequencyPeak peak;
+  for (int round = 0; round < rounds && grid.size() >= 2; ++round) {
+    const std::size_t i = best_index(grid, objective);
+    const double lo = grid[i == 0 ? 0 : i - 1].frequency;
+    const double hi = grid[std::min(i + 1, grid.size() - 1)].frequency;
+    std::vector<double> fresh;
+    for (int k = 1; k <= points; ++k) {
+      const double f = lo + (hi - lo) * k / (points + 1);
+      const bool known = std::any_of(grid.begin(), grid.end(), [&](const FrequencyPoint& p) {
+        return std::abs(p.frequency - f) <= 1e-9 * f;
+      });
+      if (!known) fresh.push_back(f);
+    }
+    for (FrequencyPoint& p : frequency_sweep(compressor, fresh, options, search, threads))
+      grid.push_back(std::move(p));
+    std::sort(grid.begin(), grid.end(), by_frequency);
+  }
+  const std::size_t i = best_index(grid, objective);
+  peak.frequency = grid[i].frequency;
+  if (i > 0 && i + 1 < grid.size()) {
+    const FrequencyPoint &a = grid[i - 1], &b = grid[i], &c = grid[i + 1];
+    peak.bracket = c.frequency - a.frequency;
+    if (std::isfinite(objective_value(a, objective)) &&
+        std::isfinite(objective_value(c, objective)))
+      peak.frequency = parabola_vertex(a.frequency, objective_value(a, objective), b.frequency,
+                                       objective_value(b, objective), c.frequency,
+                                       objective_value(c, objective));
+  } else if (grid.size() >= 2) {
+    peak.bracket =
+        i == 0 ? grid[1].frequency - grid[0].frequency : grid[i].frequency - grid[i - 1].frequency;
+  }
+  peak.points = std::move(grid);
+  return peak;
+}
+
 std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, double f1,
                                                const std::vector<double>& ratios,
                                                const std::vector<double>& phases,

@@ -368,9 +368,11 @@ CLI::App* add_fit(CLI::App& app, mp::FitCommandArgs& args) {
       "fit",
       "Fit model parameters, each with its 1-sigma, to a CSV curve with units in the header");
   fit_cmd
-      ->add_option("kind", args.kind, "loss-factors | ring-down | leak | valve-curve | performance")
+      ->add_option("kind", args.kind,
+                   "loss-factors | ring-down | leak | valve-curve | performance | mount")
       ->required()
-      ->check(CLI::IsMember({"loss-factors", "ring-down", "leak", "valve-curve", "performance"}));
+      ->check(CLI::IsMember(
+          {"loss-factors", "ring-down", "leak", "valve-curve", "performance", "mount"}));
   fit_cmd->add_option("data", args.data, "CSV, e.g. 'back_pressure [kPa],leak_flow [sccm]'")
       ->required();
   fit_cmd->add_option("--device", args.device, "Device file (geometry, gas); default: built-in");

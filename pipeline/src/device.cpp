@@ -215,7 +215,7 @@ Material read_material(const MapReader& parent, const char* key, const Context& 
   }
   const MapReader r(node, parent.field(key), ctx,
                     {"base", "name", "youngs_modulus", "poisson_ratio", "density", "d31",
-                     "permittivity", "source"});
+                     "permittivity", "loss_tangent", "source"});
   Material m;
   if (r.has("base")) {
     auto base = find_material(r.text("base"));
@@ -234,22 +234,31 @@ Material read_material(const MapReader& parent, const char* key, const Context& 
   if (inline_full || r.has("density")) m.density = r.positive("density", Dimension::density());
   if (r.has("d31")) m.d31 = r.quantity("d31", Dimension::piezo_coefficient());
   if (r.has("permittivity")) m.permittivity = r.positive("permittivity", Dimension::permittivity());
+  if (r.has("loss_tangent")) m.loss_tangent = r.optional_in_range("loss_tangent", 0.0, 1.0);
   m.source = r.text_or("source", inline_full ? std::string("given inline in the device file")
                                              : m.source + "; overridden in the device file");
   return m;
 }
 
 Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
-  const MapReader r(top.required("diaphragm"), "diaphragm", ctx,
-                    {"edge", "chamber_face", "layers", "damping_ratio"});
+  const MapReader r(
+      top.required("diaphragm"), "diaphragm", ctx,
+      {"edge", "edge_rotational_stiffness", "chamber_face", "layers", "damping_ratio", "modes"});
   Diaphragm d;
   const std::string edge = r.text_or("edge", "clamped");
   if (edge == "clamped")
     d.edge = EdgeCondition::clamped;
   else if (edge == "simply_supported")
     d.edge = EdgeCondition::simply_supported;
+  else if (edge == "elastic")
+    d.edge = EdgeCondition::elastic;
   else
-    r.fail("edge", "expected 'clamped' or 'simply_supported', got '" + edge + "'");
+    r.fail("edge", "expected 'clamped', 'simply_supported' or 'elastic', got '" + edge + "'");
+  if (d.edge == EdgeCondition::elastic)
+    d.edge_rotational_stiffness =
+        r.positive("edge_rotational_stiffness", Dimension::edge_rotational_stiffness());
+  else if (r.has("edge_rotational_stiffness"))
+    r.fail("edge_rotational_stiffness", "only an elastic edge (edge: elastic) takes it");
   const std::string face = r.text_or("chamber_face", "bottom");
   if (face == "bottom")
     d.chamber_face = ChamberFace::bottom;
@@ -258,6 +267,10 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
   else
     r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
   d.damping_ratio = r.optional_in_range("damping_ratio", 0.0, 1.0);
+  if (r.has("modes")) {
+    d.modes = r.integer("modes", 1);
+    if (d.modes > 3) r.fail("modes", "must be <= 3, got " + std::to_string(d.modes));
+  }
 
   const YAML::Node layers = r.sequence("layers");
   if (layers.size() == 0) r.fail("layers", "needs at least one layer");
@@ -462,7 +475,8 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
           r.required("lumped"), r.field("lumped"), ctx,
           {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
            "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
-           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "use"});
+           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "rest_gap", "lift_stop",
+           "use"});
       ValveLumped& p = v.lumped;
       p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
       p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -488,6 +502,11 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       if (m.has("reverse_leak_coefficient"))
         p.reverse_leak_coefficient =
             m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
+      if (m.has("rest_gap")) p.rest_gap = m.non_negative("rest_gap", Dimension::length());
+      p.lift_stop = m.optional_positive("lift_stop", Dimension::length());
+      if (p.lift_stop && *p.lift_stop <= p.rest_gap.value_or(v.initial_gap))
+        m.fail("lift_stop", "must lie above the gap the plate rests at (" +
+                                format_si(p.rest_gap.value_or(v.initial_gap)) + " m)");
       p.use = m.key_list("use", {"stiffness", "effective_mass", "damping_ratio",
                                  "discharge_coefficient", "flow_coefficient"});
       if (p.pinned("discharge_coefficient") && !m.has("face_area"))
@@ -538,14 +557,22 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
     s.name = r.text_or("name", "stage" + std::to_string(i + 1));
     s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
     s.dead_volume = read_dead_volume(r, ctx);
-    const std::string stroke = r.text_or("stroke_model", "constant");
+    s.use = r.key_list("use", {"stroke_volume"});
+    // A pinned stroke is a kinematic stroke: without a stroke_model it selects the
+    // constant one; the diaphragm models make their own stroke.
+    const bool pinned_stroke = s.pinned("stroke_volume");
+    const std::string stroke = r.text_or("stroke_model", pinned_stroke ? "constant" : "dynamic");
     if (stroke == "constant")
       s.stroke_model = StrokeModel::constant;
     else if (stroke == "diaphragm")
       s.stroke_model = StrokeModel::diaphragm;
+    else if (stroke == "dynamic")
+      s.stroke_model = StrokeModel::dynamic;
     else
-      r.fail("stroke_model", "expected 'constant' or 'diaphragm', got '" + stroke + "'");
-    s.use = r.key_list("use", {"stroke_volume"});
+      r.fail("stroke_model", "expected 'constant', 'diaphragm' or 'dynamic', got '" + stroke + "'");
+    if (pinned_stroke && s.stroke_model != StrokeModel::constant)
+      r.fail("use", "stroke_volume can be pinned only with stroke_model: constant (the " + stroke +
+                        " model makes its own stroke)");
     auto valve_ref = [&](const char* key) {
       const std::string name = r.text(key);
       if (!device.find_valve(name)) r.fail(key, "no valve named '" + name + "' under valves");
@@ -613,8 +640,10 @@ Measured read_measured(const MapReader& top, const Context& ctx) {
   Measured m;
   if (!top.has("measured")) return m;
   const MapReader r(top.required("measured"), "measured", ctx,
-                    {"max_pressure_rise", "max_flow", "curves"});
+                    {"max_pressure_rise", "max_flow", "frequency_at_max_pressure", "curves"});
   m.max_pressure_rise = r.optional_positive("max_pressure_rise", Dimension::pressure());
+  m.frequency_at_max_pressure =
+      r.optional_positive("frequency_at_max_pressure", Dimension::frequency());
   m.max_flow = r.optional_positive("max_flow", Dimension::mass_flow());
   if (r.has("curves")) {
     const YAML::Node list = r.sequence("curves");

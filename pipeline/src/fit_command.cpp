@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "extract/lumped_inputs.hpp"
+#include "extract/model_inputs.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/fem/axisymmetric_plate.hpp"
 #include "microcomp/fit/leak.hpp"
 #include "microcomp/fit/least_squares.hpp"
 #include "microcomp/fit/loss_factors.hpp"
@@ -317,6 +319,82 @@ FitCommandOutput fit_leak_csv(const CsvTable& t, const fit::FitOptions& options,
   return out;
 }
 
+/// First axisymmetric resonance of the device's diaphragm on an elastic edge of
+/// rotational stiffness k (N m/(rad m)); k = 0 and infinity bound it (pinned
+/// with u = 0, clamped).
+double mounted_resonance(const Device& device, double k) {
+  fem::Laminate lam = laminate_of(device);
+  lam.edge = fem::EdgeSupport::elastic;
+  lam.edge_rotational_stiffness = k;
+  fem::ModalOptions mo;
+  mo.count = 1;
+  return fem::AxisymmetricPlate(lam).solve_modes(mo).frequency.front();
+}
+
+/// The diaphragm mount: the rotational stiffness of an elastic edge whose first
+/// resonance is the measured in-air one. f1(k) rises monotonically from the
+/// pinned to the clamped disc, so the (weighted) mean measured frequency fixes k
+/// by bisection in log k; sigma_k = sigma_f / (df1/dk) at the root.
+FitCommandOutput fit_mount_csv(const CsvTable& t, const Device& device) {
+  require_column(t, "frequency", "mount");
+  require_rows(t);
+  double sum_w = 0.0, sum_wf = 0.0;
+  bool weighted = true;
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    const double f = finite_cell(t, row, "frequency", Dimension::frequency());
+    const double sigma = sigma_cell(t, row, "frequency", Dimension::frequency());
+    weighted = weighted && sigma > 0.0;
+    const double w = sigma > 0.0 ? 1.0 / (sigma * sigma) : 1.0;
+    sum_w += w;
+    sum_wf += w * f;
+  }
+  const double measured = sum_wf / sum_w;
+  const double sigma_f = weighted ? 1.0 / std::sqrt(sum_w) : 0.0;
+  double lo = 1e-6, hi = 1e9;  // N m/(rad m): far below and above the disc's D/Ro
+  const double f_lo = mounted_resonance(device, lo), f_hi = mounted_resonance(device, hi);
+  if (!(measured > f_lo && measured < f_hi))
+    throw InputError(
+        "frequency",
+        fmt::format("{:.1f} Hz is outside what a rotational mount gives this diaphragm ({:.1f} Hz "
+                    "pinned .. {:.1f} Hz clamped)",
+                    measured, f_lo, f_hi),
+        t.where(0));
+  int iterations = 0;
+  for (; iterations < 200 && hi / lo > 1.0 + 1e-9; ++iterations) {
+    const double mid = std::sqrt(lo * hi);
+    (mounted_resonance(device, mid) < measured ? lo : hi) = mid;
+  }
+  const double k = std::sqrt(lo * hi);
+  const double dk = 1e-3 * k;
+  const double slope = (mounted_resonance(device, k + dk) - mounted_resonance(device, k - dk)) /
+                       (2.0 * dk);  // Hz per N m/(rad m)
+  NamedFit nf;
+  nf.model = "diaphragm on an elastic edge: M_r = k_theta w' (plate FE first mode)";
+  fit::FitResult& r = nf.result;
+  r.converged = true;
+  r.termination = "bisection in log k_theta";
+  r.message = "f1(k_theta) = measured in-air resonance";
+  r.iterations = iterations;
+  r.parameters.push_back({"edge_rotational_stiffness", "N m/(rad m)", k, sigma_f / slope});
+  r.derived.push_back({"f1_mounted", "Hz", mounted_resonance(device, k), sigma_f});
+  r.covariance_ok = weighted;
+  r.weighted = weighted;
+  r.points = t.rows();
+  r.residual_unit = "Hz";
+  nf.cross_checks.push_back({"f1_clamped", "Hz", f_hi, 0.0});
+  nf.cross_checks.push_back({"f1_pinned", "Hz", f_lo, 0.0});
+  if (!weighted) nf.notes.push_back("no frequency_sigma column: the stiffness has no sigma");
+  FitCommandOutput out;
+  out.fits.push_back(std::move(nf));
+  out.curve.file_name = "fit_curve.csv";
+  out.curve.columns = {"edge_rotational_stiffness [N m/(rad m)]", "f1 [Hz]"};
+  for (double x = -2.0; x <= 4.0 + 1e-9; x += 0.25) {
+    const double kx = k * std::pow(10.0, x - 1.0);
+    out.curve.rows.push_back({kx, mounted_resonance(device, kx)});
+  }
+  return out;
+}
+
 FitCommandOutput fit_valve_curve_csv(const CsvTable& t, const Device& device, const Valve& valve,
                                      const fit::FitOptions& options) {
   require_column(t, "pressure", "valve-curve");
@@ -395,8 +473,7 @@ lumped::Compressor calibrated(const lumped::Compressor& base, const std::vector<
     if (free[j] == "k_v") each_valve([&](lumped::Valve& v) { v.stiffness = x[j]; });
     if (free[j] == "m_eff") each_valve([&](lumped::Valve& v) { v.effective_mass = x[j]; });
     if (free[j] == "stroke")
-      for (std::size_t s = 0; s < c.stages.size(); ++s)
-        c.stages[s].stroke_volume = base.stages[s].stroke_volume * x[j];
+      for (lumped::Stage& s : c.stages) s.scale_stroke(x[j]);
   }
   return c;
 }
@@ -597,11 +674,14 @@ FitCommandOutput run_fit(const FitCommandArgs& args) {
     out = fit_valve_curve_csv(table, device, v, options);
   } else if (args.kind == "performance") {
     out = fit_performance_csv(table, device, options, args.free, args.predict_device);
+  } else if (args.kind == "mount") {
+    out = fit_mount_csv(table, device);
   } else {
-    throw InputError("kind",
-                     "must be loss-factors, ring-down, leak, valve-curve or performance, got '" +
-                         args.kind + "'",
-                     "command line");
+    throw InputError(
+        "kind",
+        "must be loss-factors, ring-down, leak, valve-curve, performance or mount, got '" +
+            args.kind + "'",
+        "command line");
   }
   out.all_converged = true;
   nlohmann::ordered_json fits = nlohmann::ordered_json::array();

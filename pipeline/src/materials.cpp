@@ -12,10 +12,13 @@ const std::vector<Material>& builtin_materials() {
        "CuZn37 (8.4-8.7 g/cm^3)"},
       {"PZT-5A", 63e9, 0.30, 7750.0, 175e-12, 1700.0 * kVacuumPermittivity,
        "E, d31 (magnitude as printed, 175e-12 C/N): Table 3-2; nu: Appendix A; density "
-       "7750 kg/m^3 and eps33^T = 1700 eps0: PZT-5A (Navy II) datasheet values"},
+       "7750 kg/m^3, eps33^T = 1700 eps0 and tan delta = 0.02: PZT-5A (Navy II) datasheet "
+       "values (low-field dissipation factor at 1 kHz)",
+       0.02},
       {"PZT-4", 81.3e9, 0.31, 7500.0, 123e-12, 1300.0 * kVacuumPermittivity,
        "PZT-4 (Navy I) datasheet values: 1/s11^E = 81.3 GPa, nu = -s12/s11 = 0.31, "
-       "|d31| = 123e-12 m/V, eps33^T = 1300 eps0, 7500 kg/m^3"},
+       "|d31| = 123e-12 m/V, eps33^T = 1300 eps0, 7500 kg/m^3, tan delta = 0.004 (low field)",
+       0.004},
       {"SU-8", 4.02e9, 0.22, 1145.0, std::nullopt, std::nullopt,
        "E = 4.02 GPa, nu = 0.22: hard-baked SU-8 (Lorenz et al. 1997; the literature spans "
        "2-5 GPa with bake); density 1145 kg/m^3: dissertation Appendix B"},

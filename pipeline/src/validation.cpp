@@ -69,6 +69,7 @@ std::vector<ValidationGroup> validation_groups() {
   register_diaphragm_cases(groups);
   register_gap_flow_cases(groups);
   register_lumped_cases(groups);
+  register_dynamic_cases(groups);
   register_valve_cases(groups);
   return groups;
 }

@@ -19,6 +19,10 @@ void register_diaphragm_cases(std::vector<ValidationGroup>& groups);
 /// mass conservation; the fabricated device beside its measurement (reported).
 void register_lumped_cases(std::vector<ValidationGroup>& groups);
 
+/// Dynamic compressor: the diaphragm modes in the chamber gas against the sealed
+/// chamber, quasi-static and work-balance closed forms; the device vs Section 6.2.
+void register_dynamic_cases(std::vector<ValidationGroup>& groups);
+
 /// Radial Reynolds solver vs the lubrication closed forms (Eq. 3-19, 3-21).
 void register_gap_flow_cases(std::vector<ValidationGroup>& groups);
 

@@ -11,14 +11,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
+#include "microcomp/lumped/performance.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
+#include "microcomp/pipeline/simulate.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
 
 namespace mp = microcomp::pipeline;
@@ -112,3 +116,60 @@ static void BM_ExtractNamesMissingLumpedInputs(benchmark::State& state) {
       "extract missing.yaml -o out");
 }
 BENCHMARK(BM_ExtractNamesMissingLumpedInputs)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The built-in device's lumped model as extract derives it (diaphragm modes,
+// valves, gaps), built once outside the timing.
+namespace {
+const microcomp::lumped::Compressor& built_in_compressor() {
+  static const microcomp::lumped::Compressor c = [] {
+    mp::SimulateOptions so;
+    so.cycles = 1;
+    so.samples_per_cycle = 8;
+    so.quiet = true;
+    so.navier_stokes = false;
+    return mp::run_simulate(mp::default_device(), so).compressor;
+  }();
+  return c;
+}
+
+/// The same device with the kinematic constant stroke of the dynamic model's size.
+microcomp::lumped::Compressor kinematic(microcomp::lumped::Compressor c) {
+  for (auto& s : c.stages) {
+    s.stroke_volume = 2.0 * std::abs(s.modal_electrical_compliance()) * s.drive_amplitude;
+    s.stroke_model = microcomp::lumped::StrokeModel::constant;
+  }
+  return c;
+}
+}  // namespace
+
+// One periodic operating point (zero back pressure, 5.8 kHz, cold start): the
+// dynamic diaphragm (Arg 1) against the constant stroke (Arg 0).
+static void BM_BuiltInOperatingPoint(benchmark::State& state) {
+  const auto c = state.range(0) == 1 ? built_in_compressor() : kinematic(built_in_compressor());
+  microcomp::lumped::OperatingPoint p;
+  for (auto _ : state) {
+    p = microcomp::lumped::solve_periodic(c, 0.0);
+    benchmark::DoNotOptimize(&p);
+  }
+  state.counters["dynamic"] = double(state.range(0));
+  state.counters["cycles"] = p.cycles;
+  state.counters["steps_per_cycle"] = double(p.stats.steps) / p.cycles;
+}
+BENCHMARK(BM_BuiltInOperatingPoint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 16-point performance curve of the built-in device (dynamic diaphragm),
+// zero to 5 kPa, on the OpenMP default thread count.
+static void BM_BuiltInPerformanceCurve16(benchmark::State& state) {
+  const auto& c = built_in_compressor();
+  std::vector<double> bps;
+  for (int i = 0; i < 16; ++i) bps.push_back(i * 5000.0 / 15.0);
+  std::vector<microcomp::lumped::OperatingPoint> pts;
+  for (auto _ : state) {
+    pts = microcomp::lumped::performance_curve(c, bps);
+    benchmark::DoNotOptimize(&pts);
+  }
+  long cycles = 0;
+  for (const auto& p : pts) cycles += p.cycles;
+  state.counters["cycles_per_point"] = double(cycles) / pts.size();
+}
+BENCHMARK(BM_BuiltInPerformanceCurve16)->Unit(benchmark::kMillisecond)->UseRealTime();

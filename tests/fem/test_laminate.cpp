@@ -61,10 +61,18 @@ TEST(FemLaminate, SeedDiscRegionsAndPiezoResultants) {
 
 TEST(FemLaminate, PiezoCapacitance) {
   const mf::Laminate lam = mf::seed_piezo_disc();
-  const double c = mf::piezo_capacitance(lam, 1);
+  const double c = mf::piezo_free_capacitance(lam, 1);
   const double ref = 1700 * 8.8541878128e-12 * std::numbers::pi * 7.5e-3 * 7.5e-3 / 0.21e-3;
   EXPECT_NEAR(c / ref, 1.0, 1e-14);  // same formula, round-off only
-  expect_input_error([&] { mf::piezo_capacitance(lam, 0); }, "laminate.layers[0].piezoelectric");
+  // Clamped: k_p^2 = 2 d31^2 / (eps33^T (s11 + s12)), s11 + s12 = (1 - nu)/E; for
+  // PZT-5A 2 (175e-12)^2 63e9 / (0.7 * 1700 eps0) = 0.3662 (Navy II datasheets give
+  // k_p ~ 0.60: k_p^2 ~ 0.36)
+  const double kp2 = 2.0 * 175e-12 * 175e-12 * 63e9 / (0.7 * 1700 * 8.8541878128e-12);
+  EXPECT_NEAR(kp2, 0.3662, 1e-4);
+  EXPECT_NEAR(mf::piezo_clamped_capacitance(lam, 1) / ref, 1.0 - kp2, 1e-14);
+  EXPECT_EQ(mf::clamped_capacitance(lam), mf::piezo_clamped_capacitance(lam, 1));
+  expect_input_error([&] { mf::piezo_free_capacitance(lam, 0); },
+                     "laminate.layers[0].piezoelectric");
 }
 
 TEST(FemLaminate, BadInputThrowsInputErrorWithField) {

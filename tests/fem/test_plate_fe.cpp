@@ -94,3 +94,52 @@ TEST(FemPlateFe, ConditionEstimateBoundsRoundOffOnFineMeshes) {
     }
   }
 }
+
+// Electromechanical reciprocity: the charge a volt puts on the electrodes is the
+// clamped C0 U plus the charge of the plate's own strain, f^T K^-1 f U. A lone
+// PZT disc free at its edge expands uniformly (exact in the FE's u and w), so its
+// static capacitance is eps33^T A/t; held at the edge (u = 0) it cannot strain
+// and keeps C0. Both to round-off.
+TEST(FemPlateFe, StaticCapacitanceOfALonePiezoDiscIsFreeOrClamped) {
+  mf::Laminate lam = mf::seed_piezo_disc();
+  lam.layers.erase(lam.layers.begin());  // the PZT layer alone, 0..7.5 mm
+  lam.layers[0].z_bottom = 0.0;
+  lam.layers[0].r_outer = lam.outer_radius = 7.5e-3;
+  const double free = mf::piezo_free_capacitance(lam, 0);
+  const double clamped = mf::piezo_clamped_capacitance(lam, 0);
+  lam.edge = mf::EdgeSupport::simply_supported;
+  EXPECT_NEAR(mf::AxisymmetricPlate(lam).static_capacitance(), free, 1e-9 * free);
+  lam.edge = mf::EdgeSupport::clamped;
+  EXPECT_NEAR(mf::AxisymmetricPlate(lam).static_capacitance(), clamped, 1e-9 * clamped);
+}
+
+// An edge that yields in rotation (M_r = k_theta w', w = u = 0): the FE's edge
+// spring against the CLPT closed form with the same boundary row, over three
+// decades of k_theta around the disc's D/Ro ~ 70 N m/rad per m (both to the FE's
+// 3e-7 discretisation error: 1e-6), and the clamped limit at a stiff mount.
+TEST(FemPlateFe, ElasticEdgeMatchesClosedFormAndTendsToClamped) {
+  mf::Laminate lam = mf::seed_piezo_disc();
+  const mf::StrokeCoefficients clamped = mf::AxisymmetricPlate(lam).stroke_coefficients();
+  lam.edge = mf::EdgeSupport::elastic;
+  double previous = 0.0;
+  for (double k : {7.0, 70.0, 700.0}) {
+    SCOPED_TRACE(k);
+    lam.edge_rotational_stiffness = k;
+    const mf::StrokeCoefficients fe = mf::AxisymmetricPlate(lam).stroke_coefficients();
+    const mf::StrokeCoefficients closed = mf::clpt_stroke_coefficients(lam);
+    EXPECT_NEAR(fe.stroke_volume_per_pascal, closed.stroke_volume_per_pascal,
+                1e-6 * std::abs(closed.stroke_volume_per_pascal));
+    EXPECT_NEAR(fe.stroke_volume_per_volt, closed.stroke_volume_per_volt,
+                1e-6 * std::abs(closed.stroke_volume_per_volt));
+    // a stiffer mount yields less to pressure
+    if (previous != 0.0) {
+      EXPECT_LT(std::abs(fe.stroke_volume_per_pascal), std::abs(previous));
+    }
+    previous = fe.stroke_volume_per_pascal;
+  }
+  // k_theta = 1e9 N m/rad per m: the slope it leaves is ~ D/(k Ro) ~ 1e-7 of the
+  // pinned one, so C_P is the clamped one to ~1e-7
+  lam.edge_rotational_stiffness = 1e9;
+  EXPECT_NEAR(mf::AxisymmetricPlate(lam).stroke_coefficients().stroke_volume_per_pascal,
+              clamped.stroke_volume_per_pascal, 1e-6 * std::abs(clamped.stroke_volume_per_pascal));
+}

@@ -15,3 +15,5 @@ microcomp_add_test(NAME lumped_studies SOURCES test_studies.cpp LIBS microcomp::
 add_executable(lumped_report lumped_report.cpp)
 target_link_libraries(lumped_report PRIVATE microcomp::lumped)
 microcomp_set_warnings(lumped_report)
+microcomp_add_test(NAME lumped_dynamic_diaphragm SOURCES test_dynamic_diaphragm.cpp
+                   LIBS microcomp::lumped LABELS validation)

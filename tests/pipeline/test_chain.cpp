@@ -59,6 +59,15 @@ void expect_same_compressor(const ml::Compressor& a, const ml::Compressor& b) {
     EXPECT_EQ(s.drive_amplitude, t.drive_amplitude);
     EXPECT_EQ(s.pressure_compliance, t.pressure_compliance);
     EXPECT_EQ(s.reference_pressure, t.reference_pressure);
+    ASSERT_EQ(s.diaphragm_modes.size(), t.diaphragm_modes.size());
+    for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
+      EXPECT_EQ(s.diaphragm_modes[k].modal_mass, t.diaphragm_modes[k].modal_mass);
+      EXPECT_EQ(s.diaphragm_modes[k].modal_stiffness, t.diaphragm_modes[k].modal_stiffness);
+      EXPECT_EQ(s.diaphragm_modes[k].damping_ratio, t.diaphragm_modes[k].damping_ratio);
+      EXPECT_EQ(s.diaphragm_modes[k].force_per_volt, t.diaphragm_modes[k].force_per_volt);
+      EXPECT_EQ(s.diaphragm_modes[k].volume_per_coordinate,
+                t.diaphragm_modes[k].volume_per_coordinate);
+    }
   }
   EXPECT_EQ(a.interconnect_volumes, b.interconnect_volumes);
   ASSERT_EQ(a.valve_count(), b.valve_count());
@@ -117,10 +126,16 @@ TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
     EXPECT_TRUE(
         input(inputs, valve, "restitution")["source"].get<std::string>().starts_with("device: "));
   }
-  const auto& stroke = input(inputs, "stage 1", "stroke_volume");
-  EXPECT_EQ(stroke["value"].get<double>(), p.at("stage1.diaphragm_stroke_volume").value);
-  EXPECT_EQ(extracted.lumped_model->stages[0].stroke_volume,
-            p.at("stage1.diaphragm_stroke_volume").value);
+  // The dynamic diaphragm runs on the FE's first mode, as reported.
+  for (const auto& [quantity, parameter] :
+       {std::pair{"mode1_force_per_volt", "diaphragm.mode1_force_per_volt"},
+        std::pair{"mode1_volume_per_coordinate", "diaphragm.mode1_volume_per_coordinate"},
+        std::pair{"mode1_frequency", "diaphragm.f1"}}) {
+    const auto& in = input(inputs, "stage 1", quantity);
+    EXPECT_EQ(in["value"].get<double>(), p.at(parameter).value) << quantity;  // bottom chamber
+  }
+  EXPECT_EQ(extracted.lumped_model->stages[0].diaphragm_modes.at(0).force_per_volt,
+            p.at("diaphragm.mode1_force_per_volt").value);
   EXPECT_EQ(extracted.lumped_model->valve_at(0).face_area *
                 extracted.lumped_model->valve_at(0).force_coefficient,
             p.at("valve.film_load_per_pascal").value);
@@ -178,4 +193,61 @@ gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
   // Not pinned: derived by the ring-down, not the 0.095 a device might type.
   EXPECT_GT(r.compressor.valve_at(0).damping_ratio, 0.0);
   EXPECT_LT(r.compressor.valve_at(0).damping_ratio, 0.05);
+}
+
+// The chamber face decides which way the chamber pressure loads the diaphragm:
+// flipped, the modal volume per coordinate changes sign against the piezo's
+// modal force. A single stage then runs the same cycle half a drive period
+// later (q -> -q maps one onto the other), so the flow is the same.
+TEST(OneChain, ChamberFaceFlipsThePressureCouplingAgainstTheDrive) {
+  const std::string text = R"(schema: 1
+name: faces
+diaphragm:
+  chamber_face: FACE
+  layers:
+    - {name: plate, material: brass, thickness: 0.21 mm, radius: 10 mm}
+    - {name: piezo, material: PZT-5A, thickness: 0.21 mm, radius: 7.5 mm, piezo: true}
+valves:
+  - name: v
+    seat_hole_radius: 0.5 mm
+    plate_radius: 0.8 mm
+    plate_thickness: 100 um
+    material: SU-8
+    initial_gap: 10 um
+    lumped:
+      stiffness: 473 N/m
+      effective_mass: 2.6e-7 kg
+      damping_ratio: 0.05
+      discharge_coefficient: 0.7
+      face_area: 2.01e-6 m^2
+      flow_coefficient: 0.7
+stages:
+  - dead_volume: 7.86e-9 m^3
+    inlet_valve: v
+    outlet_valve: v
+    drive: {voltage_amplitude: 30 V, frequency: 5.8 kHz}
+gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
+      ambient_pressure: 101.325 kPa}
+)";
+  auto run = [&](const std::string& face) {
+    std::string t = text;
+    t.replace(t.find("FACE"), 4, face);
+    mp::SimulateOptions so;
+    so.cycles = 1;
+    so.samples_per_cycle = 8;
+    so.quiet = true;
+    so.navier_stokes = false;
+    return mp::run_simulate(mp::parse_device(t, face + ".yaml"), so);
+  };
+  const mp::SimulateResult bottom = run("bottom"), top = run("top");
+  const ml::DiaphragmMode& b = bottom.compressor.stages[0].diaphragm_modes.at(0);
+  const ml::DiaphragmMode& t = top.compressor.stages[0].diaphragm_modes.at(0);
+  EXPECT_EQ(bottom.compressor.stages[0].stroke_model, ml::StrokeModel::dynamic);
+  EXPECT_EQ(b.force_per_volt, t.force_per_volt);
+  EXPECT_EQ(b.volume_per_coordinate, -t.volume_per_coordinate);
+  EXPECT_GT(b.volume_per_coordinate * b.force_per_volt, 0.0);  // the bulge grows a bottom chamber
+  const double flow = ml::solve_periodic(bottom.compressor, 1000.0).outlet_mass_flow;
+  EXPECT_GT(flow, 0.0);
+  // periodic tolerance 1e-5 of the flow scale, cycle means to ~100 rtol: 1e-3
+  EXPECT_NEAR(ml::solve_periodic(top.compressor, 1000.0).outlet_mass_flow, flow, 1e-3 * flow);
 }

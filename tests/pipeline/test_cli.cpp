@@ -180,7 +180,6 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   std::string text =
       microcomp::test::mutate(microcomp::test::single_stage_text(), "      flow_coefficient: 0.7 ",
                               "      flow_model: navier_stokes\n      flow_coefficient: 0.7 ");
-  text = microcomp::test::mutate(text, "frequency: 5.8 kHz", "frequency: 1 kHz");
   std::ofstream(dir_ / "dev.yaml") << text;
   const CliRun r = run("extract dev.yaml -o out -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -188,7 +187,7 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   const auto& rise = doc["parameters"]["performance.max_pressure_rise"];
   EXPECT_EQ(rise["settings"]["valves"][0]["flow_model"],
             "lubrication with loss factors (Eq. 3-14)");
-  // It pumps at 1 kHz, below the 4 kHz valve, and cannot beat the zero-flow theory.
+  // It pumps at the device's 5.8 kHz and cannot beat the zero-flow theory.
   EXPECT_GT(rise["value"].get<double>(), 0.0);
   EXPECT_LT(rise["value"].get<double>(),
             (doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>() - 1.0) *
@@ -201,9 +200,15 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
 }
 
 TEST_F(CliTest, PhaseMapOfTheTwoStageDevice) {
-  const CliRun r = run("phase-map '" MICROCOMP_SOURCE_DIR
-                       "/validation/devices/le-two-stage.yaml' --f1 '1 kHz' --ratios 1 "
-                       "--phases 0 180 -o map.csv");
+  // Section 4.3.4's map is a statement about swept volumes: the constant stroke.
+  std::string text = microcomp::test::slurp(std::filesystem::path(MICROCOMP_SOURCE_DIR) /
+                                            "validation/devices/le-two-stage.yaml");
+  const std::string constant = "    stroke_model: constant\n";
+  for (std::size_t at = text.find("    dead_volume:"); at != std::string::npos;
+       at = text.find("    dead_volume:", at + constant.size() + 1))
+    text.insert(at, constant);
+  std::ofstream(dir_ / "two.yaml") << text;
+  const CliRun r = run("phase-map two.yaml --f1 '1 kHz' --ratios 1 --phases 0 180 -o map.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = slurp(dir_ / "map.csv");
   double ratio = 0, phase = 0, in_phase = 0, opposed = 0, rise = 0, pumps = 0;

@@ -26,10 +26,14 @@ TEST_F(CliTest, PlanformValveWithoutLumpedBlockRunsEndToEnd) {
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   EXPECT_TRUE(doc["status"]["complete"].get<bool>());
   EXPECT_TRUE(doc["parameters"].contains("performance.max_pressure_rise"));
-  for (const auto& in : doc["lumped_inputs"])
-    EXPECT_FALSE(in["source"].get<std::string>().starts_with("device: ") &&
-                 in["quantity"] != "phase")
-        << in;  // nothing came from a lumped block: there is none
+  // Nothing came from a lumped block (there is none): device values are the drive
+  // phase, the valves' bonded gap and the piezo material's loss tangent only.
+  for (const auto& in : doc["lumped_inputs"]) {
+    const std::string q = in["quantity"];
+    EXPECT_FALSE(in["source"].get<std::string>().starts_with("device: ") && q != "phase" &&
+                 q != "rest_gap" && q != "dielectric_loss_tangent")
+        << in;
+  }
   // simulate takes the same device, which gives no stroke_volume.
   const CliRun sim = run("simulate '" MICROCOMP_SOURCE_DIR
                          "/validation/devices/planform-no-lumped.yaml' -q --cycles 1 "

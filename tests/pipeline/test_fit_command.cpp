@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/fem/axisymmetric_plate.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
 
 namespace mp = microcomp::pipeline;
@@ -161,4 +162,30 @@ TEST(FitCommand, BadFilesNameFileAndRow) {
   p = write_file(dir, "neg.csv", "flow [mL/min],pressure_drop [kPa]\n10,1\n20,2\n-30,3\n40,4\n");
   expect_error("loss-factors", p, "points[2].volume_flow", p + ":row 3");
   fs::remove_all(dir);
+}
+
+// The mount: the edge stiffness whose plate-FE f1 is Table 3-5's measured 4.3 kHz,
+// checked by an independent FE solve on that stiffness (bisection to 1e-9 in log
+// k: f1 to ~1e-10), between the pinned and clamped discs; and a frequency no
+// rotational mount can give is bad input.
+TEST(FitCommand, MountExampleGivesTheMeasuredInAirResonance) {
+  const auto out = mp::run_fit(args("mount", example("diaphragm_resonance.csv")));
+  ASSERT_TRUE(out.all_converged);
+  const mp::NamedFit& f = out.fits.front();
+  const double k = find(f, "edge_rotational_stiffness").value;
+  microcomp::fem::Laminate lam = microcomp::fem::seed_piezo_disc();  // the built-in disc
+  lam.edge = microcomp::fem::EdgeSupport::elastic;
+  lam.edge_rotational_stiffness = k;
+  microcomp::fem::ModalOptions mo;
+  mo.count = 1;
+  EXPECT_NEAR(microcomp::fem::AxisymmetricPlate(lam).solve_modes(mo).frequency.front(), 4300.0,
+              1e-6 * 4300.0);
+  EXPECT_GT(find(f, "edge_rotational_stiffness").sigma, 0.0);
+  const double pinned = f.cross_checks[1].value, clamped = f.cross_checks[0].value;
+  EXPECT_LT(pinned, 4300.0);
+  EXPECT_GT(clamped, 4300.0);
+  const fs::path d = temp_dir("mount");
+  EXPECT_THROW(mp::run_fit(args("mount", write_file(d, "f.csv", "frequency [kHz]\n5.5\n"))),
+               microcomp::InputError);
+  fs::remove_all(d);
 }

@@ -76,3 +76,4 @@ gas:
 measured:
   max_pressure_rise: 9.5 kPa     # Section 6.2 (abstract rounds to 10 kPa)
   max_flow: 32 sccm              # Section 6.2, at zero back pressure
+  frequency_at_max_pressure: 5.8 kHz  # Section 6.2: the drive was tuned to it

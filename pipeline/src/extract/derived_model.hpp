@@ -19,6 +19,14 @@ struct ValvePlateCharacterization;  // fem/valve_plate.hpp: only its readers pul
 
 namespace microcomp::pipeline {
 
+/// One axisymmetric mode of the diaphragm FE, mass normalised (phi^T M phi = 1).
+struct DiaphragmModeShape {
+  double frequency = 0.0;          // Hz
+  double force_per_volt = 0.0;     // theta = phi^T f(1 V): modal force of the drive per volt
+  double volume = 0.0;             // m^3 per unit q: integral of 2 pi r phi_w dr, along +z
+  double center_deflection = 0.0;  // m per unit q, phi_w(0), along +z
+};
+
 /// The diaphragm's stroke coefficients (Eq. 3-2) and its response at each drive.
 struct DiaphragmStroke {
   /// Displaced volume per pascal, m^3/Pa, static, for a pressure on the face that
@@ -28,6 +36,10 @@ struct DiaphragmStroke {
   /// stage's drive frequency (modal superposition with the diaphragm damping),
   /// m^3/V: V(t) = Re(S U_a e^{i omega t}) for U(t) = Re(U_a e^{i omega t}).
   std::vector<std::complex<double>> volume_per_volt_at_drive;
+  /// The lowest modes (the device's diaphragm.modes of them), for the dynamic model.
+  std::vector<DiaphragmModeShape> modes;
+  /// C0 of the drive electrodes at zero strain, F; absent without a permittivity.
+  std::optional<double> clamped_capacitance;
 };
 
 /// Per valve (device order): what the plate FE, the fluid-structure coupling and

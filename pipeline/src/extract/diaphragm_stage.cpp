@@ -16,11 +16,6 @@
 namespace microcomp::pipeline {
 namespace {
 
-/// Modal damping when the device gives none. An assumption, stated in the
-/// settings of every number that depends on it: Table 3-5's resonant 55 um p-p
-/// at 20 Vpp over the static 0.87 um per 10 V implies zeta ~ 0.016.
-constexpr double kDefaultDamping = 0.02;
-
 /// What the diaphragm models computed: the stroke coefficients by plate FE and
 /// CLPT, the modes, the response at each stage's drive, the static profiles and
 /// a frequency sweep at stage 1's amplitude.
@@ -29,12 +24,21 @@ struct DiaphragmCharacterization {
   int elements = 0, dofs = 0;
   fem::StrokeCoefficients c, clpt;
   fem::ModalSolution modes;
-  double damping_ratio = kDefaultDamping;
+  std::vector<DiaphragmModeShape> oscillators;  // the device's diaphragm.modes lowest
+  // electrodes: C0 at zero strain, eps33^T A/t, and the FE's static C0 + f^T K^-1 f
+  std::optional<double> clamped_capacitance, free_capacitance, static_capacitance;
+  double damping_ratio = kDefaultDiaphragmDamping;
   std::vector<std::complex<double>> volume_per_volt_at_drive;  // per stage, m^3/V
   fem::StaticSolution per_volt, per_pascal;
   std::vector<double> sweep_frequencies;  // Hz, 0.2 f1 .. 2 f1
   fem::FrequencyResponse sweep;           // at stage 1's drive amplitude
 };
+
+bool has_permittivity(const fem::Laminate& laminate) {
+  for (const fem::Layer& l : laminate.layers)
+    if (l.piezoelectric && !l.permittivity) return false;
+  return true;
+}
 
 DiaphragmCharacterization characterize_diaphragm(const Device& device) {
   const fem::Laminate laminate = laminate_of(device);
@@ -48,7 +52,20 @@ DiaphragmCharacterization characterize_diaphragm(const Device& device) {
   fem::ModalOptions mo;
   mo.count = 5;
   d.modes = plate.solve_modes(mo);
-  d.damping_ratio = device.diaphragm.damping_ratio.value_or(kDefaultDamping);
+  const Eigen::VectorXd per_volt_force = plate.load_vector(fem::voltage_load(laminate, 1.0));
+  for (int k = 0; k < device.diaphragm.modes; ++k)
+    d.oscillators.push_back({d.modes.frequency[k], d.modes.shapes.col(k).dot(per_volt_force),
+                             d.modes.volume[k], d.modes.center_deflection[k]});
+  if (has_permittivity(laminate)) {
+    d.clamped_capacitance = fem::clamped_capacitance(laminate);
+    double free = 0.0;
+    for (std::size_t k = 0; k < laminate.layers.size(); ++k)
+      if (laminate.layers[k].piezoelectric)
+        free += fem::piezo_free_capacitance(laminate, static_cast<int>(k));
+    d.free_capacitance = free;
+    d.static_capacitance = plate.static_capacitance();
+  }
+  d.damping_ratio = device.diaphragm.damping_ratio.value_or(kDefaultDiaphragmDamping);
   fem::HarmonicOptions ho;  // modal damping
   ho.damping_ratio = d.damping_ratio;
   const fem::PlateLoad unit_drive = fem::voltage_load(laminate, 1.0);
@@ -120,6 +137,69 @@ void report_stroke_coefficients(const Device& device, const DiaphragmCharacteriz
                       std::nullopt, drive_settings});
 }
 
+/// The modes the dynamic stroke model integrates: their drive force and volume
+/// per unit modal coordinate, and the compliances they add up to against the FE's.
+void report_oscillators(const DiaphragmCharacterization& d, nlohmann::ordered_json settings,
+                        ExtractOutput& out) {
+  settings["normalisation"] = "mass normalised modes, phi^T M phi = 1";
+  double ce = 0.0, cp = 0.0;
+  for (std::size_t k = 0; k < d.oscillators.size(); ++k) {
+    const DiaphragmModeShape& m = d.oscillators[k];
+    const double omega2 = std::pow(2.0 * std::numbers::pi * m.frequency, 2);
+    ce += m.volume * m.force_per_volt / omega2;
+    cp += m.volume * m.volume / omega2;
+    out.parameters.add(
+        fmt::format("diaphragm.mode{}_force_per_volt", k + 1),
+        {m.force_per_volt, "N/(V kg^0.5)", "modal force of a unit drive, theta_k = phi_k^T f(1 V)",
+         std::nullopt, settings});
+    out.parameters.add(fmt::format("diaphragm.mode{}_volume_per_coordinate", k + 1),
+                       {m.volume, "m^3/kg^0.5",
+                        "displaced volume of the mode per unit modal coordinate (along the "
+                        "voltage bulge)",
+                        std::nullopt, settings});
+  }
+  nlohmann::ordered_json ce_settings = settings;
+  ce_settings["modes"] = d.oscillators.size();
+  ce_settings["share_of_fe_static"] = ce / d.c.stroke_volume_per_volt;
+  out.parameters.add("diaphragm.modal_stroke_volume_per_volt",
+                     {ce, "m^3/V",
+                      "the dynamic stroke model's C_E at zero frequency, sum Gamma_k theta_k / "
+                      "omega_k^2 over its modes",
+                      std::nullopt, ce_settings});
+  nlohmann::ordered_json cp_settings = settings;
+  cp_settings["modes"] = d.oscillators.size();
+  cp_settings["share_of_fe_static"] = -cp / d.c.stroke_volume_per_pascal;
+  out.parameters.add("diaphragm.modal_stroke_volume_per_pascal",
+                     {cp, "m^3/Pa",
+                      "the dynamic stroke model's |C_P| at zero frequency, sum Gamma_k^2 / "
+                      "omega_k^2 over its modes",
+                      std::nullopt, cp_settings});
+}
+
+/// The electrodes' capacitances: C0 at zero strain (what the dynamic model's
+/// current adds to the motional one), the free eps33^T A/t, and the bonded disc's
+/// static capacitance from the FE.
+void report_capacitance(const DiaphragmCharacterization& d, ExtractOutput& out) {
+  if (!d.clamped_capacitance) {
+    out.notes.push_back(
+        "diaphragm: no permittivity for a piezo layer: the capacitance, the current and the "
+        "reactive power are not computed");
+    return;
+  }
+  nlohmann::ordered_json settings = fe_settings(d);
+  settings["free_capacitance"] = *d.free_capacitance;
+  settings["planar_coupling_squared"] = 1.0 - *d.clamped_capacitance / *d.free_capacitance;
+  out.parameters.add("diaphragm.clamped_capacitance",
+                     {*d.clamped_capacitance, "F",
+                      "C0 = (eps33^T - 2 d31^2 E/(1 - nu)) A/t summed over the piezo layers: "
+                      "the electrodes at zero strain",
+                      std::nullopt, settings});
+  out.parameters.add("diaphragm.static_capacitance",
+                     {*d.static_capacitance, "F",
+                      "C0 + f^T K^-1 f: the bonded disc's low-frequency capacitance (plate FE)",
+                      std::nullopt, fe_settings(d)});
+}
+
 /// The modes and each stage's peak-to-peak stroke at its drive (modal superposition).
 void report_dynamics(const Device& device, const DiaphragmCharacterization& d, ExtractOutput& out) {
   const nlohmann::ordered_json settings = fe_settings(d);
@@ -132,6 +212,7 @@ void report_dynamics(const Device& device, const DiaphragmCharacterization& d, E
         fmt::format("diaphragm.f{}", k + 1),
         {d.modes.frequency[k], "Hz", "axisymmetric mode, consistent mass from the layer densities",
          std::nullopt, modal_settings});
+  report_oscillators(d, modal_settings, out);
   nlohmann::ordered_json harmonic_settings = settings;
   harmonic_settings["damping_ratio"] = d.damping_ratio;
   harmonic_settings["damping_source"] =
@@ -192,7 +273,9 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
   report_stroke_coefficients(device, d, out);
   report_dynamics(device, d, out);
   report_curves(device, d, out);
-  return {d.c.stroke_volume_per_pascal, d.volume_per_volt_at_drive};
+  report_capacitance(d, out);
+  return {d.c.stroke_volume_per_pascal, d.volume_per_volt_at_drive, d.oscillators,
+          d.clamped_capacitance};
 }
 
 }  // namespace microcomp::pipeline

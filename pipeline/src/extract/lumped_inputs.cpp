@@ -9,6 +9,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/valve_plate.hpp"
+#include "model_inputs.hpp"
 #include "valve_names.hpp"
 
 namespace microcomp::pipeline {
@@ -224,10 +225,74 @@ std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
                             "the seat hole's diameter 2 r1 (curtain area pi D z)"));
   out.push_back(given_input("restitution", "-", "no solver models the seat impact", l.restitution,
                             f + "restitution", kDefaultRestitution, "Section 4.1.2's value"));
+  out.push_back(given_input(
+      "rest_gap", "m", "the bond leaves the plate open at rest",
+      l.rest_gap ? l.rest_gap : std::optional(v.initial_gap),
+      l.rest_gap ? f + "rest_gap" : fmt::format("valves[{}].initial_gap", index), 0.0, ""));
+  out.push_back(given_input("lift_stop", "m", "a stop is part of the housing, not of the valve",
+                            l.lift_stop, f + "lift_stop", 0.0,
+                            "no lift stop in the device: the lift is unbounded"));
   out.push_back(given_input("leak_coefficient", "kg/(s Pa)", "a measured property of the seat",
                             l.reverse_leak_coefficient, f + "reverse_leak_coefficient", 0.0,
                             "a sealed valve: no reverse leak"));
   return out;
+}
+
+/// The dynamic stroke model's inputs: each mode's frequency, modal force per volt
+/// and volume per coordinate from the diaphragm FE, with the chamber's sign on the
+/// volume (the chamber grows when the plate moves away from it: along +z for a
+/// bottom chamber), the modal damping from the device or the documented default,
+/// and the drive phase as given (the dynamics make the lag).
+void append_mode_candidates(const Device& device, const DiaphragmStroke* d,
+                            std::vector<Candidate>& out) {
+  const double chamber_sign = device.diaphragm.chamber_face == ChamberFace::bottom ? 1.0 : -1.0;
+  for (int k = 0; k < device.diaphragm.modes; ++k) {
+    const DiaphragmModeShape* m = d ? &d->modes.at(static_cast<std::size_t>(k)) : nullptr;
+    auto read = [&](double value) { return m ? std::optional(value) : std::nullopt; };
+    const std::string name = fmt::format("diaphragm mode {} (plate FE, mass normalised)", k + 1);
+    auto derived = [&](std::string quantity, std::string unit, std::optional<double> value,
+                       std::string what) {
+      return Candidate{
+          std::move(quantity), std::move(unit), true, value, name + ": " + what, "", std::nullopt,
+          "diaphragm",         false,           {},   {}};
+    };
+    const std::string q = fmt::format("mode{}_", k + 1);
+    out.push_back(derived(q + "frequency", "Hz", read(m ? m->frequency : 0.0), "f_k"));
+    out.push_back(derived(q + "force_per_volt", "N/(V kg^0.5)", read(m ? m->force_per_volt : 0.0),
+                          "theta_k = phi_k^T f(1 V)"));
+    out.push_back(derived(q + "volume_per_coordinate", "m^3/kg^0.5",
+                          read(m ? chamber_sign * m->volume : 0.0),
+                          fmt::format("Gamma_k, the mode's volume with the sign of the {} chamber",
+                                      chamber_sign > 0.0 ? "bottom" : "top")));
+  }
+  Candidate c0{"clamped_capacitance",
+               "F",
+               d ? d->clamped_capacitance.has_value() : true,
+               d ? d->clamped_capacitance : std::nullopt,
+               "diaphragm.clamped_capacitance (permittivity with the planar coupling)",
+               "",
+               std::nullopt,
+               "diaphragm",
+               false,
+               0.0,
+               "a piezo layer has no permittivity: the current leaves out C0 dU/dt"};
+  if (d && !d->clamped_capacitance) c0.not_derived = c0.fallback_reason;
+  out.push_back(c0);
+  std::optional<double> loss_tangent;
+  std::string loss_field = "diaphragm";
+  for (std::size_t i = 0; i < device.diaphragm.layers.size(); ++i)
+    if (device.diaphragm.layers[i].piezo && !loss_tangent) {
+      loss_tangent = device.diaphragm.layers[i].material.loss_tangent;
+      loss_field = fmt::format("diaphragm.layers[{}].material", i);
+    }
+  out.push_back(given_input("dielectric_loss_tangent", "-",
+                            "the piezo material's tan delta (its source: the material table)",
+                            loss_tangent, loss_field, 0.0,
+                            "the piezo material gives no loss tangent: no dielectric loss"));
+  out.push_back(given_input(
+      "diaphragm_damping_ratio", "-", "modal damping of the diaphragm: a device value, not derived",
+      device.diaphragm.damping_ratio, "diaphragm.damping_ratio", kDefaultDiaphragmDamping,
+      "assumed default: no measured diaphragm damping in the device"));
 }
 
 /// The stroke of stage j from the diaphragm: the peak-to-peak volume 2 |S| U_a,
@@ -258,6 +323,9 @@ std::vector<Candidate> stage_candidates(const Device& device, std::size_t j,
                    s.pinned("stroke_volume"),
                    {},
                    {}});
+  } else if (s.stroke_model == StrokeModel::dynamic) {
+    append_mode_candidates(device, d, out);
+    return out;
   } else {
     out.push_back({"electrical_compliance",
                    "m^3/V",
@@ -392,6 +460,8 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
     lv.restitution = x["restitution"];
     lv.port_diameter = x["port_diameter"];
     lv.leak_coefficient = x["leak_coefficient"];
+    lv.initial_gap = x["rest_gap"];
+    lv.lift_stop = x["lift_stop"];
     lv.inner_radius = v.seat_hole_radius;
     lv.outer_radius = v.plate_radius;
     if (v.lumped.flow_model == ValveFlowModel::bernoulli) {
@@ -419,6 +489,25 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
     st.reference_pressure = device.gas.ambient_pressure;
     if (s.stroke_model == StrokeModel::constant) {
       st.stroke_volume = x["stroke_volume"];
+    } else if (s.stroke_model == StrokeModel::dynamic) {
+      st.stroke_model = lumped::StrokeModel::dynamic;
+      st.phase = s.drive.phase;
+      for (int k = 0; k < device.diaphragm.modes; ++k) {
+        const std::string q = fmt::format("mode{}_", k + 1);
+        lumped::DiaphragmMode m;
+        m.modal_mass = 1.0;  // mass-normalised FE modes
+        m.modal_stiffness = std::pow(2.0 * std::numbers::pi * x[q + "frequency"], 2);
+        m.damping_ratio = x["diaphragm_damping_ratio"];
+        m.force_per_volt = x[q + "force_per_volt"];
+        m.volume_per_coordinate = x[q + "volume_per_coordinate"];
+        if (derived.diaphragm)
+          m.center_deflection_per_coordinate =
+              derived.diaphragm->modes.at(std::size_t(k)).center_deflection;
+        st.diaphragm_modes.push_back(m);
+      }
+      st.clamped_capacitance = x["clamped_capacitance"];
+      st.dielectric_loss_tangent = x["dielectric_loss_tangent"];
+      st.stroke_volume = 2.0 * std::abs(st.modal_electrical_compliance()) * st.drive_amplitude;
     } else {
       st.stroke_model = lumped::StrokeModel::diaphragm;
       st.electrical_compliance = x["electrical_compliance"];

@@ -17,4 +17,10 @@ fem::Laminate laminate_of(const Device& device);
 /// blocking pressure use it: a chamber overpressure resisting the compression stroke.
 fem::Face opposing_face();
 
+/// Modal damping of the diaphragm when the device gives none. An assumption,
+/// stated in the settings of every number that depends on it: Table 3-5's
+/// resonant 55 um p-p at 20 Vpp over the static 0.87 um per 10 V implies
+/// zeta ~ 0.016.
+constexpr double kDefaultDiaphragmDamping = 0.02;
+
 }  // namespace microcomp::pipeline

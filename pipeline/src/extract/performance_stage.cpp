@@ -10,6 +10,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <tuple>
 
 #include "lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
@@ -22,6 +23,15 @@ namespace {
 
 constexpr int kCurvePoints = 16;
 constexpr double kMaxStrokesPerPeriod = 4.0;  // see extract_performance
+// The dynamic diaphragm's survey (see survey_frequencies) and its refinement at
+// each peak: 2 rounds of 4 points each shrink the bracket from the survey's
+// spacing (1/8 of the sealed resonance) by 5 x 5 = 25, to 0.5% of it.
+constexpr int kSurveyPoints = 9;
+constexpr int kRefineRounds = 2;
+constexpr int kRefinePoints = 4;
+// Without a lift stop a plate lifting this many rest gaps is suspect (it would
+// hit the housing long before in most devices).
+constexpr double kUnstoppedLiftWarning = 10.0;
 
 /// Per flow-order valve: its flow model and where its damping came from.
 nlohmann::ordered_json valve_settings(const LumpedModel& model) {
@@ -43,6 +53,18 @@ nlohmann::ordered_json valve_settings(const LumpedModel& model) {
   return valves;
 }
 
+std::string stroke_model_name(lumped::StrokeModel model) {
+  switch (model) {
+    case lumped::StrokeModel::constant:
+      return "constant (Eq. 4-11)";
+    case lumped::StrokeModel::diaphragm:
+      return "diaphragm: C_E U(t) + C_P (P_c - P_ref)";
+    case lumped::StrokeModel::dynamic:
+      break;
+  }
+  return "dynamic: the diaphragm's modes as oscillators in the chamber gas";
+}
+
 nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o, const LumpedModel& model) {
   const lumped::Compressor& c = model.compressor;
   return {{"model",
@@ -51,9 +73,7 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o, const Lum
           {"relative_tolerance", o.relative_tolerance},
           {"periodic_tolerance", o.periodic_tolerance},
           {"stages", c.stages.size()},
-          {"stroke_model", c.stages.front().stroke_model == lumped::StrokeModel::constant
-                               ? "constant (Eq. 4-11)"
-                               : "diaphragm: C_E U(t) + C_P (P_c - P_ref)"},
+          {"stroke_model", stroke_model_name(c.stages.front().stroke_model)},
           {"valves", valve_settings(model)},
           {"inputs", "lumped_inputs of parameters.json: every input with its source"}};
 }
@@ -102,17 +122,29 @@ struct LumpedPerformance {
   lumped::SolverOptions options;
   std::string skipped;  // why the runs were left out, or empty
   lumped::MaxPressureResult max;
-  std::vector<lumped::OperatingPoint> curve;  // 0 .. max pressure rise
-  std::vector<lumped::FrequencyPoint> sweep;  // zero-flow rise and free flow vs drive
+  std::vector<lumped::OperatingPoint> curve;       // 0 .. max pressure rise
+  std::vector<lumped::FrequencyPoint> sweep;       // zero-flow rise and free flow vs drive
+  lumped::FrequencyPeak best_pressure, best_flow;  // the sweep refined at each peak
   /// The same maximum with the device file's valve values pinned, and the pins.
   std::optional<lumped::MaxPressureResult> with_device_valves;
   std::string device_valve_pins;
 };
 
-/// The frequencies of the survey: a decade grid and the drive itself.
-std::vector<double> survey_frequencies(double drive) {
+/// The frequencies of the survey and the drive itself: a decade grid for the
+/// kinematic stroke models; for the dynamic diaphragm, kSurveyPoints evenly over
+/// 0.5 .. 1.5 x stage 1's sealed-chamber resonance (its first mode on the gas
+/// spring), where the pump's response peaks. (Far below it the open valves ring
+/// for hundreds of drive periods and the periodic search costs more than it tells.)
+std::vector<double> survey_frequencies(const lumped::Compressor& c) {
+  const lumped::Stage& s = c.stages.front();
   std::vector<double> freqs = {100, 200, 500, 1000, 2000, 3000, 4000, 5000, 7000, 10000};
-  freqs.push_back(drive);
+  if (s.stroke_model == lumped::StrokeModel::dynamic) {
+    const double fc = s.sealed_chamber_frequency(c.gas);
+    freqs.clear();
+    for (int i = 0; i < kSurveyPoints; ++i)
+      freqs.push_back(fc * (0.5 + double(i) / (kSurveyPoints - 1)));
+  }
+  freqs.push_back(s.frequency);
   std::sort(freqs.begin(), freqs.end());
   freqs.erase(std::unique(freqs.begin(), freqs.end()), freqs.end());
   return freqs;
@@ -159,8 +191,17 @@ LumpedPerformance compute_performance(const Device& device, const DerivedModel& 
   // few hundred cycles is left out with a warning instead of stalling extract.
   lumped::SolverOptions survey = r.options;
   survey.max_cycles = 400;
-  r.sweep = lumped::frequency_sweep(
-      compressor, survey_frequencies(compressor.stages.front().frequency), survey);
+  r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor), survey);
+  // The dynamic diaphragm has a resonance to find: refine the survey at each peak.
+  if (compressor.stages.front().stroke_model == lumped::StrokeModel::dynamic) {
+    r.best_pressure =
+        lumped::refine_frequency_peak(compressor, r.sweep, lumped::SweepObjective::pressure_rise,
+                                      kRefineRounds, kRefinePoints, survey);
+    r.best_flow = lumped::refine_frequency_peak(compressor, r.best_pressure.points,
+                                                lumped::SweepObjective::free_flow, kRefineRounds,
+                                                kRefinePoints, survey);
+    r.sweep = r.best_flow.points;
+  }
   return r;
 }
 
@@ -238,42 +279,38 @@ void report_device_valve_values(const LumpedPerformance& r, ExtractOutput& out) 
       lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure)));
 }
 
-/// performance_curve.csv and frequency_sweep.csv with their plots, and the
-/// stage-1 inlet valve's natural frequency they are read against.
-void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
-  Table curve{"performance_curve.csv",
-              {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
-               "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]"},
-              {}};
-  for (const auto& p : r.curve)
-    curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
-                          lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
-                          p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
-                          double(p.cycles)});
-  out.tables.push_back(std::move(curve));
-  // Where the device pumps, beside the valve's own natural frequency sqrt(k/m)/(2 pi).
-  const lumped::Valve& inlet = r.model.compressor.valve_at(0);
-  const double valve_f =
-      std::sqrt(inlet.stiffness / inlet.effective_mass) / (2.0 * std::numbers::pi);
-  out.parameters.add("valve.natural_frequency",
-                     {valve_f,
-                      "Hz",
-                      "sqrt(k_v / m_eff) / (2 pi) of the stage-1 inlet valve",
-                      std::nullopt,
-                      {{"stiffness", inlet.stiffness}, {"effective_mass", inlet.effective_mass}}});
-  Table by_frequency{"frequency_sweep.csv",
-                     {"frequency [Hz]", "max_pressure_rise [Pa]",
-                      "flow_at_zero_back_pressure [sccm]", "pumps_forward [-]"},
-                     {}};
+double total_reactive_power(const lumped::OperatingPoint& p) {
+  double q = 0.0;
+  for (const lumped::NodeResult& n : p.nodes) q += n.reactive_power;
+  return q;
+}
+
+/// frequency_sweep.csv: the survey (refined at the peaks for the dynamic
+/// diaphragm), with the diaphragm's motion at zero flow and at free flow.
+void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractOutput& out) {
+  Table by_frequency{
+      "frequency_sweep.csv",
+      {"frequency [Hz]", "max_pressure_rise [Pa]", "flow_at_zero_back_pressure [sccm]",
+       "pumps_forward [-]", "center_deflection_amplitude_zero_flow [m]",
+       "center_deflection_amplitude_free_flow [m]", "stroke_volume_zero_flow [m^3]",
+       "stroke_volume_free_flow [m^3]"},
+      {}};
   for (const auto& p : r.sweep) {
     if (!p.result.converged && p.result.pumps_forward) {
       out.warnings.push_back(
           fmt::format("frequency sweep: {:.0f} Hz left out ({})", p.frequency, p.result.message));
       continue;
     }
-    by_frequency.rows.push_back({p.frequency, p.result.max_pressure_rise,
-                                 lumped::kg_per_s_to_sccm(p.result.flow_at_zero_back_pressure),
-                                 p.result.pumps_forward ? 1.0 : 0.0});
+    const lumped::NodeResult& zero_flow = p.result.at_max_pressure.nodes.empty()
+                                              ? p.result.at_zero_back_pressure.nodes[0]
+                                              : p.result.at_max_pressure.nodes[0];
+    const lumped::NodeResult& free_flow = p.result.at_zero_back_pressure.nodes[0];
+    by_frequency.rows.push_back(
+        {p.frequency, p.result.max_pressure_rise,
+         lumped::kg_per_s_to_sccm(p.result.flow_at_zero_back_pressure),
+         p.result.pumps_forward ? 1.0 : 0.0, zero_flow.center_deflection_amplitude,
+         free_flow.center_deflection_amplitude, zero_flow.max_volume - zero_flow.min_volume,
+         free_flow.max_volume - free_flow.min_volume});
   }
   out.tables.push_back(std::move(by_frequency));
   const std::string sweep_title =
@@ -294,6 +331,113 @@ void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
                        {{"free flow", 1, 3, "linespoints"}},
                        true,
                        false});
+  if (r.model.compressor.stages.front().stroke_model == lumped::StrokeModel::dynamic)
+    out.plots.push_back({"frequency_sweep_deflection",
+                         "frequency_sweep.csv",
+                         "Diaphragm center deflection amplitude vs drive frequency",
+                         "stage 1 drive frequency [Hz]",
+                         "center deflection amplitude [m]",
+                         {{"zero flow", 1, 5, "linespoints"}, {"free flow", 1, 6, "linespoints"}},
+                         true,
+                         false});
+}
+
+/// The frequencies of the largest pressure rise and free flow (dynamic diaphragm).
+void report_best_frequencies(const Device& device, const LumpedPerformance& r, ExtractOutput& out) {
+  if (r.best_pressure.points.empty()) return;
+  for (const auto& [name, peak, what] :
+       {std::tuple{"performance.best_frequency_pressure", &r.best_pressure,
+                   "stage-1 drive frequency of the largest zero-flow pressure rise"},
+        std::tuple{"performance.best_frequency_flow", &r.best_flow,
+                   "stage-1 drive frequency of the largest flow at zero back pressure"}}) {
+    nlohmann::ordered_json settings = {
+        {"method", "survey refined at the peak, then a parabola through the best 3 points"},
+        {"bracket", peak->bracket},
+        {"evaluated_frequencies", peak->points.size()}};
+    if (device.measured.frequency_at_max_pressure && std::string(name).ends_with("pressure"))
+      settings["measured"] = *device.measured.frequency_at_max_pressure;
+    out.parameters.add(name, {peak->frequency, "Hz", what, std::nullopt, settings});
+  }
+}
+
+/// Electrical power and efficiency (dynamic diaphragm): at free flow and the
+/// best point of the curve.
+void report_energy(const LumpedPerformance& r, ExtractOutput& out) {
+  if (r.curve.empty() || !(r.curve.front().electrical_power > 0.0)) return;
+  const lumped::OperatingPoint& free_flow = r.curve.front();
+  const lumped::Stage& s = r.model.compressor.stages.front();
+  nlohmann::ordered_json settings = {{"back_pressure", free_flow.back_pressure},
+                                     {"voltage_amplitude", s.drive_amplitude},
+                                     {"frequency", s.frequency},
+                                     {"clamped_capacitance", s.clamped_capacitance},
+                                     {"dielectric_loss_tangent", s.dielectric_loss_tangent},
+                                     {"reactive_power", total_reactive_power(free_flow)},
+                                     {"current_amplitude", free_flow.nodes[0].current_amplitude}};
+  out.parameters.add("performance.electrical_power",
+                     {free_flow.electrical_power, "W",
+                      "mean U I at zero back pressure: the piezo's work on the plate plus the "
+                      "dielectric loss of C0",
+                      std::nullopt, settings});
+  const auto best =
+      std::max_element(r.curve.begin(), r.curve.end(),
+                       [](const auto& a, const auto& b) { return a.efficiency < b.efficiency; });
+  out.parameters.add(
+      "performance.efficiency_max",
+      {best->efficiency,
+       "-",
+       "largest isothermal efficiency on the curve: m_out (P0/rho0) ln(P_out/P0) over the "
+       "electrical power",
+       std::nullopt,
+       {{"back_pressure", best->back_pressure},
+        {"pneumatic_power", best->pneumatic_power},
+        {"electrical_power", best->electrical_power}}});
+}
+
+/// A plate resting open with no stop that lifts far beyond its rest gap.
+void warn_unstopped_lift(const LumpedPerformance& r, ExtractOutput& out) {
+  const lumped::Compressor& c = r.model.compressor;
+  for (std::size_t k = 0; k < c.valve_count(); ++k) {
+    const lumped::Valve& v = c.valve_at(k);
+    if (v.lift_stop > 0.0 || !(v.initial_gap > 0.0)) continue;
+    double lift = 0.0;
+    for (const auto& p : r.curve) lift = std::max(lift, p.valves[k].max_lift);
+    if (lift > kUnstoppedLiftWarning * v.initial_gap)
+      out.warnings.push_back(fmt::format(
+          "valve {}: lifts {:.3g} um, {:.0f} x its rest gap, and the device gives no lift stop "
+          "(valves[].lumped.lift_stop)",
+          k + 1, lift * 1e6, lift / v.initial_gap));
+  }
+}
+
+/// performance_curve.csv and frequency_sweep.csv with their plots, and the
+/// stage-1 inlet valve's natural frequency they are read against.
+void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
+  Table curve{
+      "performance_curve.csv",
+      {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]", "pressure_ratio [-]",
+       "rectification_efficiency_stage1 [-]", "cycles [-]", "electrical_power [W]",
+       "reactive_power [var]", "pneumatic_power [W]", "efficiency [-]",
+       "center_deflection_amplitude_stage1 [m]", "stroke_volume_stage1 [m^3]"},
+      {}};
+  for (const auto& p : r.curve)
+    curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
+                          lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
+                          p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
+                          double(p.cycles), p.electrical_power, total_reactive_power(p),
+                          p.pneumatic_power, p.efficiency, p.nodes[0].center_deflection_amplitude,
+                          p.nodes[0].max_volume - p.nodes[0].min_volume});
+  out.tables.push_back(std::move(curve));
+  // Where the device pumps, beside the valve's own natural frequency sqrt(k/m)/(2 pi).
+  const lumped::Valve& inlet = r.model.compressor.valve_at(0);
+  const double valve_f =
+      std::sqrt(inlet.stiffness / inlet.effective_mass) / (2.0 * std::numbers::pi);
+  out.parameters.add("valve.natural_frequency",
+                     {valve_f,
+                      "Hz",
+                      "sqrt(k_v / m_eff) / (2 pi) of the stage-1 inlet valve",
+                      std::nullopt,
+                      {{"stiffness", inlet.stiffness}, {"effective_mass", inlet.effective_mass}}});
+  report_frequency_sweep(r, valve_f, out);
   out.plots.push_back({"performance_curve",
                        "performance_curve.csv",
                        "Performance curve (lumped model, periodic steady state)",
@@ -321,6 +465,9 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
   report_maximum(device, r, out);
   report_device_valve_values(r, out);
   report_curves(r, out);
+  report_best_frequencies(device, r, out);
+  report_energy(r, out);
+  warn_unstopped_lift(r, out);
 }
 
 }  // namespace microcomp::pipeline

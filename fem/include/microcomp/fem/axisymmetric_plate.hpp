@@ -129,6 +129,12 @@ class AxisymmetricPlate {
   /// K x = f for one load (reuses the factorisation).
   StaticSolution solve_static(const PlateLoad& load) const;
 
+  /// Static (low-frequency) capacitance of the drive electrodes, F: the clamped
+  /// C0 (clamped_capacitance) plus the charge the plate's own static deflection
+  /// under a volt carries back, f^T K^-1 f (f = load_vector of one volt). For a
+  /// lone piezo layer free to expand it is eps33^T A/t; held at its edge, C0.
+  double static_capacitance() const;
+
   /// C_P, C_E (Eq. 3-2) and center deflection per volt / per pascal, from two solves.
   StrokeCoefficients stroke_coefficients(Face pressure_face = Face::top) const;
   StrokeCoefficients stroke_coefficients(const PlateLoad& per_volt_drive,

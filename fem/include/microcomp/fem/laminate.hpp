@@ -48,6 +48,10 @@ struct Layer {
 enum class EdgeSupport {
   clamped,           ///< w = 0, w' = 0, u = 0 at Ro
   simply_supported,  ///< w = 0, M_r = 0, N_r = 0 at Ro (pinned, radially free)
+  /// w = 0, u = 0 and a rotational spring at Ro: M_r = k_theta w' with k_theta =
+  /// Laminate::edge_rotational_stiffness (a mount that yields in rotation: an
+  /// O-ring, a glue bead). k_theta -> infinity is clamped.
+  elastic,
 };
 
 enum class Face { top, bottom };
@@ -56,6 +60,8 @@ struct Laminate {
   std::vector<Layer> layers;  ///< bottom to top
   double outer_radius = 0.0;  ///< Ro, m: the edge support
   EdgeSupport edge = EdgeSupport::clamped;
+  /// k_theta, N m/rad per metre of edge (EdgeSupport::elastic), > 0.
+  double edge_rotational_stiffness = 0.0;
 };
 
 /// Static load case. The solvers are linear, so any load is a sum of these.
@@ -124,9 +130,23 @@ PlateLoad voltage_load(const Laminate& laminate, double volts);
 /// A load with only a pressure (Pa) on `face`.
 PlateLoad pressure_load(double pressure, Face face = Face::top);
 
-/// Clamped-capacitance estimate of piezo layer k, C = eps33 * area / t (F).
+/// Free capacitance of piezo layer k, eps33^T * area / t (F): the layer free to
+/// strain in its plane (stress-free).
 /// Throws InputError if the layer is not piezoelectric or has no permittivity.
-double piezo_capacitance(const Laminate& laminate, int layer);
+double piezo_free_capacitance(const Laminate& laminate, int layer);
+
+/// Clamped capacitance of piezo layer k with its in-plane strain held at zero
+/// (plane stress through the thickness):
+///   C0 = (eps33^T - 2 d31^2 E / (1 - nu)) * area / t = (1 - k_p^2) eps33^T area / t,
+/// k_p^2 = 2 d31^2 / (eps33^T (s11 + s12)) the planar coupling factor. This is the
+/// capacitance the plate FE's mechanical coordinates see: the charge is
+/// Q = C0 U + f^T x (f the FE's load vector per volt, x the displacements).
+/// Throws InputError as piezo_free_capacitance.
+double piezo_clamped_capacitance(const Laminate& laminate, int layer);
+
+/// Sum of piezo_clamped_capacitance over the piezo layers (every electrode at the
+/// drive voltage, as voltage_load drives them), F.
+double clamped_capacitance(const Laminate& laminate);
 
 /// The dissertation's piezo disc (Table 3-2, Appendix A): brass E = 110 GPa,
 /// nu = 0.27, rho = 8500 kg/m^3, t = 0.21 mm, 0..10 mm; PZT-5A E = 63 GPa,

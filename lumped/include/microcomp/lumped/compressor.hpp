@@ -13,6 +13,9 @@
 //   chamber   dP/dt = -n P/V dV/dt + n P/(rho V) (m_in - m_out)        Eq. 4-10
 //             rho = rho0 (P/P0)^(1/n)                                   Eq. 4-9
 //             V = V_d + V_s/2 (1 - cos(omega t + phase))                Eq. 4-11
+//             or the diaphragm as modal oscillators in the chamber gas:
+//             m_k q_k'' + c_k q_k' + k_k q_k = theta_k U(t) + Gamma_k (P - P_ref)
+//             V = V_rest + sum_k Gamma_k q_k                (see DiaphragmMode)
 //   plenum    dP/dt = n P/(rho V_I) (m_in - m_out)                      Eq. 4-22/4-23
 //   valve     m_v z'' + c z' + k_v z = C_d A_v (P_up - P_down)          Eq. 4-18/4-19
 //             z >= 0; impact at z = 0: z'(t+) = -r z'(t-)               Eq. 4-20
@@ -82,9 +85,17 @@ struct Valve {
   double stiffness = 473.0;         // N/m, k_v
   double damping_ratio = 0.095;     // -, zeta; c = 2 zeta sqrt(k_v m_v)
   double damping_coefficient = -1;  // N s/m; if >= 0 it is used instead of zeta
-  double restitution = 0.2;         // -, r in [0, 1] (Eq. 4-20)
-  double force_coefficient = 0.7;   // -, C_d (Eq. 4-18)
-  double face_area = 2.01e-6;       // m^2, A_v (pi r2^2)
+  double restitution = 0.2;         // -, r in [0, 1] (Eq. 4-20), at the seat and the stop
+  // Rest position: the plate rests h0 above the seat (an adhesive bond's gap) and
+  // the spring pulls it back there: m z'' = F - c z' - k_v (z - h0), z the flow
+  // gap, seated at z = 0 (where the sealed-reverse leak applies). Open at rest, it
+  // leaks both ways until the pressure closes it. 0: rests on the seat.
+  double initial_gap = 0.0;  // m, h0 >= 0
+  // Lift stop (a chamber ceiling or a limiter) at gap lift_stop > h0, impact with
+  // the restitution; 0: none.
+  double lift_stop = 0.0;          // m
+  double force_coefficient = 0.7;  // -, C_d (Eq. 4-18)
+  double face_area = 2.01e-6;      // m^2, A_v (pi r2^2)
   // flow
   ValveFlowModel flow_model = ValveFlowModel::bernoulli;
   double flow_coefficient = 0.7;            // -, C_f (Bernoulli)
@@ -107,11 +118,32 @@ struct Valve {
 
 /// How the chamber volume follows the drive.
 enum class StrokeModel {
-  constant,  // V = V_d + V_s/2 (1 - cos(theta))                       (Eq. 4-11)
-  diaphragm  // V = V_d + C_E U_a (1 - cos(theta)) + C_P (P_c - P_ref): the
-             // diaphragm volume C_E U(t) + C_P (P_c - P_ref) with a bipolar
-             // drive U(t) = -U_a cos(theta); chamber pressure above P_ref bulges
-             // the diaphragm out, so the stroke falls with back pressure.
+  constant,   // V = V_d + V_s/2 (1 - cos(theta))                       (Eq. 4-11)
+  diaphragm,  // V = V_d + C_E U_a (1 - cos(theta)) + C_P (P_c - P_ref): the
+              // diaphragm volume C_E U(t) + C_P (P_c - P_ref) with a bipolar
+              // drive U(t) = -U_a cos(theta); chamber pressure above P_ref bulges
+              // the diaphragm out, so the stroke falls with back pressure.
+  dynamic     // the diaphragm's modes as oscillators driven by U(t) and loaded by
+              // the chamber pressure (DiaphragmMode): inertia, resonance and the
+              // gas spring of the chamber come out of the integration.
+};
+
+/// One mode of the diaphragm as an oscillator in modal coordinate q (any
+/// normalisation: the products below do not depend on it):
+///   m q'' + 2 zeta sqrt(k m) q' + k q = theta U(t) + Gamma (P_c - P_ref),
+/// the chamber volume grows by Gamma q. The pressure term is the virtual work of
+/// the chamber pressure on the chamber face, (P_c - P_ref) dV = (P_c - P_ref)
+/// Gamma dq, so Gamma carries the chamber side: for a chamber on the face the
+/// mode bulges towards Gamma > 0, on the other face Gamma < 0 with theta unchanged.
+/// Quasi-statically the mode adds Gamma theta / k to C_E and Gamma^2 / k to C_P.
+struct DiaphragmMode {
+  double modal_mass = 1.0;                        // m, kg per (unit of q)^2
+  double modal_stiffness = 0.0;                   // k = m omega_k^2
+  double damping_ratio = 0.02;                    // zeta
+  double force_per_volt = 0.0;                    // theta, modal force per volt of the drive
+  double volume_per_coordinate = 0.0;             // Gamma, m^3 of chamber volume per unit q
+  double center_deflection_per_coordinate = 0.0;  // m per unit q (reported only)
+  double natural_frequency() const;               // Hz, sqrt(k/m)/(2 pi)
 };
 
 /// One pump chamber, theta = 2 pi f t + phase.
@@ -124,11 +156,37 @@ struct Stage {
   double electrical_compliance = 0.0;  // m^3/V, C_E (diaphragm model)
   double drive_amplitude = 0.0;        // V, U_a (half of Vpp) (diaphragm model)
   double pressure_compliance = 0.0;    // m^3/Pa, C_P >= 0 (diaphragm model)
-  double reference_pressure = 101325;  // Pa abs, P_ref (diaphragm model)
+  double reference_pressure = 101325;  // Pa abs, P_ref (diaphragm and dynamic models)
+  // dynamic model: the chamber volume at rest is V_rest = V_d + |C_E,q| U_a
+  // (C_E,q = sum Gamma theta / k, the modes' quasi-static compliance), so that in
+  // the quasi-static limit at P_ref the chamber shrinks to V_d as with the other
+  // models; the drive is the same bipolar U(t) = -U_a cos(theta).
+  std::vector<DiaphragmMode> diaphragm_modes;
+  // electrical side (dynamic model): the electrode current is
+  // I = C0 dU/dt + sum theta_k q_k' (the charge is C0 U + sum theta_k q_k)
+  double clamped_capacitance = 0.0;      // F, C0 of the piezo at zero strain
+  double dielectric_loss_tangent = 0.0;  // -, tan delta: C0 dissipates omega C0 U_a^2 tan_d / 2
 
   void validate(const std::string& field = "stage") const;
-  /// Chamber volume (m^3) at time t and chamber pressure p.
+  /// Chamber volume (m^3) at time t and chamber pressure p (constant and
+  /// diaphragm models; the dynamic model's volume is a state, see Network).
   double volume(double t, double pressure) const;
+  /// Drive voltage U(t) = -U_a cos(2 pi f t + phase), V (diaphragm and dynamic).
+  double drive_voltage(double t) const;
+  /// sum_k Gamma_k theta_k / k_k, m^3/V: the dynamic model's C_E at zero frequency.
+  double modal_electrical_compliance() const;
+  /// sum_k Gamma_k^2 / k_k, m^3/Pa: the dynamic model's C_P at zero frequency.
+  double modal_pressure_compliance() const;
+  /// V_rest = V_d + |C_E,q| U_a (dynamic model), m^3.
+  double rest_volume() const;
+  /// The first mode's resonance in the sealed chamber (dynamic model), Hz: the
+  /// gas at rest is a spring of compliance C_gas = V_rest / (n P0) in series with
+  /// nothing, so k -> k + Gamma^2 / C_gas: f1 sqrt(1 + Gamma^2 / (k C_gas)).
+  double sealed_chamber_frequency(const Gas& gas) const;
+  /// Scales the drive's stroke by `factor`: the constant stroke, C_E of the
+  /// diaphragm model, or every mode's force per volt of the dynamic model (the
+  /// piezo's effectiveness; the plate's compliance to pressure is kept).
+  void scale_stroke(double factor);
 };
 
 /// The whole machine.
@@ -209,6 +267,7 @@ struct ValveResult {
   double net_mass_flow = 0.0;      // kg/s, forward - reverse
   double max_lift = 0.0;           // m
   double min_lift = 0.0;           // m (0 if it seats)
+  long stop_impacts = 0;           // impacts on the lift stop in the cycle
   double open_fraction = 0.0;      // -, fraction of the cycle with z > 0 (or open)
   double phase_of_max_lift = 0.0;  // rad, of the cycle (2 pi t/T) at max lift
   long impacts = 0;                // seat impacts in the cycle
@@ -217,10 +276,21 @@ struct ValveResult {
 /// Per internal node (chamber or plenum) cycle results.
 struct NodeResult {
   bool is_plenum = false;
-  double min_pressure = 0.0;        // Pa abs
-  double max_pressure = 0.0;        // Pa abs
-  double mean_pressure = 0.0;       // Pa abs (time mean over sampled steps)
-  double mass_balance_error = 0.0;  // |dm_node - int(m_in - m_out) dt| / gross inflow
+  double min_pressure = 0.0;                 // Pa abs
+  double max_pressure = 0.0;                 // Pa abs
+  double mean_pressure = 0.0;                // Pa abs (time mean over sampled steps)
+  double mass_balance_error = 0.0;           // |dm_node - int(m_in - m_out) dt| / gross inflow
+  double min_volume = 0.0;                   // m^3, over the steps of the cycle
+  double max_volume = 0.0;                   // m^3 (max - min: the stroke the gas saw)
+  double center_deflection_amplitude = 0.0;  // m, half the peak-to-peak w(0) (dynamic model)
+  // dynamic diaphragm, cycle means (0 otherwise):
+  double drive_power = 0.0;    // W, mean of U(t) sum theta_k q_k': the piezo's work on the plate
+  double damping_power = 0.0;  // W, mean of sum c_k q_k'^2: dissipated in the diaphragm
+  double gas_power = 0.0;      // W, mean of -(P - P_ref) dV/dt: work of the plate on the gas
+  // electrical side (dynamic diaphragm), cycle means:
+  double electrical_power = 0.0;   // W, mean U I: drive_power + dielectric loss
+  double reactive_power = 0.0;     // var, omega mean(U Q): capacitive > 0 (Q the charge)
+  double current_amplitude = 0.0;  // A, max |I| over the cycle's steps
 };
 
 /// Warm start: the state at a cycle start (t = 0 of the drive), e.g. from a
@@ -230,6 +300,9 @@ struct PeriodicState {
   std::vector<double> lifts;           // m, per valve (0 for ideal)
   std::vector<double> velocities;      // m/s
   std::vector<int> seated;             // per valve, 1 if resting on the seat
+  // dynamic diaphragm: per chamber with the dynamic model, its modes in order
+  std::vector<double> modal_coordinates;  // q_k
+  std::vector<double> modal_velocities;   // q_k'
 };
 
 /// One operating point at periodic steady state.
@@ -246,6 +319,13 @@ struct OperatingPoint {
   double cycle_change = 0.0;           // last relative change (criterion value)
   double inlet_outlet_mismatch = 0.0;  // |M_in - M_out| / max(|M_in|, gross) over the cycle
   std::vector<double> rectification_efficiency;  // per chamber, Eq. 4-3
+  // Energy (dynamic diaphragm; 0 otherwise). The pneumatic power is the
+  // isothermal compression power of the delivered gas,
+  //   m_out (P0/rho0) ln(P_out/P0)   (0 when no gas is delivered),
+  // the least work any compressor needs to deliver that flow at that ratio.
+  double electrical_power = 0.0;  // W, summed over the stages
+  double pneumatic_power = 0.0;   // W
+  double efficiency = 0.0;        // -, pneumatic / electrical (0 without electrical power)
   std::vector<ValveResult> valves;
   std::vector<NodeResult> nodes;  // internal nodes: chambers and plenums in flow order
   PeriodicState state;            // at the end of the last cycle (= next start)
@@ -266,12 +346,15 @@ struct TraceOptions {
   int cycles = 1;                   // cycles to record
   int samples_per_cycle = 400;      // uniform samples per cycle (CVODE interpolant)
   bool from_periodic_state = true;  // first reach the periodic state, then record
+  // start here instead (from_periodic_state = false): e.g. a displaced diaphragm
+  const PeriodicState* initial_state = nullptr;
 };
 struct Trace {
   std::vector<double> time;                           // s, from the recording start
   std::vector<std::string> node_names;                // "chamber1", "plenum1", ...
   std::vector<std::vector<double>> node_pressures;    // [node][sample] Pa abs
   std::vector<std::vector<double>> node_volumes;      // [node][sample] m^3
+  std::vector<std::vector<double>> drive_voltages;    // [node][sample] V (0 for a plenum)
   std::vector<std::vector<double>> valve_lifts;       // [valve][sample] m
   std::vector<std::vector<double>> valve_mass_flows;  // [valve][sample] kg/s, forward > 0
   OperatingPoint periodic;  // the periodic solve used to start (if requested)
@@ -279,6 +362,11 @@ struct Trace {
 };
 Trace simulate(const Compressor& compressor, double back_pressure,
                const SolverOptions& options = {}, const TraceOptions& trace = {});
+
+/// Frequency of a sampled free oscillation (Hz): the mean spacing of its upward
+/// crossings of the middle of its range, each placed by linear interpolation
+/// between samples. Throws SolverError with fewer than two crossings.
+double oscillation_frequency(const std::vector<double>& time, const std::vector<double>& signal);
 
 /// Smallest T with f_j T integer for all stages (ratios with denominator <= 1000).
 double common_period(const std::vector<Stage>& stages);

@@ -57,6 +57,30 @@ std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
                                             const SolverOptions& options = {},
                                             const MaxPressureOptions& search = {}, int threads = 0);
 
+/// What a frequency sweep looks for: the drive frequency of the largest
+/// zero-flow pressure rise, or of the largest flow at zero back pressure.
+enum class SweepObjective { pressure_rise, free_flow };
+
+/// The objective's value at one point of a sweep (Pa or kg/s); -inf where the
+/// point did not converge (a survey leaves it out).
+double objective_value(const FrequencyPoint& point, SweepObjective objective);
+
+/// Refines the best point of `grid` (a sweep, ascending frequencies): `rounds`
+/// times, `points` new frequencies spread evenly over the bracket between the
+/// best point's neighbours are evaluated (in parallel), and the bracket shrinks
+/// to the new best point's neighbours; then a parabola through the best point and
+/// its neighbours places the peak. Returns every point evaluated, grid included,
+/// sorted by frequency, and the peak.
+struct FrequencyPeak {
+  double frequency = 0.0;  // Hz, the parabola's vertex (or the best point at an end)
+  double bracket = 0.0;    // Hz, width of the last bracket: the peak's resolution
+  std::vector<FrequencyPoint> points;
+};
+FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<FrequencyPoint> grid,
+                                    SweepObjective objective, int rounds = 2, int points = 6,
+                                    const SolverOptions& options = {},
+                                    const MaxPressureOptions& search = {}, int threads = 0);
+
 /// Figure 4-28: two-stage compressor, stage 1 at f1, stage 2 at ratio*f1 with
 /// phase offset phase (rad) against stage 1. Row-major: [ratio][phase].
 struct PhaseMapPoint {

@@ -16,7 +16,7 @@
 
 namespace microcomp::pipeline {
 
-enum class EdgeCondition { clamped, simply_supported };
+enum class EdgeCondition { clamped, simply_supported, elastic };
 enum class ChamberFace { bottom, top };  // bottom = free face of the first layer
 enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve each side
 
@@ -26,9 +26,11 @@ enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve eac
 /// the working gap).
 enum class ValveFlowModel { bernoulli, lubrication, navier_stokes };
 /// How a stage's chamber volume follows the drive in the lumped model:
-/// "constant" (Eq. 4-11, a fixed stroke) or "diaphragm" (C_E U(t) + C_P (P_c -
-/// P_ref): the stroke falls with back pressure).
-enum class StrokeModel { constant, diaphragm };
+/// "constant" (Eq. 4-11, a fixed stroke), "diaphragm" (C_E U(t) + C_P (P_c -
+/// P_ref): the stroke falls with back pressure) or "dynamic" (the diaphragm's
+/// lowest axisymmetric modes as oscillators driven by the piezo and loaded by
+/// the chamber pressure, integrated with the gas and the valves).
+enum class StrokeModel { constant, diaphragm, dynamic };
 
 struct Layer {
   std::string name;
@@ -40,9 +42,11 @@ struct Layer {
 
 struct Diaphragm {
   EdgeCondition edge = EdgeCondition::clamped;
+  double edge_rotational_stiffness = 0.0;  // N m/(rad m), k_theta of an elastic edge
   ChamberFace chamber_face = ChamberFace::bottom;
   std::vector<Layer> layers;            // bottom to top
   std::optional<double> damping_ratio;  // -, modal; fitted later if absent
+  int modes = 1;                        // axisymmetric modes of the dynamic stroke model, 1..3
   double plate_radius() const;          // m, Ro: the largest layer radius
 };
 
@@ -59,6 +63,8 @@ struct ValveLumped {
   std::optional<double> face_area;                 // m^2, A_v the pressure acts on
   std::optional<double> orifice_diameter;          // m, D of the curtain area pi*D*z
   std::optional<double> reverse_leak_coefficient;  // kg/(s Pa), beta (Eq. 5-1)
+  std::optional<double> rest_gap;   // m, the gap the plate rests at; default: initial_gap
+  std::optional<double> lift_stop;  // m, gap at which the plate hits a stop; default: none
   ValveFlowModel flow_model = ValveFlowModel::bernoulli;
   std::optional<double> loss_factor_viscous;   // -, xi1 (lubrication model; default 1)
   std::optional<double> loss_factor_inertial;  // -, xi2 > 0 a loss (lubrication; default 0)
@@ -101,7 +107,7 @@ struct Stage {
   /// m^3, peak to peak. The lumped model takes the diaphragm model's stroke at the
   /// drive unless `use` lists "stroke_volume"; the zero-flow theory takes this one.
   std::optional<double> stroke_volume;
-  StrokeModel stroke_model = StrokeModel::constant;
+  StrokeModel stroke_model = StrokeModel::dynamic;
   std::vector<std::string> use;  // "stroke_volume": pin it for the lumped model
   bool pinned(std::string_view key) const;
   double dead_volume = 0.0;  // m^3
@@ -129,8 +135,9 @@ struct MeasuredCurve {
 };
 
 struct Measured {
-  std::optional<double> max_pressure_rise;  // Pa, gauge, at zero flow
-  std::optional<double> max_flow;           // kg/s, at zero back pressure
+  std::optional<double> max_pressure_rise;          // Pa, gauge, at zero flow
+  std::optional<double> max_flow;                   // kg/s, at zero back pressure
+  std::optional<double> frequency_at_max_pressure;  // Hz, drive of the largest pressure rise
   std::vector<MeasuredCurve> curves;
 };
 

@@ -21,6 +21,10 @@
 //                 and effective mass (Eq. 4-18), "stroke" = a factor on every stage's
 //                 stroke volume. The device values are the first guess, and
 //                 the model flows with them are reported as cross-checks.)
+//   mount         frequency [, frequency_sigma]       (the diaphragm's in-air first
+//                 resonance: the rotational stiffness k_theta of an elastic edge,
+//                 M_r = k_theta w', whose plate-FE f1 equals it; for
+//                 diaphragm.edge: elastic)
 // Optional 1-sigma columns "<column>_sigma" (pressure_drop_sigma, leak_flow_sigma,
 // flow_sigma; for every row or none) weight the fit by 1/sigma^2 and make the
 // reported sigma come from them; without them the covariance is scaled by
@@ -45,14 +49,14 @@
 namespace microcomp::pipeline {
 
 struct FitCommandArgs {
-  std::string kind;               // loss-factors | ring-down | leak | valve-curve
-  std::string data;               // CSV path
-  std::string device;             // device file; empty = built-in default
-  std::string valve;              // valve name; empty = the device's first valve
-  std::string output;             // results folder; empty = results/fit-<kind>
-  bool force = false;             // replace a non-empty folder that is not a microcomp result
-  std::string loss = "none";      // none | huber | cauchy
-  bool offset = false;            // leak: also fit the offset M_0
+  std::string kind;           // loss-factors | ring-down | leak | valve-curve | performance | mount
+  std::string data;           // CSV path
+  std::string device;         // device file; empty = built-in default
+  std::string valve;          // valve name; empty = the device's first valve
+  std::string output;         // results folder; empty = results/fit-<kind>
+  bool force = false;         // replace a non-empty folder that is not a microcomp result
+  std::string loss = "none";  // none | huber | cauchy
+  bool offset = false;        // leak: also fit the offset M_0
   std::string free = "beta,C_f";  // performance: comma-separated of beta, C_f, k_v, m_eff, stroke
   /// performance: a second device predicted with the calibrated values (a
   /// prediction, not a fit): its max pressure rise and zero-back-pressure flow

@@ -12,12 +12,13 @@ namespace microcomp::pipeline {
 
 struct Material {
   std::string name;
-  double youngs_modulus = 0.0;         // Pa
-  double poisson_ratio = 0.0;          // -
-  double density = 0.0;                // kg/m^3
-  std::optional<double> d31;           // m/V, piezoelectric layers only
-  std::optional<double> permittivity;  // F/m, eps33 at constant stress, piezo only
-  std::string source;                  // where the numbers come from
+  double youngs_modulus = 0.0;           // Pa
+  double poisson_ratio = 0.0;            // -
+  double density = 0.0;                  // kg/m^3
+  std::optional<double> d31;             // m/V, piezoelectric layers only
+  std::optional<double> permittivity;    // F/m, eps33 at constant stress, piezo only
+  std::string source;                    // where the numbers come from
+  std::optional<double> loss_tangent{};  // -, dielectric tan delta at low field, piezo only
 };
 
 /// The built-in table: brass, PZT-5A, PZT-4, SU-8, silicon, stainless steel, acrylic.

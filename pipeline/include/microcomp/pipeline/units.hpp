@@ -33,11 +33,12 @@ struct Dimension {
   static Dimension angle() { return {{0, 0, 0, 0, 0, 1}}; }
   static Dimension density() { return {{-3, 1, 0, 0, 0, 0}}; }
   static Dimension viscosity() { return {{-1, 1, -1, 0, 0, 0}}; }
-  static Dimension stiffness() { return {{0, 1, -2, 0, 0, 0}}; }           // N/m
-  static Dimension mass_flow() { return {{0, 1, -1, 0, 0, 0}}; }           // kg/s
-  static Dimension leak_coefficient() { return {{1, 0, 1, 0, 0, 0}}; }     // kg/(s Pa)
-  static Dimension piezo_coefficient() { return {{-1, -1, 3, 1, 0, 0}}; }  // m/V = C/N
-  static Dimension permittivity() { return {{-3, -1, 4, 2, 0, 0}}; }       // F/m
+  static Dimension stiffness() { return {{0, 1, -2, 0, 0, 0}}; }                   // N/m
+  static Dimension mass_flow() { return {{0, 1, -1, 0, 0, 0}}; }                   // kg/s
+  static Dimension leak_coefficient() { return {{1, 0, 1, 0, 0, 0}}; }             // kg/(s Pa)
+  static Dimension piezo_coefficient() { return {{-1, -1, 3, 1, 0, 0}}; }          // m/V = C/N
+  static Dimension permittivity() { return {{-3, -1, 4, 2, 0, 0}}; }               // F/m
+  static Dimension edge_rotational_stiffness() { return {{1, 1, -2, 0, 0, -1}}; }  // N m/(rad m)
 
   Dimension operator*(const Dimension& o) const;
   Dimension operator/(const Dimension& o) const;

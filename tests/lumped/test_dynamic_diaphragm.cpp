@@ -1,0 +1,159 @@
+// The dynamic stroke model: the diaphragm's modes as oscillators in the chamber
+// gas, against the closed forms of its two limits (a sealed chamber's gas spring,
+// the quasi-static diaphragm model) and its own work balance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "microcomp/lumped/compressor.hpp"
+#include "microcomp/lumped/performance.hpp"
+
+namespace ml = microcomp::lumped;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kP0 = 101325.0;
+constexpr double kN = 1.401;
+
+/// A mass-normalised first mode of the size of the built-in disc's: 4.69 kHz,
+/// theta = 1.23 N/(V kg^0.5), Gamma = 7.5e-3 m^3/kg^0.5 (C_E 1.06e-11 m^3/V,
+/// C_P 6.5e-14 m^3/Pa).
+ml::DiaphragmMode disc_mode(double damping_ratio) {
+  ml::DiaphragmMode m;
+  m.modal_stiffness = std::pow(2.0 * kPi * 4691.0, 2);
+  m.damping_ratio = damping_ratio;
+  m.force_per_volt = 1.23;
+  m.volume_per_coordinate = 7.5e-3;
+  return m;
+}
+
+ml::Compressor dynamic_stage(double frequency, double dead_volume, double amplitude,
+                             double damping_ratio) {
+  ml::Compressor c;
+  ml::Stage s;
+  s.stroke_model = ml::StrokeModel::dynamic;
+  s.frequency = frequency;
+  s.dead_volume = dead_volume;
+  s.drive_amplitude = amplitude;
+  s.reference_pressure = kP0;
+  s.diaphragm_modes = {disc_mode(damping_ratio)};
+  c.stages = {s};
+  return c;
+}
+
+/// The sealed chamber (valves that pass no gas), undamped, diaphragm released
+/// from a deflection that changes the volume by 1e-4: its free ring.
+double sealed_ring_frequency(double dead_volume) {
+  ml::Compressor c = dynamic_stage(200.0, dead_volume, 0.0, 0.0);
+  c.valve.response = ml::ValveResponse::ideal;
+  c.valve.ideal_open_area = 1e-30;  // m^2: no flow worth counting
+  const ml::DiaphragmMode& m = c.stages[0].diaphragm_modes[0];
+  ml::PeriodicState start;
+  start.node_pressures = {kP0};
+  start.lifts = start.velocities = {0.0, 0.0};
+  start.seated = {1, 1};
+  start.modal_coordinates = {1e-4 * dead_volume / m.volume_per_coordinate};
+  start.modal_velocities = {0.0};
+  ml::SolverOptions o;
+  o.relative_tolerance = 1e-9;
+  ml::TraceOptions t;
+  t.from_periodic_state = false;
+  t.initial_state = &start;
+  t.samples_per_cycle = 40000;  // 1 ms at 200 Hz holds ~35 periods, ~1100 samples each
+  const ml::Trace trace = ml::simulate(c, 0.0, o, t);
+  return ml::oscillation_frequency(trace.time, trace.node_volumes[0]);
+}
+
+/// The gas-stiffened resonance of a sealed chamber: k + Gamma^2 / C_gas over m,
+/// C_gas = V / (n P0) the chamber gas's volume compliance.
+double sealed_closed_form(double dead_volume) {
+  const ml::DiaphragmMode m = disc_mode(0.0);
+  const double c_gas = dead_volume / (kN * kP0);
+  return m.natural_frequency() * std::sqrt(1.0 + m.volume_per_coordinate * m.volume_per_coordinate /
+                                                     (m.modal_stiffness * c_gas));
+}
+
+}  // namespace
+
+// The chamber gas is a spring as stiff as the plate: sealed, the disc rings at
+// f1 sqrt(1 + Gamma^2/(k C_gas)). At 1e-4 volume amplitude the gas's nonlinearity
+// shifts it by O(1e-8); crossings interpolated on ~1100 samples per period and
+// rtol 1e-9 time it to ~1e-6: 1e-5.
+TEST(DynamicDiaphragm, SealedChamberRingsAtTheGasStiffenedFrequency) {
+  const double expected = sealed_closed_form(7.86e-9);
+  EXPECT_GT(expected, 1.4 * 4691.0);  // the gas stiffens the built-in disc by ~1.5
+  EXPECT_NEAR(sealed_ring_frequency(7.86e-9), expected, 1e-5 * expected);
+}
+
+// A chamber 1000x larger is a soft spring: the ring is the free disc's f1 to
+// 6e-4 (the closed form), and the integration follows the closed form as above.
+TEST(DynamicDiaphragm, LargeChamberRingsAtTheFreeDiscFrequency) {
+  const double expected = sealed_closed_form(7.86e-6);
+  EXPECT_NEAR(expected, 4691.0, 1e-3 * 4691.0);
+  EXPECT_NEAR(sealed_ring_frequency(7.86e-6), expected, 1e-5 * expected);
+}
+
+// Far below the disc's resonance (10 Hz against 4.7 kHz: dynamic amplification
+// (f/f1)^2 = 5e-6) the modes follow the load: the chamber sees the diaphragm
+// model's volume C_E U(t) + C_P (P - P_ref) with the modes' C_E and C_P, so the
+// flow at a back pressure and the stroke agree to the integration tolerance
+// (1e-6 rtol, cycle means to ~100 rtol: 1e-4).
+TEST(DynamicDiaphragm, QuasiStaticLimitIsTheDiaphragmModel) {
+  const ml::Compressor dynamic = dynamic_stage(10.0, 7.86e-9, 30.0, 0.02);
+  ml::Compressor quasi_static = dynamic;
+  ml::Stage& s = quasi_static.stages[0];
+  s.stroke_model = ml::StrokeModel::diaphragm;
+  s.electrical_compliance = dynamic.stages[0].modal_electrical_compliance();
+  s.pressure_compliance = dynamic.stages[0].modal_pressure_compliance();
+  for (double back_pressure : {0.0, 20000.0}) {
+    SCOPED_TRACE(back_pressure);
+    const ml::OperatingPoint a = ml::solve_periodic(dynamic, back_pressure);
+    const ml::OperatingPoint b = ml::solve_periodic(quasi_static, back_pressure);
+    ASSERT_TRUE(a.converged) << a.message;
+    ASSERT_TRUE(b.converged) << b.message;
+    const double stroke_a = a.nodes[0].max_volume - a.nodes[0].min_volume;
+    const double stroke_b = b.nodes[0].max_volume - b.nodes[0].min_volume;
+    EXPECT_NEAR(stroke_a, stroke_b, 1e-4 * stroke_b);
+    EXPECT_NEAR(a.outlet_mass_flow, b.outlet_mass_flow, 1e-4 * std::abs(b.outlet_mass_flow));
+  }
+}
+
+// Zero flow, quasi-static: the trapped gas compresses from V_d + 2 C_E U_a to the
+// volume the plate yields to, V_d + C_P (P - P0), so P V^n = P0 (V_d + 2 C_E U_a)^n
+// (bisection). The valves' small fill drop at 10 Hz costs < 0.5% (as for the
+// kinematic models' quasi-static test).
+TEST(DynamicDiaphragm, QuasiStaticMaximumRatioHasTheComplianceClosedForm) {
+  const ml::Compressor c = dynamic_stage(10.0, 7.86e-9, 30.0, 0.02);
+  const double ce = c.stages[0].modal_electrical_compliance();
+  const double cp = c.stages[0].modal_pressure_compliance();
+  const double v_max = 7.86e-9 + 2.0 * ce * 30.0;
+  double lo = kP0, hi = 3.0 * kP0;
+  for (int i = 0; i < 200; ++i) {
+    const double p = 0.5 * (lo + hi);
+    (p * std::pow(7.86e-9 + cp * (p - kP0), kN) > kP0 * std::pow(v_max, kN) ? hi : lo) = p;
+  }
+  const double closed = lo / kP0;
+  const ml::MaxPressureResult r = ml::max_pressure_rise(c);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.max_pressure_ratio, closed, 0.005 * closed);
+}
+
+// Over a periodic cycle the modes' energy returns to its start, so the drive's
+// work equals the damping's plus the work done on the gas. What is left is the
+// change of the modal energy over the last cycle, of the order of the periodic
+// tolerance (1e-7 here), plus the quadratures' error (rtol 1e-9): 1e-6.
+TEST(DynamicDiaphragm, DriveWorkIsDampingPlusGasWorkOverACycle) {
+  const ml::Compressor c = dynamic_stage(5800.0, 7.86e-9, 30.0, 0.02);
+  ml::SolverOptions o;
+  o.relative_tolerance = 1e-9;
+  o.periodic_tolerance = 1e-7;
+  const ml::OperatingPoint r = ml::solve_periodic(c, 3000.0, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  const ml::NodeResult& n = r.nodes[0];
+  EXPECT_GT(n.drive_power, 0.0);
+  EXPECT_GT(n.damping_power, 0.0);
+  EXPECT_NEAR(n.drive_power, n.damping_power + n.gas_power, 1e-6 * n.drive_power);
+}
