@@ -173,3 +173,29 @@ static void BM_BuiltInPerformanceCurve16(benchmark::State& state) {
   state.counters["cycles_per_point"] = double(cycles) / pts.size();
 }
 BENCHMARK(BM_BuiltInPerformanceCurve16)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The fabricated two-stage device at its 4.8 / 5.26 kHz drives: one periodic
+// operating point over whole common periods (50 ms, 240 strokes of stage 1) at
+// zero back pressure, cold start.
+static void BM_TwoStageUnrelatedFrequencies(benchmark::State& state) {
+  static const microcomp::lumped::Compressor c = [] {
+    mp::SimulateOptions so;
+    so.cycles = 1;
+    so.samples_per_cycle = 8;
+    so.quiet = true;
+    so.navier_stokes = false;
+    return mp::run_simulate(mp::load_device(std::string(MICROCOMP_SOURCE_DIR) +
+                                            "/validation/devices/le-two-stage.yaml"),
+                            so)
+        .compressor;
+  }();
+  microcomp::lumped::OperatingPoint p;
+  for (auto _ : state) {
+    p = microcomp::lumped::solve_periodic(c, 0.0);
+    benchmark::DoNotOptimize(&p);
+  }
+  state.counters["common_periods"] = p.cycles;
+  state.counters["converged"] = p.converged ? 1.0 : 0.0;
+  state.counters["sccm"] = p.outlet_mass_flow / 2.15483e-8;
+}
+BENCHMARK(BM_TwoStageUnrelatedFrequencies)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

@@ -22,7 +22,9 @@ namespace microcomp::pipeline {
 namespace {
 
 constexpr int kCurvePoints = 16;
-constexpr double kMaxStrokesPerPeriod = 4.0;  // see extract_performance
+constexpr double kMaxStrokesPerPeriod = 4.0;  // longer common periods: see compute_performance
+constexpr int kLongPeriodCycles = 40;         // common periods per periodic solve, at most
+constexpr int kLongPeriodCurvePoints = 6;
 // The dynamic diaphragm's survey (see survey_frequencies) and its refinement at
 // each peak: 2 rounds of 4 points each shrink the bracket from the survey's
 // spacing (1/8 of the sealed resonance) by 5 x 5 = 25, to 0.5% of it.
@@ -74,6 +76,7 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o, const Lum
           {"periodic_tolerance", o.periodic_tolerance},
           {"stages", c.stages.size()},
           {"stroke_model", stroke_model_name(c.stages.front().stroke_model)},
+          {"cycle", "periodic over the common period of the stage drives"},
           {"valves", valve_settings(model)},
           {"inputs", "lumped_inputs of parameters.json: every input with its source"}};
 }
@@ -120,7 +123,8 @@ std::optional<Device> with_device_valve_values(const Device& device, std::string
 struct LumpedPerformance {
   LumpedModel model;
   lumped::SolverOptions options;
-  std::string skipped;  // why the runs were left out, or empty
+  double common_period = 0.0;       // s, of the stage drives
+  double strokes_per_period = 0.0;  // of stage 1 in the common period
   lumped::MaxPressureResult max;
   std::vector<lumped::OperatingPoint> curve;       // 0 .. max pressure rise
   std::vector<lumped::FrequencyPoint> sweep;       // zero-flow rise and free flow vs drive
@@ -150,58 +154,70 @@ std::vector<double> survey_frequencies(const lumped::Compressor& c) {
   return freqs;
 }
 
-LumpedPerformance compute_performance(const Device& device, const DerivedModel& derived,
-                                      LumpedModel model) {
-  LumpedPerformance r;
-  r.model = std::move(model);
+/// The maximum pressure rise, the same with the device file's valve values
+/// pinned (not for long common periods), and the curve between zero and it.
+void compute_maximum_and_curve(const Device& device, const DerivedModel& derived,
+                               LumpedPerformance& r) {
   const lumped::Compressor& compressor = r.model.compressor;
-  // Stages at different frequencies repeat only after their common period
-  // (4.8 and 5.26 kHz: 50 ms, 240 strokes of stage 1). Integrating that many
-  // strokes per cycle of the periodic search takes minutes, not seconds, so
-  // extract leaves such a device to `microcomp simulate` and says so.
-  const double period = lumped::common_period(compressor.stages);
-  const double strokes_per_period = period * compressor.stages.front().frequency;
-  if (strokes_per_period > kMaxStrokesPerPeriod + 1e-9) {
-    r.skipped = fmt::format(
-        "lumped performance skipped: the stage frequencies repeat only every {:.0f} strokes of "
-        "stage 1 (common period {:.3g} s); run `microcomp simulate` for an operating point",
-        strokes_per_period, period);
-    return r;
-  }
   r.max = lumped::max_pressure_rise(compressor, r.options);
   // A compressor that does not pump forward has no zero-flow back pressure to
   // find: that is a result (reported), not a solver failure.
   if (!r.max.converged && r.max.pumps_forward)
     throw SolverError("maximum-pressure search (zero-flow back pressure)",
                       fmt::format("{} after {} periodic solves", r.max.message, r.max.evaluations));
-  if (const auto pinned = with_device_valve_values(device, r.device_valve_pins))
-    r.with_device_valves =
-        lumped::max_pressure_rise(lumped_model_of(*pinned, derived).compressor, r.options);
-  // The curve from zero back pressure to the maximum.
+  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9)
+    if (const auto pinned = with_device_valve_values(device, r.device_valve_pins))
+      r.with_device_valves =
+          lumped::max_pressure_rise(lumped_model_of(*pinned, derived).compressor, r.options);
+  const int points =
+      r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9 ? kLongPeriodCurvePoints : kCurvePoints;
   std::vector<double> back_pressures;
   const double top = r.max.pumps_forward ? r.max.max_pressure_rise : 0.0;
-  for (int i = 0; i < kCurvePoints; ++i) back_pressures.push_back(top * i / (kCurvePoints - 1));
+  for (int i = 0; i < points; ++i) back_pressures.push_back(top * i / (points - 1));
   if (!r.max.pumps_forward) back_pressures.resize(1);
   r.curve = lumped::performance_curve(compressor, back_pressures, r.options);
   for (const auto& p : r.curve)
     if (!p.converged)
       throw SolverError("performance curve point",
                         fmt::format("back pressure {:.1f} Pa: {}", p.back_pressure, p.message));
-  // A survey, not the headline numbers: a point that does not settle within a
-  // few hundred cycles is left out with a warning instead of stalling extract.
+}
+
+/// The frequency survey: a survey, not the headline numbers, so a point that does
+/// not settle within a few hundred cycles is left out with a warning instead of
+/// stalling extract; refined at each peak for the dynamic diaphragm.
+void compute_frequency_survey(LumpedPerformance& r) {
+  const lumped::Compressor& compressor = r.model.compressor;
   lumped::SolverOptions survey = r.options;
   survey.max_cycles = 400;
   r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor), survey);
-  // The dynamic diaphragm has a resonance to find: refine the survey at each peak.
-  if (compressor.stages.front().stroke_model == lumped::StrokeModel::dynamic) {
-    r.best_pressure =
-        lumped::refine_frequency_peak(compressor, r.sweep, lumped::SweepObjective::pressure_rise,
-                                      kRefineRounds, kRefinePoints, survey);
-    r.best_flow = lumped::refine_frequency_peak(compressor, r.best_pressure.points,
-                                                lumped::SweepObjective::free_flow, kRefineRounds,
-                                                kRefinePoints, survey);
-    r.sweep = r.best_flow.points;
+  if (compressor.stages.front().stroke_model != lumped::StrokeModel::dynamic) return;
+  r.best_pressure =
+      lumped::refine_frequency_peak(compressor, r.sweep, lumped::SweepObjective::pressure_rise,
+                                    kRefineRounds, kRefinePoints, survey);
+  r.best_flow = lumped::refine_frequency_peak(compressor, r.best_pressure.points,
+                                              lumped::SweepObjective::free_flow, kRefineRounds,
+                                              kRefinePoints, survey);
+  r.sweep = r.best_flow.points;
+}
+
+LumpedPerformance compute_performance(const Device& device, const DerivedModel& derived,
+                                      LumpedModel model) {
+  LumpedPerformance r;
+  r.model = std::move(model);
+  // Stages at unrelated frequencies repeat only after their common period (4.8
+  // and 5.26 kHz: 50 ms, 240 strokes of stage 1): each periodic solve then
+  // integrates whole common periods, so the state is exactly periodic, at the
+  // cost of hundreds of strokes per cycle; the curve is thinned and the
+  // frequency survey and the device-valve comparison are left out (and said so).
+  const lumped::Compressor& c = r.model.compressor;
+  r.common_period = lumped::common_period(c.stages);
+  r.strokes_per_period = r.common_period * c.stages.front().frequency;
+  if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9) {
+    r.options.max_cycles = kLongPeriodCycles;
+    r.options.subharmonic_orders = 1;
   }
+  compute_maximum_and_curve(device, derived, r);
+  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9) compute_frequency_survey(r);
   return r;
 }
 
@@ -458,10 +474,13 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
   out.lumped_model = model.compressor;
   note_valve_inputs(model, out);
   const LumpedPerformance r = compute_performance(device, derived, std::move(model));
-  if (!r.skipped.empty()) {
-    out.warnings.push_back(r.skipped);
-    return;
-  }
+  if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9)
+    out.notes.push_back(fmt::format(
+        "performance: the stage frequencies repeat every {:.0f} strokes of stage 1 (common "
+        "period {:.4g} s); each operating point is periodic over whole common periods ({} of "
+        "them at most), the curve has {} points, and the frequency survey and the device-valve "
+        "comparison are left out",
+        r.strokes_per_period, r.common_period, kLongPeriodCycles, kLongPeriodCurvePoints));
   report_maximum(device, r, out);
   report_device_valve_values(r, out);
   report_curves(r, out);
