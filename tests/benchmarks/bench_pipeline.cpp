@@ -120,15 +120,17 @@ BENCHMARK(BM_ExtractNamesMissingLumpedInputs)->Unit(benchmark::kMillisecond)->Us
 // The built-in device's lumped model as extract derives it (diaphragm modes,
 // valves, gaps), built once outside the timing.
 namespace {
+microcomp::lumped::Compressor derived_compressor(const mp::Device& device) {
+  mp::SimulateOptions so;
+  so.cycles = 1;
+  so.samples_per_cycle = 8;
+  so.quiet = true;
+  so.navier_stokes = false;
+  return mp::run_simulate(device, so).compressor;
+}
+
 const microcomp::lumped::Compressor& built_in_compressor() {
-  static const microcomp::lumped::Compressor c = [] {
-    mp::SimulateOptions so;
-    so.cycles = 1;
-    so.samples_per_cycle = 8;
-    so.quiet = true;
-    so.navier_stokes = false;
-    return mp::run_simulate(mp::default_device(), so).compressor;
-  }();
+  static const microcomp::lumped::Compressor c = derived_compressor(mp::default_device());
   return c;
 }
 
@@ -178,17 +180,8 @@ BENCHMARK(BM_BuiltInPerformanceCurve16)->Unit(benchmark::kMillisecond)->UseRealT
 // operating point over whole common periods (50 ms, 240 strokes of stage 1) at
 // zero back pressure, cold start.
 static void BM_TwoStageUnrelatedFrequencies(benchmark::State& state) {
-  static const microcomp::lumped::Compressor c = [] {
-    mp::SimulateOptions so;
-    so.cycles = 1;
-    so.samples_per_cycle = 8;
-    so.quiet = true;
-    so.navier_stokes = false;
-    return mp::run_simulate(mp::load_device(std::string(MICROCOMP_SOURCE_DIR) +
-                                            "/validation/devices/le-two-stage.yaml"),
-                            so)
-        .compressor;
-  }();
+  static const microcomp::lumped::Compressor c = derived_compressor(
+      mp::load_device(std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage.yaml"));
   microcomp::lumped::OperatingPoint p;
   for (auto _ : state) {
     p = microcomp::lumped::solve_periodic(c, 0.0);

@@ -86,6 +86,19 @@ const nlohmann::ordered_json& input(const nlohmann::ordered_json& inputs,
   return none;
 }
 
+/// The built-in disc and the head of a 0.8 mm SU-8 valve "v" (device-file text).
+constexpr const char* kDiscAndValve = R"(  layers:
+    - {name: plate, material: brass, thickness: 0.21 mm, radius: 10 mm}
+    - {name: piezo, material: PZT-5A, thickness: 0.21 mm, radius: 7.5 mm, piezo: true}
+valves:
+  - name: v
+    seat_hole_radius: 0.5 mm
+    plate_radius: 0.8 mm
+    plate_thickness: 100 um
+    material: SU-8
+    initial_gap: 10 um
+)";
+
 }  // namespace
 
 TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
@@ -145,20 +158,7 @@ TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
 // pinned is still derived.
 TEST(OneChain, PinnedValuesReplaceDerivedOnes) {
   const mp::Device device = mp::parse_device(
-      R"(schema: 1
-name: pinned
-diaphragm:
-  layers:
-    - {name: plate, material: brass, thickness: 0.21 mm, radius: 10 mm}
-    - {name: piezo, material: PZT-5A, thickness: 0.21 mm, radius: 7.5 mm, piezo: true}
-valves:
-  - name: v
-    seat_hole_radius: 0.5 mm
-    plate_radius: 0.8 mm
-    plate_thickness: 100 um
-    material: SU-8
-    initial_gap: 10 um
-    tether:
+      std::string("schema: 1\nname: pinned\ndiaphragm:\n") + kDiscAndValve + R"(    tether:
       arms: 3
       segments:
         - {length: 0.25 mm, width: 0.127 mm}
@@ -200,21 +200,9 @@ gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
 // modal force. A single stage then runs the same cycle half a drive period
 // later (q -> -q maps one onto the other), so the flow is the same.
 TEST(OneChain, ChamberFaceFlipsThePressureCouplingAgainstTheDrive) {
-  const std::string text = R"(schema: 1
-name: faces
-diaphragm:
-  chamber_face: FACE
-  layers:
-    - {name: plate, material: brass, thickness: 0.21 mm, radius: 10 mm}
-    - {name: piezo, material: PZT-5A, thickness: 0.21 mm, radius: 7.5 mm, piezo: true}
-valves:
-  - name: v
-    seat_hole_radius: 0.5 mm
-    plate_radius: 0.8 mm
-    plate_thickness: 100 um
-    material: SU-8
-    initial_gap: 10 um
-    lumped:
+  const std::string text =
+      std::string("schema: 1\nname: faces\ndiaphragm:\n  chamber_face: FACE\n") + kDiscAndValve +
+      R"(    lumped:
       stiffness: 473 N/m
       effective_mass: 2.6e-7 kg
       damping_ratio: 0.05
