@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -552,17 +553,322 @@ void report_diaphragm_energy(const Built& b, const std::vector<double>& work,
 
 namespace {
 
+/// Watches one cycle's steps: pressure range and mean, volume and deflection
+/// ranges, electrode current, valve lift range, its phase and open time.
+class CycleObserver {
+ public:
+  CycleObserver(const Built& b, CycleRecord& rec) : b_(b), rec_(rec) {}
+
+  void start(const std::vector<double>& y) {
+    const std::size_t ni = b_.internal.size(), nl = b_.net.links().size();
+    rec_.pmin.assign(ni, std::numeric_limits<double>::infinity());
+    rec_.pmax.assign(ni, -std::numeric_limits<double>::infinity());
+    rec_.pmean.assign(ni, 0.0);
+    rec_.volume.assign(ni, {});
+    rec_.deflection.assign(ni, {});
+    rec_.imax.assign(ni, 0.0);
+    rec_.zmax.assign(nl, 0.0);
+    rec_.zmin.assign(nl, std::numeric_limits<double>::infinity());
+    rec_.open_time.assign(nl, 0.0);
+    rec_.t_zmax.assign(nl, 0.0);
+    last_p_.resize(ni);
+    for (std::size_t i = 0; i < ni; ++i)
+      last_p_[i] = b_.net.pressure(b_.internal[i], 0.0, y.data());
+    last_z_.resize(nl);
+    for (std::size_t k = 0; k < nl; ++k) {
+      const int state = b_.net.links()[k].state;
+      last_z_[k] = state >= 0 ? std::max(y[state], 0.0) : 0.0;
+    }
+  }
+
+  void operator()(double ta, double tb, const double* yy) {
+    const detail::Network& net = b_.net;
+    const double dt = tb - ta;
+    for (std::size_t i = 0; i < b_.internal.size(); ++i) {
+      const int node = b_.internal[i];
+      const double p = net.pressure(node, tb, yy);
+      rec_.pmin[i] = std::min(rec_.pmin[i], p);
+      rec_.pmax[i] = std::max(rec_.pmax[i], p);
+      rec_.pmean[i] += 0.5 * (p + last_p_[i]) * dt;
+      last_p_[i] = p;
+      rec_.volume[i].add(tb, net.volume(node, tb, p, yy));
+      if (net.nodes()[node].dynamic()) {
+        rec_.imax[i] = std::max(rec_.imax[i], std::abs(electrode_current(net, node, tb, yy)));
+        rec_.deflection[i].add(tb, center_deflection(net.nodes()[node], yy));
+      }
+    }
+    for (std::size_t k = 0; k < net.links().size(); ++k) {
+      const int state = net.links()[k].state;
+      const double z = state >= 0 ? std::max(yy[state], 0.0) : 0.0;
+      const bool open = state >= 0 ? !net.seated[k] && (z > 0.0 || last_z_[k] > 0.0)
+                                   : net.force(int(k), tb, yy) > 0.0;
+      if (z > rec_.zmax[k]) {
+        rec_.zmax[k] = z;
+        rec_.t_zmax[k] = tb;
+      }
+      rec_.zmin[k] = std::min(rec_.zmin[k], z);
+      if (open) rec_.open_time[k] += dt;
+      last_z_[k] = z;
+    }
+  }
+
+ private:
+  const Built& b_;
+  CycleRecord& rec_;
+  std::vector<double> last_p_, last_z_;
+};
+
+/// A cycle's balances: net flow per link, accumulation and mass-balance error per
+/// node, and the convergence measure (largest change, relative to P0 or the flow
+/// scale; `fast_change` over the chambers' pressures only).
+struct CycleBalance {
+  std::vector<double> netflow, accumulation, mass_error;
+  double change = 0.0, fast_change = 0.0;
+};
+
+CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::vector<double>& y,
+                           const std::vector<double>& y_start, const std::vector<double>& m_start,
+                           const std::vector<double>& prev_net) {
+  const detail::Network& net = b.net;
+  const auto& links = net.links();
+  const std::size_t nl = links.size(), ni = b.internal.size();
+  const double period = b.period, p0 = net.gas().inlet_pressure;
+  CycleBalance c;
+  c.netflow.resize(nl);
+  for (std::size_t k = 0; k < nl; ++k) c.netflow[k] = (rec.forward[k] - rec.reverse[k]) / period;
+  c.accumulation.resize(ni);
+  c.mass_error.resize(ni);
+  for (std::size_t i = 0; i < ni; ++i) {
+    const int idx = b.internal[i];
+    double in = 0.0, out = 0.0, gross_in = 0.0;
+    for (std::size_t k = 0; k < nl; ++k) {
+      if (links[k].down == idx) {
+        in += rec.forward[k] - rec.reverse[k];
+        gross_in += rec.forward[k] + rec.reverse[k];
+      }
+      if (links[k].up == idx) {
+        out += rec.forward[k] - rec.reverse[k];
+        gross_in += rec.forward[k] + rec.reverse[k];
+      }
+    }
+    const double dm = net.mass(idx, period, y.data()) - m_start[i];
+    c.accumulation[i] = (in - out) / period;  // kg/s accumulated: zero when periodic
+    c.mass_error[i] = std::abs(dm - (in - out)) / std::max(gross_in, 1e-300);
+    const double dp =
+        std::abs(net.pressure(idx, period, y.data()) - net.pressure(idx, 0.0, y_start.data())) / p0;
+    c.change = std::max({c.change, dp, std::abs(c.accumulation[i]) / b.flow_scale});
+    if (net.nodes()[idx].kind == detail::Node::Kind::chamber)
+      c.fast_change = std::max(c.fast_change, dp);
+  }
+  for (std::size_t k = 0; k < nl; ++k) {
+    const double d = std::isnan(prev_net[k]) ? std::numeric_limits<double>::infinity()
+                                             : std::abs(c.netflow[k] - prev_net[k]) / b.flow_scale;
+    c.change = std::max(c.change, d);
+  }
+  return c;
+}
+
+/// The cycle's results into `res` (kept if it is the last).
+void store_cycle(const Built& b, const CycleRecord& rec, const CycleBalance& c,
+                 const std::vector<long>& impacts, const std::vector<long>& stop_impacts,
+                 const std::vector<double>& diaphragm_work, OperatingPoint& res) {
+  const std::size_t nl = b.net.links().size(), ni = b.internal.size();
+  const double period = b.period;
+  res.outlet_mass_flow = c.netflow[nl - 1];
+  res.inlet_mass_flow = c.netflow[0];
+  res.valves.assign(nl, {});
+  for (std::size_t k = 0; k < nl; ++k) {
+    ValveResult& v = res.valves[k];
+    v.forward_mass_flow = rec.forward[k] / period;
+    v.reverse_mass_flow = rec.reverse[k] / period;
+    v.net_mass_flow = c.netflow[k];
+    v.max_lift = rec.zmax[k];
+    v.min_lift = std::isfinite(rec.zmin[k]) ? rec.zmin[k] : 0.0;
+    v.open_fraction = rec.open_time[k] / period;
+    v.phase_of_max_lift = 2.0 * kPi * rec.t_zmax[k] / period;
+    v.impacts = impacts[k];
+    v.stop_impacts = stop_impacts[k];
+  }
+  res.nodes.assign(ni, {});
+  for (std::size_t i = 0; i < ni; ++i) {
+    NodeResult& n = res.nodes[i];
+    n.is_plenum = b.net.nodes()[b.internal[i]].kind == detail::Node::Kind::plenum;
+    n.min_pressure = rec.pmin[i];
+    n.max_pressure = rec.pmax[i];
+    n.mean_pressure = rec.pmean[i] / period;
+    n.mass_balance_error = c.mass_error[i];
+    n.min_volume = rec.volume[i].lo;
+    n.max_volume = rec.volume[i].hi;
+    n.center_deflection_amplitude = 0.5 * rec.deflection[i].span();
+  }
+  report_diaphragm_energy(b, diaphragm_work, rec.imax, period, res);
+  const double in_net = rec.forward[0] - rec.reverse[0];
+  const double out_net = rec.forward[nl - 1] - rec.reverse[nl - 1];
+  res.inlet_outlet_mismatch =
+      std::abs(in_net - out_net) /
+      std::max({std::abs(in_net), rec.forward[0], b.flow_scale * period * 1e-12});
+  res.cycle_change = c.change;
+}
+
+/// Plenums > 10x the upstream chamber relax over thousands of cycles: when a
+/// plenum's accumulation keeps its sign, its pressure is probed and moved by a
+/// secant step to zero accumulation (see SolverOptions::accelerate_plenums). The
+/// jump only moves the start state; convergence is still judged on integrated
+/// cycles.
+class PlenumAccelerator {
+ public:
+  explicit PlenumAccelerator(const Built& b) {
+    const auto& nodes = b.net.nodes();
+    // only plenums much larger than the chambers relax slowly enough to need it
+    for (std::size_t i = 1; i < b.internal.size(); ++i) {
+      const detail::Node& nd = nodes[b.internal[i]];
+      const Stage& upstream = nodes[b.internal[i - 1]].stage;
+      if (nd.kind == detail::Node::Kind::plenum &&
+          nd.volume > 10.0 * (upstream.dead_volume + 0.5 * nominal_stroke(upstream)))
+        slots_.push_back(int(i));
+    }
+    drift_streak_.assign(slots_.size(), 0);
+    drift_sign_.assign(slots_.size(), 0.0);
+    last_slope_.assign(slots_.size(), 0.0);
+  }
+
+  /// After cycle `cycle` (not converged): may move the plenum pressures in y.
+  /// Returns true when it did, so the cycle-to-cycle flow change restarts.
+  bool after_cycle(int cycle, const CycleBalance& c, double periodic_tol, Built& b,
+                   std::vector<double>& y, const std::vector<double>& y_start, int& jumps) {
+    for (std::size_t q = 0; q < slots_.size(); ++q) {
+      const double a_now = c.accumulation[slots_[q]];
+      drift_streak_[q] = (a_now > 0.0) == (drift_sign_[q] > 0.0) ? drift_streak_[q] + 1 : 1;
+      drift_sign_[q] = a_now > 0.0 ? 1.0 : -1.0;
+    }
+    if (slots_.empty()) return false;
+    if (probe_cycle_ >= 0 && cycle == probe_cycle_ + 3) {
+      jump(c, b, y, y_start, jumps);
+      last_jump_ = cycle;
+      return true;
+    }
+    if (probe_cycle_ < 0 && cycle - last_jump_ >= 4 && c.fast_change < 1e-3 &&
+        jumps < kMaxPlenumJumps && drifting(c, periodic_tol, b.flow_scale)) {
+      probe(c, b, y, y_start);
+      probe_cycle_ = cycle;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  /// A slow drift keeps its sign cycle after cycle (noise does not).
+  bool drifting(const CycleBalance& c, double periodic_tol, double fscale) const {
+    bool any = false;
+    for (std::size_t q = 0; q < slots_.size(); ++q)
+      any = any ||
+            (drift_streak_[q] >= 8 && std::abs(c.accumulation[slots_[q]]) / fscale > periodic_tol);
+    return any;
+  }
+
+  /// Perturb in the direction each plenum is drifting; once a slope is known, by
+  /// a few times the expected distance to the root (the accumulation is not
+  /// linear over 1% of P0 near zero flow).
+  void probe(const CycleBalance& c, Built& b, std::vector<double>& y,
+             const std::vector<double>& y_start) {
+    const double p0 = b.net.gas().inlet_pressure;
+    probe_p_.clear();
+    probe_a_.clear();
+    for (int i : slots_) {
+      const double p_now = b.net.pressure(b.internal[i], 0.0, y.data());
+      probe_p_.push_back(0.5 * (p_now + b.net.pressure(b.internal[i], 0.0, y_start.data())));
+      probe_a_.push_back(c.accumulation[i]);
+      double delta = 0.01 * p0;
+      const std::size_t q = probe_p_.size() - 1;
+      if (last_slope_[q] < 0.0)
+        delta =
+            std::clamp(4.0 * std::abs(c.accumulation[i] / last_slope_[q]), 1e-4 * p0, 0.01 * p0);
+      b.net.set_pressure(b.internal[i], 0.0, p_now + (c.accumulation[i] > 0.0 ? 1.0 : -1.0) * delta,
+                         y.data());
+    }
+  }
+
+  /// The secant step on the accumulation A(P) measured at the probe and now.
+  void jump(const CycleBalance& c, Built& b, std::vector<double>& y,
+            const std::vector<double>& y_start, int& jumps) {
+    const double p0 = b.net.gas().inlet_pressure;
+    bool jumped = false;
+    for (std::size_t q = 0; q < slots_.size(); ++q) {
+      const int i = slots_[q];
+      const double p_b = 0.5 * (b.net.pressure(b.internal[i], 0.0, y.data()) +
+                                b.net.pressure(b.internal[i], 0.0, y_start.data()));
+      const double a_b = c.accumulation[i];
+      const double slope = (a_b - probe_a_[q]) / (p_b - probe_p_[q]);
+      if (slope < 0.0 && std::isfinite(slope)) {
+        last_slope_[q] = slope;
+        const double step = std::clamp(-a_b / slope, -0.5 * p0, 0.5 * p0);
+        const double p_now = b.net.pressure(b.internal[i], 0.0, y.data());
+        b.net.set_pressure(b.internal[i], 0.0, std::max(p_now + step, 0.05 * p0), y.data());
+        jumped = true;
+      }
+    }
+    if (jumped) ++jumps;
+    std::fill(drift_streak_.begin(), drift_streak_.end(), 0);
+    probe_cycle_ = -1;
+  }
+
+  std::vector<int> slots_;  // positions in Built::internal
+  std::vector<int> drift_streak_;
+  std::vector<double> drift_sign_, last_slope_;  // last_slope: dA/dP of the last secant
+  int last_jump_ = 0;
+  int probe_cycle_ = -1;  // cycle at which a probe perturbation was applied
+  std::vector<double> probe_p_, probe_a_;
+};
+
+/// Message, warm-start state, Eq. 4-3 per chamber and the counters, once the
+/// cycles are done.
+void finish_periodic(const Built& b, const detail::Integrator& integ, const std::vector<double>& y,
+                     int cycles, bool converged, bool noise_limited, double change,
+                     double noise_tol, const SolverOptions& options, OperatingPoint& res) {
+  res.cycles = cycles;
+  res.converged = converged;
+  std::ostringstream m;
+  m.precision(3);
+  if (converged)
+    m << "periodic after " << cycles << " cycles (change " << change
+      << " <= " << (noise_limited ? noise_tol : options.periodic_tolerance)
+      << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
+  else
+    m << "not periodic after max_cycles = " << options.max_cycles << " (change " << change << " > "
+      << options.periodic_tolerance << ")";
+  res.message = m.str();
+  // state at the end of the last cycle: the start of the next one (for a warm
+  // start); for a periodic solution it equals the last cycle's start
+  res.state = periodic_state_of(b, y);
+  // Eq. 4-3 per chamber: (phi1+ - phi2-) / (phi2+ - phi1-)
+  for (std::size_t j = 0; j < b.chamber_in.size(); ++j) {
+    const ValveResult& vin = res.valves[b.chamber_in[j]];
+    const ValveResult& vout = res.valves[b.chamber_out[j]];
+    const double den = vout.forward_mass_flow - vin.reverse_mass_flow;
+    res.rectification_efficiency.push_back(
+        den > 0.0 ? (vin.forward_mass_flow - vout.reverse_mass_flow) / den : 0.0);
+  }
+  res.stats = integ.stats();
+  for (std::size_t k = 0; k < b.net.links().size(); ++k) {
+    res.stats.impacts += integ.events().impacts[k];
+    res.stats.lift_offs += integ.events().lift_offs[k];
+  }
+}
+
+/// Per-link difference of two event counters.
+std::vector<long> counted_since(const std::vector<long>& now, const std::vector<long>& before) {
+  std::vector<long> d(now.size());
+  for (std::size_t k = 0; k < now.size(); ++k) d[k] = now[k] - before[k];
+  return d;
+}
+
 OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_pressure,
                                  const SolverOptions& options, const PeriodicState* warm_start) {
   Built b = build(compressor, back_pressure, options);
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(options, b));
-  const auto& nodes = net.nodes();
-  const auto& links = net.links();
-  const std::size_t nl = links.size(), ni = b.internal.size();
+  const std::size_t nl = net.links().size(), ni = b.internal.size();
   const double p0 = compressor.gas.inlet_pressure;
-  const double period = b.period;
-  const double fscale = b.flow_scale;
   // the cycle-to-cycle change has a noise floor: integration errors, amplified by
   // the event timing of bouncing plates, scatter the cycle means by ~10-100 rtol
   const double noise_tol = kNoiseFloor * settings_for(options, b).relative_tolerance;
@@ -577,169 +883,32 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   OperatingPoint res;
   res.back_pressure = back_pressure;
   res.pressure_ratio = (p0 + back_pressure) / p0;
-  res.cycle_period = period;
+  res.cycle_period = b.period;
 
   CycleRecord rec;
+  CycleObserver observer(b, rec);
+  PlenumAccelerator plenums(b);
   std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> y_start;
-  std::vector<double> acc(ni, 0.0), node_mass_err(ni, 0.0);
-
-  // plenum acceleration bookkeeping
-  std::vector<int> plenum_slots;  // positions in b.internal
-  // only plenums much larger than the chambers relax slowly enough to need it
-  for (std::size_t i = 0; i < ni; ++i) {
-    const detail::Node& nd = nodes[b.internal[i]];
-    if (nd.kind == detail::Node::Kind::plenum && i > 0 &&
-        nd.volume > 10.0 * (nodes[b.internal[i - 1]].stage.dead_volume +
-                            0.5 * nominal_stroke(nodes[b.internal[i - 1]].stage)))
-      plenum_slots.push_back(int(i));
-  }
-  int last_jump = 0;
-  std::vector<int> drift_streak(plenum_slots.size(), 0);
-  std::vector<double> drift_sign(plenum_slots.size(), 0.0);
-  std::vector<double> last_slope(plenum_slots.size(), 0.0);  // dA/dP of the last secant
-  int probe_cycle = -1;  // cycle at which a probe perturbation was applied
-  std::vector<double> probe_p, probe_a;
-
   bool converged = false;
   double change = std::numeric_limits<double>::infinity();
   int cycle = 0;
   for (; cycle < options.max_cycles; ++cycle) {
-    y_start = y;
+    const std::vector<double> y_start = y;
     std::vector<double> m_start(ni);
     for (std::size_t i = 0; i < ni; ++i) m_start[i] = net.mass(b.internal[i], 0.0, y.data());
-    rec.pmin.assign(ni, std::numeric_limits<double>::infinity());
-    rec.pmax.assign(ni, -std::numeric_limits<double>::infinity());
-    rec.pmean.assign(ni, 0.0);
-    rec.volume.assign(ni, {});
-    rec.deflection.assign(ni, {});
-    rec.imax.assign(ni, 0.0);
-    rec.zmax.assign(nl, 0.0);
-    rec.zmin.assign(nl, std::numeric_limits<double>::infinity());
-    rec.open_time.assign(nl, 0.0);
-    rec.t_zmax.assign(nl, 0.0);
-    std::vector<double> last_p(ni);
-    for (std::size_t i = 0; i < ni; ++i) last_p[i] = net.pressure(b.internal[i], 0.0, y.data());
-    std::vector<double> last_z(nl);
-    for (std::size_t k = 0; k < nl; ++k)
-      last_z[k] = links[k].state >= 0 ? std::max(y[links[k].state], 0.0) : 0.0;
-    auto observer = [&](double ta, double tb, const double* yy) {
-      const double dt = tb - ta;
-      for (std::size_t i = 0; i < ni; ++i) {
-        const double p = net.pressure(b.internal[i], tb, yy);
-        rec.pmin[i] = std::min(rec.pmin[i], p);
-        rec.pmax[i] = std::max(rec.pmax[i], p);
-        rec.pmean[i] += 0.5 * (p + last_p[i]) * dt;
-        last_p[i] = p;
-        const double v = net.volume(b.internal[i], tb, p, yy);
-        rec.volume[i].add(tb, v);
-        if (nodes[b.internal[i]].dynamic()) {
-          rec.imax[i] =
-              std::max(rec.imax[i], std::abs(electrode_current(net, b.internal[i], tb, yy)));
-          rec.deflection[i].add(tb, center_deflection(nodes[b.internal[i]], yy));
-        }
-      }
-      for (std::size_t k = 0; k < nl; ++k) {
-        double z;
-        bool open;
-        if (links[k].state >= 0) {
-          z = std::max(yy[links[k].state], 0.0);
-          open = !net.seated[k] && (z > 0.0 || last_z[k] > 0.0);
-        } else {
-          z = 0.0;
-          open = net.force(int(k), tb, yy) > 0.0;
-        }
-        if (z > rec.zmax[k]) {
-          rec.zmax[k] = z;
-          rec.t_zmax[k] = tb;
-        }
-        rec.zmin[k] = std::min(rec.zmin[k], z);
-        if (open) rec.open_time[k] += dt;
-        last_z[k] = z;
-      }
-    };
+    observer.start(y);
     const std::vector<long> impacts_before = integ.events().impacts;
     const std::vector<long> stops_before = integ.events().stop_impacts;
-    integ.run(0.0, period, y, rec.forward, rec.reverse, observer,
+    integ.run(0.0, b.period, y, rec.forward, rec.reverse, std::ref(observer),
               "cycle " + std::to_string(cycle + 1) + " of max " +
                   std::to_string(options.max_cycles) + ", back pressure " + num(back_pressure) +
                   " Pa");
-    std::vector<long> impacts_cycle(nl);
-    for (std::size_t k = 0; k < nl; ++k)
-      impacts_cycle[k] = integ.events().impacts[k] - impacts_before[k];
-
-    // cycle means and per-node balances
-    std::vector<double> netflow(nl);
-    for (std::size_t k = 0; k < nl; ++k) netflow[k] = (rec.forward[k] - rec.reverse[k]) / period;
-    double gross = 0.0;
-    for (std::size_t k = 0; k < nl; ++k) gross = std::max(gross, rec.forward[k] / period);
-    change = 0.0;
-    double fast_change = 0.0;
-    for (std::size_t i = 0; i < ni; ++i) {
-      const int idx = b.internal[i];
-      double in = 0.0, out = 0.0, gross_in = 0.0;
-      for (std::size_t k = 0; k < nl; ++k) {
-        if (links[k].down == idx) {
-          in += rec.forward[k] - rec.reverse[k];
-          gross_in += rec.forward[k] + rec.reverse[k];
-        }
-        if (links[k].up == idx) {
-          out += rec.forward[k] - rec.reverse[k];
-          gross_in += rec.forward[k] + rec.reverse[k];
-        }
-      }
-      const double dm = net.mass(idx, period, y.data()) - m_start[i];
-      acc[i] = (in - out) / period;  // kg/s accumulated: zero when periodic
-      node_mass_err[i] = std::abs(dm - (in - out)) / std::max(gross_in, 1e-300);
-      const double dp =
-          std::abs(net.pressure(idx, period, y.data()) - net.pressure(idx, 0.0, y_start.data())) /
-          p0;
-      change = std::max({change, dp, std::abs(acc[i]) / fscale});
-      if (nodes[idx].kind == detail::Node::Kind::chamber) fast_change = std::max(fast_change, dp);
-    }
-    for (std::size_t k = 0; k < nl; ++k) {
-      const double d = std::isnan(prev_net[k]) ? std::numeric_limits<double>::infinity()
-                                               : std::abs(netflow[k] - prev_net[k]) / fscale;
-      change = std::max(change, d);
-    }
-    prev_net = netflow;
-
-    // results of this cycle (kept if it is the last)
-    res.outlet_mass_flow = netflow[nl - 1];
-    res.inlet_mass_flow = netflow[0];
-    res.valves.assign(nl, {});
-    for (std::size_t k = 0; k < nl; ++k) {
-      ValveResult& v = res.valves[k];
-      v.forward_mass_flow = rec.forward[k] / period;
-      v.reverse_mass_flow = rec.reverse[k] / period;
-      v.net_mass_flow = netflow[k];
-      v.max_lift = rec.zmax[k];
-      v.min_lift = std::isfinite(rec.zmin[k]) ? rec.zmin[k] : 0.0;
-      v.open_fraction = rec.open_time[k] / period;
-      v.phase_of_max_lift = 2.0 * kPi * rec.t_zmax[k] / period;
-      v.impacts = impacts_cycle[k];
-      v.stop_impacts = integ.events().stop_impacts[k] - stops_before[k];
-    }
-    res.nodes.assign(ni, {});
-    for (std::size_t i = 0; i < ni; ++i) {
-      NodeResult& n = res.nodes[i];
-      n.is_plenum = nodes[b.internal[i]].kind == detail::Node::Kind::plenum;
-      n.min_pressure = rec.pmin[i];
-      n.max_pressure = rec.pmax[i];
-      n.mean_pressure = rec.pmean[i] / period;
-      n.mass_balance_error = node_mass_err[i];
-      n.min_volume = rec.volume[i].lo;
-      n.max_volume = rec.volume[i].hi;
-      n.center_deflection_amplitude = 0.5 * rec.deflection[i].span();
-    }
-    report_diaphragm_energy(b, integ.diaphragm_work(), rec.imax, period, res);
-    const double in_net = rec.forward[0] - rec.reverse[0];
-    const double out_net = rec.forward[nl - 1] - rec.reverse[nl - 1];
-    res.inlet_outlet_mismatch =
-        std::abs(in_net - out_net) /
-        std::max({std::abs(in_net), rec.forward[0], fscale * period * 1e-12});
-    res.cycle_change = change;
-    (void)gross;
+    const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net);
+    change = balance.change;
+    prev_net = balance.netflow;
+    store_cycle(b, rec, balance, counted_since(integ.events().impacts, impacts_before),
+                counted_since(integ.events().stop_impacts, stops_before), integ.diaphragm_work(),
+                res);
 
     in_noise_band = change <= noise_tol ? in_noise_band + 1 : 0;
     if (cycle + 1 >= options.min_cycles &&
@@ -749,98 +918,11 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
       ++cycle;
       break;
     }
-
-    for (std::size_t q = 0; q < plenum_slots.size(); ++q) {
-      const double a_now = acc[plenum_slots[q]];
-      drift_streak[q] = (a_now > 0.0) == (drift_sign[q] > 0.0) ? drift_streak[q] + 1 : 1;
-      drift_sign[q] = a_now > 0.0 ? 1.0 : -1.0;
-    }
-    // Plenum acceleration (slow modes): a secant jump on the plenum pressures
-    // using the measured cycle accumulation A(P) at two pressures. The jump only
-    // moves the start state; convergence is still judged on integrated cycles.
-    if (options.accelerate_plenums && !plenum_slots.empty()) {
-      if (probe_cycle >= 0 && cycle == probe_cycle + 3) {
-        bool jumped = false;
-        for (std::size_t q = 0; q < plenum_slots.size(); ++q) {
-          const int i = plenum_slots[q];
-          const double p_b = 0.5 * (net.pressure(b.internal[i], 0.0, y.data()) +
-                                    net.pressure(b.internal[i], 0.0, y_start.data()));
-          const double a_b = acc[i];
-          const double slope = (a_b - probe_a[q]) / (p_b - probe_p[q]);
-          if (slope < 0.0 && std::isfinite(slope)) {
-            last_slope[q] = slope;
-            double step = -a_b / slope;
-            step = std::clamp(step, -0.5 * p0, 0.5 * p0);
-            const double p_now = net.pressure(b.internal[i], 0.0, y.data());
-            net.set_pressure(b.internal[i], 0.0, std::max(p_now + step, 0.05 * p0), y.data());
-            jumped = true;
-          }
-        }
-        if (jumped) ++res.plenum_jumps;
-        std::fill(drift_streak.begin(), drift_streak.end(), 0);
-        probe_cycle = -1;
-        last_jump = cycle;
-        prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
-      } else if (probe_cycle < 0 && cycle - last_jump >= 4 && fast_change < 1e-3 &&
-                 res.plenum_jumps < kMaxPlenumJumps) {
-        // a slow drift keeps its sign cycle after cycle (noise does not)
-        bool drifting = false;
-        for (std::size_t q = 0; q < plenum_slots.size(); ++q)
-          drifting = drifting || (drift_streak[q] >= 8 &&
-                                  std::abs(acc[plenum_slots[q]]) / fscale > periodic_tol);
-        if (drifting) {
-          probe_p.clear();
-          probe_a.clear();
-          for (int i : plenum_slots) {
-            const double p_now = net.pressure(b.internal[i], 0.0, y.data());
-            probe_p.push_back(0.5 * (p_now + net.pressure(b.internal[i], 0.0, y_start.data())));
-            probe_a.push_back(acc[i]);
-            // perturb in the direction the plenum is drifting; once a slope is
-            // known, by a few times the expected distance to the root (the
-            // accumulation is not linear over 1% of P0 near zero flow)
-            double delta = 0.01 * p0;
-            const std::size_t q = probe_p.size() - 1;
-            if (last_slope[q] < 0.0)
-              delta = std::clamp(4.0 * std::abs(acc[i] / last_slope[q]), 1e-4 * p0, 0.01 * p0);
-            net.set_pressure(b.internal[i], 0.0, p_now + (acc[i] > 0.0 ? 1.0 : -1.0) * delta,
-                             y.data());
-          }
-          probe_cycle = cycle;
-          prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
-        }
-      }
-    }
+    if (options.accelerate_plenums &&
+        plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
+      prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
   }
-  res.cycles = cycle;
-  res.converged = converged;
-  {
-    std::ostringstream m;
-    m.precision(3);
-    if (converged)
-      m << "periodic after " << cycle << " cycles (change " << change
-        << " <= " << (noise_limited ? noise_tol : periodic_tol)
-        << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
-    else
-      m << "not periodic after max_cycles = " << options.max_cycles << " (change " << change
-        << " > " << periodic_tol << ")";
-    res.message = m.str();
-  }
-  // state at the end of the last cycle: the start of the next one (for a warm
-  // start); for a periodic solution it equals the last cycle's start
-  res.state = periodic_state_of(b, y);
-  // Eq. 4-3 per chamber: (phi1+ - phi2-) / (phi2+ - phi1-)
-  for (std::size_t j = 0; j < b.chamber_in.size(); ++j) {
-    const ValveResult& vin = res.valves[b.chamber_in[j]];
-    const ValveResult& vout = res.valves[b.chamber_out[j]];
-    const double den = vout.forward_mass_flow - vin.reverse_mass_flow;
-    res.rectification_efficiency.push_back(
-        den > 0.0 ? (vin.forward_mass_flow - vout.reverse_mass_flow) / den : 0.0);
-  }
-  res.stats = integ.stats();
-  for (std::size_t k = 0; k < nl; ++k) {
-    res.stats.impacts += integ.events().impacts[k];
-    res.stats.lift_offs += integ.events().lift_offs[k];
-  }
+  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options, res);
   return res;
 }
 
