@@ -50,11 +50,15 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
     t.columns.push_back(fmt::format("valve{}_lift [m]", v + 1));
   for (std::size_t v = 0; v < trace.valve_mass_flows.size(); ++v)
     t.columns.push_back(fmt::format("valve{}_mass_flow [kg/s]", v + 1));
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_volume [m^3]");
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_drive_voltage [V]");
   for (std::size_t i = 0; i < trace.time.size(); ++i) {
     std::vector<double> row{trace.time[i]};
     for (const auto& p : trace.node_pressures) row.push_back(p[i]);
     for (const auto& z : trace.valve_lifts) row.push_back(z[i]);
     for (const auto& m : trace.valve_mass_flows) row.push_back(m[i]);
+    for (const auto& v : trace.node_volumes) row.push_back(v[i]);
+    for (const auto& u : trace.drive_voltages) row.push_back(u[i]);
     t.rows.push_back(std::move(row));
   }
 

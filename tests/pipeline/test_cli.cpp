@@ -136,6 +136,8 @@ TEST_F(CliTest, SimulateWritesTraceAndSummary) {
   // Header + 51 samples (both ends of the recorded cycle).
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 52);
   EXPECT_NE(csv.find("chamber1_pressure [Pa]"), std::string::npos);
+  EXPECT_NE(csv.find("chamber1_volume [m^3]"), std::string::npos);
+  EXPECT_NE(csv.find("chamber1_drive_voltage [V]"), std::string::npos);
   EXPECT_EQ(run("simulate --frequency '1 kg'").exit_code, 2);
 }
 

@@ -1,6 +1,6 @@
 // `microcomp simulate`: one operating point of the lumped compressor at its
-// periodic steady state, with time traces of chamber pressures, valve lifts and
-// valve flows over the recorded cycles.
+// periodic steady state, with time traces of chamber pressures, valve lifts,
+// valve flows, chamber volumes and the drive voltage over the recorded cycles.
 #pragma once
 
 #include <optional>
@@ -30,7 +30,8 @@ inline constexpr std::string_view kPhaseMapFirstColumn = "frequency_ratio [-]";
 
 struct SimulateResult {
   lumped::Compressor compressor;  // the model it ran on (as extract builds it)
-  Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s]
+  Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s],
+                        // volume per node [m^3], drive voltage per node [V] (0 for a plenum)
   std::string summary;  // the operating point, for the terminal
 };
 
