@@ -16,6 +16,7 @@
 #include "microcomp/fem/laminate.hpp"
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/units.hpp"
+#include "microcomp/pipeline/embedded_files.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -215,6 +216,33 @@ void device_cases(const Device& device, const lumped::Compressor& c,
   }
 }
 
+/// The fabricated two-stage device at its 4.8 / 5.26 kHz drives (configuration
+/// A, Section 6.3) beside its measurement: each periodic solve over whole common
+/// periods (240 strokes of stage 1).
+void two_stage_cases(std::vector<ValidationCase>& cases) {
+  const auto text = embedded_file("validation/devices/le-two-stage.yaml");
+  if (!text) throw std::logic_error("le-two-stage.yaml missing from the build");
+  const Device device = parse_device(*text, "<built-in le-two-stage.yaml>", {});
+  Progress quiet(false);
+  ExtractOptions options;
+  options.navier_stokes = false;  // C_f from the device file, as the device gives it
+  const lumped::Compressor c = derive_lumped_model(device, options, quiet).compressor;
+  lumped::SolverOptions o;
+  o.max_cycles = 40;
+  o.subharmonic_orders = 1;
+  const auto max = lumped::max_pressure_rise(c, o);
+  const std::string why =
+      "derived inputs, stages at 4.8 and 5.26 kHz; C_f from the device file (Navier-Stokes "
+      "skipped)";
+  cases.push_back(
+      report_only("dynamic.two_stage_4800_5260Hz.max_pressure_rise", "Section 6.3 (measured)",
+                  device.measured.max_pressure_rise.value_or(0), max.max_pressure_rise, "Pa", why));
+  cases.push_back(report_only("dynamic.two_stage_4800_5260Hz.free_flow", "Section 6.3 (measured)",
+                              lumped::kg_per_s_to_sccm(device.measured.max_flow.value_or(0)),
+                              lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure), "sccm",
+                              why));
+}
+
 std::vector<ValidationCase> dynamic_cases() {
   const Device device = default_device();
   Progress quiet(false);
@@ -225,6 +253,7 @@ std::vector<ValidationCase> dynamic_cases() {
   energy_case(c, cases);
   capacitance_cases(device, c, cases);
   device_cases(device, c, cases);
+  two_stage_cases(cases);
   return cases;
 }
 
