@@ -17,6 +17,13 @@ std::string layer_field(std::size_t k, const char* what) {
 
 std::string num(double v) { return format_number(v); }
 
+/// Sum of a per-layer capacitance over the piezo layers.
+double sum_over_piezo_layers(const Laminate& lam, double (*per_layer)(const Laminate&, int)) {
+  double c = 0.0;
+  for (std::size_t k = 0; k < lam.layers.size(); ++k)
+    if (lam.layers[k].piezoelectric) c += per_layer(lam, static_cast<int>(k));
+  return c;
+}
 }  // namespace
 
 std::vector<double> layer_bottoms(const Laminate& lam) {
@@ -217,11 +224,12 @@ double piezo_clamped_capacitance(const Laminate& lam, int layer) {
   return free * (1.0 - blocked / *L.permittivity);
 }
 
+double free_capacitance(const Laminate& lam) {
+  return sum_over_piezo_layers(lam, piezo_free_capacitance);
+}
+
 double clamped_capacitance(const Laminate& lam) {
-  double c = 0.0;
-  for (std::size_t k = 0; k < lam.layers.size(); ++k)
-    if (lam.layers[k].piezoelectric) c += piezo_clamped_capacitance(lam, static_cast<int>(k));
-  return c;
+  return sum_over_piezo_layers(lam, piezo_clamped_capacitance);
 }
 
 Laminate seed_piezo_disc() {

@@ -58,11 +58,7 @@ DiaphragmCharacterization characterize_diaphragm(const Device& device) {
                              d.modes.volume[k], d.modes.center_deflection[k]});
   if (has_permittivity(laminate)) {
     d.clamped_capacitance = fem::clamped_capacitance(laminate);
-    double free = 0.0;
-    for (std::size_t k = 0; k < laminate.layers.size(); ++k)
-      if (laminate.layers[k].piezoelectric)
-        free += fem::piezo_free_capacitance(laminate, static_cast<int>(k));
-    d.free_capacitance = free;
+    d.free_capacitance = fem::free_capacitance(laminate);
     d.static_capacitance = plate.static_capacitance();
   }
   d.damping_ratio = device.diaphragm.damping_ratio.value_or(kDefaultDiaphragmDamping);

@@ -58,21 +58,12 @@ double sealed_ring(const lumped::Compressor& c) {
   return lumped::oscillation_frequency(trace.time, trace.node_volumes[0]);
 }
 
-/// f1 sqrt(1 + Gamma^2 / (k C_gas)), C_gas = V / (n P0): one mode on the gas spring.
-double sealed_closed_form(const lumped::Compressor& c) {
-  const lumped::DiaphragmMode& m = c.stages.front().diaphragm_modes.front();
-  const double c_gas =
-      c.stages.front().dead_volume / (c.gas.polytropic_index * c.gas.inlet_pressure);
-  return m.natural_frequency() * std::sqrt(1.0 + m.volume_per_coordinate * m.volume_per_coordinate /
-                                                     (m.modal_stiffness * m.modal_mass * c_gas));
-}
-
 void sealed_chamber_cases(const lumped::Compressor& device, std::vector<ValidationCase>& cases) {
   const double vd = device.stages.front().dead_volume;
   for (const auto& [scale, name] :
        {std::pair{1.0, "built_in_chamber"}, std::pair{1000.0, "chamber_x1000"}}) {
     const lumped::Compressor c = sealed_chamber(device, scale * vd);
-    const double closed = sealed_closed_form(c);
+    const double closed = c.stages.front().sealed_chamber_frequency(c.gas);
     cases.push_back(compare(
         fmt::format("dynamic.sealed_{}.coupled_frequency", name),
         "f1 sqrt(1 + Gamma^2 / (k C_gas)), C_gas = V / (n P0)", closed, sealed_ring(c), "Hz",
@@ -149,10 +140,7 @@ void energy_case(const lumped::Compressor& device, std::vector<ValidationCase>& 
 void capacitance_cases(const Device& device, const lumped::Compressor& c,
                        std::vector<ValidationCase>& cases) {
   const fem::Laminate disc = laminate_of(device);
-  double free_disc = 0.0;
-  for (std::size_t k = 0; k < disc.layers.size(); ++k)
-    if (disc.layers[k].piezoelectric)
-      free_disc += fem::piezo_free_capacitance(disc, static_cast<int>(k));
+  const double free_disc = fem::free_capacitance(disc);
   cases.push_back(report_only(
       "dynamic.default_disc.clamped_capacitance", "eps33^T A / t (free, stress-free)", free_disc,
       c.stages.front().clamped_capacitance, "F",

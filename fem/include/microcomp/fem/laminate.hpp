@@ -144,6 +144,9 @@ double piezo_free_capacitance(const Laminate& laminate, int layer);
 /// Throws InputError as piezo_free_capacitance.
 double piezo_clamped_capacitance(const Laminate& laminate, int layer);
 
+/// Sum of piezo_free_capacitance over the piezo layers, F.
+double free_capacitance(const Laminate& laminate);
+
 /// Sum of piezo_clamped_capacitance over the piezo layers (every electrode at the
 /// drive voltage, as voltage_load drives them), F.
 double clamped_capacitance(const Laminate& laminate);
