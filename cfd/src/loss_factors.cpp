@@ -29,6 +29,9 @@ void LossFactorOptions::validate() const {
     require(std::isfinite(pressure_drops[k]) && pressure_drops[k] > 0.0,
             "options.pressure_drops[" + std::to_string(k) + "]",
             "must be > 0 Pa, got " + num(pressure_drops[k]));
+  require(pressure_drops.size() >= 2, "options.pressure_drops",
+          "a loss-factor fit (Eq. 3-22, two coefficients) needs at least 2 pressure drops, got " +
+              std::to_string(pressure_drops.size()));
   require(std::is_sorted(pressure_drops.begin(), pressure_drops.end()), "options.pressure_drops",
           "must be increasing (continuation runs from low to high drops)");
   require(threads >= 0, "options.threads", "must be >= 0");

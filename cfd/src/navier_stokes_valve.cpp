@@ -16,6 +16,12 @@ namespace {
 
 std::string num(double v) { return format_number(v); }
 
+/// How far the continuation got, for the message of a point that failed.
+std::string fmt_halvings(int halvings, double step) {
+  return "; continuation step halved " + std::to_string(halvings) + " times to " + num(step) +
+         " Pa";
+}
+
 std::string point_context(double h, double dp) {
   return "h = " + num(h * 1e6) + " um, dp = " + num(dp) + " Pa";
 }
@@ -149,6 +155,7 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasP
     ValveFlowPoint point;
     point.gap_height = h;
     point.pressure_drop = target;
+    point.unknowns = sweep.velocity_dofs + sweep.pressure_dofs;
     // Continuation from the last converged drop: halve the step on failure.
     double step = target - current_dp;
     int halvings = 0;
@@ -157,11 +164,12 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasP
       const bool full_step = current_dp + step >= target;
       const double dp = full_step ? target : current_dp + step;
       solver.set_boundary_conditions(valve_conditions(dp, options.outlet_backflow_stabilization));
+      const bool predicted = have_previous;
       try {
         NavierStokesSolution guess;
-        if (have_previous) guess = extrapolate(previous, previous_dp, current, current_dp, dp);
+        if (predicted) guess = extrapolate(previous, previous_dp, current, current_dp, dp);
         NavierStokesSolution s = solver.solve(options.newton,
-                                              have_previous  ? &guess
+                                              predicted      ? &guess
                                               : have_current ? &current
                                                              : nullptr,
                                               point_context(h, dp));
@@ -177,7 +185,7 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasP
         if (full_step) break;
         step = target - current_dp;
       } catch (const SolverError& e) {
-        last_error = e.what();
+        last_error = e.what() + std::string(halvings > 0 ? fmt_halvings(halvings, step) : "");
         if (++halvings > options.max_step_halvings) break;
         step *= 0.5;
       }

@@ -460,54 +460,47 @@ ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const 
   return m;
 }
 
+PlateReceptances AxisymmetricPlate::receptances(const ModalSolution& modes, const PlateLoad& drive,
+                                                const HarmonicOptions& options) const {
+  const Impl& d = *impl_;
+  require(options.damping_ratio >= 0.0 && options.damping_ratio < 1.0, "harmonic.damping_ratio",
+          "must satisfy 0 <= zeta < 1, got " + std::to_string(options.damping_ratio));
+  require(modes.shapes.rows() == dof_count() && !modes.omega_squared.empty(), "modes",
+          "modal solution does not belong to this plate");
+  const int nm = static_cast<int>(modes.omega_squared.size());
+  const Eigen::VectorXd f = load_vector(drive);
+  PlateReceptances r;
+  r.center_deflection.damping_ratio = r.stroke_volume.damping_ratio = options.damping_ratio;
+  r.center_deflection.omega_squared = r.stroke_volume.omega_squared = modes.omega_squared;
+  for (int k = 0; k < nm; ++k) {
+    const double part = modes.shapes.col(k).dot(f);  // phi_k^T f
+    r.center_deflection.modal_weight.push_back(modes.center_deflection[k] * part);
+    r.stroke_volume.modal_weight.push_back(modes.volume[k] * part);
+  }
+  // Residual flexibility: static response minus the static part of the kept modes.
+  if (options.residual_flexibility) {
+    const Eigen::VectorXd xs = d.solve_nodal(f);
+    r.center_deflection.residual = center_deflection(xs) - r.center_deflection.static_value();
+    r.stroke_volume.residual = displaced_volume(xs) - r.stroke_volume.static_value();
+  }
+  return r;
+}
+
 FrequencyResponse AxisymmetricPlate::harmonic_response(const ModalSolution& modes,
                                                        const PlateLoad& drive,
                                                        std::span<const double> frequencies_hz,
                                                        const HarmonicOptions& options) const {
-  const Impl& d = *impl_;
-  require(options.damping_ratio >= 0.0 && options.damping_ratio < 1.0, "harmonic.damping_ratio",
-          "must satisfy 0 <= zeta < 1, got " + std::to_string(options.damping_ratio));
   for (std::size_t i = 0; i < frequencies_hz.size(); ++i) {
     require(std::isfinite(frequencies_hz[i]) && frequencies_hz[i] > 0.0,
             "frequencies[" + std::to_string(i) + "]",
             "sweep frequencies must be > 0 Hz, got " + std::to_string(frequencies_hz[i]));
   }
-  require(modes.shapes.rows() == dof_count() && !modes.omega_squared.empty(), "modes",
-          "modal solution does not belong to this plate");
-  const int nm = static_cast<int>(modes.omega_squared.size());
-  const Eigen::VectorXd f = load_vector(drive);
-  std::vector<double> part(nm);  // phi_k^T f
-  for (int k = 0; k < nm; ++k) part[k] = modes.shapes.col(k).dot(f);
-
-  // Residual flexibility: static response minus the static part of the kept modes.
-  double res_w = 0.0, res_v = 0.0;
-  if (options.residual_flexibility) {
-    const Eigen::VectorXd xs = d.solve_nodal(f);
-    res_w = center_deflection(xs);
-    res_v = displaced_volume(xs);
-    for (int k = 0; k < nm; ++k) {
-      res_w -= modes.center_deflection[k] * part[k] / modes.omega_squared[k];
-      res_v -= modes.volume[k] * part[k] / modes.omega_squared[k];
-    }
-  }
+  const PlateReceptances r = receptances(modes, drive, options);
   FrequencyResponse out;
   out.frequency.assign(frequencies_hz.begin(), frequencies_hz.end());
-  out.center_deflection.reserve(frequencies_hz.size());
-  out.stroke_volume.reserve(frequencies_hz.size());
-  const double zeta = options.damping_ratio;
   for (double fhz : frequencies_hz) {
-    const double om = kTwoPi * fhz;
-    std::complex<double> wc(res_w, 0.0), vc(res_v, 0.0);
-    for (int k = 0; k < nm; ++k) {
-      const double omk = std::sqrt(modes.omega_squared[k]);
-      // 1 / (omega_k^2 - omega^2 + 2 i zeta omega_k omega)   (modal damping)
-      const std::complex<double> hk =
-          1.0 / std::complex<double>(modes.omega_squared[k] - om * om, 2.0 * zeta * omk * om);
-      wc += modes.center_deflection[k] * part[k] * hk;
-      vc += modes.volume[k] * part[k] * hk;
-    }
-    out.center_deflection.push_back(wc);
-    out.stroke_volume.push_back(vc);
+    out.center_deflection.push_back(r.center_deflection.at(fhz));
+    out.stroke_volume.push_back(r.stroke_volume.at(fhz));
   }
   if (options.preload) {
     const StaticSolution pre = solve_static(*options.preload);

@@ -207,6 +207,21 @@ void Stage::scale_stroke(double factor) {
   for (DiaphragmMode& m : diaphragm_modes) m.force_per_volt *= factor;
 }
 
+void Stage::set_drive(double new_frequency, double new_drive_phase) {
+  phase += new_drive_phase - drive_phase;
+  if (stroke_model != StrokeModel::dynamic && volume_per_volt) {
+    const std::complex<double> before = volume_per_volt->at(frequency);
+    const std::complex<double> after = volume_per_volt->at(new_frequency);
+    if (std::abs(before) > 0.0) {
+      stroke_volume *= std::abs(after) / std::abs(before);
+      electrical_compliance *= std::abs(after) / std::abs(before);
+    }
+    phase += std::arg(after) - std::arg(before);
+  }
+  frequency = new_frequency;
+  drive_phase = new_drive_phase;
+}
+
 double Stage::volume(double t, double pressure) const {
   const double theta = 2.0 * kPi * frequency * t + phase;
   if (stroke_model == StrokeModel::constant)
@@ -255,6 +270,8 @@ void SolverOptions::validate() const {
           "solver.relative_tolerance", "must be in (0, 0.1), got " + num(relative_tolerance));
   require(finite_positive(periodic_tolerance), "solver.periodic_tolerance",
           "must be > 0, got " + num(periodic_tolerance));
+  require(finite_positive(mass_balance_tolerance), "solver.mass_balance_tolerance",
+          "must be > 0, got " + num(mass_balance_tolerance));
   require(min_cycles >= 1, "solver.min_cycles", "must be >= 1, got " + std::to_string(min_cycles));
   require(max_cycles >= min_cycles, "solver.max_cycles",
           "must be >= min_cycles, got " + std::to_string(max_cycles));
@@ -624,11 +641,12 @@ class CycleObserver {
 struct CycleBalance {
   std::vector<double> netflow, accumulation, mass_error;
   double change = 0.0, fast_change = 0.0;
+  double mass_residual = 0.0;  // largest |accumulation| / floored through-flow over the nodes
 };
 
 CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::vector<double>& y,
                            const std::vector<double>& y_start, const std::vector<double>& m_start,
-                           const std::vector<double>& prev_net) {
+                           const std::vector<double>& prev_net, const SolverOptions& options) {
   const detail::Network& net = b.net;
   const auto& links = net.links();
   const std::size_t nl = links.size(), ni = b.internal.size();
@@ -653,6 +671,13 @@ CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::ve
     }
     const double dm = net.mass(idx, period, y.data()) - m_start[i];
     c.accumulation[i] = (in - out) / period;  // kg/s accumulated: zero when periodic
+    // The node's through-flow is half its gross exchange. It may gain or lose
+    // mass_balance_tolerance of it per cycle, or periodic_tolerance of the flow
+    // scale where it hardly exchanges gas (at the edge of zero flow both vanish):
+    // the through-flow is floored at the ratio of the two times the flow scale.
+    const double floor = options.periodic_tolerance / options.mass_balance_tolerance * b.flow_scale;
+    const double through = std::max(0.5 * gross_in / period, floor);
+    c.mass_residual = std::max(c.mass_residual, std::abs(c.accumulation[i]) / through);
     c.mass_error[i] = std::abs(dm - (in - out)) / std::max(gross_in, 1e-300);
     const double dp =
         std::abs(net.pressure(idx, period, y.data()) - net.pressure(idx, 0.0, y_start.data())) / p0;
@@ -708,6 +733,7 @@ void store_cycle(const Built& b, const CycleRecord& rec, const CycleBalance& c,
       std::abs(in_net - out_net) /
       std::max({std::abs(in_net), rec.forward[0], b.flow_scale * period * 1e-12});
   res.cycle_change = c.change;
+  res.mass_residual = c.mass_residual;
 }
 
 /// Plenums > 10x the upstream chamber relax over thousands of cycles: when a
@@ -823,8 +849,9 @@ class PlenumAccelerator {
 /// Message, warm-start state, Eq. 4-3 per chamber and the counters, once the
 /// cycles are done.
 void finish_periodic(const Built& b, const detail::Integrator& integ, const std::vector<double>& y,
-                     int cycles, bool converged, bool noise_limited, double change,
-                     double noise_tol, const SolverOptions& options, OperatingPoint& res) {
+                     int cycles, bool converged, bool noise_limited, bool accumulating,
+                     double change, double noise_tol, const SolverOptions& options,
+                     OperatingPoint& res) {
   res.cycles = cycles;
   res.converged = converged;
   std::ostringstream m;
@@ -833,6 +860,10 @@ void finish_periodic(const Built& b, const detail::Integrator& integ, const std:
     m << "periodic after " << cycles << " cycles (change " << change
       << " <= " << (noise_limited ? noise_tol : options.periodic_tolerance)
       << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
+  else if (accumulating)
+    m << "not periodic after max_cycles = " << options.max_cycles << " (a node still gains or "
+      << "loses " << res.mass_residual << " of its through-flow per cycle, more than "
+      << options.mass_balance_tolerance << "; change " << change << ")";
   else
     m << "not periodic after max_cycles = " << options.max_cycles << " (change " << change << " > "
       << options.periodic_tolerance << ")";
@@ -889,7 +920,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   CycleObserver observer(b, rec);
   PlenumAccelerator plenums(b);
   std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
-  bool converged = false;
+  bool converged = false, accumulating = false;
   double change = std::numeric_limits<double>::infinity();
   int cycle = 0;
   for (; cycle < options.max_cycles; ++cycle) {
@@ -903,15 +934,19 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
               "cycle " + std::to_string(cycle + 1) + " of max " +
                   std::to_string(options.max_cycles) + ", back pressure " + num(back_pressure) +
                   " Pa");
-    const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net);
+    const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net, options);
     change = balance.change;
+    accumulating = balance.mass_residual > options.mass_balance_tolerance;
     prev_net = balance.netflow;
     store_cycle(b, rec, balance, counted_since(integ.events().impacts, impacts_before),
                 counted_since(integ.events().stop_impacts, stops_before), integ.diaphragm_work(),
                 res);
 
     in_noise_band = change <= noise_tol ? in_noise_band + 1 : 0;
+    // However small the change per cycle, a node that still gains (or loses) gas
+    // against its through-flow is not periodic yet.
     if (cycle + 1 >= options.min_cycles &&
+        balance.mass_residual <= options.mass_balance_tolerance &&
         (change <= periodic_tol || in_noise_band >= kNoiseCycles)) {
       noise_limited = change > periodic_tol;
       converged = true;
@@ -922,7 +957,8 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
         plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
       prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
   }
-  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options, res);
+  finish_periodic(b, integ, y, cycle, converged, noise_limited, accumulating, change, noise_tol,
+                  options, res);
   return res;
 }
 

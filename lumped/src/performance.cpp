@@ -40,9 +40,10 @@ void parallel_points(std::size_t n, int threads, Body body) {
 }
 
 double nominal_stroke(const Stage& s) {
-  return s.stroke_model == StrokeModel::constant
-             ? s.stroke_volume
-             : 2.0 * s.electrical_compliance * s.drive_amplitude;
+  if (s.stroke_model == StrokeModel::constant) return s.stroke_volume;
+  if (s.stroke_model == StrokeModel::dynamic)
+    return 2.0 * std::abs(s.modal_electrical_compliance()) * s.drive_amplitude;
+  return 2.0 * s.electrical_compliance * s.drive_amplitude;
 }
 
 }  // namespace
@@ -65,6 +66,8 @@ void MaxPressureOptions::validate() const {
   require(max_iterations >= 1, "search.max_iterations", "must be >= 1");
   require(std::isfinite(upper_bound) && upper_bound >= 0.0, "search.upper_bound",
           "must be >= 0 Pa, got " + num(upper_bound));
+  require(scan_intervals >= 1, "search.scan_intervals",
+          "must be >= 1, got " + std::to_string(scan_intervals));
 }
 
 namespace {
@@ -127,6 +130,51 @@ bool brent_root(const std::function<double(double)>& g, double& a, double& fa, d
 
 }  // namespace
 
+ZeroCrossingScan scan_zero_crossings(const std::function<double(double)>& g, double g0,
+                                     double upper, double limit, int intervals, double tolerance,
+                                     int max_iterations) {
+  require(intervals >= 1, "search.scan_intervals", "must be >= 1");
+  require(std::isfinite(upper) && upper > 0.0, "search.upper_bound", "must be > 0");
+  ZeroCrossingScan scan;
+  std::vector<double> x = {0.0}, y = {g0};
+  double top = upper;
+  for (;;) {
+    // [0, upper] in `intervals` steps; a doubled range adds its upper half at
+    // the doubled step, so the grid is always about `intervals` steps of its top
+    const double from = x.back();
+    const int steps = from == 0.0 ? intervals : std::max(1, intervals / 2);
+    for (int k = 1; k <= steps; ++k) {
+      x.push_back(k == steps ? top : from + (top - from) * k / steps);
+      y.push_back(g(x.back()));
+    }
+    bool falls = false;
+    for (std::size_t i = 0; i + 1 < y.size(); ++i) falls = falls || (y[i] > 0.0 && y[i + 1] <= 0.0);
+    if (falls || top >= limit) break;
+    top = std::min(2.0 * top, limit);
+  }
+  scan.scanned_to = x.back();
+  // Refine every sign change; Brent wants a > 0 >= b, so a rising change is
+  // refined on -g.
+  for (std::size_t i = 0; i + 1 < y.size(); ++i) {
+    const bool falling = y[i] > 0.0 && y[i + 1] <= 0.0;
+    const bool rising = y[i] <= 0.0 && y[i + 1] > 0.0;
+    if (!falling && !rising) continue;
+    if (rising && !scan.found) continue;  // g starts at or below zero: not a crossing of ours
+    const double sign = falling ? 1.0 : -1.0;
+    auto h = [&](double v) { return sign * g(v); };
+    double a = x[i], fa = sign * y[i], b = x[i + 1], fb = sign * y[i + 1];
+    if (rising && fa == 0.0) continue;  // the root is the grid point, already counted
+    scan.converged = brent_root(h, a, fa, b, fb, tolerance, max_iterations) && scan.converged;
+    if (!scan.found) {
+      scan.found = true;
+      scan.first = b;
+    } else {
+      scan.further.push_back(b);
+    }
+  }
+  return scan;
+}
+
 MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOptions& options,
                                     const MaxPressureOptions& search) {
   compressor.validate();
@@ -172,8 +220,7 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
     return std::cbrt(value / fscale);
   };
 
-  double a = 0.0;
-  double fa = g(a);
+  const double fa = g(0.0);
   r.at_zero_back_pressure = evals.back().op;
   r.flow_at_zero_back_pressure = r.at_zero_back_pressure.outlet_mass_flow;
   if (!(r.flow_at_zero_back_pressure > 0.0)) {
@@ -187,42 +234,41 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
     return r;
   }
   r.pumps_forward = true;
-  double b = search.upper_bound;
-  if (b <= 0.0) {
+  double upper = search.upper_bound;
+  if (upper <= 0.0) {
     std::vector<ChamberVolumes> ch;
     for (const Stage& s : compressor.stages) ch.push_back({nominal_stroke(s), s.dead_volume});
     const double ratio =
         total_pressure_ratio_with_interconnects(ch, {}, compressor.gas.polytropic_index);
-    b = 1.05 * (ratio - 1.0) * p0 + 1000.0;
+    upper = 1.05 * (ratio - 1.0) * p0 + 1000.0;
   }
-  double fb = g(b);
-  while (fb > 0.0 && b < 50.0 * p0) {
-    a = b;
-    fa = fb;
-    b *= 2.0;
-    fb = g(b);
-  }
-  if (fb > 0.0) {
-    r.message = "no sign change of the outlet flow up to " + num(b) + " Pa";
+  const ZeroCrossingScan scan =
+      scan_zero_crossings(g, fa, upper, 50.0 * p0, search.scan_intervals,
+                          0.5 * search.pressure_tolerance, search.max_iterations);
+  if (!scan.found) {
+    r.message = "no sign change of the outlet flow up to " + num(scan.scanned_to) + " Pa";
     r.at_max_pressure = evals.back().op;
     return r;
   }
-  // Brent's method (bracketing: fa > 0 >= fb)
-  const bool done =
-      brent_root(g, a, fa, b, fb, 0.5 * search.pressure_tolerance, search.max_iterations);
-  // report the bracket end on the flowing side's neighbour: b is the best estimate
-  r.max_pressure_rise = b;
-  r.max_pressure_ratio = (p0 + b) / p0;
+  r.max_pressure_rise = scan.first;
+  r.max_pressure_ratio = (p0 + scan.first) / p0;
+  r.further_crossings = scan.further;
   double best = std::numeric_limits<double>::infinity();
   for (const Eval& ev : evals)
-    if (std::abs(ev.bp - b) < best) {
-      best = std::abs(ev.bp - b);
+    if (std::abs(ev.bp - scan.first) < best) {
+      best = std::abs(ev.bp - scan.first);
       r.at_max_pressure = ev.op;
     }
-  r.converged = done && all_converged;
-  r.message = done ? (all_converged ? "converged"
-                                    : "bracket converged, but some periodic solves hit max_cycles")
-                   : "Brent iteration limit reached";
+  r.converged = scan.converged && all_converged;
+  r.message = scan.converged
+                  ? (all_converged ? "converged"
+                                   : "bracket converged, but some periodic solves hit max_cycles")
+                  : "Brent iteration limit reached";
+  if (!scan.further.empty()) {
+    std::string list;
+    for (double x : scan.further) list += (list.empty() ? "" : ", ") + num(x);
+    r.message += "; the flow changes sign again at " + list + " Pa back pressure";
+  }
   return r;
 }
 
@@ -238,7 +284,7 @@ std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
   parallel_points(frequencies.size(), threads, [&](std::size_t i) {
     Compressor c = compressor;
     const double scale = frequencies[i] / compressor.stages.front().frequency;
-    for (Stage& s : c.stages) s.frequency *= scale;
+    for (Stage& s : c.stages) s.set_drive(s.frequency * scale, s.drive_phase);
     out[i].frequency = frequencies[i];
     out[i].result = max_pressure_rise(c, options, search);
   });
@@ -332,9 +378,9 @@ std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, doub
   parallel_points(out.size(), threads, [&](std::size_t k) {
     const std::size_t i = k / phases.size(), j = k % phases.size();
     Compressor c = two_stage;
-    c.stages[0].frequency = f1;
-    c.stages[1].frequency = ratios[i] * f1;
-    c.stages[1].phase = c.stages[0].phase + phases[j];
+    const double drive_phase = c.stages[0].drive_phase;
+    c.stages[0].set_drive(f1, drive_phase);
+    c.stages[1].set_drive(ratios[i] * f1, drive_phase + phases[j]);
     out[k].frequency_ratio = ratios[i];
     out[k].phase = phases[j];
     out[k].result = max_pressure_rise(c, options, search);

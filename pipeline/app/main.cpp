@@ -61,6 +61,7 @@ struct LossFactorArgs {
   std::string device;
   std::string output;
   std::vector<std::string> heights, pressures;
+  std::string outlet_length;
   bool quiet = false;
   bool force = false;
 };
@@ -198,14 +199,24 @@ int run_loss_factors_command(const LossFactorArgs& args) {
     for (const auto& p : args.pressures)
       options.pressure_drops.push_back(
           option_quantity(p, mp::Dimension::pressure(), "--pressures"));
+    if (options.pressure_drops.size() < 2)
+      throw microcomp::InputError("--pressures",
+                                  "a loss-factor fit (Eq. 3-22, two coefficients) needs at least "
+                                  "2 pressure drops");
   }
+  microcomp::cfd::ValveGapGeometry geometry = mp::valve_gap_geometry(valve);
+  if (!args.outlet_length.empty())
+    geometry.outlet_length =
+        option_quantity(args.outlet_length, mp::Dimension::length(), "--outlet-length");
+  if (!(geometry.outlet_length > 0.0))
+    throw microcomp::InputError("--outlet-length", "must be > 0 m", "command line");
   const std::filesystem::path out_dir = output_folder(args.output, device.name + "-loss-factors");
   mp::ResultsDirectory folder(out_dir,
                               {.option = "-o", .command = "loss-factors", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   progress.begin("loss factors (Navier-Stokes)");
-  const auto table = microcomp::cfd::generate_loss_factor_table(
-      mp::valve_gap_geometry(valve), mp::gas_properties(device), options);
+  const auto table =
+      microcomp::cfd::generate_loss_factor_table(geometry, mp::gas_properties(device), options);
   progress.end();
   const mp::Table summary = mp::loss_factor_csv(table);
   mp::write_csv(summary, folder.path(summary.file_name));
@@ -239,11 +250,15 @@ int run_loss_factors_command(const LossFactorArgs& args) {
       "\nxi from the total drop (hole entrance to ambient), which the lumped "
       "valve model uses; results: {}/loss_factors.csv\n",
       out_dir.string());
-  if (failed > 0)
+  if (failed > 0) {
     std::cerr << fmt::format(
         "microcomp: {} Navier-Stokes point(s) did not converge; they are kept "
-        "and marked in valve_pressure_flow_navier_stokes.csv\n",
+        "and marked in valve_pressure_flow_navier_stokes.csv:\n",
         failed);
+    for (const auto& row : table.rows)
+      for (const auto& p : row.points)
+        if (!p.converged) std::cerr << "  " << p.message << "\n";
+  }
   return 0;
 }
 
@@ -317,7 +332,11 @@ CLI::App* add_loss_factors(CLI::App& app, LossFactorArgs& args) {
       "loss-factors", "Regenerate the valve's loss-factor table (Table 3-7) by Navier-Stokes");
   loss->add_option("device", args.device, "Device file; default: built-in");
   loss->add_option("--heights", args.heights, "Gap heights with unit, e.g. '5 um' '10 um'");
-  loss->add_option("--pressures", args.pressures, "Pressure drops with unit, e.g. '1 kPa'");
+  loss->add_option("--pressures", args.pressures,
+                   "Pressure drops with unit, e.g. '1 kPa' (at least 2: the fit has two terms)");
+  loss->add_option("--outlet-length", args.outlet_length,
+                   "Radial extent of the outlet region beyond the plate rim, with unit "
+                   "(default 0.2 mm)");
   loss->add_option("-o,--output", args.output,
                    "Results folder (default: results/<device>-loss-factors)");
   loss->add_flag("-q,--quiet", args.quiet, "No progress output");

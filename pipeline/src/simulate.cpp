@@ -1,6 +1,7 @@
 #include "microcomp/pipeline/simulate.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <numbers>
@@ -28,7 +29,7 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
           .compressor;
   if (options.frequency) {
     const double scale = *options.frequency / compressor.stages.front().frequency;
-    for (auto& s : compressor.stages) s.frequency *= scale;
+    for (auto& s : compressor.stages) s.set_drive(s.frequency * scale, s.drive_phase);
   }
   lumped::TraceOptions trace_options;
   trace_options.cycles = options.cycles;
@@ -64,11 +65,11 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
 
   std::string s = fmt::format(
       "microcomp simulate: {} at back pressure {:.4g} kPa, stage 1 at {:.6g} Hz\n"
-      "  periodic after {} cycles (change {:.2e}); outlet flow {:.4g} sccm ({:.4e} kg/s); "
-      "pressure ratio {:.5f}\n",
+      "  periodic after {} cycles (change {:.2e}, mass residual {:.2e}); outlet flow {:.4g} sccm "
+      "({:.4e} kg/s); pressure ratio {:.5f}\n",
       device.name, options.back_pressure / 1e3, compressor.stages.front().frequency, op.cycles,
-      op.cycle_change, lumped::kg_per_s_to_sccm(op.outlet_mass_flow), op.outlet_mass_flow,
-      op.pressure_ratio);
+      op.cycle_change, op.mass_residual, lumped::kg_per_s_to_sccm(op.outlet_mass_flow),
+      op.outlet_mass_flow, op.pressure_ratio);
   for (std::size_t j = 0; j < op.rectification_efficiency.size(); ++j)
     s += fmt::format("  chamber {}: eps_f {:.4f}, pressure {:.4g} .. {:.4g} kPa abs\n", j + 1,
                      op.rectification_efficiency[j], op.nodes[j].min_pressure / 1e3,
@@ -102,7 +103,8 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
   SimulateResult result;
   result.trace = {"phase_map.csv",
                   {std::string(kPhaseMapFirstColumn), "phase [deg]", "max_pressure_ratio [-]",
-                   "max_pressure_rise [Pa]", "pumps_forward [-]"},
+                   "max_pressure_rise [Pa]", "pumps_forward [-]", "further_zero_flow_crossings [-]",
+                   "periodic_change [-]", "mass_residual [-]"},
                   {}};
   std::string s = fmt::format(
       "microcomp phase-map: {}, stage 1 at {:g} Hz (Figure 4-28)\n  {:>8} {:>10} {:>12}\n",
@@ -113,11 +115,18 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
                         fmt::format("f2/f1 = {:g}, phase {:g} deg: {}", p.frequency_ratio,
                                     p.phase * 180.0 / std::numbers::pi, p.result.message));
     const double deg = p.phase * 180.0 / std::numbers::pi;
-    result.trace.rows.push_back({p.frequency_ratio, deg, p.result.max_pressure_ratio,
-                                 p.result.max_pressure_rise, p.result.pumps_forward ? 1.0 : 0.0});
+    result.trace.rows.push_back(
+        {p.frequency_ratio, deg, p.result.max_pressure_ratio, p.result.max_pressure_rise,
+         p.result.pumps_forward ? 1.0 : 0.0, double(p.result.further_crossings.size()),
+         p.result.at_max_pressure.cycle_change, p.result.at_max_pressure.mass_residual});
     s +=
         fmt::format("  {:>8.4g} {:>10.4g} {:>12.5f}{}\n", p.frequency_ratio, deg,
                     p.result.max_pressure_ratio, p.result.pumps_forward ? "" : "  (does not pump)");
+    if (!p.result.further_crossings.empty())
+      s += fmt::format(
+          "  warning: f2/f1 = {:g}, phase {:g} deg: the flow changes sign again at {} Pa back "
+          "pressure; the ratio above is the first zero-flow crossing\n",
+          p.frequency_ratio, deg, fmt::join(p.result.further_crossings, ", "));
   }
   result.summary = std::move(s);
   return result;

@@ -83,6 +83,9 @@ TEST(LossFactorTable, BadInputThrowsInputError) {
   o.pressure_drops = {500.0, 0.0};
   EXPECT_THROW(cfd::generate_loss_factor_table(kValve, kAir, o), microcomp::InputError);
   o = {};
+  o.pressure_drops = {5000.0};  // one drop cannot fix a1 and a2
+  EXPECT_THROW(cfd::generate_loss_factor_table(kValve, kAir, o), microcomp::InputError);
+  o = {};
   cfd::ValveGapGeometry g = kValve;
   g.plate_radius = 0.4e-3;  // r1 >= r2
   EXPECT_THROW(cfd::generate_loss_factor_table(g, kAir, o), microcomp::InputError);

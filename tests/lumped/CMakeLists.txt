@@ -17,3 +17,5 @@ target_link_libraries(lumped_report PRIVATE microcomp::lumped)
 microcomp_set_warnings(lumped_report)
 microcomp_add_test(NAME lumped_dynamic_diaphragm SOURCES test_dynamic_diaphragm.cpp
                    LIBS microcomp::lumped LABELS validation)
+microcomp_add_test(NAME lumped_performance_search SOURCES test_performance_search.cpp
+                   LIBS microcomp::lumped LABELS unit)

@@ -83,6 +83,34 @@ TEST(LumpedCompressor, MassConservedOverPeriodicCycle) {
   EXPECT_LT(err[2], 1e-6);
 }
 
+// Above the maximum pressure the outlet valve stays shut and, without a leak,
+// nothing leaves the chamber: the periodic state has no net inflow either. The
+// inlet valve still breathes (gas in and out each cycle) while the chamber
+// fills ever more slowly, so the change per cycle alone falls below its
+// tolerance long before the chamber stops gaining gas.
+TEST(LumpedCompressor, APeriodicStateTakesInNoGasThatNeverLeaves) {
+  const ml::Compressor c = single(1000.0);
+  const double bp = 60e3;  // Eq. 4-1 gives 44.6 kPa at most
+  const ml::OperatingPoint op = ml::solve_periodic(c, bp);
+  ASSERT_TRUE(op.converged) << op.message;
+  EXPECT_EQ(op.outlet_mass_flow, 0.0);
+  ASSERT_GT(op.valves[0].forward_mass_flow, 0.0);  // the inlet valve breathes
+  // The chamber exchanges less than 1e-2 of the flow scale rho0 V_s f, so its
+  // net gain is held to periodic_tolerance (1e-5) of the flow scale.
+  const double flow_scale = 1.225 * 3e-9 * 1000.0;
+  EXPECT_LE(op.mass_residual, 1e-3);
+  EXPECT_LE(std::abs(op.inlet_mass_flow), 1e-5 * flow_scale);
+
+  // The change per cycle alone (the mass criterion switched off) accepts a
+  // chamber still taking in twice that: 0.85 % of what its inlet valve passes.
+  ml::SolverOptions change_only;
+  change_only.mass_balance_tolerance = 1e9;
+  const ml::OperatingPoint loose = ml::solve_periodic(c, bp, change_only);
+  ASSERT_TRUE(loose.converged) << loose.message;
+  EXPECT_GT(std::abs(loose.inlet_mass_flow), 1.5e-5 * flow_scale);
+  EXPECT_LT(loose.cycles, op.cycles);
+}
+
 TEST(LumpedCompressor, BothChamberFormsAgree) {
   // Eq. 4-7 (mass) and Eq. 4-10 (pressure) are the same ODE: at rtol 1e-10 the
   // cycle-mean flows agree to the pressure form's mass error (3e-8): 1e-6

@@ -4,8 +4,12 @@
 // recorded with its source.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <numbers>
 #include <string>
 
+#include "device_text.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
@@ -238,4 +242,62 @@ gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
   EXPECT_GT(flow, 0.0);
   // periodic tolerance 1e-5 of the flow scale, cycle means to ~100 rtol: 1e-3
   EXPECT_NEAR(ml::solve_periodic(top.compressor, 1000.0).outlet_mass_flow, flow, 1e-3 * flow);
+}
+
+// phase-map moves the fabricated two-stage device to f1 = 1 kHz, f2 = 3 kHz,
+// 180 degrees apart; simulate runs the same device written at those
+// frequencies. The stroke the diaphragm FE derives at the drive follows the
+// frequency in both, so the models agree, and the map's maximum pressure is
+// where simulate's flow first crosses zero.
+TEST(OneChain, PhaseMapAgreesWithSimulateAtTheMapsFrequencies) {
+  std::string text = microcomp::test::slurp(std::filesystem::path(MICROCOMP_SOURCE_DIR) /
+                                            "validation/devices/le-two-stage.yaml");
+  auto replace = [](std::string& t, const std::string& a, const std::string& b) {
+    const std::size_t at = t.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    t.replace(at, a.size(), b);
+  };
+  replace(text, "    model: solid ", "    model: plate ");  // the same model, faster
+  for (std::size_t at = text.find("    dead_volume:"); at != std::string::npos;
+       at = text.find("    dead_volume:", at + 40))
+    text.insert(at, "    stroke_model: constant\n");
+  std::string moved = text;
+  replace(moved, "frequency: 4.8 kHz", "frequency: 1 kHz");
+  replace(moved, "frequency: 5.26 kHz", "frequency: 3 kHz");
+  replace(moved, "phase: 0 deg               # not stated", "phase: 0 deg # not stated");
+  const std::size_t stage2 = moved.find("name: stage2");
+  moved.replace(moved.find("phase: 0 deg", stage2), 12, "phase: 180 deg");
+
+  mp::PhaseMapOptions po;
+  po.quiet = true;
+  po.frequency_ratios = {3.0};
+  po.phases = {std::numbers::pi};
+  const mp::SimulateResult map = mp::run_phase_map(mp::parse_device(text, "two.yaml"), po);
+  ASSERT_EQ(map.trace.rows.size(), 1u);
+  const double rise = map.trace.rows[0][3];
+
+  mp::SimulateOptions so;
+  so.cycles = 1;
+  so.samples_per_cycle = 8;
+  so.quiet = true;
+  const ml::Compressor at_drive =
+      mp::run_simulate(mp::parse_device(text, "two.yaml"), so).compressor;
+  const ml::Compressor at_map =
+      mp::run_simulate(mp::parse_device(moved, "moved.yaml"), so).compressor;
+  // The receptance is a modal sum evaluated in a different order: round-off.
+  ml::Compressor shifted = at_drive;
+  shifted.stages[0].set_drive(1000.0, 0.0);
+  shifted.stages[1].set_drive(3000.0, std::numbers::pi);
+  for (std::size_t j = 0; j < 2; ++j) {
+    SCOPED_TRACE("stage " + std::to_string(j + 1));
+    EXPECT_NEAR(shifted.stages[j].stroke_volume, at_map.stages[j].stroke_volume,
+                1e-12 * at_map.stages[j].stroke_volume);
+    EXPECT_NEAR(
+        std::remainder(shifted.stages[j].phase - at_map.stages[j].phase, 2.0 * std::numbers::pi),
+        0.0, 1e-12);
+  }
+  // Brent stops within 0.5 Pa of the root of cbrt(flow): 0.1 % of ~10 kPa is 10 Pa.
+  EXPECT_GT(ml::solve_periodic(at_map, 0.5 * rise).outlet_mass_flow, 0.0);
+  EXPECT_GT(ml::solve_periodic(at_map, 0.999 * rise).outlet_mass_flow, 0.0);
+  EXPECT_LT(ml::solve_periodic(at_map, 1.001 * rise).outlet_mass_flow, 0.0);
 }

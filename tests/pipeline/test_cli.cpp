@@ -201,6 +201,16 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   EXPECT_NE(skipped.err.find("valves[0].lumped.flow_model"), std::string::npos) << skipped.err;
 }
 
+TEST_F(CliTest, LossFactorsNeedTwoPressureDrops) {
+  // Eq. 3-22 has two coefficients: one drop cannot fix them (it used to give zeros).
+  const CliRun r = run("loss-factors --heights '10 um' --pressures '5 kPa' -o lf -q");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--pressures"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at least 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "lf"));
+  EXPECT_EQ(run("loss-factors --heights '10 um' --outlet-length '-1 mm' -o lf -q").exit_code, 2);
+}
+
 TEST_F(CliTest, PhaseMapOfTheTwoStageDevice) {
   // Section 4.3.4's map is a statement about swept volumes: the constant stroke.
   std::string text = microcomp::test::slurp(std::filesystem::path(MICROCOMP_SOURCE_DIR) /

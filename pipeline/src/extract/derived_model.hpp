@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "microcomp/core/modal_receptance.hpp"
 #include "microcomp/fit/fit_result.hpp"
 #include "microcomp/fit/loss_factors.hpp"
 #include "microcomp/fit/ring_down.hpp"
@@ -32,10 +33,11 @@ struct DiaphragmStroke {
   /// Displaced volume per pascal, m^3/Pa, static, for a pressure on the face that
   /// opposes the voltage bulge (opposing_face()): negative, the plate yields.
   double volume_per_pascal = 0.0;
-  /// Per stage: the complex amplitude of the displaced volume per volt at the
-  /// stage's drive frequency (modal superposition with the diaphragm damping),
-  /// m^3/V: V(t) = Re(S U_a e^{i omega t}) for U(t) = Re(U_a e^{i omega t}).
-  std::vector<std::complex<double>> volume_per_volt_at_drive;
+  /// The displaced volume per volt S(f) as a modal sum with the diaphragm damping,
+  /// m^3/V, along the voltage bulge: V(t) = Re(S U_a e^{i omega t}) for
+  /// U(t) = Re(U_a e^{i omega t}). Evaluated at each stage's drive frequency, and
+  /// by sweeps at theirs.
+  ModalReceptance volume_per_volt;
   /// The lowest modes (the device's diaphragm.modes of them), for the dynamic model.
   std::vector<DiaphragmModeShape> modes;
   /// C0 of the drive electrodes at zero strain, F; absent without a permittivity.

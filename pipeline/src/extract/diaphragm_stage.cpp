@@ -28,6 +28,7 @@ struct DiaphragmCharacterization {
   // electrodes: C0 at zero strain, eps33^T A/t, and the FE's static C0 + f^T K^-1 f
   std::optional<double> clamped_capacitance, free_capacitance, static_capacitance;
   double damping_ratio = kDefaultDiaphragmDamping;
+  ModalReceptance volume_per_volt;                             // m^3/V at any frequency
   std::vector<std::complex<double>> volume_per_volt_at_drive;  // per stage, m^3/V
   fem::StaticSolution per_volt, per_pascal;
   std::vector<double> sweep_frequencies;  // Hz, 0.2 f1 .. 2 f1
@@ -65,12 +66,9 @@ DiaphragmCharacterization characterize_diaphragm(const Device& device) {
   fem::HarmonicOptions ho;  // modal damping
   ho.damping_ratio = d.damping_ratio;
   const fem::PlateLoad unit_drive = fem::voltage_load(laminate, 1.0);
-  for (const Stage& stage : device.stages) {
-    const double f = stage.drive.frequency;
-    d.volume_per_volt_at_drive.push_back(
-        plate.harmonic_response(d.modes, unit_drive, std::span<const double>(&f, 1), ho)
-            .stroke_volume[0]);
-  }
+  d.volume_per_volt = plate.receptances(d.modes, unit_drive, ho).stroke_volume;
+  for (const Stage& stage : device.stages)
+    d.volume_per_volt_at_drive.push_back(d.volume_per_volt.at(stage.drive.frequency));
   d.per_volt = plate.solve_static(unit_drive);
   d.per_pascal = plate.solve_static(fem::pressure_load(1.0, face));
   const double f1 = d.modes.frequency.front();
@@ -270,8 +268,7 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
   report_dynamics(device, d, out);
   report_curves(device, d, out);
   report_capacitance(d, out);
-  return {d.c.stroke_volume_per_pascal, d.volume_per_volt_at_drive, d.oscillators,
-          d.clamped_capacitance};
+  return {d.c.stroke_volume_per_pascal, d.volume_per_volt, d.oscillators, d.clamped_capacitance};
 }
 
 }  // namespace microcomp::pipeline

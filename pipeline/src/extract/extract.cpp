@@ -39,8 +39,9 @@ Device with_derived_strokes(const Device& device, const DiaphragmStroke& diaphra
   Device resolved = device;
   for (std::size_t j = 0; j < resolved.stages.size(); ++j) {
     if (resolved.stages[j].stroke_volume) continue;
-    resolved.stages[j].stroke_volume = 2.0 * std::abs(diaphragm.volume_per_volt_at_drive[j]) *
-                                       resolved.stages[j].drive.voltage_amplitude;
+    resolved.stages[j].stroke_volume =
+        2.0 * std::abs(diaphragm.volume_per_volt.at(resolved.stages[j].drive.frequency)) *
+        resolved.stages[j].drive.voltage_amplitude;
     out.notes.push_back(fmt::format(
         "stage {}: no stroke_volume given; the zero-flow theory uses the diaphragm model's "
         "{:.4g} m^3 (stage{}.diaphragm_stroke_volume)",

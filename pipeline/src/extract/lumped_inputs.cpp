@@ -6,6 +6,7 @@
 #include <complex>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/fem/valve_plate.hpp"
@@ -37,6 +38,7 @@ struct Choice {
   bool missing = false;
   double value = 0.0;
   std::string source, reason;
+  bool derived = false;  // the value is the solver's
 };
 
 std::string device_source(const Device& device, const std::string& field) {
@@ -56,7 +58,8 @@ Choice choose(const Candidate& c, const Device& device) {
             c.given ? fmt::format("the device's {:.6g} {} is not used (list {} under `use` to "
                                   "pin it)",
                                   *c.given, c.unit, c.quantity)
-                    : std::string()};
+                    : std::string(),
+            true};
   if (c.given) return {false, *c.given, device_source(device, c.field), c.not_derived};
   if (c.fallback) return {false, *c.fallback, "default", c.fallback_reason};
   return {true, 0.0, "", c.not_derived};
@@ -302,7 +305,7 @@ std::vector<Candidate> stage_candidates(const Device& device, std::size_t j,
   const Stage& s = device.stages[j];
   const std::string f = fmt::format("stages[{}].", j);
   const bool derivable = d != nullptr;  // the diaphragm stage ran
-  const std::complex<double> per_volt = derivable ? d->volume_per_volt_at_drive.at(j) : 0.0;
+  const std::complex<double> per_volt = derivable ? d->volume_per_volt.at(s.drive.frequency) : 0.0;
   const double ua = s.drive.voltage_amplitude;
   auto derived = [&](auto value) -> std::optional<double> {
     return derivable ? std::optional<double>(value(per_volt)) : std::nullopt;
@@ -428,6 +431,7 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
   c.gas.polytropic_index = device.gas.polytropic_index;
   c.gas.viscosity = device.gas.viscosity;
   std::vector<std::string> missing;
+  std::set<std::string> from_solvers;  // "component/quantity" of every derived input
   auto resolve = [&](const std::string& component, const std::vector<Candidate>& candidates) {
     std::map<std::string, double> values;
     for (const Candidate& cand : candidates) {
@@ -437,6 +441,7 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
         continue;
       }
       values[cand.quantity] = choice.value;
+      if (choice.derived) from_solvers.insert(component + "/" + cand.quantity);
       model.inputs.push_back(
           {component, cand.quantity, choice.value, cand.unit, choice.source, choice.reason});
     }
@@ -478,13 +483,18 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
 
   for (std::size_t j = 0; j < device.stages.size(); ++j) {
     const Stage& s = device.stages[j];
-    auto x =
-        resolve(fmt::format("stage {}", j + 1),
-                stage_candidates(device, j, derived.diaphragm ? &*derived.diaphragm : nullptr));
+    const std::string component = fmt::format("stage {}", j + 1);
+    auto x = resolve(
+        component, stage_candidates(device, j, derived.diaphragm ? &*derived.diaphragm : nullptr));
     lumped::Stage st;
     st.dead_volume = s.dead_volume;
     st.frequency = s.drive.frequency;
     st.phase = x["phase"];
+    st.drive_phase = s.drive.phase;
+    // A stroke the diaphragm FE derived follows the drive frequency in sweeps.
+    if (from_solvers.contains(component + "/stroke_volume") ||
+        from_solvers.contains(component + "/electrical_compliance"))
+      st.volume_per_volt = derived.diaphragm->volume_per_volt;
     st.drive_amplitude = s.drive.voltage_amplitude;
     st.reference_pressure = device.gas.ambient_pressure;
     if (s.stroke_model == StrokeModel::constant) {

@@ -4,6 +4,7 @@
 #include "performance_stage.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -229,11 +230,20 @@ void report_maximum(const Device& device, const LumpedPerformance& r, ExtractOut
   settings["cycles"] = max.total_cycles;
   settings["rhs_evaluations"] = max.stats.rhs_evaluations;
   settings["pumps_forward"] = max.pumps_forward;
+  settings["scan_intervals"] = lumped::MaxPressureOptions{}.scan_intervals;
+  settings["further_zero_flow_back_pressures"] = max.further_crossings;
   if (device.measured.max_pressure_rise) settings["measured"] = *device.measured.max_pressure_rise;
   out.parameters.add(
       "performance.max_pressure_rise",
       {max.max_pressure_rise, "Pa",
-       "zero cycle-mean outlet flow, Brent root of flow(back pressure)", std::nullopt, settings});
+       "the lowest back pressure of zero cycle-mean outlet flow: flow(back pressure) scanned "
+       "upward, the first sign change refined by Brent's method",
+       std::nullopt, settings});
+  if (!max.further_crossings.empty())
+    out.warnings.push_back(fmt::format(
+        "performance: the flow changes sign again at {} Pa back pressure (a multi-valued "
+        "performance curve); max_pressure_rise is the first crossing",
+        fmt::join(max.further_crossings, ", ")));
   out.parameters.add(
       "performance.max_pressure_ratio",
       {max.max_pressure_ratio, "-", "(P_in + max pressure rise) / P_in", std::nullopt, settings});
@@ -309,7 +319,9 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
       {"frequency [Hz]", "max_pressure_rise [Pa]", "flow_at_zero_back_pressure [sccm]",
        "pumps_forward [-]", "center_deflection_amplitude_zero_flow [m]",
        "center_deflection_amplitude_free_flow [m]", "stroke_volume_zero_flow [m^3]",
-       "stroke_volume_free_flow [m^3]"},
+       "stroke_volume_free_flow [m^3]", "periodic_change_zero_flow [-]",
+       "mass_residual_zero_flow [-]", "periodic_change_free_flow [-]",
+       "mass_residual_free_flow [-]"},
       {}};
   for (const auto& p : r.sweep) {
     if (!p.result.converged && p.result.pumps_forward) {
@@ -317,16 +329,19 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
           fmt::format("frequency sweep: {:.0f} Hz left out ({})", p.frequency, p.result.message));
       continue;
     }
-    const lumped::NodeResult& zero_flow = p.result.at_max_pressure.nodes.empty()
-                                              ? p.result.at_zero_back_pressure.nodes[0]
-                                              : p.result.at_max_pressure.nodes[0];
-    const lumped::NodeResult& free_flow = p.result.at_zero_back_pressure.nodes[0];
+    const lumped::OperatingPoint& zero_point = p.result.at_max_pressure.nodes.empty()
+                                                   ? p.result.at_zero_back_pressure
+                                                   : p.result.at_max_pressure;
+    const lumped::OperatingPoint& free_point = p.result.at_zero_back_pressure;
+    const lumped::NodeResult& zero_flow = zero_point.nodes[0];
+    const lumped::NodeResult& free_flow = free_point.nodes[0];
     by_frequency.rows.push_back(
         {p.frequency, p.result.max_pressure_rise,
          lumped::kg_per_s_to_sccm(p.result.flow_at_zero_back_pressure),
          p.result.pumps_forward ? 1.0 : 0.0, zero_flow.center_deflection_amplitude,
          free_flow.center_deflection_amplitude, zero_flow.max_volume - zero_flow.min_volume,
-         free_flow.max_volume - free_flow.min_volume});
+         free_flow.max_volume - free_flow.min_volume, zero_point.cycle_change,
+         zero_point.mass_residual, free_point.cycle_change, free_point.mass_residual});
   }
   out.tables.push_back(std::move(by_frequency));
   const std::string sweep_title =
@@ -428,20 +443,20 @@ void warn_unstopped_lift(const LumpedPerformance& r, ExtractOutput& out) {
 /// performance_curve.csv and frequency_sweep.csv with their plots, and the
 /// stage-1 inlet valve's natural frequency they are read against.
 void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
-  Table curve{
-      "performance_curve.csv",
-      {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]", "pressure_ratio [-]",
-       "rectification_efficiency_stage1 [-]", "cycles [-]", "electrical_power [W]",
-       "reactive_power [var]", "pneumatic_power [W]", "efficiency [-]",
-       "center_deflection_amplitude_stage1 [m]", "stroke_volume_stage1 [m^3]"},
-      {}};
+  Table curve{"performance_curve.csv",
+              {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
+               "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]",
+               "electrical_power [W]", "reactive_power [var]", "pneumatic_power [W]",
+               "efficiency [-]", "center_deflection_amplitude_stage1 [m]",
+               "stroke_volume_stage1 [m^3]", "periodic_change [-]", "mass_residual [-]"},
+              {}};
   for (const auto& p : r.curve)
-    curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
-                          lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
-                          p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
-                          double(p.cycles), p.electrical_power, total_reactive_power(p),
-                          p.pneumatic_power, p.efficiency, p.nodes[0].center_deflection_amplitude,
-                          p.nodes[0].max_volume - p.nodes[0].min_volume});
+    curve.rows.push_back(
+        {p.back_pressure, p.outlet_mass_flow, lumped::kg_per_s_to_sccm(p.outlet_mass_flow),
+         p.pressure_ratio, p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
+         double(p.cycles), p.electrical_power, total_reactive_power(p), p.pneumatic_power,
+         p.efficiency, p.nodes[0].center_deflection_amplitude,
+         p.nodes[0].max_volume - p.nodes[0].min_volume, p.cycle_change, p.mass_residual});
   out.tables.push_back(std::move(curve));
   // Where the device pumps, beside the valve's own natural frequency sqrt(k/m)/(2 pi).
   const lumped::Valve& inlet = r.model.compressor.valve_at(0);

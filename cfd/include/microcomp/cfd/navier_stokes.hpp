@@ -245,6 +245,7 @@ struct ValveFlowPoint {
   double max_speed = 0.0;  ///< m/s, largest |u| at a node (local Mach = max_speed / c)
   bool mach_warning = false;  ///< mach > options.mach_warning: incompressibility is doubtful
   int newton_iterations = 0;  ///< total, including continuation steps
+  int unknowns = 0;           ///< velocity + pressure degrees of freedom of its mesh
 };
 
 /// Pressure-flow points of one gap height, solved in the order of

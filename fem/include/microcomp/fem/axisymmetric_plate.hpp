@@ -34,6 +34,7 @@
 #include <span>
 #include <vector>
 
+#include "microcomp/core/modal_receptance.hpp"
 #include "microcomp/fem/laminate.hpp"
 #include "microcomp/fem/stroke.hpp"
 #include "microcomp/meshes/radial_mesh.hpp"
@@ -95,6 +96,12 @@ struct FrequencyResponse {
   double preload_stroke_volume = 0.0;                   ///< m^3
 };
 
+/// The plate's response to one drive load, per unit of it, at any frequency.
+struct PlateReceptances {
+  ModalReceptance center_deflection;  ///< m per unit load
+  ModalReceptance stroke_volume;      ///< m^3 per unit load, along +z
+};
+
 /// The plate model of one laminate and mesh. Const member functions reuse the
 /// CHOLMOD factor, whose workspace is shared: do not call them concurrently on one
 /// object (use one AxisymmetricPlate per thread).
@@ -144,6 +151,11 @@ class AxisymmetricPlate {
   /// in shift-invert mode with CHOLMOD factors of K - sigma M.
   /// @throws InputError (count, shift), SolverError if Spectra does not converge.
   ModalSolution solve_modes(const ModalOptions& options = {}) const;
+
+  /// The centre deflection and displaced volume per unit of `drive` as modal sums
+  /// (the equation of harmonic_response below), to evaluate at any frequency.
+  PlateReceptances receptances(const ModalSolution& modes, const PlateLoad& drive,
+                               const HarmonicOptions& options = {}) const;
 
   /// Modal superposition with modal damping:
   /// X(omega) = sum_k phi_k (phi_k^T f) / (omega_k^2 - omega^2 + 2 i zeta omega_k omega)

@@ -27,8 +27,11 @@
 // comes from.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "microcomp/core/modal_receptance.hpp"
 
 namespace microcomp::lumped {
 
@@ -151,7 +154,14 @@ struct Stage {
   double stroke_volume = 3.0e-9;  // m^3, V_s peak-to-peak (constant model)
   double dead_volume = 1.0e-8;    // m^3, V_d > 0
   double frequency = 1000.0;      // Hz, f > 0
-  double phase = 0.0;             // rad
+  // rad: the phase of the chamber volume (constant and diaphragm models), or of
+  // the drive voltage (dynamic model)
+  double phase = 0.0;
+  double drive_phase = 0.0;  // rad, the drive voltage's own phase
+  // Kinematic models whose stroke comes from the diaphragm's harmonic response:
+  // the displaced volume per volt S(f), m^3/V. With it set_drive moves the stroke
+  // and the volume's phase lag with the frequency; without it they stay fixed.
+  std::optional<ModalReceptance> volume_per_volt;
   StrokeModel stroke_model = StrokeModel::constant;
   double electrical_compliance = 0.0;  // m^3/V, C_E (diaphragm model)
   double drive_amplitude = 0.0;        // V, U_a (half of Vpp) (diaphragm model)
@@ -187,6 +197,10 @@ struct Stage {
   /// diaphragm model, or every mode's force per volt of the dynamic model (the
   /// piezo's effectiveness; the plate's compliance to pressure is kept).
   void scale_stroke(double factor);
+  /// Drives the stage at `frequency` (Hz) with the voltage's phase `drive_phase`
+  /// (rad). A kinematic stroke with volume_per_volt scales by |S(f)| / |S(f_old)|
+  /// and its phase lag follows arg S; otherwise stroke and lag are kept.
+  void set_drive(double frequency, double drive_phase);
 };
 
 /// The whole machine.
@@ -228,6 +242,13 @@ struct SolverOptions {
   // change that stays below 100 rtol for 10 consecutive cycles is accepted too
   // (OperatingPoint::message says which).
   double periodic_tolerance = 1e-5;
+  // ... and no node may still fill or empty: its net mass change over the cycle
+  // must be below mass_balance_tolerance of its through-flow (half its gross
+  // exchange with the neighbours) or periodic_tolerance of the flow scale,
+  // whichever is larger (the latter where a node hardly exchanges gas), also on
+  // the noise-floor path. A slow fill that changes little per cycle but still
+  // takes in gas that never leaves is not a periodic state.
+  double mass_balance_tolerance = 1e-3;
   int min_cycles = 3;     // cycles always run
   int max_cycles = 5000;  // stop (converged = false) after this many
   // Plenums > 10x the upstream chamber relax over thousands of cycles: when a
@@ -309,14 +330,17 @@ struct PeriodicState {
 struct OperatingPoint {
   bool converged = false;
   std::string message = "not solved";
-  double back_pressure = 0.0;          // Pa gauge (outlet - inlet)
-  double pressure_ratio = 0.0;         // P_out / P_in
-  double outlet_mass_flow = 0.0;       // kg/s, cycle-mean net flow into the outlet
-  double inlet_mass_flow = 0.0;        // kg/s, cycle-mean net flow out of the inlet
-  double cycle_period = 0.0;           // s, of the periodic state (k x drive if subharmonic)
-  int cycles = 0;                      // drive periods integrated (all attempts)
-  int plenum_jumps = 0;                // accelerations applied
-  double cycle_change = 0.0;           // last relative change (criterion value)
+  double back_pressure = 0.0;     // Pa gauge (outlet - inlet)
+  double pressure_ratio = 0.0;    // P_out / P_in
+  double outlet_mass_flow = 0.0;  // kg/s, cycle-mean net flow into the outlet
+  double inlet_mass_flow = 0.0;   // kg/s, cycle-mean net flow out of the inlet
+  double cycle_period = 0.0;      // s, of the periodic state (k x drive if subharmonic)
+  int cycles = 0;                 // drive periods integrated (all attempts)
+  int plenum_jumps = 0;           // accelerations applied
+  double cycle_change = 0.0;      // last relative change (criterion value)
+  // largest node |net mass change| / through-flow, the through-flow floored at
+  // periodic_tolerance / mass_balance_tolerance x the flow scale (the criterion)
+  double mass_residual = 0.0;
   double inlet_outlet_mismatch = 0.0;  // |M_in - M_out| / max(|M_in|, gross) over the cycle
   std::vector<double> rectification_efficiency;  // per chamber, Eq. 4-3
   // Energy (dynamic diaphragm; 0 otherwise). The pneumatic power is the

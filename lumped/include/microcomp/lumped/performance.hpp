@@ -5,6 +5,7 @@
 // OpenMP and give results identical to a serial run.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "microcomp/lumped/compressor.hpp"
@@ -19,18 +20,37 @@ std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
 
 struct MaxPressureOptions {
   double pressure_tolerance = 1.0;  // Pa, on the zero-flow back pressure
-  int max_iterations = 60;          // Brent iterations
+  int max_iterations = 60;          // Brent iterations per crossing
   double upper_bound = 0.0;         // Pa gauge; 0 = 1.05 x the Eq. 4-5/4-24 theory + 1 kPa
+  int scan_intervals = 8;           // equal steps of the scan over [0, upper_bound]
   void validate() const;
 };
 
-/// Maximum pressure rise: the back pressure where the cycle-mean outlet flow is
-/// zero, found by Brent's method on g(bp). g is the mean outlet flow; where the
-/// outlet valve neither opens nor leaks (flow exactly 0 on a plateau) g is the
-/// deficit -(P_out - max P_upstream) * rho0 V_s f / P0, so g is continuous and
-/// changes sign once, at the edge of the plateau. Brent works on cbrt(g / (rho0
-/// V_s f)) (same root and sign; the flow falls to zero tangentially, which would
-/// make Brent crawl). Each evaluation is warm-started from the nearest previous one.
+/// The sign changes of a function g(x) on [0, upper]: g on `intervals` equal
+/// steps, scanned upward (while g stays > 0 at the top the range doubles, up to
+/// `limit`), and each sign change between two grid points refined by Brent's
+/// method to `tolerance`. Two changes inside one step are not seen: the grid is
+/// the scan's resolution. g(0) = g0 is given (the caller has it).
+struct ZeroCrossingScan {
+  bool found = false;           // g falls from > 0 to <= 0 somewhere on the scan
+  double first = 0.0;           // the lowest such x
+  std::vector<double> further;  // every later sign change (either way), ascending
+  bool converged = true;        // every refinement met the tolerance
+  double scanned_to = 0.0;      // the top of the scan
+};
+ZeroCrossingScan scan_zero_crossings(const std::function<double(double)>& g, double g0,
+                                     double upper, double limit, int intervals, double tolerance,
+                                     int max_iterations);
+
+/// Maximum pressure rise: the lowest back pressure where the cycle-mean outlet
+/// flow falls to zero (scan_zero_crossings on g(bp)). g is the mean outlet flow;
+/// where the outlet valve neither opens nor leaks (flow exactly 0 on a plateau) g
+/// is the deficit -(P_out - max P_upstream) * rho0 V_s f / P0, so g is continuous.
+/// The flow may come back above zero at higher back pressures (a multi-valued
+/// curve): every further crossing is kept in `further_crossings`. Brent works on
+/// cbrt(g / (rho0 V_s f)) (same roots and signs; the flow falls to zero
+/// tangentially, which would make Brent crawl). Each evaluation is warm-started
+/// from the nearest previous one.
 struct MaxPressureResult {
   bool converged = false;
   std::string message = "not solved";
@@ -38,6 +58,7 @@ struct MaxPressureResult {
   double max_pressure_rise = 0.0;           // Pa gauge
   double max_pressure_ratio = 0.0;          // (P0 + rise)/P0
   double flow_at_zero_back_pressure = 0.0;  // kg/s
+  std::vector<double> further_crossings;    // Pa gauge: later sign changes of the flow
   int evaluations = 0;                      // periodic solves
   int total_cycles = 0;                     // summed over evaluations
   OperatingPoint at_zero_back_pressure;
@@ -47,7 +68,8 @@ struct MaxPressureResult {
 MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOptions& options = {},
                                     const MaxPressureOptions& search = {});
 
-/// One frequency of a sweep: all stage frequencies scaled so stage 1 runs at f.
+/// One frequency of a sweep: all stage frequencies scaled so stage 1 runs at f
+/// (Stage::set_drive).
 struct FrequencyPoint {
   double frequency = 0.0;  // Hz, stage 1
   MaxPressureResult result;
@@ -81,8 +103,9 @@ FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<Fr
                                     const SolverOptions& options = {},
                                     const MaxPressureOptions& search = {}, int threads = 0);
 
-/// Figure 4-28: two-stage compressor, stage 1 at f1, stage 2 at ratio*f1 with
-/// phase offset phase (rad) against stage 1. Row-major: [ratio][phase].
+/// Figure 4-28: two-stage compressor, stage 1 at f1, stage 2 at ratio*f1, its
+/// drive voltage `phase` (rad) ahead of stage 1's (Stage::set_drive: a stroke
+/// with a volume_per_volt is re-derived at each frequency). Row-major: [ratio][phase].
 struct PhaseMapPoint {
   double frequency_ratio = 1.0;  // f2 / f1
   double phase = 0.0;            // rad, stage 2 phase minus stage 1 phase
