@@ -180,6 +180,12 @@ int run_phase_map_command(const PhaseMapArgs& args) {
   mp::write_csv(result.trace, table.path());
   table.commit();
   std::cout << result.summary << "table: " << table.final_path().string() << "\n";
+  for (const std::string& w : result.warnings) std::cerr << "microcomp: warning: " << w << "\n";
+  if (!result.complete) {
+    std::cerr << "microcomp: the phase map is incomplete: the points marked converged = 0 in "
+              << table.final_path().string() << " did not converge\n";
+    return kExitSolverError;
+  }
   return 0;
 }
 

@@ -98,35 +98,44 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
       derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},
                           progress)
           .compressor;
-  const auto map = lumped::phase_frequency_map(compressor, options.stage1_frequency,
-                                               options.frequency_ratios, options.phases);
+  const auto map =
+      lumped::phase_frequency_map(compressor, options.stage1_frequency, options.frequency_ratios,
+                                  options.phases, options.solver);
   SimulateResult result;
   result.trace = {"phase_map.csv",
                   {std::string(kPhaseMapFirstColumn), "phase [deg]", "max_pressure_ratio [-]",
                    "max_pressure_rise [Pa]", "pumps_forward [-]", "further_zero_flow_crossings [-]",
-                   "periodic_change [-]", "mass_residual [-]"},
+                   "periodic_change [-]", "mass_residual [-]", "converged [-]"},
                   {}};
   std::string s = fmt::format(
       "microcomp phase-map: {}, stage 1 at {:g} Hz (Figure 4-28)\n  {:>8} {:>10} {:>12}\n",
       device.name, options.stage1_frequency, "f2/f1", "phase", "P_out/P_in");
   for (const auto& p : map) {
-    if (!p.result.converged && p.result.pumps_forward)
-      throw SolverError("phase map point",
-                        fmt::format("f2/f1 = {:g}, phase {:g} deg: {}", p.frequency_ratio,
-                                    p.phase * 180.0 / std::numbers::pi, p.result.message));
     const double deg = p.phase * 180.0 / std::numbers::pi;
-    result.trace.rows.push_back(
-        {p.frequency_ratio, deg, p.result.max_pressure_ratio, p.result.max_pressure_rise,
-         p.result.pumps_forward ? 1.0 : 0.0, double(p.result.further_crossings.size()),
-         p.result.at_max_pressure.cycle_change, p.result.at_max_pressure.mass_residual});
-    s +=
-        fmt::format("  {:>8.4g} {:>10.4g} {:>12.5f}{}\n", p.frequency_ratio, deg,
-                    p.result.max_pressure_ratio, p.result.pumps_forward ? "" : "  (does not pump)");
+    // A search that did not converge is kept with what it reached, and said.
+    const bool solved = p.result.converged || !p.result.pumps_forward;
+    result.trace.rows.push_back({p.frequency_ratio, deg, p.result.max_pressure_ratio,
+                                 p.result.max_pressure_rise, p.result.pumps_forward ? 1.0 : 0.0,
+                                 double(p.result.further_crossings.size()),
+                                 p.result.at_max_pressure.cycle_change,
+                                 p.result.at_max_pressure.mass_residual, solved ? 1.0 : 0.0});
+    s += fmt::format("  {:>8.4g} {:>10.4g} {:>12.5f}{}\n", p.frequency_ratio, deg,
+                     p.result.max_pressure_ratio,
+                     !solved                  ? "  (not converged)"
+                     : p.result.pumps_forward ? ""
+                                              : "  (does not pump)");
+    if (!solved) {
+      result.complete = false;
+      result.warnings.push_back(fmt::format(
+          "phase map point f2/f1 = {:g}, phase {:g} deg did not converge after {} periodic "
+          "solves: {}",
+          p.frequency_ratio, deg, p.result.evaluations, p.result.message));
+    }
     if (!p.result.further_crossings.empty())
-      s += fmt::format(
-          "  warning: f2/f1 = {:g}, phase {:g} deg: the flow changes sign again at {} Pa back "
-          "pressure; the ratio above is the first zero-flow crossing\n",
-          p.frequency_ratio, deg, fmt::join(p.result.further_crossings, ", "));
+      result.warnings.push_back(fmt::format(
+          "f2/f1 = {:g}, phase {:g} deg: the flow changes sign again at {} Pa back pressure; "
+          "the ratio in the map is the first zero-flow crossing",
+          p.frequency_ratio, deg, fmt::join(p.result.further_crossings, ", ")));
   }
   result.summary = std::move(s);
   return result;

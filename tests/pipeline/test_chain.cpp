@@ -249,18 +249,30 @@ gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
 // frequencies. The stroke the diaphragm FE derives at the drive follows the
 // frequency in both, so the models agree, and the map's maximum pressure is
 // where simulate's flow first crosses zero.
-TEST(OneChain, PhaseMapAgreesWithSimulateAtTheMapsFrequencies) {
+namespace {
+
+void replace(std::string& t, const std::string& a, const std::string& b) {
+  const std::size_t at = t.find(a);
+  ASSERT_NE(at, std::string::npos) << a;
+  t.replace(at, a.size(), b);
+}
+
+/// The fabricated two-stage device with the constant stroke and the production
+/// plate valve (the same chain, faster than the solid).
+std::string two_stage_constant_stroke() {
   std::string text = microcomp::test::slurp(std::filesystem::path(MICROCOMP_SOURCE_DIR) /
                                             "validation/devices/le-two-stage.yaml");
-  auto replace = [](std::string& t, const std::string& a, const std::string& b) {
-    const std::size_t at = t.find(a);
-    ASSERT_NE(at, std::string::npos) << a;
-    t.replace(at, a.size(), b);
-  };
-  replace(text, "    model: solid ", "    model: plate ");  // the same model, faster
+  replace(text, "    model: solid ", "    model: plate ");
   for (std::size_t at = text.find("    dead_volume:"); at != std::string::npos;
        at = text.find("    dead_volume:", at + 40))
     text.insert(at, "    stroke_model: constant\n");
+  return text;
+}
+
+}  // namespace
+
+TEST(OneChain, PhaseMapAgreesWithSimulateAtTheMapsFrequencies) {
+  const std::string text = two_stage_constant_stroke();
   std::string moved = text;
   replace(moved, "frequency: 4.8 kHz", "frequency: 1 kHz");
   replace(moved, "frequency: 5.26 kHz", "frequency: 3 kHz");
@@ -300,4 +312,26 @@ TEST(OneChain, PhaseMapAgreesWithSimulateAtTheMapsFrequencies) {
   EXPECT_GT(ml::solve_periodic(at_map, 0.5 * rise).outlet_mass_flow, 0.0);
   EXPECT_GT(ml::solve_periodic(at_map, 0.999 * rise).outlet_mass_flow, 0.0);
   EXPECT_LT(ml::solve_periodic(at_map, 1.001 * rise).outlet_mass_flow, 0.0);
+}
+
+// A map point whose search does not converge is kept, marked and named; the
+// others are not thrown away with it.
+TEST(OneChain, PhaseMapKeepsAndMarksAPointThatDidNotConverge) {
+  mp::PhaseMapOptions po;
+  po.quiet = true;
+  po.frequency_ratios = {1.0};
+  po.phases = {0.0, std::numbers::pi};
+  po.solver.max_cycles = 3;  // too few for a periodic state from rest
+  const mp::SimulateResult map =
+      mp::run_phase_map(mp::parse_device(two_stage_constant_stroke(), "two.yaml"), po);
+  ASSERT_EQ(map.trace.rows.size(), 2u);
+  EXPECT_FALSE(map.complete);
+  const std::size_t converged = map.trace.columns.size() - 1;
+  EXPECT_EQ(map.trace.columns[converged], "converged [-]");
+  int failed = 0;
+  for (const auto& row : map.trace.rows) failed += row[converged] == 0.0 ? 1 : 0;
+  EXPECT_GE(failed, 1);
+  ASSERT_EQ(map.warnings.size(), std::size_t(failed));
+  EXPECT_NE(map.warnings[0].find("did not converge"), std::string::npos) << map.warnings[0];
+  EXPECT_NE(map.warnings[0].find("max_cycles"), std::string::npos) << map.warnings[0];
 }

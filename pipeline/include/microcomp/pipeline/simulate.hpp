@@ -33,6 +33,8 @@ struct SimulateResult {
   Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s],
                         // volume per node [m^3], drive voltage per node [V] (0 for a plenum)
   std::string summary;  // the operating point, for the terminal
+  std::vector<std::string> warnings;  // one line each, for stderr
+  bool complete = true;               // every point solved (else exit 3 after writing)
 };
 
 /// Throws InputError (bad options, missing lumped parameters, located in the
@@ -48,10 +50,14 @@ struct PhaseMapOptions {
   double stage1_frequency = 1000.0;                            // Hz
   std::vector<double> frequency_ratios = {1, 2, 3};            // f2 / f1 (> 0)
   std::vector<double> phases = {0.0, 3.14159265358979323846};  // rad, stage 2 minus stage 1
+  lumped::SolverOptions solver;                                // of every periodic solve
 };
 
 /// phase_map.csv (frequency_ratio, phase_deg, max_pressure_ratio, max_pressure_rise [Pa],
-/// pumps_forward) and a printed table. Throws InputError unless the device has 2 stages.
+/// pumps_forward, further crossings, periodic residuals, converged) and a printed
+/// table. A point whose search did not converge is kept, marked converged = 0
+/// with what it reached, and named in `warnings`; the result is then not
+/// `complete`. Throws InputError unless the device has 2 stages.
 SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& options);
 
 }  // namespace microcomp::pipeline
