@@ -849,9 +849,8 @@ class PlenumAccelerator {
 /// Message, warm-start state, Eq. 4-3 per chamber and the counters, once the
 /// cycles are done.
 void finish_periodic(const Built& b, const detail::Integrator& integ, const std::vector<double>& y,
-                     int cycles, bool converged, bool noise_limited, bool accumulating,
-                     double change, double noise_tol, const SolverOptions& options,
-                     OperatingPoint& res) {
+                     int cycles, bool converged, bool noise_limited, double change,
+                     double noise_tol, const SolverOptions& options, OperatingPoint& res) {
   res.cycles = cycles;
   res.converged = converged;
   std::ostringstream m;
@@ -860,7 +859,7 @@ void finish_periodic(const Built& b, const detail::Integrator& integ, const std:
     m << "periodic after " << cycles << " cycles (change " << change
       << " <= " << (noise_limited ? noise_tol : options.periodic_tolerance)
       << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
-  else if (accumulating)
+  else if (res.mass_residual > options.mass_balance_tolerance)
     m << "not periodic after max_cycles = " << options.max_cycles << " (a node still gains or "
       << "loses " << res.mass_residual << " of its through-flow per cycle, more than "
       << options.mass_balance_tolerance << "; change " << change << ")";
@@ -920,7 +919,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   CycleObserver observer(b, rec);
   PlenumAccelerator plenums(b);
   std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
-  bool converged = false, accumulating = false;
+  bool converged = false;
   double change = std::numeric_limits<double>::infinity();
   int cycle = 0;
   for (; cycle < options.max_cycles; ++cycle) {
@@ -936,7 +935,6 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
                   " Pa");
     const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net, options);
     change = balance.change;
-    accumulating = balance.mass_residual > options.mass_balance_tolerance;
     prev_net = balance.netflow;
     store_cycle(b, rec, balance, counted_since(integ.events().impacts, impacts_before),
                 counted_since(integ.events().stop_impacts, stops_before), integ.diaphragm_work(),
@@ -957,8 +955,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
         plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
       prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
   }
-  finish_periodic(b, integ, y, cycle, converged, noise_limited, accumulating, change, noise_tol,
-                  options, res);
+  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options, res);
   return res;
 }
 

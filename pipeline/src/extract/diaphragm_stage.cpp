@@ -17,7 +17,7 @@ namespace microcomp::pipeline {
 namespace {
 
 /// What the diaphragm models computed: the stroke coefficients by plate FE and
-/// CLPT, the modes, the response at each stage's drive, the static profiles and
+/// CLPT, the modes, the volume response per volt at any frequency, the static profiles and
 /// a frequency sweep at stage 1's amplitude.
 struct DiaphragmCharacterization {
   fem::PlateFeOptions fe;
@@ -28,8 +28,7 @@ struct DiaphragmCharacterization {
   // electrodes: C0 at zero strain, eps33^T A/t, and the FE's static C0 + f^T K^-1 f
   std::optional<double> clamped_capacitance, free_capacitance, static_capacitance;
   double damping_ratio = kDefaultDiaphragmDamping;
-  ModalReceptance volume_per_volt;                             // m^3/V at any frequency
-  std::vector<std::complex<double>> volume_per_volt_at_drive;  // per stage, m^3/V
+  ModalReceptance volume_per_volt;  // m^3/V at any frequency
   fem::StaticSolution per_volt, per_pascal;
   std::vector<double> sweep_frequencies;  // Hz, 0.2 f1 .. 2 f1
   fem::FrequencyResponse sweep;           // at stage 1's drive amplitude
@@ -67,8 +66,6 @@ DiaphragmCharacterization characterize_diaphragm(const Device& device) {
   ho.damping_ratio = d.damping_ratio;
   const fem::PlateLoad unit_drive = fem::voltage_load(laminate, 1.0);
   d.volume_per_volt = plate.receptances(d.modes, unit_drive, ho).stroke_volume;
-  for (const Stage& stage : device.stages)
-    d.volume_per_volt_at_drive.push_back(d.volume_per_volt.at(stage.drive.frequency));
   d.per_volt = plate.solve_static(unit_drive);
   d.per_pascal = plate.solve_static(fem::pressure_load(1.0, face));
   const double f1 = d.modes.frequency.front();
@@ -216,13 +213,13 @@ void report_dynamics(const Device& device, const DiaphragmCharacterization& d, E
     nlohmann::ordered_json s = harmonic_settings;
     s["frequency"] = drive.frequency;
     s["voltage_amplitude"] = drive.voltage_amplitude;
-    s["phase_deg"] = std::arg(d.volume_per_volt_at_drive[j]) * 180.0 / std::numbers::pi;
-    out.parameters.add(
-        fmt::format("stage{}.diaphragm_stroke_volume", j + 1),
-        {2.0 * std::abs(d.volume_per_volt_at_drive[j]) * drive.voltage_amplitude, "m^3",
-         "peak-to-peak displaced volume at the stage's drive amplitude and "
-         "frequency (plate FE, modal superposition)",
-         std::nullopt, s});
+    const std::complex<double> per_volt = d.volume_per_volt.at(drive.frequency);
+    s["phase_deg"] = std::arg(per_volt) * 180.0 / std::numbers::pi;
+    out.parameters.add(fmt::format("stage{}.diaphragm_stroke_volume", j + 1),
+                       {2.0 * std::abs(per_volt) * drive.voltage_amplitude, "m^3",
+                        "peak-to-peak displaced volume at the stage's drive amplitude and "
+                        "frequency (plate FE, modal superposition)",
+                        std::nullopt, s});
   }
 }
 
