@@ -17,7 +17,7 @@ namespace {
 std::string num(double v) { return format_number(v); }
 
 /// How far the continuation got, for the message of a point that failed.
-std::string fmt_halvings(int halvings, double step) {
+std::string continuation_reached(int halvings, double step) {
   return "; continuation step halved " + std::to_string(halvings) + " times to " + num(step) +
          " Pa";
 }
@@ -164,12 +164,11 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasP
       const bool full_step = current_dp + step >= target;
       const double dp = full_step ? target : current_dp + step;
       solver.set_boundary_conditions(valve_conditions(dp, options.outlet_backflow_stabilization));
-      const bool predicted = have_previous;
       try {
         NavierStokesSolution guess;
-        if (predicted) guess = extrapolate(previous, previous_dp, current, current_dp, dp);
+        if (have_previous) guess = extrapolate(previous, previous_dp, current, current_dp, dp);
         NavierStokesSolution s = solver.solve(options.newton,
-                                              predicted      ? &guess
+                                              have_previous  ? &guess
                                               : have_current ? &current
                                                              : nullptr,
                                               point_context(h, dp));
@@ -185,7 +184,8 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasP
         if (full_step) break;
         step = target - current_dp;
       } catch (const SolverError& e) {
-        last_error = e.what() + std::string(halvings > 0 ? fmt_halvings(halvings, step) : "");
+        last_error =
+            e.what() + std::string(halvings > 0 ? continuation_reached(halvings, step) : "");
         if (++halvings > options.max_step_halvings) break;
         step *= 0.5;
       }
