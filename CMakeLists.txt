@@ -20,9 +20,10 @@ include(MicrocompDependencies)
 include(MicrocompModule)
 include(MicrocompTesting)
 
-# Modules, in dependency order (docs/architecture.md): core <- meshes <- fem, cfd;
-# fit and lumped depend on core only; pipeline on all.
+# Modules, in dependency order (docs/architecture.md): core <- physics <- meshes
+# <- fem, cfd; fit and lumped depend on physics (and core) only; pipeline on all.
 add_subdirectory(core)
+add_subdirectory(physics)
 add_subdirectory(meshes)
 add_subdirectory(fem)
 add_subdirectory(cfd)

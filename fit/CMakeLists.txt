@@ -9,5 +9,5 @@ microcomp_add_module(NAME fit
     src/ring_down.cpp
     src/leak.cpp
     src/valve_curve.cpp
-  PUBLIC_DEPS microcomp::core
+  PUBLIC_DEPS microcomp::physics microcomp::core
   PRIVATE_DEPS Ceres::ceres Eigen3::Eigen)

@@ -3,5 +3,5 @@
 microcomp_add_module(NAME lumped
   SOURCES src/theory.cpp src/compressor.cpp src/network.cpp src/performance.cpp
           src/valve_response.cpp
-  PUBLIC_DEPS microcomp::core
+  PUBLIC_DEPS microcomp::physics microcomp::core
   PRIVATE_DEPS SUNDIALS::cvodes OpenMP::OpenMP_CXX Eigen3::Eigen)

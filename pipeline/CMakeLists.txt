@@ -50,7 +50,7 @@ microcomp_add_module(NAME pipeline
     src/extract/lumped_inputs.cpp
     src/extract/valve_names.cpp
     ${embedded_cpp}
-  PUBLIC_DEPS microcomp::core microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
+  PUBLIC_DEPS microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt)
 target_include_directories(microcomp_pipeline PUBLIC

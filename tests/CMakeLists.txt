@@ -2,7 +2,7 @@
 #   unit        fast checks of one function against a closed form or invariant
 #   validation  a solver against published/reference data or a converged solution
 #   slow        anything over a few seconds (still in the suite; keep it lean)
-set(MICROCOMP_TEST_MODULES "core;meshes;fem;cfd;fit;lumped;pipeline" CACHE STRING
+set(MICROCOMP_TEST_MODULES "core;physics;meshes;fem;cfd;fit;lumped;pipeline" CACHE STRING
     "Modules whose tests are built (all by default)")
 foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
@@ -10,6 +10,7 @@ foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
   endif()
 endforeach()
 add_subdirectory(benchmarks)
+add_subdirectory(style)
 
 # The exported package works for a project outside the tree.
 add_test(NAME package.find_package_consumer

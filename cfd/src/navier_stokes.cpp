@@ -14,6 +14,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/core/format.hpp"
+#include "microcomp/meshes/triangle_kernel.hpp"
 
 namespace microcomp::cfd {
 namespace {
@@ -21,45 +22,20 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Vec2 = std::array<double, 2>;
 
-std::string num(double v) { return format_number(v); }
-
 // 7-point Gauss rule on the triangle, exact for degree 5 (Dunavant / Strang-Fix).
 // Barycentric coordinates and weights (summing to 1; multiply by the area).
-struct TriangleRule {
-  double l[7][3];
-  double w[7];
-};
-constexpr TriangleRule kRule = {{{1.0 / 3, 1.0 / 3, 1.0 / 3},
-                                 {0.059715871789770, 0.470142064105115, 0.470142064105115},
-                                 {0.470142064105115, 0.059715871789770, 0.470142064105115},
-                                 {0.470142064105115, 0.470142064105115, 0.059715871789770},
-                                 {0.797426985353087, 0.101286507323456, 0.101286507323456},
-                                 {0.101286507323456, 0.797426985353087, 0.101286507323456},
-                                 {0.101286507323456, 0.101286507323456, 0.797426985353087}},
-                                {0.225, 0.132394152788506, 0.132394152788506, 0.132394152788506,
-                                 0.125939180544827, 0.125939180544827, 0.125939180544827}};
+// Dunavant degree 5, 7 points: exact for the degree-4 products of P2 functions.
+const std::array<meshes::TrianglePoint, 7>& kRule = meshes::triangle_rule_degree5();
 
 // 3-point Gauss rule on [0, 1] (degree 5).
 constexpr double kEdgeT[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
 constexpr double kEdgeW[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
 
-// Affine triangle: area and barycentric gradients.
-struct TriangleGeometry {
-  double area = 0.0;
-  double dl[3][2];  // d L_i / d(x, y)
-  meshes::Point2 x[3];
-};
+using meshes::TriangleGeometry;
 
 TriangleGeometry triangle_geometry(const meshes::QuadraticTriangleMesh& m, int t) {
-  TriangleGeometry g;
-  for (int i = 0; i < 3; ++i) g.x[i] = m.nodes[m.triangles[t][i]];
-  const double det =
-      (g.x[1].x - g.x[0].x) * (g.x[2].y - g.x[0].y) - (g.x[2].x - g.x[0].x) * (g.x[1].y - g.x[0].y);
-  g.area = 0.5 * det;
-  g.dl[0][0] = (g.x[1].y - g.x[2].y) / det, g.dl[0][1] = (g.x[2].x - g.x[1].x) / det;
-  g.dl[1][0] = (g.x[2].y - g.x[0].y) / det, g.dl[1][1] = (g.x[0].x - g.x[2].x) / det;
-  g.dl[2][0] = (g.x[0].y - g.x[1].y) / det, g.dl[2][1] = (g.x[1].x - g.x[0].x) / det;
-  return g;
+  const auto& tri = m.triangles[t];
+  return meshes::triangle_geometry(m.nodes[tri[0]], m.nodes[tri[1]], m.nodes[tri[2]]);
 }
 
 /// Position of a quadrature point (barycentric l) and its integration weight,
@@ -68,24 +44,21 @@ struct QuadraturePoint {
   double x, y, weight;
 };
 
-QuadraturePoint quadrature_point(const TriangleGeometry& geo, const double* l, double rule_weight,
+QuadraturePoint quadrature_point(const TriangleGeometry& geo, const meshes::TrianglePoint& tp,
                                  bool axisymmetric) {
-  const double x = l[0] * geo.x[0].x + l[1] * geo.x[1].x + l[2] * geo.x[2].x;
-  const double y = l[0] * geo.x[0].y + l[1] * geo.x[1].y + l[2] * geo.x[2].y;
-  return {x, y, rule_weight * geo.area * (axisymmetric ? x : 1.0)};
+  const meshes::Point2 p = geo.point_at(tp.L);
+  return {p.x, p.y, tp.w * geo.area * (axisymmetric ? p.x : 1.0)};
 }
 
-// P2 shape functions (corners, then midsides 01, 12, 20) and their gradients.
-void p2_shape(const double l[3], const TriangleGeometry& g, double n[6], double dn[6][2]) {
-  for (int i = 0; i < 3; ++i) {
-    n[i] = l[i] * (2.0 * l[i] - 1.0);
-    for (int d = 0; d < 2; ++d) dn[i][d] = (4.0 * l[i] - 1.0) * g.dl[i][d];
-  }
-  const int a[3] = {0, 1, 2}, b[3] = {1, 2, 0};
-  for (int k = 0; k < 3; ++k) {
-    n[3 + k] = 4.0 * l[a[k]] * l[b[k]];
-    for (int d = 0; d < 2; ++d)
-      dn[3 + k][d] = 4.0 * (l[a[k]] * g.dl[b[k]][d] + l[b[k]] * g.dl[a[k]][d]);
+// The P2 shape functions (corners, then midsides 01, 12, 20) and their
+// gradients, in the arrays the element loops index.
+void p2_shape(const meshes::TrianglePoint& tp, const TriangleGeometry& g, double n[6],
+              double dn[6][2]) {
+  const meshes::P2Values v = meshes::p2_shape(tp.L, g);
+  for (int a = 0; a < 6; ++a) {
+    n[a] = v.N[a];
+    dn[a][0] = v.dx[a];
+    dn[a][1] = v.dy[a];
   }
 }
 
@@ -118,30 +91,30 @@ FlowBoundaryCondition pressure_opening(int tag, double pressure, bool tangential
 }
 
 void NavierStokesProblem::validate() const {
-  require(viscosity > 0.0 && std::isfinite(viscosity), "problem.viscosity",
-          "must be > 0 Pa s, got " + num(viscosity));
-  require(density >= 0.0 && std::isfinite(density), "problem.density",
-          "must be >= 0 kg/m^3, got " + num(density));
-  require(mesh.triangle_count() > 0 && mesh.vertex_count > 0, "problem.mesh", "is empty");
+  MICROCOMP_REQUIRE(viscosity > 0.0 && std::isfinite(viscosity), "problem.viscosity",
+                    "must be > 0 Pa s, got " + format_number(viscosity));
+  MICROCOMP_REQUIRE(density >= 0.0 && std::isfinite(density), "problem.density",
+                    "must be >= 0 kg/m^3, got " + format_number(density));
+  MICROCOMP_REQUIRE(mesh.triangle_count() > 0 && mesh.vertex_count > 0, "problem.mesh", "is empty");
   for (int t = 0; t < mesh.triangle_count(); ++t)
-    require(triangle_geometry(mesh, t).area > 0.0, "problem.mesh",
-            "triangle " + std::to_string(t) + " is not counter-clockwise");
+    MICROCOMP_REQUIRE(triangle_geometry(mesh, t).area > 0.0, "problem.mesh",
+                      "triangle " + std::to_string(t) + " is not counter-clockwise");
   if (geometry == FlowGeometry::axisymmetric)
     for (const meshes::Point2& p : mesh.nodes)
-      require(p.x >= -1e-12 * (1.0 + std::abs(p.y)), "problem.mesh",
-              "an axisymmetric mesh needs r = x >= 0, got " + num(p.x));
+      MICROCOMP_REQUIRE(p.x >= -1e-12 * (1.0 + std::abs(p.y)), "problem.mesh",
+                        "an axisymmetric mesh needs r = x >= 0, got " + format_number(p.x));
   for (std::size_t i = 0; i < boundary_conditions.size(); ++i)
     for (std::size_t j = i + 1; j < boundary_conditions.size(); ++j)
-      require(boundary_conditions[i].tag != boundary_conditions[j].tag,
-              "problem.boundary_conditions",
-              "tag " + std::to_string(boundary_conditions[i].tag) + " has two conditions");
+      MICROCOMP_REQUIRE(
+          boundary_conditions[i].tag != boundary_conditions[j].tag, "problem.boundary_conditions",
+          "tag " + std::to_string(boundary_conditions[i].tag) + " has two conditions");
 }
 
 void NavierStokesOptions::validate() const {
-  require(rel_tol > 0.0 && rel_tol < 1.0, "newton.rel_tol",
-          "must be in (0, 1), got " + num(rel_tol));
-  require(max_newton >= 1, "newton.max_newton", "must be >= 1");
-  require(max_backtracks >= 0, "newton.max_backtracks", "must be >= 0");
+  MICROCOMP_REQUIRE(rel_tol > 0.0 && rel_tol < 1.0, "newton.rel_tol",
+                    "must be in (0, 1), got " + format_number(rel_tol));
+  MICROCOMP_REQUIRE(max_newton >= 1, "newton.max_newton", "must be >= 1");
+  MICROCOMP_REQUIRE(max_backtracks >= 0, "newton.max_backtracks", "must be >= 0");
 }
 
 struct NavierStokesSolver::Impl {
@@ -240,10 +213,10 @@ struct NavierStokesSolver::Impl {
       double re[15] = {0.0};
       double ke[15][15] = {{0.0}};
       for (int q = 0; q < 7; ++q) {
-        const double* l = kRule.l[q];
+        const double* l = kRule[q].L.data();
         double n[6], dn[6][2];
-        p2_shape(l, geo, n, dn);
-        const auto [x, y, w] = quadrature_point(geo, l, kRule.w[q], axisymmetric);
+        p2_shape(kRule[q], geo, n, dn);
+        const auto [x, y, w] = quadrature_point(geo, kRule[q], axisymmetric);
         const double inv_r = axisymmetric ? 1.0 / x : 0.0;
         double ur = 0, uz = 0, ur_r = 0, ur_z = 0, uz_r = 0, uz_z = 0, p = 0;
         for (int a = 0; a < 6; ++a) {
@@ -385,8 +358,8 @@ void NavierStokesSolver::set_boundary_conditions(std::vector<FlowBoundaryConditi
   s.problem.boundary_conditions = std::move(conditions);
   s.problem.validate();
   s.setup_boundary();
-  require(s.fixed == old_fixed, "problem.boundary_conditions",
-          "new conditions must fix the same velocity components as the old ones");
+  MICROCOMP_REQUIRE(s.fixed == old_fixed, "problem.boundary_conditions",
+                    "new conditions must fix the same velocity components as the old ones");
 }
 
 NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& options,
@@ -396,10 +369,10 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   Impl& s = *impl_;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(s.ndof);
   if (initial_guess != nullptr) {
-    require(static_cast<int>(initial_guess->velocity_r.size()) == s.n2 &&
-                static_cast<int>(initial_guess->velocity_z.size()) == s.n2 &&
-                static_cast<int>(initial_guess->pressure.size()) == s.n1,
-            "initial_guess", "does not match the mesh");
+    MICROCOMP_REQUIRE(static_cast<int>(initial_guess->velocity_r.size()) == s.n2 &&
+                          static_cast<int>(initial_guess->velocity_z.size()) == s.n2 &&
+                          static_cast<int>(initial_guess->pressure.size()) == s.n1,
+                      "initial_guess", "does not match the mesh");
     for (int i = 0; i < s.n2; ++i)
       u[s.dof_ur(i)] = initial_guess->velocity_r[i], u[s.dof_uz(i)] = initial_guess->velocity_z[i];
     for (int k = 0; k < s.n1; ++k) u[s.dof_p(k)] = initial_guess->pressure[k];
@@ -428,12 +401,12 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     if (s.lu.info() != Eigen::Success)
       throw SolverError(what, "iteration " + std::to_string(it) +
                                   ": UMFPACK factorisation failed (singular Jacobian), residual " +
-                                  num(rnorm));
+                                  format_number(rnorm));
     const Eigen::VectorXd rhs = -res;
     const Eigen::VectorXd step = s.lu.solve(rhs);
     if (!step.allFinite())
       throw SolverError(what, "iteration " + std::to_string(it) +
-                                  ": non-finite Newton step, residual " + num(rnorm));
+                                  ": non-finite Newton step, residual " + format_number(rnorm));
     // A full step below the tolerance: accept it without a line search (at
     // round-off the residual cannot decrease any more).
     double umax0 = 0, pmax0 = 0, du0 = 0, dp0 = 0;
@@ -474,10 +447,11 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     const bool small_p = dp <= options.rel_tol * std::max(pmax, std::numeric_limits<double>::min());
     if (alpha == 1.0 && small_u && small_p) break;
     if (it == options.max_newton)
-      throw SolverError(
-          what, "iteration " + std::to_string(it) + " of " + std::to_string(options.max_newton) +
-                    " without convergence: residual " + num(rnorm) + " (" + num(rnorm / r0) +
-                    " of the first), update " + num(du / std::max(umax, 1e-300)) + " of max |u|");
+      throw SolverError(what, "iteration " + std::to_string(it) + " of " +
+                                  std::to_string(options.max_newton) +
+                                  " without convergence: residual " + format_number(rnorm) + " (" +
+                                  format_number(rnorm / r0) + " of the first), update " +
+                                  format_number(du / std::max(umax, 1e-300)) + " of max |u|");
   }
   sol.velocity_r.resize(s.n2);
   sol.velocity_z.resize(s.n2);
@@ -527,7 +501,7 @@ double mean_pressure(const NavierStokesProblem& problem, const NavierStokesSolut
     integral += 0.5 * len * (solution.pressure[edge.a] + solution.pressure[edge.b]);
     length += len;
   }
-  require(length > 0.0, "tag", "no edge has tag " + std::to_string(tag));
+  MICROCOMP_REQUIRE(length > 0.0, "tag", "no edge has tag " + std::to_string(tag));
   return integral / length;
 }
 
@@ -542,10 +516,10 @@ FlowErrorNorms flow_error_norms(
     const TriangleGeometry geo = triangle_geometry(m, t);
     const auto& tri = m.triangles[t];
     for (int q = 0; q < 7; ++q) {
-      const double* l = kRule.l[q];
+      const double* l = kRule[q].L.data();
       double n[6], dn[6][2];
-      p2_shape(l, geo, n, dn);
-      const auto [x, y, w] = quadrature_point(geo, l, kRule.w[q], axi);
+      p2_shape(kRule[q], geo, n, dn);
+      const auto [x, y, w] = quadrature_point(geo, kRule[q], axi);
       double ur = 0, uz = 0, p = 0;
       for (int a = 0; a < 6; ++a)
         ur += n[a] * solution.velocity_r[tri[a]], uz += n[a] * solution.velocity_z[tri[a]];

@@ -14,16 +14,14 @@
 namespace microcomp::cfd {
 namespace {
 
-std::string num(double v) { return format_number(v); }
-
 /// How far the continuation got, for the message of a point that failed.
 std::string continuation_reached(int halvings, double step) {
-  return "; continuation step halved " + std::to_string(halvings) + " times to " + num(step) +
-         " Pa";
+  return "; continuation step halved " + std::to_string(halvings) + " times to " +
+         format_number(step) + " Pa";
 }
 
 std::string point_context(double h, double dp) {
-  return "h = " + num(h * 1e6) + " um, dp = " + num(dp) + " Pa";
+  return "h = " + format_number(h * 1e6) + " um, dp = " + format_number(dp) + " Pa";
 }
 
 std::vector<FlowBoundaryCondition> valve_conditions(double dp, bool outlet_backflow) {
@@ -49,35 +47,41 @@ NavierStokesSolution extrapolate(const NavierStokesSolution& u0, double dp0,
 }  // namespace
 
 void ValveGapGeometry::validate() const {
-  require(std::isfinite(hole_radius) && hole_radius > 0.0, "geometry.hole_radius",
-          "must be > 0 m, got " + num(hole_radius));
-  require(std::isfinite(plate_radius) && plate_radius > hole_radius, "geometry.plate_radius",
-          "must be larger than hole_radius (" + num(hole_radius) + " m), got " + num(plate_radius));
-  require(std::isfinite(gap_height) && gap_height > 0.0, "geometry.gap_height",
-          "must be > 0 m, got " + num(gap_height));
-  require(std::isfinite(plate_thickness) && plate_thickness > 0.0, "geometry.plate_thickness",
-          "must be > 0 m, got " + num(plate_thickness));
-  require(std::isfinite(hole_length) && hole_length > 0.0, "geometry.hole_length",
-          "must be > 0 m, got " + num(hole_length));
-  require(std::isfinite(outlet_length) && outlet_length > 0.0, "geometry.outlet_length",
-          "must be > 0 m, got " + num(outlet_length));
+  MICROCOMP_REQUIRE(std::isfinite(hole_radius) && hole_radius > 0.0, "geometry.hole_radius",
+                    "must be > 0 m, got " + format_number(hole_radius));
+  MICROCOMP_REQUIRE(std::isfinite(plate_radius) && plate_radius > hole_radius,
+                    "geometry.plate_radius",
+                    "must be larger than hole_radius (" + format_number(hole_radius) + " m), got " +
+                        format_number(plate_radius));
+  MICROCOMP_REQUIRE(std::isfinite(gap_height) && gap_height > 0.0, "geometry.gap_height",
+                    "must be > 0 m, got " + format_number(gap_height));
+  MICROCOMP_REQUIRE(std::isfinite(plate_thickness) && plate_thickness > 0.0,
+                    "geometry.plate_thickness",
+                    "must be > 0 m, got " + format_number(plate_thickness));
+  MICROCOMP_REQUIRE(std::isfinite(hole_length) && hole_length > 0.0, "geometry.hole_length",
+                    "must be > 0 m, got " + format_number(hole_length));
+  MICROCOMP_REQUIRE(std::isfinite(outlet_length) && outlet_length > 0.0, "geometry.outlet_length",
+                    "must be > 0 m, got " + format_number(outlet_length));
 }
 
 void ValveMeshOptions::validate() const {
-  require(elements_across_gap >= 1, "mesh.elements_across_gap",
-          "must be >= 1, got " + std::to_string(elements_across_gap));
-  require(growth > 0.0, "mesh.growth", "must be > 0, got " + num(growth));
-  require(refinement > 0.0, "mesh.refinement", "must be > 0, got " + num(refinement));
-  require(radial_stretch >= 1.0, "mesh.radial_stretch", "must be >= 1, got " + num(radial_stretch));
-  require(max_element_size > 0.0, "mesh.max_element_size",
-          "must be > 0 m, got " + num(max_element_size));
+  MICROCOMP_REQUIRE(elements_across_gap >= 1, "mesh.elements_across_gap",
+                    "must be >= 1, got " + std::to_string(elements_across_gap));
+  MICROCOMP_REQUIRE(growth > 0.0, "mesh.growth", "must be > 0, got " + format_number(growth));
+  MICROCOMP_REQUIRE(refinement > 0.0, "mesh.refinement",
+                    "must be > 0, got " + format_number(refinement));
+  MICROCOMP_REQUIRE(radial_stretch >= 1.0, "mesh.radial_stretch",
+                    "must be >= 1, got " + format_number(radial_stretch));
+  MICROCOMP_REQUIRE(max_element_size > 0.0, "mesh.max_element_size",
+                    "must be > 0 m, got " + format_number(max_element_size));
 }
 
 void ValveFlowOptions::validate() const {
   mesh.validate();
   newton.validate();
-  require(max_step_halvings >= 0, "options.max_step_halvings", "must be >= 0");
-  require(mach_warning > 0.0, "options.mach_warning", "must be > 0, got " + num(mach_warning));
+  MICROCOMP_REQUIRE(max_step_halvings >= 0, "options.max_step_halvings", "must be >= 0");
+  MICROCOMP_REQUIRE(mach_warning > 0.0, "options.mach_warning",
+                    "must be > 0, got " + format_number(mach_warning));
 }
 
 meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& g, const ValveMeshOptions& o) {
@@ -118,16 +122,16 @@ meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& g, const ValveM
   return mesh;
 }
 
-ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasProperties& gas,
+ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const physics::Gas& gas,
                                     std::span<const double> pressure_drops,
                                     const ValveFlowOptions& options) {
   geometry.validate();
-  validate(gas);
+  gas.validate();
   options.validate();
   for (std::size_t k = 0; k < pressure_drops.size(); ++k)
-    require(std::isfinite(pressure_drops[k]) && pressure_drops[k] > 0.0,
-            "pressure_drops[" + std::to_string(k) + "]",
-            "must be > 0 Pa, got " + num(pressure_drops[k]));
+    MICROCOMP_REQUIRE(std::isfinite(pressure_drops[k]) && pressure_drops[k] > 0.0,
+                      "pressure_drops[" + std::to_string(k) + "]",
+                      "must be > 0 Pa, got " + format_number(pressure_drops[k]));
   const double h = geometry.gap_height;
   const RadialGap gap = geometry.radial_gap();
 

@@ -12,8 +12,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string num(double v) { return format_number(v); }
-
 /// Mass flux through one cell and its derivatives with respect to the pressure
 /// at the cell's inner (a) and outer (b) node.
 struct CellFlux {
@@ -25,7 +23,7 @@ struct Cell {
   double slip_term;    // compressible: 6 lambda_amb p_amb / h (Pa); incompressible: 6 lambda/h (-)
 };
 
-CellFlux cell_flux(const Cell& c, double pa, double pb, const GasProperties& gas,
+CellFlux cell_flux(const Cell& c, double pa, double pb, const physics::Gas& gas,
                    const ReynoldsOptions& o) {
   if (o.gas_model == GasModel::incompressible) {
     // m = rho C (1 + 6 Kn) (pa - pb): exact for a uniform gap across the cell.
@@ -38,12 +36,12 @@ CellFlux cell_flux(const Cell& c, double pa, double pb, const GasProperties& gas
           -k * (pb + c.slip_term)};
 }
 
-double density(double p, const GasProperties& gas, const ReynoldsOptions& o) {
+double density(double p, const physics::Gas& gas, const ReynoldsOptions& o) {
   return o.gas_model == GasModel::incompressible ? gas.density
                                                  : gas.density * p / gas.ambient_pressure;
 }
 
-double density_slope(const GasProperties& gas, const ReynoldsOptions& o) {
+double density_slope(const physics::Gas& gas, const ReynoldsOptions& o) {
   return o.gas_model == GasModel::incompressible ? 0.0 : gas.density / gas.ambient_pressure;
 }
 
@@ -64,30 +62,32 @@ void solve_tridiagonal(std::vector<double> lower, std::vector<double> diag,
 }  // namespace
 
 void ReynoldsOptions::validate() const {
-  require(cells >= 1, "options.cells", "must be >= 1, got " + std::to_string(cells));
-  require(rel_tol > 0.0, "options.rel_tol", "must be > 0");
-  require(max_newton >= 1, "options.max_newton", "must be >= 1");
+  MICROCOMP_REQUIRE(cells >= 1, "options.cells", "must be >= 1, got " + std::to_string(cells));
+  MICROCOMP_REQUIRE(rel_tol > 0.0, "options.rel_tol", "must be > 0");
+  MICROCOMP_REQUIRE(max_newton >= 1, "options.max_newton", "must be >= 1");
 }
 
 void RadialReynoldsProblem::validate() const {
-  require(std::isfinite(inner_radius) && inner_radius > 0.0, "problem.inner_radius",
-          "must be > 0 m, got " + num(inner_radius));
-  require(
-      std::isfinite(outer_radius) && outer_radius > inner_radius, "problem.outer_radius",
-      "must be larger than inner_radius (" + num(inner_radius) + " m), got " + num(outer_radius));
-  require(static_cast<bool>(gap_height), "problem.gap_height", "no gap profile h(r) given");
-  require(inlet_pressure > 0.0, "problem.inlet_pressure",
-          "absolute pressure must be > 0 Pa, got " + num(inlet_pressure));
-  require(outlet_pressure > 0.0, "problem.outlet_pressure",
-          "absolute pressure must be > 0 Pa, got " + num(outlet_pressure));
-  require(std::isfinite(gap_rate), "problem.gap_rate", "must be finite");
+  MICROCOMP_REQUIRE(std::isfinite(inner_radius) && inner_radius > 0.0, "problem.inner_radius",
+                    "must be > 0 m, got " + format_number(inner_radius));
+  MICROCOMP_REQUIRE(std::isfinite(outer_radius) && outer_radius > inner_radius,
+                    "problem.outer_radius",
+                    "must be larger than inner_radius (" + format_number(inner_radius) +
+                        " m), got " + format_number(outer_radius));
+  MICROCOMP_REQUIRE(static_cast<bool>(gap_height), "problem.gap_height",
+                    "no gap profile h(r) given");
+  MICROCOMP_REQUIRE(inlet_pressure > 0.0, "problem.inlet_pressure",
+                    "absolute pressure must be > 0 Pa, got " + format_number(inlet_pressure));
+  MICROCOMP_REQUIRE(outlet_pressure > 0.0, "problem.outlet_pressure",
+                    "absolute pressure must be > 0 Pa, got " + format_number(outlet_pressure));
+  MICROCOMP_REQUIRE(std::isfinite(gap_rate), "problem.gap_rate", "must be finite");
 }
 
 RadialReynoldsSolution solve_radial_reynolds(const RadialReynoldsProblem& problem,
-                                             const GasProperties& gas,
+                                             const physics::Gas& gas,
                                              const ReynoldsOptions& options) {
   problem.validate();
-  validate(gas);
+  gas.validate();
   options.validate();
   const int n = options.cells;
   const double r1 = problem.inner_radius, r2 = problem.outer_radius;
@@ -102,13 +102,14 @@ RadialReynoldsSolution solve_radial_reynolds(const RadialReynoldsProblem& proble
     const double rm = 0.5 * (ra + rb);
     const double h = problem.gap_height(rm);
     if (!(std::isfinite(h) && h > 0.0))
-      throw InputError("problem.gap_height",
-                       "h(" + num(rm) + " m) = " + num(h) + " m; the gap must be > 0 on [r1, r2]");
+      throw InputError("problem.gap_height", "h(" + format_number(rm) +
+                                                 " m) = " + format_number(h) +
+                                                 " m; the gap must be > 0 on [r1, r2]");
     const double slip = !options.slip ? 0.0
                         : options.gas_model == GasModel::incompressible
                             ? 6.0 * gas.mean_free_path / h
                             : 6.0 * gas.mean_free_path * gas.ambient_pressure / h;
-    cells[i] = {kPi * h * h * h / (6.0 * gas.viscosity * std::log(rb / ra)), slip};
+    cells[i] = {1.0 / physics::viscous_coefficient({ra, rb}, gas.viscosity, h), slip};  // Eq. 3-21
   }
   // Plan area of each node's control volume (between cell midpoints), for the squeeze term.
   std::vector<double> area(static_cast<std::size_t>(n) + 1);
@@ -157,13 +158,13 @@ RadialReynoldsSolution solve_radial_reynolds(const RadialReynoldsProblem& proble
       if (!(std::isfinite(v) && v > 0.0))
         throw SolverError("radial Reynolds Newton iteration",
                           "iteration " + std::to_string(it) +
-                              ": a nodal pressure became non-positive or non-finite (" + num(v) +
-                              " Pa)");
+                              ": a nodal pressure became non-positive or non-finite (" +
+                              format_number(v) + " Pa)");
     if (update < options.rel_tol) break;
     if (it == options.max_newton)
       throw SolverError("radial Reynolds Newton iteration",
                         "no convergence after " + std::to_string(it) +
-                            " iterations, last relative update " + num(update));
+                            " iterations, last relative update " + format_number(update));
   }
 
   s.inlet_mass_flow = cell_flux(cells.front(), p[0], p[1], gas, options).mass_flow +

@@ -10,42 +10,45 @@
 #include <vector>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
+#include "microcomp/meshes/triangle_kernel.hpp"
 
 namespace microcomp::cfd {
 
 void PlanformReynoldsProblem::validate() const {
-  require(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
-  require(static_cast<bool>(gap_height) || !gap_height_at_vertices.empty(), "reynolds2d.gap_height",
-          "is not set (neither the function nor vertex values)");
-  require(gap_height_at_vertices.empty() ||
-              static_cast<int>(gap_height_at_vertices.size()) == mesh.vertex_count(),
-          "reynolds2d.gap_height",
-          "vertex values: " + std::to_string(gap_height_at_vertices.size()) + " for " +
-              std::to_string(mesh.vertex_count()) + " vertices");
-  require(gap_rate_at_vertices.empty() ||
-              static_cast<int>(gap_rate_at_vertices.size()) == mesh.vertex_count(),
-          "reynolds2d.gap_rate",
-          "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
-              std::to_string(mesh.vertex_count()) + " vertices");
-  require(!pressure_boundaries.empty(), "reynolds2d.pressure_boundaries",
-          "needs at least one (else p is defined up to a constant)");
+  MICROCOMP_REQUIRE(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
+  MICROCOMP_REQUIRE(static_cast<bool>(gap_height) || !gap_height_at_vertices.empty(),
+                    "reynolds2d.gap_height", "is not set (neither the function nor vertex values)");
+  MICROCOMP_REQUIRE(gap_height_at_vertices.empty() ||
+                        static_cast<int>(gap_height_at_vertices.size()) == mesh.vertex_count(),
+                    "reynolds2d.gap_height",
+                    "vertex values: " + std::to_string(gap_height_at_vertices.size()) + " for " +
+                        std::to_string(mesh.vertex_count()) + " vertices");
+  MICROCOMP_REQUIRE(gap_rate_at_vertices.empty() ||
+                        static_cast<int>(gap_rate_at_vertices.size()) == mesh.vertex_count(),
+                    "reynolds2d.gap_rate",
+                    "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
+                        std::to_string(mesh.vertex_count()) + " vertices");
+  MICROCOMP_REQUIRE(!pressure_boundaries.empty(), "reynolds2d.pressure_boundaries",
+                    "needs at least one (else p is defined up to a constant)");
   for (const auto& b : pressure_boundaries) {
     bool found = false;
     for (const auto& e : mesh.edges) found = found || (e.boundary && e.tag == b.tag);
-    require(found, "reynolds2d.pressure_boundaries",
-            "no boundary edge has tag " + std::to_string(b.tag));
+    MICROCOMP_REQUIRE(found, "reynolds2d.pressure_boundaries",
+                      "no boundary edge has tag " + std::to_string(b.tag));
   }
 }
 
 void PlanformReynoldsOptions::validate() const {
-  require(rel_tol > 0.0, "reynolds2d.options.rel_tol", "must be > 0");
-  require(max_newton >= 1, "reynolds2d.options.max_newton", "must be >= 1");
+  MICROCOMP_REQUIRE(rel_tol > 0.0, "reynolds2d.options.rel_tol", "must be > 0");
+  MICROCOMP_REQUIRE(max_newton >= 1, "reynolds2d.options.max_newton", "must be >= 1");
 }
 
 namespace {
 
-constexpr double kL3[3][3] = {
-    {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+// The degree-2 rule's three points (weights 1/3 each), exact for the P1 x P1
+// products of the film equation.
+const std::array<meshes::TrianglePoint, 3>& kRule = meshes::triangle_rule_degree2();
 
 // Geometry and the gap at the 3 Gauss points of one triangle.
 struct Element {
@@ -58,7 +61,7 @@ struct Element {
 
 // Constitutive law: rho(P) and c(P, h) = rho h^3 F / (12 mu) with derivatives in P.
 struct Law {
-  const GasProperties& gas;
+  const physics::Gas& gas;
   bool compressible;
   bool slip;
   void eval(double P, double h, double& rho, double& drho, double& c, double& dc) const {
@@ -100,15 +103,16 @@ void assemble(const std::vector<Element>& elems, const Law& law, const Eigen::Ve
     double jac[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (int q = 0; q < 3; ++q) {
       const double w = e.area / 3.0;
-      const double P = p_ref + kL3[q][0] * pv[0] + kL3[q][1] * pv[1] + kL3[q][2] * pv[2];
+      const double P =
+          p_ref + kRule[q].L[0] * pv[0] + kRule[q].L[1] * pv[1] + kRule[q].L[2] * pv[2];
       double rho, drho, c, dc;
       law.eval(P, e.h[q], rho, drho, c, dc);
       for (int i = 0; i < 3; ++i) {
-        R[e.v[i]] += w * (c * gpg[i] + rho * e.hdot[q] * kL3[q][i]);
+        R[e.v[i]] += w * (c * gpg[i] + rho * e.hdot[q] * kRule[q].L[i]);
         if (J)
           for (int j = 0; j < 3; ++j)
-            jac[i][j] += w * (c * gg[i][j] + dc * kL3[q][j] * gpg[i] +
-                              drho * e.hdot[q] * kL3[q][j] * kL3[q][i]);
+            jac[i][j] += w * (c * gg[i][j] + dc * kRule[q].L[j] * gpg[i] +
+                              drho * e.hdot[q] * kRule[q].L[j] * kRule[q].L[i]);
       }
     }
     if (J)
@@ -161,23 +165,16 @@ std::vector<Element> element_geometry(const meshes::TriangleMesh& m) {
   for (int t = 0; t < m.triangle_count(); ++t) {
     Element& el = elems[t];
     el.v = m.triangles[t];
-    const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
-    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    el.area = 0.5 * det;
-    const double g[3][2] = {{(b.y - c.y) / det, (c.x - b.x) / det},
-                            {(c.y - a.y) / det, (a.x - c.x) / det},
-                            {(a.y - b.y) / det, (b.x - a.x) / det}};
-    for (int i = 0; i < 3; ++i)
-      for (int d = 0; d < 2; ++d) el.g[i][d] = g[i][d];
+    const meshes::TriangleGeometry g =
+        meshes::triangle_geometry(m.vertices[el.v[0]], m.vertices[el.v[1]], m.vertices[el.v[2]]);
+    el.area = g.area;
+    for (int i = 0; i < 3; ++i) {
+      el.g[i][0] = g.dLdx[i];
+      el.g[i][1] = g.dLdy[i];
+    }
     for (int q = 0; q < 3; ++q) el.h[q] = el.hdot[q] = 0.0;
   }
   return elems;
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", x);
-  return buf;
 }
 
 // Gap height and rate at the 3-point quadrature points of every element: from the
@@ -188,20 +185,20 @@ void sample_gap(const PlanformReynoldsProblem& problem, std::vector<Element>& el
     Element& el = elems[t];
     const meshes::Point2 a = m.vertices[el.v[0]], b = m.vertices[el.v[1]], c = m.vertices[el.v[2]];
     for (int q = 0; q < 3; ++q) {  // 3-point rule (degree 2)
-      const double x = kL3[q][0] * a.x + kL3[q][1] * b.x + kL3[q][2] * c.x;
-      const double y = kL3[q][0] * a.y + kL3[q][1] * b.y + kL3[q][2] * c.y;
+      const double x = kRule[q].L[0] * a.x + kRule[q].L[1] * b.x + kRule[q].L[2] * c.x;
+      const double y = kRule[q].L[0] * a.y + kRule[q].L[1] * b.y + kRule[q].L[2] * c.y;
       const auto& hv = problem.gap_height_at_vertices;
       const auto& rv = problem.gap_rate_at_vertices;
-      const double h =
-          hv.empty() ? problem.gap_height(x, y)
-                     : kL3[q][0] * hv[el.v[0]] + kL3[q][1] * hv[el.v[1]] + kL3[q][2] * hv[el.v[2]];
+      const double h = hv.empty() ? problem.gap_height(x, y)
+                                  : kRule[q].L[0] * hv[el.v[0]] + kRule[q].L[1] * hv[el.v[1]] +
+                                        kRule[q].L[2] * hv[el.v[2]];
       if (!(h > 0.0))
         throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + std::to_string(h) +
                                                       " at (" + std::to_string(x) + ", " +
                                                       std::to_string(y) + ")");
       el.h[q] = h;
-      el.hdot[q] = !rv.empty()
-                       ? kL3[q][0] * rv[el.v[0]] + kL3[q][1] * rv[el.v[1]] + kL3[q][2] * rv[el.v[2]]
+      el.hdot[q] = !rv.empty() ? kRule[q].L[0] * rv[el.v[0]] + kRule[q].L[1] * rv[el.v[1]] +
+                                     kRule[q].L[2] * rv[el.v[2]]
                    : problem.gap_rate ? problem.gap_rate(x, y)
                                       : 0.0;
     }
@@ -211,17 +208,17 @@ void sample_gap(const PlanformReynoldsProblem& problem, std::vector<Element>& el
 }  // namespace
 
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
-                                                 const GasProperties& gas,
+                                                 const physics::Gas& gas,
                                                  const PlanformReynoldsOptions& options) {
   problem.validate();
-  validate(gas);
+  gas.validate();
   options.validate();
   const bool compressible = options.gas_model == GasModel::isothermal_compressible;
   if (compressible)
     for (const auto& b : problem.pressure_boundaries)
-      require(b.pressure + gas.ambient_pressure > 0.0, "reynolds2d.pressure_boundaries",
-              "absolute pressure must be > 0 Pa for the compressible model, got " +
-                  std::to_string(b.pressure + gas.ambient_pressure));
+      MICROCOMP_REQUIRE(b.pressure + gas.ambient_pressure > 0.0, "reynolds2d.pressure_boundaries",
+                        "absolute pressure must be > 0 Pa for the compressible model, got " +
+                            std::to_string(b.pressure + gas.ambient_pressure));
   const auto& m = problem.mesh;
   const int n = m.vertex_count();
   // Dirichlet vertices: which pressure boundary (index) fixes them.
@@ -287,7 +284,8 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
       update = dp.size() > 0 ? dp.cwiseAbs().maxCoeff() / pmax : 0.0;
       if (!std::isfinite(update) || (p.array() + p_amb).minCoeff() <= 0.0)
         throw SolverError("Newton iteration of the 2-D compressible Reynolds equation",
-                          "iteration " + std::to_string(it) + ": relative update " + fmt(update) +
+                          "iteration " + std::to_string(it) + ": relative update " +
+                              format_number(update) +
                               " left a non-positive or non-finite absolute pressure");
       if (update < options.rel_tol) {
         ok = true;
@@ -299,8 +297,8 @@ PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& 
     if (!ok)
       throw SolverError("Newton iteration of the 2-D compressible Reynolds equation",
                         "not converged after iteration " + std::to_string(it) +
-                            ": relative update " + fmt(update) + " > rel_tol " +
-                            fmt(options.rel_tol));
+                            ": relative update " + format_number(update) + " > rel_tol " +
+                            format_number(options.rel_tol));
   }
   // Residual at the converged p: at a Dirichlet vertex, the mass flow into the film there
   // (the weak form tested with the hat function of that vertex).
@@ -328,7 +326,7 @@ namespace microcomp::cfd {
 struct PlanformReynoldsOperator::Impl {
   meshes::TriangleMesh mesh;
   std::vector<Element> elems;
-  GasProperties gas;
+  physics::Gas gas;
   bool slip = false;
   std::vector<int> tags;
   std::vector<int> fixed;       // pressure boundary index of each vertex, -1 = free
@@ -344,17 +342,17 @@ struct PlanformReynoldsOperator::Impl {
 
 PlanformReynoldsOperator::PlanformReynoldsOperator(const meshes::TriangleMesh& mesh,
                                                    std::vector<int> pressure_tags,
-                                                   const GasProperties& gas, bool slip)
+                                                   const physics::Gas& gas, bool slip)
     : impl_(std::make_unique<Impl>()) {
-  require(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
-  require(!pressure_tags.empty(), "reynolds2d.pressure_boundaries",
-          "needs at least one (else p is defined up to a constant)");
-  validate(gas);
+  MICROCOMP_REQUIRE(mesh.triangle_count() > 0, "reynolds2d.mesh", "is empty");
+  MICROCOMP_REQUIRE(!pressure_tags.empty(), "reynolds2d.pressure_boundaries",
+                    "needs at least one (else p is defined up to a constant)");
+  gas.validate();
   for (int tag : pressure_tags) {
     bool found = false;
     for (const auto& e : mesh.edges) found = found || (e.boundary && e.tag == tag);
-    require(found, "reynolds2d.pressure_boundaries",
-            "no boundary edge has tag " + std::to_string(tag));
+    MICROCOMP_REQUIRE(found, "reynolds2d.pressure_boundaries",
+                      "no boundary edge has tag " + std::to_string(tag));
   }
   Impl& d = *impl_;
   d.mesh = mesh;
@@ -399,7 +397,7 @@ const std::vector<double>& PlanformReynoldsOperator::gap() const { return impl_-
 std::vector<double> PlanformReynoldsOperator::mass_times(
     const std::vector<double>& vertex_values) const {
   const int n = vertex_count();
-  require(
+  MICROCOMP_REQUIRE(
       static_cast<int>(vertex_values.size()) == n, "reynolds2d.vertex_values",
       "size " + std::to_string(vertex_values.size()) + " for " + std::to_string(n) + " vertices");
   const Eigen::VectorXd r = impl_->M * Eigen::Map<const Eigen::VectorXd>(vertex_values.data(), n);
@@ -409,15 +407,15 @@ std::vector<double> PlanformReynoldsOperator::mass_times(
 void PlanformReynoldsOperator::set_gap(const std::vector<double>& gap_at_vertices) {
   Impl& d = *impl_;
   const int n = vertex_count();
-  require(static_cast<int>(gap_at_vertices.size()) == n, "reynolds2d.gap_height",
-          "vertex values: " + std::to_string(gap_at_vertices.size()) + " for " + std::to_string(n) +
-              " vertices");
+  MICROCOMP_REQUIRE(static_cast<int>(gap_at_vertices.size()) == n, "reynolds2d.gap_height",
+                    "vertex values: " + std::to_string(gap_at_vertices.size()) + " for " +
+                        std::to_string(n) + " vertices");
   for (int i = 0; i < n; ++i)
     if (!(gap_at_vertices[i] > 0.0) || !std::isfinite(gap_at_vertices[i]))
-      throw InputError("reynolds2d.gap_height", "must be > 0 m, got " + fmt(gap_at_vertices[i]) +
-                                                    " at vertex " + std::to_string(i) + " (" +
-                                                    fmt(d.mesh.vertices[i].x) + ", " +
-                                                    fmt(d.mesh.vertices[i].y) + ")");
+      throw InputError("reynolds2d.gap_height",
+                       "must be > 0 m, got " + format_number(gap_at_vertices[i]) + " at vertex " +
+                           std::to_string(i) + " (" + format_number(d.mesh.vertices[i].x) + ", " +
+                           format_number(d.mesh.vertices[i].y) + ")");
   d.gap = gap_at_vertices;
   const Law law{d.gas, false, d.slip};
   std::vector<Eigen::Triplet<double>> trip;
@@ -426,8 +424,8 @@ void PlanformReynoldsOperator::set_gap(const std::vector<double>& gap_at_vertice
     // c at the 3 Gauss points from the P1 gap; k_ij = sum_q (A/3) c_q grad N_i . grad N_j
     double csum = 0.0;
     for (int q = 0; q < 3; ++q) {
-      const double h =
-          kL3[q][0] * d.gap[e.v[0]] + kL3[q][1] * d.gap[e.v[1]] + kL3[q][2] * d.gap[e.v[2]];
+      const double h = kRule[q].L[0] * d.gap[e.v[0]] + kRule[q].L[1] * d.gap[e.v[1]] +
+                       kRule[q].L[2] * d.gap[e.v[2]];
       double rho, drho, c, dc;
       law.eval(0.0, h, rho, drho, c, dc);
       csum += c;
@@ -449,7 +447,7 @@ void PlanformReynoldsOperator::set_gap(const std::vector<double>& gap_at_vertice
   if (d.ldlt.info() != Eigen::Success)
     throw SolverError("factorising the 2-D Reynolds operator",
                       std::to_string(d.nf) + " unknowns, min gap " +
-                          fmt(*std::min_element(d.gap.begin(), d.gap.end())) + " m");
+                          format_number(*std::min_element(d.gap.begin(), d.gap.end())) + " m");
 }
 
 PlanformReynoldsSolution PlanformReynoldsOperator::solve(
@@ -459,13 +457,14 @@ PlanformReynoldsSolution PlanformReynoldsOperator::solve(
   const int n = vertex_count();
   if (d.gap.empty())
     throw SolverError("solving the 2-D Reynolds operator", "set_gap was not called");
-  require(boundary_pressures.size() == d.tags.size(), "reynolds2d.pressure_boundaries",
-          std::to_string(boundary_pressures.size()) + " pressures for " +
-              std::to_string(d.tags.size()) + " boundaries");
-  require(gap_rate_at_vertices.empty() || static_cast<int>(gap_rate_at_vertices.size()) == n,
-          "reynolds2d.gap_rate",
-          "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
-              std::to_string(n) + " vertices");
+  MICROCOMP_REQUIRE(boundary_pressures.size() == d.tags.size(), "reynolds2d.pressure_boundaries",
+                    std::to_string(boundary_pressures.size()) + " pressures for " +
+                        std::to_string(d.tags.size()) + " boundaries");
+  MICROCOMP_REQUIRE(
+      gap_rate_at_vertices.empty() || static_cast<int>(gap_rate_at_vertices.size()) == n,
+      "reynolds2d.gap_rate",
+      "vertex values: " + std::to_string(gap_rate_at_vertices.size()) + " for " +
+          std::to_string(n) + " vertices");
   Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i)
     if (d.fixed[i] >= 0) p[i] = boundary_pressures[d.fixed[i]];

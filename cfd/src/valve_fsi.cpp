@@ -12,18 +12,13 @@
 
 #include "microcomp/cfd/reynolds_2d.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 
 namespace microcomp::cfd {
 
 namespace {
 
 using std::numbers::pi;
-
-std::string fmt(double x, const char* f = "%.3e") {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 bool has_boundary_tag(const meshes::TriangleMesh& m, int tag) {
   for (const auto& e : m.edges)
@@ -38,7 +33,7 @@ std::vector<meshes::Point2> circle(double r, int n) {
 }
 
 // The film operator with the film's pressure boundaries: {inlet, outlet} or {outlet}.
-PlanformReynoldsOperator make_operator(const ValveFilm& film, const GasProperties& gas) {
+PlanformReynoldsOperator make_operator(const ValveFilm& film, const physics::Gas& gas) {
   std::vector<int> tags;
   if (film.inlet_tag) tags.push_back(*film.inlet_tag);
   tags.push_back(film.outlet_tag);
@@ -81,29 +76,29 @@ std::pair<double, double> plane_slopes(const meshes::TriangleMesh& m, const std:
 // ---------------------------------------------------------------------------
 
 void ValveFilm::validate() const {
-  require(mesh.triangle_count() > 0, "valve_film.mesh", "is empty");
-  require(has_boundary_tag(mesh, outlet_tag), "valve_film.outlet_tag",
-          "no boundary edge has tag " + std::to_string(outlet_tag));
+  MICROCOMP_REQUIRE(mesh.triangle_count() > 0, "valve_film.mesh", "is empty");
+  MICROCOMP_REQUIRE(has_boundary_tag(mesh, outlet_tag), "valve_film.outlet_tag",
+                    "no boundary edge has tag " + std::to_string(outlet_tag));
   if (inlet_tag) {
-    require(*inlet_tag != outlet_tag, "valve_film.inlet_tag", "equals the outlet tag");
-    require(has_boundary_tag(mesh, *inlet_tag), "valve_film.inlet_tag",
-            "no boundary edge has tag " + std::to_string(*inlet_tag));
+    MICROCOMP_REQUIRE(*inlet_tag != outlet_tag, "valve_film.inlet_tag", "equals the outlet tag");
+    MICROCOMP_REQUIRE(has_boundary_tag(mesh, *inlet_tag), "valve_film.inlet_tag",
+                      "no boundary edge has tag " + std::to_string(*inlet_tag));
   }
-  require(hole_area >= 0.0 && std::isfinite(hole_area), "valve_film.hole_area",
-          "must be >= 0 m^2, got " + fmt(hole_area));
-  require(inlet_tag || hole_area == 0.0, "valve_film.hole_area",
-          "must be 0 without an inlet boundary, got " + fmt(hole_area));
-  require(initial_gap > 0.0 && std::isfinite(initial_gap), "valve_film.initial_gap",
-          "must be > 0 m, got " + fmt(initial_gap));
+  MICROCOMP_REQUIRE(hole_area >= 0.0 && std::isfinite(hole_area), "valve_film.hole_area",
+                    "must be >= 0 m^2, got " + format_number(hole_area));
+  MICROCOMP_REQUIRE(inlet_tag || hole_area == 0.0, "valve_film.hole_area",
+                    "must be 0 without an inlet boundary, got " + format_number(hole_area));
+  MICROCOMP_REQUIRE(initial_gap > 0.0 && std::isfinite(initial_gap), "valve_film.initial_gap",
+                    "must be > 0 m, got " + format_number(initial_gap));
 }
 
 ValveFilm annular_valve_film(double inner_radius, double outer_radius, double initial_gap,
                              int outer_segments) {
-  require(
-      inner_radius > 0.0 && outer_radius > inner_radius, "valve_film.radii",
-      "need 0 < r1 < r2, got r1 = " + fmt(inner_radius) + " m, r2 = " + fmt(outer_radius) + " m");
-  require(outer_segments >= 12, "valve_film.outer_segments",
-          "must be >= 12, got " + std::to_string(outer_segments));
+  MICROCOMP_REQUIRE(inner_radius > 0.0 && outer_radius > inner_radius, "valve_film.radii",
+                    "need 0 < r1 < r2, got r1 = " + format_number(inner_radius) +
+                        " m, r2 = " + format_number(outer_radius) + " m");
+  MICROCOMP_REQUIRE(outer_segments >= 12, "valve_film.outer_segments",
+                    "must be >= 12, got " + std::to_string(outer_segments));
   const int inner_segments =
       std::max(6, static_cast<int>(outer_segments * inner_radius / outer_radius));
   meshes::PlanarDomain d;
@@ -125,9 +120,10 @@ ValveFilm annular_valve_film(double inner_radius, double outer_radius, double in
 }
 
 ValveFilm disc_film(double radius, double initial_gap, int outer_segments) {
-  require(radius > 0.0, "valve_film.radius", "must be > 0 m, got " + fmt(radius));
-  require(outer_segments >= 12, "valve_film.outer_segments",
-          "must be >= 12, got " + std::to_string(outer_segments));
+  MICROCOMP_REQUIRE(radius > 0.0, "valve_film.radius",
+                    "must be > 0 m, got " + format_number(radius));
+  MICROCOMP_REQUIRE(outer_segments >= 12, "valve_film.outer_segments",
+                    "must be >= 12, got " + std::to_string(outer_segments));
   meshes::PlanarDomain d;
   const auto rim = circle(radius, outer_segments);
   d.add_polygon(rim, std::vector<int>(rim.size(), 2));
@@ -158,8 +154,8 @@ std::vector<double> film_vertex_areas(const ValveFilm& film) {
 // ---------------------------------------------------------------------------
 
 StaticDeflection rigid_plate_deflection(const ValveFilm& film, double stiffness) {
-  require(stiffness > 0.0 && std::isfinite(stiffness), "rigid_plate.stiffness",
-          "must be > 0 N/m, got " + fmt(stiffness));
+  MICROCOMP_REQUIRE(stiffness > 0.0 && std::isfinite(stiffness), "rigid_plate.stiffness",
+                    "must be > 0 N/m, got " + format_number(stiffness));
   return [areas = film_vertex_areas(film), hole = film.hole_area, stiffness](
              const std::vector<double>& p, double p_in) {
     double w = hole * p_in;                                           // hole load
@@ -169,34 +165,36 @@ StaticDeflection rigid_plate_deflection(const ValveFilm& film, double stiffness)
 }
 
 void ValveCouplingOptions::validate(int film_vertices) const {
-  require(max_iterations >= 1, "valve_coupling.max_iterations",
-          "must be >= 1, got " + std::to_string(max_iterations));
-  require(rel_tol > 0.0, "valve_coupling.rel_tol", "must be > 0, got " + fmt(rel_tol));
-  require(relaxation > 0.0 && relaxation < 2.0, "valve_coupling.relaxation",
-          "must be in (0, 2), got " + fmt(relaxation));
-  require(lift_weights.empty() || static_cast<int>(lift_weights.size()) == film_vertices,
-          "valve_coupling.lift_weights",
-          std::to_string(lift_weights.size()) + " weights for " + std::to_string(film_vertices) +
-              " film vertices");
+  MICROCOMP_REQUIRE(max_iterations >= 1, "valve_coupling.max_iterations",
+                    "must be >= 1, got " + std::to_string(max_iterations));
+  MICROCOMP_REQUIRE(rel_tol > 0.0, "valve_coupling.rel_tol",
+                    "must be > 0, got " + format_number(rel_tol));
+  MICROCOMP_REQUIRE(relaxation > 0.0 && relaxation < 2.0, "valve_coupling.relaxation",
+                    "must be in (0, 2), got " + format_number(relaxation));
+  MICROCOMP_REQUIRE(lift_weights.empty() || static_cast<int>(lift_weights.size()) == film_vertices,
+                    "valve_coupling.lift_weights",
+                    std::to_string(lift_weights.size()) + " weights for " +
+                        std::to_string(film_vertices) + " film vertices");
   double s = 0.0;
   for (double w : lift_weights) {
-    require(std::isfinite(w), "valve_coupling.lift_weights", "must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(w), "valve_coupling.lift_weights", "must be finite");
     s += w;
   }
-  require(lift_weights.empty() || s > 0.0, "valve_coupling.lift_weights",
-          "must have a positive sum, got " + fmt(s));
+  MICROCOMP_REQUIRE(lift_weights.empty() || s > 0.0, "valve_coupling.lift_weights",
+                    "must have a positive sum, got " + format_number(s));
 }
 
 namespace {
 
 SolverError coupling_error(double p_in, int iteration, double change, const std::string& extra) {
   return SolverError("valve fluid-structure coupling",
-                     "at inlet pressure " + fmt(p_in / 1e3, "%.4g") + " kPa, iteration " +
-                         std::to_string(iteration) + ", relative change " + fmt(change) + extra);
+                     "at inlet pressure " + format_number(p_in / 1e3) + " kPa, iteration " +
+                         std::to_string(iteration) + ", relative change " + format_number(change) +
+                         extra);
 }
 
 // The point's outputs from the state w and its film solution.
-void fill_point(const ValveFilm& film, const GasProperties& gas, const ValveCouplingOptions& o,
+void fill_point(const ValveFilm& film, const physics::Gas& gas, const ValveCouplingOptions& o,
                 const std::vector<double>& areas, const std::vector<double>& w,
                 const PlanformReynoldsSolution& s, double p_in, ValveOperatingPoint& pt) {
   const auto& wt = o.lift_weights.empty() ? areas : o.lift_weights;
@@ -222,20 +220,21 @@ void fill_point(const ValveFilm& film, const GasProperties& gas, const ValveCoup
 
 }  // namespace
 
-ValveOperatingPoint solve_valve_point(const ValveFilm& film, const GasProperties& gas,
+ValveOperatingPoint solve_valve_point(const ValveFilm& film, const physics::Gas& gas,
                                       const StaticDeflection& deflection, double inlet_pressure,
                                       const ValveCouplingOptions& options,
                                       const std::vector<double>& initial_deflection) {
   film.validate();
-  validate(gas);
+  gas.validate();
   const int nv = film.mesh.vertex_count();
   options.validate(nv);
-  require(static_cast<bool>(deflection), "valve_coupling.deflection", "is not set");
-  require(std::isfinite(inlet_pressure), "valve_coupling.inlet_pressure", "must be finite");
-  require(initial_deflection.empty() || static_cast<int>(initial_deflection.size()) == nv,
-          "valve_coupling.initial_deflection",
-          std::to_string(initial_deflection.size()) + " values for " + std::to_string(nv) +
-              " film vertices");
+  MICROCOMP_REQUIRE(static_cast<bool>(deflection), "valve_coupling.deflection", "is not set");
+  MICROCOMP_REQUIRE(std::isfinite(inlet_pressure), "valve_coupling.inlet_pressure",
+                    "must be finite");
+  MICROCOMP_REQUIRE(initial_deflection.empty() || static_cast<int>(initial_deflection.size()) == nv,
+                    "valve_coupling.initial_deflection",
+                    std::to_string(initial_deflection.size()) + " values for " +
+                        std::to_string(nv) + " film vertices");
   PlanformReynoldsOperator op = make_operator(film, gas);
   const std::vector<double> areas = op.vertex_areas();
   const std::vector<double> bp = boundary_pressures(film, inlet_pressure);
@@ -252,9 +251,9 @@ ValveOperatingPoint solve_valve_point(const ValveFilm& film, const GasProperties
     const PlanformReynoldsSolution s = op.solve(bp);
     const double load = s.load + inlet_pressure * film.hole_area;
     const std::vector<double> g = deflection(s.pressure, inlet_pressure);  // G(w)
-    require(static_cast<int>(g.size()) == nv, "valve_coupling.deflection",
-            "returned " + std::to_string(g.size()) + " values for " + std::to_string(nv) +
-                " film vertices");
+    MICROCOMP_REQUIRE(static_cast<int>(g.size()) == nv, "valve_coupling.deflection",
+                      "returned " + std::to_string(g.size()) + " values for " + std::to_string(nv) +
+                          " film vertices");
     for (int i = 0; i < nv; ++i) {
       if (!std::isfinite(g[i]))
         throw coupling_error(inlet_pressure, it, dw, ": the deflection is not finite");
@@ -273,8 +272,8 @@ ValveOperatingPoint solve_valve_point(const ValveFilm& film, const GasProperties
       pt.deflection_change = dw;
       pt.load_change = dload;
       pt.converged = true;
-      pt.message =
-          "converged in " + std::to_string(it) + " iterations (relative change " + fmt(dw) + ")";
+      pt.message = "converged in " + std::to_string(it) + " iterations (relative change " +
+                   format_number(dw) + ")";
       return pt;
     }
     if (it == options.max_iterations) break;
@@ -305,11 +304,11 @@ ValveOperatingPoint solve_valve_point(const ValveFilm& film, const GasProperties
     w = std::move(w_new);
   }
   throw coupling_error(inlet_pressure, options.max_iterations, dw,
-                       " (load change " + fmt(dload) +
+                       " (load change " + format_number(dload) +
                            ") after max_iterations = " + std::to_string(options.max_iterations));
 }
 
-ValveCurve sweep_valve_curve(const ValveFilm& film, const GasProperties& gas,
+ValveCurve sweep_valve_curve(const ValveFilm& film, const physics::Gas& gas,
                              const StaticDeflection& deflection,
                              const std::vector<double>& inlet_pressures,
                              const ValveCouplingOptions& options, bool continuation) {
@@ -332,32 +331,35 @@ ValveCurve sweep_valve_curve(const ValveFilm& film, const GasProperties& gas,
 
 void ModalBasis::validate(int film_vertices) const {
   const std::size_t n = omega_squared.size(), nv = static_cast<std::size_t>(film_vertices);
-  require(n >= 1, "modal_basis.omega_squared", "needs at least one mode");
+  MICROCOMP_REQUIRE(n >= 1, "modal_basis.omega_squared", "needs at least one mode");
   for (double w2 : omega_squared)
-    require(w2 > 0.0 && std::isfinite(w2), "modal_basis.omega_squared",
-            "must be > 0 (rad/s)^2, got " + fmt(w2));
-  require(shapes.size() == n * nv, "modal_basis.shapes",
-          std::to_string(shapes.size()) + " values for " + std::to_string(n) + " modes x " +
-              std::to_string(nv) + " film vertices");
-  require(film_load.size() == n * nv, "modal_basis.film_load",
-          std::to_string(film_load.size()) + " values for " + std::to_string(n) + " modes x " +
-              std::to_string(nv) + " film vertices");
-  require(inlet_load.size() == n, "modal_basis.inlet_load",
-          std::to_string(inlet_load.size()) + " values for " + std::to_string(n) + " modes");
-  require(lift_per_mode.size() == n, "modal_basis.lift_per_mode",
-          std::to_string(lift_per_mode.size()) + " values for " + std::to_string(n) + " modes");
-  require(damping_ratio.empty() || damping_ratio.size() == n, "modal_basis.damping_ratio",
-          std::to_string(damping_ratio.size()) + " values for " + std::to_string(n) + " modes");
+    MICROCOMP_REQUIRE(w2 > 0.0 && std::isfinite(w2), "modal_basis.omega_squared",
+                      "must be > 0 (rad/s)^2, got " + format_number(w2));
+  MICROCOMP_REQUIRE(shapes.size() == n * nv, "modal_basis.shapes",
+                    std::to_string(shapes.size()) + " values for " + std::to_string(n) +
+                        " modes x " + std::to_string(nv) + " film vertices");
+  MICROCOMP_REQUIRE(film_load.size() == n * nv, "modal_basis.film_load",
+                    std::to_string(film_load.size()) + " values for " + std::to_string(n) +
+                        " modes x " + std::to_string(nv) + " film vertices");
+  MICROCOMP_REQUIRE(
+      inlet_load.size() == n, "modal_basis.inlet_load",
+      std::to_string(inlet_load.size()) + " values for " + std::to_string(n) + " modes");
+  MICROCOMP_REQUIRE(
+      lift_per_mode.size() == n, "modal_basis.lift_per_mode",
+      std::to_string(lift_per_mode.size()) + " values for " + std::to_string(n) + " modes");
+  MICROCOMP_REQUIRE(
+      damping_ratio.empty() || damping_ratio.size() == n, "modal_basis.damping_ratio",
+      std::to_string(damping_ratio.size()) + " values for " + std::to_string(n) + " modes");
   for (double z : damping_ratio)
-    require(z >= 0.0 && std::isfinite(z), "modal_basis.damping_ratio",
-            "must be >= 0, got " + fmt(z));
+    MICROCOMP_REQUIRE(z >= 0.0 && std::isfinite(z), "modal_basis.damping_ratio",
+                      "must be >= 0, got " + format_number(z));
   for (const auto* v : {&shapes, &film_load, &inlet_load, &lift_per_mode})
-    for (double x : *v) require(std::isfinite(x), "modal_basis", "values must be finite");
+    for (double x : *v) MICROCOMP_REQUIRE(std::isfinite(x), "modal_basis", "values must be finite");
 }
 
 ModalBasis ModalBasis::truncated(int n) const {
-  require(n >= 1 && n <= mode_count(), "modal_basis.mode_count",
-          "must be in 1.." + std::to_string(mode_count()) + ", got " + std::to_string(n));
+  MICROCOMP_REQUIRE(n >= 1 && n <= mode_count(), "modal_basis.mode_count",
+                    "must be in 1.." + std::to_string(mode_count()) + ", got " + std::to_string(n));
   const std::size_t nv = shapes.size() / omega_squared.size();
   ModalBasis b;
   b.omega_squared.assign(omega_squared.begin(), omega_squared.begin() + n);
@@ -372,12 +374,12 @@ ModalBasis ModalBasis::truncated(int n) const {
 
 ModalBasis rigid_piston_basis(const ValveFilm& film, double mass, double stiffness,
                               double damping_ratio) {
-  require(mass > 0.0 && std::isfinite(mass), "rigid_plate.mass",
-          "must be > 0 kg, got " + fmt(mass));
-  require(stiffness > 0.0 && std::isfinite(stiffness), "rigid_plate.stiffness",
-          "must be > 0 N/m, got " + fmt(stiffness));
-  require(damping_ratio >= 0.0, "rigid_plate.damping_ratio",
-          "must be >= 0, got " + fmt(damping_ratio));
+  MICROCOMP_REQUIRE(mass > 0.0 && std::isfinite(mass), "rigid_plate.mass",
+                    "must be > 0 kg, got " + format_number(mass));
+  MICROCOMP_REQUIRE(stiffness > 0.0 && std::isfinite(stiffness), "rigid_plate.stiffness",
+                    "must be > 0 N/m, got " + format_number(stiffness));
+  MICROCOMP_REQUIRE(damping_ratio >= 0.0, "rigid_plate.damping_ratio",
+                    "must be >= 0, got " + format_number(damping_ratio));
   const double s = 1.0 / std::sqrt(mass);  // mass-normalised: m phi^2 = 1
   const std::vector<double> areas = film_vertex_areas(film);
   ModalBasis b;
@@ -392,17 +394,17 @@ ModalBasis rigid_piston_basis(const ValveFilm& film, double mass, double stiffne
 }
 
 ModalBasis modal_basis_from_shapes(const ValveFilm& film, const std::vector<AnalyticMode>& modes) {
-  require(!modes.empty(), "modal_basis.modes", "needs at least one mode");
+  MICROCOMP_REQUIRE(!modes.empty(), "modal_basis.modes", "needs at least one mode");
   const int nv = film.mesh.vertex_count();
   // Only the P1 mass matrix is needed here; a one-boundary operator provides it.
-  const PlanformReynoldsOperator op(film.mesh, {film.outlet_tag}, GasProperties{});
+  const PlanformReynoldsOperator op(film.mesh, {film.outlet_tag}, physics::Gas{});
   ModalBasis b;
   for (std::size_t k = 0; k < modes.size(); ++k) {
     const AnalyticMode& m = modes[k];
-    require(m.frequency > 0.0, "modal_basis.modes[" + std::to_string(k) + "].frequency",
-            "must be > 0 Hz, got " + fmt(m.frequency));
-    require(static_cast<bool>(m.shape), "modal_basis.modes[" + std::to_string(k) + "].shape",
-            "is not set");
+    MICROCOMP_REQUIRE(m.frequency > 0.0, "modal_basis.modes[" + std::to_string(k) + "].frequency",
+                      "must be > 0 Hz, got " + format_number(m.frequency));
+    MICROCOMP_REQUIRE(static_cast<bool>(m.shape),
+                      "modal_basis.modes[" + std::to_string(k) + "].shape", "is not set");
     std::vector<double> phi(nv);
     for (int i = 0; i < nv; ++i) phi[i] = m.shape(film.mesh.vertices[i].x, film.mesh.vertices[i].y);
     const std::vector<double> load = op.mass_times(phi);  // int N_i phi_h dA
@@ -416,41 +418,6 @@ ModalBasis modal_basis_from_shapes(const ValveFilm& film, const std::vector<Anal
   }
   b.validate(nv);
   return b;
-}
-
-ModalBasis synthetic_valve_basis(const ValveFilm& film, const SyntheticValvePlate& plate,
-                                 int mode_count) {
-  require(mode_count >= 1 && mode_count <= 6, "synthetic_plate.mode_count",
-          "must be in 1..6, got " + std::to_string(mode_count));
-  for (double v : {plate.radius, plate.thickness, plate.density, plate.piston_frequency,
-                   plate.piston_stiffness, plate.tilt_frequency, plate.saddle_frequency,
-                   plate.umbrella_frequency})
-    require(v > 0.0 && std::isfinite(v), "synthetic_plate", "values must be > 0, got " + fmt(v));
-  const double R = plate.radius, R2 = R * R, rt = plate.density * plate.thickness;
-  const double r1sq = film.hole_area / pi;  // hole radius^2 (0 without a hole)
-  const double wp = 2 * pi * plate.piston_frequency;
-  const double m = plate.piston_stiffness / (wp * wp);  // m_eff = k / omega^2 (Eq. 3-36)
-  // Generalised masses rho t int psi^2 dA over the disc:
-  //  x, y: pi R^4 / 4;  r^2 cos 2t, r^2 sin 2t: pi R^6 / 6;  r^2 - R^2/2: pi R^6 / 12.
-  const double s_tilt = 1.0 / std::sqrt(rt * pi * R2 * R2 / 4);
-  const double s_sad = 1.0 / std::sqrt(rt * pi * R2 * R2 * R2 / 6);
-  const double s_umb = 1.0 / std::sqrt(rt * pi * R2 * R2 * R2 / 12);
-  const double zeta = plate.damping_ratio;
-  std::vector<AnalyticMode> modes = {
-      {plate.piston_frequency, [s = 1 / std::sqrt(m)](double, double) { return s; },
-       film.hole_area / std::sqrt(m), 1 / std::sqrt(m), zeta},
-      {plate.tilt_frequency, [s_tilt](double x, double) { return s_tilt * x; }, 0.0, 0.0, zeta},
-      {plate.tilt_frequency, [s_tilt](double, double y) { return s_tilt * y; }, 0.0, 0.0, zeta},
-      {plate.saddle_frequency, [s_sad](double x, double y) { return s_sad * (x * x - y * y); }, 0.0,
-       0.0, zeta},
-      {plate.saddle_frequency, [s_sad](double x, double y) { return s_sad * 2 * x * y; }, 0.0, 0.0,
-       zeta},
-      // hole integral of r^2 - R^2/2: pi r1^4 / 2 - pi R^2 r1^2 / 2; plate mean 0
-      {plate.umbrella_frequency,
-       [s_umb, R2](double x, double y) { return s_umb * (x * x + y * y - 0.5 * R2); },
-       s_umb * pi * 0.5 * (r1sq * r1sq - R2 * r1sq), 0.0, zeta}};
-  modes.resize(mode_count);
-  return modal_basis_from_shapes(film, modes);
 }
 
 // ---------------------------------------------------------------------------
@@ -483,9 +450,10 @@ struct Modal {
     const double hmin = h.minCoeff(&imin);
     if (!(hmin > 0.0))
       throw SolverError("valve transient: the gap closed",
-                        "t = " + fmt(t) + " s, min gap " + fmt(hmin) + " m at vertex " +
-                            std::to_string(imin) + " (" + fmt(film.mesh.vertices[imin].x) + ", " +
-                            fmt(film.mesh.vertices[imin].y) + ") m");
+                        "t = " + format_number(t) + " s, min gap " + format_number(hmin) +
+                            " m at vertex " + std::to_string(imin) + " (" +
+                            format_number(film.mesh.vertices[imin].x) + ", " +
+                            format_number(film.mesh.vertices[imin].y) + ") m");
     return {h.data(), h.data() + h.size()};
   }
   std::vector<double> vertex_rate(const Eigen::VectorXd& v) const {
@@ -510,18 +478,18 @@ Eigen::MatrixXd damping(const PlanformReynoldsOperator& op, const ValveFilm& fil
 
 }  // namespace
 
-std::vector<double> film_damping_matrix(const ValveFilm& film, const GasProperties& gas,
+std::vector<double> film_damping_matrix(const ValveFilm& film, const physics::Gas& gas,
                                         const ModalBasis& basis,
                                         const std::vector<double>& modal_displacement) {
   film.validate();
-  validate(gas);
+  gas.validate();
   const int nv = film.mesh.vertex_count();
   basis.validate(nv);
-  require(modal_displacement.empty() ||
-              static_cast<int>(modal_displacement.size()) == basis.mode_count(),
-          "film_damping.modal_displacement",
-          std::to_string(modal_displacement.size()) + " values for " +
-              std::to_string(basis.mode_count()) + " modes");
+  MICROCOMP_REQUIRE(modal_displacement.empty() ||
+                        static_cast<int>(modal_displacement.size()) == basis.mode_count(),
+                    "film_damping.modal_displacement",
+                    std::to_string(modal_displacement.size()) + " values for " +
+                        std::to_string(basis.mode_count()) + " modes");
   const Modal md(basis, nv);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(md.n);
   if (!modal_displacement.empty())
@@ -536,29 +504,30 @@ std::vector<double> film_damping_matrix(const ValveFilm& film, const GasProperti
 }
 
 void ValveTransientOptions::validate(int modes) const {
-  require(time_step > 0.0 && std::isfinite(time_step), "valve_transient.time_step",
-          "must be > 0 s, got " + fmt(time_step));
-  require(end_time > time_step && std::isfinite(end_time), "valve_transient.end_time",
-          "must be > time_step, got " + fmt(end_time) + " s");
-  require(output_every >= 1, "valve_transient.output_every",
-          "must be >= 1, got " + std::to_string(output_every));
-  require(initial_displacement.empty() || static_cast<int>(initial_displacement.size()) == modes,
-          "valve_transient.initial_displacement",
-          std::to_string(initial_displacement.size()) + " values for " + std::to_string(modes) +
-              " modes");
-  require(
+  MICROCOMP_REQUIRE(time_step > 0.0 && std::isfinite(time_step), "valve_transient.time_step",
+                    "must be > 0 s, got " + format_number(time_step));
+  MICROCOMP_REQUIRE(end_time > time_step && std::isfinite(end_time), "valve_transient.end_time",
+                    "must be > time_step, got " + format_number(end_time) + " s");
+  MICROCOMP_REQUIRE(output_every >= 1, "valve_transient.output_every",
+                    "must be >= 1, got " + std::to_string(output_every));
+  MICROCOMP_REQUIRE(
+      initial_displacement.empty() || static_cast<int>(initial_displacement.size()) == modes,
+      "valve_transient.initial_displacement",
+      std::to_string(initial_displacement.size()) + " values for " + std::to_string(modes) +
+          " modes");
+  MICROCOMP_REQUIRE(
       initial_velocity.empty() || static_cast<int>(initial_velocity.size()) == modes,
       "valve_transient.initial_velocity",
       std::to_string(initial_velocity.size()) + " values for " + std::to_string(modes) + " modes");
-  require(inlet_pressure || std::isfinite(step_pressure), "valve_transient.step_pressure",
-          "must be finite");
+  MICROCOMP_REQUIRE(inlet_pressure || std::isfinite(step_pressure), "valve_transient.step_pressure",
+                    "must be finite");
 }
 
-ValveTransient simulate_valve_transient(const ValveFilm& film, const GasProperties& gas,
+ValveTransient simulate_valve_transient(const ValveFilm& film, const physics::Gas& gas,
                                         const ModalBasis& basis,
                                         const ValveTransientOptions& options) {
   film.validate();
-  validate(gas);
+  gas.validate();
   const int nv = film.mesh.vertex_count();
   basis.validate(nv);
   options.validate(basis.mode_count());
@@ -622,7 +591,7 @@ ValveTransient simulate_valve_transient(const ValveFilm& film, const GasProperti
     if (!v_new.allFinite())
       throw SolverError(
           "valve transient: modal step",
-          "t = " + fmt(t) + " s, step " + std::to_string(step) + ": non-finite velocity");
+          "t = " + format_number(t) + " s, step " + std::to_string(step) + ": non-finite velocity");
     q += 0.5 * dt * (v + v_new);
     v = v_new;
     ++out.steps;
@@ -633,8 +602,8 @@ ValveTransient simulate_valve_transient(const ValveFilm& film, const GasProperti
       md.gap(film, q, t_new);  // the gap check at every step end
   }
   out.completed = true;
-  out.message = "integrated " + std::to_string(out.steps) + " steps of " + fmt(dt) + " s to " +
-                fmt(out.samples.back().time) + " s";
+  out.message = "integrated " + std::to_string(out.steps) + " steps of " + format_number(dt) +
+                " s to " + format_number(out.samples.back().time) + " s";
   return out;
 }
 

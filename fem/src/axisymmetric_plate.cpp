@@ -419,15 +419,15 @@ StrokeCoefficients AxisymmetricPlate::stroke_coefficients(const PlateLoad& per_v
 ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const {
   const Impl& d = *impl_;
   const int n = dof_count();
-  require(options.count >= 1 && options.count < n / 2, "modes.count",
-          "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " +
-              std::to_string(options.count));
-  require(std::isfinite(options.shift_hz) && options.shift_hz >= 0.0, "modes.shift_hz",
-          "must be >= 0 Hz");
-  require(options.tolerance > 0.0, "modes.tolerance", "must be > 0");
-  require(options.max_iterations >= 1, "modes.max_iterations", "must be >= 1");
-  require(d.M.nonZeros() > 0 && d.M.diagonal().minCoeff() > 0.0, "laminate.layers",
-          "modes need a positive density in every region");
+  MICROCOMP_REQUIRE(options.count >= 1 && options.count < n / 2, "modes.count",
+                    "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " +
+                        std::to_string(options.count));
+  MICROCOMP_REQUIRE(std::isfinite(options.shift_hz) && options.shift_hz >= 0.0, "modes.shift_hz",
+                    "must be >= 0 Hz");
+  MICROCOMP_REQUIRE(options.tolerance > 0.0, "modes.tolerance", "must be > 0");
+  MICROCOMP_REQUIRE(options.max_iterations >= 1, "modes.max_iterations", "must be >= 1");
+  MICROCOMP_REQUIRE(d.M.nonZeros() > 0 && d.M.diagonal().minCoeff() > 0.0, "laminate.layers",
+                    "modes need a positive density in every region");
 
   detail::ShiftInvertOptions so;
   so.count = options.count;
@@ -463,10 +463,11 @@ ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const 
 PlateReceptances AxisymmetricPlate::receptances(const ModalSolution& modes, const PlateLoad& drive,
                                                 const HarmonicOptions& options) const {
   const Impl& d = *impl_;
-  require(options.damping_ratio >= 0.0 && options.damping_ratio < 1.0, "harmonic.damping_ratio",
-          "must satisfy 0 <= zeta < 1, got " + std::to_string(options.damping_ratio));
-  require(modes.shapes.rows() == dof_count() && !modes.omega_squared.empty(), "modes",
-          "modal solution does not belong to this plate");
+  MICROCOMP_REQUIRE(options.damping_ratio >= 0.0 && options.damping_ratio < 1.0,
+                    "harmonic.damping_ratio",
+                    "must satisfy 0 <= zeta < 1, got " + std::to_string(options.damping_ratio));
+  MICROCOMP_REQUIRE(modes.shapes.rows() == dof_count() && !modes.omega_squared.empty(), "modes",
+                    "modal solution does not belong to this plate");
   const int nm = static_cast<int>(modes.omega_squared.size());
   const Eigen::VectorXd f = load_vector(drive);
   PlateReceptances r;
@@ -491,9 +492,9 @@ FrequencyResponse AxisymmetricPlate::harmonic_response(const ModalSolution& mode
                                                        std::span<const double> frequencies_hz,
                                                        const HarmonicOptions& options) const {
   for (std::size_t i = 0; i < frequencies_hz.size(); ++i) {
-    require(std::isfinite(frequencies_hz[i]) && frequencies_hz[i] > 0.0,
-            "frequencies[" + std::to_string(i) + "]",
-            "sweep frequencies must be > 0 Hz, got " + std::to_string(frequencies_hz[i]));
+    MICROCOMP_REQUIRE(std::isfinite(frequencies_hz[i]) && frequencies_hz[i] > 0.0,
+                      "frequencies[" + std::to_string(i) + "]",
+                      "sweep frequencies must be > 0 Hz, got " + std::to_string(frequencies_hz[i]));
   }
   const PlateReceptances r = receptances(modes, drive, options);
   FrequencyResponse out;
@@ -510,28 +511,50 @@ FrequencyResponse AxisymmetricPlate::harmonic_response(const ModalSolution& mode
   return out;
 }
 
+namespace {
+bool has_permittivity(const Laminate& laminate) {
+  for (const Layer& l : laminate.layers)
+    if (l.piezoelectric && !l.permittivity) return false;
+  return true;
+}
+}  // namespace
+
 DiaphragmCharacterization characterize_diaphragm(const Laminate& laminate,
                                                  const DiaphragmOptions& options) {
-  require(options.frequency_points >= 2, "diaphragm.frequency_points", "must be >= 2");
-  require(options.f_min >= 0.0 && options.f_max >= 0.0, "diaphragm.f_min",
-          "sweep limits must be >= 0 Hz (0 = automatic)");
+  MICROCOMP_REQUIRE(options.frequency_points >= 2, "diaphragm.frequency_points", "must be >= 2");
+  MICROCOMP_REQUIRE(options.f_min >= 0.0 && options.f_max >= 0.0, "diaphragm.f_min",
+                    "sweep limits must be >= 0 Hz (0 = automatic)");
   const AxisymmetricPlate plate(laminate, options.fe);
   DiaphragmCharacterization c;
+  c.elements = plate.mesh().element_count();
+  c.dofs = plate.dof_count();
   c.fe = plate.stroke_coefficients(options.pressure_face);
   c.clpt = clpt_stroke_coefficients(laminate, options.pressure_face);
   ModalOptions mo;
   mo.count = options.mode_count;
   c.modes = plate.solve_modes(mo);
+  const PlateLoad unit_drive = voltage_load(laminate, 1.0);
+  const Eigen::VectorXd per_volt_force = plate.load_vector(unit_drive);
+  for (Eigen::Index k = 0; k < c.modes.shapes.cols(); ++k)
+    c.modal_force_per_volt.push_back(c.modes.shapes.col(k).dot(per_volt_force));
+  c.per_volt = plate.solve_static(unit_drive);
+  c.per_pascal = plate.solve_static(pressure_load(1.0, options.pressure_face));
+  if (has_permittivity(laminate)) {
+    c.clamped_capacitance = clamped_capacitance(laminate);
+    c.free_capacitance = free_capacitance(laminate);
+    c.static_capacitance = plate.static_capacitance();
+  }
   const double f1 = c.modes.frequency.front();
   const double fmin = options.f_min > 0.0 ? options.f_min : 0.2 * f1;
   const double fmax = options.f_max > 0.0 ? options.f_max : 2.0 * f1;
-  require(fmax > fmin, "diaphragm.f_max", "must exceed f_min");
+  MICROCOMP_REQUIRE(fmax > fmin, "diaphragm.f_max", "must exceed f_min");
   std::vector<double> freqs(options.frequency_points);
   for (int i = 0; i < options.frequency_points; ++i) {
     freqs[i] = fmin + (fmax - fmin) * i / (options.frequency_points - 1);
   }
   HarmonicOptions ho;
   ho.damping_ratio = options.damping_ratio;
+  c.per_volt_receptance = plate.receptances(c.modes, unit_drive, ho);
   if (options.pressure != 0.0) ho.preload = pressure_load(options.pressure, options.pressure_face);
   c.response =
       plate.harmonic_response(c.modes, voltage_load(laminate, options.drive_voltage), freqs, ho);

@@ -9,8 +9,8 @@
 namespace microcomp::fem {
 
 double saint_venant_torsion_constant(double width, double thickness) {
-  require(std::isfinite(width) && width > 0.0, "width", "must be > 0 m");
-  require(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
+  MICROCOMP_REQUIRE(std::isfinite(width) && width > 0.0, "width", "must be > 0 m");
+  MICROCOMP_REQUIRE(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
   const double a = std::max(width, thickness), b = std::min(width, thickness);
   const double pi = std::numbers::pi;
   // The terms fall as 1/n^5: 200 odd terms leave < 1e-14 of the sum.

@@ -10,6 +10,7 @@
 
 #include "dof_numbering.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/meshes/triangle_kernel.hpp"
 #include "shift_invert_modes.hpp"
 
 namespace microcomp::fem {
@@ -20,26 +21,9 @@ using Factor = Eigen::CholmodDecomposition<SpMat, Eigen::Lower>;
 using Triplets = std::vector<Eigen::Triplet<double>>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-struct TriPoint {
-  std::array<double, 3> L;
-  double w;  // weights sum to 1 (times the area)
-};
-
-// Dunavant degree 5, 7 points: exact for the degree-4 products of P2 functions.
-const std::array<TriPoint, 7>& triangle_rule() {
-  static const std::array<TriPoint, 7> r = [] {
-    const double a1 = 0.059715871789770, b1 = 0.470142064105115, w1 = 0.132394152788506;
-    const double a2 = 0.797426985353087, b2 = 0.101286507323456, w2 = 0.125939180544827;
-    return std::array<TriPoint, 7>{{{{1.0 / 3, 1.0 / 3, 1.0 / 3}, 0.225},
-                                    {{a1, b1, b1}, w1},
-                                    {{b1, a1, b1}, w1},
-                                    {{b1, b1, a1}, w1},
-                                    {{a2, b2, b2}, w2},
-                                    {{b2, a2, b2}, w2},
-                                    {{b2, b2, a2}, w2}}};
-  }();
-  return r;
-}
+using meshes::P2Values;
+using meshes::TriangleGeometry;
+using meshes::TrianglePoint;
 
 // 3-point Gauss on [-1, 1]: exact to degree 5.
 constexpr std::array<double, 3> kGaussX = {-0.774596669241483377, 0.0, 0.774596669241483377};
@@ -50,45 +34,9 @@ std::array<double, 3> line_shape(double z) {
 }
 std::array<double, 3> line_slope(double z) { return {z - 0.5, -2.0 * z, z + 0.5}; }
 
-// P2 triangle functions (corners, then mid-sides 01, 12, 20) and their x, y
-// derivatives; dLdx[i], dLdy[i] are the constant gradients of area coordinate i.
-struct P2 {
-  std::array<double, 6> N{}, dx{}, dy{};
-};
-P2 p2_at(const std::array<double, 3>& L, const std::array<double, 3>& dLdx,
-         const std::array<double, 3>& dLdy) {
-  P2 v;
-  for (int a = 0; a < 3; ++a) {
-    v.N[a] = L[a] * (2.0 * L[a] - 1.0);
-    v.dx[a] = (4.0 * L[a] - 1.0) * dLdx[a];
-    v.dy[a] = (4.0 * L[a] - 1.0) * dLdy[a];
-  }
-  for (int m = 0; m < 3; ++m) {
-    const int i = m, j = (m + 1) % 3;
-    v.N[3 + m] = 4.0 * L[i] * L[j];
-    v.dx[3 + m] = 4.0 * (L[j] * dLdx[i] + L[i] * dLdx[j]);
-    v.dy[3 + m] = 4.0 * (L[j] * dLdy[i] + L[i] * dLdy[j]);
-  }
-  return v;
-}
-
-struct TriangleGeometry {
-  double area = 0.0;
-  std::array<double, 3> dLdx{}, dLdy{};
-};
 TriangleGeometry triangle_geometry(const meshes::QuadraticTriangleMesh& q, int e) {
   const auto& t = q.triangles[e];
-  const meshes::Point2 p0 = q.nodes[t[0]], p1 = q.nodes[t[1]], p2 = q.nodes[t[2]];
-  const std::array<meshes::Point2, 3> p = {p0, p1, p2};
-  TriangleGeometry g;
-  const double two_a = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
-  g.area = 0.5 * two_a;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    g.dLdx[i] = (p[j].y - p[k].y) / two_a;
-    g.dLdy[i] = (p[k].x - p[j].x) / two_a;
-  }
-  return g;
+  return meshes::triangle_geometry(q.nodes[t[0]], q.nodes[t[1]], q.nodes[t[2]]);
 }
 
 }  // namespace
@@ -101,30 +49,32 @@ SolidFaceSupport SolidFaceSupport::clamped(int edge_tag) {
 }
 
 void ExtrudedSolidModel::validate() const {
-  require(std::isfinite(thickness) && thickness > 0.0, "solid.thickness", "must be > 0 m");
-  require(layers >= 1 && layers <= 64, "solid.layers", "must be between 1 and 64");
-  require(std::isfinite(material.youngs_modulus) && material.youngs_modulus > 0.0,
-          "solid.material.youngs_modulus", "must be > 0 Pa");
-  require(std::isfinite(material.poisson_ratio) && material.poisson_ratio > -1.0 &&
-              material.poisson_ratio < 0.5,
-          "solid.material.poisson_ratio", "must be in (-1, 0.5)");
-  require(std::isfinite(material.density) && material.density >= 0.0, "solid.material.density",
-          "must be >= 0 kg/m^3");
-  require(planform.triangle_count() >= 1, "solid.planform", "needs at least one triangle");
+  MICROCOMP_REQUIRE(std::isfinite(thickness) && thickness > 0.0, "solid.thickness",
+                    "must be > 0 m");
+  MICROCOMP_REQUIRE(layers >= 1 && layers <= 64, "solid.layers", "must be between 1 and 64");
+  MICROCOMP_REQUIRE(std::isfinite(material.youngs_modulus) && material.youngs_modulus > 0.0,
+                    "solid.material.youngs_modulus", "must be > 0 Pa");
+  MICROCOMP_REQUIRE(std::isfinite(material.poisson_ratio) && material.poisson_ratio > -1.0 &&
+                        material.poisson_ratio < 0.5,
+                    "solid.material.poisson_ratio", "must be in (-1, 0.5)");
+  MICROCOMP_REQUIRE(std::isfinite(material.density) && material.density >= 0.0,
+                    "solid.material.density", "must be >= 0 kg/m^3");
+  MICROCOMP_REQUIRE(planform.triangle_count() >= 1, "solid.planform",
+                    "needs at least one triangle");
   for (int e = 0; e < planform.triangle_count(); ++e) {
     const auto& t = planform.triangles[e];
     const auto& p = planform.vertices;
-    const double two_a = (p[t[1]].x - p[t[0]].x) * (p[t[2]].y - p[t[0]].y) -
-                         (p[t[2]].x - p[t[0]].x) * (p[t[1]].y - p[t[0]].y);
-    require(two_a > 0.0, "solid.planform",
-            "triangle " + std::to_string(e) + " is clockwise or degenerate");
+    const double area = meshes::triangle_geometry(p[t[0]], p[t[1]], p[t[2]]).area;
+    MICROCOMP_REQUIRE(area > 0.0, "solid.planform",
+                      "triangle " + std::to_string(e) + " is clockwise or degenerate");
   }
-  require(!supports.empty(), "solid.supports", "needs at least one support (a free solid moves)");
+  MICROCOMP_REQUIRE(!supports.empty(), "solid.supports",
+                    "needs at least one support (a free solid moves)");
   for (std::size_t i = 0; i < supports.size(); ++i) {
     const bool found = std::any_of(planform.edges.begin(), planform.edges.end(),
                                    [&](const auto& e) { return e.tag == supports[i].edge_tag; });
-    require(found, "solid.supports[" + std::to_string(i) + "].edge_tag",
-            "no planform edge has tag " + std::to_string(supports[i].edge_tag));
+    MICROCOMP_REQUIRE(found, "solid.supports[" + std::to_string(i) + "].edge_tag",
+                      "no planform edge has tag " + std::to_string(supports[i].edge_tag));
   }
 }
 
@@ -207,8 +157,8 @@ void ExtrudedSolid::Impl::element_matrices(int e, Eigen::Matrix<double, 54, 54>&
   Eigen::Matrix<double, 18, 18> scalar_mass = Eigen::Matrix<double, 18, 18>::Zero();
   Eigen::Matrix<double, 3, 18> grad;
   Eigen::Matrix<double, 18, 1> N;
-  for (const TriPoint& tp : triangle_rule()) {
-    const P2 t = p2_at(tp.L, g.dLdx, g.dLdy);
+  for (const TrianglePoint& tp : meshes::triangle_rule_degree5()) {
+    const P2Values t = meshes::p2_shape(tp.L, g);
     for (int qz = 0; qz < 3; ++qz) {
       const std::array<double, 3> Q = line_shape(kGaussX[qz]), dQ = line_slope(kGaussX[qz]);
       const double weight = tp.w * g.area * kGaussW[qz] * 0.5 * h;  // dV = A dL (h / 2) dzeta
@@ -348,7 +298,8 @@ ExtrudedSolid::ExtrudedSolid(const ExtrudedSolidModel& model) : impl_(std::make_
   for (int e = 0; e < d.quadratic.triangle_count(); ++e)
     d.geometry.push_back(triangle_geometry(d.quadratic, e));
   d.number_dofs();
-  require(!d.full_index.empty(), "solid.supports", "hold every DOF: nothing is left to solve");
+  MICROCOMP_REQUIRE(!d.full_index.empty(), "solid.supports",
+                    "hold every DOF: nothing is left to solve");
   d.assemble();
   d.factor.compute(d.K);
   if (d.factor.info() != Eigen::Success) {
@@ -380,10 +331,12 @@ void ExtrudedSolid::Impl::each_face_point(const std::vector<int>& regions, F&& f
     if (std::find(regions.begin(), regions.end(), region) == regions.end()) continue;
     seen.insert(region);
     const TriangleGeometry& g = geometry[e];
-    for (const TriPoint& tp : triangle_rule()) f(e, tp, p2_at(tp.L, g.dLdx, g.dLdy), tp.w * g.area);
+    for (const TrianglePoint& tp : meshes::triangle_rule_degree5())
+      f(e, tp, meshes::p2_shape(tp.L, g), tp.w * g.area);
   }
   for (int r : regions)
-    require(seen.count(r) > 0, "load.regions", "region " + std::to_string(r) + " has no triangle");
+    MICROCOMP_REQUIRE(seen.count(r) > 0, "load.regions",
+                      "region " + std::to_string(r) + " has no triangle");
 }
 
 Eigen::VectorXd ExtrudedSolid::face_load(const std::vector<int>& regions, SolidFace face,
@@ -392,7 +345,7 @@ Eigen::VectorXd ExtrudedSolid::face_load(const std::vector<int>& regions, SolidF
   Eigen::VectorXd full = Eigen::VectorXd::Zero(d.full_dofs);
   const int level = face == SolidFace::bottom ? 0 : d.levels - 1;
   const double z = face == SolidFace::bottom ? 0.0 : d.model.thickness;
-  d.each_face_point(regions, [&](int e, const TriPoint&, const P2& v, double weight) {
+  d.each_face_point(regions, [&](int e, const TrianglePoint&, const P2Values& v, double weight) {
     const auto& t = d.quadratic.triangles[e];
     Eigen::Vector3d x(0.0, 0.0, z);
     for (int a = 0; a < 6; ++a) {
@@ -412,7 +365,7 @@ Eigen::SparseMatrix<double> ExtrudedSolid::pressure_load_matrix(const std::vecto
   const int level = face == SolidFace::bottom ? 0 : d.levels - 1;
   Triplets entries;
   // L_(a, i) = int_T N_a (P2) lambda_i (P1) dA, degree 3: exact with the degree-5 rule.
-  d.each_face_point(regions, [&](int e, const TriPoint& tp, const P2& v, double weight) {
+  d.each_face_point(regions, [&](int e, const TrianglePoint& tp, const P2Values& v, double weight) {
     const auto& t = d.quadratic.triangles[e];
     for (int a = 0; a < 6; ++a) {
       const int row = d.free_index[d.full_dof(level, t[a], 2)];
@@ -456,7 +409,7 @@ Eigen::VectorXd ExtrudedSolid::side_load(int edge_tag, const Traction& traction)
       }
     }
   }
-  require(found, "load.edge_tag", "no planform edge has tag " + std::to_string(edge_tag));
+  MICROCOMP_REQUIRE(found, "load.edge_tag", "no planform edge has tag " + std::to_string(edge_tag));
   return d.restrict_to_free(full);
 }
 
@@ -472,7 +425,7 @@ SolidDisplacement ExtrudedSolid::expand(const Eigen::VectorXd& dofs) const {
 
 SolidDisplacement ExtrudedSolid::solve(const Eigen::VectorXd& load) const {
   const Impl& d = *impl_;
-  require(load.size() == dof_count(), "load", "has the wrong size");
+  MICROCOMP_REQUIRE(load.size() == dof_count(), "load", "has the wrong size");
   const Eigen::VectorXd rhs = load - d.K_fc * d.prescribed_values;
   const Eigen::VectorXd dofs = d.factor.solve(rhs);
   if (d.factor.info() != Eigen::Success || !dofs.allFinite()) {
@@ -487,7 +440,7 @@ SolidDisplacement ExtrudedSolid::solve(const Eigen::VectorXd& load) const {
 
 std::vector<double> ExtrudedSolid::vertex_w(const SolidDisplacement& x, int level) const {
   const Impl& d = *impl_;
-  require(level >= 0 && level < d.levels, "level", "out of range");
+  MICROCOMP_REQUIRE(level >= 0 && level < d.levels, "level", "out of range");
   std::vector<double> w(d.quadratic.vertex_count);
   for (int v = 0; v < d.quadratic.vertex_count; ++v)
     w[v] = x.node(level * d.planform_nodes() + v, 2);
@@ -517,7 +470,7 @@ double ExtrudedSolid::mean_face_deflection(const SolidDisplacement& x,
     for (int m = 3; m < 6; ++m) integral += A / 3.0 * x.node(level * d.planform_nodes() + t[m], 2);
     a += A;
   }
-  require(a > 0.0, "regions", "no triangle in these regions");
+  MICROCOMP_REQUIRE(a > 0.0, "regions", "no triangle in these regions");
   return integral / a;
 }
 
@@ -535,9 +488,11 @@ double ExtrudedSolid::out_of_plane_fraction(const Eigen::VectorXd& dofs) const {
 SolidModes ExtrudedSolid::solve_modes(int count) const {
   const Impl& d = *impl_;
   const int n = dof_count();
-  require(count >= 1 && count < n / 2, "modes.count",
-          "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " + std::to_string(count));
-  require(d.model.material.density > 0.0, "solid.material.density", "must be > 0 for modes");
+  MICROCOMP_REQUIRE(
+      count >= 1 && count < n / 2, "modes.count",
+      "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " + std::to_string(count));
+  MICROCOMP_REQUIRE(d.model.material.density > 0.0, "solid.material.density",
+                    "must be > 0 for modes");
   detail::ShiftInvertOptions so;
   so.count = count;
   const detail::Eigenpairs eig = detail::shift_invert_eigenpairs(

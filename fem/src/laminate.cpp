@@ -15,8 +15,6 @@ std::string layer_field(std::size_t k, const char* what) {
   return "laminate.layers[" + std::to_string(k) + "]." + what;
 }
 
-std::string num(double v) { return format_number(v); }
-
 /// Sum of a per-layer capacitance over the piezo layers.
 double sum_over_piezo_layers(const Laminate& lam, double (*per_layer)(const Laminate&, int)) {
   double c = 0.0;
@@ -36,46 +34,52 @@ std::vector<double> layer_bottoms(const Laminate& lam) {
 }
 
 void validate(const Laminate& lam) {
-  require(std::isfinite(lam.outer_radius) && lam.outer_radius > 0.0, "laminate.outer_radius",
-          "must be > 0 m, got " + num(lam.outer_radius));
+  MICROCOMP_REQUIRE(std::isfinite(lam.outer_radius) && lam.outer_radius > 0.0,
+                    "laminate.outer_radius",
+                    "must be > 0 m, got " + format_number(lam.outer_radius));
   if (lam.edge == EdgeSupport::elastic)
-    require(
+    MICROCOMP_REQUIRE(
         std::isfinite(lam.edge_rotational_stiffness) && lam.edge_rotational_stiffness > 0.0,
         "laminate.edge_rotational_stiffness",
-        "must be > 0 N m/rad per m for an elastic edge, got " + num(lam.edge_rotational_stiffness));
-  require(!lam.layers.empty(), "laminate.layers", "need at least one layer");
+        "must be > 0 N m/rad per m for an elastic edge, got " +
+            format_number(lam.edge_rotational_stiffness));
+  MICROCOMP_REQUIRE(!lam.layers.empty(), "laminate.layers", "need at least one layer");
   for (std::size_t k = 0; k < lam.layers.size(); ++k) {
     const Layer& L = lam.layers[k];
-    require(std::isfinite(L.youngs_modulus) && L.youngs_modulus > 0.0,
-            layer_field(k, "youngs_modulus"), "must be > 0 Pa, got " + num(L.youngs_modulus));
-    require(std::isfinite(L.poisson_ratio) && L.poisson_ratio > -1.0 && L.poisson_ratio < 0.5,
-            layer_field(k, "poisson_ratio"),
-            "must satisfy -1 < nu < 0.5, got " + num(L.poisson_ratio));
-    require(std::isfinite(L.density) && L.density >= 0.0, layer_field(k, "density"),
-            "must be >= 0 kg/m^3, got " + num(L.density));
-    require(std::isfinite(L.thickness) && L.thickness > 0.0, layer_field(k, "thickness"),
-            "must be > 0 m, got " + num(L.thickness));
-    require(std::isfinite(L.r_inner) && L.r_inner >= 0.0, layer_field(k, "r_inner"),
-            "must be >= 0 m, got " + num(L.r_inner));
-    require(std::isfinite(L.r_outer) && L.r_outer > L.r_inner, layer_field(k, "r_inner"),
-            "inner radius " + num(L.r_inner) + " m must be below the outer radius " +
-                num(L.r_outer) + " m");
-    require(L.r_outer <= lam.outer_radius * (1.0 + 1e-12), layer_field(k, "r_outer"),
-            "layer radius " + num(L.r_outer) +
-                " m exceeds the plate edge Ro = " + num(lam.outer_radius) + " m");
+    MICROCOMP_REQUIRE(std::isfinite(L.youngs_modulus) && L.youngs_modulus > 0.0,
+                      layer_field(k, "youngs_modulus"),
+                      "must be > 0 Pa, got " + format_number(L.youngs_modulus));
+    MICROCOMP_REQUIRE(
+        std::isfinite(L.poisson_ratio) && L.poisson_ratio > -1.0 && L.poisson_ratio < 0.5,
+        layer_field(k, "poisson_ratio"),
+        "must satisfy -1 < nu < 0.5, got " + format_number(L.poisson_ratio));
+    MICROCOMP_REQUIRE(std::isfinite(L.density) && L.density >= 0.0, layer_field(k, "density"),
+                      "must be >= 0 kg/m^3, got " + format_number(L.density));
+    MICROCOMP_REQUIRE(std::isfinite(L.thickness) && L.thickness > 0.0, layer_field(k, "thickness"),
+                      "must be > 0 m, got " + format_number(L.thickness));
+    MICROCOMP_REQUIRE(std::isfinite(L.r_inner) && L.r_inner >= 0.0, layer_field(k, "r_inner"),
+                      "must be >= 0 m, got " + format_number(L.r_inner));
+    MICROCOMP_REQUIRE(std::isfinite(L.r_outer) && L.r_outer > L.r_inner, layer_field(k, "r_inner"),
+                      "inner radius " + format_number(L.r_inner) +
+                          " m must be below the outer radius " + format_number(L.r_outer) + " m");
+    MICROCOMP_REQUIRE(L.r_outer <= lam.outer_radius * (1.0 + 1e-12), layer_field(k, "r_outer"),
+                      "layer radius " + format_number(L.r_outer) +
+                          " m exceeds the plate edge Ro = " + format_number(lam.outer_radius) +
+                          " m");
     if (L.piezoelectric) {
-      require(L.d31.has_value(), layer_field(k, "d31"), "piezoelectric layer needs d31 (m/V)");
-      require(std::isfinite(*L.d31), layer_field(k, "d31"), "must be finite");
+      MICROCOMP_REQUIRE(L.d31.has_value(), layer_field(k, "d31"),
+                        "piezoelectric layer needs d31 (m/V)");
+      MICROCOMP_REQUIRE(std::isfinite(*L.d31), layer_field(k, "d31"), "must be finite");
     } else {
-      require(!L.d31.has_value(), layer_field(k, "d31"),
-              "d31 given on a layer not marked piezoelectric");
+      MICROCOMP_REQUIRE(!L.d31.has_value(), layer_field(k, "d31"),
+                        "d31 given on a layer not marked piezoelectric");
     }
     if (L.permittivity) {
-      require(std::isfinite(*L.permittivity) && *L.permittivity > 0.0,
-              layer_field(k, "permittivity"), "must be > 0 F/m");
+      MICROCOMP_REQUIRE(std::isfinite(*L.permittivity) && *L.permittivity > 0.0,
+                        layer_field(k, "permittivity"), "must be > 0 F/m");
     }
     if (L.z_bottom) {
-      require(std::isfinite(*L.z_bottom), layer_field(k, "z_bottom"), "must be finite");
+      MICROCOMP_REQUIRE(std::isfinite(*L.z_bottom), layer_field(k, "z_bottom"), "must be finite");
     }
   }
   // No two layers may fill the same volume.
@@ -88,25 +92,26 @@ void validate(const Laminate& lam) {
       const double tol_z = 1e-9 * std::min(A.thickness, B.thickness);
       const bool r_overlap = A.r_inner < B.r_outer - tol_r && B.r_inner < A.r_outer - tol_r;
       const bool z_overlap = z[i] < z[j] + B.thickness - tol_z && z[j] < z[i] + A.thickness - tol_z;
-      require(!(r_overlap && z_overlap), layer_field(j, "z_bottom"),
-              "layer '" + B.name + "' overlaps layer " + std::to_string(i) + " ('" + A.name + "')");
+      MICROCOMP_REQUIRE(
+          !(r_overlap && z_overlap), layer_field(j, "z_bottom"),
+          "layer '" + B.name + "' overlaps layer " + std::to_string(i) + " ('" + A.name + "')");
     }
   }
 }
 
 void validate(const Laminate& lam, const PlateLoad& load) {
-  require(load.layer_voltage.empty() || load.layer_voltage.size() == lam.layers.size(),
-          "load.layer_voltage",
-          "needs one entry per layer (" + std::to_string(lam.layers.size()) + ") or none, got " +
-              std::to_string(load.layer_voltage.size()));
+  MICROCOMP_REQUIRE(load.layer_voltage.empty() || load.layer_voltage.size() == lam.layers.size(),
+                    "load.layer_voltage",
+                    "needs one entry per layer (" + std::to_string(lam.layers.size()) +
+                        ") or none, got " + std::to_string(load.layer_voltage.size()));
   for (std::size_t k = 0; k < load.layer_voltage.size(); ++k) {
     const std::string f = "load.layer_voltage[" + std::to_string(k) + "]";
-    require(std::isfinite(load.layer_voltage[k]), f, "must be finite");
-    require(load.layer_voltage[k] == 0.0 || lam.layers[k].piezoelectric, f,
-            "voltage " + num(load.layer_voltage[k]) + " V on passive layer '" + lam.layers[k].name +
-                "'");
+    MICROCOMP_REQUIRE(std::isfinite(load.layer_voltage[k]), f, "must be finite");
+    MICROCOMP_REQUIRE(load.layer_voltage[k] == 0.0 || lam.layers[k].piezoelectric, f,
+                      "voltage " + format_number(load.layer_voltage[k]) + " V on passive layer '" +
+                          lam.layers[k].name + "'");
   }
-  require(std::isfinite(load.pressure), "load.pressure", "must be finite");
+  MICROCOMP_REQUIRE(std::isfinite(load.pressure), "load.pressure", "must be finite");
 }
 
 std::vector<double> region_breakpoints(const Laminate& lam) {
@@ -156,8 +161,9 @@ std::vector<LaminateRegion> laminate_regions(const Laminate& lam) {
       R.I2 += L.density * d3;
       R.layers.push_back(static_cast<int>(k));
     }
-    require(!R.layers.empty(), "laminate.layers",
-            "no layer covers " + num(R.r_inner) + " m < r < " + num(R.r_outer) + " m");
+    MICROCOMP_REQUIRE(!R.layers.empty(), "laminate.layers",
+                      "no layer covers " + format_number(R.r_inner) + " m < r < " +
+                          format_number(R.r_outer) + " m");
     regions.push_back(std::move(R));
   }
   return regions;
@@ -203,12 +209,12 @@ PlateLoad pressure_load(double pressure, Face face) {
 
 double piezo_free_capacitance(const Laminate& lam, int layer) {
   validate(lam);
-  require(layer >= 0 && layer < static_cast<int>(lam.layers.size()), "layer",
-          "index " + std::to_string(layer) + " out of range");
+  MICROCOMP_REQUIRE(layer >= 0 && layer < static_cast<int>(lam.layers.size()), "layer",
+                    "index " + std::to_string(layer) + " out of range");
   const Layer& L = lam.layers[layer];
-  require(L.piezoelectric, layer_field(layer, "piezoelectric"), "not a piezo layer");
-  require(L.permittivity.has_value(), layer_field(layer, "permittivity"),
-          "needed for the capacitance");
+  MICROCOMP_REQUIRE(L.piezoelectric, layer_field(layer, "piezoelectric"), "not a piezo layer");
+  MICROCOMP_REQUIRE(L.permittivity.has_value(), layer_field(layer, "permittivity"),
+                    "needed for the capacitance");
   const double area = std::numbers::pi * (L.r_outer * L.r_outer - L.r_inner * L.r_inner);
   return *L.permittivity * area / L.thickness;
 }
@@ -219,8 +225,8 @@ double piezo_clamped_capacitance(const Laminate& lam, int layer) {
   const double d31 = *L.d31;
   // e31 d31 with e31 = d31 E / (1 - nu): the permittivity lost to the blocked strain
   const double blocked = 2.0 * d31 * d31 * L.youngs_modulus / (1.0 - L.poisson_ratio);
-  require(blocked < *L.permittivity, layer_field(layer, "permittivity"),
-          "eps33^T must exceed 2 d31^2 E / (1 - nu) (planar coupling k_p < 1)");
+  MICROCOMP_REQUIRE(blocked < *L.permittivity, layer_field(layer, "permittivity"),
+                    "eps33^T must exceed 2 d31^2 E / (1 - nu) (planar coupling k_p < 1)");
   return free * (1.0 - blocked / *L.permittivity);
 }
 

@@ -8,11 +8,14 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 
 #include "dof_numbering.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "microcomp/fem/laminate.hpp"
+#include "microcomp/meshes/triangle_kernel.hpp"
 #include "shift_invert_modes.hpp"
 
 namespace microcomp::fem {
@@ -26,41 +29,9 @@ using ElemVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
 using ElemMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDofs, kMaxDofs>;
 using Row9 = Eigen::Matrix<double, 1, 9>;
 
-// Quadrature in area coordinates; weights sum to 1 (multiply by the area).
-struct TriPoint {
-  std::array<double, 3> L;
-  double w;
-};
-
-// Degree 2, 3 points: exact for the quadratic B^T C B of DKT + LST.
-const std::vector<TriPoint>& rule_degree2() {
-  static const std::vector<TriPoint> r = {{{2.0 / 3, 1.0 / 6, 1.0 / 6}, 1.0 / 3},
-                                          {{1.0 / 6, 2.0 / 3, 1.0 / 6}, 1.0 / 3},
-                                          {{1.0 / 6, 1.0 / 6, 2.0 / 3}, 1.0 / 3}};
-  return r;
-}
-
-// Dunavant degree 6, 12 points: exact for the cubic x cubic w mass.
-const std::vector<TriPoint>& rule_degree6() {
-  static const std::vector<TriPoint> r = [] {
-    std::vector<TriPoint> p;
-    auto perm3 = [&](double a, double b, double w) {
-      p.push_back({{a, b, b}, w});
-      p.push_back({{b, a, b}, w});
-      p.push_back({{b, b, a}, w});
-    };
-    perm3(0.501426509658179, 0.249286745170910, 0.116786275726379);
-    perm3(0.873821971016996, 0.063089014491502, 0.050844906370207);
-    const double a = 0.053145049844817, b = 0.310352451033784, c = 0.636502499121399;
-    const double w = 0.082851075618374;
-    for (const auto& L : std::vector<std::array<double, 3>>{
-             {a, b, c}, {a, c, b}, {b, a, c}, {b, c, a}, {c, a, b}, {c, b, a}}) {
-      p.push_back({L, w});
-    }
-    return p;
-  }();
-  return r;
-}
+// Quadrature: degree 2 (3 points) is exact for the quadratic B^T C B of
+// DKT + LST; degree 6 (12 points) for the cubic x cubic w mass.
+using meshes::TrianglePoint;
 
 // Stiffness and mass moments of one section about z = 0 (isotropic layers:
 // X66 = (X11 - X12) / 2 for X = A, B, D).
@@ -152,14 +123,11 @@ Element make_element(const meshes::TriangleMesh& mesh, int e) {
     E.x[i] = mesh.vertices[tri[i]].x;
     E.y[i] = mesh.vertices[tri[i]].y;
   }
-  const double two_a =
-      (E.x[1] - E.x[0]) * (E.y[2] - E.y[0]) - (E.x[2] - E.x[0]) * (E.y[1] - E.y[0]);
-  E.area = 0.5 * two_a;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    E.b[i] = (E.y[j] - E.y[k]) / two_a;
-    E.c[i] = (E.x[k] - E.x[j]) / two_a;
-  }
+  const meshes::TriangleGeometry g = meshes::triangle_geometry(
+      mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+  E.area = g.area;
+  E.b = g.dLdx;
+  E.c = g.dLdy;
   // grad w at corner i in terms of the DOFs: w_x = -theta_y, w_y = theta_x.
   auto gx = [](int i) {
     Row9 r = Row9::Zero();
@@ -223,30 +191,9 @@ Element make_element(const meshes::TriangleMesh& mesh, int e) {
   return E;
 }
 
-// P2 shape functions and their x, y derivatives at area coordinates L.
-struct P2Values {
-  std::array<double, 6> N, dx, dy;
-};
+using meshes::P2Values;
 P2Values p2(const Element& E, const std::array<double, 3>& L) {
-  P2Values v;
-  std::array<std::array<double, 3>, 6> dL{};  // dN_a / dL_i
-  for (int a = 0; a < 3; ++a) {
-    v.N[a] = L[a] * (2 * L[a] - 1);
-    dL[a] = {0, 0, 0};
-    dL[a][a] = 4 * L[a] - 1;
-  }
-  for (int m = 0; m < 3; ++m) {
-    const int i = m, j = (m + 1) % 3;
-    v.N[3 + m] = 4 * L[i] * L[j];
-    dL[3 + m] = {0, 0, 0};
-    dL[3 + m][i] = 4 * L[j];
-    dL[3 + m][j] = 4 * L[i];
-  }
-  for (int a = 0; a < 6; ++a) {
-    v.dx[a] = dL[a][0] * E.b[0] + dL[a][1] * E.b[1] + dL[a][2] * E.b[2];
-    v.dy[a] = dL[a][0] * E.c[0] + dL[a][1] * E.c[1] + dL[a][2] * E.c[2];
-  }
-  return v;
+  return meshes::p2_shape(L, E.b, E.c);
 }
 
 // Interpolation rows of one element at one point (local DOFs: 9 bending, then u, v
@@ -344,62 +291,62 @@ struct Core {
 
 void validate_model(const PlanformPlateModel& m, bool need_supports) {
   const meshes::TriangleMesh& mesh = m.mesh;
-  require(mesh.vertex_count() >= 3 && mesh.triangle_count() >= 1, "model.mesh",
-          "needs at least one triangle");
-  require(mesh.triangle_region.size() == mesh.triangles.size(), "model.mesh.triangle_region",
-          "needs one region tag per triangle");
+  MICROCOMP_REQUIRE(mesh.vertex_count() >= 3 && mesh.triangle_count() >= 1, "model.mesh",
+                    "needs at least one triangle");
+  MICROCOMP_REQUIRE(mesh.triangle_region.size() == mesh.triangles.size(),
+                    "model.mesh.triangle_region", "needs one region tag per triangle");
   for (int e = 0; e < mesh.triangle_count(); ++e) {
     const auto& t = mesh.triangles[e];
     for (int v : t) {
-      require(v >= 0 && v < mesh.vertex_count(), "model.mesh.triangles",
-              "triangle " + std::to_string(e) + " has vertex index " + std::to_string(v) +
-                  " out of range");
+      MICROCOMP_REQUIRE(v >= 0 && v < mesh.vertex_count(), "model.mesh.triangles",
+                        "triangle " + std::to_string(e) + " has vertex index " + std::to_string(v) +
+                            " out of range");
     }
     const auto& p = mesh.vertices;
-    const double two_a = (p[t[1]].x - p[t[0]].x) * (p[t[2]].y - p[t[0]].y) -
-                         (p[t[2]].x - p[t[0]].x) * (p[t[1]].y - p[t[0]].y);
-    require(std::isfinite(two_a) && two_a > 0.0, "model.mesh.triangles",
-            "triangle " + std::to_string(e) +
-                " is degenerate or clockwise (2A = " + std::to_string(two_a) + " m^2)");
+    const double area = meshes::triangle_geometry(p[t[0]], p[t[1]], p[t[2]]).area;
+    MICROCOMP_REQUIRE(std::isfinite(area) && area > 0.0, "model.mesh.triangles",
+                      "triangle " + std::to_string(e) +
+                          " is degenerate or clockwise (A = " + format_number(area) + " m^2)");
   }
-  require(!m.sections.empty(), "model.sections", "needs at least one section");
+  MICROCOMP_REQUIRE(!m.sections.empty(), "model.sections", "needs at least one section");
   std::set<int> covered;
   for (std::size_t i = 0; i < m.sections.size(); ++i) {
     const std::string f = "model.sections[" + std::to_string(i) + "]";
-    require(!m.sections[i].regions.empty(), f + ".regions", "needs at least one region tag");
+    MICROCOMP_REQUIRE(!m.sections[i].regions.empty(), f + ".regions",
+                      "needs at least one region tag");
     for (int r : m.sections[i].regions) {
-      require(covered.insert(r).second, f + ".regions",
-              "region " + std::to_string(r) + " is already in another section");
+      MICROCOMP_REQUIRE(covered.insert(r).second, f + ".regions",
+                        "region " + std::to_string(r) + " is already in another section");
     }
     make_section(m.sections[i], static_cast<int>(i));  // validates the layers
   }
   for (int e = 0; e < mesh.triangle_count(); ++e) {
-    require(covered.count(mesh.triangle_region[e]) > 0, "model.mesh.triangle_region",
-            "region " + std::to_string(mesh.triangle_region[e]) + " (triangle " +
-                std::to_string(e) + ") is in no section");
+    MICROCOMP_REQUIRE(covered.count(mesh.triangle_region[e]) > 0, "model.mesh.triangle_region",
+                      "region " + std::to_string(mesh.triangle_region[e]) + " (triangle " +
+                          std::to_string(e) + ") is in no section");
   }
   if (need_supports) {
-    require(!m.supports.empty(), "model.supports",
-            "needs at least one edge support (a free plate has 6 rigid-body modes)");
+    MICROCOMP_REQUIRE(!m.supports.empty(), "model.supports",
+                      "needs at least one edge support (a free plate has 6 rigid-body modes)");
   }
   for (std::size_t i = 0; i < m.supports.size(); ++i) {
     const int tag = m.supports[i].tag;
     const bool found = std::any_of(mesh.edges.begin(), mesh.edges.end(),
                                    [tag](const meshes::TaggedEdge& e) { return e.tag == tag; });
-    require(found, "model.supports[" + std::to_string(i) + "].tag",
-            "no mesh edge has tag " + std::to_string(tag));
+    MICROCOMP_REQUIRE(found, "model.supports[" + std::to_string(i) + "].tag",
+                      "no mesh edge has tag " + std::to_string(tag));
   }
   std::vector<char> twisted(mesh.triangle_count(), 0);
   for (std::size_t i = 0; i < m.strip_torsion.size(); ++i) {
     const StripTorsion& st = m.strip_torsion[i];
     const std::string f = "model.strip_torsion[" + std::to_string(i) + "]";
-    require(st.triangle >= 0 && st.triangle < mesh.triangle_count(), f + ".triangle",
-            "out of range");
-    require(!twisted[st.triangle], f + ".triangle", "has a strip torsion already");
+    MICROCOMP_REQUIRE(st.triangle >= 0 && st.triangle < mesh.triangle_count(), f + ".triangle",
+                      "out of range");
+    MICROCOMP_REQUIRE(!twisted[st.triangle], f + ".triangle", "has a strip torsion already");
     twisted[st.triangle] = 1;
-    require(std::isfinite(st.direction), f + ".direction", "must be finite");
-    require(st.torsion_ratio > 0.0 && st.torsion_ratio <= 1.0, f + ".torsion_ratio",
-            "must be in (0, 1]");
+    MICROCOMP_REQUIRE(std::isfinite(st.direction), f + ".direction", "must be finite");
+    MICROCOMP_REQUIRE(st.torsion_ratio > 0.0 && st.torsion_ratio <= 1.0, f + ".torsion_ratio",
+                      "must be in (0, 1]");
   }
 }
 
@@ -525,14 +472,16 @@ SpMat Core::assemble(bool stiffness, bool constrained, const SpMat& pattern) con
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   double* value = A.valuePtr();
-  const auto& rule = stiffness ? rule_degree2() : rule_degree6();
+  const std::span<const TrianglePoint> rule =
+      stiffness ? std::span<const TrianglePoint>(meshes::triangle_rule_degree2())
+                : std::span<const TrianglePoint>(meshes::triangle_rule_degree6());
   std::array<int, kMaxDofs> idx{};
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const Element& E = elements[e];
     const SectionData& S = sections[element_section[e]];
     const LaminateRegion& R = S.region;
     ElemMat me = ElemMat::Zero(nd, nd);
-    for (const TriPoint& g : rule) {
+    for (const TrianglePoint& g : rule) {
       const Rows r = rows_at(E, g.L, membrane_nodes, !stiffness);
       const double wa = g.w * E.area;
       if (stiffness) {
@@ -573,8 +522,8 @@ std::vector<char> Core::region_mask(const std::vector<int>& regions,
     for (int e = 0; e < model.mesh.triangle_count(); ++e) {
       if (model.mesh.triangle_region[e] == regions[i]) in[e] = 1, any = true;
     }
-    require(any, field + "[" + std::to_string(i) + "]",
-            "no triangle has region tag " + std::to_string(regions[i]));
+    MICROCOMP_REQUIRE(any, field + "[" + std::to_string(i) + "]",
+                      "no triangle has region tag " + std::to_string(regions[i]));
   }
   return in;
 }
@@ -586,7 +535,7 @@ Eigen::VectorXd Core::region_w_integral(const std::vector<int>& regions) const {
   for (std::size_t e = 0; e < elements.size(); ++e) {
     if (!in[e]) continue;
     const Element& E = elements[e];
-    for (const TriPoint& q : rule_degree6()) {
+    for (const TrianglePoint& q : meshes::triangle_rule_degree6()) {
       const Rows r = rows_at(E, q.L, membrane_nodes, true);
       for (int a = 0; a < 9; ++a) {
         const int i = free_dof(static_cast<int>(e), a);
@@ -679,12 +628,12 @@ Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
   for (std::size_t i = 0; i < load.region_pressure.size(); ++i) {
     const auto& [tag, p] = load.region_pressure[i];
     const std::string field = "load.region_pressure[" + std::to_string(i) + "]";
-    require(std::isfinite(p), field, "pressure must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(p), field, "pressure must be finite");
     bool any = false;
     for (int e = 0; e < mesh.triangle_count(); ++e) {
       if (mesh.triangle_region[e] == tag) q[e] += p, any = true;
     }
-    require(any, field, "no triangle has region tag " + std::to_string(tag));
+    MICROCOMP_REQUIRE(any, field, "no triangle has region tag " + std::to_string(tag));
   }
   // Piezo free resultants per section (laminate.hpp: N_p, M_p).
   std::vector<PiezoResultants> pz(d.sections.size());
@@ -696,8 +645,8 @@ Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
     pl.layer_voltage.assign(lam.layers.size(), 0.0);
     for (std::size_t i = 0; i < load.layer_voltage.size(); ++i) {
       const auto& [name, volts] = load.layer_voltage[i];
-      require(std::isfinite(volts), "load.layer_voltage[" + std::to_string(i) + "]",
-              "voltage must be finite");
+      MICROCOMP_REQUIRE(std::isfinite(volts), "load.layer_voltage[" + std::to_string(i) + "]",
+                        "voltage must be finite");
       for (std::size_t k = 0; k < lam.layers.size(); ++k) {
         if (lam.layers[k].piezoelectric && lam.layers[k].name == name) {
           pl.layer_voltage[k] += volts;
@@ -709,8 +658,8 @@ Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
     pz[s] = piezo_resultants(lam, d.sections[s].region, pl);
   }
   for (std::size_t i = 0; i < used.size(); ++i) {
-    require(used[i], "load.layer_voltage[" + std::to_string(i) + "]",
-            "no piezoelectric layer is named '" + load.layer_voltage[i].first + "'");
+    MICROCOMP_REQUIRE(used[i], "load.layer_voltage[" + std::to_string(i) + "]",
+                      "no piezoelectric layer is named '" + load.layer_voltage[i].first + "'");
   }
   for (int e = 0; e < mesh.triangle_count(); ++e) {
     const PiezoResultants& p = pz[d.element_section[e]];
@@ -720,7 +669,7 @@ Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
     ElemVec fe = ElemVec::Zero(nd);
     Eigen::Matrix<double, 6, 1> sp;
     sp << p.N, p.N, 0.0, p.M, p.M, 0.0;
-    for (const TriPoint& g : rule_degree6()) {
+    for (const TrianglePoint& g : meshes::triangle_rule_degree6()) {
       const Rows r = rows_at(E, g.L, d.membrane_nodes, true);
       const double wa = g.w * E.area;
       fe += wa * q[e] * r.w;                       // f += N_w^T q dA (pressure)
@@ -735,16 +684,17 @@ Eigen::VectorXd PlanformPlate::load_vector(const PlanformLoad& load) const {
   for (std::size_t i = 0; i < load.point_forces.size(); ++i) {
     const PointForce& pf = load.point_forces[i];
     const std::string field = "load.point_forces[" + std::to_string(i) + "]";
-    require(std::isfinite(pf.force), field + ".force", "must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(pf.force), field + ".force", "must be finite");
     int best = -1;
     double dist = 1e300;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
       const double r = std::hypot(mesh.vertices[v].x - pf.point.x, mesh.vertices[v].y - pf.point.y);
       if (r < dist) dist = r, best = v;
     }
-    require(dist <= 1e-9 * d.length_scale, field + ".point",
-            "(" + std::to_string(pf.point.x) + ", " + std::to_string(pf.point.y) +
-                ") m is not a mesh vertex (nearest is " + std::to_string(dist) + " m away)");
+    MICROCOMP_REQUIRE(dist <= 1e-9 * d.length_scale, field + ".point",
+                      "(" + std::to_string(pf.point.x) + ", " + std::to_string(pf.point.y) +
+                          ") m is not a mesh vertex (nearest is " + std::to_string(dist) +
+                          " m away)");
     const int k = d.free_index[5 * best];
     if (k >= 0) f(k) += pf.force;  // a force on a supported vertex goes to the support
   }
@@ -760,7 +710,7 @@ Eigen::SparseMatrix<double> PlanformPlate::pressure_load_matrix(
     if (!in[e]) continue;
     const Element& E = d.elements[e];
     Eigen::Matrix<double, 9, 3> le = Eigen::Matrix<double, 9, 3>::Zero();
-    for (const TriPoint& g : rule_degree6()) {
+    for (const TrianglePoint& g : meshes::triangle_rule_degree6()) {
       const Rows r = rows_at(E, g.L, d.membrane_nodes, true);
       for (int j = 0; j < 3; ++j)
         le.col(j) += g.w * E.area * g.L[j] * r.w.head<9>();  // N_w^T L_j dA
@@ -783,9 +733,9 @@ PlanformStaticSolution PlanformPlate::solve(const PlanformLoad& load) const {
 
 PlanformStaticSolution PlanformPlate::solve(const Eigen::VectorXd& f) const {
   const Impl& d = *impl_;
-  require(f.size() == dof_count(), "load_vector",
-          "has " + std::to_string(f.size()) + " entries, the plate has " +
-              std::to_string(dof_count()) + " free DOFs");
+  MICROCOMP_REQUIRE(f.size() == dof_count(), "load_vector",
+                    "has " + std::to_string(f.size()) + " entries, the plate has " +
+                        std::to_string(dof_count()) + " free DOFs");
   PlanformStaticSolution s;
   s.dofs = d.factor.solve(f);
   if (d.factor.info() != Eigen::Success || !s.dofs.allFinite()) {
@@ -810,7 +760,7 @@ PlanformStaticSolution PlanformPlate::solve(const Eigen::VectorXd& f) const {
 
 std::vector<double> PlanformPlate::vertex_deflection(const Eigen::VectorXd& x) const {
   const Impl& d = *impl_;
-  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  MICROCOMP_REQUIRE(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
   std::vector<double> w(d.model.mesh.vertex_count(), 0.0);
   for (int v = 0; v < d.model.mesh.vertex_count(); ++v) {
     const int i = d.free_index[5 * v];
@@ -821,12 +771,12 @@ std::vector<double> PlanformPlate::vertex_deflection(const Eigen::VectorXd& x) c
 
 double PlanformPlate::mean_deflection(const Eigen::VectorXd& x,
                                       const std::vector<int>& regions) const {
-  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  MICROCOMP_REQUIRE(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
   return impl_->region_w_integral(regions).dot(x) / area(regions);
 }
 
 double PlanformPlate::out_of_plane_fraction(const Eigen::VectorXd& x) const {
-  require(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
+  MICROCOMP_REQUIRE(x.size() == dof_count(), "dofs", "size does not match the plate's free DOFs");
   const Impl& d = *impl_;
   // phi^T M phi = int [I0 (u_m^2 + v_m^2) + I0 w^2 + (I2 - I1^2 / I0) |beta|^2] dA with
   // u_m = u + (I1 / I0) beta_x the motion of the section's mass centre: the first term
@@ -841,7 +791,7 @@ double PlanformPlate::out_of_plane_fraction(const Eigen::VectorXd& x) const {
       const int i = d.free_dof(static_cast<int>(e), a);
       if (i >= 0) xe(a) = x(i);
     }
-    for (const TriPoint& q : rule_degree6()) {
+    for (const TrianglePoint& q : meshes::triangle_rule_degree6()) {
       const Rows r = rows_at(E, q.L, d.membrane_nodes, true);
       const double um = r.u.dot(xe) + R.I1 / R.I0 * r.bx.dot(xe);
       const double vm = r.v.dot(xe) + R.I1 / R.I0 * r.by.dot(xe);
@@ -865,11 +815,13 @@ double PlanformPlate::area(const std::vector<int>& regions) const {
 PlanformModes PlanformPlate::solve_modes(int count, double shift_hz) const {
   const Impl& d = *impl_;
   const int n = dof_count();
-  require(count >= 1 && count < n / 2, "modes.count",
-          "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " + std::to_string(count));
-  require(std::isfinite(shift_hz) && shift_hz >= 0.0, "modes.shift_hz", "must be >= 0 Hz");
-  require(d.M.diagonal().minCoeff() > 0.0, "model.sections",
-          "modes need a positive density in every section");
+  MICROCOMP_REQUIRE(
+      count >= 1 && count < n / 2, "modes.count",
+      "must be between 1 and " + std::to_string(n / 2 - 1) + ", got " + std::to_string(count));
+  MICROCOMP_REQUIRE(std::isfinite(shift_hz) && shift_hz >= 0.0, "modes.shift_hz",
+                    "must be >= 0 Hz");
+  MICROCOMP_REQUIRE(d.M.diagonal().minCoeff() > 0.0, "model.sections",
+                    "modes need a positive density in every section");
   detail::ShiftInvertOptions so;
   so.count = count;
   so.sigma = std::pow(kTwoPi * shift_hz, 2);

@@ -139,7 +139,7 @@ std::vector<int> disc_regions_of(const meshes::TriangleMesh& mesh) {
   std::vector<int> disc;
   for (int r : plate_disc_regions())
     if (tags.count(r)) disc.push_back(r);
-  require(!disc.empty(), "mesh.triangle_region", "no plate-disc triangles");
+  MICROCOMP_REQUIRE(!disc.empty(), "mesh.triangle_region", "no plate-disc triangles");
   return disc;
 }
 
@@ -285,9 +285,9 @@ std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
 double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double youngs_modulus,
                               double thickness) {
   valve.validate();
-  require(std::isfinite(youngs_modulus) && youngs_modulus > 0.0, "youngs_modulus",
-          "must be > 0 Pa");
-  require(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
+  MICROCOMP_REQUIRE(std::isfinite(youngs_modulus) && youngs_modulus > 0.0, "youngs_modulus",
+                    "must be > 0 Pa");
+  MICROCOMP_REQUIRE(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
   const double t3 = thickness * thickness * thickness;
   double k = 0.0;
   for (const meshes::TetherArm& arm : valve.arms) {
@@ -306,9 +306,9 @@ namespace {
 // Checked before meshing, so a bad thickness is reported before the geometry.
 void check_plate_inputs(const ValvePlateMaterial& material, double thickness,
                         const ValvePlateOptions& options) {
-  require(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
-  require(material.density > 0.0, "material.density", "must be > 0 kg/m^3 (modes)");
-  require(options.mode_count >= 1, "options.mode_count", "must be >= 1");
+  MICROCOMP_REQUIRE(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
+  MICROCOMP_REQUIRE(material.density > 0.0, "material.density", "must be > 0 kg/m^3 (modes)");
+  MICROCOMP_REQUIRE(options.mode_count >= 1, "options.mode_count", "must be >= 1");
 }
 
 }  // namespace
@@ -317,18 +317,19 @@ namespace {
 
 // The anchor edge tags of a valve mesh, ascending.
 std::vector<int> anchor_tags(const meshes::TriangleMesh& mesh) {
-  require(std::any_of(mesh.triangle_region.begin(), mesh.triangle_region.end(), is_plate),
-          "mesh.triangle_region",
-          "no plate-disc triangles (regions seat_hole = " +
-              std::to_string(meshes::valve_regions::seat_hole) +
-              ", seat_land = " + std::to_string(meshes::valve_regions::seat_land) + ")");
+  MICROCOMP_REQUIRE(std::any_of(mesh.triangle_region.begin(), mesh.triangle_region.end(), is_plate),
+                    "mesh.triangle_region",
+                    "no plate-disc triangles (regions seat_hole = " +
+                        std::to_string(meshes::valve_regions::seat_hole) +
+                        ", seat_land = " + std::to_string(meshes::valve_regions::seat_land) + ")");
   std::set<int> anchors;
   for (const meshes::TaggedEdge& e : mesh.edges) {
     if (e.tag >= meshes::valve_edges::anchor_base) anchors.insert(e.tag);
   }
-  require(!anchors.empty(), "mesh.edges",
-          "no anchor edge (tag >= anchor_base = " +
-              std::to_string(meshes::valve_edges::anchor_base) + "): the plate would be free");
+  MICROCOMP_REQUIRE(
+      !anchors.empty(), "mesh.edges",
+      "no anchor edge (tag >= anchor_base = " + std::to_string(meshes::valve_edges::anchor_base) +
+          "): the plate would be free");
   return {anchors.begin(), anchors.end()};
 }
 
@@ -389,8 +390,8 @@ ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  require(options.model != ValveStructureModel::solid, "options.model",
-          "an assembled plate cannot be characterised as a solid");
+  MICROCOMP_REQUIRE(options.model != ValveStructureModel::solid, "options.model",
+                    "an assembled plate cannot be characterised as a solid");
   ValvePlateCharacterization c = start_characterization(plate.model().strip_torsion.empty()
                                                             ? ValveStructureModel::kirchhoff_plate
                                                             : ValveStructureModel::plate,
@@ -471,7 +472,7 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
                                                          const std::vector<ArmStrip>& strips) {
   check_plate_inputs(material, thickness, options);
   if (options.model == ValveStructureModel::solid) {
-    require(options.solid_layers >= 1, "options.solid_layers", "must be >= 1");
+    MICROCOMP_REQUIRE(options.solid_layers >= 1, "options.solid_layers", "must be >= 1");
     const ExtrudedSolid solid(
         valve_solid_model(std::move(mesh), material, thickness, options.solid_layers));
     return characterize_valve_plate(solid, material, thickness, options);

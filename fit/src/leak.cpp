@@ -43,8 +43,8 @@ LeakFit fit_leak(const std::vector<LeakPoint>& points, const LeakOptions& option
   const auto [lo, hi] = std::minmax_element(
       points.begin(), points.end(),
       [](const LeakPoint& a, const LeakPoint& b) { return a.back_pressure < b.back_pressure; });
-  require(hi->back_pressure > lo->back_pressure, "points.back_pressure",
-          "all back pressures are equal: the slope beta is undetermined");
+  MICROCOMP_REQUIRE(hi->back_pressure > lo->back_pressure, "points.back_pressure",
+                    "all back pressures are equal: the slope beta is undetermined");
 
   const double flow_scale = m_max > 0.0 ? m_max : 1.0;
   const double beta_scale = flow_scale / dp_max;

@@ -75,11 +75,13 @@ struct BlackBoxResidual {
 FitResult fit_black_box(const BlackBoxProblem& problem, const FitOptions& options) {
   validate(options);
   const std::size_t p = problem.parameters.size();
-  require(p >= 1, "problem.parameters", "needs at least one parameter");
-  require(static_cast<bool>(problem.residuals), "problem.residuals", "no model function given");
+  MICROCOMP_REQUIRE(p >= 1, "problem.parameters", "needs at least one parameter");
+  MICROCOMP_REQUIRE(static_cast<bool>(problem.residuals), "problem.residuals",
+                    "no model function given");
   detail::require_enough_points(problem.residual_count, p, "problem.residual_count");
-  require(problem.relative_step > 0.0 && problem.relative_step < 0.1, "problem.relative_step",
-          "must be in (0, 0.1), got " + std::to_string(problem.relative_step));
+  MICROCOMP_REQUIRE(problem.relative_step > 0.0 && problem.relative_step < 0.1,
+                    "problem.relative_step",
+                    "must be in (0, 0.1), got " + std::to_string(problem.relative_step));
 
   auto cache = std::make_shared<ModelCache>(problem, 2 * p + 4);
   detail::ProblemSpec spec;

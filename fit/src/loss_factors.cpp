@@ -3,28 +3,23 @@
 #include <ceres/autodiff_cost_function.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "microcomp/physics/radial_gap.hpp"
 #include "solve.hpp"
 #include "validate_inputs.hpp"
 
 namespace microcomp::fit {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-// p_L = xi1 * c1 * Q + xi2 * c2 * Q^2   (Eq. 3-22 with a1 = xi1 c1, a2 = xi2 c2)
-template <typename T>
-T loss_factor_model(const T& xi1, const T& xi2, double c1, double c2, double q) {
-  return xi1 * c1 * q + xi2 * c2 * q * q;
-}
-
-// One pressure-flow point; u = (xi1, xi2), both O(1).
+// One pressure-flow point at gap height h; u = (xi1, xi2), both O(1).
 struct LossFactorResidual {
-  double q, p, c1, c2, inverse_scale;
+  double q, p, h, inverse_scale;
+  physics::RadialGapGeometry geometry;
+  physics::Gas gas;
   template <typename T>
   bool operator()(const T* u, T* r) const {
-    r[0] = (loss_factor_model(u[0], u[1], c1, c2, q) - p) * inverse_scale;
+    r[0] = (physics::loss_factor_pressure_drop(geometry, gas, T(h), u[0], u[1], T(q)) - p) *
+           inverse_scale;
     return true;
   }
 };
@@ -34,46 +29,29 @@ void check_points(const std::vector<PressureFlowPoint>& points, const std::strin
     const std::string f = prefix + "[" + std::to_string(i) + "].";
     detail::require_finite(points[i].volume_flow, f + "volume_flow");
     detail::require_finite(points[i].pressure_drop, f + "pressure_drop");
-    require(points[i].volume_flow >= 0.0, f + "volume_flow",
-            "must be >= 0, got " + std::to_string(points[i].volume_flow));
+    MICROCOMP_REQUIRE(points[i].volume_flow >= 0.0, f + "volume_flow",
+                      "must be >= 0, got " + std::to_string(points[i].volume_flow));
   }
 }
 
 }  // namespace
 
-double viscous_coefficient(const RadialGapGeometry& geometry, const GasProperties& gas,
-                           double gap_height) {
-  return 6.0 * gas.viscosity * std::log(geometry.outer_radius / geometry.inner_radius) /
-         (kPi * gap_height * gap_height * gap_height);  // Eq. 3-23 denominator
-}
-
-double inertial_coefficient(const RadialGapGeometry& geometry, const GasProperties& gas,
-                            double gap_height) {
-  const double rs = geometry.outer_radius + geometry.inner_radius;
-  return gas.density / (4.0 * kPi * kPi * gap_height * gap_height * rs * rs);  // Eq. 3-24
-}
-
-double loss_factor_pressure_drop(const RadialGapGeometry& geometry, const GasProperties& gas,
-                                 double gap_height, double xi1, double xi2, double volume_flow) {
-  return loss_factor_model(xi1, xi2, viscous_coefficient(geometry, gas, gap_height),
-                           inertial_coefficient(geometry, gas, gap_height), volume_flow);
-}
-
 LossFactorFit fit_loss_factors(const std::vector<PressureFlowPoint>& points,
-                               const RadialGapGeometry& geometry, const GasProperties& gas,
+                               const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                                double gap_height, const FitOptions& options) {
   detail::validate_geometry(geometry);
-  detail::validate_gas(gas);
+  gas.validate();
   detail::require_finite(gap_height, "gap_height");
-  require(gap_height > 0.0, "gap_height", "must be > 0, got " + std::to_string(gap_height));
+  MICROCOMP_REQUIRE(gap_height > 0.0, "gap_height",
+                    "must be > 0, got " + std::to_string(gap_height));
   detail::require_enough_points(points.size(), 2, "points");
   check_points(points, "points");
   std::vector<double> sigmas(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) sigmas[i] = points[i].sigma;
   const bool weighted = detail::check_sigmas(sigmas, "points", "sigma");
 
-  const double c1 = viscous_coefficient(geometry, gas, gap_height);
-  const double c2 = inertial_coefficient(geometry, gas, gap_height);
+  const double c1 = physics::viscous_coefficient(geometry, gas.viscosity, gap_height);
+  const double c2 = physics::inertial_coefficient(geometry, gas.density, gap_height);
   double p_max = 0.0;
   for (const auto& pt : points) p_max = std::max(p_max, std::abs(pt.pressure_drop));
 
@@ -89,13 +67,15 @@ LossFactorFit fit_loss_factors(const std::vector<PressureFlowPoint>& points,
     for (std::size_t i = 0; i < points.size(); ++i)
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<LossFactorResidual, 1, 2>(new LossFactorResidual{
-              points[i].volume_flow, points[i].pressure_drop, c1, c2, inv[i]}),
+              points[i].volume_flow, points[i].pressure_drop, gap_height, inv[i], geometry, gas}),
           loss, u);
   };
   spec.raw_residuals = [&](const std::vector<double>& x) {
     std::vector<double> r(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
-      r[i] = loss_factor_model(x[0], x[1], c1, c2, points[i].volume_flow) - points[i].pressure_drop;
+      r[i] = physics::loss_factor_pressure_drop(geometry, gas, gap_height, x[0], x[1],
+                                                points[i].volume_flow) -
+             points[i].pressure_drop;
     return r;
   };
 
@@ -112,10 +92,10 @@ LossFactorFit fit_loss_factors(const std::vector<PressureFlowPoint>& points,
 }
 
 std::vector<LossFactorFit> fit_loss_factor_table(const std::vector<GapPressureFlow>& curves,
-                                                 const RadialGapGeometry& geometry,
-                                                 const GasProperties& gas,
+                                                 const physics::RadialGapGeometry& geometry,
+                                                 const physics::Gas& gas,
                                                  const FitOptions& options) {
-  require(!curves.empty(), "curves", "no gap heights given");
+  MICROCOMP_REQUIRE(!curves.empty(), "curves", "no gap heights given");
   std::vector<LossFactorFit> table;
   table.reserve(curves.size());
   for (std::size_t k = 0; k < curves.size(); ++k) {

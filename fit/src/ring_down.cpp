@@ -38,20 +38,20 @@ struct RingDownResidual {
 };
 
 void check_record(const RingDownRecord& rec) {
-  require(rec.time.size() == rec.displacement.size(), "record.displacement",
-          "has " + std::to_string(rec.displacement.size()) + " samples but record.time has " +
-              std::to_string(rec.time.size()));
+  MICROCOMP_REQUIRE(rec.time.size() == rec.displacement.size(), "record.displacement",
+                    "has " + std::to_string(rec.displacement.size()) +
+                        " samples but record.time has " + std::to_string(rec.time.size()));
   detail::require_enough_points(rec.time.size(), 5, "record.time");
   for (std::size_t i = 0; i < rec.time.size(); ++i) {
     detail::require_finite(rec.time[i], "record.time[" + std::to_string(i) + "]");
     detail::require_finite(rec.displacement[i], "record.displacement[" + std::to_string(i) + "]");
     if (i > 0)
-      require(rec.time[i] > rec.time[i - 1], "record.time[" + std::to_string(i) + "]",
-              "times must increase strictly (" + std::to_string(rec.time[i - 1]) + " then " +
-                  std::to_string(rec.time[i]) + " s)");
+      MICROCOMP_REQUIRE(rec.time[i] > rec.time[i - 1], "record.time[" + std::to_string(i) + "]",
+                        "times must increase strictly (" + std::to_string(rec.time[i - 1]) +
+                            " then " + std::to_string(rec.time[i]) + " s)");
   }
   detail::require_finite(rec.sigma, "record.sigma");
-  require(rec.sigma >= 0.0, "record.sigma", "must be >= 0 (0 = unknown)");
+  MICROCOMP_REQUIRE(rec.sigma >= 0.0, "record.sigma", "must be >= 0 (0 = unknown)");
 }
 
 double median(std::vector<double> v) {
@@ -151,8 +151,9 @@ LogDecrement log_decrement(const RingDownRecord& record) {
 RingDownFit fit_ring_down(const RingDownRecord& record, const RingDownOptions& options) {
   check_record(record);
   if (options.stiffness)
-    require(std::isfinite(*options.stiffness) && *options.stiffness > 0.0, "options.stiffness",
-            "must be > 0, got " + std::to_string(*options.stiffness));
+    MICROCOMP_REQUIRE(std::isfinite(*options.stiffness) && *options.stiffness > 0.0,
+                      "options.stiffness",
+                      "must be > 0, got " + std::to_string(*options.stiffness));
   RingDownFit out;
   out.log_decrement = log_decrement(record);
   const auto& ld = out.log_decrement;
@@ -160,8 +161,9 @@ RingDownFit fit_ring_down(const RingDownRecord& record, const RingDownOptions& o
   const double t0 = record.time.front();
 
   // First guesses from the extrema (or the options).
-  require(e.size() >= 2 || options.frequency_guess.has_value(), "record.displacement",
-          "fewer than two oscillation extrema: no ring-down to fit (give a frequency guess?)");
+  MICROCOMP_REQUIRE(
+      e.size() >= 2 || options.frequency_guess.has_value(), "record.displacement",
+      "fewer than two oscillation extrema: no ring-down to fit (give a frequency guess?)");
   double zeta = options.damping_ratio_guess.value_or(ld.ok ? ld.damping_ratio : 0.05);
   zeta = std::clamp(zeta, 1e-3, 0.9);
   double f = 0.0;
@@ -171,8 +173,8 @@ RingDownFit fit_ring_down(const RingDownRecord& record, const RingDownOptions& o
     const double half = (e.back().t - e.front().t) / static_cast<double>(e.size() - 1);
     f = 1.0 / (2.0 * half * std::sqrt(1.0 - zeta * zeta));
   }
-  require(std::isfinite(f) && f > 0.0, "options.frequency_guess",
-          "must be > 0, got " + std::to_string(f));
+  MICROCOMP_REQUIRE(std::isfinite(f) && f > 0.0, "options.frequency_guess",
+                    "must be > 0, got " + std::to_string(f));
   const double omega = kTwoPi * f, omega_d = omega * std::sqrt(1.0 - zeta * zeta);
   double x_inf = median(record.displacement), amplitude = 0.0, phase = 0.0;
   if (e.size() >= 2) {

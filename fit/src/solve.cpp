@@ -10,13 +10,13 @@
 namespace microcomp::fit {
 
 void validate(const FitOptions& options) {
-  require(options.loss_scale > 0.0 && std::isfinite(options.loss_scale), "options.loss_scale",
-          "must be > 0, got " + std::to_string(options.loss_scale));
-  require(options.max_iterations >= 1, "options.max_iterations",
-          "must be >= 1, got " + std::to_string(options.max_iterations));
-  require(options.function_tolerance >= 0.0 && options.gradient_tolerance >= 0.0 &&
-              options.parameter_tolerance >= 0.0,
-          "options.tolerances", "must be >= 0");
+  MICROCOMP_REQUIRE(options.loss_scale > 0.0 && std::isfinite(options.loss_scale),
+                    "options.loss_scale", "must be > 0, got " + std::to_string(options.loss_scale));
+  MICROCOMP_REQUIRE(options.max_iterations >= 1, "options.max_iterations",
+                    "must be >= 1, got " + std::to_string(options.max_iterations));
+  MICROCOMP_REQUIRE(options.function_tolerance >= 0.0 && options.gradient_tolerance >= 0.0 &&
+                        options.parameter_tolerance >= 0.0,
+                    "options.tolerances", "must be >= 0");
 }
 
 const Estimate& FitResult::estimate(std::string_view name) const {
@@ -105,21 +105,21 @@ bool check_sigmas(const std::vector<double>& sigmas, const std::string& field_pr
   for (std::size_t i = 0; i < sigmas.size(); ++i) {
     const std::string field = field_prefix + "[" + std::to_string(i) + "]." + field_name;
     require_finite(sigmas[i], field);
-    require(sigmas[i] >= 0.0, field,
-            "must be >= 0 (0 = unknown), got " + std::to_string(sigmas[i]));
+    MICROCOMP_REQUIRE(sigmas[i] >= 0.0, field,
+                      "must be >= 0 (0 = unknown), got " + std::to_string(sigmas[i]));
     if (sigmas[i] > 0.0) ++positive;
   }
   if (positive == 0) return false;
-  require(positive == sigmas.size(), field_prefix + "." + field_name,
-          "give a sigma for every point or for none (" + std::to_string(positive) + " of " +
-              std::to_string(sigmas.size()) + " given)");
+  MICROCOMP_REQUIRE(positive == sigmas.size(), field_prefix + "." + field_name,
+                    "give a sigma for every point or for none (" + std::to_string(positive) +
+                        " of " + std::to_string(sigmas.size()) + " given)");
   return true;
 }
 
 void require_enough_points(std::size_t points, std::size_t parameters, const std::string& field) {
-  require(points >= parameters, field,
-          "needs at least " + std::to_string(parameters) + " points for " +
-              std::to_string(parameters) + " parameters, got " + std::to_string(points));
+  MICROCOMP_REQUIRE(points >= parameters, field,
+                    "needs at least " + std::to_string(parameters) + " points for " +
+                        std::to_string(parameters) + " parameters, got " + std::to_string(points));
 }
 
 namespace {
@@ -133,11 +133,12 @@ Stage initial_stage(const ProblemSpec& spec) {
   stage.u.resize(p);
   for (std::size_t j = 0; j < p; ++j) {
     const auto& s = spec.parameters[j];
-    require(s.scale > 0.0 && std::isfinite(s.scale), "parameters." + s.name + ".scale",
-            "must be > 0, got " + std::to_string(s.scale));
-    require(std::isfinite(s.initial) && s.initial >= s.lower && s.initial <= s.upper,
-            "parameters." + s.name + ".initial",
-            "initial guess " + std::to_string(s.initial) + " is not finite or outside its bounds");
+    MICROCOMP_REQUIRE(s.scale > 0.0 && std::isfinite(s.scale), "parameters." + s.name + ".scale",
+                      "must be > 0, got " + std::to_string(s.scale));
+    MICROCOMP_REQUIRE(
+        std::isfinite(s.initial) && s.initial >= s.lower && s.initial <= s.upper,
+        "parameters." + s.name + ".initial",
+        "initial guess " + std::to_string(s.initial) + " is not finite or outside its bounds");
     stage.u[j] = s.initial / s.scale;
   }
   stage.inverse_scale.assign(n, 1.0 / spec.data_scale);
@@ -148,8 +149,9 @@ Stage initial_stage(const ProblemSpec& spec) {
   {
     const auto r0 = spec.raw_residuals(to_si(spec, stage.u));
     for (std::size_t i = 0; i < r0.size(); ++i)
-      require(std::isfinite(r0[i]), "initial_guess",
-              "the model is not finite at the first guess (residual " + std::to_string(i) + ")");
+      MICROCOMP_REQUIRE(
+          std::isfinite(r0[i]), "initial_guess",
+          "the model is not finite at the first guess (residual " + std::to_string(i) + ")");
   }
   return stage;
 }

@@ -4,32 +4,33 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
+#include "microcomp/physics/radial_gap.hpp"
 #include "solve.hpp"
 #include "validate_inputs.hpp"
 
 namespace microcomp::fit {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-// Constants of one geometry: L = ln(r2/r1), S = pi (r2^2 - r1^2) / (2 L) (W = S p, Eq. 3-19).
+// Constants of one geometry: the lubrication resistance of a unit gap height,
+// a1(h) h^3 = 6 mu ln(r2/r1) / pi (Eq. 3-21), and the film load area S of W = S p
+// (Eq. 3-19).
 struct GapConstants {
-  double six_mu_l;  // 6 mu L, Pa s
-  double s;         // S, m^2
+  physics::RadialGapGeometry geometry;
+  double viscosity;        // mu, Pa s
+  double unit_resistance;  // a1(h) h^3, Pa s
+  double s;                // S, m^2
 };
 
-GapConstants constants(const RadialGapGeometry& g, const GasProperties& gas) {
-  const double l = std::log(g.outer_radius / g.inner_radius);
-  return {6.0 * gas.viscosity * l,
-          kPi * (g.outer_radius * g.outer_radius - g.inner_radius * g.inner_radius) / (2.0 * l)};
+GapConstants constants(const physics::RadialGapGeometry& g, const physics::Gas& gas) {
+  return {g, gas.viscosity, physics::viscous_coefficient(g, gas.viscosity, 1.0),
+          physics::film_load_area(g)};
 }
 
 // Q = pi h^3 p / (6 xi1 mu L)   (Eq. 3-21, and Eq. 3-27 with xi1 = 1)
 template <typename T>
 T gap_flow(const T& h, const T& xi1, double pressure, const GapConstants& c) {
-  return kPi * h * h * h * pressure / (xi1 * c.six_mu_l);
+  return physics::lubrication_flow(c.geometry, c.viscosity, h, T(pressure), xi1);
 }
 
 // h(p) = h0 + S max(0, p - p_lift) / (xi k_v)   (corrected Eq. 3-26 from the lift point)
@@ -86,8 +87,7 @@ struct TwoRegimeResidual {
 // m = C_f pi D z sqrt(2 rho |dp|) sign(dp)   (Eq. 4-12 to 4-17)
 template <typename T>
 T orifice_model(const T& cf, double d, double rho, double z, double dp) {
-  const double g = kPi * d * z * std::sqrt(2.0 * rho * std::abs(dp)) * (dp < 0.0 ? -1.0 : 1.0);
-  return cf * g;
+  return physics::curtain_mass_flow(cf, d, z, rho, std::copysign(std::sqrt(std::abs(dp)), dp));
 }
 
 // u0 = C_f / scale
@@ -110,12 +110,13 @@ bool check_curve(const std::vector<ValveCurvePoint>& points, std::size_t paramet
     const std::string f = "points[" + std::to_string(i) + "].";
     detail::require_finite(points[i].pressure, f + "pressure");
     detail::require_finite(points[i].volume_flow, f + "volume_flow");
-    require(points[i].pressure >= 0.0, f + "pressure",
-            "a forward curve needs pressure >= 0, got " + std::to_string(points[i].pressure));
+    MICROCOMP_REQUIRE(
+        points[i].pressure >= 0.0, f + "pressure",
+        "a forward curve needs pressure >= 0, got " + std::to_string(points[i].pressure));
     sigmas[i] = points[i].sigma;
     q_max = std::max(q_max, std::abs(points[i].volume_flow));
   }
-  require(q_max > 0.0, "points.volume_flow", "every flow is zero: nothing to fit");
+  MICROCOMP_REQUIRE(q_max > 0.0, "points.volume_flow", "every flow is zero: nothing to fit");
   return detail::check_sigmas(sigmas, "points", "sigma");
 }
 
@@ -142,18 +143,18 @@ double median_estimate(const std::vector<ValveCurvePoint>& points, F est) {
 
 }  // namespace
 
-double fixed_plate_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double fixed_plate_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                         double gap_height, double xi1, double pressure) {
   return gap_flow(gap_height, xi1, pressure, constants(geometry, gas));
 }
 
-double flexible_plate_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double flexible_plate_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                            double stiffness, double xi, double initial_gap, double pressure) {
   const auto c = constants(geometry, gas);
   return gap_flow(deflected_gap(initial_gap, 0.0, xi * stiffness, pressure, c), 1.0, pressure, c);
 }
 
-double two_regime_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double two_regime_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                        double initial_gap, double xi1, double lift_pressure, double stiffness,
                        double xi, double pressure) {
   const auto c = constants(geometry, gas);
@@ -162,19 +163,21 @@ double two_regime_flow(const RadialGapGeometry& geometry, const GasProperties& g
 }
 
 ValveCurveFit fit_fixed_plate(const std::vector<ValveCurvePoint>& points,
-                              const RadialGapGeometry& geometry, const GasProperties& gas,
+                              const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                               const FixedPlateOptions& options) {
   detail::validate_geometry(geometry);
-  detail::validate_gas(gas);
+  gas.validate();
   double q_max = 0.0;
   const bool weighted = check_curve(points, 1, q_max);
   const auto c = constants(geometry, gas);
   if (options.fit_gap)
-    require(std::isfinite(options.loss_factor) && options.loss_factor > 0.0, "options.loss_factor",
-            "must be > 0, got " + std::to_string(options.loss_factor));
+    MICROCOMP_REQUIRE(std::isfinite(options.loss_factor) && options.loss_factor > 0.0,
+                      "options.loss_factor",
+                      "must be > 0, got " + std::to_string(options.loss_factor));
   else
-    require(std::isfinite(options.gap_height) && options.gap_height > 0.0, "options.gap_height",
-            "must be > 0, got " + std::to_string(options.gap_height));
+    MICROCOMP_REQUIRE(std::isfinite(options.gap_height) && options.gap_height > 0.0,
+                      "options.gap_height",
+                      "must be > 0, got " + std::to_string(options.gap_height));
 
   // First guess from the conductance G = sum(Q p) / sum(p^2) of the straight line.
   double sqp = 0.0, spp = 0.0;
@@ -186,8 +189,8 @@ ValveCurveFit fit_fixed_plate(const std::vector<ValveCurvePoint>& points,
   double h_guess = options.gap_guess;
   double xi1_guess = 1.0;
   if (g > 0.0) {
-    h_guess = std::cbrt(g * options.loss_factor * c.six_mu_l / kPi);
-    xi1_guess = kPi * std::pow(options.gap_height, 3) / (g * c.six_mu_l);
+    h_guess = std::cbrt(g * options.loss_factor * c.unit_resistance);
+    xi1_guess = std::pow(options.gap_height, 3) / (g * c.unit_resistance);
   }
   detail::ProblemSpec spec;
   if (options.fit_gap)
@@ -222,11 +225,11 @@ ValveCurveFit fit_fixed_plate(const std::vector<ValveCurvePoint>& points,
   const double v = out.fit.parameters[0].value;
   if (options.fit_gap) {
     const double xi1 = options.loss_factor;
-    const double gc = kPi * v * v * v / (xi1 * c.six_mu_l);
+    const double gc = v * v * v / (xi1 * c.unit_resistance);
     out.fit.derived.push_back(
         detail::propagate(out.fit, "conductance", "m^3/(s Pa)", gc, {3.0 * gc / v}));
   } else {
-    const double gc = kPi * std::pow(options.gap_height, 3) / (v * c.six_mu_l);
+    const double gc = std::pow(options.gap_height, 3) / (v * c.unit_resistance);
     out.fit.derived.push_back(
         detail::propagate(out.fit, "conductance", "m^3/(s Pa)", gc, {-gc / v}));
   }
@@ -234,24 +237,26 @@ ValveCurveFit fit_fixed_plate(const std::vector<ValveCurvePoint>& points,
 }
 
 ValveCurveFit fit_flexible_plate(const std::vector<ValveCurvePoint>& points,
-                                 const RadialGapGeometry& geometry, const GasProperties& gas,
-                                 const FlexiblePlateOptions& options) {
+                                 const physics::RadialGapGeometry& geometry,
+                                 const physics::Gas& gas, const FlexiblePlateOptions& options) {
   detail::validate_geometry(geometry);
-  detail::validate_gas(gas);
+  gas.validate();
   double q_max = 0.0;
   const std::size_t np = options.fit_initial_gap ? 2 : 1;
   const bool weighted = check_curve(points, np, q_max);
   const auto c = constants(geometry, gas);
   const double known = options.fit_xi ? options.stiffness : options.xi;
-  require(std::isfinite(known) && known > 0.0, options.fit_xi ? "options.stiffness" : "options.xi",
-          "must be > 0, got " + std::to_string(known));
-  require(std::isfinite(options.initial_gap) && options.initial_gap >= 0.0, "options.initial_gap",
-          "must be >= 0, got " + std::to_string(options.initial_gap));
+  MICROCOMP_REQUIRE(std::isfinite(known) && known > 0.0,
+                    options.fit_xi ? "options.stiffness" : "options.xi",
+                    "must be > 0, got " + std::to_string(known));
+  MICROCOMP_REQUIRE(std::isfinite(options.initial_gap) && options.initial_gap >= 0.0,
+                    "options.initial_gap",
+                    "must be >= 0, got " + std::to_string(options.initial_gap));
 
   // First guess of K = xi k_v from each point with h0 neglected:
   // Q = pi (S p / K)^3 p / (6 mu L)  =>  K = S p cbrt(pi p / (6 mu L Q)).
   double k_guess = median_estimate(points, [&](const ValveCurvePoint& pt) {
-    const double h = std::cbrt(pt.volume_flow * c.six_mu_l / (kPi * pt.pressure));
+    const double h = std::cbrt(pt.volume_flow * c.unit_resistance / pt.pressure);
     return c.s * pt.pressure / std::max(h - options.initial_gap, 0.1 * h);
   });
   if (!(k_guess > 0.0)) k_guess = options.fit_xi ? options.stiffness : options.xi * 475.0;
@@ -314,17 +319,18 @@ ValveCurveFit fit_flexible_plate(const std::vector<ValveCurvePoint>& points,
 }
 
 ValveCurveFit fit_two_regime(const std::vector<ValveCurvePoint>& points,
-                             const RadialGapGeometry& geometry, const GasProperties& gas,
+                             const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                              const TwoRegimeOptions& options) {
   detail::validate_geometry(geometry);
-  detail::validate_gas(gas);
+  gas.validate();
   double q_max = 0.0;
   const bool weighted = check_curve(points, 3, q_max);
   const auto c = constants(geometry, gas);
-  require(std::isfinite(options.stiffness) && options.stiffness > 0.0, "options.stiffness",
-          "must be > 0, got " + std::to_string(options.stiffness));
-  require(std::isfinite(options.loss_factor) && options.loss_factor > 0.0, "options.loss_factor",
-          "must be > 0, got " + std::to_string(options.loss_factor));
+  MICROCOMP_REQUIRE(std::isfinite(options.stiffness) && options.stiffness > 0.0,
+                    "options.stiffness", "must be > 0, got " + std::to_string(options.stiffness));
+  MICROCOMP_REQUIRE(std::isfinite(options.loss_factor) && options.loss_factor > 0.0,
+                    "options.loss_factor",
+                    "must be > 0, got " + std::to_string(options.loss_factor));
 
   std::vector<ValveCurvePoint> sorted = points;
   std::sort(sorted.begin(), sorted.end(),
@@ -332,7 +338,7 @@ ValveCurveFit fit_two_regime(const std::vector<ValveCurvePoint>& points,
   const double p_max = sorted.back().pressure;
   const double xi1 = options.loss_factor;
   auto gap_of = [&](const ValveCurvePoint& pt) {  // the uniform gap that passes Q at p
-    return std::cbrt(pt.volume_flow * xi1 * c.six_mu_l / (kPi * pt.pressure));
+    return std::cbrt(pt.volume_flow * xi1 * c.unit_resistance / pt.pressure);
   };
   // h0: the gap of the lowest third of the curve (constant-gap regime).
   double h0 = options.initial_gap_guess;
@@ -342,7 +348,7 @@ ValveCurveFit fit_two_regime(const std::vector<ValveCurvePoint>& points,
         sorted.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(2, sorted.size() / 3)));
     h0 = median_estimate(low, gap_of);
   }
-  require(h0 > 0.0, "points", "no point with p > 0 and Q > 0 in the low-pressure regime");
+  MICROCOMP_REQUIRE(h0 > 0.0, "points", "no point with p > 0 and Q > 0 in the low-pressure regime");
   // p_lift: the last pressure whose apparent gap is still within 10% of h0.
   double p_lift = options.lift_pressure_guess;
   if (!(p_lift > 0.0)) {
@@ -398,10 +404,10 @@ double orifice_mass_flow(double flow_coefficient, double orifice_diameter, doubl
 ValveCurveFit fit_flow_coefficient(const std::vector<OrificeFlowPoint>& points,
                                    double orifice_diameter, double density,
                                    const FitOptions& options) {
-  require(std::isfinite(orifice_diameter) && orifice_diameter > 0.0, "orifice_diameter",
-          "must be > 0, got " + std::to_string(orifice_diameter));
-  require(std::isfinite(density) && density > 0.0, "density",
-          "must be > 0, got " + std::to_string(density));
+  MICROCOMP_REQUIRE(std::isfinite(orifice_diameter) && orifice_diameter > 0.0, "orifice_diameter",
+                    "must be > 0, got " + std::to_string(orifice_diameter));
+  MICROCOMP_REQUIRE(std::isfinite(density) && density > 0.0, "density",
+                    "must be > 0, got " + std::to_string(density));
   detail::require_enough_points(points.size(), 1, "points");
   std::vector<double> sigmas(points.size());
   double m_max = 0.0, smg = 0.0, sgg = 0.0;
@@ -410,8 +416,8 @@ ValveCurveFit fit_flow_coefficient(const std::vector<OrificeFlowPoint>& points,
     detail::require_finite(points[i].pressure_drop, f + "pressure_drop");
     detail::require_finite(points[i].opening, f + "opening");
     detail::require_finite(points[i].mass_flow, f + "mass_flow");
-    require(points[i].opening > 0.0, f + "opening",
-            "must be > 0, got " + std::to_string(points[i].opening));
+    MICROCOMP_REQUIRE(points[i].opening > 0.0, f + "opening",
+                      "must be > 0, got " + std::to_string(points[i].opening));
     sigmas[i] = points[i].sigma;
     m_max = std::max(m_max, std::abs(points[i].mass_flow));
     const double g =
@@ -420,8 +426,8 @@ ValveCurveFit fit_flow_coefficient(const std::vector<OrificeFlowPoint>& points,
     sgg += g * g;
   }
   const bool weighted = detail::check_sigmas(sigmas, "points", "sigma");
-  require(sgg > 0.0 && m_max > 0.0, "points",
-          "every pressure drop or flow is zero: nothing to fit");
+  MICROCOMP_REQUIRE(sgg > 0.0 && m_max > 0.0, "points",
+                    "every pressure drop or flow is zero: nothing to fit");
   const double cf0 = smg > 0.0 ? smg / sgg : 0.7;
   detail::ProblemSpec spec;
   spec.parameters = {{"C_f", "-", cf0, cf0, 0.0}};  // C_f >= 0

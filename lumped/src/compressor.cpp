@@ -17,11 +17,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kIdealValveTolerance = 1e-8;  // see SolverOptions::relative_tolerance
 constexpr double kNoiseFloor = 100.0;          // see SolverOptions::periodic_tolerance
+// A change per cycle held below the noise floor this many cycles running is
+// noise, not a transient still decaying.
 constexpr int kNoiseCycles = 10;
 constexpr int kMaxPlenumJumps = 40;     // secant jumps per periodic solve
 constexpr int kSubharmonicProbe = 400;  // cycles before subharmonic periods are tried
-
-std::string num(double v) { return format_number(v); }
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
@@ -43,127 +43,115 @@ double nominal_stroke(const Stage& s) {
 
 // --- validation -------------------------------------------------------------
 
-void Gas::validate(const std::string& field) const {
-  require(finite_positive(inlet_pressure), field + ".inlet_pressure",
-          "must be > 0 Pa (absolute), got " + num(inlet_pressure));
-  require(finite_positive(inlet_density), field + ".inlet_density",
-          "must be > 0 kg/m^3, got " + num(inlet_density));
-  require(std::isfinite(polytropic_index) && polytropic_index >= 1.0, field + ".polytropic_index",
-          "must be >= 1, got " + num(polytropic_index));
-  require(finite_positive(viscosity), field + ".viscosity",
-          "must be > 0 Pa s, got " + num(viscosity));
-}
-
-double Gas::density(double pressure) const {
-  return inlet_density * std::pow(pressure / inlet_pressure, 1.0 / polytropic_index);
-}
-
 void Valve::validate(const std::string& field) const {
-  require(finite_positive(face_area), field + ".face_area",
-          "must be > 0 m^2, got " + num(face_area));
-  require(finite_positive(force_coefficient), field + ".force_coefficient",
-          "must be > 0 (C_d), got " + num(force_coefficient));
-  require(finite_nonnegative(leak_coefficient), field + ".leak_coefficient",
-          "must be >= 0 kg/(s Pa) (beta), got " + num(leak_coefficient));
-  require(finite_positive(flow_coefficient), field + ".flow_coefficient",
-          "must be > 0 (C_f), got " + num(flow_coefficient));
-  require(finite_positive(port_diameter), field + ".port_diameter",
-          "must be > 0 m, got " + num(port_diameter));
-  require(finite_nonnegative(ideal_open_area), field + ".ideal_open_area",
-          "must be >= 0 m^2, got " + num(ideal_open_area));
+  MICROCOMP_REQUIRE(finite_positive(face_area), field + ".face_area",
+                    "must be > 0 m^2, got " + format_number(face_area));
+  MICROCOMP_REQUIRE(finite_positive(discharge_coefficient), field + ".discharge_coefficient",
+                    "must be > 0 (C_d), got " + format_number(discharge_coefficient));
+  MICROCOMP_REQUIRE(
+      finite_nonnegative(reverse_leak_coefficient), field + ".reverse_leak_coefficient",
+      "must be >= 0 kg/(s Pa) (beta), got " + format_number(reverse_leak_coefficient));
+  MICROCOMP_REQUIRE(finite_positive(flow_coefficient), field + ".flow_coefficient",
+                    "must be > 0 (C_f), got " + format_number(flow_coefficient));
+  MICROCOMP_REQUIRE(finite_positive(orifice_diameter), field + ".orifice_diameter",
+                    "must be > 0 m, got " + format_number(orifice_diameter));
+  MICROCOMP_REQUIRE(finite_nonnegative(ideal_open_area), field + ".ideal_open_area",
+                    "must be >= 0 m^2, got " + format_number(ideal_open_area));
   if (response == ValveResponse::dynamic) {
-    require(finite_positive(effective_mass), field + ".effective_mass",
-            "must be > 0 kg, got " + num(effective_mass));
-    require(finite_positive(stiffness), field + ".stiffness",
-            "must be > 0 N/m, got " + num(stiffness));
-    require(std::isfinite(restitution) && restitution >= 0.0 && restitution <= 1.0,
-            field + ".restitution", "must be in [0, 1], got " + num(restitution));
-    require(finite_nonnegative(initial_gap), field + ".initial_gap",
-            "must be >= 0 m, got " + num(initial_gap));
-    require(std::isfinite(lift_stop) && (lift_stop == 0.0 || lift_stop > initial_gap),
-            field + ".lift_stop",
-            "must be 0 (none) or above the initial gap (" + num(initial_gap) + " m), got " +
-                num(lift_stop));
-    if (damping_coefficient < 0.0)
-      require(finite_nonnegative(damping_ratio), field + ".damping_ratio",
-              "must be >= 0, got " + num(damping_ratio));
-    else
-      require(std::isfinite(damping_coefficient), field + ".damping_coefficient",
-              "must be finite, got " + num(damping_coefficient));
+    MICROCOMP_REQUIRE(finite_positive(effective_mass), field + ".effective_mass",
+                      "must be > 0 kg, got " + format_number(effective_mass));
+    MICROCOMP_REQUIRE(finite_positive(stiffness), field + ".stiffness",
+                      "must be > 0 N/m, got " + format_number(stiffness));
+    MICROCOMP_REQUIRE(std::isfinite(restitution) && restitution >= 0.0 && restitution <= 1.0,
+                      field + ".restitution",
+                      "must be in [0, 1], got " + format_number(restitution));
+    MICROCOMP_REQUIRE(finite_nonnegative(initial_gap), field + ".initial_gap",
+                      "must be >= 0 m, got " + format_number(initial_gap));
+    MICROCOMP_REQUIRE(std::isfinite(lift_stop) && (lift_stop == 0.0 || lift_stop > initial_gap),
+                      field + ".lift_stop",
+                      "must be 0 (none) or above the initial gap (" + format_number(initial_gap) +
+                          " m), got " + format_number(lift_stop));
+    MICROCOMP_REQUIRE(finite_nonnegative(damping_ratio), field + ".damping_ratio",
+                      "must be >= 0, got " + format_number(damping_ratio));
   }
   if (flow_model != ValveFlowModel::bernoulli) {
-    require(finite_positive(inner_radius), field + ".inner_radius",
-            "must be > 0 m, got " + num(inner_radius));
-    require(std::isfinite(outer_radius) && outer_radius > inner_radius, field + ".outer_radius",
-            "must be > inner_radius (" + num(inner_radius) + " m), got " + num(outer_radius));
+    MICROCOMP_REQUIRE(finite_positive(inner_radius), field + ".inner_radius",
+                      "must be > 0 m, got " + format_number(inner_radius));
+    MICROCOMP_REQUIRE(std::isfinite(outer_radius) && outer_radius > inner_radius,
+                      field + ".outer_radius",
+                      "must be > inner_radius (" + format_number(inner_radius) + " m), got " +
+                          format_number(outer_radius));
   }
   if (flow_model == ValveFlowModel::lubrication) {
-    require(finite_positive(xi1), field + ".xi1", "must be > 0, got " + num(xi1));
-    require(std::isfinite(xi2), field + ".xi2", "must be finite, got " + num(xi2));
+    MICROCOMP_REQUIRE(finite_positive(xi1), field + ".xi1",
+                      "must be > 0, got " + format_number(xi1));
+    MICROCOMP_REQUIRE(std::isfinite(xi2), field + ".xi2",
+                      "must be finite, got " + format_number(xi2));
   }
   if (flow_model == ValveFlowModel::loss_table) {
-    require(!loss_table.empty(), field + ".loss_table", "needs at least one row");
+    MICROCOMP_REQUIRE(!loss_table.empty(), field + ".loss_table", "needs at least one row");
     for (std::size_t i = 0; i < loss_table.size(); ++i) {
       const std::string f = field + ".loss_table[" + std::to_string(i) + "]";
-      require(finite_positive(loss_table[i].gap), f + ".gap",
-              "must be > 0 m, got " + num(loss_table[i].gap));
-      require(i == 0 || loss_table[i].gap > loss_table[i - 1].gap, f + ".gap",
-              "gaps must increase, got " + num(loss_table[i].gap));
-      require(finite_positive(loss_table[i].xi1), f + ".xi1",
-              "must be > 0, got " + num(loss_table[i].xi1));
-      require(std::isfinite(loss_table[i].xi2), f + ".xi2", "must be finite");
+      MICROCOMP_REQUIRE(finite_positive(loss_table[i].gap), f + ".gap",
+                        "must be > 0 m, got " + format_number(loss_table[i].gap));
+      MICROCOMP_REQUIRE(i == 0 || loss_table[i].gap > loss_table[i - 1].gap, f + ".gap",
+                        "gaps must increase, got " + format_number(loss_table[i].gap));
+      MICROCOMP_REQUIRE(finite_positive(loss_table[i].xi1), f + ".xi1",
+                        "must be > 0, got " + format_number(loss_table[i].xi1));
+      MICROCOMP_REQUIRE(std::isfinite(loss_table[i].xi2), f + ".xi2", "must be finite");
     }
   }
 }
 
 double Valve::damping() const {
-  if (damping_coefficient >= 0.0) return damping_coefficient;
   return 2.0 * damping_ratio * std::sqrt(stiffness * effective_mass);
 }
 
 double Valve::static_lift(double dp) const {
-  return force_coefficient * face_area * dp / stiffness;
+  return discharge_coefficient * face_area * dp / stiffness;
 }
 
 void Stage::validate(const std::string& field) const {
-  require(finite_positive(dead_volume), field + ".dead_volume",
-          "must be > 0 m^3, got " + num(dead_volume));
-  require(finite_positive(frequency), field + ".frequency",
-          "must be > 0 Hz, got " + num(frequency));
-  require(std::isfinite(phase), field + ".phase", "must be finite, got " + num(phase));
+  MICROCOMP_REQUIRE(finite_positive(dead_volume), field + ".dead_volume",
+                    "must be > 0 m^3, got " + format_number(dead_volume));
+  MICROCOMP_REQUIRE(finite_positive(frequency), field + ".frequency",
+                    "must be > 0 Hz, got " + format_number(frequency));
+  MICROCOMP_REQUIRE(std::isfinite(phase), field + ".phase",
+                    "must be finite, got " + format_number(phase));
   if (stroke_model == StrokeModel::constant) {
-    require(finite_nonnegative(stroke_volume), field + ".stroke_volume",
-            "must be >= 0 m^3, got " + num(stroke_volume));
+    MICROCOMP_REQUIRE(finite_nonnegative(stroke_volume), field + ".stroke_volume",
+                      "must be >= 0 m^3, got " + format_number(stroke_volume));
   } else if (stroke_model == StrokeModel::dynamic) {
-    require(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
-            "must be >= 0 V, got " + num(drive_amplitude));
-    require(finite_positive(reference_pressure), field + ".reference_pressure",
-            "must be > 0 Pa (absolute), got " + num(reference_pressure));
-    require(!diaphragm_modes.empty(), field + ".diaphragm_modes",
-            "the dynamic stroke model needs at least one diaphragm mode");
+    MICROCOMP_REQUIRE(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
+                      "must be >= 0 V, got " + format_number(drive_amplitude));
+    MICROCOMP_REQUIRE(finite_positive(reference_pressure), field + ".reference_pressure",
+                      "must be > 0 Pa (absolute), got " + format_number(reference_pressure));
+    MICROCOMP_REQUIRE(!diaphragm_modes.empty(), field + ".diaphragm_modes",
+                      "the dynamic stroke model needs at least one diaphragm mode");
     for (std::size_t k = 0; k < diaphragm_modes.size(); ++k) {
       const DiaphragmMode& m = diaphragm_modes[k];
       const std::string f = field + ".diaphragm_modes[" + std::to_string(k) + "]";
-      require(finite_positive(m.modal_mass), f + ".modal_mass",
-              "must be > 0, got " + num(m.modal_mass));
-      require(finite_positive(m.modal_stiffness), f + ".modal_stiffness",
-              "must be > 0, got " + num(m.modal_stiffness));
-      require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0.0, f + ".damping_ratio",
-              "must be >= 0, got " + num(m.damping_ratio));
-      require(std::isfinite(m.force_per_volt), f + ".force_per_volt",
-              "must be finite, got " + num(m.force_per_volt));
-      require(std::isfinite(m.volume_per_coordinate), f + ".volume_per_coordinate",
-              "must be finite, got " + num(m.volume_per_coordinate));
+      MICROCOMP_REQUIRE(finite_positive(m.modal_mass), f + ".modal_mass",
+                        "must be > 0, got " + format_number(m.modal_mass));
+      MICROCOMP_REQUIRE(finite_positive(m.modal_stiffness), f + ".modal_stiffness",
+                        "must be > 0, got " + format_number(m.modal_stiffness));
+      MICROCOMP_REQUIRE(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0.0,
+                        f + ".damping_ratio",
+                        "must be >= 0, got " + format_number(m.damping_ratio));
+      MICROCOMP_REQUIRE(std::isfinite(m.force_per_volt), f + ".force_per_volt",
+                        "must be finite, got " + format_number(m.force_per_volt));
+      MICROCOMP_REQUIRE(std::isfinite(m.volume_per_coordinate), f + ".volume_per_coordinate",
+                        "must be finite, got " + format_number(m.volume_per_coordinate));
     }
   } else {
-    require(std::isfinite(electrical_compliance), field + ".electrical_compliance",
-            "must be finite m^3/V, got " + num(electrical_compliance));
-    require(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
-            "must be >= 0 V, got " + num(drive_amplitude));
-    require(finite_nonnegative(pressure_compliance), field + ".pressure_compliance",
-            "must be >= 0 m^3/Pa, got " + num(pressure_compliance));
-    require(finite_positive(reference_pressure), field + ".reference_pressure",
-            "must be > 0 Pa (absolute), got " + num(reference_pressure));
+    MICROCOMP_REQUIRE(std::isfinite(electrical_compliance), field + ".electrical_compliance",
+                      "must be finite m^3/V, got " + format_number(electrical_compliance));
+    MICROCOMP_REQUIRE(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
+                      "must be >= 0 V, got " + format_number(drive_amplitude));
+    MICROCOMP_REQUIRE(finite_nonnegative(pressure_compliance), field + ".pressure_compliance",
+                      "must be >= 0 m^3/Pa, got " + format_number(pressure_compliance));
+    MICROCOMP_REQUIRE(finite_positive(reference_pressure), field + ".reference_pressure",
+                      "must be > 0 Pa (absolute), got " + format_number(reference_pressure));
   }
 }
 
@@ -194,9 +182,9 @@ double Stage::rest_volume() const {
 }
 
 double Stage::sealed_chamber_frequency(const Gas& gas) const {
-  require(!diaphragm_modes.empty(), "diaphragm_modes", "needs at least one mode");
+  MICROCOMP_REQUIRE(!diaphragm_modes.empty(), "diaphragm_modes", "needs at least one mode");
   const DiaphragmMode& m = diaphragm_modes.front();
-  const double c_gas = rest_volume() / (gas.polytropic_index * gas.inlet_pressure);
+  const double c_gas = rest_volume() / (gas.polytropic_index * gas.ambient_pressure);
   return m.natural_frequency() * std::sqrt(1.0 + m.volume_per_coordinate * m.volume_per_coordinate /
                                                      (m.modal_stiffness * c_gas));
 }
@@ -243,48 +231,51 @@ const Valve& Compressor::valve_at(std::size_t i) const {
 
 void Compressor::validate() const {
   gas.validate("gas");
-  require(!stages.empty(), "stages", "at least one stage is needed");
+  MICROCOMP_REQUIRE(!stages.empty(), "stages", "at least one stage is needed");
   for (std::size_t j = 0; j < stages.size(); ++j)
     stages[j].validate("stages[" + std::to_string(j) + "]");
-  require(interconnect_volumes.empty() || interconnect_volumes.size() + 1 == stages.size(),
-          "interconnect_volumes",
-          "needs " + std::to_string(stages.size() - 1) + " entries (one per gap) or none, got " +
-              std::to_string(interconnect_volumes.size()));
+  MICROCOMP_REQUIRE(
+      interconnect_volumes.empty() || interconnect_volumes.size() + 1 == stages.size(),
+      "interconnect_volumes",
+      "needs " + std::to_string(stages.size() - 1) + " entries (one per gap) or none, got " +
+          std::to_string(interconnect_volumes.size()));
   for (std::size_t j = 0; j < interconnect_volumes.size(); ++j)
-    require(finite_nonnegative(interconnect_volumes[j]),
-            "interconnect_volumes[" + std::to_string(j) + "]",
-            "must be >= 0 m^3, got " + num(interconnect_volumes[j]));
+    MICROCOMP_REQUIRE(finite_nonnegative(interconnect_volumes[j]),
+                      "interconnect_volumes[" + std::to_string(j) + "]",
+                      "must be >= 0 m^3, got " + format_number(interconnect_volumes[j]));
   if (valves.empty()) {
     valve.validate("valve");
   } else {
-    require(valves.size() == valve_count(), "valves",
-            "needs " + std::to_string(valve_count()) + " entries (flow order) or none, got " +
-                std::to_string(valves.size()));
+    MICROCOMP_REQUIRE(valves.size() == valve_count(), "valves",
+                      "needs " + std::to_string(valve_count()) +
+                          " entries (flow order) or none, got " + std::to_string(valves.size()));
     for (std::size_t i = 0; i < valves.size(); ++i)
       valves[i].validate("valves[" + std::to_string(i) + "]");
   }
 }
 
 void SolverOptions::validate() const {
-  require(std::isfinite(relative_tolerance) && relative_tolerance > 0.0 && relative_tolerance < 0.1,
-          "solver.relative_tolerance", "must be in (0, 0.1), got " + num(relative_tolerance));
-  require(finite_positive(periodic_tolerance), "solver.periodic_tolerance",
-          "must be > 0, got " + num(periodic_tolerance));
-  require(finite_positive(mass_balance_tolerance), "solver.mass_balance_tolerance",
-          "must be > 0, got " + num(mass_balance_tolerance));
-  require(min_cycles >= 1, "solver.min_cycles", "must be >= 1, got " + std::to_string(min_cycles));
-  require(max_cycles >= min_cycles, "solver.max_cycles",
-          "must be >= min_cycles, got " + std::to_string(max_cycles));
-  require(finite_positive(regularization_pressure), "solver.regularization_pressure",
-          "must be > 0 Pa, got " + num(regularization_pressure));
-  require(finite_nonnegative(seat_velocity_threshold), "solver.seat_velocity_threshold",
-          "must be >= 0 m/s, got " + num(seat_velocity_threshold));
-  require(max_steps_per_cycle > 0, "solver.max_steps_per_cycle", "must be > 0");
-  require(max_events_per_cycle > 0, "solver.max_events_per_cycle", "must be > 0");
-  require(subharmonic_orders >= 1, "solver.subharmonic_orders",
-          "must be >= 1, got " + std::to_string(subharmonic_orders));
-  require(finite_nonnegative(cycle_period), "solver.cycle_period",
-          "must be >= 0 s, got " + num(cycle_period));
+  MICROCOMP_REQUIRE(
+      std::isfinite(relative_tolerance) && relative_tolerance > 0.0 && relative_tolerance < 0.1,
+      "solver.relative_tolerance", "must be in (0, 0.1), got " + format_number(relative_tolerance));
+  MICROCOMP_REQUIRE(finite_positive(periodic_tolerance), "solver.periodic_tolerance",
+                    "must be > 0, got " + format_number(periodic_tolerance));
+  MICROCOMP_REQUIRE(finite_positive(mass_balance_tolerance), "solver.mass_balance_tolerance",
+                    "must be > 0, got " + format_number(mass_balance_tolerance));
+  MICROCOMP_REQUIRE(min_cycles >= 1, "solver.min_cycles",
+                    "must be >= 1, got " + std::to_string(min_cycles));
+  MICROCOMP_REQUIRE(max_cycles >= min_cycles, "solver.max_cycles",
+                    "must be >= min_cycles, got " + std::to_string(max_cycles));
+  MICROCOMP_REQUIRE(finite_positive(regularization_pressure), "solver.regularization_pressure",
+                    "must be > 0 Pa, got " + format_number(regularization_pressure));
+  MICROCOMP_REQUIRE(finite_nonnegative(seat_velocity_threshold), "solver.seat_velocity_threshold",
+                    "must be >= 0 m/s, got " + format_number(seat_velocity_threshold));
+  MICROCOMP_REQUIRE(max_steps_per_cycle > 0, "solver.max_steps_per_cycle", "must be > 0");
+  MICROCOMP_REQUIRE(max_events_per_cycle > 0, "solver.max_events_per_cycle", "must be > 0");
+  MICROCOMP_REQUIRE(subharmonic_orders >= 1, "solver.subharmonic_orders",
+                    "must be >= 1, got " + std::to_string(subharmonic_orders));
+  MICROCOMP_REQUIRE(finite_nonnegative(cycle_period), "solver.cycle_period",
+                    "must be >= 0 s, got " + format_number(cycle_period));
 }
 
 SolverStats& SolverStats::operator+=(const SolverStats& o) {
@@ -300,8 +291,8 @@ SolverStats& SolverStats::operator+=(const SolverStats& o) {
 }
 
 double oscillation_frequency(const std::vector<double>& time, const std::vector<double>& signal) {
-  require(time.size() == signal.size() && time.size() >= 3, "signal",
-          "needs as many samples as times, at least 3");
+  MICROCOMP_REQUIRE(time.size() == signal.size() && time.size() >= 3, "signal",
+                    "needs as many samples as times, at least 3");
   const auto [lo, hi] = std::minmax_element(signal.begin(), signal.end());
   const double mid = 0.5 * (*lo + *hi);
   std::vector<double> crossings;
@@ -317,9 +308,10 @@ double oscillation_frequency(const std::vector<double>& time, const std::vector<
 }
 
 double common_period(const std::vector<Stage>& stages) {
-  require(!stages.empty(), "stages", "at least one stage is needed");
+  MICROCOMP_REQUIRE(!stages.empty(), "stages", "at least one stage is needed");
   const double f1 = stages.front().frequency;
-  require(finite_positive(f1), "stages[0].frequency", "must be > 0 Hz, got " + num(f1));
+  MICROCOMP_REQUIRE(finite_positive(f1), "stages[0].frequency",
+                    "must be > 0 Hz, got " + format_number(f1));
   for (int q = 1; q <= 1000; ++q) {
     const double t = q / f1;
     bool ok = true;
@@ -357,7 +349,7 @@ Built build(const Compressor& c, double back_pressure, const SolverOptions& o) {
           {},
           0.0,
           0.0};
-  const double p0 = c.gas.inlet_pressure;
+  const double p0 = c.gas.ambient_pressure;
   const int inlet = b.net.add_reservoir("inlet", p0);
   int prev = inlet;
   std::size_t valve = 0;
@@ -380,8 +372,8 @@ Built build(const Compressor& c, double back_pressure, const SolverOptions& o) {
   for (int l : b.chamber_in) b.chamber_out.push_back(l + 1);
   b.period = o.cycle_period > 0.0 ? o.cycle_period : common_period(c.stages);
   for (const Stage& s : c.stages)
-    b.flow_scale = std::max(b.flow_scale, c.gas.inlet_density * nominal_stroke(s) * s.frequency);
-  if (!(b.flow_scale > 0.0)) b.flow_scale = c.gas.inlet_density * c.stages[0].dead_volume * 1e-3;
+    b.flow_scale = std::max(b.flow_scale, c.gas.density * nominal_stroke(s) * s.frequency);
+  if (!(b.flow_scale > 0.0)) b.flow_scale = c.gas.density * c.stages[0].dead_volume * 1e-3;
   return b;
 }
 
@@ -400,7 +392,7 @@ detail::IntegratorSettings settings_for(const SolverOptions& o, const Built& b) 
   for (const detail::Node& n : b.net.nodes())
     if (n.kind == detail::Node::Kind::chamber)
       swept = std::max({swept, nominal_stroke(n.stage), 1e-3 * n.stage.dead_volume});
-  s.work_scale = 1e-2 * b.net.gas().inlet_pressure * swept;
+  s.work_scale = 1e-2 * b.net.gas().ambient_pressure * swept;
   // the drive of the fastest stage, resolved with >= 40 steps per its period
   double fmax = 0.0;
   for (const detail::Node& n : b.net.nodes())
@@ -442,7 +434,7 @@ std::vector<double> initial_state(const Built& b, const Compressor& c, const Per
   // would otherwise stay and fake a pressure); diaphragms on their sealed-chamber
   // harmonic motion
   b.net.set_harmonic_diaphragms(0.0, y.data());
-  for (int idx : b.internal) b.net.set_pressure(idx, 0.0, c.gas.inlet_pressure, y.data());
+  for (int idx : b.internal) b.net.set_pressure(idx, 0.0, c.gas.ambient_pressure, y.data());
   return y;
 }
 
@@ -558,10 +550,10 @@ void report_diaphragm_energy(const Built& b, const std::vector<double>& work,
     res.electrical_power += n.electrical_power;
   }
   const Gas& gas = net.gas();
-  const double p_out = gas.inlet_pressure + res.back_pressure;
-  res.pneumatic_power = res.outlet_mass_flow > 0.0 && p_out > gas.inlet_pressure
-                            ? res.outlet_mass_flow * gas.inlet_pressure / gas.inlet_density *
-                                  std::log(p_out / gas.inlet_pressure)
+  const double p_out = gas.ambient_pressure + res.back_pressure;
+  res.pneumatic_power = res.outlet_mass_flow > 0.0 && p_out > gas.ambient_pressure
+                            ? res.outlet_mass_flow * gas.ambient_pressure / gas.density *
+                                  std::log(p_out / gas.ambient_pressure)
                             : 0.0;
   res.efficiency = res.electrical_power > 0.0 ? res.pneumatic_power / res.electrical_power : 0.0;
 }
@@ -650,7 +642,7 @@ CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::ve
   const detail::Network& net = b.net;
   const auto& links = net.links();
   const std::size_t nl = links.size(), ni = b.internal.size();
-  const double period = b.period, p0 = net.gas().inlet_pressure;
+  const double period = b.period, p0 = net.gas().ambient_pressure;
   CycleBalance c;
   c.netflow.resize(nl);
   for (std::size_t k = 0; k < nl; ++k) c.netflow[k] = (rec.forward[k] - rec.reverse[k]) / period;
@@ -736,12 +728,32 @@ void store_cycle(const Built& b, const CycleRecord& rec, const CycleBalance& c,
   res.mass_residual = c.mass_residual;
 }
 
-/// Plenums > 10x the upstream chamber relax over thousands of cycles: when a
+/// Plenums much larger than the upstream chamber relax over thousands of cycles: when a
 /// plenum's accumulation keeps its sign, its pressure is probed and moved by a
 /// secant step to zero accumulation (see SolverOptions::accelerate_plenums). The
 /// jump only moves the start state; convergence is still judged on integrated
 /// cycles.
 class PlenumAccelerator {
+  // A plenum relaxes over ~V_plenum / V_chamber cycles: above this ratio waiting
+  // costs thousands of cycles, below it the integration alone is quicker.
+  static constexpr double kSlowVolumeRatio = 10.0;
+  // A drift keeps its sign cycle after cycle; integration noise flips it.
+  static constexpr int kDriftCycles = 8;
+  // The chambers follow a plenum pressure step within a few cycles: the probe's
+  // accumulation is read this many cycles after it, and jumps are this far apart.
+  static constexpr int kProbeSettleCycles = 3;
+  static constexpr int kCyclesBetweenJumps = 4;
+  // Probing starts only once the chamber flows have settled to this relative
+  // change per cycle, so what still changes is the plenum.
+  static constexpr double kSettledChamberChange = 1e-3;
+  // Probe steps, as fractions of P0: the first one (no slope known yet), and the
+  // range of later ones (kProbeOvershoot times the secant's distance to the root:
+  // the accumulation is not linear over 1% of P0 near zero flow).
+  static constexpr double kFirstProbe = 0.01, kSmallestProbe = 1e-4, kProbeOvershoot = 4.0;
+  // A secant jump moves a plenum by at most half of P0 and never below 5% of it
+  // (a vacuum start would stall the integrator).
+  static constexpr double kLargestJump = 0.5, kLowestPressure = 0.05;
+
  public:
   explicit PlenumAccelerator(const Built& b) {
     const auto& nodes = b.net.nodes();
@@ -750,7 +762,7 @@ class PlenumAccelerator {
       const detail::Node& nd = nodes[b.internal[i]];
       const Stage& upstream = nodes[b.internal[i - 1]].stage;
       if (nd.kind == detail::Node::Kind::plenum &&
-          nd.volume > 10.0 * (upstream.dead_volume + 0.5 * nominal_stroke(upstream)))
+          nd.volume > kSlowVolumeRatio * (upstream.dead_volume + 0.5 * nominal_stroke(upstream)))
         slots_.push_back(int(i));
     }
     drift_streak_.assign(slots_.size(), 0);
@@ -768,13 +780,14 @@ class PlenumAccelerator {
       drift_sign_[q] = a_now > 0.0 ? 1.0 : -1.0;
     }
     if (slots_.empty()) return false;
-    if (probe_cycle_ >= 0 && cycle == probe_cycle_ + 3) {
+    if (probe_cycle_ >= 0 && cycle == probe_cycle_ + kProbeSettleCycles) {
       jump(c, b, y, y_start, jumps);
       last_jump_ = cycle;
       return true;
     }
-    if (probe_cycle_ < 0 && cycle - last_jump_ >= 4 && c.fast_change < 1e-3 &&
-        jumps < kMaxPlenumJumps && drifting(c, periodic_tol, b.flow_scale)) {
+    if (probe_cycle_ < 0 && cycle - last_jump_ >= kCyclesBetweenJumps &&
+        c.fast_change < kSettledChamberChange && jumps < kMaxPlenumJumps &&
+        drifting(c, periodic_tol, b.flow_scale)) {
       probe(c, b, y, y_start);
       probe_cycle_ = cycle;
       return true;
@@ -787,8 +800,8 @@ class PlenumAccelerator {
   bool drifting(const CycleBalance& c, double periodic_tol, double fscale) const {
     bool any = false;
     for (std::size_t q = 0; q < slots_.size(); ++q)
-      any = any ||
-            (drift_streak_[q] >= 8 && std::abs(c.accumulation[slots_[q]]) / fscale > periodic_tol);
+      any = any || (drift_streak_[q] >= kDriftCycles &&
+                    std::abs(c.accumulation[slots_[q]]) / fscale > periodic_tol);
     return any;
   }
 
@@ -797,18 +810,18 @@ class PlenumAccelerator {
   /// linear over 1% of P0 near zero flow).
   void probe(const CycleBalance& c, Built& b, std::vector<double>& y,
              const std::vector<double>& y_start) {
-    const double p0 = b.net.gas().inlet_pressure;
+    const double p0 = b.net.gas().ambient_pressure;
     probe_p_.clear();
     probe_a_.clear();
     for (int i : slots_) {
       const double p_now = b.net.pressure(b.internal[i], 0.0, y.data());
       probe_p_.push_back(0.5 * (p_now + b.net.pressure(b.internal[i], 0.0, y_start.data())));
       probe_a_.push_back(c.accumulation[i]);
-      double delta = 0.01 * p0;
+      double delta = kFirstProbe * p0;
       const std::size_t q = probe_p_.size() - 1;
       if (last_slope_[q] < 0.0)
-        delta =
-            std::clamp(4.0 * std::abs(c.accumulation[i] / last_slope_[q]), 1e-4 * p0, 0.01 * p0);
+        delta = std::clamp(kProbeOvershoot * std::abs(c.accumulation[i] / last_slope_[q]),
+                           kSmallestProbe * p0, kFirstProbe * p0);
       b.net.set_pressure(b.internal[i], 0.0, p_now + (c.accumulation[i] > 0.0 ? 1.0 : -1.0) * delta,
                          y.data());
     }
@@ -817,8 +830,9 @@ class PlenumAccelerator {
   /// The secant step on the accumulation A(P) measured at the probe and now.
   void jump(const CycleBalance& c, Built& b, std::vector<double>& y,
             const std::vector<double>& y_start, int& jumps) {
-    const double p0 = b.net.gas().inlet_pressure;
+    const double p0 = b.net.gas().ambient_pressure;
     bool jumped = false;
+    MICROCOMP_ASSERT(probe_p_.size() == slots_.size());  // a jump follows its probe
     for (std::size_t q = 0; q < slots_.size(); ++q) {
       const int i = slots_[q];
       const double p_b = 0.5 * (b.net.pressure(b.internal[i], 0.0, y.data()) +
@@ -827,9 +841,10 @@ class PlenumAccelerator {
       const double slope = (a_b - probe_a_[q]) / (p_b - probe_p_[q]);
       if (slope < 0.0 && std::isfinite(slope)) {
         last_slope_[q] = slope;
-        const double step = std::clamp(-a_b / slope, -0.5 * p0, 0.5 * p0);
+        const double step = std::clamp(-a_b / slope, -kLargestJump * p0, kLargestJump * p0);
         const double p_now = b.net.pressure(b.internal[i], 0.0, y.data());
-        b.net.set_pressure(b.internal[i], 0.0, std::max(p_now + step, 0.05 * p0), y.data());
+        b.net.set_pressure(b.internal[i], 0.0, std::max(p_now + step, kLowestPressure * p0),
+                           y.data());
         jumped = true;
       }
     }
@@ -898,7 +913,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(options, b));
   const std::size_t nl = net.links().size(), ni = b.internal.size();
-  const double p0 = compressor.gas.inlet_pressure;
+  const double p0 = compressor.gas.ambient_pressure;
   // the cycle-to-cycle change has a noise floor: integration errors, amplified by
   // the event timing of bouncing plates, scatter the cycle means by ~10-100 rtol
   const double noise_tol = kNoiseFloor * settings_for(options, b).relative_tolerance;
@@ -931,8 +946,8 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
     const std::vector<long> stops_before = integ.events().stop_impacts;
     integ.run(0.0, b.period, y, rec.forward, rec.reverse, std::ref(observer),
               "cycle " + std::to_string(cycle + 1) + " of max " +
-                  std::to_string(options.max_cycles) + ", back pressure " + num(back_pressure) +
-                  " Pa");
+                  std::to_string(options.max_cycles) + ", back pressure " +
+                  format_number(back_pressure) + " Pa");
     const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net, options);
     change = balance.change;
     prev_net = balance.netflow;
@@ -965,9 +980,10 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
                               const SolverOptions& options, const PeriodicState* warm_start) {
   compressor.validate();
   options.validate();
-  require(std::isfinite(back_pressure) && compressor.gas.inlet_pressure + back_pressure > 0.0,
-          "back_pressure",
-          "must give a positive absolute outlet pressure, got " + num(back_pressure) + " Pa");
+  MICROCOMP_REQUIRE(
+      std::isfinite(back_pressure) && compressor.gas.ambient_pressure + back_pressure > 0.0,
+      "back_pressure",
+      "must give a positive absolute outlet pressure, got " + format_number(back_pressure) + " Pa");
   if (options.cycle_period > 0.0 || options.subharmonic_orders <= 1 ||
       options.max_cycles <= kSubharmonicProbe)
     return cycle_to_periodic(compressor, back_pressure, options, warm_start);
@@ -1007,9 +1023,10 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
                const TraceOptions& trace) {
   compressor.validate();
   options.validate();
-  require(trace.cycles >= 1, "trace.cycles", "must be >= 1, got " + std::to_string(trace.cycles));
-  require(trace.samples_per_cycle >= 2, "trace.samples_per_cycle",
-          "must be >= 2, got " + std::to_string(trace.samples_per_cycle));
+  MICROCOMP_REQUIRE(trace.cycles >= 1, "trace.cycles",
+                    "must be >= 1, got " + std::to_string(trace.cycles));
+  MICROCOMP_REQUIRE(trace.samples_per_cycle >= 2, "trace.samples_per_cycle",
+                    "must be >= 2, got " + std::to_string(trace.samples_per_cycle));
   Trace out;
   const PeriodicState* warm = trace.from_periodic_state ? nullptr : trace.initial_state;
   SolverOptions o = options;

@@ -11,18 +11,13 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
+#include "microcomp/physics/radial_gap.hpp"
 
 namespace microcomp::lumped::detail {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
 
 /// sqrt(|dp|) sign(dp), smoothed below the regularisation pressure:
 /// dp / (dp^2 + p_r^2)^(1/4) (finite slope at dp = 0; 0.25% low at 10 p_r).
@@ -37,7 +32,7 @@ double Network::pressure_from_mass(const Node& n, double t, double m, const doub
   // Eq. 4-8/4-9: m = rho0 (P/P0)^(1/n) V  =>  P = P0 (m/(rho0 V))^n
   const double n_poly = gas_.polytropic_index;
   const auto from_volume = [&](double v) {
-    return gas_.inlet_pressure * std::pow(m / (gas_.inlet_density * v), n_poly);
+    return gas_.ambient_pressure * std::pow(m / (gas_.density * v), n_poly);
   };
   if (n.kind == Node::Kind::plenum) return from_volume(n.volume);
   if (n.dynamic()) return from_volume(volume(int(&n - nodes_.data()), t, 0.0, y));
@@ -48,7 +43,7 @@ double Network::pressure_from_mass(const Node& n, double t, double m, const doub
   // diaphragm compliance: V depends on P; Newton on g(P) = rho(P) V(t, P) - m
   // (g increasing in P, convex enough that Newton from this start converges)
   for (int it = 0; it < 50; ++it) {
-    const double rho = gas_.density(p);
+    const double rho = gas_.density_at(p);
     const double v = s.volume(t, p);
     const double g = rho * v - m;
     const double dg = rho / (n_poly * p) * v + rho * s.pressure_compliance;
@@ -61,12 +56,12 @@ double Network::pressure_from_mass(const Node& n, double t, double m, const doub
 
 void Network::set_pressure(int node, double t, double p, double* y) const {
   const Node& n = nodes_[node];
-  y[n.state] = mass_states_ ? gas_.density(p) * volume(node, t, p, y) : p;
+  y[n.state] = mass_states_ ? gas_.density_at(p) * volume(node, t, p, y) : p;
 }
 
 double Network::state_scale(int node) const {
   const Node& n = nodes_[node];
-  if (!mass_states_) return gas_.inlet_pressure;
+  if (!mass_states_) return gas_.ambient_pressure;
   double v = n.volume;
   if (n.kind == Node::Kind::chamber)
     v = n.stage.dead_volume +
@@ -76,7 +71,7 @@ double Network::state_scale(int node) const {
                    std::abs(n.dynamic() ? n.stage.modal_electrical_compliance()
                                         : n.stage.electrical_compliance) *
                    n.stage.drive_amplitude);
-  return gas_.inlet_density * v;
+  return gas_.density * v;
 }
 
 int Network::add_reservoir(const std::string& name, double pressure, double sine_amplitude,
@@ -123,10 +118,9 @@ int Network::add_link(const Valve& valve, int up, int down) {
   l.up = up;
   l.down = down;
   l.damping = valve.damping();
-  l.open_area = valve.ideal_open_area > 0.0 ? valve.ideal_open_area
-                                            : kPi * valve.port_diameter * valve.port_diameter / 4.0;
-  l.curtain_factor = valve.flow_coefficient * kPi * valve.port_diameter;  // Eq. 4-16/4-17
-  l.log_radii = std::log(valve.outer_radius / valve.inner_radius);
+  l.open_area = valve.ideal_open_area > 0.0
+                    ? valve.ideal_open_area
+                    : kPi * valve.orifice_diameter * valve.orifice_diameter / 4.0;
   if (valve.response == ValveResponse::dynamic) {
     l.state = n_states_;
     n_states_ += 2;
@@ -201,7 +195,7 @@ void Network::set_harmonic_diaphragms(double t, double* y) const {
     const Stage& s = n.stage;
     const double omega = 2.0 * kPi * s.frequency;
     // the chamber gas at rest as a spring on the plate: C_gas = V_rest / (n P0)
-    const double c_gas = n.rest_volume / (gas_.polytropic_index * gas_.inlet_pressure);
+    const double c_gas = n.rest_volume / (gas_.polytropic_index * gas_.ambient_pressure);
     const double theta = omega * t + s.phase;
     for (std::size_t k = 0; k < s.diaphragm_modes.size(); ++k) {
       const DiaphragmMode& m = s.diaphragm_modes[k];
@@ -220,13 +214,13 @@ void Network::set_harmonic_diaphragms(double t, double* y) const {
 
 double Network::mass(int node, double t, const double* y) const {
   const double p = pressure(node, t, y);
-  return gas_.density(p) * volume(node, t, p, y);  // Eq. 4-8
+  return gas_.density_at(p) * volume(node, t, p, y);  // Eq. 4-8
 }
 
 double Network::force(int link, double t, const double* y) const {
   const Link& l = links_[link];
   // Eq. 4-18/4-19: C_d A_v (P_up - P_down)
-  return l.valve.force_coefficient * l.valve.face_area *
+  return l.valve.discharge_coefficient * l.valve.face_area *
          (pressure(l.up, t, y) - pressure(l.down, t, y));
 }
 
@@ -243,18 +237,18 @@ double Network::flow(int link, double t, const double* y) const {
   const double p_dn = pressure(l.down, t, y);
   const double dp = p_up - p_dn;
   // upstream density: the side the gas comes from (Eq. 4-12..4-15)
-  const double rho_up = gas_.density(dp >= 0.0 ? p_up : p_dn);
+  const double rho_up = gas_.density_at(dp >= 0.0 ? p_up : p_dn);
   if (v.response == ValveResponse::ideal) {
     if (dp > 0.0)
       return v.flow_coefficient * l.open_area * std::sqrt(2.0 * rho_up) * signed_root(dp, rp_);
-    return v.leak_coefficient * dp;  // sealed-reverse leak (Eq. 5-1)
+    return v.reverse_leak_coefficient * dp;  // sealed-reverse leak (Eq. 5-1)
   }
-  if (seated[link]) return dp < 0.0 ? v.leak_coefficient * dp : 0.0;  // Eq. 5-2/5-3
+  if (seated[link]) return dp < 0.0 ? v.reverse_leak_coefficient * dp : 0.0;  // Eq. 5-2/5-3
   const double z = std::max(y[l.state], 0.0);
   if (z <= 0.0) return 0.0;
   if (v.flow_model == ValveFlowModel::bernoulli) {
-    // Eq. 4-12..4-17: m = C_f pi D z sqrt(2 rho_up |dP|)
-    return l.curtain_factor * z * std::sqrt(2.0 * rho_up) * signed_root(dp, rp_);
+    return physics::curtain_mass_flow(v.flow_coefficient, v.orifice_diameter, z, rho_up,
+                                      signed_root(dp, rp_));  // Eq. 4-12..4-17
   }
   // Eq. 3-14 solved for Q: dp = a Q + b Q^2 (see Valve in compressor.hpp)
   double xi1 = v.xi1, xi2 = v.xi2;
@@ -269,6 +263,7 @@ double Network::flow(int link, double t, const double* y) const {
     } else {
       auto it = std::upper_bound(tab.begin(), tab.end(), z,
                                  [](double h, const LossFactorPoint& p) { return h < p.gap; });
+      MICROCOMP_ASSERT(it != tab.begin() && it != tab.end());  // z is inside the table here
       const LossFactorPoint& b = *it;
       const LossFactorPoint& a = *(it - 1);
       const double w = (z - a.gap) / (b.gap - a.gap);
@@ -276,12 +271,10 @@ double Network::flow(int link, double t, const double* y) const {
       xi2 = a.xi2 + w * (b.xi2 - a.xi2);
     }
   }
-  const double r_sum = v.inner_radius + v.outer_radius;
-  const double a = xi1 * 6.0 * gas_.viscosity * l.log_radii / (kPi * z * z * z);
-  const double b = xi2 * rho_up / (4.0 * kPi * kPi * z * z * r_sum * r_sum);
-  const double adp = std::abs(dp);
-  const double disc = std::max(a * a + 4.0 * b * adp, 0.0);
-  const double q = 2.0 * adp / (a + std::sqrt(disc));
+  const physics::RadialGapGeometry gap{v.inner_radius, v.outer_radius};
+  const double a = xi1 * physics::viscous_coefficient(gap, gas_.viscosity, z);
+  const double b = xi2 * physics::inertial_coefficient(gap, rho_up, z);
+  const double q = physics::quadratic_loss_flow(a, b, std::abs(dp));
   return (dp >= 0.0 ? 1.0 : -1.0) * rho_up * q;
 }
 
@@ -314,7 +307,7 @@ void Network::rhs(double t, const double* y, double* ydot) const {
     const double net = ydot[node.state];
     if (mass_states_) continue;  // Eq. 4-7: dm/dt = m_in - m_out (already in ydot)
     const double p = y[node.state];
-    const double rho = gas_.density(p);
+    const double rho = gas_.density_at(p);
     if (node.kind == Node::Kind::plenum) {
       ydot[node.state] = n_poly * p / (rho * node.volume) * net;  // Eq. 4-22/4-23
       continue;
@@ -611,7 +604,8 @@ void Integrator::interpolate(double t, double* out) const {
   N_Vector dky = N_VMake_Serial(m.n + m.nq, m.dky_buffer.data(), m.ctx);
   const int flag = CVodeGetDky(m.mem, t, 0, dky);
   N_VDestroy(dky);
-  if (flag < 0) throw SolverError("CVodeGetDky (trace interpolation) failed", "t = " + fmt(t));
+  if (flag < 0)
+    throw SolverError("CVodeGetDky (trace interpolation) failed", "t = " + format_number(t));
   std::copy(m.dky_buffer.begin(), m.dky_buffer.begin() + m.n, out);
 }
 

@@ -38,9 +38,7 @@ struct Link {
   int down = 0;
   int state = -1;  // index of z (z' at state + 1); -1 for an ideal valve
   double damping = 0.0;
-  double open_area = 0.0;       // ideal valve
-  double curtain_factor = 0.0;  // C_f pi D (Bernoulli)
-  double log_radii = 0.0;       // ln(r2/r1) (lubrication)
+  double open_area = 0.0;  // ideal valve
 };
 
 class Network {
@@ -103,7 +101,7 @@ class Network {
   /// Force above which a seated plate lifts off: C_d A_v * 1e-3 Pa (negligible,
   /// but keeps the lift-off root away from a restart at exactly zero force).
   double lift_force(int link) const {
-    return links_[link].valve.force_coefficient * links_[link].valve.face_area * 1e-3;
+    return links_[link].valve.discharge_coefficient * links_[link].valve.face_area * 1e-3;
   }
 
   void rhs(double t, const double* y, double* ydot) const;

@@ -16,8 +16,6 @@
 namespace microcomp::lumped {
 namespace {
 
-std::string num(double v) { return format_number(v); }
-
 int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 /// Runs body(i) for i in [0, n) with OpenMP; each i writes only its own slot,
@@ -61,13 +59,14 @@ std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
 }
 
 void MaxPressureOptions::validate() const {
-  require(std::isfinite(pressure_tolerance) && pressure_tolerance > 0.0,
-          "search.pressure_tolerance", "must be > 0 Pa, got " + num(pressure_tolerance));
-  require(max_iterations >= 1, "search.max_iterations", "must be >= 1");
-  require(std::isfinite(upper_bound) && upper_bound >= 0.0, "search.upper_bound",
-          "must be >= 0 Pa, got " + num(upper_bound));
-  require(scan_intervals >= 1, "search.scan_intervals",
-          "must be >= 1, got " + std::to_string(scan_intervals));
+  MICROCOMP_REQUIRE(std::isfinite(pressure_tolerance) && pressure_tolerance > 0.0,
+                    "search.pressure_tolerance",
+                    "must be > 0 Pa, got " + format_number(pressure_tolerance));
+  MICROCOMP_REQUIRE(max_iterations >= 1, "search.max_iterations", "must be >= 1");
+  MICROCOMP_REQUIRE(std::isfinite(upper_bound) && upper_bound >= 0.0, "search.upper_bound",
+                    "must be >= 0 Pa, got " + format_number(upper_bound));
+  MICROCOMP_REQUIRE(scan_intervals >= 1, "search.scan_intervals",
+                    "must be >= 1, got " + std::to_string(scan_intervals));
 }
 
 namespace {
@@ -133,8 +132,8 @@ bool brent_root(const std::function<double(double)>& g, double& a, double& fa, d
 ZeroCrossingScan scan_zero_crossings(const std::function<double(double)>& g, double g0,
                                      double upper, double limit, int intervals, double tolerance,
                                      int max_iterations) {
-  require(intervals >= 1, "search.scan_intervals", "must be >= 1");
-  require(std::isfinite(upper) && upper > 0.0, "search.upper_bound", "must be > 0");
+  MICROCOMP_REQUIRE(intervals >= 1, "search.scan_intervals", "must be >= 1");
+  MICROCOMP_REQUIRE(std::isfinite(upper) && upper > 0.0, "search.upper_bound", "must be > 0");
   ZeroCrossingScan scan;
   std::vector<double> x = {0.0}, y = {g0};
   double top = upper;
@@ -181,10 +180,10 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
   options.validate();
   search.validate();
   MaxPressureResult r;
-  const double p0 = compressor.gas.inlet_pressure;
+  const double p0 = compressor.gas.ambient_pressure;
   double fscale = 0.0;
   for (const Stage& s : compressor.stages)
-    fscale = std::max(fscale, compressor.gas.inlet_density * nominal_stroke(s) * s.frequency);
+    fscale = std::max(fscale, compressor.gas.density * nominal_stroke(s) * s.frequency);
   if (!(fscale > 0.0)) fscale = 1e-12;
 
   struct Eval {
@@ -229,8 +228,8 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
     r.max_pressure_rise = 0.0;
     r.max_pressure_ratio = 1.0;
     r.at_max_pressure = r.at_zero_back_pressure;
-    r.message = "does not pump forward: mean outlet flow " + num(r.flow_at_zero_back_pressure) +
-                " kg/s <= 0 at zero back pressure";
+    r.message = "does not pump forward: mean outlet flow " +
+                format_number(r.flow_at_zero_back_pressure) + " kg/s <= 0 at zero back pressure";
     return r;
   }
   r.pumps_forward = true;
@@ -246,7 +245,7 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
       scan_zero_crossings(g, fa, upper, 50.0 * p0, search.scan_intervals,
                           0.5 * search.pressure_tolerance, search.max_iterations);
   if (!scan.found) {
-    r.message = "no sign change of the outlet flow up to " + num(scan.scanned_to) + " Pa";
+    r.message = "no sign change of the outlet flow up to " + format_number(scan.scanned_to) + " Pa";
     r.at_max_pressure = evals.back().op;
     return r;
   }
@@ -266,7 +265,7 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
                   : "Brent iteration limit reached";
   if (!scan.further.empty()) {
     std::string list;
-    for (double x : scan.further) list += (list.empty() ? "" : ", ") + num(x);
+    for (double x : scan.further) list += (list.empty() ? "" : ", ") + format_number(x);
     r.message += "; the flow changes sign again at " + list + " Pa back pressure";
   }
   return r;
@@ -278,8 +277,9 @@ std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
                                             const MaxPressureOptions& search, int threads) {
   compressor.validate();
   for (std::size_t i = 0; i < frequencies.size(); ++i)
-    require(std::isfinite(frequencies[i]) && frequencies[i] > 0.0,
-            "frequencies[" + std::to_string(i) + "]", "must be > 0 Hz, got " + num(frequencies[i]));
+    MICROCOMP_REQUIRE(std::isfinite(frequencies[i]) && frequencies[i] > 0.0,
+                      "frequencies[" + std::to_string(i) + "]",
+                      "must be > 0 Hz, got " + format_number(frequencies[i]));
   std::vector<FrequencyPoint> out(frequencies.size());
   parallel_points(frequencies.size(), threads, [&](std::size_t i) {
     Compressor c = compressor;
@@ -321,8 +321,8 @@ FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<Fr
                                     SweepObjective objective, int rounds, int points,
                                     const SolverOptions& options, const MaxPressureOptions& search,
                                     int threads) {
-  require(!grid.empty(), "grid", "needs at least one evaluated frequency");
-  require(rounds >= 0 && points >= 1, "rounds", "rounds >= 0 and points >= 1 are needed");
+  MICROCOMP_REQUIRE(!grid.empty(), "grid", "needs at least one evaluated frequency");
+  MICROCOMP_REQUIRE(rounds >= 0 && points >= 1, "rounds", "rounds >= 0 and points >= 1 are needed");
   auto by_frequency = [](const FrequencyPoint& a, const FrequencyPoint& b) {
     return a.frequency < b.frequency;
   };
@@ -368,12 +368,15 @@ std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, doub
                                                const SolverOptions& options,
                                                const MaxPressureOptions& search, int threads) {
   two_stage.validate();
-  require(two_stage.stages.size() == 2, "stages",
-          "the phase map needs exactly 2 stages, got " + std::to_string(two_stage.stages.size()));
-  require(std::isfinite(f1) && f1 > 0.0, "f1", "must be > 0 Hz, got " + num(f1));
+  MICROCOMP_REQUIRE(
+      two_stage.stages.size() == 2, "stages",
+      "the phase map needs exactly 2 stages, got " + std::to_string(two_stage.stages.size()));
+  MICROCOMP_REQUIRE(std::isfinite(f1) && f1 > 0.0, "f1",
+                    "must be > 0 Hz, got " + format_number(f1));
   for (std::size_t i = 0; i < ratios.size(); ++i)
-    require(std::isfinite(ratios[i]) && ratios[i] > 0.0, "ratios[" + std::to_string(i) + "]",
-            "must be > 0, got " + num(ratios[i]));
+    MICROCOMP_REQUIRE(std::isfinite(ratios[i]) && ratios[i] > 0.0,
+                      "ratios[" + std::to_string(i) + "]",
+                      "must be > 0, got " + format_number(ratios[i]));
   std::vector<PhaseMapPoint> out(ratios.size() * phases.size());
   parallel_points(out.size(), threads, [&](std::size_t k) {
     const std::size_t i = k / phases.size(), j = k % phases.size();

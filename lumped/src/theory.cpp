@@ -9,16 +9,17 @@ namespace microcomp::lumped {
 namespace {
 
 void check_chamber(const ChamberVolumes& c, const std::string& field) {
-  require(std::isfinite(c.stroke_volume) && c.stroke_volume >= 0.0, field + ".stroke_volume",
-          "must be >= 0 m^3, got " + std::to_string(c.stroke_volume));
-  require(std::isfinite(c.dead_volume) && c.dead_volume > 0.0, field + ".dead_volume",
-          "must be > 0 m^3 (a zero dead volume gives an infinite ratio), got " +
-              std::to_string(c.dead_volume));
+  MICROCOMP_REQUIRE(std::isfinite(c.stroke_volume) && c.stroke_volume >= 0.0,
+                    field + ".stroke_volume",
+                    "must be >= 0 m^3, got " + std::to_string(c.stroke_volume));
+  MICROCOMP_REQUIRE(std::isfinite(c.dead_volume) && c.dead_volume > 0.0, field + ".dead_volume",
+                    "must be > 0 m^3 (a zero dead volume gives an infinite ratio), got " +
+                        std::to_string(c.dead_volume));
 }
 
 void check_index(double n) {
-  require(std::isfinite(n) && n >= 1.0, "polytropic_index",
-          "must be >= 1, got " + std::to_string(n));
+  MICROCOMP_REQUIRE(std::isfinite(n) && n >= 1.0, "polytropic_index",
+                    "must be >= 1, got " + std::to_string(n));
 }
 
 }  // namespace
@@ -39,11 +40,12 @@ double stage_pressure_ratio(const ChamberVolumes& chamber, double polytropic_ind
 std::vector<double> stage_pressure_ratios_with_interconnects(
     const std::vector<ChamberVolumes>& stages, const std::vector<double>& interconnect_volumes,
     double polytropic_index) {
-  require(!stages.empty(), "stages", "at least one stage is needed");
-  require(interconnect_volumes.size() + 1 == stages.size() || interconnect_volumes.empty(),
-          "interconnect_volumes",
-          "needs one entry per gap between stages (" + std::to_string(stages.size() - 1) +
-              "), got " + std::to_string(interconnect_volumes.size()));
+  MICROCOMP_REQUIRE(!stages.empty(), "stages", "at least one stage is needed");
+  MICROCOMP_REQUIRE(
+      interconnect_volumes.size() + 1 == stages.size() || interconnect_volumes.empty(),
+      "interconnect_volumes",
+      "needs one entry per gap between stages (" + std::to_string(stages.size() - 1) + "), got " +
+          std::to_string(interconnect_volumes.size()));
   check_index(polytropic_index);
   std::vector<double> ratios;
   ratios.reserve(stages.size());
@@ -53,8 +55,9 @@ std::vector<double> stage_pressure_ratios_with_interconnects(
     ChamberVolumes effective = stages[j];
     if (j < interconnect_volumes.size()) {
       const double v_i = interconnect_volumes[j];
-      require(std::isfinite(v_i) && v_i >= 0.0, "interconnect_volumes[" + std::to_string(j) + "]",
-              "must be >= 0 m^3, got " + std::to_string(v_i));
+      MICROCOMP_REQUIRE(std::isfinite(v_i) && v_i >= 0.0,
+                        "interconnect_volumes[" + std::to_string(j) + "]",
+                        "must be >= 0 m^3, got " + std::to_string(v_i));
       effective.dead_volume += v_i;  // Eq. 4-24: V_I extends stage j's dead volume
     }
     ratios.push_back(stage_pressure_ratio(effective, polytropic_index));

@@ -12,28 +12,30 @@
 namespace microcomp::lumped {
 namespace {
 
-std::string num(double v) { return format_number(v); }
-
 void check_valves(const std::vector<Valve>& valves) {
-  require(!valves.empty(), "valves", "at least one valve is needed");
+  MICROCOMP_REQUIRE(!valves.empty(), "valves", "at least one valve is needed");
   for (std::size_t i = 0; i < valves.size(); ++i) {
     const std::string f = "valves[" + std::to_string(i) + "]";
     valves[i].validate(f);
-    require(valves[i].response == ValveResponse::dynamic, f + ".response",
-            "the valve test integrates plate dynamics; it needs a dynamic valve");
+    MICROCOMP_REQUIRE(valves[i].response == ValveResponse::dynamic, f + ".response",
+                      "the valve test integrates plate dynamics; it needs a dynamic valve");
   }
 }
 
 }  // namespace
 
 void ValveTraceOptions::validate() const {
-  require(std::isfinite(duration) && duration > 0.0, "options.duration",
-          "must be > 0 s, got " + num(duration));
-  require(samples >= 2, "options.samples", "must be >= 2, got " + std::to_string(samples));
-  require(relative_tolerance > 0.0 && relative_tolerance < 0.1, "options.relative_tolerance",
-          "must be in (0, 0.1), got " + num(relative_tolerance));
-  require(seat_velocity_threshold >= 0.0, "options.seat_velocity_threshold", "must be >= 0 m/s");
-  require(regularization_pressure > 0.0, "options.regularization_pressure", "must be > 0 Pa");
+  MICROCOMP_REQUIRE(std::isfinite(duration) && duration > 0.0, "options.duration",
+                    "must be > 0 s, got " + format_number(duration));
+  MICROCOMP_REQUIRE(samples >= 2, "options.samples",
+                    "must be >= 2, got " + std::to_string(samples));
+  MICROCOMP_REQUIRE(relative_tolerance > 0.0 && relative_tolerance < 0.1,
+                    "options.relative_tolerance",
+                    "must be in (0, 0.1), got " + format_number(relative_tolerance));
+  MICROCOMP_REQUIRE(seat_velocity_threshold >= 0.0, "options.seat_velocity_threshold",
+                    "must be >= 0 m/s");
+  MICROCOMP_REQUIRE(regularization_pressure > 0.0, "options.regularization_pressure",
+                    "must be > 0 Pa");
 }
 
 ValveTrace valve_response(const std::vector<Valve>& valves, const Gas& gas, const ValveDrive& drive,
@@ -41,13 +43,13 @@ ValveTrace valve_response(const std::vector<Valve>& valves, const Gas& gas, cons
   check_valves(valves);
   gas.validate();
   options.validate();
-  require(std::isfinite(drive.step) && std::isfinite(drive.amplitude) &&
-              std::isfinite(drive.frequency) && drive.frequency >= 0.0,
-          "drive", "step, amplitude must be finite and frequency >= 0");
+  MICROCOMP_REQUIRE(std::isfinite(drive.step) && std::isfinite(drive.amplitude) &&
+                        std::isfinite(drive.frequency) && drive.frequency >= 0.0,
+                    "drive", "step, amplitude must be finite and frequency >= 0");
   detail::Network net(gas, options.regularization_pressure);
-  const int up = net.add_reservoir("upstream", gas.inlet_pressure + drive.step, drive.amplitude,
+  const int up = net.add_reservoir("upstream", gas.ambient_pressure + drive.step, drive.amplitude,
                                    drive.frequency);
-  const int dn = net.add_reservoir("downstream", gas.inlet_pressure);
+  const int dn = net.add_reservoir("downstream", gas.ambient_pressure);
   for (const Valve& v : valves) net.add_link(v, up, dn);
   detail::IntegratorSettings st;
   st.relative_tolerance = options.relative_tolerance;
@@ -113,16 +115,16 @@ std::vector<ValveSinePoint> valve_sine_sweep(const Valve& valve, const Gas& gas,
                                              double relative_tolerance) {
   check_valves({valve});
   gas.validate();
-  require(std::isfinite(amplitude) && amplitude > 0.0, "amplitude", "must be > 0 Pa");
-  require(cycles >= 2, "cycles", "must be >= 2, got " + std::to_string(cycles));
+  MICROCOMP_REQUIRE(std::isfinite(amplitude) && amplitude > 0.0, "amplitude", "must be > 0 Pa");
+  MICROCOMP_REQUIRE(cycles >= 2, "cycles", "must be >= 2, got " + std::to_string(cycles));
   std::vector<ValveSinePoint> out;
   for (std::size_t i = 0; i < frequencies.size(); ++i) {
     const double f = frequencies[i];
-    require(std::isfinite(f) && f > 0.0, "frequencies[" + std::to_string(i) + "]",
-            "must be > 0 Hz, got " + num(f));
+    MICROCOMP_REQUIRE(std::isfinite(f) && f > 0.0, "frequencies[" + std::to_string(i) + "]",
+                      "must be > 0 Hz, got " + format_number(f));
     detail::Network net(gas, 1.0);
-    const int up = net.add_reservoir("upstream", gas.inlet_pressure, amplitude, f);
-    const int dn = net.add_reservoir("downstream", gas.inlet_pressure);
+    const int up = net.add_reservoir("upstream", gas.ambient_pressure, amplitude, f);
+    const int dn = net.add_reservoir("downstream", gas.ambient_pressure);
     net.add_link(valve, up, dn);
     detail::IntegratorSettings st;
     st.relative_tolerance = relative_tolerance;

@@ -90,9 +90,10 @@ ArmOutline build_arm(const TetheredValvePlanform& v, int k, const std::string& f
     const bool root_on_rim = std::abs(norm(c[0]) - r2) <= 1e-9 * r2;
     const bool capped = !t0 && root_on_rim && norm(side_start) > r2;
     if (capped) t0 = 0.0;
-    require(t0.has_value(), af + ".segments[0]",
-            "the " + sname + " side line of the first segment misses the plate rim (heading " +
-                "too oblique to the radius: turn " + num(arm.segments[0].turn_degrees) + " deg)");
+    MICROCOMP_REQUIRE(
+        t0.has_value(), af + ".segments[0]",
+        "the " + sname + " side line of the first segment misses the plate rim (heading " +
+            "too oblique to the radius: turn " + num(arm.segments[0].turn_degrees) + " deg)");
     if (capped) {
       side.push_back(c[0]);
       seg.push_back(0);
@@ -120,9 +121,9 @@ ArmOutline build_arm(const TetheredValvePlanform& v, int k, const std::string& f
           t_next = cross(w, d[i]) / den;
         }
       }
-      require(t_end > t_start, af + "." + idx("segments", i),
-              "too short for its width and the turns at its ends: its " + sname +
-                  " side folds back (side length " + mm(t_end - t_start) + ")");
+      MICROCOMP_REQUIRE(t_end > t_start, af + "." + idx("segments", i),
+                        "too short for its width and the turns at its ends: its " + sname +
+                            " side folds back (side length " + mm(t_end - t_start) + ")");
       if (i == 0) side.push_back(add(pi, scale(d[i], t_start)));
       const bool merged = i + 1 < ns && !step_to && std::abs(cross(d[i], d[i + 1])) <= 1e-12;
       if (!merged) {
@@ -172,33 +173,36 @@ struct ValveGeometry {
 /// builder share one truth).
 ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
                           const std::string& field) {
-  require(std::isfinite(v.plate_radius) && v.plate_radius > 0.0, field + ".plate_radius",
-          "must be > 0 m, got " + num(v.plate_radius));
-  require(std::isfinite(v.seat_hole_radius) && v.seat_hole_radius >= 0.0,
-          field + ".seat_hole_radius", "must be >= 0 m, got " + num(v.seat_hole_radius));
-  require(v.seat_hole_radius < v.plate_radius, field + ".seat_hole_radius",
-          "must be < the plate radius " + mm(v.plate_radius) + ", got " + mm(v.seat_hole_radius));
-  require(!v.arms.empty(), field + ".arms", "needs at least one arm");
+  MICROCOMP_REQUIRE(std::isfinite(v.plate_radius) && v.plate_radius > 0.0, field + ".plate_radius",
+                    "must be > 0 m, got " + num(v.plate_radius));
+  MICROCOMP_REQUIRE(std::isfinite(v.seat_hole_radius) && v.seat_hole_radius >= 0.0,
+                    field + ".seat_hole_radius", "must be >= 0 m, got " + num(v.seat_hole_radius));
+  MICROCOMP_REQUIRE(
+      v.seat_hole_radius < v.plate_radius, field + ".seat_hole_radius",
+      "must be < the plate radius " + mm(v.plate_radius) + ", got " + mm(v.seat_hole_radius));
+  MICROCOMP_REQUIRE(!v.arms.empty(), field + ".arms", "needs at least one arm");
   const double r2 = v.plate_radius;
   for (std::size_t k = 0; k < v.arms.size(); ++k) {
     const TetherArm& arm = v.arms[k];
     const std::string af = field + "." + idx("arms", k);
-    require(std::isfinite(arm.root_angle_degrees), af + ".root_angle_degrees", "must be finite");
-    require(std::isfinite(arm.root_radius) && arm.root_radius >= 0.0, af + ".root_radius",
-            "must be >= 0 m (0 = the plate rim), got " + num(arm.root_radius));
-    require(arm.root_radius <= r2, af,
-            "does not reach the plate: root radius " + mm(arm.root_radius) + " > plate radius " +
-                mm(r2));
-    require(!arm.segments.empty(), af + ".segments", "needs at least one segment");
+    MICROCOMP_REQUIRE(std::isfinite(arm.root_angle_degrees), af + ".root_angle_degrees",
+                      "must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(arm.root_radius) && arm.root_radius >= 0.0, af + ".root_radius",
+                      "must be >= 0 m (0 = the plate rim), got " + num(arm.root_radius));
+    MICROCOMP_REQUIRE(arm.root_radius <= r2, af,
+                      "does not reach the plate: root radius " + mm(arm.root_radius) +
+                          " > plate radius " + mm(r2));
+    MICROCOMP_REQUIRE(!arm.segments.empty(), af + ".segments", "needs at least one segment");
     for (std::size_t i = 0; i < arm.segments.size(); ++i) {
       const BeamSegment& s = arm.segments[i];
       const std::string sf = af + "." + idx("segments", i);
-      require(std::isfinite(s.length) && s.length > 0.0, sf + ".length",
-              "must be > 0 m, got " + num(s.length));
-      require(std::isfinite(s.width) && s.width > 0.0, sf + ".width",
-              "must be > 0 m, got " + num(s.width));
-      require(std::isfinite(s.turn_degrees) && s.turn_degrees > -180.0 && s.turn_degrees < 180.0,
-              sf + ".turn_degrees", "must be in (-180, 180) deg, got " + num(s.turn_degrees));
+      MICROCOMP_REQUIRE(std::isfinite(s.length) && s.length > 0.0, sf + ".length",
+                        "must be > 0 m, got " + num(s.length));
+      MICROCOMP_REQUIRE(std::isfinite(s.width) && s.width > 0.0, sf + ".width",
+                        "must be > 0 m, got " + num(s.width));
+      MICROCOMP_REQUIRE(
+          std::isfinite(s.turn_degrees) && s.turn_degrees > -180.0 && s.turn_degrees < 180.0,
+          sf + ".turn_degrees", "must be in (-180, 180) deg, got " + num(s.turn_degrees));
     }
   }
 
@@ -209,8 +213,8 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
     const std::string af = field + "." + idx("arms", k);
     ArmOutline a = build_arm(v, static_cast<int>(k), field);
     const double sweep = ccw_sweep(a.angle_right, a.angle_left);
-    require(sweep < kPi, af,
-            "its root is wider than half the plate rim (the arm root must face outward)");
+    MICROCOMP_REQUIRE(sweep < kPi, af,
+                      "its root is wider than half the plate rim (the arm root must face outward)");
     // Every side edge but the first lies outside the plate disc (the first starts
     // on the rim by construction and leaves it); the cap too.
     for (int s = 0; s < 2; ++s) {
@@ -218,24 +222,25 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
       const std::vector<int>& seg = s ? a.left_segment : a.right_segment;
       for (std::size_t e = 1; e + 1 < side.size(); ++e) {
         const double dist = distance_to_origin(side[e], side[e + 1]);
-        require(dist > r2, af + "." + idx("segments", seg[e]),
-                std::string("re-enters the plate disc: its ") + (s ? "left" : "right") +
-                    " side comes within " + mm(dist) + " of the centre < plate radius " + mm(r2));
+        MICROCOMP_REQUIRE(dist > r2, af + "." + idx("segments", seg[e]),
+                          std::string("re-enters the plate disc: its ") + (s ? "left" : "right") +
+                              " side comes within " + mm(dist) + " of the centre < plate radius " +
+                              mm(r2));
       }
     }
     const double dcap = distance_to_origin(a.right.back(), a.left.back());
-    require(dcap > r2, af + "." + idx("segments", v.arms[k].segments.size() - 1),
-            "re-enters the plate disc: the anchor end comes within " + mm(dcap) +
-                " of the centre < plate radius " + mm(r2));
+    MICROCOMP_REQUIRE(dcap > r2, af + "." + idx("segments", v.arms[k].segments.size() - 1),
+                      "re-enters the plate disc: the anchor end comes within " + mm(dcap) +
+                          " of the centre < plate radius " + mm(r2));
     std::vector<Point2> arc = arc_interior(r2, a.angle_right, sweep, step);
     const std::vector<Point2> ring = arm_ring(a, arc);
     if (const auto hit = ring_self_intersection(ring))
       throw InputError(af, "self-intersects (edges " + std::to_string(hit->first) + " and " +
                                std::to_string(hit->second) + " of its outline)");
-    require(polygon_area(ring) > 0.0, af,
-            "outline is clockwise: the arm turns back across its own root");
-    require(side_of(to_cgal(ring), a.seed) == CGAL::ON_BOUNDED_SIDE, af,
-            "its centreline does not run inside its outline outside the plate");
+    MICROCOMP_REQUIRE(polygon_area(ring) > 0.0, af,
+                      "outline is clockwise: the arm turns back across its own root");
+    MICROCOMP_REQUIRE(side_of(to_cgal(ring), a.seed) == CGAL::ON_BOUNDED_SIDE, af,
+                      "its centreline does not run inside its outline outside the plate");
     g.root_arcs.push_back(std::move(arc));
     g.arms.push_back(std::move(a));
     rings.push_back(ring);
@@ -245,7 +250,8 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
       const bool overlap = rings_intersect(rings[j], rings[i]).has_value() ||
                            side_of(to_cgal(rings[i]), rings[j][0]) != CGAL::ON_UNBOUNDED_SIDE ||
                            side_of(to_cgal(rings[j]), rings[i][0]) != CGAL::ON_UNBOUNDED_SIDE;
-      require(!overlap, field + "." + idx("arms", j), "overlaps arm " + std::to_string(i));
+      MICROCOMP_REQUIRE(!overlap, field + "." + idx("arms", j),
+                        "overlaps arm " + std::to_string(i));
     }
   g.order.resize(v.arms.size());
   for (std::size_t k = 0; k < g.order.size(); ++k) g.order[k] = static_cast<int>(k);
@@ -259,7 +265,7 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
 TetheredValvePlanform TetheredValvePlanform::symmetric(double plate_radius, double seat_hole_radius,
                                                        int count, std::vector<BeamSegment> segments,
                                                        double first_root_angle_degrees) {
-  require(count >= 1, "valve.tether.count", "must be >= 1, got " + std::to_string(count));
+  MICROCOMP_REQUIRE(count >= 1, "valve.tether.count", "must be >= 1, got " + std::to_string(count));
   TetheredValvePlanform v;
   v.plate_radius = plate_radius;
   v.seat_hole_radius = seat_hole_radius;
@@ -277,9 +283,9 @@ void TetheredValvePlanform::validate(const std::string& field) const {
 }
 
 std::vector<Point2> arm_centerline(const TetheredValvePlanform& valve, int arm) {
-  require(arm >= 0 && arm < static_cast<int>(valve.arms.size()), "arm",
-          "index " + std::to_string(arm) + " out of range [0, " +
-              std::to_string(valve.arms.size()) + ")");
+  MICROCOMP_REQUIRE(arm >= 0 && arm < static_cast<int>(valve.arms.size()), "arm",
+                    "index " + std::to_string(arm) + " out of range [0, " +
+                        std::to_string(valve.arms.size()) + ")");
   const TetherArm& a = valve.arms[arm];
   const double r = a.root_radius > 0.0 ? a.root_radius : valve.plate_radius;
   const double phi = a.root_angle_degrees * kDeg;
@@ -299,8 +305,8 @@ namespace {
 std::pair<PlanarDomain, ValveGeometry> valve_domain(const TetheredValvePlanform& valve,
                                                     double boundary_size,
                                                     const std::string& field) {
-  require(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-          "must be > 0 m, got " + num(boundary_size));
+  MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
+                    "must be > 0 m, got " + num(boundary_size));
   ValveGeometry g = build_valve(valve, boundary_size, field);
   const double r1 = valve.seat_hole_radius, r2 = valve.plate_radius;
   const double step = circle_step(r2, boundary_size);
@@ -342,8 +348,8 @@ std::pair<PlanarDomain, ValveGeometry> valve_domain(const TetheredValvePlanform&
     if (na > 1) turn += ccw_sweep(a.angle_left, g.arms[g.order[(o + 1) % na]].angle_right);
   }
   if (na == 1) turn = 2.0 * kPi;
-  require(std::abs(turn - 2.0 * kPi) < 1e-9, field + ".arms",
-          "arm roots overlap along the plate rim");
+  MICROCOMP_REQUIRE(std::abs(turn - 2.0 * kPi) < 1e-9, field + ".arms",
+                    "arm roots overlap along the plate rim");
   if (const auto hit = ring_self_intersection(ring))
     throw InputError(field + ".arms", "the outer outline self-intersects (edges " +
                                           std::to_string(hit->first) + " and " +
@@ -395,15 +401,16 @@ TriangleMesh mesh_tethered_valve(const TetheredValvePlanform& valve,
 
 PlanarDomain concentric_disc_domain(const std::vector<double>& radii, double boundary_size,
                                     const std::string& field) {
-  require(!radii.empty(), field, "needs at least one radius");
-  require(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-          "must be > 0 m, got " + num(boundary_size));
+  MICROCOMP_REQUIRE(!radii.empty(), field, "needs at least one radius");
+  MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
+                    "must be > 0 m, got " + num(boundary_size));
   for (std::size_t k = 0; k < radii.size(); ++k) {
-    require(std::isfinite(radii[k]) && radii[k] > 0.0, idx(field, k),
-            "must be > 0 m, got " + num(radii[k]));
+    MICROCOMP_REQUIRE(std::isfinite(radii[k]) && radii[k] > 0.0, idx(field, k),
+                      "must be > 0 m, got " + num(radii[k]));
     if (k > 0)
-      require(radii[k] > radii[k - 1], idx(field, k),
-              "radii must increase strictly: " + mm(radii[k]) + " <= " + mm(radii[k - 1]));
+      MICROCOMP_REQUIRE(
+          radii[k] > radii[k - 1], idx(field, k),
+          "radii must increase strictly: " + mm(radii[k]) + " <= " + mm(radii[k - 1]));
   }
   PlanarDomain d;
   d.add_point({0.0, 0.0});  // the centre, a mesh vertex
@@ -422,14 +429,14 @@ PlanarDomain concentric_disc_domain(const std::vector<double>& radii, double bou
 TriangleMesh mesh_concentric_discs(const std::vector<double>& radii,
                                    const PlanformMeshOptions& options, const std::string& field) {
   check_mesh_options(options);
-  require(!radii.empty(), field, "needs at least one radius");
+  MICROCOMP_REQUIRE(!radii.empty(), field, "needs at least one radius");
   double h = options.element_size;
   if (h == 0.0) {
     // Automatic: 2.5 elements across the thinnest annulus, at least 8 across the outer radius.
     double t = radii[0];
     for (std::size_t k = 1; k < radii.size(); ++k) t = std::min(t, radii[k] - radii[k - 1]);
     h = std::min(t / 2.5, radii.back() / 8.0);
-    require(h > 0.0, field, "radii must be > 0 and increase strictly");
+    MICROCOMP_REQUIRE(h > 0.0, field, "radii must be > 0 and increase strictly");
   }
   const PlanarDomain d = concentric_disc_domain(radii, h, field);
   MeshSizeCriteria c;
@@ -443,9 +450,11 @@ TriangleMesh mesh_concentric_discs(const std::vector<double>& radii,
 namespace {
 
 void check_ring(const std::vector<Point2>& ring, const std::string& f) {
-  require(ring.size() >= 3, f, "needs at least 3 vertices, got " + std::to_string(ring.size()));
+  MICROCOMP_REQUIRE(ring.size() >= 3, f,
+                    "needs at least 3 vertices, got " + std::to_string(ring.size()));
   for (std::size_t k = 0; k < ring.size(); ++k)
-    require(std::isfinite(ring[k].x) && std::isfinite(ring[k].y), idx(f, k), "must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(ring[k].x) && std::isfinite(ring[k].y), idx(f, k),
+                      "must be finite");
   std::vector<int> order(ring.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -475,13 +484,13 @@ void PolygonWithHoles::validate(const std::string& field) const {
       throw InputError(hf, "is not strictly inside the outer ring: its edge " +
                                std::to_string(hit->first) + " meets outer edge " +
                                std::to_string(hit->second));
-    require(side_of(outer_c, holes[h][0]) == CGAL::ON_BOUNDED_SIDE, hf,
-            "is not strictly inside the outer ring");
+    MICROCOMP_REQUIRE(side_of(outer_c, holes[h][0]) == CGAL::ON_BOUNDED_SIDE, hf,
+                      "is not strictly inside the outer ring");
     for (std::size_t j = 0; j < h; ++j) {
       const bool overlap = rings_intersect(holes[h], holes[j]).has_value() ||
                            side_of(to_cgal(holes[j]), holes[h][0]) != CGAL::ON_UNBOUNDED_SIDE ||
                            side_of(to_cgal(holes[h]), holes[j][0]) != CGAL::ON_UNBOUNDED_SIDE;
-      require(!overlap, hf, "overlaps hole " + std::to_string(j));
+      MICROCOMP_REQUIRE(!overlap, hf, "overlaps hole " + std::to_string(j));
     }
   }
 }
@@ -520,14 +529,14 @@ TriangleMesh mesh_polygon(const PolygonWithHoles& polygon, const PlanformMeshOpt
 // ---------------------------------------------------------------- sub-mesh
 
 SubMesh extract_submesh(const TriangleMesh& mesh, const std::vector<int>& regions) {
-  require(!regions.empty(), "submesh.regions", "needs at least one region tag");
+  MICROCOMP_REQUIRE(!regions.empty(), "submesh.regions", "needs at least one region tag");
   const std::set<int> wanted(regions.begin(), regions.end());
   std::set<int> present;
   for (int r : mesh.triangle_region)
     if (wanted.count(r)) present.insert(r);
   for (std::size_t k = 0; k < regions.size(); ++k)
-    require(present.count(regions[k]) > 0, idx("submesh.regions", k),
-            "region " + std::to_string(regions[k]) + " has no triangle in the mesh");
+    MICROCOMP_REQUIRE(present.count(regions[k]) > 0, idx("submesh.regions", k),
+                      "region " + std::to_string(regions[k]) + " has no triangle in the mesh");
 
   SubMesh sub;
   const int nv = mesh.vertex_count();

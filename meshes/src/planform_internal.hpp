@@ -146,15 +146,15 @@ inline double polygon_area(const std::vector<Point2>& ring) {
 }
 
 inline void check_mesh_options(const PlanformMeshOptions& o) {
-  require(std::isfinite(o.element_size) && o.element_size >= 0.0, "mesh.element_size",
-          "must be >= 0 m (0 = automatic), got " + num(o.element_size));
-  require(o.refine_fraction > 0.0 && o.refine_fraction <= 1.0, "mesh.refine_fraction",
-          "must be in (0, 1], got " + num(o.refine_fraction));
-  require(std::isfinite(o.refine_growth) && o.refine_growth >= 0.0, "mesh.refine_growth",
-          "must be >= 0, got " + num(o.refine_growth));
-  require(std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0,
-          "mesh.plate_element_size",
-          "must be >= 0 m (0 = element_size), got " + num(o.plate_element_size));
+  MICROCOMP_REQUIRE(std::isfinite(o.element_size) && o.element_size >= 0.0, "mesh.element_size",
+                    "must be >= 0 m (0 = automatic), got " + num(o.element_size));
+  MICROCOMP_REQUIRE(o.refine_fraction > 0.0 && o.refine_fraction <= 1.0, "mesh.refine_fraction",
+                    "must be in (0, 1], got " + num(o.refine_fraction));
+  MICROCOMP_REQUIRE(std::isfinite(o.refine_growth) && o.refine_growth >= 0.0, "mesh.refine_growth",
+                    "must be >= 0, got " + num(o.refine_growth));
+  MICROCOMP_REQUIRE(std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0,
+                    "mesh.plate_element_size",
+                    "must be >= 0 m (0 = element_size), got " + num(o.plate_element_size));
 }
 
 /// The valve meshers' element size: options.element_size, or automatically 2.5

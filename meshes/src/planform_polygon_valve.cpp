@@ -70,15 +70,16 @@ std::vector<Point2> arm_ring(const OutlineArm& a, double r2, double step) {
 /// domain builder share this one truth).
 // The anchored-edge list: not empty, every index an outer edge, no repeats.
 void check_anchored_edge_list(const std::vector<int>& anchored, int n, const std::string& af) {
-  require(!anchored.empty(), af, "needs at least one anchored (clamped) outer edge");
+  MICROCOMP_REQUIRE(!anchored.empty(), af, "needs at least one anchored (clamped) outer edge");
   for (std::size_t i = 0; i < anchored.size(); ++i) {
     const int e = anchored[i];
-    require(e >= 0 && e < n, idx(af, i),
-            "edge " + std::to_string(e) + " out of range [0, " + std::to_string(n) +
-                ") of the outer ring");
+    MICROCOMP_REQUIRE(e >= 0 && e < n, idx(af, i),
+                      "edge " + std::to_string(e) + " out of range [0, " + std::to_string(n) +
+                          ") of the outer ring");
     for (std::size_t j = 0; j < i; ++j)
-      require(anchored[j] != e, idx(af, i),
-              "edge " + std::to_string(e) + " repeats anchored_edges[" + std::to_string(j) + "]");
+      MICROCOMP_REQUIRE(
+          anchored[j] != e, idx(af, i),
+          "edge " + std::to_string(e) + " repeats anchored_edges[" + std::to_string(j) + "]");
   }
 }
 
@@ -117,12 +118,13 @@ void place_holes(const std::vector<std::vector<Point2>>& holes, double r2, doubl
     const std::string hf = of + "." + idx("holes", h);
     for (std::size_t i = 0; i < hole.size(); ++i) {
       const double d = distance_to_origin(hole[i], hole[(i + 1) % hole.size()]);
-      require(d > r2 + tol, hf,
-              "cuts into the plate disc at its edge " + std::to_string(i) + " (it comes within " +
-                  mm(d) + " of the centre): holes are supported in the arms only, outside r2");
+      MICROCOMP_REQUIRE(d > r2 + tol, hf,
+                        "cuts into the plate disc at its edge " + std::to_string(i) +
+                            " (it comes within " + mm(d) +
+                            " of the centre): holes are supported in the arms only, outside r2");
     }
-    require(side_of(to_cgal(hole), {0.0, 0.0}) == CGAL::ON_UNBOUNDED_SIDE, hf,
-            "surrounds the plate disc: holes are supported in the arms only");
+    MICROCOMP_REQUIRE(side_of(to_cgal(hole), {0.0, 0.0}) == CGAL::ON_UNBOUNDED_SIDE, hf,
+                      "surrounds the plate disc: holes are supported in the arms only");
     bool placed = false;
     for (OutlineArm& a : arms) {
       if (side_of(to_cgal(a.ring), hole[0]) != CGAL::ON_BOUNDED_SIDE) continue;
@@ -130,7 +132,7 @@ void place_holes(const std::vector<std::vector<Point2>>& holes, double r2, doubl
       placed = true;
       break;
     }
-    require(placed, hf, "lies in no arm (between the plate rim and the root arcs)");
+    MICROCOMP_REQUIRE(placed, hf, "lies in no arm (between the plate rim and the root arcs)");
   }
 }
 
@@ -141,24 +143,59 @@ void assign_anchors(const std::vector<int>& anchored, bool ccw, const std::vecto
   for (std::size_t i = 0; i < anchored.size(); ++i) {
     const int e = anchored[i];
     const int j = ccw ? e : n - 1 - e;
-    require(!rim[j], idx(af, i),
-            "edge " + std::to_string(e) +
-                " lies on the plate rim (a chord of r2 between the arms), not on an arm");
+    MICROCOMP_REQUIRE(!rim[j], idx(af, i),
+                      "edge " + std::to_string(e) +
+                          " lies on the plate rim (a chord of r2 between the arms), not on an arm");
     arms[g.edge_arm[j]].anchored.push_back(j);
   }
   for (const OutlineArm& a : arms)
-    require(!a.anchored.empty(), af,
-            a.name + " has no anchored edge: every arm must be clamped (root at " +
-                num(degrees(a.root_angle)) + " deg)");
+    MICROCOMP_REQUIRE(!a.anchored.empty(), af,
+                      a.name + " has no anchored edge: every arm must be clamped (root at " +
+                          num(degrees(a.root_angle)) + " deg)");
+}
+
+/// The arms of the counter-clockwise ring: maximal chains of non-rim edges, each
+/// from a rim vertex out and back; adds each root's sweep to `turn`.
+std::vector<OutlineArm> trace_arms(const OutlineValve& g, const std::vector<char>& rim, bool ccw,
+                                   const std::string& of, double& turn) {
+  const int n = static_cast<int>(g.ring.size());
+  std::vector<OutlineArm> arms;
+  for (int s = 0; s < n; ++s) {
+    if (rim[s] || !rim[(s - 1 + n) % n]) continue;  // s starts a chain
+    OutlineArm a;
+    a.root_right = s;
+    int e = s;
+    while (!rim[(e + 1) % n]) e = (e + 1) % n;
+    a.root_left = (e + 1) % n;
+    const Point2 pr = g.ring[a.root_right], pl = g.ring[a.root_left];
+    a.angle_right = std::atan2(pr.y, pr.x);
+    a.sweep = ccw_sweep(a.angle_right, std::atan2(pl.y, pl.x));
+    a.root_angle = std::fmod(a.angle_right + 0.5 * a.sweep + 2.0 * kPi, 2.0 * kPi);
+    const int first = ccw ? g.original[s] : g.original[e];
+    const int last = ccw ? g.original[e] : g.original[s];
+    a.name = "(outline edges " + std::to_string(first) + ".." + std::to_string(last) + ")";
+    MICROCOMP_REQUIRE(
+        a.sweep > 0.0 && a.sweep < kPi, of,
+        "the arm " + a.name + " has a root spanning " + num(degrees(a.sweep)) +
+            " deg of the rim; it must be in (0, 180) deg (the arm root must face outward)");
+    turn += a.sweep;
+    for (int j = s;; j = (j + 1) % n) {
+      a.chain.push_back(g.ring[j]);
+      if (j == a.root_left) break;
+    }
+    arms.push_back(std::move(a));
+  }
+  return arms;
 }
 
 OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::string& field) {
   const double r2 = v.plate_radius, r1 = v.seat_hole_radius;
-  require(std::isfinite(r2) && r2 > 0.0, field + ".plate_radius", "must be > 0 m, got " + num(r2));
-  require(std::isfinite(r1) && r1 >= 0.0, field + ".seat_hole_radius",
-          "must be >= 0 m, got " + num(r1));
-  require(r1 < r2, field + ".seat_hole_radius",
-          "must be < the plate radius " + mm(r2) + ", got " + mm(r1));
+  MICROCOMP_REQUIRE(std::isfinite(r2) && r2 > 0.0, field + ".plate_radius",
+                    "must be > 0 m, got " + num(r2));
+  MICROCOMP_REQUIRE(std::isfinite(r1) && r1 >= 0.0, field + ".seat_hole_radius",
+                    "must be >= 0 m, got " + num(r1));
+  MICROCOMP_REQUIRE(r1 < r2, field + ".seat_hole_radius",
+                    "must be < the plate radius " + mm(r2) + ", got " + mm(r1));
   const std::string of = field + ".outline";
   v.outline.validate(of);
   const std::vector<Point2>& outer = v.outline.outer;
@@ -191,68 +228,47 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
       // Both ends on the circle: a chord of the polygonised rim, which must run
       // counter-clockwise round the disc and stay short.
       const double span = std::atan2(cross(a, b), dot(a, b));
-      require(span > 0.0 && span <= kMaxRimChord, of,
-              "cuts into the plate disc at " + edge_name(j) + ": it joins two rim vertices " +
-                  num(degrees(span)) + " deg apart (a rim chord spans (0, " +
-                  num(degrees(kMaxRimChord)) + "] deg counter-clockwise round the disc)");
+      MICROCOMP_REQUIRE(span > 0.0 && span <= kMaxRimChord, of,
+                        "cuts into the plate disc at " + edge_name(j) +
+                            ": it joins two rim vertices " + num(degrees(span)) +
+                            " deg apart (a rim chord spans (0, " + num(degrees(kMaxRimChord)) +
+                            "] deg counter-clockwise round the disc)");
       rim[j] = 1;
       turn += span;
       g.rim_inner_radius = std::min(g.rim_inner_radius, distance_to_origin(a, b));
       continue;
     }
     const double d = distance_to_origin(a, b);
-    require(d >= r2 - tol, of,
-            "cuts into the plate disc at " + edge_name(j) + ": it comes within " + mm(d) +
-                " of the centre, inside the plate radius " + mm(r2));
+    MICROCOMP_REQUIRE(d >= r2 - tol, of,
+                      "cuts into the plate disc at " + edge_name(j) + ": it comes within " + mm(d) +
+                          " of the centre, inside the plate radius " + mm(r2));
     // An arm edge may reach the rim only at its ends (the root crossings).
-    require(on_rim[j] || on_rim[(j + 1) % n] || d > r2 + tol, of,
-            "touches the plate rim at " + edge_name(j) + " (it comes within " + mm(d) +
-                " of the centre): an arm must leave the rim at a vertex on r2");
+    MICROCOMP_REQUIRE(on_rim[j] || on_rim[(j + 1) % n] || d > r2 + tol, of,
+                      "touches the plate rim at " + edge_name(j) + " (it comes within " + mm(d) +
+                          " of the centre): an arm must leave the rim at a vertex on r2");
   }
   const bool any_rim = std::any_of(rim.begin(), rim.end(), [](char c) { return c != 0; });
   const bool all_rim = std::all_of(rim.begin(), rim.end(), [](char c) { return c != 0; });
-  require(any_rim, of,
-          "no edge follows the plate rim r = " + mm(r2) +
-              ": between the arms the outline must run along the rim circle, its vertices on r2");
-  require(!all_rim, of, "has no arm: every outer edge lies on the plate rim");
+  MICROCOMP_REQUIRE(
+      any_rim, of,
+      "no edge follows the plate rim r = " + mm(r2) +
+          ": between the arms the outline must run along the rim circle, its vertices on r2");
+  MICROCOMP_REQUIRE(!all_rim, of, "has no arm: every outer edge lies on the plate rim");
   for (int j = 0; j < n; ++j)
-    require(!on_rim[j] || rim[j] || rim[(j - 1 + n) % n], of,
-            "touches the plate rim at " + vertex_name(j) +
-                " between two arm edges: arms must not meet the rim or each other there");
+    MICROCOMP_REQUIRE(!on_rim[j] || rim[j] || rim[(j - 1 + n) % n], of,
+                      "touches the plate rim at " + vertex_name(j) +
+                          " between two arm edges: arms must not meet the rim or each other there");
 
   // Arms: maximal chains of non-rim edges, each from a rim vertex out and back.
   g.edge_arm.assign(n, -1);
-  std::vector<OutlineArm> arms;
-  for (int s = 0; s < n; ++s) {
-    if (rim[s] || !rim[(s - 1 + n) % n]) continue;  // s starts a chain
-    OutlineArm a;
-    a.root_right = s;
-    int e = s;
-    while (!rim[(e + 1) % n]) e = (e + 1) % n;
-    a.root_left = (e + 1) % n;
-    const Point2 pr = g.ring[a.root_right], pl = g.ring[a.root_left];
-    a.angle_right = std::atan2(pr.y, pr.x);
-    a.sweep = ccw_sweep(a.angle_right, std::atan2(pl.y, pl.x));
-    a.root_angle = std::fmod(a.angle_right + 0.5 * a.sweep + 2.0 * kPi, 2.0 * kPi);
-    const int first = ccw ? g.original[s] : g.original[e];
-    const int last = ccw ? g.original[e] : g.original[s];
-    a.name = "(outline edges " + std::to_string(first) + ".." + std::to_string(last) + ")";
-    require(a.sweep > 0.0 && a.sweep < kPi, of,
-            "the arm " + a.name + " has a root spanning " + num(degrees(a.sweep)) +
-                " deg of the rim; it must be in (0, 180) deg (the arm root must face outward)");
-    turn += a.sweep;
-    for (int j = s;; j = (j + 1) % n) {
-      a.chain.push_back(g.ring[j]);
-      if (j == a.root_left) break;
-    }
-    arms.push_back(std::move(a));
-  }
+  std::vector<OutlineArm> arms = trace_arms(g, rim, ccw, of, turn);
   // The disc is whole iff going once round the outline sweeps the rim exactly once.
-  require(std::abs(turn - 2.0 * kPi) < 1e-9, of,
-          "does not go round the plate rim exactly once (the rim chords and arm roots sweep " +
-              num(degrees(turn)) + " deg)");
-  require(side_of(to_cgal(outer), {0.0, 0.0}) == CGAL::ON_BOUNDED_SIDE, of,
-          "does not contain the plate centre");
+  MICROCOMP_REQUIRE(
+      std::abs(turn - 2.0 * kPi) < 1e-9, of,
+      "does not go round the plate rim exactly once (the rim chords and arm roots sweep " +
+          num(degrees(turn)) + " deg)");
+  MICROCOMP_REQUIRE(side_of(to_cgal(outer), {0.0, 0.0}) == CGAL::ON_BOUNDED_SIDE, of,
+                    "does not contain the plate centre");
 
   number_arms(arms, g, r2);
   const double coarse_step = circle_step(r2, 0.0);
@@ -264,8 +280,9 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
   // The hole circle (an inscribed polygon, inside r1) must clear the disc polygon:
   // the rim chords and the root-arc chords (>= r2 cos(step / 2), coarsest step).
   const double inner = std::min(g.rim_inner_radius, r2 * std::cos(0.5 * coarse_step));
-  require(r1 < inner, field + ".seat_hole_radius",
-          "must lie inside the plate rim polygon: " + mm(r1) + " >= its inner radius " + mm(inner));
+  MICROCOMP_REQUIRE(
+      r1 < inner, field + ".seat_hole_radius",
+      "must lie inside the plate rim polygon: " + mm(r1) + " >= its inner radius " + mm(inner));
   g.rim_inner_radius = inner;
   g.arms = std::move(arms);
   return g;
@@ -274,8 +291,8 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
 // The domain of an already built (validated) outline valve g.
 std::pair<PlanarDomain, OutlineValve> outline_valve_domain(const PolygonValvePlanform& valve,
                                                            OutlineValve g, double boundary_size) {
-  require(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-          "must be > 0 m, got " + num(boundary_size));
+  MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
+                    "must be > 0 m, got " + num(boundary_size));
   const double r1 = valve.seat_hole_radius, r2 = valve.plate_radius;
   const double step = circle_step(r2, boundary_size);
   const int n = static_cast<int>(g.ring.size());

@@ -24,7 +24,7 @@ std::vector<double> graded_sizes(int n, double grading) {
 }  // namespace
 
 RadialMesh make_radial_mesh(std::span<const double> breakpoints, const RadialMeshOptions& options) {
-  require(breakpoints.size() >= 2, "mesh.breakpoints", "need at least two breakpoints");
+  MICROCOMP_REQUIRE(breakpoints.size() >= 2, "mesh.breakpoints", "need at least two breakpoints");
   for (std::size_t k = 0; k + 1 < breakpoints.size(); ++k) {
     if (!(breakpoints[k + 1] > breakpoints[k]) || !std::isfinite(breakpoints[k + 1])) {
       std::ostringstream msg;
@@ -33,12 +33,12 @@ RadialMesh make_radial_mesh(std::span<const double> breakpoints, const RadialMes
       throw InputError("mesh.breakpoints[" + std::to_string(k + 1) + "]", msg.str());
     }
   }
-  require(options.elements_per_region >= 1, "mesh.elements_per_region",
-          "must be >= 1, got " + std::to_string(options.elements_per_region));
-  require(options.max_element_size >= 0.0 && std::isfinite(options.max_element_size),
-          "mesh.max_element_size", "must be >= 0 (0 = unused)");
-  require(options.grading >= 1.0 && std::isfinite(options.grading), "mesh.grading",
-          "must be >= 1, got " + std::to_string(options.grading));
+  MICROCOMP_REQUIRE(options.elements_per_region >= 1, "mesh.elements_per_region",
+                    "must be >= 1, got " + std::to_string(options.elements_per_region));
+  MICROCOMP_REQUIRE(options.max_element_size >= 0.0 && std::isfinite(options.max_element_size),
+                    "mesh.max_element_size", "must be >= 0 (0 = unused)");
+  MICROCOMP_REQUIRE(options.grading >= 1.0 && std::isfinite(options.grading), "mesh.grading",
+                    "must be >= 1, got " + std::to_string(options.grading));
 
   RadialMesh mesh;
   mesh.nodes.push_back(breakpoints[0]);

@@ -13,22 +13,19 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/core/format.hpp"
+#include "microcomp/meshes/triangle_kernel.hpp"
 
 namespace microcomp::meshes {
-namespace {
-std::string num(double v) { return format_number(v); }
-}  // namespace
-
 int PlanarDomain::add_point(Point2 p) {
   points.push_back(p);
   return static_cast<int>(points.size()) - 1;
 }
 
 int PlanarDomain::add_polygon(std::span<const Point2> vertices, std::span<const int> segment_tags) {
-  require(vertices.size() >= 3, "domain.polygon", "needs at least 3 vertices");
-  require(segment_tags.size() == vertices.size(), "domain.polygon",
-          "needs one tag per segment (" + std::to_string(vertices.size()) + "), got " +
-              std::to_string(segment_tags.size()));
+  MICROCOMP_REQUIRE(vertices.size() >= 3, "domain.polygon", "needs at least 3 vertices");
+  MICROCOMP_REQUIRE(segment_tags.size() == vertices.size(), "domain.polygon",
+                    "needs one tag per segment (" + std::to_string(vertices.size()) + "), got " +
+                        std::to_string(segment_tags.size()));
   const int first = static_cast<int>(points.size());
   const int n = static_cast<int>(vertices.size());
   for (const Point2& p : vertices) points.push_back(p);
@@ -37,34 +34,36 @@ int PlanarDomain::add_polygon(std::span<const Point2> vertices, std::span<const 
 }
 
 void PlanarDomain::validate() const {
-  require(points.size() >= 3, "domain.points", "needs at least 3 points");
+  MICROCOMP_REQUIRE(points.size() >= 3, "domain.points", "needs at least 3 points");
   for (std::size_t k = 0; k < points.size(); ++k)
-    require(std::isfinite(points[k].x) && std::isfinite(points[k].y),
-            "domain.points[" + std::to_string(k) + "]", "must be finite");
+    MICROCOMP_REQUIRE(std::isfinite(points[k].x) && std::isfinite(points[k].y),
+                      "domain.points[" + std::to_string(k) + "]", "must be finite");
   const int n = static_cast<int>(points.size());
   for (std::size_t k = 0; k < segments.size(); ++k) {
     const TaggedSegment& s = segments[k];
     const std::string f = "domain.segments[" + std::to_string(k) + "]";
-    require(s.a >= 0 && s.a < n && s.b >= 0 && s.b < n, f,
-            "point index out of range [0, " + std::to_string(n) + ")");
-    require(std::hypot(points[s.a].x - points[s.b].x, points[s.a].y - points[s.b].y) > 0.0, f,
-            "has zero length");
+    MICROCOMP_REQUIRE(s.a >= 0 && s.a < n && s.b >= 0 && s.b < n, f,
+                      "point index out of range [0, " + std::to_string(n) + ")");
+    MICROCOMP_REQUIRE(
+        std::hypot(points[s.a].x - points[s.b].x, points[s.a].y - points[s.b].y) > 0.0, f,
+        "has zero length");
   }
-  require(!segments.empty(), "domain.segments", "needs a closed boundary");
-  require(!regions.empty(), "domain.regions", "needs at least one region seed");
+  MICROCOMP_REQUIRE(!segments.empty(), "domain.segments", "needs a closed boundary");
+  MICROCOMP_REQUIRE(!regions.empty(), "domain.regions", "needs at least one region seed");
 }
 
 void MeshSizeCriteria::validate() const {
-  require(
-      min_angle_degrees > 0.0 && min_angle_degrees <= 20.7, "mesh.min_angle_degrees",
-      "must be in (0, 20.7] for Delaunay refinement to terminate, got " + num(min_angle_degrees));
-  require(std::isfinite(max_size) && max_size >= 0.0, "mesh.max_size",
-          "must be >= 0 m, got " + num(max_size));
+  MICROCOMP_REQUIRE(min_angle_degrees > 0.0 && min_angle_degrees <= 20.7, "mesh.min_angle_degrees",
+                    "must be in (0, 20.7] for Delaunay refinement to terminate, got " +
+                        format_number(min_angle_degrees));
+  MICROCOMP_REQUIRE(std::isfinite(max_size) && max_size >= 0.0, "mesh.max_size",
+                    "must be >= 0 m, got " + format_number(max_size));
   for (std::size_t k = 0; k < refine_near.size(); ++k) {
-    require(refine_near[k].size > 0.0, "mesh.refine_near[" + std::to_string(k) + "].size",
-            "must be > 0 m, got " + num(refine_near[k].size));
-    require(refine_near[k].growth >= 0.0, "mesh.refine_near[" + std::to_string(k) + "].growth",
-            "must be >= 0, got " + num(refine_near[k].growth));
+    MICROCOMP_REQUIRE(refine_near[k].size > 0.0, "mesh.refine_near[" + std::to_string(k) + "].size",
+                      "must be > 0 m, got " + format_number(refine_near[k].size));
+    MICROCOMP_REQUIRE(refine_near[k].growth >= 0.0,
+                      "mesh.refine_near[" + std::to_string(k) + "].growth",
+                      "must be >= 0, got " + format_number(refine_near[k].growth));
   }
 }
 
@@ -87,7 +86,7 @@ MeshQuality mesh_quality(const TriangleMesh& mesh) {
       q.min_edge = std::min(q.min_edge, len);
       q.max_edge = std::max(q.max_edge, len);
     }
-    q.area += 0.5 * ((p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y));
+    q.area += triangle_geometry(p[0], p[1], p[2]).area;
   }
   if (mesh.triangles.empty()) q.min_angle_degrees = q.min_edge = 0.0;
   return q;

@@ -190,8 +190,9 @@ TriangleMesh triangulate(const PlanarDomain& domain, const MeshSizeCriteria& cri
   for (std::size_t k = 0; k < domain.regions.size(); ++k) {
     const Point2 p = domain.regions[k].point;
     const Cdt::Face_handle f = cdt.locate(CgalPoint(p.x, p.y));
-    require(f != Cdt::Face_handle() && !cdt.is_infinite(f),
-            "domain.regions[" + std::to_string(k) + "]", "seed point lies outside the domain");
+    MICROCOMP_REQUIRE(f != Cdt::Face_handle() && !cdt.is_infinite(f),
+                      "domain.regions[" + std::to_string(k) + "]",
+                      "seed point lies outside the domain");
     seeds.emplace_back(p.x, p.y);
   }
 
@@ -224,7 +225,7 @@ TriangleMesh triangulate(const PlanarDomain& domain, const MeshSizeCriteria& cri
       }
     }
   }
-  require(!faces.empty(), "domain.regions", "the seeded regions contain no triangle");
+  MICROCOMP_REQUIRE(!faces.empty(), "domain.regions", "the seeded regions contain no triangle");
 
   const std::vector<int> region = flood_fill_regions(cdt, faces, domain);
   for (std::size_t k = 0; k < faces.size(); ++k) {

@@ -14,10 +14,11 @@ void check_fields(std::span<const VtuField> fields, std::size_t entities, const 
   for (std::size_t k = 0; k < fields.size(); ++k) {
     const VtuField& f = fields[k];
     const std::string field = std::string("vtu.") + kind + "[" + std::to_string(k) + "]";
-    require(f.components >= 1 && f.components <= 3, field, "components must be 1, 2 or 3");
-    require(f.values.size() == entities * static_cast<std::size_t>(f.components), field,
-            "'" + f.name + "' needs " + std::to_string(entities * f.components) + " values, got " +
-                std::to_string(f.values.size()));
+    MICROCOMP_REQUIRE(f.components >= 1 && f.components <= 3, field,
+                      "components must be 1, 2 or 3");
+    MICROCOMP_REQUIRE(f.values.size() == entities * static_cast<std::size_t>(f.components), field,
+                      "'" + f.name + "' needs " + std::to_string(entities * f.components) +
+                          " values, got " + std::to_string(f.values.size()));
   }
 }
 

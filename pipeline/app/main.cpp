@@ -20,6 +20,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <regex>
 
 #include "microcomp/core/errors.hpp"
@@ -221,10 +222,10 @@ int run_loss_factors_command(const LossFactorArgs& args) {
                               {.option = "-o", .command = "loss-factors", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   progress.begin("loss factors (Navier-Stokes)");
-  const auto table =
-      microcomp::cfd::generate_loss_factor_table(geometry, mp::gas_properties(device), options);
+  const auto table = microcomp::cfd::generate_loss_factor_table(geometry, device.gas, options);
+  const std::vector<mp::LossFactorRowFit> fits = mp::fit_loss_factor_rows(table);
   progress.end();
-  const mp::Table summary = mp::loss_factor_csv(table);
+  const mp::Table summary = mp::loss_factor_csv(table, fits);
   mp::write_csv(summary, folder.path(summary.file_name));
   const mp::Table points =
       mp::loss_factor_points_csv(table, "valve_pressure_flow_navier_stokes.csv");
@@ -235,8 +236,8 @@ int run_loss_factors_command(const LossFactorArgs& args) {
                    "gap height [m]",
                    "loss factor [-]",
                    {{"xi1 (total drop)", 1, 4, "linespoints"},
-                    {"xi2 (total drop)", 1, 5, "linespoints"},
-                    {"xi1 (gap alone)", 1, 6, "linespoints"}},
+                    {"xi2 (total drop)", 1, 6, "linespoints"},
+                    {"xi1 (gap alone)", 1, 8, "linespoints"}},
                    false,
                    false},
                   folder.path(""));
@@ -244,13 +245,19 @@ int run_loss_factors_command(const LossFactorArgs& args) {
   std::cout << fmt::format("{:>8} {:>11} {:>11} {:>7} {:>7} {:>9} {:>9} {:>7} {:>6} {}\n", "h [um]",
                            "a1", "a2", "xi1", "xi2", "xi1 gap", "xi2 gap", "Re", "Mach", "failed");
   int failed = 0;
-  for (const auto& row : table.rows) {
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    const auto& row = table.rows[k];
+    const auto& total = fits[k].total;
+    const auto& gap = fits[k].gap;
     failed += row.failed_points;
     std::cout << fmt::format(
         "{:>8.3g} {:>11.4g} {:>11.4g} {:>7.3f} {:>7.3f} {:>9.3f} {:>9.3f} {:>7.3g} "
         "{:>6.3f} {}\n",
-        row.gap_height * 1e6, row.total.a1, row.total.a2, row.total.xi1, row.total.xi2, row.gap.xi1,
-        row.gap.xi2, row.max_reynolds, row.max_mach, row.failed_points);
+        row.gap_height * 1e6, total ? total->a1.value : none, total ? total->a2.value : none,
+        total ? total->xi1.value : none, total ? total->xi2.value : none,
+        gap ? gap->xi1.value : none, gap ? gap->xi2.value : none, row.max_reynolds, row.max_mach,
+        row.failed_points);
   }
   std::cout << fmt::format(
       "\nxi from the total drop (hole entrance to ambient), which the lumped "

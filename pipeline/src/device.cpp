@@ -12,6 +12,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/meshes/planform.hpp"
+#include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
 #include "microcomp/pipeline/units.hpp"
 
@@ -428,6 +429,36 @@ meshes::PolygonValvePlanform read_outline(const MapReader& valve, const Valve& v
   return planform;
 }
 
+/// The loss-factor table a `loss_table` valve interpolates: a CSV with the
+/// columns gap_height [length], xi1 and xi2 (what `microcomp loss-factors`
+/// writes), gaps increasing, every row with a fitted xi1 > 0 and a finite xi2.
+void read_loss_table(const MapReader& m, const Context& ctx, ValveLumped& p) {
+  if (!m.has("loss_table"))
+    m.fail("flow_model",
+           "'loss_table' needs the key loss_table: the loss-factor CSV "
+           "(gap_height, xi1, xi2), e.g. the loss_factors.csv of "
+           "`microcomp loss-factors`");
+  std::filesystem::path path = m.text("loss_table");
+  if (path.is_relative()) path = ctx.base_dir / path;
+  if (!std::filesystem::exists(path)) m.fail("loss_table", "file not found: " + path.string());
+  const CsvTable t = CsvTable::load(path.string());
+  if (t.rows() == 0) m.fail("loss_table", path.string() + " has no rows");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    lumped::LossFactorPoint row{t.number_as(i, "gap_height", Dimension::length()),
+                                t.number(i, "xi1"), t.number(i, "xi2")};
+    if (!(std::isfinite(row.gap) && row.gap > 0.0) ||
+        (!p.loss_table.empty() && row.gap <= p.loss_table.back().gap))
+      throw InputError("gap_height", "must be > 0 and increase row by row", t.where(i));
+    if (!(std::isfinite(row.xi1) && row.xi1 > 0.0) || !std::isfinite(row.xi2))
+      throw InputError("xi1",
+                       "needs a fitted xi1 > 0 and a finite xi2 (a height whose fit "
+                       "failed has none: drop the row or regenerate the table)",
+                       t.where(i));
+    p.loss_table.push_back(row);
+  }
+  p.loss_table_source = path.string();
+}
+
 std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
   std::vector<Valve> valves;
   const YAML::Node list = top.sequence("valves");
@@ -475,8 +506,8 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
           r.required("lumped"), r.field("lumped"), ctx,
           {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
            "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
-           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "rest_gap", "lift_stop",
-           "use"});
+           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "loss_table", "rest_gap",
+           "lift_stop", "use"});
       ValveLumped& p = v.lumped;
       p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
       p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -493,9 +524,17 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
         p.flow_model = ValveFlowModel::lubrication;
       else if (flow == "navier_stokes")
         p.flow_model = ValveFlowModel::navier_stokes;
+      else if (flow == "loss_table")
+        p.flow_model = ValveFlowModel::loss_table;
       else
         m.fail("flow_model",
-               "expected 'bernoulli', 'lubrication' or 'navier_stokes', got '" + flow + "'");
+               "expected 'bernoulli', 'lubrication', 'navier_stokes' or "
+               "'loss_table', got '" +
+                   flow + "'");
+      if (p.flow_model == ValveFlowModel::loss_table)
+        read_loss_table(m, ctx, p);
+      else if (m.has("loss_table"))
+        m.fail("loss_table", "is read only with flow_model: loss_table");
       p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
       if (m.has("loss_factor_inertial"))
         p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());
@@ -621,11 +660,11 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
   }
 }
 
-Gas read_gas(const MapReader& top, const Context& ctx) {
+physics::Gas read_gas(const MapReader& top, const Context& ctx, std::string& name) {
   const MapReader r(top.required("gas"), "gas", ctx,
                     {"name", "viscosity", "density", "polytropic_index", "ambient_pressure"});
-  Gas g;
-  g.name = r.text_or("name", "air");
+  physics::Gas g;
+  name = r.text_or("name", "air");
   g.viscosity = r.positive("viscosity", Dimension::viscosity());
   g.density = r.positive("density", Dimension::density());
   g.polytropic_index = r.quantity("polytropic_index", Dimension::none());
@@ -743,7 +782,7 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
   device.diaphragm = read_diaphragm(top, ctx);
   device.valves = read_valves(top, ctx);
   read_stages(top, ctx, device);
-  device.gas = read_gas(top, ctx);
+  device.gas = read_gas(top, ctx, device.gas_name);
   device.measured = read_measured(top, ctx);
   return device;
 }

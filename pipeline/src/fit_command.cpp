@@ -130,9 +130,9 @@ const Valve& valve_of(const Device& device, const std::string& name) {
   return *v;
 }
 
-fit::RadialGapGeometry geometry_of(const Valve& v) { return {v.seat_hole_radius, v.plate_radius}; }
-
-fit::GasProperties gas_of(const Device& d) { return {d.gas.viscosity, d.gas.density}; }
+physics::RadialGapGeometry geometry_of(const Valve& v) {
+  return {v.seat_hole_radius, v.plate_radius};
+}
 
 // ---- output -------------------------------------------------------------
 
@@ -204,7 +204,7 @@ FitCommandOutput fit_loss_factors_csv(const CsvTable& t, const Device& device, c
   require_column(t, "pressure_drop", "loss-factors");
   require_rows(t);
   const bool has_gap = t.has_column("gap_height");
-  const auto gas = gas_of(device);
+  const physics::Gas& gas = device.gas;
   // Group the rows by gap height, in order of first appearance.
   std::vector<double> heights;
   std::vector<std::vector<fit::PressureFlowPoint>> groups;
@@ -243,8 +243,8 @@ FitCommandOutput fit_loss_factors_csv(const CsvTable& t, const Device& device, c
     for (const auto& p : groups[k])
       out.curve.rows.push_back(
           {heights[k], p.volume_flow, p.pressure_drop,
-           fit::loss_factor_pressure_drop(geometry_of(valve), gas, heights[k], f.xi1.value,
-                                          f.xi2.value, p.volume_flow)});
+           physics::loss_factor_pressure_drop(geometry_of(valve), gas, heights[k], f.xi1.value,
+                                              f.xi2.value, p.volume_flow)});
   }
   return out;
 }
@@ -400,7 +400,7 @@ FitCommandOutput fit_valve_curve_csv(const CsvTable& t, const Device& device, co
   require_column(t, "pressure", "valve-curve");
   require_column(t, "flow", "valve-curve");
   require_rows(t);
-  const auto gas = gas_of(device);
+  const physics::Gas& gas = device.gas;
   const auto geom = geometry_of(valve);
   std::vector<fit::ValveCurvePoint> pts;
   for (std::size_t row = 0; row < t.rows(); ++row)
@@ -468,7 +468,7 @@ lumped::Compressor calibrated(const lumped::Compressor& base, const std::vector<
     for (auto& v : c.valves) f(v);
   };
   for (std::size_t j = 0; j < free.size(); ++j) {
-    if (free[j] == "beta") each_valve([&](lumped::Valve& v) { v.leak_coefficient = x[j]; });
+    if (free[j] == "beta") each_valve([&](lumped::Valve& v) { v.reverse_leak_coefficient = x[j]; });
     if (free[j] == "C_f") each_valve([&](lumped::Valve& v) { v.flow_coefficient = x[j]; });
     if (free[j] == "k_v") each_valve([&](lumped::Valve& v) { v.stiffness = x[j]; });
     if (free[j] == "m_eff") each_valve([&](lumped::Valve& v) { v.effective_mass = x[j]; });
@@ -513,8 +513,9 @@ std::vector<std::string> performance_parameters(const std::string& free_list,
   std::stringstream list(free_list);
   for (std::string name; std::getline(list, name, ',');) {
     if (name == "beta")
-      problem.parameters.push_back({"beta", "kg/(s Pa)", v0.leak_coefficient,
-                                    v0.leak_coefficient > 0.0 ? v0.leak_coefficient : 1e-11, 0.0});
+      problem.parameters.push_back(
+          {"beta", "kg/(s Pa)", v0.reverse_leak_coefficient,
+           v0.reverse_leak_coefficient > 0.0 ? v0.reverse_leak_coefficient : 1e-11, 0.0});
     else if (name == "C_f")
       problem.parameters.push_back(
           {"C_f", "-", v0.flow_coefficient, v0.flow_coefficient, 0.01, 5.0});

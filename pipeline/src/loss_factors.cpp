@@ -1,5 +1,7 @@
 #include "microcomp/pipeline/loss_factors.hpp"
 
+#include <limits>
+
 namespace microcomp::pipeline {
 
 cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve) {
@@ -11,24 +13,49 @@ cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve) {
   return g;  // hole depth and outlet region: the cfd defaults (not in the device schema)
 }
 
-cfd::GasProperties gas_properties(const Device& device) {
-  cfd::GasProperties g;
-  g.viscosity = device.gas.viscosity;
-  g.density = device.gas.density;
-  g.ambient_pressure = device.gas.ambient_pressure;
-  return g;  // mean free path and sound speed: air at ~20 degC (cfd defaults)
+LossFactorRowFit fit_loss_factor_row(const cfd::LossFactorRow& row,
+                                     const cfd::ValveGapGeometry& geometry,
+                                     const physics::Gas& gas) {
+  LossFactorRowFit f;
+  if (row.converged_points < 2) return f;
+  std::vector<fit::PressureFlowPoint> total, gap;
+  for (const cfd::ValveFlowPoint& p : row.points) {
+    if (!p.converged) continue;
+    total.push_back({p.volume_flow, p.pressure_drop, 0.0});
+    gap.push_back({p.volume_flow, p.gap_pressure_drop, 0.0});
+  }
+  const physics::RadialGapGeometry radii{geometry.hole_radius, geometry.plate_radius};
+  f.total = fit::fit_loss_factors(total, radii, gas, row.gap_height);
+  f.gap = fit::fit_loss_factors(gap, radii, gas, row.gap_height);
+  return f;
 }
 
-Table loss_factor_csv(const cfd::LossFactorTable& table) {
+std::vector<LossFactorRowFit> fit_loss_factor_rows(const cfd::LossFactorTable& table) {
+  std::vector<LossFactorRowFit> fits;
+  for (const cfd::LossFactorRow& row : table.rows)
+    fits.push_back(fit_loss_factor_row(row, table.geometry, table.gas));
+  return fits;
+}
+
+Table loss_factor_csv(const cfd::LossFactorTable& table,
+                      const std::vector<LossFactorRowFit>& fits) {
   Table t{"loss_factors.csv",
-          {"gap_height [m]", "a1 [Pa s/m^3]", "a2 [kg/m^7]", "xi1 [-]", "xi2 [-]",
-           "xi1_gap_alone [-]", "xi2_gap_alone [-]", "max_reynolds [-]", "max_mach [-]",
-           "converged_points [-]", "failed_points [-]"},
+          {"gap_height [m]", "a1 [Pa s/m^3]", "a2 [kg/m^7]", "xi1 [-]", "xi1_sigma [-]", "xi2 [-]",
+           "xi2_sigma [-]", "xi1_gap_alone [-]", "xi2_gap_alone [-]", "max_reynolds [-]",
+           "max_mach [-]", "converged_points [-]", "failed_points [-]"},
           {}};
-  for (const auto& row : table.rows)
-    t.rows.push_back({row.gap_height, row.total.a1, row.total.a2, row.total.xi1, row.total.xi2,
-                      row.gap.xi1, row.gap.xi2, row.max_reynolds, row.max_mach,
-                      double(row.total.points), double(row.failed_points)});
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    const cfd::LossFactorRow& row = table.rows[k];
+    const auto& total = fits[k].total;
+    const auto& gap = fits[k].gap;
+    t.rows.push_back({row.gap_height, total ? total->a1.value : none,
+                      total ? total->a2.value : none, total ? total->xi1.value : none,
+                      total ? total->xi1.sigma : none, total ? total->xi2.value : none,
+                      total ? total->xi2.sigma : none, gap ? gap->xi1.value : none,
+                      gap ? gap->xi2.value : none, row.max_reynolds, row.max_mach,
+                      double(row.converged_points), double(row.failed_points)});
+  }
   return t;
 }
 

@@ -15,12 +15,13 @@
 namespace microcomp::pipeline {
 
 SimulateResult run_simulate(const Device& device, const SimulateOptions& options) {
-  require(
+  MICROCOMP_REQUIRE(
       std::isfinite(options.back_pressure) && options.back_pressure > -device.gas.ambient_pressure,
       "--back-pressure", "must be above -ambient pressure (it is gauge)");
-  require(!options.frequency || *options.frequency > 0.0, "--frequency", "must be > 0 Hz");
-  require(options.cycles >= 1, "--cycles", "must be >= 1");
-  require(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
+  MICROCOMP_REQUIRE(!options.frequency || *options.frequency > 0.0, "--frequency",
+                    "must be > 0 Hz");
+  MICROCOMP_REQUIRE(options.cycles >= 1, "--cycles", "must be >= 1");
+  MICROCOMP_REQUIRE(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
 
   Progress progress = Progress::for_terminal(options.quiet);
   lumped::Compressor compressor =
@@ -88,11 +89,11 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
 }
 
 SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& options) {
-  require(device.stages.size() == 2, "stages",
-          "the phase map is for two-stage devices; this one has " +
-              std::to_string(device.stages.size()));
-  require(options.stage1_frequency > 0.0, "--f1", "must be > 0 Hz");
-  for (double r : options.frequency_ratios) require(r > 0.0, "--ratios", "must be > 0");
+  MICROCOMP_REQUIRE(device.stages.size() == 2, "stages",
+                    "the phase map is for two-stage devices; this one has " +
+                        std::to_string(device.stages.size()));
+  MICROCOMP_REQUIRE(options.stage1_frequency > 0.0, "--f1", "must be > 0 Hz");
+  for (double r : options.frequency_ratios) MICROCOMP_REQUIRE(r > 0.0, "--ratios", "must be > 0");
   Progress progress = Progress::for_terminal(options.quiet);
   const lumped::Compressor compressor =
       derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},

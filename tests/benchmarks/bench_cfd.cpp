@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "../cfd/synthetic_valve_basis.hpp"
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/navier_stokes.hpp"
 #include "microcomp/cfd/valve_fsi.hpp"
@@ -17,25 +18,18 @@ namespace cfd = microcomp::cfd;
 
 static void BM_DefaultLossFactorTable(benchmark::State& state) {
   const cfd::ValveGapGeometry geometry;  // Table 3-6
-  const cfd::GasProperties air;
+  const microcomp::physics::Gas air;
   cfd::LossFactorTable table;
   for (auto _ : state) {
     table = cfd::generate_loss_factor_table(geometry, air);
     benchmark::DoNotOptimize(table);
   }
   int failed = 0;
-  std::printf(
-      "\n h_um  a1_total    a2_total    xi1_tot xi2_tot | a1_gap      a2_gap      xi1_gap xi2_gap "
-      "| "
-      "maxRe  maxMa  warn failed  vel_dofs\n");
+  std::printf("\n h_um  maxRe  maxMa  warn failed  vel_dofs\n");
   for (const auto& r : table.rows) {
     failed += r.failed_points;
-    std::printf(
-        "%5.0f  %.3e  %.3e  %6.3f %7.3f | %.3e  %.3e  %6.3f %7.3f | %6.1f %5.3f  %d    %d      "
-        "%d\n",
-        r.gap_height * 1e6, r.total.a1, r.total.a2, r.total.xi1, r.total.xi2, r.gap.a1, r.gap.a2,
-        r.gap.xi1, r.gap.xi2, r.max_reynolds, r.max_mach, r.mach_warning ? 1 : 0, r.failed_points,
-        r.velocity_dofs);
+    std::printf("%5.0f  %6.1f %5.3f  %d    %d      %d\n", r.gap_height * 1e6, r.max_reynolds,
+                r.max_mach, r.mach_warning ? 1 : 0, r.failed_points, r.velocity_dofs);
   }
   for (const auto& r : table.rows)
     for (const auto& p : r.points)
@@ -58,7 +52,7 @@ static void BM_ValvePointVsMesh(benchmark::State& state) {
   const std::vector<double> dps = {5000.0};
   cfd::ValveFlowSweep sweep;
   for (auto _ : state) {
-    sweep = cfd::solve_valve_gap_flow(geometry, cfd::GasProperties{}, dps, options);
+    sweep = cfd::solve_valve_gap_flow(geometry, microcomp::physics::Gas{}, dps, options);
     benchmark::DoNotOptimize(sweep);
   }
   state.counters["dofs"] = sweep.velocity_dofs + sweep.pressure_dofs;
@@ -82,8 +76,8 @@ BENCHMARK(BM_ValvePointVsMesh)
 static void BM_ValveTransient7kPa(benchmark::State& state) {
   const cfd::ValveFilm film =
       cfd::annular_valve_film(0.5e-3, 0.8e-3, 10e-6, static_cast<int>(state.range(0)));
-  const cfd::SyntheticValvePlate plate;
-  const cfd::ModalBasis basis = cfd::synthetic_valve_basis(film, plate, 6);
+  const cfd::test::SyntheticValvePlate plate;
+  const cfd::ModalBasis basis = cfd::test::synthetic_valve_basis(film, plate, 6);
   const double T = 1.0 / plate.piston_frequency;
   cfd::ValveTransientOptions o;
   o.time_step = T / 80;
@@ -91,7 +85,7 @@ static void BM_ValveTransient7kPa(benchmark::State& state) {
   o.step_pressure = 7000.0;
   cfd::ValveTransient tr;
   for (auto _ : state) {
-    tr = cfd::simulate_valve_transient(film, cfd::GasProperties{}, basis, o);
+    tr = cfd::simulate_valve_transient(film, microcomp::physics::Gas{}, basis, o);
     benchmark::DoNotOptimize(tr);
   }
   double peak = 0.0;

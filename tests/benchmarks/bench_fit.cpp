@@ -13,11 +13,12 @@
 #include "microcomp/fit/ring_down.hpp"
 
 namespace mf = microcomp::fit;
+namespace physics = microcomp::physics;
 
 namespace {
 
-const mf::RadialGapGeometry kGeometry{0.5e-3, 0.8e-3};  // Table 3-6
-const mf::GasProperties kAir{1.983e-5, 1.225};          // Appendix B
+const physics::RadialGapGeometry kGeometry{0.5e-3, 0.8e-3};  // Table 3-6
+const physics::Gas kAir{1.983e-5, 1.225};                    // Appendix B
 
 std::vector<mf::GapPressureFlow> table_curves() {
   const double h[] = {5e-6, 10e-6, 15e-6, 20e-6, 25e-6, 30e-6, 35e-6, 40e-6};
@@ -28,11 +29,12 @@ std::vector<mf::GapPressureFlow> table_curves() {
   std::vector<mf::GapPressureFlow> curves;
   for (int k = 0; k < 8; ++k) {
     mf::GapPressureFlow c{h[k], {}};
-    const double q_max = 2.0 * xi1[k] * mf::viscous_coefficient(kGeometry, kAir, h[k]) /
-                         (xi2[k] * mf::inertial_coefficient(kGeometry, kAir, h[k]));
+    const double q_max = 2.0 * xi1[k] *
+                         physics::viscous_coefficient(kGeometry, kAir.viscosity, h[k]) /
+                         (xi2[k] * physics::inertial_coefficient(kGeometry, kAir.density, h[k]));
     for (int i = 1; i <= 20; ++i) {
       const double q = q_max * i / 20.0;
-      const double p = mf::loss_factor_pressure_drop(kGeometry, kAir, h[k], xi1[k], xi2[k], q);
+      const double p = physics::loss_factor_pressure_drop(kGeometry, kAir, h[k], xi1[k], xi2[k], q);
       c.points.push_back({q, p * (1.0 + 0.01 * n01(rng))});
     }
     curves.push_back(c);

@@ -8,8 +8,6 @@ microcomp_add_test(NAME cfd_navier_stokes_convergence SOURCES test_navier_stokes
                    LIBS microcomp::cfd LABELS validation slow)
 microcomp_add_test(NAME cfd_loss_factors SOURCES test_loss_factors.cpp
                    LIBS microcomp::cfd LABELS unit)
-microcomp_add_test(NAME cfd_loss_factors_table SOURCES test_loss_factors_table.cpp
-                   LIBS microcomp::cfd LABELS validation slow)
 microcomp_add_test(NAME cfd_reynolds_2d SOURCES test_reynolds_2d.cpp
                    LIBS microcomp::cfd LABELS unit)
 microcomp_add_test(NAME cfd_valve_fsi SOURCES test_valve_fsi.cpp

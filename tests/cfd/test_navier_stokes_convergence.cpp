@@ -11,7 +11,7 @@
 namespace cfd = microcomp::cfd;
 
 namespace {
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 
 cfd::ValveGapGeometry table_3_6(double h) {
   cfd::ValveGapGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um

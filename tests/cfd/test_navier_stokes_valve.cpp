@@ -19,7 +19,7 @@ namespace cfd = microcomp::cfd;
 namespace mm = microcomp::meshes;
 
 namespace {
-const cfd::GasProperties kAir{};  // mu = 1.983e-5 Pa s, rho = 1.225 kg/m^3 (Appendix B)
+const microcomp::physics::Gas kAir{};  // mu = 1.983e-5 Pa s, rho = 1.225 kg/m^3 (Appendix B)
 
 cfd::ValveGapGeometry table_3_6(double h) {
   cfd::ValveGapGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
@@ -74,7 +74,9 @@ TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
   r.inlet_pressure = kAir.ambient_pressure + p.gap_pressure_drop;
   r.outlet_pressure = kAir.ambient_pressure;
   const cfd::RadialReynoldsSolution rs = cfd::solve_radial_reynolds(r, kAir);
-  const double dp_reynolds = cfd::viscous_coefficient(g.radial_gap(), kAir) * p.volume_flow;
+  const double dp_reynolds = microcomp::physics::viscous_coefficient(g.radial_gap().geometry(),
+                                                                     kAir.viscosity, g.gap_height) *
+                             p.volume_flow;
   std::printf(
       "lubrication limit: Re %.3f, NS gap drop %.2f Pa, Reynolds drop for the NS flow %.2f Pa "
       "(%.3f %%), Q_NS %.5e, Q_Reynolds %.5e m^3/s\n",

@@ -17,7 +17,7 @@ namespace {
 
 // Table 3-6 geometry, Appendix B air.
 const cfd::RadialGap kGap{0.5e-3, 0.8e-3, 10e-6};
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 constexpr double kAmbient = 101325.0;
 
 cfd::RadialReynoldsProblem uniform_problem(double h, double dp) {
@@ -152,11 +152,10 @@ TEST(RadialReynoldsVaryingGap, ConedPlateConvergesAtSecondOrder) {
 }
 
 TEST(RadialGapClosedForms, LossFactorsEquilibriumGapAndFlowRegime) {
-  // Eq. 3-23/3-24 invert Eq. 3-14: the lubrication coefficients give xi = 1.
-  const double a1 = cfd::viscous_coefficient(kGap, kAir);
-  EXPECT_NEAR(a1, 6 * 1.983e-5 * std::log(1.6) / (pi * 1e-15), 1e-6 * a1);
+  // Eq. 3-21: the lubrication flow is the drop over 6 mu ln(r2/r1) / (pi h^3).
   const double q = 1e-6;
-  EXPECT_NEAR(cfd::pressure_drop(kGap, kAir, q, 1.0, 0.0), a1 * q, 1e-9 * a1 * q);
+  const double a1 = 6 * 1.983e-5 * std::log(1.6) / (pi * 1e-15);
+  EXPECT_NEAR(cfd::lubrication_flow(kGap, kAir, a1 * q), q, 1e-12 * q);
   // Corrected Eq. 3-26: k h = W / xi.
   const double h2 = cfd::equilibrium_gap(kGap, 7000.0, 473.0, 1.0);
   EXPECT_NEAR(h2 * 473.0, cfd::lubrication_load(kGap, 7000.0), 1e-12);

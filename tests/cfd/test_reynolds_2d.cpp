@@ -24,7 +24,7 @@ namespace mm = microcomp::meshes;
 using std::numbers::pi;
 
 namespace {
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3, kH = 10e-6, kDp = 5000.0;
 
 std::vector<mm::Point2> circle(double r, int n) {

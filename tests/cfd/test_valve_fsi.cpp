@@ -23,7 +23,7 @@ namespace cfd = microcomp::cfd;
 using std::numbers::pi;
 
 namespace {
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3, kH0 = 10e-6, kK = 473.0;
 
 // Squeeze-film damping coefficients (valve_fsi.hpp header derivation).

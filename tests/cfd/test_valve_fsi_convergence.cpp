@@ -13,13 +13,14 @@
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/fit/ring_down.hpp"
+#include "synthetic_valve_basis.hpp"
 #include "valve_fsi_test_helpers.hpp"
 
 namespace cfd = microcomp::cfd;
 namespace fit = microcomp::fit;
 
 namespace {
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3;
 
 using microcomp::test::fit_lift;
@@ -29,14 +30,14 @@ using microcomp::test::fit_lift;
 // cfd::synthetic_valve_basis): convergence in the time step and the mode count.
 TEST(ValveTransient, SevenKilopascalStepConvergesInTimeStepAndModes) {
   const cfd::ValveFilm film = cfd::annular_valve_film(kR1, kR2, 10e-6, 48);
-  const cfd::SyntheticValvePlate plate;  // piston 5.76 kHz, k = 473 N/m
+  const cfd::test::SyntheticValvePlate plate;  // piston 5.76 kHz, k = 473 N/m
   const double T = 1.0 / plate.piston_frequency;
   auto run = [&](int modes, double dt) {
     cfd::ValveTransientOptions o;
     o.time_step = dt;
     o.end_time = 12 * T;
     o.step_pressure = 7000.0;
-    const cfd::ModalBasis basis = cfd::synthetic_valve_basis(film, plate, modes);
+    const cfd::ModalBasis basis = cfd::test::synthetic_valve_basis(film, plate, modes);
     const cfd::ValveTransient tr = cfd::simulate_valve_transient(film, kAir, basis, o);
     return fit_lift(tr);
   };

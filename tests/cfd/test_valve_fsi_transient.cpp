@@ -25,7 +25,7 @@ namespace fit = microcomp::fit;
 using std::numbers::pi;
 
 namespace {
-const cfd::GasProperties kAir{};
+const microcomp::physics::Gas kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3, kK = 473.0, kF = 5760.0;
 const double kMass = kK / std::pow(2 * pi * kF, 2);  // m_eff = k / omega^2 (Eq. 3-36)
 

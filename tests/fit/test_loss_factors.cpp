@@ -10,6 +10,7 @@
 #include "synthetic.hpp"
 
 namespace mf = microcomp::fit;
+namespace physics = microcomp::physics;
 using microcomp::fit::test::linspace;
 using microcomp::fit::test::Noise;
 using microcomp::fit::test::rel_err;
@@ -18,8 +19,8 @@ namespace {
 
 // Table 3-6 geometry (r1 = 0.5 mm, r2 = 0.8 mm), Appendix B air; h = 30 um with
 // the printed Table 3-7 factors at 30 um (xi1 = 0.59, xi2 = 9.59).
-const mf::RadialGapGeometry kGeometry{0.5e-3, 0.8e-3};
-const mf::GasProperties kAir{1.983e-5, 1.225};
+const physics::RadialGapGeometry kGeometry{0.5e-3, 0.8e-3};
+const physics::Gas kAir{1.983e-5, 1.225};
 constexpr double kGap = 30e-6;
 constexpr double kXi1 = 0.59, kXi2 = 9.59;
 
@@ -31,23 +32,13 @@ std::vector<mf::PressureFlowPoint> make_points(std::size_t n, unsigned seed, boo
   Noise noise(seed);
   std::vector<mf::PressureFlowPoint> pts;
   for (double q : linspace(q_max / static_cast<double>(n), q_max, n)) {
-    const double p = mf::loss_factor_pressure_drop(kGeometry, kAir, kGap, kXi1, kXi2, q);
+    const double p = physics::loss_factor_pressure_drop(kGeometry, kAir, kGap, kXi1, kXi2, q);
     pts.push_back({q, p * (1.0 + noise(0.01)), weighted ? 0.01 * p : 0.0});
   }
   return pts;
 }
 
 }  // namespace
-
-TEST(LossFactors, CoefficientsMatchEquations3_23And3_24) {
-  // Independent evaluation of the two lubrication coefficients at h = 30 um.
-  const double c1 = 6.0 * 1.983e-5 * std::log(0.8 / 0.5) / (std::numbers::pi * std::pow(30e-6, 3));
-  const double c2 =
-      1.225 / (4.0 * std::numbers::pi * std::numbers::pi * 30e-6 * 30e-6 * 1.3e-3 * 1.3e-3);
-  // 1e-12: the same closed form evaluated twice, only rounding differs.
-  EXPECT_NEAR(mf::viscous_coefficient(kGeometry, kAir, kGap) / c1, 1.0, 1e-12);
-  EXPECT_NEAR(mf::inertial_coefficient(kGeometry, kAir, kGap) / c2, 1.0, 1e-12);
-}
 
 TEST(LossFactors, RecoversXi1Xi2From1PercentNoise) {
   // N = 40, 1% noise, sigmas given (chi^2 weighting): the efficient estimator.
@@ -63,7 +54,7 @@ TEST(LossFactors, RecoversXi1Xi2From1PercentNoise) {
   EXPECT_LT(rel_err(r.xi1.value, kXi1), 0.02);
   EXPECT_LT(rel_err(r.xi2.value, kXi2), 0.02);
   // a1 = xi1 * c1 exactly (Eq. 3-23), sigma scales the same way.
-  const double c1 = mf::viscous_coefficient(kGeometry, kAir, kGap);
+  const double c1 = physics::viscous_coefficient(kGeometry, kAir.viscosity, kGap);
   EXPECT_NEAR(r.a1.value / (r.xi1.value * c1), 1.0, 1e-12);  // rounding only
   EXPECT_NEAR(r.a1.sigma / (r.xi1.sigma * c1), 1.0, 1e-12);
   std::printf(
@@ -97,8 +88,8 @@ TEST(LossFactors, CovarianceEqualsLinearRegressionClosedForm) {
   const auto pts = make_points(30, 7u);
   const auto r = mf::fit_loss_factors(pts, kGeometry, kAir, kGap);
   ASSERT_TRUE(r.fit.converged) << r.fit.message;
-  const double c1 = mf::viscous_coefficient(kGeometry, kAir, kGap);
-  const double c2 = mf::inertial_coefficient(kGeometry, kAir, kGap);
+  const double c1 = physics::viscous_coefficient(kGeometry, kAir.viscosity, kGap);
+  const double c2 = physics::inertial_coefficient(kGeometry, kAir.density, kGap);
   double s11 = 0, s12 = 0, s22 = 0, s1y = 0, s2y = 0;
   for (const auto& p : pts) {
     const double x1 = c1 * p.volume_flow, x2 = c2 * p.volume_flow * p.volume_flow;
@@ -163,12 +154,12 @@ TEST(LossFactors, TableOverEightHeights) {
   for (int k = 0; k < 8; ++k) {
     mf::GapPressureFlow c{h[k], {}};
     // Flow range where the inertial term is 1x-3x the viscous one at the top:
-    const double c1 = xi1[k] * mf::viscous_coefficient(kGeometry, kAir, h[k]);
-    const double c2 = xi2[k] * mf::inertial_coefficient(kGeometry, kAir, h[k]);
+    const double c1 = xi1[k] * physics::viscous_coefficient(kGeometry, kAir.viscosity, h[k]);
+    const double c2 = xi2[k] * physics::inertial_coefficient(kGeometry, kAir.density, h[k]);
     for (double q : linspace(0.05, 1.0, 20))
       c.points.push_back(
-          {q * 2.0 * c1 / c2, mf::loss_factor_pressure_drop(kGeometry, kAir, h[k], xi1[k], xi2[k],
-                                                            q * 2.0 * c1 / c2)});
+          {q * 2.0 * c1 / c2, physics::loss_factor_pressure_drop(kGeometry, kAir, h[k], xi1[k],
+                                                                 xi2[k], q * 2.0 * c1 / c2)});
     curves.push_back(c);
   }
   const auto table = mf::fit_loss_factor_table(curves, kGeometry, kAir);

@@ -59,7 +59,7 @@ TEST(LumpedValve, SevenKpaStepLiftsToStaticDeflection) {
   // Bernoulli flow at that lift, Eq. 4-12/4-16: C_f pi D z sqrt(2 rho_up dp), rho_up
   // from Eq. 4-9 at the upstream pressure; 1e-4 relative: the lift's own tolerance
   const ml::Gas g;
-  const double rho_up = g.density(g.inlet_pressure + 7000.0);
+  const double rho_up = g.density_at(g.ambient_pressure + 7000.0);
   const double m_closed = 0.7 * kPi * 0.5e-3 * z_static * std::sqrt(2.0 * rho_up * 7000.0);
   EXPECT_NEAR(tr.mass_flow[0].back(), m_closed, 1e-4 * m_closed);
   EXPECT_EQ(tr.impacts[0], 0);    // an underdamped step from rest never returns to z = 0
@@ -132,7 +132,7 @@ TEST(LumpedValve, LubricationFlowMatchesEq321AtStaticLift) {
   // Eq. 3-21 (fixed plate at gap h): Q = pi h^3 dp / (6 xi1 mu ln(r2/r1)), m = rho_up Q;
   // 1e-4 relative: h^3 carries 3x the lift tolerance (3e-5)
   const double q = kPi * h * h * h * dp / (6.0 * g.viscosity * std::log(0.8 / 0.5));
-  const double m = g.density(g.inlet_pressure + dp) * q;
+  const double m = g.density_at(g.ambient_pressure + dp) * q;
   EXPECT_NEAR(tr.mass_flow[0].back(), m, 1e-4 * m);
 }
 
@@ -145,7 +145,7 @@ TEST(LumpedValve, QuadraticLossRootSatisfiesEq314) {
   const auto tr = step_trace(v, dp, 8e-3);
   const double h = tr.lift[0].back();
   const ml::Gas g;
-  const double rho = g.density(g.inlet_pressure + dp);
+  const double rho = g.density_at(g.ambient_pressure + dp);
   const double q = tr.mass_flow[0].back() / rho;
   // plug Q back into dp = a Q + b Q^2; round-off only (the root is solved in
   // closed form at the same h): 1e-10 relative
@@ -166,7 +166,7 @@ TEST(LumpedValve, LossTableInterpolatesXiInGap) {
   const double h = tr.lift[0].back();
   const double xi1 = 1.0 + 2.0 * (h - 10e-6) / 20e-6;
   const ml::Gas g;
-  const double m = g.density(g.inlet_pressure + dp) * kPi * h * h * h * dp /
+  const double m = g.density_at(g.ambient_pressure + dp) * kPi * h * h * h * dp /
                    (6.0 * xi1 * g.viscosity * std::log(0.8 / 0.5));
   EXPECT_NEAR(tr.mass_flow[0].back(), m, 1e-10 * m);  // same h: round-off only
 }

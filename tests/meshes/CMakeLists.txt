@@ -6,3 +6,5 @@ microcomp_add_test(NAME meshes_planform SOURCES test_planform.cpp
                    LIBS microcomp::meshes LABELS unit)
 microcomp_add_test(NAME meshes_planform_polygon_valve SOURCES test_planform_polygon_valve.cpp
                    LIBS microcomp::meshes LABELS unit)
+microcomp_add_test(NAME meshes_triangle_kernel SOURCES test_triangle_kernel.cpp
+                   LIBS microcomp::meshes LABELS unit)

@@ -31,3 +31,5 @@ microcomp_add_test(NAME pipeline_fit_performance SOURCES ../fit/test_fit_perform
 # The default valve's plate FE + film as extract couples them; the ring-down study (~20 s).
 microcomp_add_test(NAME pipeline_valve_dynamics SOURCES test_valve_dynamics.cpp
                    LIBS microcomp::pipeline LABELS validation slow)
+microcomp_add_test(NAME pipeline_loss_factor_table SOURCES test_loss_factor_table.cpp
+                   LIBS microcomp::pipeline LABELS validation slow)

@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
 #include "device_text.hpp"
+#include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
@@ -29,25 +31,24 @@ void expect_same_valve(const ml::Valve& a, const ml::Valve& b, std::size_t i) {
   EXPECT_EQ(a.effective_mass, b.effective_mass);
   EXPECT_EQ(a.stiffness, b.stiffness);
   EXPECT_EQ(a.damping_ratio, b.damping_ratio);
-  EXPECT_EQ(a.damping_coefficient, b.damping_coefficient);
   EXPECT_EQ(a.restitution, b.restitution);
-  EXPECT_EQ(a.force_coefficient, b.force_coefficient);
+  EXPECT_EQ(a.discharge_coefficient, b.discharge_coefficient);
   EXPECT_EQ(a.face_area, b.face_area);
   EXPECT_EQ(a.flow_model, b.flow_model);
   EXPECT_EQ(a.flow_coefficient, b.flow_coefficient);
-  EXPECT_EQ(a.port_diameter, b.port_diameter);
+  EXPECT_EQ(a.orifice_diameter, b.orifice_diameter);
   EXPECT_EQ(a.inner_radius, b.inner_radius);
   EXPECT_EQ(a.outer_radius, b.outer_radius);
   EXPECT_EQ(a.xi1, b.xi1);
   EXPECT_EQ(a.xi2, b.xi2);
   EXPECT_EQ(a.loss_table.size(), b.loss_table.size());
-  EXPECT_EQ(a.leak_coefficient, b.leak_coefficient);
+  EXPECT_EQ(a.reverse_leak_coefficient, b.reverse_leak_coefficient);
   EXPECT_EQ(a.ideal_open_area, b.ideal_open_area);
 }
 
 void expect_same_compressor(const ml::Compressor& a, const ml::Compressor& b) {
-  EXPECT_EQ(a.gas.inlet_pressure, b.gas.inlet_pressure);
-  EXPECT_EQ(a.gas.inlet_density, b.gas.inlet_density);
+  EXPECT_EQ(a.gas.ambient_pressure, b.gas.ambient_pressure);
+  EXPECT_EQ(a.gas.density, b.gas.density);
   EXPECT_EQ(a.gas.polytropic_index, b.gas.polytropic_index);
   EXPECT_EQ(a.gas.viscosity, b.gas.viscosity);
   ASSERT_EQ(a.stages.size(), b.stages.size());
@@ -103,6 +104,18 @@ valves:
     initial_gap: 10 um
 )";
 
+// One stage on valve v at 1 kHz with its stroke pinned, and Appendix B air.
+constexpr const char* kOneStageAt1kHz = R"(stages:
+  - stroke_volume: 4.8e-9 m^3
+    use: [stroke_volume]
+    dead_volume: 7.86e-9 m^3
+    inlet_valve: v
+    outlet_valve: v
+    drive: {voltage_amplitude: 30 V, frequency: 1 kHz}
+gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
+      ambient_pressure: 101.325 kPa}
+)";
+
 }  // namespace
 
 TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
@@ -154,7 +167,7 @@ TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
   EXPECT_EQ(extracted.lumped_model->stages[0].diaphragm_modes.at(0).force_per_volt,
             p.at("diaphragm.mode1_force_per_volt").value);
   EXPECT_EQ(extracted.lumped_model->valve_at(0).face_area *
-                extracted.lumped_model->valve_at(0).force_coefficient,
+                extracted.lumped_model->valve_at(0).discharge_coefficient,
             p.at("valve.film_load_per_pascal").value);
 }
 
@@ -173,16 +186,7 @@ TEST(OneChain, PinnedValuesReplaceDerivedOnes) {
       effective_mass: 7.49e-7 kg
       flow_coefficient: 0.7
       use: [stiffness, effective_mass, flow_coefficient]
-stages:
-  - stroke_volume: 4.8e-9 m^3
-    use: [stroke_volume]
-    dead_volume: 7.86e-9 m^3
-    inlet_valve: v
-    outlet_valve: v
-    drive: {voltage_amplitude: 30 V, frequency: 1 kHz}
-gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
-      ambient_pressure: 101.325 kPa}
-)",
+)" + kOneStageAt1kHz,
       "pinned.yaml");
   mp::SimulateOptions so;
   so.cycles = 1;
@@ -334,4 +338,64 @@ TEST(OneChain, PhaseMapKeepsAndMarksAPointThatDidNotConverge) {
   ASSERT_EQ(map.warnings.size(), std::size_t(failed));
   EXPECT_NE(map.warnings[0].find("did not converge"), std::string::npos) << map.warnings[0];
   EXPECT_NE(map.warnings[0].find("max_cycles"), std::string::npos) << map.warnings[0];
+}
+
+// A loss-factor table over gaps is what the lumped valve interpolates in its
+// gap; a table whose rows all carry one (xi1, xi2) must run the cycle the
+// lubrication model runs with that pair, step for step.
+TEST(OneChain, AConstantLossTableRunsTheLubricationModelsCycle) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "microcomp-loss-table-test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path table = dir / "loss_factors.csv";
+  {
+    std::ofstream csv(table);
+    csv << "gap_height [um],xi1 [-],xi2 [-]\n5,1.3,4\n20,1.3,4\n40,1.3,4\n";
+  }
+  const auto device_with = [&](const std::string& flow) {
+    return mp::parse_device(std::string("schema: 1\nname: table\ndiaphragm:\n") + kDiscAndValve +
+                                R"(    lumped:
+      stiffness: 473 N/m
+      effective_mass: 7.49e-7 kg
+      damping_ratio: 0.1
+      face_area: 2e-6 m^2
+      discharge_coefficient: 1
+      use: [stiffness, effective_mass, damping_ratio, discharge_coefficient]
+)" + flow + "\n" + kOneStageAt1kHz,
+                            "table.yaml");
+  };
+  const mp::Device tabulated =
+      device_with("      flow_model: loss_table\n      loss_table: " + table.string());
+  ASSERT_EQ(tabulated.valves[0].lumped.loss_table.size(), 3u);
+  EXPECT_DOUBLE_EQ(tabulated.valves[0].lumped.loss_table[1].gap, 20e-6);  // [um] read as SI
+  const mp::Device constant = device_with(
+      "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n"
+      "      loss_factor_inertial: 4");
+  mp::SimulateOptions so;
+  so.cycles = 2;
+  so.samples_per_cycle = 16;
+  so.quiet = true;
+  so.navier_stokes = false;
+  const mp::SimulateResult a = mp::run_simulate(tabulated, so);
+  const mp::SimulateResult b = mp::run_simulate(constant, so);
+  EXPECT_EQ(a.compressor.valve_at(0).flow_model, ml::ValveFlowModel::loss_table);
+  ASSERT_EQ(a.trace.rows.size(), b.trace.rows.size());
+  ASSERT_FALSE(a.trace.rows.empty());
+  // Interpolating between equal rows returns the row's value exactly, so the
+  // two integrations take the same steps: the traces agree to the bit.
+  for (std::size_t i = 0; i < a.trace.rows.size(); ++i) EXPECT_EQ(a.trace.rows[i], b.trace.rows[i]);
+
+  // A table that is not increasing in the gap is refused, naming the CSV row.
+  {
+    std::ofstream csv(table);
+    csv << "gap_height [m],xi1 [-],xi2 [-]\n2e-5,1.3,4\n1e-5,1.3,4\n";
+  }
+  try {
+    device_with("      flow_model: loss_table\n      loss_table: " + table.string());
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "gap_height");
+    EXPECT_NE(e.location().find("row 2"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -24,7 +24,8 @@ struct WorkingGapFlow {
   std::vector<double> pressure_drops;          // Pa
   std::shared_ptr<cfd::ValveFlowSweep> sweep;  // the solved points and the last field (VTU)
   cfd::LossFactorTable table;                  // one row, at the working gap
-  fit::LossFactorFit loss_factors;             // Ceres: xi1, xi2 with sigma
+  fit::LossFactorFit loss_factors;             // Ceres: xi1, xi2 with sigma (total drop)
+  fit::LossFactorFit gap_alone;                // the same fit to the gap-alone drop
   double curtain_diameter = 0.0;               // m, D of the Bernoulli law
   fit::ValveCurveFit flow_coefficient;         // Ceres: C_f with sigma
 };
@@ -35,26 +36,23 @@ WorkingGapFlow compute_working_gap_flow(const Device& device, const Valve& valve
   w.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
   // One sweep at the working gap: the row of the table and the field for VTU.
   const cfd::ValveGapGeometry geometry = valve_gap_geometry(valve);
-  const cfd::GasProperties gas = gas_properties(device);
+  const physics::Gas& gas = device.gas;
   w.sweep = std::make_shared<cfd::ValveFlowSweep>(
       cfd::solve_valve_gap_flow(geometry, gas, w.pressure_drops, options.flow));
   w.table.geometry = geometry;
   w.table.gas = gas;
-  w.table.rows.push_back(cfd::loss_factor_row(*w.sweep, geometry, gas));
+  w.table.rows.push_back(cfd::loss_factor_row(*w.sweep, geometry.gap_height));
   const cfd::LossFactorRow& row = w.table.rows.front();
-  if (!row.total.valid)
+  // Eq. 3-22 by Ceres, which gives each loss factor its sigma (from the
+  // scatter of the Navier-Stokes points about the quadratic law).
+  const LossFactorRowFit fits = fit_loss_factor_row(row, geometry, gas);
+  if (!fits.total)
     throw SolverError(
         "Navier-Stokes loss-factor points at the working gap",
         fmt::format("h = {:g} um: {} of {} points converged ({})", valve.initial_gap * 1e6,
-                    row.total.points, w.pressure_drops.size(), row.message));
-  // The same Eq. 3-22 fit by Ceres, which gives each loss factor its sigma
-  // (from the scatter of the Navier-Stokes points about the quadratic law).
-  std::vector<fit::PressureFlowPoint> points;
-  for (const auto& p : row.points)
-    if (p.converged) points.push_back({p.volume_flow, p.pressure_drop, 0.0});
-  w.loss_factors =
-      fit::fit_loss_factors(points, {valve.seat_hole_radius, valve.plate_radius},
-                            {device.gas.viscosity, device.gas.density}, row.gap_height);
+                    row.converged_points, w.pressure_drops.size(), row.message));
+  w.loss_factors = *fits.total;
+  w.gap_alone = *fits.gap;
   if (!w.loss_factors.fit.converged)
     throw SolverError("loss-factor fit (Eq. 3-22) to the Navier-Stokes points",
                       w.loss_factors.fit.message);
@@ -79,18 +77,16 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
       {"model", "axisymmetric Navier-Stokes (Taylor-Hood P2-P1), fit p = a1 Q + a2 Q^2"},
       {"gap_height", row.gap_height},
       {"pressure_drops", w.pressure_drops},
-      {"converged_points", row.total.points},
-      {"fit_rms_residual", row.total.rms_residual},
+      {"converged_points", row.converged_points},
+      {"fit_rms_residual", w.loss_factors.fit.residual_rms},
       {"velocity_dofs", row.velocity_dofs},
       {"min_angle_deg", row.mesh_quality.min_angle_degrees},
-      {"gap_alone_xi1", row.gap.xi1},
-      {"gap_alone_xi2", row.gap.xi2},
+      {"gap_alone_xi1", w.gap_alone.xi1.value},
+      {"gap_alone_xi2", w.gap_alone.xi2.value},
       {"max_reynolds", row.max_reynolds},
       {"max_mach", row.max_mach},
       {"drop", "total: hole entrance to ambient (what the lumped valve model relates)"}};
   nlohmann::ordered_json fitted = settings;
-  fitted["linear_least_squares_xi1"] = row.total.xi1;
-  fitted["linear_least_squares_xi2"] = row.total.xi2;
   fitted["fit"] = "Ceres, sigma from the residual variance";
   const fit::LossFactorFit& ceres = w.loss_factors;
   out.parameters.add(
@@ -120,7 +116,7 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
     out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
                                        cfd::LossFactorOptions{}.flow.mach_warning));
   const std::string stem = device.valves.size() == 1 ? std::string("") : valve.name + "_";
-  Table summary = loss_factor_csv(w.table);
+  Table summary = loss_factor_csv(w.table, {LossFactorRowFit{w.loss_factors, w.gap_alone}});
   summary.file_name = stem + "loss_factors.csv";
   out.tables.push_back(std::move(summary));
   out.tables.push_back(

@@ -211,6 +211,8 @@ void flow_inputs(const Device& device, std::size_t index, const ValveDerivation*
             return x.loss_factors ? std::optional(x.loss_factors->xi2.value) : std::nullopt;
           }));
       break;
+    case ValveFlowModel::loss_table:
+      break;  // the table itself is the input (recorded when the model is built)
   }
 }
 
@@ -223,7 +225,7 @@ std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
   std::vector<Candidate> out;
   plate_inputs(device, index, d, will, out);
   flow_inputs(device, index, d, will, out);
-  out.push_back(given_input("port_diameter", "m", "geometry of the device", l.orifice_diameter,
+  out.push_back(given_input("orifice_diameter", "m", "geometry of the device", l.orifice_diameter,
                             f + "orifice_diameter", 2.0 * v.seat_hole_radius,
                             "the seat hole's diameter 2 r1 (curtain area pi D z)"));
   out.push_back(given_input("restitution", "-", "no solver models the seat impact", l.restitution,
@@ -235,8 +237,9 @@ std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
   out.push_back(given_input("lift_stop", "m", "a stop is part of the housing, not of the valve",
                             l.lift_stop, f + "lift_stop", 0.0,
                             "no lift stop in the device: the lift is unbounded"));
-  out.push_back(given_input("leak_coefficient", "kg/(s Pa)", "a measured property of the seat",
-                            l.reverse_leak_coefficient, f + "reverse_leak_coefficient", 0.0,
+  out.push_back(given_input("reverse_leak_coefficient", "kg/(s Pa)",
+                            "a measured property of the seat", l.reverse_leak_coefficient,
+                            f + "reverse_leak_coefficient", 0.0,
                             "a sealed valve: no reverse leak"));
   return out;
 }
@@ -426,10 +429,7 @@ void check_lumped_inputs(const Device& device, const DerivationScope& scope) {
 LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
   LumpedModel model;
   lumped::Compressor& c = model.compressor;
-  c.gas.inlet_pressure = device.gas.ambient_pressure;
-  c.gas.inlet_density = device.gas.density;
-  c.gas.polytropic_index = device.gas.polytropic_index;
-  c.gas.viscosity = device.gas.viscosity;
+  c.gas = device.gas;
   std::vector<std::string> missing;
   std::set<std::string> from_solvers;  // "component/quantity" of every derived input
   auto resolve = [&](const std::string& component, const std::vector<Candidate>& candidates) {
@@ -460,11 +460,11 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
     lv.stiffness = x["stiffness"];
     lv.effective_mass = x["effective_mass"];
     lv.damping_ratio = x["damping_ratio"];
-    lv.force_coefficient = 1.0;  // C_d A_v enters Eq. 4-18 as one product
+    lv.discharge_coefficient = 1.0;  // C_d A_v enters Eq. 4-18 as one product
     lv.face_area = x["force_area"];
     lv.restitution = x["restitution"];
-    lv.port_diameter = x["port_diameter"];
-    lv.leak_coefficient = x["leak_coefficient"];
+    lv.orifice_diameter = x["orifice_diameter"];
+    lv.reverse_leak_coefficient = x["reverse_leak_coefficient"];
     lv.initial_gap = x["rest_gap"];
     lv.lift_stop = x["lift_stop"];
     lv.inner_radius = v.seat_hole_radius;
@@ -472,6 +472,15 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
     if (v.lumped.flow_model == ValveFlowModel::bernoulli) {
       lv.flow_model = lumped::ValveFlowModel::bernoulli;
       lv.flow_coefficient = x["flow_coefficient"];
+    } else if (v.lumped.flow_model == ValveFlowModel::loss_table) {
+      lv.flow_model = lumped::ValveFlowModel::loss_table;  // Eq. 3-14 with xi1(h), xi2(h)
+      lv.loss_table = v.lumped.loss_table;
+      model.inputs.push_back(
+          {component, "loss_table_heights", double(lv.loss_table.size()), "-",
+           "device: " + v.lumped.loss_table_source,
+           fmt::format("xi1(h), xi2(h) interpolated linearly in the gap between {:g} and {:g} um, "
+                       "held at the end values outside",
+                       lv.loss_table.front().gap * 1e6, lv.loss_table.back().gap * 1e6)});
     } else {
       lv.flow_model = lumped::ValveFlowModel::lubrication;  // Eq. 3-14
       lv.xi1 = x["xi1"];

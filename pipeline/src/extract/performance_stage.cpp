@@ -247,7 +247,7 @@ void report_maximum(const Device& device, const LumpedPerformance& r, ExtractOut
   out.parameters.add(
       "performance.max_pressure_ratio",
       {max.max_pressure_ratio, "-", "(P_in + max pressure rise) / P_in", std::nullopt, settings});
-  const double rho0 = r.model.compressor.gas.inlet_density;
+  const double rho0 = r.model.compressor.gas.density;
   nlohmann::ordered_json flow_settings = solver_settings(r.options, r.model);
   flow_settings["sccm"] = lumped::kg_per_s_to_sccm(max.flow_at_zero_back_pressure);
   if (device.measured.max_flow)

@@ -179,7 +179,7 @@ ValveRingDown valve_ring_down(const Device& device, const ValveStructure& struct
   r.options.step_pressure = kRingDownStepPressure;
   r.options.output_every = kRingDownOutputEvery;
   r.mode_count = mode_count;
-  r.transient = cfd::simulate_valve_transient(structure.film(), gas_properties(device),
+  r.transient = cfd::simulate_valve_transient(structure.film(), device.gas,
                                               structure.modal_basis(mode_count), r.options);
   fit::RingDownRecord record;
   for (const cfd::ValveTransientSample& s : r.transient.samples) {

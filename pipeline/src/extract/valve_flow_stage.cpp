@@ -22,7 +22,7 @@ constexpr double kMachWarning = 0.3;  // above it the incompressible model is do
 }  // namespace
 
 void extract_valve_flow(const Device& device, ExtractOutput& out) {
-  const cfd::GasProperties gas = gas_properties(device);
+  const physics::Gas& gas = device.gas;
   for (const Valve& valve : device.valves) {
     const std::string prefix = valve_prefix(device, valve);
     const std::string file_stem =

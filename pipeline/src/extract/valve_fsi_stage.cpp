@@ -34,7 +34,7 @@ nlohmann::ordered_json coupling_settings(const Valve& valve, const ValveStructur
 void report_flexible_curve(const Device& device, const Valve& valve, double k,
                            const cfd::ValveCurve& curve, const std::string& stem,
                            ExtractOutput& out) {
-  const cfd::GasProperties gas = gas_properties(device);
+  const physics::Gas& gas = device.gas;
   const cfd::RadialGap seat{valve.seat_hole_radius, valve.plate_radius, valve.initial_gap};
   Table table{
       stem + "_flexible_curve.csv",
@@ -199,7 +199,7 @@ void report_ring_down(const Device& device, const Valve& valve, const ValveRingD
 
 ValveFsi compute_valve_fsi(const Device& device, const Valve& valve,
                            const ValveStructure& structure) {
-  const cfd::GasProperties gas = gas_properties(device);
+  const physics::Gas& gas = device.gas;
   ValveFsi fsi;
   std::vector<double> pressures;
   for (int i = 1; i <= 11; ++i) pressures.push_back(1000.0 * i);

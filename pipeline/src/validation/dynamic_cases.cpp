@@ -42,7 +42,7 @@ lumped::Compressor sealed_chamber(const lumped::Compressor& device, double dead_
 double sealed_ring(const lumped::Compressor& c) {
   const lumped::Stage& s = c.stages.front();
   lumped::PeriodicState start;
-  start.node_pressures = {c.gas.inlet_pressure};
+  start.node_pressures = {c.gas.ambient_pressure};
   start.lifts = start.velocities = {0.0, 0.0};
   start.seated = {1, 1};
   start.modal_coordinates.assign(s.diaphragm_modes.size(), 0.0);
@@ -96,7 +96,7 @@ void quasi_static_cases(const lumped::Compressor& device, std::vector<Validation
                           "dynamic amplification at 10 Hz (f/f1)^2 ~ 5e-6; cycle means to ~100 "
                           "rtol"));
   const lumped::Stage& s = dynamic.stages.front();
-  const double p0 = dynamic.gas.inlet_pressure, n = dynamic.gas.polytropic_index;
+  const double p0 = dynamic.gas.ambient_pressure, n = dynamic.gas.polytropic_index;
   const double ce = s.modal_electrical_compliance(), cp = s.modal_pressure_compliance();
   const double v_max = s.dead_volume + 2.0 * std::abs(ce) * s.drive_amplitude;
   double lo = p0, hi = 10.0 * p0;
@@ -109,7 +109,7 @@ void quasi_static_cases(const lumped::Compressor& device, std::vector<Validation
   lumped::Compressor ideal = dynamic;
   for (lumped::Valve& v : ideal.valves) {
     v.response = lumped::ValveResponse::ideal;
-    v.leak_coefficient = 0.0;
+    v.reverse_leak_coefficient = 0.0;
   }
   const auto max = lumped::max_pressure_rise(ideal);
   cases.push_back(compare("dynamic.quasi_static_10Hz.max_pressure_ratio",

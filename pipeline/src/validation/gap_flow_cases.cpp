@@ -3,12 +3,16 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "../validation_cases.hpp"
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/radial_reynolds.hpp"
+#include "microcomp/physics/radial_gap.hpp"
 #include "microcomp/pipeline/csv.hpp"
+#include "microcomp/pipeline/loss_factors.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -19,7 +23,7 @@ std::vector<ValidationCase> gap_flow_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const cfd::RadialGap gap{quantity(t, "inlet_radius_r1"), quantity(t, "plate_radius_r2"),
                            quantity(t, "initial_gap_h")};
-  cfd::GasProperties gas;
+  physics::Gas gas;
   gas.viscosity = quantity(t, "air_viscosity");
   gas.density = quantity(t, "air_density");
   gas.ambient_pressure = quantity(t, "atmospheric_pressure");
@@ -51,47 +55,60 @@ std::vector<ValidationCase> navier_stokes_cases() {
   geometry.hole_radius = quantity(t, "inlet_radius_r1");
   geometry.plate_radius = quantity(t, "plate_radius_r2");
   geometry.plate_thickness = quantity(t, "plate_thickness_tv");
-  cfd::GasProperties gas;
+  physics::Gas gas;
   gas.viscosity = quantity(t, "air_viscosity");
   gas.density = quantity(t, "air_density");
   gas.ambient_pressure = quantity(t, "atmospheric_pressure");
   const cfd::LossFactorOptions options;  // Table 3-7's heights 5..40 um, 0.5..15 kPa
   const cfd::LossFactorTable table = cfd::generate_loss_factor_table(geometry, gas, options);
+  const std::vector<LossFactorRowFit> fits = fit_loss_factor_rows(table);
+  const auto value = [](const std::optional<fit::LossFactorFit>& f, auto member) {
+    return f ? (*f).*member : fit::Estimate{"", "", std::nan(""), 0.0};
+  };
 
   std::vector<ValidationCase> cases;
   const cfd::LossFactorRow& thin = table.rows.front();
   cases.push_back(compare(
       "gap_flow.navier_stokes.lubrication_limit_5um.xi1_gap_alone", "Reynolds theory: xi1 = 1", 1.0,
-      thin.gap.xi1, "-", Tolerance::relative(0.02),
+      value(fits.front().gap, &fit::LossFactorFit::xi1).value, "-", Tolerance::relative(0.02),
       fmt::format("axisymmetric Taylor-Hood Navier-Stokes, h = 5 um, max Re {:.2g}: the gap-alone "
                   "drop p(r1) - p(r2) must follow lubrication theory; {} of {} points converged",
-                  thin.max_reynolds, thin.gap.points, options.pressure_drops.size())));
-  for (const cfd::LossFactorRow& row : table.rows) {
+                  thin.max_reynolds, thin.converged_points, options.pressure_drops.size())));
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    const cfd::LossFactorRow& row = table.rows[k];
+    const auto& total = fits[k].total;
+    const auto& gap_alone = fits[k].gap;
     const double h_um = row.gap_height * 1e6;
+    const double rms = total ? total->fit.residual_rms : std::numeric_limits<double>::quiet_NaN();
     // Internal consistency: Eq. 3-22 describes the points it was fitted to. The
     // worst height (40 um, Re 10x along the curve) stays within 5% of 15 kPa.
     cases.push_back(compare(fmt::format("gap_flow.loss_factors.{:g}um.fit_rms_residual", h_um),
-                            "Eq. 3-22 fit to its own points", 0.0, row.total.rms_residual, "Pa",
+                            "Eq. 3-22 fit to its own points", 0.0, rms, "Pa",
                             Tolerance::absolute(0.05 * options.pressure_drops.back()),
                             fmt::format("{} of {} points converged (failed ones kept, marked)",
-                                        row.total.points, options.pressure_drops.size())));
+                                        row.converged_points, options.pressure_drops.size())));
     for (std::size_t r = 0; r < printed.rows(); ++r) {
       if (std::abs(printed.number(r, "h_um") - h_um) > 1e-9) continue;
-      const cfd::RadialGap gap{geometry.hole_radius, geometry.plate_radius, row.gap_height};
       const double xi1_from_printed_a1 =
-          printed.number(r, "a1") / cfd::viscous_coefficient(gap, gas);
+          printed.number(r, "a1") /
+          physics::viscous_coefficient({geometry.hole_radius, geometry.plate_radius}, gas.viscosity,
+                                       row.gap_height);
       const std::string why = fmt::format(
           "Table 3-7's xi do not follow from its own a1, a2 with r1 = 0.5 mm, r2 = 0.8 mm "
           "(its a1 gives xi1 = {:.2f}, above the lubrication limit 1 even at Re < 5); "
           "regenerated from the total drop (hole entrance to ambient), which the lumped valve "
           "uses; gap alone: xi1 = {:.3f}, xi2 = {:.3f}",
-          xi1_from_printed_a1, row.gap.xi1, row.gap.xi2);
+          xi1_from_printed_a1, value(gap_alone, &fit::LossFactorFit::xi1).value,
+          value(gap_alone, &fit::LossFactorFit::xi2).value);
       cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.xi1", h_um),
-                                  "Table 3-7", printed.number(r, "xi1"), row.total.xi1, "-", why));
+                                  "Table 3-7", printed.number(r, "xi1"),
+                                  value(total, &fit::LossFactorFit::xi1).value, "-", why));
       cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.xi2", h_um),
-                                  "Table 3-7", printed.number(r, "xi2"), row.total.xi2, "-", why));
+                                  "Table 3-7", printed.number(r, "xi2"),
+                                  value(total, &fit::LossFactorFit::xi2).value, "-", why));
       cases.push_back(report_only(fmt::format("gap_flow.loss_factors.{:g}um.a1", h_um), "Table 3-7",
-                                  printed.number(r, "a1"), row.total.a1, "Pa s/m^3", why));
+                                  printed.number(r, "a1"),
+                                  value(total, &fit::LossFactorFit::a1).value, "Pa s/m^3", why));
     }
   }
   return cases;

@@ -28,18 +28,18 @@ AppendixB appendix_b() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   auto q = [&](const char* name) { return t.lookup("quantity", name); };
   AppendixB b;
-  b.gas.inlet_pressure = q("atmospheric_pressure");
-  b.gas.inlet_density = q("air_density");
+  b.gas.ambient_pressure = q("atmospheric_pressure");
+  b.gas.density = q("air_density");
   b.gas.polytropic_index = q("polytropic_n");
   b.gas.viscosity = q("air_viscosity");
   b.valve.effective_mass = q("effective_mass");
   b.valve.stiffness = q("spring_stiffness_fea");
   b.valve.damping_ratio = q("damping_ratio_transient");
   b.valve.restitution = q("restitution_coefficient");
-  b.valve.force_coefficient = q("flow_coefficient_Cd");
+  b.valve.discharge_coefficient = q("flow_coefficient_Cd");
   b.valve.flow_coefficient = q("flow_coefficient_Cd");
   b.valve.face_area = q("valve_face_area_Aosurf");
-  b.valve.port_diameter = q("inlet_port_diameter");
+  b.valve.orifice_diameter = q("inlet_port_diameter");
   b.valve.inner_radius = q("inlet_radius_r1");
   b.valve.outer_radius = q("plate_radius_r2");
   return b;
@@ -126,7 +126,7 @@ std::vector<ValidationCase> lumped_cases() {
     throw std::logic_error(std::string("device_performance.csv: no single_stage ") + quantity);
   };
   AppendixB fab = b;
-  fab.valve.leak_coefficient = lumped::sccm_per_kpa_to_si(measured("beta_fitted_to_curve"));
+  fab.valve.reverse_leak_coefficient = lumped::sccm_per_kpa_to_si(measured("beta_fitted_to_curve"));
   double vs = 0.0, vd = 0.0;
   for (std::size_t r = 0; r < ratios.rows(); ++r)
     if (ratios.text(r, "case") == "fabricated") {

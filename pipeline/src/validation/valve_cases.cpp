@@ -129,7 +129,7 @@ std::vector<ValidationCase> coupling_closed_form_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const Device device = default_device();
   const Valve& valve = device.valves.front();
-  const cfd::GasProperties gas = gas_properties(device);
+  const physics::Gas& gas = device.gas;
   const double k = quantity(t, "spring_stiffness_fea");
   const double p_in = quantity(t, "transient_fsi_inlet_pressure");
   std::vector<ValidationCase> cases;

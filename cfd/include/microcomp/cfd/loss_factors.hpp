@@ -2,22 +2,21 @@
 // Navier-Stokes pressure-flow points instead of COMSOL.
 //
 // For each gap height h the axisymmetric Navier-Stokes solver gives points
-// (Q_k, p_k) at the requested pressure drops; a linear least-squares fit through
-// the origin gives p_L = a1 Q + a2 Q^2 (Eq. 3-22) and the loss factors
-//   xi1 = a1 / (6 mu ln(r2/r1) / (pi h^3))        (Eq. 3-23, viscous_coefficient)
-//   xi2 = a2 / (rho / (4 pi^2 h^2 (r2 + r1)^2))    (Eq. 3-24, inertial_coefficient)
-// twice: for the total drop (hole entrance to ambient, the imposed drop) and
-// for the gap alone (p(r1) - p(r2), height-averaged, see ValveFlowPoint).
+// (Q_k, p_k) at the requested pressure drops, with two drops per point: the
+// total (hole entrance to ambient, the imposed drop) and the gap alone
+// (p(r1) - p(r2), height-averaged, see ValveFlowPoint). The loss factors
+//   xi1 = a1 / (6 mu ln(r2/r1) / (pi h^3))        (Eq. 3-23)
+//   xi2 = a2 / (rho / (4 pi^2 h^2 (r2 + r1)^2))    (Eq. 3-24)
+// of p_L = a1 Q + a2 Q^2 (Eq. 3-22) are fitted to these points by the fit
+// module (fit::fit_loss_factors, with sigma), not here.
 //
-// Which one the lumped valve model uses: the TOTAL drop. The valve sits
+// Which drop the lumped valve model relates: the TOTAL drop. The valve sits
 // between two chambers and the lumped model (Eq. 4-12..4-17) relates the flow
 // to the chamber-to-chamber pressure difference, which includes the hole, the
 // turn into the gap and the exit; `total` is that relation.
 //
 // Sign convention: xi2 > 0 means the Q^2 term adds to the drop (Eq. 3-22/3-24 as
-// printed). Eq. 3-14 and radial_gap.hpp's pressure_drop() subtract the xi2 term
-// (inertial pressure recovery in a decelerating radial flow), so to evaluate
-// this fit with pressure_drop() pass -xi2.
+// printed, physics::loss_factor_pressure_drop).
 #pragma once
 
 #include <span>
@@ -43,30 +42,11 @@ struct LossFactorOptions {
   void validate() const;
 };
 
-/// p_L = a1 Q + a2 Q^2 fitted to converged points, with the Eq. 3-23/3-24 loss factors.
-struct LossFactorFit {
-  bool valid = false;         ///< false with fewer than 2 converged points
-  double a1 = 0.0;            ///< Pa s/m^3
-  double a2 = 0.0;            ///< Pa s^2/m^6 (= kg/m^7)
-  double xi1 = 0.0;           ///< Eq. 3-23
-  double xi2 = 0.0;           ///< Eq. 3-24
-  double rms_residual = 0.0;  ///< Pa, of the fit
-  int points = 0;
-};
-
-/// Least-squares fit of Eq. 3-22 through the origin to (Q_k, p_k), then Eq. 3-23/3-24.
-/// @param volume_flow  m^3/s;  @param pressure_drop  Pa (same length)
-/// Throws InputError if the lengths differ.
-LossFactorFit fit_loss_factors(const RadialGap& gap, const GasProperties& gas,
-                               std::span<const double> volume_flow,
-                               std::span<const double> pressure_drop);
-
 struct LossFactorRow {
   double gap_height = 0.0;  ///< h, m
   std::vector<ValveFlowPoint>
       points;                 ///< one per pressure drop; failed ones have converged = false
-  LossFactorFit total;        ///< fit of the total drop (used by the lumped valve model)
-  LossFactorFit gap;          ///< fit of the gap-alone drop p(r1) - p(r2)
+  int converged_points = 0;   ///< points a loss-factor fit may use
   double max_reynolds = 0.0;  ///< over the converged points (Eq. 3-8 at r1)
   double max_mach = 0.0;      ///< over the converged points (Eq. 3-10 at r1)
   bool mach_warning = false;  ///< some point above ValveFlowOptions::mach_warning
@@ -81,21 +61,20 @@ struct LossFactorTable {
   bool complete = false;            ///< every point of every row converged
   std::vector<LossFactorRow> rows;  ///< one per gap height, in the order of options.gap_heights
   ValveGapGeometry geometry;
-  GasProperties gas;
+  physics::Gas gas;
   std::string lumped_model_uses = "total";  ///< the fit the lumped valve model takes
 };
 
-/// One row from a solved sweep at geometry.gap_height: both Eq. 3-22 fits (total
-/// and gap alone) over the converged points, max Re and Mach, failed points.
-LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, const ValveGapGeometry& geometry,
-                              const GasProperties& gas);
+/// One row from a sweep solved at gap_height (m): the points, max Re and
+/// Mach over the converged ones, the failed count.
+LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, double gap_height);
 
 /// Builds the table; heights run in parallel (OpenMP, one sweep per thread, each
 /// result in its own row: the output does not depend on the thread count).
 /// Throws InputError for h <= 0, r1 >= r2, a non-positive pressure or bad
 /// options; Newton failures are kept as failed points (never thrown).
 LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
-                                           const GasProperties& gas,
+                                           const physics::Gas& gas,
                                            const LossFactorOptions& options = {});
 
 }  // namespace microcomp::cfd

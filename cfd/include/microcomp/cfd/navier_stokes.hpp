@@ -263,7 +263,7 @@ struct ValveFlowSweep {
 /// iteration fails is kept with converged = false and the SolverError message
 /// (h, dp, iteration, residual); the sweep continues from the last converged
 /// point. Throws InputError for bad geometry, gas or options.
-ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const GasProperties& gas,
+ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const physics::Gas& gas,
                                     std::span<const double> pressure_drops,
                                     const ValveFlowOptions& options = {});
 

@@ -1,4 +1,7 @@
-// Closed forms of the radial valve-gap flow (Section 3.2, Eq. 3-5 to 3-27).
+// The radial valve gap at one height, with checked inputs: the closed forms of
+// Section 3.2 (Eq. 3-5 to 3-27). The expressions themselves live once in
+// microcomp/physics/radial_gap.hpp; these wrappers validate the gap and the gas
+// and name the field that is wrong.
 //
 // Gas enters through the seat hole (radius r1), turns, and leaves radially under
 // the valve plate to its rim (r2) through a gap of height h. In the lubrication
@@ -8,43 +11,25 @@
 // All SI; pressures are differences (gauge) unless named absolute.
 #pragma once
 
+#include "microcomp/physics/gas.hpp"
+#include "microcomp/physics/radial_gap.hpp"
+
 namespace microcomp::cfd {
 
 struct RadialGap {
   double inner_radius = 0.0;  // r1, m: seat hole radius
   double outer_radius = 0.0;  // r2, m: plate radius (r2 > r1)
   double gap_height = 0.0;    // h, m (> 0)
-};
 
-struct GasProperties {
-  double viscosity = 1.983e-5;         // mu, Pa s (Appendix B)
-  double density = 1.225;              // rho, kg/m^3 at ambient_pressure (Appendix B)
-  double ambient_pressure = 101325.0;  // Pa, absolute (Appendix B)
-  double mean_free_path = 68e-9;       // lambda at ambient_pressure, m (air, ~20 degC)
-  double speed_of_sound = 343.0;       // c, m/s (air, ~20 degC)
+  physics::RadialGapGeometry geometry() const { return {inner_radius, outer_radius}; }
 };
 
 /// Throws InputError unless r1 > 0, r2 > r1, h > 0 (fields "gap.inner_radius", ...).
 void validate(const RadialGap& gap);
-/// Throws InputError unless mu, rho, p_amb > 0 and lambda, c >= 0 / > 0.
-void validate(const GasProperties& gas);
-
-/// Viscous coefficient of Eq. 3-14: dp = a1_lubrication * Q with
-/// a1_lubrication = 6 mu ln(r2/r1) / (pi h^3), Pa s/m^3 (so xi1 = a1 / a1_lubrication, Eq. 3-23).
-double viscous_coefficient(const RadialGap& gap, const GasProperties& gas);
-
-/// Inertial coefficient of Eq. 3-14: rho / (4 pi^2 h^2 (r2 + r1)^2), kg/m^7
-/// (so xi2 = a2 / this, Eq. 3-24).
-double inertial_coefficient(const RadialGap& gap, const GasProperties& gas);
-
-/// Pressure drop (Pa) for volume flow Q (m^3/s) by Eq. 3-14:
-/// dp = xi1 * 6 mu Q ln(r2/r1)/(pi h^3) - xi2 * rho Q^2/(4 pi^2 h^2 (r2+r1)^2).
-double pressure_drop(const RadialGap& gap, const GasProperties& gas, double volume_flow,
-                     double xi1 = 1.0, double xi2 = 0.0);
 
 /// Lubrication volume flow of a fixed plate (Eq. 3-21, xi1 = 1 for pure Reynolds):
 /// Q = pi h^3 dp / (6 xi1 mu ln(r2/r1)), m^3/s.
-double lubrication_flow(const RadialGap& gap, const GasProperties& gas, double pressure_drop,
+double lubrication_flow(const RadialGap& gap, const physics::Gas& gas, double pressure_drop,
                         double xi1 = 1.0);
 
 /// Load on the plate (N) with the inlet pressure dp over the hole and the
@@ -60,15 +45,15 @@ double equilibrium_gap(const RadialGap& gap, double pressure_drop, double stiffn
 double mean_velocity(const RadialGap& gap, double volume_flow, double radius);
 
 /// Reynolds number at radius r: Re = rho U Dh / mu with Dh = 2 h   (Eq. 3-5, 3-8).
-double reynolds_number(const RadialGap& gap, const GasProperties& gas, double volume_flow,
+double reynolds_number(const RadialGap& gap, const physics::Gas& gas, double volume_flow,
                        double radius);
 
 /// Mach number at radius r: Ma = U / c   (Eq. 3-10).
-double mach_number(const RadialGap& gap, const GasProperties& gas, double volume_flow,
+double mach_number(const RadialGap& gap, const physics::Gas& gas, double volume_flow,
                    double radius);
 
 /// Knudsen number lambda / h at the ambient pressure.
-double knudsen_number(const RadialGap& gap, const GasProperties& gas);
+double knudsen_number(const RadialGap& gap, const physics::Gas& gas);
 
 }  // namespace microcomp::cfd
 
@@ -80,7 +65,7 @@ namespace microcomp::cfd {
 /// factor 1 + 6 lambda/h with lambda = lambda_amb p_amb / p) it adds
 /// pi h^3 rho_amb 6 lambda_amb (p1 - p2) / (6 mu h ln(r2/r1)).
 /// @param inlet_pressure, outlet_pressure  absolute, Pa
-double compressible_lubrication_mass_flow(const RadialGap& gap, const GasProperties& gas,
+double compressible_lubrication_mass_flow(const RadialGap& gap, const physics::Gas& gas,
                                           double inlet_pressure, double outlet_pressure, bool slip);
 
 }  // namespace microcomp::cfd

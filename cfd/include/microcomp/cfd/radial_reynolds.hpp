@@ -69,7 +69,7 @@ struct RadialReynoldsSolution {
 /// Solves the radial Reynolds equation. Throws InputError for bad input and
 /// SolverError if Newton does not converge (with the iteration and update).
 RadialReynoldsSolution solve_radial_reynolds(const RadialReynoldsProblem& problem,
-                                             const GasProperties& gas,
+                                             const physics::Gas& gas,
                                              const ReynoldsOptions& options = {});
 
 }  // namespace microcomp::cfd

@@ -104,7 +104,7 @@ struct PlanformReynoldsSolution {
 /// Newton does not converge in options.max_newton iterations (message names
 /// the iteration and the last relative update).
 PlanformReynoldsSolution solve_planform_reynolds(const PlanformReynoldsProblem& problem,
-                                                 const GasProperties& gas,
+                                                 const physics::Gas& gas,
                                                  const PlanformReynoldsOptions& options = {});
 
 /// The incompressible Reynolds operator of one mesh, set up once for many gaps and
@@ -126,7 +126,7 @@ class PlanformReynoldsOperator {
   /// @param slip            first-order slip, F = 1 + 6 lambda_amb / h
   /// Throws InputError ("reynolds2d.mesh", "reynolds2d.pressure_boundaries").
   PlanformReynoldsOperator(const meshes::TriangleMesh& mesh, std::vector<int> pressure_tags,
-                           const GasProperties& gas, bool slip = false);
+                           const physics::Gas& gas, bool slip = false);
   ~PlanformReynoldsOperator();
   PlanformReynoldsOperator(PlanformReynoldsOperator&&) noexcept;
   PlanformReynoldsOperator& operator=(PlanformReynoldsOperator&&) noexcept;

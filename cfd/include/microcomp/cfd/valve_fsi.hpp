@@ -135,7 +135,7 @@ struct ValveOperatingPoint {
 /// Throws SolverError("valve fluid-structure coupling", "at inlet pressure X kPa,
 /// iteration N, relative change R") if it does not converge in max_iterations, or the
 /// gap cannot be kept open; InputError for bad input or a deflection of the wrong size.
-ValveOperatingPoint solve_valve_point(const ValveFilm& film, const GasProperties& gas,
+ValveOperatingPoint solve_valve_point(const ValveFilm& film, const physics::Gas& gas,
                                       const StaticDeflection& deflection, double inlet_pressure,
                                       const ValveCouplingOptions& options = {},
                                       const std::vector<double>& initial_deflection = {});
@@ -156,7 +156,7 @@ struct ValveCurve {
 /// without, every point starts undeflected. A point whose coupling throws SolverError
 /// is recorded in failures (pressure + message) and skipped, and the sweep goes on
 /// (a failure never discards the curve); InputError propagates.
-ValveCurve sweep_valve_curve(const ValveFilm& film, const GasProperties& gas,
+ValveCurve sweep_valve_curve(const ValveFilm& film, const physics::Gas& gas,
                              const StaticDeflection& deflection,
                              const std::vector<double>& inlet_pressures,
                              const ValveCouplingOptions& options = {}, bool continuation = true);
@@ -205,37 +205,11 @@ struct AnalyticMode {
 /// = P1 mass matrix times the sampled shape (phi^T L with L_ij = int N_i N_j dA).
 ModalBasis modal_basis_from_shapes(const ValveFilm& film, const std::vector<AnalyticMode>& modes);
 
-/// Synthetic stand-in for the plate FE of the tethered valve (docs/valve-structure.md) on a
-/// circular plate of radius R: mode_count (1..6) of
-///  1 piston, f = piston_frequency, mass k / omega^2 (k = piston_stiffness), shape 1/sqrt(m);
-///  2, 3 tilt about y and x, f = tilt_frequency, shape x / sqrt(I), y / sqrt(I),
-///       I = rho t pi R^4 / 4;
-///  4, 5 saddles (r^2 cos 2theta, r^2 sin 2theta), f = saddle_frequency;
-///  6 umbrella r^2 - R^2/2 (zero mean), f = umbrella_frequency;
-/// shapes 4-6 normalised with the plate-disc mass rho t over the disc. The shapes are
-/// mass-orthogonal by symmetry; their stiffness is taken diagonal (an assumption of the
-/// stand-in, not a plate solution). The default frequencies are for the SU-8 disc
-/// (E ~ 4 GPa, 1200 kg/m^3, 100 um, free-disc bending factors 5.25 and 9.07) and an
-/// assumed tilt frequency; piston values are the FEA numbers of Section 3.2.6.
-struct SyntheticValvePlate {
-  double radius = 0.8e-3;             ///< R = r2, m
-  double thickness = 100e-6;          ///< t, m
-  double density = 1200.0;            ///< SU-8, kg/m^3
-  double piston_frequency = 5760.0;   ///< Hz (FEA, unloaded)
-  double piston_stiffness = 473.0;    ///< k_v, N/m (FEA)
-  double tilt_frequency = 7500.0;     ///< Hz (assumed)
-  double saddle_frequency = 71e3;     ///< Hz
-  double umbrella_frequency = 124e3;  ///< Hz
-  double damping_ratio = 0.0;         ///< structural zeta of every mode
-};
-ModalBasis synthetic_valve_basis(const ValveFilm& film, const SyntheticValvePlate& plate,
-                                 int mode_count);
-
 /// Film damping matrix at the modal state q (n x n row-major, 1/s per unit modal mass):
 /// C_jk = - sum_i film_load[j V + i] S_k,i with S_k the film pressure for
 /// dh/dt = shapes_k and zero boundary pressures, at h = h0 + sum_k shapes_k q_k.
 /// The film force is F = F_static(q) - C(q) q'. Empty q = undeflected.
-std::vector<double> film_damping_matrix(const ValveFilm& film, const GasProperties& gas,
+std::vector<double> film_damping_matrix(const ValveFilm& film, const physics::Gas& gas,
                                         const ModalBasis& basis,
                                         const std::vector<double>& modal_displacement = {});
 
@@ -293,7 +267,7 @@ struct ValveTransient {
 /// Gap closing is not modelled (no contact): h <= 0 at a vertex, at the predictor or
 /// the new state, throws SolverError("valve transient: the gap closed", "t = ... s, min
 /// gap ... m at vertex i (x, y)"). InputError for bad input.
-ValveTransient simulate_valve_transient(const ValveFilm& film, const GasProperties& gas,
+ValveTransient simulate_valve_transient(const ValveFilm& film, const physics::Gas& gas,
                                         const ModalBasis& basis,
                                         const ValveTransientOptions& options = {});
 

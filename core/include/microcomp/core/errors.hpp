@@ -13,6 +13,7 @@
 // name; the pipeline, which knows the file, rethrows with the location added.
 #pragma once
 
+#include <cassert>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -85,9 +86,18 @@ class WriteError : public std::runtime_error {
   std::string file_, reason_;
 };
 
-/// Throws InputError(field, message) unless condition holds. Always on.
-inline void require(bool condition, const std::string& field, const std::string& message) {
-  if (!condition) throw InputError(field, message);
-}
-
 }  // namespace microcomp
+
+/// Throws InputError(field, message) unless condition holds. Always on; the
+/// field and message expressions are evaluated only when it fails, so a check
+/// on a hot path costs one comparison.
+#define MICROCOMP_REQUIRE(condition, field, message)                     \
+  do {                                                                   \
+    if (!(condition)) throw ::microcomp::InputError((field), (message)); \
+  } while (false)
+
+/// An internal invariant (a bug if it fails, never the user's input): checked
+/// in debug builds, compiled out with NDEBUG.
+#define MICROCOMP_ASSERT(condition) assert(condition)
+
+namespace microcomp {}  // namespace microcomp

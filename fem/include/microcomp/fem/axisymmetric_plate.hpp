@@ -170,7 +170,7 @@ class AxisymmetricPlate {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Everything the pipeline extracts from one diaphragm.
+/// Everything the extraction derives from one diaphragm.
 struct DiaphragmOptions {
   PlateFeOptions fe;
   double drive_voltage = 10.0;  ///< V amplitude on every piezo layer (20 Vpp -> 10)
@@ -184,16 +184,29 @@ struct DiaphragmOptions {
 };
 
 struct DiaphragmCharacterization {
+  int elements = 0;         ///< plate FE mesh
+  int dofs = 0;             ///< free DOFs
   StrokeCoefficients fe;    ///< from the plate FE
   StrokeCoefficients clpt;  ///< closed form, same laminate
   ModalSolution modes;
+  /// theta_k = phi_k^T f(1 V) per mode, N/(V kg^0.5): the modal force of a unit drive.
+  std::vector<double> modal_force_per_volt;
+  StaticSolution per_volt;    ///< static deflection under 1 V on every piezo layer
+  StaticSolution per_pascal;  ///< static deflection under 1 Pa on pressure_face
+  /// Centre deflection and displaced volume per volt at any frequency (modal
+  /// sums with damping_ratio and residual flexibility).
+  PlateReceptances per_volt_receptance;
+  /// F; empty when a piezo layer has no permittivity: C0 at zero strain, the
+  /// free eps33^T A/t, and the bonded disc's static C0 + f^T K^-1 f.
+  std::optional<double> clamped_capacitance, free_capacitance, static_capacitance;
   FrequencyResponse response;  ///< drive_voltage * cos(omega t), with the pressure as preload
   double blocking_pressure_at_drive = 0.0;  ///< Pa, FE, center deflection zero at drive_voltage
   double stroke_cancelling_pressure_at_drive = 0.0;  ///< Pa, FE, Eq. 3-2 stroke zero
   double stroke_volume_at_drive = 0.0;  ///< m^3, FE static, C_P*pressure + C_E*drive_voltage
 };
 
-/// Static (unit V, unit P), modes, and a linear frequency sweep (f_min..f_max).
+/// Static (unit V, unit P), modes with their drive forces, the per-volt
+/// receptances, the capacitances, and a linear frequency sweep (f_min..f_max).
 DiaphragmCharacterization characterize_diaphragm(const Laminate& laminate,
                                                  const DiaphragmOptions& options = {});
 

@@ -16,34 +16,16 @@
 #include <vector>
 
 #include "microcomp/fit/fit_result.hpp"
+#include "microcomp/physics/gas.hpp"
+#include "microcomp/physics/radial_gap.hpp"
 
 namespace microcomp::fit {
-
-struct RadialGapGeometry {
-  double inner_radius = 0.0;  // r1, m: seat hole radius
-  double outer_radius = 0.0;  // r2, m: plate radius (> r1)
-};
-
-struct GasProperties {
-  double viscosity = 1.983e-5;  // mu, Pa s (Appendix B)
-  double density = 1.225;       // rho, kg/m^3 (Appendix B)
-};
 
 struct PressureFlowPoint {
   double volume_flow = 0.0;    // Q, m^3/s (>= 0)
   double pressure_drop = 0.0;  // p_L, Pa
   double sigma = 0.0;          // 1-sigma of p_L, Pa; 0 = unknown (all points alike)
 };
-
-/// Lubrication coefficient of Eq. 3-23: 6 mu ln(r2/r1) / (pi h^3), Pa s/m^3.
-double viscous_coefficient(const RadialGapGeometry& geometry, const GasProperties& gas,
-                           double gap_height);
-/// Inertial coefficient of Eq. 3-24: rho / (4 pi^2 h^2 (r2 + r1)^2), kg/m^7.
-double inertial_coefficient(const RadialGapGeometry& geometry, const GasProperties& gas,
-                            double gap_height);
-/// p_L (Pa) of Eq. 3-22 with a1 = xi1 * viscous, a2 = xi2 * inertial coefficient.
-double loss_factor_pressure_drop(const RadialGapGeometry& geometry, const GasProperties& gas,
-                                 double gap_height, double xi1, double xi2, double volume_flow);
 
 struct LossFactorFit {
   double gap_height = 0.0;  // h, m
@@ -56,7 +38,7 @@ struct LossFactorFit {
 /// Throws InputError ("points[i].pressure_drop", ...) for fewer than 2 points,
 /// non-finite values, negative flow, mixed sigmas, or bad geometry/gas.
 LossFactorFit fit_loss_factors(const std::vector<PressureFlowPoint>& points,
-                               const RadialGapGeometry& geometry, const GasProperties& gas,
+                               const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                                double gap_height, const FitOptions& options = {});
 
 struct GapPressureFlow {
@@ -67,8 +49,8 @@ struct GapPressureFlow {
 /// The loss-factor table over gap heights (Table 3-7): one fit per height, in
 /// the order given. Errors name "curves[k].points[i]...".
 std::vector<LossFactorFit> fit_loss_factor_table(const std::vector<GapPressureFlow>& curves,
-                                                 const RadialGapGeometry& geometry,
-                                                 const GasProperties& gas,
+                                                 const physics::RadialGapGeometry& geometry,
+                                                 const physics::Gas& gas,
                                                  const FitOptions& options = {});
 
 }  // namespace microcomp::fit

@@ -32,13 +32,13 @@ struct ValveCurvePoint {
 };
 
 /// Q (m^3/s) of the fixed-plate model, Eq. 3-21.
-double fixed_plate_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double fixed_plate_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                         double gap_height, double xi1, double pressure);
 /// Q (m^3/s) of the flexible-plate model (corrected Eq. 3-26, 3-27) with initial gap h0.
-double flexible_plate_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double flexible_plate_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                            double stiffness, double xi, double initial_gap, double pressure);
 /// Q (m^3/s) of the two-regime curve (Figure 3-32).
-double two_regime_flow(const RadialGapGeometry& geometry, const GasProperties& gas,
+double two_regime_flow(const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                        double initial_gap, double xi1, double lift_pressure, double stiffness,
                        double xi, double pressure);
 
@@ -77,15 +77,15 @@ struct ValveCurveFit {
 
 /// Parameters "h" [m] or "xi1" [-]; derived "conductance" pi h^3/(6 xi1 mu L) [m^3/(s Pa)].
 ValveCurveFit fit_fixed_plate(const std::vector<ValveCurvePoint>& points,
-                              const RadialGapGeometry& geometry, const GasProperties& gas,
+                              const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                               const FixedPlateOptions& options = {});
 /// Parameters "xi" [-] or "k_v" [N/m], and "h0" [m] if free; derived "xi_k_v" [N/m].
 ValveCurveFit fit_flexible_plate(const std::vector<ValveCurvePoint>& points,
-                                 const RadialGapGeometry& geometry, const GasProperties& gas,
-                                 const FlexiblePlateOptions& options = {});
+                                 const physics::RadialGapGeometry& geometry,
+                                 const physics::Gas& gas, const FlexiblePlateOptions& options = {});
 /// Parameters "h0" [m], "p_lift" [Pa], "xi" [-]; derived "preload" F0 = S p_lift [N].
 ValveCurveFit fit_two_regime(const std::vector<ValveCurvePoint>& points,
-                             const RadialGapGeometry& geometry, const GasProperties& gas,
+                             const physics::RadialGapGeometry& geometry, const physics::Gas& gas,
                              const TwoRegimeOptions& options = {});
 
 /// A resolved mass-flow point of the Bernoulli valve of the lumped model:

@@ -32,21 +32,13 @@
 #include <vector>
 
 #include "microcomp/core/modal_receptance.hpp"
+#include "microcomp/physics/gas.hpp"
 
 namespace microcomp::lumped {
 
-/// Working gas and inlet reservoir (Appendix B values for air).
-struct Gas {
-  double inlet_pressure = 101325.0;  // Pa abs, P0: inlet reservoir and density reference
-  double inlet_density = 1.225;      // kg/m^3, rho0 at P0
-  double polytropic_index = 1.401;   // n (1 isothermal, 1.4 adiabatic air)
-  double viscosity = 1.983e-5;       // Pa s (lubrication flow model only)
-
-  /// Throws InputError naming field + ".<member>" if a value is out of range.
-  void validate(const std::string& field = "gas") const;
-  /// rho = rho0 (P/P0)^(1/n)   (Eq. 4-9)
-  double density(double pressure) const;
-};
+/// The working gas; its ambient_pressure P0 is the inlet reservoir and the
+/// density reference of Eq. 4-9 (physics::Gas::density_at).
+using physics::Gas;
 
 /// How a valve responds to the pressure across it.
 enum class ValveResponse {
@@ -87,7 +79,6 @@ struct Valve {
   double effective_mass = 7.49e-7;  // kg, m_v (Table 3-10, corrected unit)
   double stiffness = 473.0;         // N/m, k_v
   double damping_ratio = 0.095;     // -, zeta; c = 2 zeta sqrt(k_v m_v)
-  double damping_coefficient = -1;  // N s/m; if >= 0 it is used instead of zeta
   double restitution = 0.2;         // -, r in [0, 1] (Eq. 4-20), at the seat and the stop
   // Rest position: the plate rests h0 above the seat (an adhesive bond's gap) and
   // the spring pulls it back there: m z'' = F - c z' - k_v (z - h0), z the flow
@@ -96,24 +87,24 @@ struct Valve {
   double initial_gap = 0.0;  // m, h0 >= 0
   // Lift stop (a chamber ceiling or a limiter) at gap lift_stop > h0, impact with
   // the restitution; 0: none.
-  double lift_stop = 0.0;          // m
-  double force_coefficient = 0.7;  // -, C_d (Eq. 4-18)
-  double face_area = 2.01e-6;      // m^2, A_v (pi r2^2)
+  double lift_stop = 0.0;              // m
+  double discharge_coefficient = 0.7;  // -, C_d (Eq. 4-18)
+  double face_area = 2.01e-6;          // m^2, A_v (pi r2^2)
   // flow
   ValveFlowModel flow_model = ValveFlowModel::bernoulli;
   double flow_coefficient = 0.7;            // -, C_f (Bernoulli)
-  double port_diameter = 0.5e-3;            // m, D: curtain area pi D z (Eq. 4-16/17)
+  double orifice_diameter = 0.5e-3;         // m, D: curtain area pi D z (Eq. 4-16/17)
   double inner_radius = 0.5e-3;             // m, r1 seat hole (Table 3-6; lubrication)
   double outer_radius = 0.8e-3;             // m, r2 plate (Table 3-6; lubrication)
   double xi1 = 1.0;                         // -, lubrication model
   double xi2 = 0.0;                         // -, lubrication model
   std::vector<LossFactorPoint> loss_table;  // loss_table model, gaps increasing
-  double leak_coefficient = 0.0;            // kg/(s Pa), beta (Eq. 5-1); sccm_per_kpa()
+  double reverse_leak_coefficient = 0.0;    // kg/(s Pa), beta (Eq. 5-1); sccm_per_kpa()
   // ideal response: open area when P_up > P_down; 0 means the port area pi D^2/4
   double ideal_open_area = 0.0;  // m^2
 
   void validate(const std::string& field = "valve") const;
-  /// c (N s/m): damping_coefficient if >= 0, else 2 zeta sqrt(k_v m_v).
+  /// c = 2 zeta sqrt(k_v m_v), N s/m.
   double damping() const;
   /// Static lift C_d A_v dp / k_v (m) for a pressure difference dp (Pa).
   double static_lift(double pressure_difference) const;

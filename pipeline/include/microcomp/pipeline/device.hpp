@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "microcomp/fem/valve_plate.hpp"
+#include "microcomp/lumped/compressor.hpp"
 #include "microcomp/meshes/planform.hpp"
+#include "microcomp/physics/gas.hpp"
 #include "microcomp/pipeline/materials.hpp"
 
 namespace microcomp::pipeline {
@@ -24,7 +26,11 @@ enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve eac
 /// C_f and pi D z), "lubrication" (Eq. 3-14 with the device's loss factors), or
 /// "navier_stokes" (Eq. 3-14 with xi1, xi2 from the Navier-Stokes loss factors at
 /// the working gap).
-enum class ValveFlowModel { bernoulli, lubrication, navier_stokes };
+/// How the lumped valve's flow follows its gap and drop: the orifice law, Eq. 3-14
+/// with the device's xi1, xi2, with the Navier-Stokes xi1, xi2 at the working
+/// gap, or with xi1(h), xi2(h) interpolated in a loss-factor table over gaps
+/// (the `loss_factors.csv` that `microcomp loss-factors` writes).
+enum class ValveFlowModel { bernoulli, lubrication, navier_stokes, loss_table };
 /// How a stage's chamber volume follows the drive in the lumped model:
 /// "constant" (Eq. 4-11, a fixed stroke), "diaphragm" (C_E U(t) + C_P (P_c -
 /// P_ref): the stroke falls with back pressure) or "dynamic" (the diaphragm's
@@ -66,8 +72,10 @@ struct ValveLumped {
   std::optional<double> rest_gap;   // m, the gap the plate rests at; default: initial_gap
   std::optional<double> lift_stop;  // m, gap at which the plate hits a stop; default: none
   ValveFlowModel flow_model = ValveFlowModel::bernoulli;
-  std::optional<double> loss_factor_viscous;   // -, xi1 (lubrication model; default 1)
-  std::optional<double> loss_factor_inertial;  // -, xi2 > 0 a loss (lubrication; default 0)
+  std::optional<double> loss_factor_viscous;        // -, xi1 (lubrication model; default 1)
+  std::optional<double> loss_factor_inertial;       // -, xi2 > 0 a loss (lubrication; default 0)
+  std::vector<lumped::LossFactorPoint> loss_table;  // loss_table model: xi1, xi2 by gap
+  std::string loss_table_source;                    // the table's file
   /// Keys of this block whose device value overrides the derived one ("stiffness",
   /// "effective_mass", "damping_ratio", "discharge_coefficient" (with face_area:
   /// the force C_d A_v), "flow_coefficient").
@@ -121,14 +129,6 @@ struct Interconnect {
   double volume = 0.0;  // m^3, config B plenum
 };
 
-struct Gas {
-  std::string name = "air";
-  double viscosity = 0.0;         // Pa s
-  double density = 0.0;           // kg/m^3 at ambient_pressure
-  double polytropic_index = 1.0;  // -
-  double ambient_pressure = 0.0;  // Pa, absolute; the inlet reservoir
-};
-
 struct MeasuredCurve {
   std::string kind;            // "performance" (flow vs back pressure)
   std::filesystem::path path;  // resolved against the device file's folder
@@ -150,7 +150,8 @@ struct Device {
   std::vector<Valve> valves;
   std::vector<Stage> stages;
   std::vector<Interconnect> interconnects;  // stages.size() - 1 entries
-  Gas gas;
+  std::string gas_name = "air";
+  physics::Gas gas;  // mean free path and sound speed: the air defaults (not in the schema)
   Measured measured;
 
   const Valve* find_valve(std::string_view valve_name) const;

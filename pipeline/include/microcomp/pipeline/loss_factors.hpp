@@ -3,19 +3,39 @@
 // `extract` computes at the device's working gap.
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "microcomp/cfd/loss_factors.hpp"
+#include "microcomp/fit/loss_factors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
 
 namespace microcomp::pipeline {
 
-/// The valve-gap geometry and gas of a device's valve (Table 3-6 form).
+/// The valve-gap geometry of a device's valve (Table 3-6 form).
 cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve);
-cfd::GasProperties gas_properties(const Device& device);
+
+/// Eq. 3-22 fitted to the converged points of one Navier-Stokes row (Ceres,
+/// each loss factor with its sigma): the total drop, which the lumped valve
+/// model relates, and the gap-alone drop p(r1) - p(r2). Empty below 2
+/// converged points (two coefficients).
+struct LossFactorRowFit {
+  std::optional<fit::LossFactorFit> total, gap;
+};
+
+LossFactorRowFit fit_loss_factor_row(const cfd::LossFactorRow& row,
+                                     const cfd::ValveGapGeometry& geometry,
+                                     const physics::Gas& gas);
+/// One fit per row of the table, in its order.
+std::vector<LossFactorRowFit> fit_loss_factor_rows(const cfd::LossFactorTable& table);
 
 /// loss_factors.csv: per height a1, a2, xi1, xi2 (total drop, which the lumped
-/// valve model uses) and the gap-alone xi1, xi2, max Re, max Mach, failed points.
-Table loss_factor_csv(const cfd::LossFactorTable& table);
+/// valve model uses) with the sigmas of xi1, xi2, and the gap-alone xi1, xi2,
+/// max Re, max Mach, converged and failed points. A height without a fit has
+/// NaN coefficients.
+Table loss_factor_csv(const cfd::LossFactorTable& table, const std::vector<LossFactorRowFit>& fits);
 
 /// The Navier-Stokes pressure-flow points behind the table (failed ones marked).
 Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::string& file_name);

@@ -1,0 +1,47 @@
+// The working gas: one value type for every solver (Appendix B values for air
+// at about 20 degC and one atmosphere).
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
+
+namespace microcomp::physics {
+
+struct Gas {
+  double viscosity = 1.983e-5;         // mu, Pa s
+  double density = 1.225;              // rho0, kg/m^3 at ambient_pressure
+  double ambient_pressure = 101325.0;  // P0, Pa absolute: the inlet reservoir and density reference
+  double polytropic_index = 1.401;     // n of the chamber gas (1 isothermal, 1.4 adiabatic air)
+  double mean_free_path = 68e-9;       // lambda at ambient_pressure, m (slip flow only)
+  double speed_of_sound = 343.0;       // c, m/s (Mach number only)
+
+  /// Density of a gas parcel compressed polytropically from (P0, rho0):
+  /// rho = rho0 (P / P0)^(1/n)   (Eq. 4-9).
+  double density_at(double pressure) const {
+    return density * std::pow(pressure / ambient_pressure, 1.0 / polytropic_index);
+  }
+
+  /// Throws InputError naming field + ".<member>" for the first value out of range.
+  void validate(const std::string& field = "gas") const {
+    const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+    MICROCOMP_REQUIRE(positive(viscosity), field + ".viscosity",
+                      "must be > 0 Pa s, got " + format_number(viscosity));
+    MICROCOMP_REQUIRE(positive(density), field + ".density",
+                      "must be > 0 kg/m^3, got " + format_number(density));
+    MICROCOMP_REQUIRE(positive(ambient_pressure), field + ".ambient_pressure",
+                      "must be > 0 Pa (absolute), got " + format_number(ambient_pressure));
+    MICROCOMP_REQUIRE(std::isfinite(polytropic_index) && polytropic_index >= 1.0,
+                      field + ".polytropic_index",
+                      "must be >= 1, got " + format_number(polytropic_index));
+    MICROCOMP_REQUIRE(std::isfinite(mean_free_path) && mean_free_path >= 0.0,
+                      field + ".mean_free_path",
+                      "must be >= 0 m, got " + format_number(mean_free_path));
+    MICROCOMP_REQUIRE(positive(speed_of_sound), field + ".speed_of_sound",
+                      "must be > 0 m/s, got " + format_number(speed_of_sound));
+  }
+};
+
+}  // namespace microcomp::physics
