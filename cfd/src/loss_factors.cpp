@@ -52,6 +52,7 @@ LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, double gap_height) {
     row.max_reynolds = std::max(row.max_reynolds, pt.reynolds);
     row.max_mach = std::max(row.max_mach, pt.mach);
     row.mach_warning = row.mach_warning || pt.mach_warning;
+    row.reynolds_warning = row.reynolds_warning || pt.reynolds_warning;
   }
   row.message = "ok";
   return row;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -82,6 +83,8 @@ void ValveFlowOptions::validate() const {
   MICROCOMP_REQUIRE(max_step_halvings >= 0, "options.max_step_halvings", "must be >= 0");
   MICROCOMP_REQUIRE(mach_warning > 0.0, "options.mach_warning",
                     "must be > 0, got " + format_number(mach_warning));
+  MICROCOMP_REQUIRE(laminar_reynolds > 0.0, "options.laminar_reynolds",
+                    "must be > 0, got " + format_number(laminar_reynolds));
 }
 
 meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& g, const ValveMeshOptions& o) {
@@ -206,7 +209,11 @@ ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const phys
       for (std::size_t i = 0; i < current.velocity_r.size(); ++i)
         point.max_speed =
             std::max(point.max_speed, std::hypot(current.velocity_r[i], current.velocity_z[i]));
+      point.hole_reynolds = 2.0 * gas.density * point.volume_flow /
+                            (std::numbers::pi * gap.inner_radius * gas.viscosity);
       point.mach_warning = point.mach > options.mach_warning;
+      point.reynolds_warning =
+          std::max(point.reynolds, point.hole_reynolds) > options.laminar_reynolds;
     } else {
       point.message = last_error.empty() ? "not solved" : last_error;
     }

@@ -87,6 +87,25 @@ TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
   EXPECT_NEAR(p.volume_flow / rs.inlet_volume_flow, 1.0, 0.02);
   // The gap takes nearly all of the total drop in this limit (hole and exit are cheap).
   EXPECT_GT(p.gap_pressure_drop / p.pressure_drop, 0.95);
+  // The hole's Reynolds number 2 rho Q / (pi r1 mu) is twice the gap's at r1 (Eq. 3-8:
+  // rho Q / (pi r1 mu)); far below the laminar limit neither is flagged.
+  EXPECT_NEAR(p.hole_reynolds, 2.0 * p.reynolds, 1e-12 * p.hole_reynolds);
+  EXPECT_FALSE(p.reynolds_warning);
+  EXPECT_FALSE(p.mach_warning);
+}
+
+TEST(ValveGapFlow, PointsBeyondTheLaminarLimitAreFlagged) {
+  cfd::ValveFlowOptions o;
+  o.laminar_reynolds = 0.1;  // below this point's Re ~ 0.14 (gap) and 0.28 (hole)
+  const cfd::ValveFlowSweep s =
+      cfd::solve_valve_gap_flow(table_3_6(5e-6), kAir, std::vector<double>{500.0}, o);
+  ASSERT_TRUE(s.points.at(0).converged) << s.points.at(0).message;
+  EXPECT_TRUE(s.points[0].reynolds_warning);
+  o.laminar_reynolds = 0.2;  // between the two: the hole alone exceeds it
+  const cfd::ValveFlowSweep h =
+      cfd::solve_valve_gap_flow(table_3_6(5e-6), kAir, std::vector<double>{500.0}, o);
+  EXPECT_LT(h.points.at(0).reynolds, 0.2);
+  EXPECT_TRUE(h.points[0].reynolds_warning);
 }
 
 TEST(ValveGapFlow, MassIsConservedAndTheFieldIsWrittenAsVtu) {

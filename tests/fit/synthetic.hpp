@@ -6,7 +6,12 @@
 #include <random>
 #include <vector>
 
+#include "microcomp/physics/gas.hpp"
+
 namespace microcomp::fit::test {
+
+/// Appendix B air: mu = 1.983e-5 Pa s, rho = 1.225 kg/m^3 (the physics::Gas defaults).
+inline const physics::Gas kAir{};
 
 /// n points evenly spaced on [lo, hi] (n >= 2).
 inline std::vector<double> linspace(double lo, double hi, std::size_t n) {

@@ -11,16 +11,13 @@
 
 namespace mf = microcomp::fit;
 namespace physics = microcomp::physics;
-using microcomp::fit::test::linspace;
-using microcomp::fit::test::Noise;
-using microcomp::fit::test::rel_err;
+using namespace microcomp::fit::test;  // kAir, linspace, Noise, rel_err
 
 namespace {
 
 // Table 3-6 geometry (r1 = 0.5 mm, r2 = 0.8 mm), Appendix B air; h = 30 um with
 // the printed Table 3-7 factors at 30 um (xi1 = 0.59, xi2 = 9.59).
 const physics::RadialGapGeometry kGeometry{0.5e-3, 0.8e-3};
-const physics::Gas kAir{1.983e-5, 1.225};
 constexpr double kGap = 30e-6;
 constexpr double kXi1 = 0.59, kXi2 = 9.59;
 

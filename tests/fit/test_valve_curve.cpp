@@ -11,16 +11,13 @@
 
 namespace mf = microcomp::fit;
 namespace physics = microcomp::physics;
-using microcomp::fit::test::linspace;
-using microcomp::fit::test::Noise;
-using microcomp::fit::test::rel_err;
+using namespace microcomp::fit::test;  // kAir, linspace, Noise, rel_err
 
 namespace {
 
 // Table 3-9, 0.5 mm inlet hole: r1 = 0.25 mm (the hole's radius), r2 = 0.8 mm
 // (Table 3-6 plate radius), Appendix B air. Inlet pressure 0.5 .. 10 kPa.
 const physics::RadialGapGeometry kHole05{0.25e-3, 0.8e-3};
-const physics::Gas kAir{1.983e-5, 1.225};
 
 template <typename Model>
 std::vector<mf::ValveCurvePoint> make_curve(Model q_of_p, std::size_t n, double noise_fraction,

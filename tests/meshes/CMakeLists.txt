@@ -1,10 +1,5 @@
-microcomp_add_test(NAME meshes_radial_mesh SOURCES test_radial_mesh.cpp
-                   LIBS microcomp::meshes LABELS unit)
-microcomp_add_test(NAME meshes_triangle_mesh SOURCES test_triangle_mesh.cpp
-                   LIBS microcomp::meshes LABELS unit)
-microcomp_add_test(NAME meshes_planform SOURCES test_planform.cpp
-                   LIBS microcomp::meshes LABELS unit)
-microcomp_add_test(NAME meshes_planform_polygon_valve SOURCES test_planform_polygon_valve.cpp
-                   LIBS microcomp::meshes LABELS unit)
-microcomp_add_test(NAME meshes_triangle_kernel SOURCES test_triangle_kernel.cpp
-                   LIBS microcomp::meshes LABELS unit)
+# Unit tests, one executable each: test_meshes_<name> from test_<name>.cpp.
+foreach(name radial_mesh triangle_mesh triangle_kernel planform planform_polygon_valve)
+  microcomp_add_test(NAME meshes_${name} SOURCES test_${name}.cpp LIBS microcomp::meshes
+                     LABELS unit)
+endforeach()

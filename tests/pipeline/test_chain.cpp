@@ -104,6 +104,16 @@ valves:
     initial_gap: 10 um
 )";
 
+// A short quiet simulation: a few cycles recorded, Navier-Stokes on or off.
+mp::SimulateOptions short_run(int cycles, int samples_per_cycle, bool navier_stokes) {
+  mp::SimulateOptions so;
+  so.cycles = cycles;
+  so.samples_per_cycle = samples_per_cycle;
+  so.quiet = true;
+  so.navier_stokes = navier_stokes;
+  return so;
+}
+
 // One stage on valve v at 1 kHz with its stroke pinned, and Appendix B air.
 constexpr const char* kOneStageAt1kHz = R"(stages:
   - stroke_volume: 4.8e-9 m^3
@@ -127,10 +137,7 @@ TEST(OneChain, ExtractSimulateAndFitPerformanceBuildTheSameCompressor) {
   ASSERT_TRUE(extracted.lumped_model.has_value());
   ASSERT_FALSE(extracted.failure.has_value());
 
-  mp::SimulateOptions so;
-  so.cycles = 1;
-  so.samples_per_cycle = 8;
-  so.quiet = true;
+  const mp::SimulateOptions so = short_run(1, 8, true);
   const mp::SimulateResult simulated = mp::run_simulate(device, so);
   expect_same_compressor(*extracted.lumped_model, simulated.compressor);
 
@@ -188,11 +195,7 @@ TEST(OneChain, PinnedValuesReplaceDerivedOnes) {
       use: [stiffness, effective_mass, flow_coefficient]
 )" + kOneStageAt1kHz,
       "pinned.yaml");
-  mp::SimulateOptions so;
-  so.cycles = 1;
-  so.samples_per_cycle = 8;
-  so.quiet = true;
-  so.navier_stokes = false;
+  const mp::SimulateOptions so = short_run(1, 8, false);
   const mp::SimulateResult r = mp::run_simulate(device, so);
   EXPECT_EQ(r.compressor.valve_at(0).stiffness, 500.0);
   EXPECT_EQ(r.compressor.valve_at(0).effective_mass, 7.49e-7);
@@ -228,11 +231,7 @@ gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
   auto run = [&](const std::string& face) {
     std::string t = text;
     t.replace(t.find("FACE"), 4, face);
-    mp::SimulateOptions so;
-    so.cycles = 1;
-    so.samples_per_cycle = 8;
-    so.quiet = true;
-    so.navier_stokes = false;
+    const mp::SimulateOptions so = short_run(1, 8, false);
     return mp::run_simulate(mp::parse_device(t, face + ".yaml"), so);
   };
   const mp::SimulateResult bottom = run("bottom"), top = run("top");
@@ -292,10 +291,7 @@ TEST(OneChain, PhaseMapAgreesWithSimulateAtTheMapsFrequencies) {
   ASSERT_EQ(map.trace.rows.size(), 1u);
   const double rise = map.trace.rows[0][3];
 
-  mp::SimulateOptions so;
-  so.cycles = 1;
-  so.samples_per_cycle = 8;
-  so.quiet = true;
+  const mp::SimulateOptions so = short_run(1, 8, true);
   const ml::Compressor at_drive =
       mp::run_simulate(mp::parse_device(text, "two.yaml"), so).compressor;
   const ml::Compressor at_map =
@@ -371,11 +367,7 @@ TEST(OneChain, AConstantLossTableRunsTheLubricationModelsCycle) {
   const mp::Device constant = device_with(
       "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n"
       "      loss_factor_inertial: 4");
-  mp::SimulateOptions so;
-  so.cycles = 2;
-  so.samples_per_cycle = 16;
-  so.quiet = true;
-  so.navier_stokes = false;
+  const mp::SimulateOptions so = short_run(2, 16, false);
   const mp::SimulateResult a = mp::run_simulate(tabulated, so);
   const mp::SimulateResult b = mp::run_simulate(constant, so);
   EXPECT_EQ(a.compressor.valve_at(0).flow_model, ml::ValveFlowModel::loss_table);

@@ -115,6 +115,11 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
   if (row.mach_warning)
     out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
                                        cfd::LossFactorOptions{}.flow.mach_warning));
+  if (row.reynolds_warning)
+    out.warnings.push_back(fmt::format(
+        "{}: Navier-Stokes points above Re {:g} in the gap or the hole (the laminar model's "
+        "limit; marked beyond_laminar in valve_pressure_flow_navier_stokes.csv)",
+        valve.name, cfd::LossFactorOptions{}.flow.laminar_reynolds));
   const std::string stem = device.valves.size() == 1 ? std::string("") : valve.name + "_";
   Table summary = loss_factor_csv(w.table, {LossFactorRowFit{w.loss_factors, w.gap_alone}});
   summary.file_name = stem + "loss_factors.csv";

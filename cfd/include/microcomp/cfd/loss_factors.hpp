@@ -45,11 +45,12 @@ struct LossFactorOptions {
 struct LossFactorRow {
   double gap_height = 0.0;  ///< h, m
   std::vector<ValveFlowPoint>
-      points;                 ///< one per pressure drop; failed ones have converged = false
-  int converged_points = 0;   ///< points a loss-factor fit may use
-  double max_reynolds = 0.0;  ///< over the converged points (Eq. 3-8 at r1)
-  double max_mach = 0.0;      ///< over the converged points (Eq. 3-10 at r1)
-  bool mach_warning = false;  ///< some point above ValveFlowOptions::mach_warning
+      points;                     ///< one per pressure drop; failed ones have converged = false
+  int converged_points = 0;       ///< points a loss-factor fit may use
+  double max_reynolds = 0.0;      ///< over the converged points (Eq. 3-8 at r1)
+  double max_mach = 0.0;          ///< over the converged points (Eq. 3-10 at r1)
+  bool mach_warning = false;      ///< some point above ValveFlowOptions::mach_warning
+  bool reynolds_warning = false;  ///< some point above ValveFlowOptions::laminar_reynolds
   int failed_points = 0;
   meshes::MeshQuality mesh_quality;
   int velocity_dofs = 0;

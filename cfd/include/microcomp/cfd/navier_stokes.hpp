@@ -224,6 +224,11 @@ struct ValveFlowOptions {
   /// times before the point is reported as failed.
   int max_step_halvings = 4;
   double mach_warning = 0.3;  ///< flag points whose Mach number (Eq. 3-10) exceeds this
+  /// Flag points whose gap (Eq. 3-8) or hole Reynolds number exceeds this: the
+  /// parallel-plate gap and the hole (a short pipe) stay laminar below about
+  /// 2000 (transition in channel flow ~2000-2800, in pipe flow ~2300), and the
+  /// steady laminar model says nothing beyond.
+  double laminar_reynolds = 2000.0;
   /// Backflow stabilisation on the outlet (entrainment through the top face).
   bool outlet_backflow_stabilization = true;
 
@@ -240,10 +245,14 @@ struct ValveFlowPoint {
   /// Pa: gap alone, p(r1) - p(r2), each the mean pressure across the gap height
   /// on the line r = r1 (resp. r2), 0 <= z <= h.
   double gap_pressure_drop = 0.0;
-  double reynolds = 0.0;   ///< max Re of Eq. 3-8 in the gap (at r1, where U = Q/(2 pi r h) peaks)
-  double mach = 0.0;       ///< max Mach of Eq. 3-10 (at r1)
-  double max_speed = 0.0;  ///< m/s, largest |u| at a node (local Mach = max_speed / c)
+  double reynolds = 0.0;  ///< max Re of Eq. 3-8 in the gap (at r1, where U = Q/(2 pi r h) peaks)
+  /// Re of the hole, rho (Q / pi r1^2) 2 r1 / mu = 2 rho Q / (pi r1 mu).
+  double hole_reynolds = 0.0;
+  double mach = 0.0;          ///< max Mach of Eq. 3-10 (at r1)
+  double max_speed = 0.0;     ///< m/s, largest |u| at a node (local Mach = max_speed / c)
   bool mach_warning = false;  ///< mach > options.mach_warning: incompressibility is doubtful
+  /// reynolds or hole_reynolds > options.laminar_reynolds: laminar flow is doubtful.
+  bool reynolds_warning = false;
   int newton_iterations = 0;  ///< total, including continuation steps
   int unknowns = 0;           ///< velocity + pressure degrees of freedom of its mesh
 };
