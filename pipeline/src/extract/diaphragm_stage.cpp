@@ -47,8 +47,7 @@ nlohmann::ordered_json fe_settings(const DiaphragmStageResult& d) {
 }
 
 /// C_E, C_P and the static deflections per volt and per pascal, CLPT beside each.
-void report_stroke_coefficients(const Device& device, const DiaphragmStageResult& d,
-                                ExtractOutput& out) {
+void report_stroke_coefficients(const DiaphragmStageResult& d, ExtractOutput& out) {
   const nlohmann::ordered_json settings = fe_settings(d);
   const std::string convention =
       "; + along the voltage bulge (towards the piezo side), pressure opposing it";
@@ -71,20 +70,19 @@ void report_stroke_coefficients(const Device& device, const DiaphragmStageResult
                      {c.stroke_volume_per_pascal, "m^3/Pa", "C_P of Eq. 3-2, plate FE" + convention,
                       std::nullopt, with_clpt(d.plate.clpt.stroke_volume_per_pascal)});
 
-  const double amplitude = device.stages.front().drive.voltage_amplitude;
   nlohmann::ordered_json drive_settings = settings;
-  drive_settings["voltage_amplitude"] = amplitude;
+  drive_settings["voltage_amplitude"] = d.options.drive_voltage;
   out.parameters.add("diaphragm.blocking_pressure_at_drive",
-                     {fem::blocking_pressure(c, amplitude), "Pa",
+                     {d.plate.blocking_pressure_at_drive, "Pa",
                       "pressure opposing the bulge that holds the center deflection at zero "
                       "under the drive amplitude (plate FE, static)",
                       std::nullopt, drive_settings});
   out.parameters.add("diaphragm.stroke_cancelling_pressure_at_drive",
-                     {fem::stroke_cancelling_pressure(c, amplitude), "Pa",
+                     {d.plate.stroke_cancelling_pressure_at_drive, "Pa",
                       "pressure at which Eq. 3-2's stroke volume vanishes (plate FE, static)",
                       std::nullopt, drive_settings});
   out.parameters.add("diaphragm.stroke_volume_at_drive",
-                     {fem::stroke_volume(c, amplitude, 0.0), "m^3",
+                     {d.plate.stroke_volume_at_drive, "m^3",
                       "static displaced volume C_E U_a at the drive amplitude (Eq. 3-2, P = 0)",
                       std::nullopt, drive_settings});
 }
@@ -187,7 +185,7 @@ void report_dynamics(const Device& device, const DiaphragmStageResult& d, Extrac
 }
 
 /// The static profile per volt and per pascal, and the frequency sweep.
-void report_curves(const Device& device, const DiaphragmStageResult& d, ExtractOutput& out) {
+void report_curves(const DiaphragmStageResult& d, ExtractOutput& out) {
   Table profile{"diaphragm_profile.csv", {"r [m]", "w_per_volt [m/V]", "w_per_pascal [m/Pa]"}, {}};
   for (std::size_t i = 0; i < d.plate.per_volt.r.size(); ++i)
     profile.rows.push_back({d.plate.per_volt.r[i], d.plate.per_volt.w[i], d.plate.per_pascal.w[i]});
@@ -210,25 +208,24 @@ void report_curves(const Device& device, const DiaphragmStageResult& d, ExtractO
                              std::arg(sweep.center_deflection[i]) * 180.0 / std::numbers::pi,
                              std::abs(sweep.stroke_volume[i])});
   out.tables.push_back(std::move(response));
-  out.plots.push_back(
-      {"diaphragm_frequency_response",
-       "diaphragm_frequency_response.csv",
-       fmt::format("Center deflection amplitude at {:g} V (zeta = {:g})",
-                   device.stages.front().drive.voltage_amplitude, d.options.damping_ratio),
-       "frequency [Hz]",
-       "center deflection amplitude [m]",
-       {{"plate FE", 1, 2, "lines"}},
-       false,
-       true});
+  out.plots.push_back({"diaphragm_frequency_response",
+                       "diaphragm_frequency_response.csv",
+                       fmt::format("Center deflection amplitude at {:g} V (zeta = {:g})",
+                                   d.options.drive_voltage, d.options.damping_ratio),
+                       "frequency [Hz]",
+                       "center deflection amplitude [m]",
+                       {{"plate FE", 1, 2, "lines"}},
+                       false,
+                       true});
 }
 
 }  // namespace
 
 DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
   const DiaphragmStageResult d = characterize(device);
-  report_stroke_coefficients(device, d, out);
+  report_stroke_coefficients(d, out);
   report_dynamics(device, d, out);
-  report_curves(device, d, out);
+  report_curves(d, out);
   report_capacitance(d, out);
   return {d.plate.fe.stroke_volume_per_pascal, d.plate.per_volt_receptance.stroke_volume,
           d.oscillators, d.plate.clamped_capacitance};

@@ -19,7 +19,6 @@
 // printed, physics::loss_factor_pressure_drop).
 #pragma once
 
-#include <span>
 #include <string>
 #include <vector>
 
