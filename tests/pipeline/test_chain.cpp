@@ -114,17 +114,20 @@ mp::SimulateOptions short_run(int cycles, int samples_per_cycle, bool navier_sto
   return so;
 }
 
+// Appendix B air as a device file's gas block.
+constexpr const char* kAppendixBAir = R"(gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3,
+      polytropic_index: 1.401, ambient_pressure: 101.325 kPa}
+)";
+
 // One stage on valve v at 1 kHz with its stroke pinned, and Appendix B air.
-constexpr const char* kOneStageAt1kHz = R"(stages:
+const std::string kOneStageAt1kHz = std::string(R"(stages:
   - stroke_volume: 4.8e-9 m^3
     use: [stroke_volume]
     dead_volume: 7.86e-9 m^3
     inlet_valve: v
     outlet_valve: v
     drive: {voltage_amplitude: 30 V, frequency: 1 kHz}
-gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
-      ambient_pressure: 101.325 kPa}
-)";
+)") + kAppendixBAir;
 
 }  // namespace
 
@@ -225,9 +228,7 @@ stages:
     inlet_valve: v
     outlet_valve: v
     drive: {voltage_amplitude: 30 V, frequency: 5.8 kHz}
-gas: {viscosity: 1.983e-5 Pa s, density: 1.225 kg/m^3, polytropic_index: 1.401,
-      ambient_pressure: 101.325 kPa}
-)";
+)" + kAppendixBAir;
   auto run = [&](const std::string& face) {
     std::string t = text;
     t.replace(t.find("FACE"), 4, face);
