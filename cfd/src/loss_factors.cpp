@@ -58,7 +58,7 @@ LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, double gap_height) {
   return row;
 }
 
-LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
+LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
                                            const physics::Gas& gas,
                                            const LossFactorOptions& options) {
   geometry.validate();
@@ -76,7 +76,7 @@ LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
   for (int i = 0; i < n; ++i) {
     LossFactorRow& row = table.rows[i];
     row.gap_height = options.gap_heights[i];
-    ValveGapGeometry g = geometry;
+    ValveFlowGeometry g = geometry;
     g.gap_height = row.gap_height;
     try {
       row = loss_factor_row(solve_valve_gap_flow(g, gas, options.pressure_drops, options.flow),

@@ -47,7 +47,7 @@ NavierStokesSolution extrapolate(const NavierStokesSolution& u0, double dp0,
 
 }  // namespace
 
-void ValveGapGeometry::validate() const {
+void ValveFlowGeometry::validate() const {
   MICROCOMP_REQUIRE(std::isfinite(hole_radius) && hole_radius > 0.0, "geometry.hole_radius",
                     "must be > 0 m, got " + format_number(hole_radius));
   MICROCOMP_REQUIRE(std::isfinite(plate_radius) && plate_radius > hole_radius,
@@ -87,7 +87,7 @@ void ValveFlowOptions::validate() const {
                     "must be > 0, got " + format_number(laminar_reynolds));
 }
 
-meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& g, const ValveMeshOptions& o) {
+meshes::TriangleMesh make_valve_gap_mesh(const ValveFlowGeometry& g, const ValveMeshOptions& o) {
   g.validate();
   o.validate();
   // Stretched coordinates: r' = r / S, z' = z.
@@ -125,7 +125,7 @@ meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& g, const ValveM
   return mesh;
 }
 
-ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const physics::Gas& gas,
+ValveFlowSweep solve_valve_gap_flow(const ValveFlowGeometry& geometry, const physics::Gas& gas,
                                     std::span<const double> pressure_drops,
                                     const ValveFlowOptions& options) {
   geometry.validate();

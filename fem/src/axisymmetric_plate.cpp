@@ -42,9 +42,9 @@ struct ElementShape {
   std::array<int, 4> w_dof{};  // w_a, theta_a, w_b, theta_b
 };
 
-ElementShape element_shape(InPlaneInterpolation order) {
+ElementShape element_shape(MembraneInterpolation order) {
   ElementShape s;
-  if (order == InPlaneInterpolation::quadratic) {
+  if (order == MembraneInterpolation::quadratic) {
     // [u_a, w_a, th_a, u_m, u_b, w_b, th_b]
     s.ndof = 7;
     s.nu = 3;
@@ -169,8 +169,8 @@ void AxisymmetricPlate::Impl::build() {
   regions = laminate_regions(laminate);  // validates
   const std::vector<double> bp = region_breakpoints(laminate);
   mesh = meshes::make_radial_mesh(bp, options.mesh);
-  shape = element_shape(options.in_plane);
-  dofs_per_element_step = options.in_plane == InPlaneInterpolation::quadratic ? 4 : 3;
+  shape = element_shape(options.membrane);
+  dofs_per_element_step = options.membrane == MembraneInterpolation::quadratic ? 4 : 3;
   const int ne = mesh.element_count();
   full_dofs = dofs_per_element_step * ne + 3;
 
@@ -179,8 +179,8 @@ void AxisymmetricPlate::Impl::build() {
   fixed[node_dof(0, 0)] = 1;
   fixed[node_dof(0, 2)] = 1;
   fixed[node_dof(ne, 1)] = 1;
-  if (laminate.edge != EdgeSupport::simply_supported) fixed[node_dof(ne, 0)] = 1;  // u(Ro) = 0
-  if (laminate.edge == EdgeSupport::clamped) fixed[node_dof(ne, 2)] = 1;           // w'(Ro) = 0
+  if (laminate.edge != EdgeCondition::simply_supported) fixed[node_dof(ne, 0)] = 1;  // u(Ro) = 0
+  if (laminate.edge == EdgeCondition::clamped) fixed[node_dof(ne, 2)] = 1;           // w'(Ro) = 0
   detail::number_free_dofs(fixed, free_index, full_index);
   const int n = static_cast<int>(full_index.size());
   center_w = free_index[node_dof(0, 1)];
@@ -264,7 +264,7 @@ void AxisymmetricPlate::Impl::build() {
       }
     }
   }
-  if (laminate.edge == EdgeSupport::elastic) {
+  if (laminate.edge == EdgeCondition::elastic) {
     // the mount's strain energy 1/2 k_theta w'(Ro)^2 2 pi Ro: on the edge slope's
     // diagonal (the slope DOF is the same in nodal and increment form)
     const int s = free_index[node_dof(ne, 2)];
@@ -370,14 +370,14 @@ double AxisymmetricPlate::static_capacitance() const {
   return clamped_capacitance(d.laminate) + f.dot(x);  // Q = C0 U + f^T x, x = K^-1 f U
 }
 
-StaticSolution AxisymmetricPlate::solve_static(const PlateLoad& load) const {
+AxisymmetricStaticSolution AxisymmetricPlate::solve_static(const PlateLoad& load) const {
   const Impl& d = *impl_;
   const Eigen::VectorXd f = load_vector(load);
   const Eigen::VectorXd x = d.solve_nodal(f);
   if (d.factor.info() != Eigen::Success || !x.allFinite()) {
     throw SolverError("CHOLMOD solve of K x = f", std::to_string(dof_count()) + " DOFs");
   }
-  StaticSolution s;
+  AxisymmetricStaticSolution s;
   const int nn = d.mesh.node_count();
   s.r = d.mesh.nodes;
   s.w.assign(nn, 0.0);
@@ -405,8 +405,8 @@ StrokeCoefficients AxisymmetricPlate::stroke_coefficients(const PlateLoad& per_v
                                                           Face pressure_face) const {
   PlateLoad drive = per_volt_drive;
   drive.pressure = 0.0;
-  const StaticSolution sv = solve_static(drive);
-  const StaticSolution sp = solve_static(pressure_load(1.0, pressure_face));
+  const AxisymmetricStaticSolution sv = solve_static(drive);
+  const AxisymmetricStaticSolution sp = solve_static(pressure_load(1.0, pressure_face));
   StrokeCoefficients c;
   c.pressure_face = pressure_face;
   c.center_deflection_per_volt = sv.center_deflection;
@@ -416,7 +416,7 @@ StrokeCoefficients AxisymmetricPlate::stroke_coefficients(const PlateLoad& per_v
   return c;
 }
 
-ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const {
+AxisymmetricModes AxisymmetricPlate::solve_modes(const ModalOptions& options) const {
   const Impl& d = *impl_;
   const int n = dof_count();
   MICROCOMP_REQUIRE(options.count >= 1 && options.count < n / 2, "modes.count",
@@ -438,7 +438,7 @@ ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const 
       d.K, d.M, [&d](const Eigen::VectorXd& v) { return d.solve_nodal(v); }, so);
   const int nev = options.count;
 
-  ModalSolution m;
+  AxisymmetricModes m;
   m.shapes.resize(n, nev);
   const int nn = d.mesh.node_count();
   for (int k = 0; k < nev; ++k) {
@@ -460,7 +460,8 @@ ModalSolution AxisymmetricPlate::solve_modes(const ModalOptions& options) const 
   return m;
 }
 
-PlateReceptances AxisymmetricPlate::receptances(const ModalSolution& modes, const PlateLoad& drive,
+PlateReceptances AxisymmetricPlate::receptances(const AxisymmetricModes& modes,
+                                                const PlateLoad& drive,
                                                 const HarmonicOptions& options) const {
   const Impl& d = *impl_;
   MICROCOMP_REQUIRE(options.damping_ratio >= 0.0 && options.damping_ratio < 1.0,
@@ -487,7 +488,7 @@ PlateReceptances AxisymmetricPlate::receptances(const ModalSolution& modes, cons
   return r;
 }
 
-FrequencyResponse AxisymmetricPlate::harmonic_response(const ModalSolution& modes,
+FrequencyResponse AxisymmetricPlate::harmonic_response(const AxisymmetricModes& modes,
                                                        const PlateLoad& drive,
                                                        std::span<const double> frequencies_hz,
                                                        const HarmonicOptions& options) const {
@@ -504,7 +505,7 @@ FrequencyResponse AxisymmetricPlate::harmonic_response(const ModalSolution& mode
     out.stroke_volume.push_back(r.stroke_volume.at(fhz));
   }
   if (options.preload) {
-    const StaticSolution pre = solve_static(*options.preload);
+    const AxisymmetricStaticSolution pre = solve_static(*options.preload);
     out.preload_center_deflection = pre.center_deflection;
     out.preload_stroke_volume = pre.displaced_volume;
   }

@@ -155,7 +155,7 @@ ClptSolution solve_clpt(const Laminate& laminate, const PlateLoad& load) {
   // Edge conditions at Ro.
   {
     const Fields fe = fields(regs[n - 1], piezo[n - 1], q, laminate.outer_radius);
-    if (laminate.edge == EdgeSupport::elastic) {
+    if (laminate.edge == EdgeCondition::elastic) {
       // w = 0, u = 0, M_r - k_theta w' = 0 (the spring's moment balances the plate's)
       for (auto member : {&Fields::w, &Fields::u}) {
         add(n - 1, 1.0, fe.*member);
@@ -166,7 +166,7 @@ ClptSolution solve_clpt(const Laminate& laminate, const PlateLoad& load) {
       ++row;
     } else {
       std::array<Functional Fields::*, 3> edge_rows =
-          laminate.edge == EdgeSupport::clamped
+          laminate.edge == EdgeCondition::clamped
               ? std::array<Functional Fields::*, 3>{&Fields::w, &Fields::phi, &Fields::u}
               : std::array<Functional Fields::*, 3>{&Fields::w, &Fields::Mr, &Fields::Nr};
       for (auto member : edge_rows) {

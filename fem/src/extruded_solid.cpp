@@ -339,12 +339,12 @@ void ExtrudedSolid::Impl::each_face_point(const std::vector<int>& regions, F&& f
                       "region " + std::to_string(r) + " has no triangle");
 }
 
-Eigen::VectorXd ExtrudedSolid::face_load(const std::vector<int>& regions, SolidFace face,
+Eigen::VectorXd ExtrudedSolid::face_load(const std::vector<int>& regions, Face face,
                                          const Traction& traction) const {
   const Impl& d = *impl_;
   Eigen::VectorXd full = Eigen::VectorXd::Zero(d.full_dofs);
-  const int level = face == SolidFace::bottom ? 0 : d.levels - 1;
-  const double z = face == SolidFace::bottom ? 0.0 : d.model.thickness;
+  const int level = face == Face::bottom ? 0 : d.levels - 1;
+  const double z = face == Face::bottom ? 0.0 : d.model.thickness;
   d.each_face_point(regions, [&](int e, const TrianglePoint&, const P2Values& v, double weight) {
     const auto& t = d.quadratic.triangles[e];
     Eigen::Vector3d x(0.0, 0.0, z);
@@ -360,9 +360,9 @@ Eigen::VectorXd ExtrudedSolid::face_load(const std::vector<int>& regions, SolidF
 }
 
 Eigen::SparseMatrix<double> ExtrudedSolid::pressure_load_matrix(const std::vector<int>& regions,
-                                                                SolidFace face) const {
+                                                                Face face) const {
   const Impl& d = *impl_;
-  const int level = face == SolidFace::bottom ? 0 : d.levels - 1;
+  const int level = face == Face::bottom ? 0 : d.levels - 1;
   Triplets entries;
   // L_(a, i) = int_T N_a (P2) lambda_i (P1) dA, degree 3: exact with the degree-5 rule.
   d.each_face_point(regions, [&](int e, const TrianglePoint& tp, const P2Values& v, double weight) {
@@ -413,9 +413,9 @@ Eigen::VectorXd ExtrudedSolid::side_load(int edge_tag, const Traction& traction)
   return d.restrict_to_free(full);
 }
 
-SolidDisplacement ExtrudedSolid::expand(const Eigen::VectorXd& dofs) const {
+SolidStaticSolution ExtrudedSolid::expand(const Eigen::VectorXd& dofs) const {
   const Impl& d = *impl_;
-  SolidDisplacement x;
+  SolidStaticSolution x;
   x.dofs = dofs;
   x.node = Eigen::MatrixX3d::Zero(d.levels * d.planform_nodes(), 3);
   for (std::size_t i = 0; i < d.full_index.size(); ++i)
@@ -423,7 +423,7 @@ SolidDisplacement ExtrudedSolid::expand(const Eigen::VectorXd& dofs) const {
   return x;
 }
 
-SolidDisplacement ExtrudedSolid::solve(const Eigen::VectorXd& load) const {
+SolidStaticSolution ExtrudedSolid::solve_static(const Eigen::VectorXd& load) const {
   const Impl& d = *impl_;
   MICROCOMP_REQUIRE(load.size() == dof_count(), "load", "has the wrong size");
   const Eigen::VectorXd rhs = load - d.K_fc * d.prescribed_values;
@@ -432,13 +432,13 @@ SolidDisplacement ExtrudedSolid::solve(const Eigen::VectorXd& load) const {
     throw SolverError("CHOLMOD solve of K x = f (solid)",
                       "the solution is not finite (" + std::to_string(dofs.size()) + " DOFs)");
   }
-  SolidDisplacement x = expand(dofs);
+  SolidStaticSolution x = expand(dofs);
   for (int i = 0; i < d.full_dofs; ++i)
     if (d.free_index[i] < 0) x.node(i / 3, i % 3) = d.prescribed(i);
   return x;
 }
 
-std::vector<double> ExtrudedSolid::vertex_w(const SolidDisplacement& x, int level) const {
+std::vector<double> ExtrudedSolid::vertex_w(const SolidStaticSolution& x, int level) const {
   const Impl& d = *impl_;
   MICROCOMP_REQUIRE(level >= 0 && level < d.levels, "level", "out of range");
   std::vector<double> w(d.quadratic.vertex_count);
@@ -456,10 +456,10 @@ double ExtrudedSolid::area(const std::vector<int>& regions) const {
   return a;
 }
 
-double ExtrudedSolid::mean_face_deflection(const SolidDisplacement& x,
-                                           const std::vector<int>& regions, SolidFace face) const {
+double ExtrudedSolid::mean_face_deflection(const SolidStaticSolution& x,
+                                           const std::vector<int>& regions, Face face) const {
   const Impl& d = *impl_;
-  const int level = face == SolidFace::bottom ? 0 : d.levels - 1;
+  const int level = face == Face::bottom ? 0 : d.levels - 1;
   double integral = 0.0, a = 0.0;
   for (int e = 0; e < d.quadratic.triangle_count(); ++e) {
     if (std::find(regions.begin(), regions.end(), d.quadratic.triangle_region[e]) == regions.end())

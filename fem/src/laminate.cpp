@@ -37,7 +37,7 @@ void validate(const Laminate& lam) {
   MICROCOMP_REQUIRE(std::isfinite(lam.outer_radius) && lam.outer_radius > 0.0,
                     "laminate.outer_radius",
                     "must be > 0 m, got " + format_number(lam.outer_radius));
-  if (lam.edge == EdgeSupport::elastic)
+  if (lam.edge == EdgeCondition::elastic)
     MICROCOMP_REQUIRE(
         std::isfinite(lam.edge_rotational_stiffness) && lam.edge_rotational_stiffness > 0.0,
         "laminate.edge_rotational_stiffness",
@@ -242,7 +242,7 @@ Laminate seed_piezo_disc() {
   constexpr double eps0 = 8.8541878128e-12;  // F/m
   Laminate lam;
   lam.outer_radius = 10e-3;
-  lam.edge = EdgeSupport::clamped;
+  lam.edge = EdgeCondition::clamped;
   Layer brass;
   brass.name = "brass";
   brass.youngs_modulus = 110e9;

@@ -44,7 +44,7 @@ struct SectionData {
 SectionData make_section(const PlanformSection& s, int index) {
   SectionData d;
   d.laminate.outer_radius = 1.0;
-  d.laminate.edge = EdgeSupport::clamped;
+  d.laminate.edge = EdgeCondition::clamped;
   for (const PlanformLayer& p : s.layers) {
     Layer L;
     L.name = p.name;
@@ -335,6 +335,10 @@ void validate_model(const PlanformPlateModel& m, bool need_supports) {
                                    [tag](const meshes::TaggedEdge& e) { return e.tag == tag; });
     MICROCOMP_REQUIRE(found, "model.supports[" + std::to_string(i) + "].tag",
                       "no mesh edge has tag " + std::to_string(tag));
+    MICROCOMP_REQUIRE(m.supports[i].condition != EdgeCondition::elastic,
+                      "model.supports[" + std::to_string(i) + "].condition",
+                      "an elastic (rotational spring) edge is not modelled on a planform plate; "
+                      "use clamped or simply_supported");
   }
   std::vector<char> twisted(mesh.triangle_count(), 0);
   for (std::size_t i = 0; i < m.strip_torsion.size(); ++i) {
@@ -393,7 +397,7 @@ void Core::setup(bool with_supports) {
   // Supports: clamped w = theta_x = theta_y = u = v = 0; simply supported w = u = v = 0.
   std::vector<char> fixed(full_dofs, 0);
   if (with_supports) {
-    for (const EdgeSupport2D& s : model.supports) {
+    for (const EdgeSupport& s : model.supports) {
       const bool clamped = s.condition == EdgeCondition::clamped;
       for (const auto& qe : quadratic.edges) {
         if (qe.tag != s.tag) continue;
@@ -583,9 +587,8 @@ PlanformPlateModel concentric_laminate_model(const Laminate& laminate,
     }
     model.sections.push_back(s);
   }
-  model.supports = {{static_cast<int>(regions.size()) - 1, laminate.edge == EdgeSupport::clamped
-                                                               ? EdgeCondition::clamped
-                                                               : EdgeCondition::simply_supported}};
+  // An elastic edge is refused by PlanformPlateModel::validate (no rotational spring here).
+  model.supports = {{static_cast<int>(regions.size()) - 1, laminate.edge}};
   return model;
 }
 
@@ -727,11 +730,11 @@ Eigen::SparseMatrix<double> PlanformPlate::pressure_load_matrix(
   return L;
 }
 
-PlanformStaticSolution PlanformPlate::solve(const PlanformLoad& load) const {
-  return solve(load_vector(load));
+PlanformStaticSolution PlanformPlate::solve_static(const PlanformLoad& load) const {
+  return solve_static(load_vector(load));
 }
 
-PlanformStaticSolution PlanformPlate::solve(const Eigen::VectorXd& f) const {
+PlanformStaticSolution PlanformPlate::solve_static(const Eigen::VectorXd& f) const {
   const Impl& d = *impl_;
   MICROCOMP_REQUIRE(f.size() == dof_count(), "load_vector",
                     "has " + std::to_string(f.size()) + " entries, the plate has " +

@@ -402,13 +402,13 @@ ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
   // k_v: uniform p = 1 Pa on the plate disc; k_v = p A / mean w (work-conjugate mean).
   PlanformLoad pressure;
   for (int r : disc) pressure.region_pressure.push_back({r, 1.0});
-  c.pressure_solution = plate.solve(pressure);
+  c.pressure_solution = plate.solve_static(pressure);
   const double A = plate.area(disc);
   c.stiffness = A / plate.mean_deflection(c.pressure_solution.dofs, disc);
   // Central point force (the planform puts a vertex at the centre).
   PlanformLoad point;
   point.point_forces = {{{0.0, 0.0}, 1.0}};
-  const PlanformStaticSolution ps = plate.solve(point);
+  const PlanformStaticSolution ps = plate.solve_static(point);
   int centre = 0;
   for (int v = 1; v < c.mesh.vertex_count(); ++v) {
     if (std::hypot(c.mesh.vertices[v].x, c.mesh.vertices[v].y) <
@@ -442,10 +442,10 @@ ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
   const int mid = solid.levels() / 2;
 
   // k_v: 1 Pa on the bottom face of the plate disc (the seat side), along +z.
-  const SolidDisplacement x = solid.solve(solid.face_load(
-      disc, SolidFace::bottom, [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1.0); }));
+  const SolidStaticSolution x = solid.solve_static(solid.face_load(
+      disc, Face::bottom, [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1.0); }));
   const double A = solid.area(disc);
-  c.stiffness = A / solid.mean_face_deflection(x, disc, SolidFace::bottom);
+  c.stiffness = A / solid.mean_face_deflection(x, disc, Face::bottom);
   c.pressure_solution.w = solid.vertex_w(x, mid);
 
   const SolidModes modes = solid.solve_modes(options.mode_count);
@@ -454,11 +454,11 @@ ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
   std::vector<ModeMotion> motions;
   for (int k = 0; k < options.mode_count; ++k) {
     const Eigen::VectorXd phi = modes.shapes.col(k);
-    const SolidDisplacement shape = solid.expand(phi);
+    const SolidStaticSolution shape = solid.expand(phi);
     c.modal.w.push_back(solid.vertex_w(shape, mid));
     motions.push_back({modes.frequency[k], modes.omega_squared[k], c.modal.w.back(),
                        solid.out_of_plane_fraction(phi),
-                       solid.mean_face_deflection(shape, disc, SolidFace::bottom)});
+                       solid.mean_face_deflection(shape, disc, Face::bottom)});
   }
   summarize_modes(c, motions);
   finish_masses(c, material, thickness, A);

@@ -232,7 +232,7 @@ int run_loss_factors_command(const LossFactorArgs& args) {
                                   "a loss-factor fit (Eq. 3-22, two coefficients) needs at least "
                                   "2 pressure drops");
   }
-  microcomp::cfd::ValveGapGeometry geometry = mp::valve_gap_geometry(valve);
+  microcomp::cfd::ValveFlowGeometry geometry = mp::valve_gap_geometry(valve);
   if (!args.outlet_length.empty())
     geometry.outlet_length =
         option_quantity(args.outlet_length, mp::Dimension::length(), "--outlet-length");

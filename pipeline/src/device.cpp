@@ -262,9 +262,9 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
     r.fail("edge_rotational_stiffness", "only an elastic edge (edge: elastic) takes it");
   const std::string face = r.text_or("chamber_face", "bottom");
   if (face == "bottom")
-    d.chamber_face = ChamberFace::bottom;
+    d.chamber_face = Face::bottom;
   else if (face == "top")
-    d.chamber_face = ChamberFace::top;
+    d.chamber_face = Face::top;
   else
     r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
   d.damping_ratio = r.optional_in_range("damping_ratio", 0.0, 1.0);

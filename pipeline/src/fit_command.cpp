@@ -324,7 +324,7 @@ FitCommandOutput fit_leak_csv(const CsvTable& t, const fit::FitOptions& options,
 /// with u = 0, clamped).
 double mounted_resonance(const Device& device, double k) {
   fem::Laminate lam = laminate_of(device);
-  lam.edge = fem::EdgeSupport::elastic;
+  lam.edge = fem::EdgeCondition::elastic;
   lam.edge_rotational_stiffness = k;
   fem::ModalOptions mo;
   mo.count = 1;

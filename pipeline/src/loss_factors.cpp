@@ -4,8 +4,8 @@
 
 namespace microcomp::pipeline {
 
-cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve) {
-  cfd::ValveGapGeometry g;
+cfd::ValveFlowGeometry valve_gap_geometry(const Valve& valve) {
+  cfd::ValveFlowGeometry g;
   g.hole_radius = valve.seat_hole_radius;
   g.plate_radius = valve.plate_radius;
   g.gap_height = valve.initial_gap;
@@ -14,7 +14,7 @@ cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve) {
 }
 
 LossFactorRowFit fit_loss_factor_row(const cfd::LossFactorRow& row,
-                                     const cfd::ValveGapGeometry& geometry,
+                                     const cfd::ValveFlowGeometry& geometry,
                                      const physics::Gas& gas) {
   LossFactorRowFit f;
   if (row.converged_points < 2) return f;

@@ -17,7 +17,7 @@
 namespace cfd = microcomp::cfd;
 
 static void BM_DefaultLossFactorTable(benchmark::State& state) {
-  const cfd::ValveGapGeometry geometry;  // Table 3-6
+  const cfd::ValveFlowGeometry geometry;  // Table 3-6
   const microcomp::physics::Gas air;
   cfd::LossFactorTable table;
   for (auto _ : state) {
@@ -45,7 +45,7 @@ BENCHMARK(BM_DefaultLossFactorTable)->Unit(benchmark::kSecond)->Iterations(1)->U
 
 // One point (h = 10 um, dp = 5 kPa, from rest) against elements across the gap.
 static void BM_ValvePointVsMesh(benchmark::State& state) {
-  cfd::ValveGapGeometry geometry;
+  cfd::ValveFlowGeometry geometry;
   geometry.gap_height = 10e-6;
   cfd::ValveFlowOptions options;
   options.mesh.elements_across_gap = static_cast<int>(state.range(0));

@@ -133,7 +133,7 @@ BENCHMARK(BM_PlanformAssembleAndFactor)->Arg(34)->Unit(benchmark::kMillisecond);
 void BM_PlanformSolve(benchmark::State& state) {
   const mf::PlanformPlate plate(seed_disc_model(static_cast<double>(state.range(0))));
   const mf::PlanformLoad load = drive_and_pressure();
-  for (auto _ : state) benchmark::DoNotOptimize(plate.solve(load).w.data());
+  for (auto _ : state) benchmark::DoNotOptimize(plate.solve_static(load).w.data());
   state.counters["dofs"] = plate.dof_count();
 }
 BENCHMARK(BM_PlanformSolve)->Arg(34)->Unit(benchmark::kMillisecond);
@@ -143,7 +143,7 @@ void BM_PlanformStaticFromMesh(benchmark::State& state) {
   int dofs = 0;
   for (auto _ : state) {
     const mf::PlanformPlate plate(seed_disc_model(static_cast<double>(state.range(0))));
-    benchmark::DoNotOptimize(plate.solve(drive_and_pressure()).w.data());
+    benchmark::DoNotOptimize(plate.solve_static(drive_and_pressure()).w.data());
     dofs = plate.dof_count();
   }
   state.counters["dofs"] = dofs;

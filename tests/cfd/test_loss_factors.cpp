@@ -13,7 +13,7 @@ namespace cfd = microcomp::cfd;
 
 namespace {
 const microcomp::physics::Gas kAir{};
-const cfd::ValveGapGeometry kValve{};  // Table 3-6
+const cfd::ValveFlowGeometry kValve{};  // Table 3-6
 }  // namespace
 
 TEST(LossFactorTable, KeepsConvergedPointsAndMarksFailedOnes) {
@@ -61,7 +61,7 @@ TEST(LossFactorTable, BadInputThrowsInputError) {
   o.pressure_drops = {5000.0};  // one drop cannot fix a1 and a2
   EXPECT_THROW(cfd::generate_loss_factor_table(kValve, kAir, o), microcomp::InputError);
   o = {};
-  cfd::ValveGapGeometry g = kValve;
+  cfd::ValveFlowGeometry g = kValve;
   g.plate_radius = 0.4e-3;  // r1 >= r2
   EXPECT_THROW(cfd::generate_loss_factor_table(g, kAir, o), microcomp::InputError);
 }

@@ -13,8 +13,8 @@ namespace cfd = microcomp::cfd;
 namespace {
 const microcomp::physics::Gas kAir{};
 
-cfd::ValveGapGeometry table_3_6(double h) {
-  cfd::ValveGapGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
+cfd::ValveFlowGeometry table_3_6(double h) {
+  cfd::ValveFlowGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
   g.gap_height = h;
   return g;
 }

@@ -21,8 +21,8 @@ namespace mm = microcomp::meshes;
 namespace {
 const microcomp::physics::Gas kAir{};  // mu = 1.983e-5 Pa s, rho = 1.225 kg/m^3 (Appendix B)
 
-cfd::ValveGapGeometry table_3_6(double h) {
-  cfd::ValveGapGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
+cfd::ValveFlowGeometry table_3_6(double h) {
+  cfd::ValveFlowGeometry g;  // r1 = 0.5 mm, r2 = 0.8 mm, t_v = 100 um
   g.gap_height = h;
   return g;
 }
@@ -30,7 +30,7 @@ cfd::ValveGapGeometry table_3_6(double h) {
 
 TEST(ValveGapMesh, AtLeastEightElementsAcrossTheGap) {
   for (double h : {5e-6, 40e-6}) {
-    const cfd::ValveGapGeometry g = table_3_6(h);
+    const cfd::ValveFlowGeometry g = table_3_6(h);
     const mm::TriangleMesh m = cfd::make_valve_gap_mesh(g);
     // Triangles crossed by the vertical line r = (r1 + r2)/2 inside the gap.
     const double rc = 0.5 * (g.hole_radius + g.plate_radius) + 1.234e-9;
@@ -60,7 +60,7 @@ TEST(ValveGapMesh, AtLeastEightElementsAcrossTheGap) {
 TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
   // h = 5 um, dp = 500 Pa: Re ~ 0.14 at r1, so inertia is negligible and the gap
   // alone (r1 to r2) must follow the lubrication (Reynolds) relation.
-  const cfd::ValveGapGeometry g = table_3_6(5e-6);
+  const cfd::ValveFlowGeometry g = table_3_6(5e-6);
   const std::vector<double> dps = {500.0};
   const cfd::ValveFlowSweep s = cfd::solve_valve_gap_flow(g, kAir, dps);
   const cfd::ValveFlowPoint& p = s.points.at(0);
@@ -109,7 +109,7 @@ TEST(ValveGapFlow, PointsBeyondTheLaminarLimitAreFlagged) {
 }
 
 TEST(ValveGapFlow, MassIsConservedAndTheFieldIsWrittenAsVtu) {
-  const cfd::ValveGapGeometry g = table_3_6(20e-6);
+  const cfd::ValveFlowGeometry g = table_3_6(20e-6);
   const std::vector<double> dps = {2000.0};
   const cfd::ValveFlowSweep s = cfd::solve_valve_gap_flow(g, kAir, dps);
   ASSERT_TRUE(s.points.at(0).converged) << s.points.at(0).message;
@@ -126,7 +126,7 @@ TEST(ValveGapFlow, MassIsConservedAndTheFieldIsWrittenAsVtu) {
 
 TEST(ValveGapFlow, BadInputThrowsInputError) {
   const std::vector<double> dps = {1000.0};
-  cfd::ValveGapGeometry g = table_3_6(0.0);
+  cfd::ValveFlowGeometry g = table_3_6(0.0);
   EXPECT_THROW(cfd::solve_valve_gap_flow(g, kAir, dps), microcomp::InputError);  // h <= 0
   g = table_3_6(10e-6);
   g.plate_radius = g.hole_radius;

@@ -11,11 +11,11 @@
 namespace microcomp::fem::testing {
 
 inline PlateFeOptions uniform_mesh(int per_region,
-                                   InPlaneInterpolation u = InPlaneInterpolation::quadratic) {
+                                   MembraneInterpolation u = MembraneInterpolation::quadratic) {
   PlateFeOptions o;
   o.mesh.elements_per_region = per_region;
   o.mesh.grading = 1.0;
-  o.in_plane = u;
+  o.membrane = u;
   return o;
 }
 

@@ -12,7 +12,7 @@ namespace microcomp::fem::testing {
 struct HomogeneousPlate {
   double E = 70e9, nu = 0.3, rho = 2700.0, t = 0.1e-3, a = 10e-3;  // aluminium-like, t/a = 0.01
   double D() const { return E * t * t * t / (12.0 * (1.0 - nu * nu)); }
-  Laminate laminate(EdgeSupport edge) const {
+  Laminate laminate(EdgeCondition edge) const {
     Laminate lam;
     lam.outer_radius = a;
     lam.edge = edge;

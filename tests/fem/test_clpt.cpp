@@ -39,8 +39,8 @@ double integrate_volume(const mf::ClptSolution& s) {
 TEST(FemClpt, ClampedHomogeneousPlateMatchesClosedForm) {
   const HomogeneousPlate p;
   const double P = 1000.0;
-  const auto s =
-      mf::solve_clpt(p.laminate(mf::EdgeSupport::clamped), mf::pressure_load(P, mf::Face::bottom));
+  const auto s = mf::solve_clpt(p.laminate(mf::EdgeCondition::clamped),
+                                mf::pressure_load(P, mf::Face::bottom));
   const double w0 = P * std::pow(p.a, 4) / (64 * p.D());  // Timoshenko, clamped
   // Closed form of the same ODE: only round-off of the equilibrated 3x3 solve.
   EXPECT_NEAR(s.center_deflection() / w0, 1.0, 1e-9);
@@ -57,7 +57,7 @@ TEST(FemClpt, ClampedHomogeneousPlateMatchesClosedForm) {
 TEST(FemClpt, SimplySupportedHomogeneousPlateMatchesClosedForm) {
   const HomogeneousPlate p;
   const double P = 1000.0;
-  const auto s = mf::solve_clpt(p.laminate(mf::EdgeSupport::simply_supported),
+  const auto s = mf::solve_clpt(p.laminate(mf::EdgeCondition::simply_supported),
                                 mf::pressure_load(P, mf::Face::bottom));
   const double w0 = P * std::pow(p.a, 4) * (5 + p.nu) / (64 * p.D() * (1 + p.nu));
   EXPECT_NEAR(s.center_deflection() / w0, 1.0, 1e-9);               // closed form: round-off only
@@ -110,7 +110,7 @@ TEST(FemClpt, FreeUnimorphMatchesTimoshenkoBimetal) {
   // Lambda = d31 V / tp: kappa = 6 Lambda (1+m)^2 / (h [3(1+m)^2 + (1+mn)(m^2 + 1/(mn))]),
   // m = tp/td, n = Ep/Ed, h = tp + td. An independent check of the B != 0 coupling.
   mf::Laminate lam = mf::seed_piezo_disc();
-  lam.edge = mf::EdgeSupport::simply_supported;
+  lam.edge = mf::EdgeCondition::simply_supported;
   lam.layers[0].poisson_ratio = lam.layers[1].poisson_ratio = 0.3;
   lam.layers[1].r_outer = lam.outer_radius;
   lam.layers[1].thickness = 0.15e-3;

@@ -51,7 +51,7 @@ std::complex<double> direct_center_deflection(const mf::AxisymmetricPlate& fe,
 
 TEST(FemDynamics, ClampedPlateModesMatchBesselRoots) {
   const HomogeneousPlate p;
-  const auto m = mf::AxisymmetricPlate(p.laminate(mf::EdgeSupport::clamped)).solve_modes();
+  const auto m = mf::AxisymmetricPlate(p.laminate(mf::EdgeCondition::clamped)).solve_modes();
   ASSERT_EQ(m.frequency.size(), 5u);
   // 0.1% against (10.2158/a^2) sqrt(D/(rho t)), well above the FE's rotary inertia
   // (t/a = 0.01 lowers f1 by ~3e-5), which the classical formula omits.
@@ -63,7 +63,8 @@ TEST(FemDynamics, ClampedPlateModesMatchBesselRoots) {
 
 TEST(FemDynamics, SimplySupportedFirstModeMatchesBesselRoot) {
   const HomogeneousPlate p;
-  const auto m = mf::AxisymmetricPlate(p.laminate(mf::EdgeSupport::simply_supported)).solve_modes();
+  const auto m =
+      mf::AxisymmetricPlate(p.laminate(mf::EdgeCondition::simply_supported)).solve_modes();
   const double ref = mf::testing::simply_supported_lambda2(p.nu, 1.5, 2.8);  // 4.935 at nu = 0.3
   EXPECT_NEAR(lambda2(p, m.frequency[0]) / ref, 1.0, 1e-3);                  // same bar as clamped
 }

@@ -49,7 +49,7 @@ Bar bar(double width_over_t, double length, int per_short) {
 // along z (the work-conjugate tip deflection), m.
 double tip_deflection(const ExtrudedSolid& solid, const Bar& b, double P) {
   const double tau = P / (b.width * kT);
-  const SolidDisplacement x = solid.solve(solid.side_load(
+  const SolidStaticSolution x = solid.solve_static(solid.side_load(
       kFarEnd, [tau](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, tau); }));
   const Eigen::VectorXd unit = solid.side_load(
       kFarEnd, [&](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1.0 / (b.width * kT)); });
@@ -103,9 +103,10 @@ double torsional_rigidity(const Bar& b) {
   const ExtrudedSolid solid(bar_model(b));
   const double w = b.width, T = 1e-6;
   const double polar = w * kT * (w * w + kT * kT) / 12.0;
-  const SolidDisplacement x = solid.solve(solid.side_load(kFarEnd, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(0.0, -(p.z() - kT / 2) * T / polar, (p.y() - w / 2) * T / polar);
-  }));
+  const SolidStaticSolution x =
+      solid.solve_static(solid.side_load(kFarEnd, [&](const Eigen::Vector3d& p) {
+        return Eigen::Vector3d(0.0, -(p.z() - kT / 2) * T / polar, (p.y() - w / 2) * T / polar);
+      }));
   auto twist_at = [&](double xs) {
     double num = 0.0, den = 0.0;
     const auto& q = solid.planform();

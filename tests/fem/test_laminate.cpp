@@ -30,7 +30,7 @@ void expect_input_error(const std::function<void()>& f, const std::string& field
 
 TEST(FemLaminate, SingleLayerAbdMatchesHandFormulas) {
   const mf::testing::HomogeneousPlate p;
-  const auto regs = mf::laminate_regions(p.laminate(mf::EdgeSupport::clamped));
+  const auto regs = mf::laminate_regions(p.laminate(mf::EdgeCondition::clamped));
   ASSERT_EQ(regs.size(), 1u);
   const double q11 = p.E / (1 - p.nu * p.nu);
   // About the bottom face: A = Q t, B = Q t^2/2, D = Q t^3/3; sums of 1 term, so 1e-14.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "microcomp/core/errors.hpp"
@@ -169,7 +170,7 @@ TEST(PlanformPlate, CantileverStripMatchesBeamTheoryAndConverges) {
     const mf::PlanformPlate plate(model);
     mf::PlanformLoad load;
     load.point_forces = mf::testing::edge_line_load(model.mesh, 2, P);
-    const auto s = plate.solve(load);
+    const auto s = plate.solve_static(load);
     const double tip = mf::testing::edge_mean(model.mesh, s.w, 2);
     err.push_back(std::abs(tip / ref - 1.0));
     h.push_back(L / nx);
@@ -206,7 +207,7 @@ TEST(PlanformPlate, FixedGuidedStripMatchesTwelveEIOverLCubed) {
       const double share = (j == 0 || j == ny) ? 0.5 / ny : 1.0 / ny;  // trapezoidal line load
       load.point_forces.push_back({{L, b * j / ny}, 2 * P * share});
     }
-    const auto s = plate.solve(load);
+    const auto s = plate.solve_static(load);
     double w_mid = 0.0;
     for (int j = 0; j <= ny; ++j) {
       w_mid += s.w[mf::testing::nearest_vertex(model.mesh, {L, b * j / ny})] / (ny + 1);
@@ -241,7 +242,7 @@ TEST(PlanformPlate, ClampedCircularPlateUnderPressureConverges) {
     const mf::PlanformPlate plate(model);
     mf::PlanformLoad load;
     load.region_pressure = {{0, q}};
-    const auto s = plate.solve(load);
+    const auto s = plate.solve_static(load);
     const double w0 = s.w[mf::testing::nearest_vertex(model.mesh, {0, 0})];
     err.push_back(std::abs(w0 / ref - 1.0));
     signed_err.push_back(w0 / ref - 1.0);
@@ -264,4 +265,20 @@ TEST(PlanformPlate, ClampedCircularPlateUnderPressureConverges) {
     EXPECT_LT(p, 2.5);
   }
   EXPECT_GE(pairs, 1);
+}
+
+// The planform plate has no rotational-spring edge: an elastic support is refused by
+// its field, not silently taken as simply supported.
+TEST(PlanformPlate, RejectsAnElasticEdgeSupportByItsField) {
+  mf::PlanformPlateModel model;
+  model.mesh = mf::testing::rectangle_mesh(10e-3, 1e-3, 8, 1);
+  model.sections = {mf::testing::single_layer({1}, 100e9, 0.3, 1000, 0.1e-3)};
+  model.supports = {{4, mf::EdgeCondition::clamped}, {2, mf::EdgeCondition::elastic}};
+  try {
+    const mf::PlanformPlate plate(model);
+    FAIL() << "an elastic edge was accepted";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.supports[1].condition"), std::string::npos)
+        << e.what();
+  }
 }

@@ -39,8 +39,8 @@ DiscResult planform_seed_disc(double element_size, mf::MembraneInterpolation mem
   mf::PlanformLoad pressure;  // 10 kPa on the top face pushes along -z (laminate.hpp)
   pressure.region_pressure = {{0, -10e3}, {1, -10e3}};
   DiscResult r;
-  r.w_volt = plate.solve(volts).w[centre];
-  r.w_pressure = plate.solve(pressure).w[centre];
+  r.w_volt = plate.solve_static(volts).w[centre];
+  r.w_pressure = plate.solve_static(pressure).w[centre];
   r.dofs = plate.dof_count();
   return r;
 }
@@ -73,7 +73,7 @@ TEST(PlanformPlateValidation, SeedPiezoDiscMatchesAxisymmetricFeAndClpt) {
 TEST(PlanformPlateValidation, SeedPiezoDiscFirstFrequencyMatchesAxisymmetricModes) {
   const mf::Laminate lam = mf::seed_piezo_disc();
   const mf::AxisymmetricPlate axi(lam);
-  const mf::ModalSolution am = axi.solve_modes();
+  const mf::AxisymmetricModes am = axi.solve_modes();
   mm::PlanformMeshOptions o;
   o.element_size = 0.5e-3;
   const mf::PlanformPlate plate(mf::concentric_laminate_model(lam, o));

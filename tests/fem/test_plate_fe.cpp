@@ -19,7 +19,7 @@ using mf::testing::uniform_mesh;
 
 TEST(FemPlateFe, ClampedHomogeneousPlateMatchesClosedForm) {
   const HomogeneousPlate p;
-  const mf::AxisymmetricPlate fe(p.laminate(mf::EdgeSupport::clamped));
+  const mf::AxisymmetricPlate fe(p.laminate(mf::EdgeCondition::clamped));
   const double P = 1000.0, w0 = P * std::pow(p.a, 4) / (64 * p.D());
   const auto s = fe.solve_static(mf::pressure_load(P, mf::Face::bottom));
   EXPECT_NEAR(s.center_deflection / w0, 1.0, 1e-5);  // O(h^4) FE error; measured 1.7e-6
@@ -28,7 +28,7 @@ TEST(FemPlateFe, ClampedHomogeneousPlateMatchesClosedForm) {
 
 TEST(FemPlateFe, SimplySupportedHomogeneousPlateMatchesClosedForm) {
   const HomogeneousPlate p;
-  const mf::AxisymmetricPlate fe(p.laminate(mf::EdgeSupport::simply_supported));
+  const mf::AxisymmetricPlate fe(p.laminate(mf::EdgeCondition::simply_supported));
   const double P = 1000.0;
   const double w0 = P * std::pow(p.a, 4) * (5 + p.nu) / (64 * p.D() * (1 + p.nu));
   EXPECT_NEAR(fe.solve_static(mf::pressure_load(P, mf::Face::bottom)).center_deflection / w0, 1.0,
@@ -40,7 +40,7 @@ TEST(FemPlateFe, LinearInPlaneInterpolationConvergesToo) {
   // 64 elements per region still reach 0.1%.
   const mf::Laminate lam = mf::seed_piezo_disc();
   const auto c = mf::clpt_stroke_coefficients(lam);
-  const auto f = mf::AxisymmetricPlate(lam, uniform_mesh(64, mf::InPlaneInterpolation::linear))
+  const auto f = mf::AxisymmetricPlate(lam, uniform_mesh(64, mf::MembraneInterpolation::linear))
                      .stroke_coefficients();
   EXPECT_LT(max_coefficient_error(f, c), 1e-3);
 }
@@ -107,9 +107,9 @@ TEST(FemPlateFe, StaticCapacitanceOfALonePiezoDiscIsFreeOrClamped) {
   lam.layers[0].r_outer = lam.outer_radius = 7.5e-3;
   const double free = mf::piezo_free_capacitance(lam, 0);
   const double clamped = mf::piezo_clamped_capacitance(lam, 0);
-  lam.edge = mf::EdgeSupport::simply_supported;
+  lam.edge = mf::EdgeCondition::simply_supported;
   EXPECT_NEAR(mf::AxisymmetricPlate(lam).static_capacitance(), free, 1e-9 * free);
-  lam.edge = mf::EdgeSupport::clamped;
+  lam.edge = mf::EdgeCondition::clamped;
   EXPECT_NEAR(mf::AxisymmetricPlate(lam).static_capacitance(), clamped, 1e-9 * clamped);
 }
 
@@ -120,7 +120,7 @@ TEST(FemPlateFe, StaticCapacitanceOfALonePiezoDiscIsFreeOrClamped) {
 TEST(FemPlateFe, ElasticEdgeMatchesClosedFormAndTendsToClamped) {
   mf::Laminate lam = mf::seed_piezo_disc();
   const mf::StrokeCoefficients clamped = mf::AxisymmetricPlate(lam).stroke_coefficients();
-  lam.edge = mf::EdgeSupport::elastic;
+  lam.edge = mf::EdgeCondition::elastic;
   double previous = 0.0;
   for (double k : {7.0, 70.0, 700.0}) {
     SCOPED_TRACE(k);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -210,4 +211,40 @@ TEST(LumpedCompressor, DiaphragmStrokeModel) {
   const auto r = ml::max_pressure_rise(c);
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.max_pressure_ratio, closed, 0.005 * closed);
+}
+
+// The integrator's own accuracy, in units of its tolerance, as the SUNDIALS examples
+// check their answers: twenty cycles from rest to a fixed end time, so each result is
+// the ODE solution alone (no periodicity criterion), against a reference at rtol
+// 1e-11. Compared are CVODE quadratures (cycle-mean net outlet flow, each valve's
+// forward flow): err = |x - x_ref| / (rtol |x_ref|). Smooth ODEs land within a few
+// rtol; each seat impact restarts the integration at a located root whose timing
+// error the following flow inherits, amplified by the impact dynamics (the solver
+// documents up to ~100 rtol on cycle means). The bound is 10x that, the SUNDIALS
+// examples' own loosening of their check; the errors must also fall with rtol.
+TEST(LumpedCompressor, CycleMeansAreWithinTheirToleranceOfATightReference) {
+  auto run = [](double rtol) {
+    ml::SolverOptions o;
+    o.relative_tolerance = rtol;
+    o.min_cycles = 20;
+    o.max_cycles = 20;
+    return ml::solve_periodic(single(1000.0), 20000.0, o);
+  };
+  auto means = [](const ml::OperatingPoint& op) {
+    return std::vector<double>{op.outlet_mass_flow, op.valves[0].forward_mass_flow,
+                               op.valves[1].forward_mass_flow};
+  };
+  const std::vector<double> ref = means(run(1e-11));
+  std::vector<std::vector<double>> error;  // relative, per rtol and quantity
+  for (double rtol : {1e-5, 1e-6, 1e-7, 1e-8}) {
+    const std::vector<double> x = means(run(rtol));
+    error.emplace_back();
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      error.back().push_back(std::abs(x[q] / ref[q] - 1.0));
+      std::printf("rtol %.0e, mean %zu: error %.1f rtol\n", rtol, q, error.back()[q] / rtol);
+      EXPECT_LT(error.back()[q], 1000.0 * rtol);
+    }
+  }
+  // Three decades of rtol buy at least 1.5 decades of accuracy, seat events included.
+  for (std::size_t q = 0; q < ref.size(); ++q) EXPECT_GT(error.front()[q], 30.0 * error.back()[q]);
 }

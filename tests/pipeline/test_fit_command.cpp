@@ -174,7 +174,7 @@ TEST(FitCommand, MountExampleGivesTheMeasuredInAirResonance) {
   const mp::NamedFit& f = out.fits.front();
   const double k = find(f, "edge_rotational_stiffness").value;
   microcomp::fem::Laminate lam = microcomp::fem::seed_piezo_disc();  // the built-in disc
-  lam.edge = microcomp::fem::EdgeSupport::elastic;
+  lam.edge = microcomp::fem::EdgeCondition::elastic;
   lam.edge_rotational_stiffness = k;
   microcomp::fem::ModalOptions mo;
   mo.count = 1;

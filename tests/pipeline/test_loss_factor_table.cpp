@@ -16,7 +16,7 @@ namespace mp = microcomp::pipeline;
 
 TEST(LossFactorTableDefault, Table3_6GeometryIsConsistentAndPhysical) {
   const microcomp::physics::Gas air;
-  const cfd::LossFactorTable t = cfd::generate_loss_factor_table(cfd::ValveGapGeometry{}, air);
+  const cfd::LossFactorTable t = cfd::generate_loss_factor_table(cfd::ValveFlowGeometry{}, air);
   ASSERT_EQ(t.rows.size(), 8u);
   const std::vector<mp::LossFactorRowFit> fits = mp::fit_loss_factor_rows(t);
   double previous_a1 = 1e300;

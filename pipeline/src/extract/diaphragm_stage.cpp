@@ -31,7 +31,7 @@ DiaphragmStageResult characterize(const Device& device) {
   d.options.damping_ratio = device.diaphragm.damping_ratio.value_or(kDefaultDiaphragmDamping);
   d.options.frequency_points = 400;  // 0.2 f1 .. 2 f1
   d.plate = fem::characterize_diaphragm(laminate_of(device), d.options);
-  const fem::ModalSolution& modes = d.plate.modes;
+  const fem::AxisymmetricModes& modes = d.plate.modes;
   for (int k = 0; k < device.diaphragm.modes; ++k)
     d.oscillators.push_back({modes.frequency[k], d.plate.modal_force_per_volt[k], modes.volume[k],
                              modes.center_deflection[k]});

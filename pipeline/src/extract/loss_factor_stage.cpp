@@ -35,7 +35,7 @@ WorkingGapFlow compute_working_gap_flow(const Device& device, const Valve& valve
   cfd::LossFactorOptions options;
   w.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
   // One sweep at the working gap: the row of the table and the field for VTU.
-  const cfd::ValveGapGeometry geometry = valve_gap_geometry(valve);
+  const cfd::ValveFlowGeometry geometry = valve_gap_geometry(valve);
   const physics::Gas& gas = device.gas;
   w.sweep = std::make_shared<cfd::ValveFlowSweep>(
       cfd::solve_valve_gap_flow(geometry, gas, w.pressure_drops, options.flow));

@@ -251,7 +251,7 @@ std::vector<Candidate> valve_candidates(const Device& device, std::size_t index,
 /// and the drive phase as given (the dynamics make the lag).
 void append_mode_candidates(const Device& device, const DiaphragmStroke* d,
                             std::vector<Candidate>& out) {
-  const double chamber_sign = device.diaphragm.chamber_face == ChamberFace::bottom ? 1.0 : -1.0;
+  const double chamber_sign = device.diaphragm.chamber_face == Face::bottom ? 1.0 : -1.0;
   for (int k = 0; k < device.diaphragm.modes; ++k) {
     const DiaphragmModeShape* m = d ? &d->modes.at(static_cast<std::size_t>(k)) : nullptr;
     auto read = [&](double value) { return m ? std::optional(value) : std::nullopt; };
@@ -366,8 +366,7 @@ std::vector<Candidate> stage_candidates(const Device& device, std::size_t j,
                  derivable,
                  derived([&](std::complex<double> c) {
                    return s.drive.phase + std::arg(c) +
-                          (device.diaphragm.chamber_face == ChamberFace::top ? std::numbers::pi
-                                                                             : 0.0);
+                          (device.diaphragm.chamber_face == Face::top ? std::numbers::pi : 0.0);
                  }),
                  "drive phase + arg of the diaphragm's volume response at the drive",
                  "",

@@ -5,18 +5,9 @@ namespace microcomp::pipeline {
 fem::Laminate laminate_of(const Device& device) {
   fem::Laminate lam;
   lam.outer_radius = device.diaphragm.plate_radius();
-  switch (device.diaphragm.edge) {
-    case EdgeCondition::clamped:
-      lam.edge = fem::EdgeSupport::clamped;
-      break;
-    case EdgeCondition::simply_supported:
-      lam.edge = fem::EdgeSupport::simply_supported;
-      break;
-    case EdgeCondition::elastic:
-      lam.edge = fem::EdgeSupport::elastic;
-      lam.edge_rotational_stiffness = device.diaphragm.edge_rotational_stiffness;
-      break;
-  }
+  lam.edge = device.diaphragm.edge;
+  if (lam.edge == EdgeCondition::elastic)
+    lam.edge_rotational_stiffness = device.diaphragm.edge_rotational_stiffness;
   for (const Layer& l : device.diaphragm.layers) {
     fem::Layer f;
     f.name = l.name;

@@ -45,9 +45,8 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
     solid_ = std::make_shared<const fem::ExtrudedSolid>(fem::valve_solid_model(
         std::move(planform), valve_material(valve), valve.plate_thickness, valve.solid_layers));
     // The gas film wets the bottom face (the seat side); the inlet pushes it along +z.
-    land_load =
-        solid_->pressure_load_matrix({meshes::valve_regions::seat_land}, fem::SolidFace::bottom);
-    hole_load_ = solid_->face_load({meshes::valve_regions::seat_hole}, fem::SolidFace::bottom,
+    land_load = solid_->pressure_load_matrix({meshes::valve_regions::seat_land}, fem::Face::bottom);
+    hole_load_ = solid_->face_load({meshes::valve_regions::seat_hole}, fem::Face::bottom,
                                    [](const Eigen::Vector3d&) { return Eigen::Vector3d(0, 0, 1); });
   } else {
     std::vector<fem::ArmStrip> strips = torsion_strips(valve, planform);
@@ -85,7 +84,7 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
 int ValveStructure::dof_count() const { return plate_ ? plate_->dof_count() : solid_->dof_count(); }
 
 Eigen::VectorXd ValveStructure::solve(const Eigen::VectorXd& load) const {
-  return plate_ ? plate_->solve(load).dofs : solid_->solve(load).dofs;
+  return plate_ ? plate_->solve_static(load).dofs : solid_->solve_static(load).dofs;
 }
 
 std::vector<double> ValveStructure::vertex_w(const Eigen::VectorXd& dofs) const {
@@ -95,7 +94,7 @@ std::vector<double> ValveStructure::vertex_w(const Eigen::VectorXd& dofs) const 
 
 double ValveStructure::disc_mean_deflection(const Eigen::VectorXd& dofs) const {
   if (plate_) return plate_->mean_deflection(dofs, kPlateDisc);
-  return solid_->mean_face_deflection(solid_->expand(dofs), kPlateDisc, fem::SolidFace::bottom);
+  return solid_->mean_face_deflection(solid_->expand(dofs), kPlateDisc, fem::Face::bottom);
 }
 
 cfd::StaticDeflection ValveStructure::static_deflection() const {

@@ -21,7 +21,7 @@ fem::Laminate table_3_2_disc() {
   const CsvTable t = CsvTable::embedded("validation/data/piezo_disc.csv");
   fem::Laminate lam;
   lam.outer_radius = quantity(t, "plate_radius_Ro");
-  lam.edge = fem::EdgeSupport::clamped;
+  lam.edge = fem::EdgeCondition::clamped;
   fem::Layer brass;
   brass.name = "brass";
   brass.youngs_modulus = quantity(t, "plate_E_brass");
@@ -82,7 +82,7 @@ std::vector<ValidationCase> diaphragm_cases() {
                           Tolerance::relative(1e-3), "C_P, " + mesh));
 
   const CsvTable dyn = CsvTable::embedded("validation/data/diaphragm_dynamics.csv");
-  const fem::ModalSolution modes = plate.solve_modes();
+  const fem::AxisymmetricModes modes = plate.solve_modes();
   cases.push_back(compare(
       "diaphragm.first_mode", "Table 3-5 FEA", quantity(dyn, "resonance_fea"),
       modes.frequency.front(), "Hz", Tolerance::relative(0.10),

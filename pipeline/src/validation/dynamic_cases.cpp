@@ -152,7 +152,7 @@ void capacitance_cases(const Device& device, const lumped::Compressor& c,
   lone.layers.erase(lone.layers.begin());
   lone.layers[0].z_bottom = 0.0;
   lone.layers[0].r_outer = lone.outer_radius = 7.5e-3;
-  lone.edge = fem::EdgeSupport::simply_supported;
+  lone.edge = fem::EdgeCondition::simply_supported;
   const double free = fem::piezo_free_capacitance(lone, 0);
   cases.push_back(compare("dynamic.lone_free_pzt_disc.static_capacitance", "eps33^T A / t", free,
                           fem::AxisymmetricPlate(lone).static_capacitance(), "F",

@@ -51,7 +51,7 @@ std::vector<ValidationCase> gap_flow_cases() {
 std::vector<ValidationCase> navier_stokes_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const CsvTable printed = CsvTable::embedded("validation/data/loss_factors_table_3_7.csv");
-  cfd::ValveGapGeometry geometry;
+  cfd::ValveFlowGeometry geometry;
   geometry.hole_radius = quantity(t, "inlet_radius_r1");
   geometry.plate_radius = quantity(t, "plate_radius_r2");
   geometry.plate_thickness = quantity(t, "plate_thickness_tv");

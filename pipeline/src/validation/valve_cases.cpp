@@ -108,7 +108,7 @@ std::vector<ValidationCase> diaphragm_triangle_cases() {
                      [r](const auto& p) { return p.first == r; }))
       pascals.region_pressure.emplace_back(r, -1.0);  // on the top face: along -z
   auto centre = [&](const fem::PlanformLoad& load) {
-    const fem::PlanformStaticSolution x = plate.solve(load);
+    const fem::PlanformStaticSolution x = plate.solve_static(load);
     for (int i = 0; i < plate.mesh().vertex_count(); ++i)
       if (std::hypot(plate.mesh().vertices[i].x, plate.mesh().vertices[i].y) < 1e-12) return x.w[i];
     return std::nan("");

@@ -60,7 +60,7 @@ struct LossFactorRow {
 struct LossFactorTable {
   bool complete = false;            ///< every point of every row converged
   std::vector<LossFactorRow> rows;  ///< one per gap height, in the order of options.gap_heights
-  ValveGapGeometry geometry;
+  ValveFlowGeometry geometry;
   physics::Gas gas;
   std::string lumped_model_uses = "total";  ///< the fit the lumped valve model takes
 };
@@ -73,7 +73,7 @@ LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, double gap_height);
 /// result in its own row: the output does not depend on the thread count).
 /// Throws InputError for h <= 0, r1 >= r2, a non-positive pressure or bad
 /// options; Newton failures are kept as failed points (never thrown).
-LossFactorTable generate_loss_factor_table(const ValveGapGeometry& geometry,
+LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
                                            const physics::Gas& gas,
                                            const LossFactorOptions& options = {});
 

@@ -181,7 +181,10 @@ enum ValveBoundaryTag : int {
 /// Region tags of the valve mesh.
 enum ValveRegionTag : int { valve_region_hole = 1, valve_region_gap = 2, valve_region_outlet = 3 };
 
-struct ValveGapGeometry {
+/// The Navier-Stokes valve flow domain: the seat hole, the radial gap over the seat
+/// land and the outlet beyond the plate. Its gap alone is radial_gap() (radial_gap.hpp),
+/// whose annulus is physics::RadialGapGeometry.
+struct ValveFlowGeometry {
   double hole_radius = 0.5e-3;      ///< r1, m (Table 3-6)
   double plate_radius = 0.8e-3;     ///< r2, m (Table 3-6)
   double gap_height = 10e-6;        ///< h, m (Table 3-6)
@@ -214,7 +217,7 @@ struct ValveMeshOptions {
 };
 
 /// Meshes the valve domain (tags above). Throws InputError.
-meshes::TriangleMesh make_valve_gap_mesh(const ValveGapGeometry& geometry,
+meshes::TriangleMesh make_valve_gap_mesh(const ValveFlowGeometry& geometry,
                                          const ValveMeshOptions& options = {});
 
 struct ValveFlowOptions {
@@ -272,7 +275,7 @@ struct ValveFlowSweep {
 /// iteration fails is kept with converged = false and the SolverError message
 /// (h, dp, iteration, residual); the sweep continues from the last converged
 /// point. Throws InputError for bad geometry, gas or options.
-ValveFlowSweep solve_valve_gap_flow(const ValveGapGeometry& geometry, const physics::Gas& gas,
+ValveFlowSweep solve_valve_gap_flow(const ValveFlowGeometry& geometry, const physics::Gas& gas,
                                     std::span<const double> pressure_drops,
                                     const ValveFlowOptions& options = {});
 

@@ -41,18 +41,16 @@
 
 namespace microcomp::fem {
 
-enum class InPlaneInterpolation { linear, quadratic };
-
 struct PlateFeOptions {
   /// Default mesh: 16 uniform elements per region (FE vs CLPT 3e-7 on the seed disc;
   /// grading towards the region ends was measured to be no better for Hermite cubics).
   meshes::RadialMeshOptions mesh{16, 0.0, 1.0};
   /// Quadratic u matches the linear w'' of the Hermite cubic (consistent coupling).
-  InPlaneInterpolation in_plane = InPlaneInterpolation::quadratic;
+  MembraneInterpolation membrane = MembraneInterpolation::quadratic;
 };
 
 /// Nodal solution of one static load case.
-struct StaticSolution {
+struct AxisymmetricStaticSolution {
   std::vector<double> r;           ///< node radii, m
   std::vector<double> w;           ///< deflection, m (+z)
   std::vector<double> slope;       ///< dw/dr, -
@@ -69,7 +67,7 @@ struct ModalOptions {
 };
 
 /// Axisymmetric modes, mass normalised (phi^T M phi = 1), ascending frequency.
-struct ModalSolution {
+struct AxisymmetricModes {
   std::vector<double> frequency;          ///< Hz
   std::vector<double> omega_squared;      ///< (rad/s)^2
   Eigen::MatrixXd shapes;                 ///< free-DOF vectors, one column per mode
@@ -134,7 +132,7 @@ class AxisymmetricPlate {
   double condition_estimate() const;
 
   /// K x = f for one load (reuses the factorisation).
-  StaticSolution solve_static(const PlateLoad& load) const;
+  AxisymmetricStaticSolution solve_static(const PlateLoad& load) const;
 
   /// Static (low-frequency) capacitance of the drive electrodes, F: the clamped
   /// C0 (clamped_capacitance) plus the charge the plate's own static deflection
@@ -150,18 +148,18 @@ class AxisymmetricPlate {
   /// Lowest axisymmetric modes of K phi = omega^2 M phi: Spectra SymGEigsShiftSolver
   /// in shift-invert mode with CHOLMOD factors of K - sigma M.
   /// @throws InputError (count, shift), SolverError if Spectra does not converge.
-  ModalSolution solve_modes(const ModalOptions& options = {}) const;
+  AxisymmetricModes solve_modes(const ModalOptions& options = {}) const;
 
   /// The centre deflection and displaced volume per unit of `drive` as modal sums
   /// (the equation of harmonic_response below), to evaluate at any frequency.
-  PlateReceptances receptances(const ModalSolution& modes, const PlateLoad& drive,
+  PlateReceptances receptances(const AxisymmetricModes& modes, const PlateLoad& drive,
                                const HarmonicOptions& options = {}) const;
 
   /// Modal superposition with modal damping:
   /// X(omega) = sum_k phi_k (phi_k^T f) / (omega_k^2 - omega^2 + 2 i zeta omega_k omega)
   ///            [+ (K^-1 f - sum_k phi_k (phi_k^T f) / omega_k^2)  residual flexibility].
   /// @param frequencies_hz  > 0 each (InputError "frequencies[i]" otherwise)
-  FrequencyResponse harmonic_response(const ModalSolution& modes, const PlateLoad& drive,
+  FrequencyResponse harmonic_response(const AxisymmetricModes& modes, const PlateLoad& drive,
                                       std::span<const double> frequencies_hz,
                                       const HarmonicOptions& options = {}) const;
 
@@ -188,11 +186,11 @@ struct DiaphragmCharacterization {
   int dofs = 0;             ///< free DOFs
   StrokeCoefficients fe;    ///< from the plate FE
   StrokeCoefficients clpt;  ///< closed form, same laminate
-  ModalSolution modes;
+  AxisymmetricModes modes;
   /// theta_k = phi_k^T f(1 V) per mode, N/(V kg^0.5): the modal force of a unit drive.
   std::vector<double> modal_force_per_volt;
-  StaticSolution per_volt;    ///< static deflection under 1 V on every piezo layer
-  StaticSolution per_pascal;  ///< static deflection under 1 Pa on pressure_face
+  AxisymmetricStaticSolution per_volt;    ///< static deflection under 1 V on every piezo layer
+  AxisymmetricStaticSolution per_pascal;  ///< static deflection under 1 Pa on pressure_face
   /// Centre deflection and displaced volume per volt at any frequency (modal
   /// sums with damping_ratio and residual flexibility).
   PlateReceptances per_volt_receptance;

@@ -39,6 +39,7 @@
 #include <optional>
 #include <vector>
 
+#include "microcomp/fem/laminate.hpp"
 #include "microcomp/meshes/triangle_mesh.hpp"
 
 namespace microcomp::fem {
@@ -73,10 +74,8 @@ struct ExtrudedSolidModel {
   void validate() const;
 };
 
-enum class SolidFace { bottom, top };
-
 /// A static solution on every node (supported ones at their prescribed values).
-struct SolidDisplacement {
+struct SolidStaticSolution {
   Eigen::VectorXd dofs;   ///< free DOFs
   Eigen::MatrixX3d node;  ///< row l * P + i: (u_x, u_y, u_z) of node (level l, planform node i), m
 };
@@ -111,32 +110,32 @@ class ExtrudedSolid {
 
   /// Consistent load (free DOFs, N) of a traction on the bottom or top face of the
   /// triangles of `regions`. @throws InputError "load.regions" (a region with no triangle)
-  Eigen::VectorXd face_load(const std::vector<int>& regions, SolidFace face,
+  Eigen::VectorXd face_load(const std::vector<int>& regions, Face face,
                             const Traction& traction) const;
   /// f = L p: consistent load of a P1 pressure field p (Pa on the planform vertices,
   /// acting along +z) on one face of the triangles of `regions`; L is dof_count x
   /// vertex count (fluid-structure coupling).
   /// @throws InputError "load.regions" (a region with no triangle)
   Eigen::SparseMatrix<double> pressure_load_matrix(const std::vector<int>& regions,
-                                                   SolidFace face) const;
+                                                   Face face) const;
   /// Consistent load of a traction on the side faces above the planform edges of a tag.
   /// @throws InputError "load.edge_tag" (no such edge)
   Eigen::VectorXd side_load(int edge_tag, const Traction& traction) const;
 
   /// K x = f on the free DOFs, with the supports' prescribed displacements.
   /// @throws SolverError if the solution is not finite
-  SolidDisplacement solve(const Eigen::VectorXd& load) const;
+  SolidStaticSolution solve_static(const Eigen::VectorXd& load) const;
   /// u_z of every planform vertex (the linear mesh's vertices) at one level, m.
-  std::vector<double> vertex_w(const SolidDisplacement& x, int level) const;
+  std::vector<double> vertex_w(const SolidStaticSolution& x, int level) const;
   /// (int_face u_z dA) / area over the triangles of `regions` on one face, m: the
   /// work-conjugate mean deflection of a uniform pressure there.
-  double mean_face_deflection(const SolidDisplacement& x, const std::vector<int>& regions,
-                              SolidFace face) const;
+  double mean_face_deflection(const SolidStaticSolution& x, const std::vector<int>& regions,
+                              Face face) const;
   /// Planform area of the triangles of `regions`, m^2.
   double area(const std::vector<int>& regions) const;
 
   /// A free-DOF vector (a mode) on every node, supports at zero.
-  SolidDisplacement expand(const Eigen::VectorXd& dofs) const;
+  SolidStaticSolution expand(const Eigen::VectorXd& dofs) const;
   /// Share of phi^T M phi in the out-of-plane component u_z, in [0, 1].
   double out_of_plane_fraction(const Eigen::VectorXd& dofs) const;
 

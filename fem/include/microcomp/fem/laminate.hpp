@@ -45,7 +45,7 @@ struct Layer {
   std::optional<double> permittivity;  ///< eps33^T, F/m; only for the capacitance
 };
 
-enum class EdgeSupport {
+enum class EdgeCondition {
   clamped,           ///< w = 0, w' = 0, u = 0 at Ro
   simply_supported,  ///< w = 0, M_r = 0, N_r = 0 at Ro (pinned, radially free)
   /// w = 0, u = 0 and a rotational spring at Ro: M_r = k_theta w' with k_theta =
@@ -54,13 +54,20 @@ enum class EdgeSupport {
   elastic,
 };
 
+/// A face of a plate or solid: the one a pressure or traction acts on.
 enum class Face { top, bottom };
+
+/// Interpolation of the in-plane (membrane) displacements of a plate element.
+enum class MembraneInterpolation {
+  linear,     ///< u (and v) at the element's corners: CST on triangles
+  quadratic,  ///< plus mid-sides: LST on triangles; consistent with the linear curvature
+};
 
 struct Laminate {
   std::vector<Layer> layers;  ///< bottom to top
   double outer_radius = 0.0;  ///< Ro, m: the edge support
-  EdgeSupport edge = EdgeSupport::clamped;
-  /// k_theta, N m/rad per metre of edge (EdgeSupport::elastic), > 0.
+  EdgeCondition edge = EdgeCondition::clamped;
+  /// k_theta, N m/rad per metre of edge (EdgeCondition::elastic), > 0.
   double edge_rotational_stiffness = 0.0;
 };
 

@@ -64,6 +64,7 @@
 #include <utility>
 #include <vector>
 
+#include "microcomp/fem/laminate.hpp"
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/meshes/triangle_mesh.hpp"
 
@@ -88,16 +89,11 @@ struct PlanformSection {
   std::vector<PlanformLayer> layers;
 };
 
-enum class EdgeCondition { clamped, simply_supported };
-
-struct EdgeSupport2D {
+/// A supported edge: clamped or simply supported (EdgeCondition::elastic is the
+/// axisymmetric plate's rotational spring and is rejected here).
+struct EdgeSupport {
   int tag = 0;  ///< tag of meshes::TaggedEdge
   EdgeCondition condition = EdgeCondition::clamped;
-};
-
-enum class MembraneInterpolation {
-  linear,     ///< CST: u, v at the corners
-  quadratic,  ///< LST: u, v at corners and mid-sides (consistent with the linear DKT curvature)
 };
 
 /// Saint-Venant torsion of a narrow strip on one triangle. A Kirchhoff plate strip
@@ -116,7 +112,7 @@ struct StripTorsion {
 struct PlanformPlateModel {
   meshes::TriangleMesh mesh;              ///< m; every triangle region in exactly one section
   std::vector<PlanformSection> sections;  ///< >= 1
-  std::vector<EdgeSupport2D> supports;    ///< >= 1 (a free plate has 6 rigid modes)
+  std::vector<EdgeSupport> supports;      ///< >= 1 (a free plate has 6 rigid modes)
   MembraneInterpolation membrane = MembraneInterpolation::quadratic;
   std::vector<StripTorsion> strip_torsion;  ///< at most one per triangle; none = Kirchhoff
 
@@ -170,13 +166,11 @@ struct PlanformMatrices {
 };
 PlanformMatrices assemble_planform_matrices(const PlanformPlateModel& model);
 
-struct Laminate;
-
 /// An axisymmetric laminate (laminate.hpp) as a planform model: concentric discs at
 /// its region radii (meshes::mesh_concentric_discs; region k = annulus k), one
 /// section per region holding the layers present there at their absolute z, and the
-/// laminate's edge support on the outer circle. Layer names are kept, so a
-/// layer_voltage entry drives the same layers as laminate.hpp's voltage_load.
+/// laminate's edge support on the outer circle (clamped or simply supported). Layer names are kept,
+/// so a layer_voltage entry drives the same layers as laminate.hpp's voltage_load.
 /// @throws InputError from laminate validation or the mesher
 PlanformPlateModel concentric_laminate_model(const Laminate& laminate,
                                              const meshes::PlanformMeshOptions& mesh = {});
@@ -211,8 +205,8 @@ class PlanformPlate {
   Eigen::SparseMatrix<double> pressure_load_matrix(const std::vector<int>& regions) const;
 
   /// K x = f (reuses the factorisation). @throws SolverError if the solve is not finite.
-  PlanformStaticSolution solve(const PlanformLoad& load) const;
-  PlanformStaticSolution solve(const Eigen::VectorXd& load_vector) const;
+  PlanformStaticSolution solve_static(const PlanformLoad& load) const;
+  PlanformStaticSolution solve_static(const Eigen::VectorXd& load_vector) const;
 
   /// w at every vertex of a free-DOF vector (0 on supported vertices), m.
   std::vector<double> vertex_deflection(const Eigen::VectorXd& dofs) const;

@@ -18,8 +18,8 @@
 
 namespace microcomp::pipeline {
 
-enum class EdgeCondition { clamped, simply_supported, elastic };
-enum class ChamberFace { bottom, top };  // bottom = free face of the first layer
+using fem::EdgeCondition;
+using fem::Face;                         // the chamber face: bottom = free face of the first layer
 enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve each side
 
 /// Flow through the open valve in the lumped model: "bernoulli" (Eq. 4-12..4-17,
@@ -49,7 +49,7 @@ struct Layer {
 struct Diaphragm {
   EdgeCondition edge = EdgeCondition::clamped;
   double edge_rotational_stiffness = 0.0;  // N m/(rad m), k_theta of an elastic edge
-  ChamberFace chamber_face = ChamberFace::bottom;
+  Face chamber_face = Face::bottom;
   std::vector<Layer> layers;            // bottom to top
   std::optional<double> damping_ratio;  // -, modal; fitted later if absent
   int modes = 1;                        // axisymmetric modes of the dynamic stroke model, 1..3

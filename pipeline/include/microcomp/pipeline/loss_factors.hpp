@@ -15,7 +15,7 @@
 namespace microcomp::pipeline {
 
 /// The valve-gap geometry of a device's valve (Table 3-6 form).
-cfd::ValveGapGeometry valve_gap_geometry(const Valve& valve);
+cfd::ValveFlowGeometry valve_gap_geometry(const Valve& valve);
 
 /// Eq. 3-22 fitted to the converged points of one Navier-Stokes row (Ceres,
 /// each loss factor with its sigma): the total drop, which the lumped valve
@@ -26,7 +26,7 @@ struct LossFactorRowFit {
 };
 
 LossFactorRowFit fit_loss_factor_row(const cfd::LossFactorRow& row,
-                                     const cfd::ValveGapGeometry& geometry,
+                                     const cfd::ValveFlowGeometry& geometry,
                                      const physics::Gas& gas);
 /// One fit per row of the table, in its order.
 std::vector<LossFactorRowFit> fit_loss_factor_rows(const cfd::LossFactorTable& table);
