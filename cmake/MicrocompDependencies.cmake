@@ -10,6 +10,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes)
 find_package(spectra REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(CGAL 5 REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # SuiteSparse 5.12 ships no CMake package: find CHOLMOD and UMFPACK by hand.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

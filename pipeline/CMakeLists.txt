@@ -52,7 +52,7 @@ microcomp_add_module(NAME pipeline
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp fmt::fmt)
+  PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto)
 target_include_directories(microcomp_pipeline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp

@@ -70,6 +70,16 @@ LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
   const int n = static_cast<int>(options.gap_heights.size());
   table.rows.resize(n);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  ValveFlowOptions flow = options.flow;
+  const int total = n * static_cast<int>(options.pressure_drops.size());
+  int done = 0;
+  if (options.on_point) {
+    flow.point_done = [&options, &done, total, outer = options.flow.point_done] {
+      if (outer) outer();
+#pragma omp critical(microcomp_loss_factor_progress)
+      options.on_point(++done, total);
+    };
+  }
 
   // Each iteration owns its row and its solver: no shared scratch.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -79,8 +89,8 @@ LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
     ValveFlowGeometry g = geometry;
     g.gap_height = row.gap_height;
     try {
-      row = loss_factor_row(solve_valve_gap_flow(g, gas, options.pressure_drops, options.flow),
-                            g.gap_height);
+      row =
+          loss_factor_row(solve_valve_gap_flow(g, gas, options.pressure_drops, flow), g.gap_height);
     } catch (const std::exception& e) {  // keep the other rows; this one says why
       row.message = e.what();
       row.failed_points = static_cast<int>(options.pressure_drops.size());

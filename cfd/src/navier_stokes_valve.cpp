@@ -218,6 +218,7 @@ ValveFlowSweep solve_valve_gap_flow(const ValveFlowGeometry& geometry, const phy
       point.message = last_error.empty() ? "not solved" : last_error;
     }
     sweep.points.push_back(std::move(point));
+    if (options.point_done) options.point_done();
   }
   sweep.problem = solver.problem();
   if (have_current) sweep.last_solution = std::move(current);

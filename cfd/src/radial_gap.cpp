@@ -45,7 +45,7 @@ double equilibrium_gap(const RadialGap& gap, double dp, double stiffness, double
 double mean_velocity(const RadialGap& gap, double volume_flow, double radius) {
   validate(gap);
   MICROCOMP_REQUIRE(radius > 0.0, "radius", "must be > 0 m, got " + format_number(radius));
-  return volume_flow / (2.0 * kPi * radius * gap.gap_height);  // Eq. 3-6
+  return volume_flow / (2.0 * kPi * radius * gap.gap_height);  // Eq. 3-7
 }
 
 double reynolds_number(const RadialGap& gap, const physics::Gas& gas, double volume_flow,

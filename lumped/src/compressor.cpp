@@ -326,8 +326,9 @@ double common_period(const std::vector<Stage>& stages) {
     if (ok) return t;
   }
   throw InputError("stages.frequency",
-                   "the stage frequencies have no common period within 1000 cycles of stage 1; "
-                   "set solver.cycle_period");
+                   "the stage frequencies have no common period within 1000 cycles of stage 1: "
+                   "choose frequencies whose ratios to stage 1's are fractions p/q with q <= 1000 "
+                   "(a library caller may also set SolverOptions::cycle_period)");
 }
 
 // --- network assembly ---------------------------------------------------------

@@ -22,15 +22,20 @@ int thread_count(int threads) { return threads > 0 ? threads : omp_get_max_threa
 /// so the results do not depend on the thread count. The first exception (by
 /// index) is rethrown after the loop.
 template <class Body>
-void parallel_points(std::size_t n, int threads, Body body) {
+void parallel_points(std::size_t n, int threads, const PointProgress& progress, Body body) {
   std::vector<std::exception_ptr> errors(n);
   const long nn = static_cast<long>(n);
+  int done = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
   for (long i = 0; i < nn; ++i) {
     try {
       body(static_cast<std::size_t>(i));
     } catch (...) {
       errors[static_cast<std::size_t>(i)] = std::current_exception();
+    }
+    if (progress) {
+#pragma omp critical(microcomp_sweep_progress)
+      progress(++done, static_cast<int>(nn));
     }
   }
   for (auto& e : errors)
@@ -48,11 +53,12 @@ double nominal_stroke(const Stage& s) {
 
 std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
                                               const std::vector<double>& back_pressures,
-                                              const SolverOptions& options, int threads) {
+                                              const SolverOptions& options, int threads,
+                                              const PointProgress& progress) {
   compressor.validate();
   options.validate();
   std::vector<OperatingPoint> out(back_pressures.size());
-  parallel_points(back_pressures.size(), threads, [&](std::size_t i) {
+  parallel_points(back_pressures.size(), threads, progress, [&](std::size_t i) {
     out[i] = solve_periodic(compressor, back_pressures[i], options);
   });
   return out;
@@ -274,14 +280,15 @@ MaxPressureResult max_pressure_rise(const Compressor& compressor, const SolverOp
 std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
                                             const std::vector<double>& frequencies,
                                             const SolverOptions& options,
-                                            const MaxPressureOptions& search, int threads) {
+                                            const MaxPressureOptions& search, int threads,
+                                            const PointProgress& progress) {
   compressor.validate();
   for (std::size_t i = 0; i < frequencies.size(); ++i)
     MICROCOMP_REQUIRE(std::isfinite(frequencies[i]) && frequencies[i] > 0.0,
                       "frequencies[" + std::to_string(i) + "]",
                       "must be > 0 Hz, got " + format_number(frequencies[i]));
   std::vector<FrequencyPoint> out(frequencies.size());
-  parallel_points(frequencies.size(), threads, [&](std::size_t i) {
+  parallel_points(frequencies.size(), threads, progress, [&](std::size_t i) {
     Compressor c = compressor;
     const double scale = frequencies[i] / compressor.stages.front().frequency;
     for (Stage& s : c.stages) s.set_drive(s.frequency * scale, s.drive_phase);
@@ -320,7 +327,7 @@ double parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
 FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<FrequencyPoint> grid,
                                     SweepObjective objective, int rounds, int points,
                                     const SolverOptions& options, const MaxPressureOptions& search,
-                                    int threads) {
+                                    int threads, const PointProgress& progress) {
   MICROCOMP_REQUIRE(!grid.empty(), "grid", "needs at least one evaluated frequency");
   MICROCOMP_REQUIRE(rounds >= 0 && points >= 1, "rounds", "rounds >= 0 and points >= 1 are needed");
   auto by_frequency = [](const FrequencyPoint& a, const FrequencyPoint& b) {
@@ -340,7 +347,7 @@ FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<Fr
       });
       if (!known) fresh.push_back(f);
     }
-    for (FrequencyPoint& p : frequency_sweep(compressor, fresh, options, search, threads))
+    for (FrequencyPoint& p : frequency_sweep(compressor, fresh, options, search, threads, progress))
       grid.push_back(std::move(p));
     std::sort(grid.begin(), grid.end(), by_frequency);
   }
@@ -366,7 +373,8 @@ std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, doub
                                                const std::vector<double>& ratios,
                                                const std::vector<double>& phases,
                                                const SolverOptions& options,
-                                               const MaxPressureOptions& search, int threads) {
+                                               const MaxPressureOptions& search, int threads,
+                                               const PointProgress& progress) {
   two_stage.validate();
   MICROCOMP_REQUIRE(
       two_stage.stages.size() == 2, "stages",
@@ -378,7 +386,7 @@ std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, doub
                       "ratios[" + std::to_string(i) + "]",
                       "must be > 0, got " + format_number(ratios[i]));
   std::vector<PhaseMapPoint> out(ratios.size() * phases.size());
-  parallel_points(out.size(), threads, [&](std::size_t k) {
+  parallel_points(out.size(), threads, progress, [&](std::size_t k) {
     const std::size_t i = k / phases.size(), j = k % phases.size();
     Compressor c = two_stage;
     const double drive_phase = c.stages[0].drive_phase;

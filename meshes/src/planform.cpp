@@ -602,4 +602,37 @@ SubMesh extract_submesh(const TriangleMesh& mesh, const std::vector<int>& region
   return sub;
 }
 
+namespace {
+
+/// The region tags present in a mesh, ascending.
+std::vector<int> present_regions(const TriangleMesh& mesh) {
+  std::vector<int> tags(mesh.triangle_region.begin(), mesh.triangle_region.end());
+  std::sort(tags.begin(), tags.end());
+  tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  return tags;
+}
+
+}  // namespace
+
+std::vector<RegionName> valve_region_names(const TriangleMesh& mesh) {
+  std::vector<RegionName> names;
+  for (int tag : present_regions(mesh)) {
+    if (tag == valve_regions::seat_hole)
+      names.push_back({tag, "seat_hole"});
+    else if (tag == valve_regions::seat_land)
+      names.push_back({tag, "seat_land"});
+    else if (tag >= valve_regions::arm_base)
+      names.push_back({tag, "arm_" + std::to_string(tag - valve_regions::arm_base)});
+  }
+  return names;
+}
+
+std::vector<RegionName> concentric_disc_region_names(const TriangleMesh& mesh) {
+  std::vector<RegionName> names;
+  for (int tag : present_regions(mesh))
+    names.push_back(
+        {tag, tag == 0 ? std::string("centre_disc") : "annulus_" + std::to_string(tag)});
+  return names;
+}
+
 }  // namespace microcomp::meshes

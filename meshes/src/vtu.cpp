@@ -37,17 +37,41 @@ void write_field(std::ostream& out, const VtuField& f, std::size_t entities) {
   out << "</DataArray>\n";
 }
 
+void check_region_names(std::span<const RegionName> names) {
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string& n = names[k].name;
+    const bool plain = !n.empty() && std::all_of(n.begin(), n.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    MICROCOMP_REQUIRE(plain, "vtu.region_names[" + std::to_string(k) + "]",
+                      "'" + n + "' is not a plain identifier (letters, digits, '_')");
+  }
+}
+
+/// The region names as VTK field data: one single-tuple Int32 array per region.
+void write_region_names(std::ostream& out, std::span<const RegionName> names) {
+  if (names.empty()) return;
+  out << "<FieldData>\n";
+  for (const RegionName& r : names)
+    out << "<DataArray type=\"Int32\" Name=\"region_" << r.name
+        << "\" NumberOfTuples=\"1\" format=\"ascii\">" << r.tag << "</DataArray>\n";
+  out << "</FieldData>\n";
+}
+
 template <std::size_t NodesPerCell>
 void write(std::ostream& out, const std::vector<Point2>& nodes,
            const std::vector<std::array<int, NodesPerCell>>& cells, const std::vector<int>& region,
-           int vtk_type, std::span<const VtuField> point_data,
-           std::span<const VtuField> cell_data) {
+           int vtk_type, std::span<const VtuField> point_data, std::span<const VtuField> cell_data,
+           std::span<const RegionName> region_names) {
   check_fields(point_data, nodes.size(), "point_data");
   check_fields(cell_data, cells.size(), "cell_data");
+  check_region_names(region_names);
   const auto precision = out.precision(12);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
-      << nodes.size() << "\" NumberOfCells=\"" << cells.size() << "\">\n";
+         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n";
+  write_region_names(out, region_names);
+  out << "<Piece NumberOfPoints=\"" << nodes.size() << "\" NumberOfCells=\"" << cells.size()
+      << "\">\n";
   out << "<PointData>\n";
   for (const VtuField& f : point_data) write_field(out, f, nodes.size());
   out << "</PointData>\n<CellData>\n";
@@ -75,13 +99,16 @@ void write(std::ostream& out, const std::vector<Point2>& nodes,
 }  // namespace
 
 void write_vtu(std::ostream& out, const TriangleMesh& mesh, std::span<const VtuField> point_data,
-               std::span<const VtuField> cell_data) {
-  write(out, mesh.vertices, mesh.triangles, mesh.triangle_region, 5, point_data, cell_data);
+               std::span<const VtuField> cell_data, std::span<const RegionName> region_names) {
+  write(out, mesh.vertices, mesh.triangles, mesh.triangle_region, 5, point_data, cell_data,
+        region_names);
 }
 
 void write_vtu(std::ostream& out, const QuadraticTriangleMesh& mesh,
-               std::span<const VtuField> point_data, std::span<const VtuField> cell_data) {
-  write(out, mesh.nodes, mesh.triangles, mesh.triangle_region, 22, point_data, cell_data);
+               std::span<const VtuField> point_data, std::span<const VtuField> cell_data,
+               std::span<const RegionName> region_names) {
+  write(out, mesh.nodes, mesh.triangles, mesh.triangle_region, 22, point_data, cell_data,
+        region_names);
 }
 
 }  // namespace microcomp::meshes

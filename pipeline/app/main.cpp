@@ -11,7 +11,8 @@
 //
 // Exit codes: 0 success; 1 a validation case failed; 2 bad input (the message
 // names file:line:column and field); 3 a solver failed, or its results could not be
-// written (the message names the file; nothing half-written is left); 4 internal error.
+// written (the message names the file; nothing half-written is left); 4 internal error;
+// 5 a calibration (fit) converged but does not reproduce its data.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <regex>
 
 #include "microcomp/core/errors.hpp"
@@ -45,6 +47,27 @@ constexpr int kExitValidationFailed = 1;
 constexpr int kExitInputError = 2;
 constexpr int kExitSolverError = 3;
 constexpr int kExitInternal = 4;
+
+constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 a solve or a write failed, "
+    "4 internal error, 5 a calibration does not reproduce its data.";
+
+/// The --help footer of a subcommand: its own examples and the exit codes.
+std::string subcommand_footer(const std::string& name) {
+  static const std::map<std::string, std::string> examples = {
+      {"extract", "  microcomp extract my-device.yaml -o out --no-navier-stokes"},
+      {"loss-factors",
+       "  microcomp loss-factors --heights '5 um' '10 um' --pressures '1 kPa' '5 kPa'"},
+      {"mesh", "  microcomp mesh my-device.yaml -o meshes"},
+      {"validate", "  microcomp validate -o report"},
+      {"simulate",
+       "  microcomp simulate --frequency '1 kHz' --back-pressure '5 kPa' --trace t.csv"},
+      {"fit", "  microcomp fit ring-down validation/examples/fit/ring_down.csv -o fit"},
+      {"phase-map", "  microcomp phase-map validation/devices/le-two-stage.yaml --f1 '1 kHz'"},
+      {"help", "  microcomp help"}};
+  const auto it = examples.find(name);
+  return (it == examples.end() ? std::string() : "Example:\n" + it->second + "\n") + kExitCodesHelp;
+}
 
 constexpr const char* kForceFolderHelp =
     "Replace a non-empty folder at -o that microcomp did not write (never a file)";
@@ -243,6 +266,7 @@ int run_loss_factors_command(const LossFactorArgs& args) {
                               {.option = "-o", .command = "loss-factors", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   progress.begin("loss factors (Navier-Stokes)");
+  options.on_point = progress.counter("points");
   const auto table = microcomp::cfd::generate_loss_factor_table(geometry, device.gas, options);
   const std::vector<mp::LossFactorRowFit> fits = mp::fit_loss_factor_rows(table);
   progress.end();
@@ -321,18 +345,15 @@ int run_validate_command(const ValidateArgs& args) {
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   std::vector<mp::ValidationCase> cases;
   const auto groups = mp::validation_groups();
+  // One clock for the whole run: point g of n is the g-th group finished.
+  progress.begin("validate", static_cast<int>(groups.size()));
+  const auto count = progress.counter();
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    progress.begin("validate: " + groups[g].name, static_cast<int>(groups.size()));
-    progress.update(static_cast<int>(g));
+    count(static_cast<int>(g), static_cast<int>(groups.size()));
     for (auto& c : groups[g].run()) cases.push_back(std::move(c));
-    progress.end();
   }
-  int failed = 0, judged = 0;
+  progress.end();
   for (const auto& c : cases) {
-    if (!c.informational) {
-      ++judged;
-      failed += c.pass ? 0 : 1;
-    }
     std::cout << fmt::format("{:<4}  {:<58}  ref {:>11.6g}  got {:>11.6g} {:<5} tol {:<28} [{}]\n",
                              c.informational ? "INFO"
                              : c.pass        ? "PASS"
@@ -341,11 +362,13 @@ int run_validate_command(const ValidateArgs& args) {
   }
   mp::write_validation_report(cases, folder.path(""), microcomp::kVersion);
   folder.commit();
-  std::cout << fmt::format(
-      "\n{} passed, {} failed (report: {}/validation.md; {} comparisons "
-      "reported, not judged)\n",
-      judged - failed, failed, args.output, cases.size() - judged);
-  return failed == 0 ? 0 : kExitValidationFailed;
+  const mp::ValidationSummary summary = mp::summarize(cases);
+  std::cout << "\nReported, not judged:\n";
+  for (const auto& c : cases)
+    if (c.informational) std::cout << "  " << mp::reported_line(c) << "\n";
+  std::cout << fmt::format("\n{}\n(report: {}/validation.md)\n", mp::headline(summary),
+                           args.output);
+  return summary.failed == 0 ? 0 : kExitValidationFailed;
 }
 
 CLI::App* add_extract(CLI::App& app, ExtractArgs& args) {
@@ -488,12 +511,11 @@ int main(int argc, char** argv) {
   CLI::App app{"microcomp: piezo micro gas compressor, from geometry to performance curve"};
   app.set_version_flag("--version", std::string("microcomp ") + microcomp::kVersion);
   app.require_subcommand(0, 1);
-  app.footer(
-      "Examples:\n"
-      "  microcomp extract                          # the built-in le-single-stage device\n"
-      "  microcomp extract my-device.yaml -o out    # results in out/\n"
-      "  microcomp validate                         # report in results/validation/\n"
-      "Exit codes: 0 ok, 1 a validation case failed, 2 bad input, 3 a solve or a write failed.");
+  app.footer(std::string("Examples:\n"
+                         "  microcomp extract                          # the built-in device\n"
+                         "  microcomp extract my-device.yaml -o out    # results in out/\n"
+                         "  microcomp validate                         # results/validation/\n") +
+             kExitCodesHelp);
 
   ExtractArgs extract_args;
   CLI::App* extract = add_extract(app, extract_args);
@@ -510,6 +532,8 @@ int main(int argc, char** argv) {
   PhaseMapArgs phase_args;
   CLI::App* phase_map = add_phase_map(app, phase_args);
   auto* help = app.add_subcommand("help", "Show this help");
+  // A subcommand inherits the top-level footer: each gets its own examples instead.
+  for (CLI::App* sub : app.get_subcommands({})) sub->footer(subcommand_footer(sub->get_name()));
 
   try {
     app.parse(argc, argv);
@@ -525,7 +549,7 @@ int main(int argc, char** argv) {
     if (*loss) return run_loss_factors_command(loss_args);
     if (*mesh) return run_mesh_command(mesh_args);
     if (*phase_map) return run_phase_map_command(phase_args);
-    if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout);
+    if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout, std::cerr);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);
     return *help ? 0 : kExitInputError;

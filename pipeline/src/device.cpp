@@ -761,6 +761,7 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
                     const std::filesystem::path& base_dir) {
   Device device;
   device.source = display_name;
+  device.text = std::string(yaml_text);
   const Context ctx{display_name, base_dir, &device};
   YAML::Node root;
   try {

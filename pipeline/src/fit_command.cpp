@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -148,6 +149,7 @@ nlohmann::ordered_json fit_json(const NamedFit& nf) {
   for (const auto& p : r.parameters) names.push_back(p.name);
   nlohmann::ordered_json j = {
       {"model", nf.model},
+      {"status", fit_status(nf)},
       {"converged", r.converged},
       {"termination", r.termination},
       {"message", r.message},
@@ -167,6 +169,7 @@ nlohmann::ordered_json fit_json(const NamedFit& nf) {
   };
   if (!nf.cross_checks.empty()) j["cross_checks"] = estimates_json(nf.cross_checks);
   if (!nf.notes.empty()) j["notes"] = nf.notes;
+  if (!nf.reproduction.empty()) j["reproduction"] = nf.reproduction;
   return j;
 }
 
@@ -534,6 +537,32 @@ std::vector<std::string> performance_parameters(const std::string& free_list,
   return free;
 }
 
+// Does the calibrated model reproduce the measured flows? Not if its residuals
+// leave more than a quarter of the data's sum of squares about zero unexplained
+// (residual RMS above half the data's RMS): then the free parameters cannot bend
+// this model onto the curve, whatever their sigma says.
+void judge_reproduction(const std::vector<double>& data, const std::vector<double>* model,
+                        NamedFit& nf) {
+  if (!model) {
+    nf.reproduces_data = false;
+    nf.reproduction = "the calibrated model could not be evaluated at the data's back pressures";
+    return;
+  }
+  double ssr = 0.0, sst = 0.0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    ssr += ((*model)[i] - data[i]) * ((*model)[i] - data[i]);
+    sst += data[i] * data[i];
+  }
+  const double unexplained = sst > 0.0 ? ssr / sst : (ssr > 0.0 ? 1.0 : 0.0);
+  nf.reproduces_data = unexplained <= 0.25;
+  if (!nf.reproduces_data)
+    nf.reproduction = fmt::format(
+        "residual RMS {:.3g} sccm against a data RMS of {:.3g} sccm: {:.0f} % of the data's sum "
+        "of squares unexplained (at most 25 %)",
+        std::sqrt(ssr / data.size()) / kSccmInKgPerSecond,
+        std::sqrt(sst / data.size()) / kSccmInKgPerSecond, 100.0 * unexplained);
+}
+
 // End points of the calibrated model as a check.
 void add_end_point_checks(const lumped::Compressor& fitted, NamedFit& nf) {
   try {
@@ -634,6 +663,7 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
   const lumped::Compressor fitted = calibrated(base, free, x);
   std::vector<double> final_flows;
   const bool final_ok = model_flows(fitted, bp, final_flows);
+  judge_reproduction(flow, final_ok ? &final_flows : nullptr, nf);
   add_end_point_checks(fitted, nf);
   if (!predict_device.empty()) add_prediction(load_device(predict_device), free, x, nf);
   out.fits.push_back(nf);
@@ -652,6 +682,18 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
 }
 
 }  // namespace
+
+/// The worst status over the fits (fit_status order).
+std::string worst_status(const std::vector<NamedFit>& fits) {
+  static const std::vector<std::string> order = {"not_converged", "does_not_reproduce_data",
+                                                 "at_bound", "converged"};
+  std::size_t worst = order.size() - 1;
+  for (const NamedFit& f : fits) {
+    const auto it = std::find(order.begin(), order.end(), fit_status(f));
+    worst = std::min(worst, static_cast<std::size_t>(it - order.begin()));
+  }
+  return order[worst];
+}
 
 FitCommandOutput run_fit(const FitCommandArgs& args) {
   const fit::FitOptions options = fit_options(args.loss);
@@ -697,8 +739,24 @@ FitCommandOutput run_fit(const FitCommandArgs& args) {
               {"loss", args.loss},
               {"units", "SI"},
               {"all_converged", out.all_converged},
+              {"status", worst_status(out.fits)},
               {"fits", fits}};
   return out;
+}
+
+/// The status line of a fit's summary, and of its warning.
+std::string status_line(const NamedFit& f) {
+  const fit::FitResult& r = f.result;
+  const std::string status = fit_status(f);
+  if (status == "not_converged") return "NOT CONVERGED (" + r.message + ")";
+  std::string s = "converged";
+  if (!r.at_bound.empty()) {
+    s += ", AT A BOUND:";
+    for (const std::string& name : r.at_bound) s += " " + name;
+    s += " (the best the bounds allow; its sigma is only indicative)";
+  }
+  if (!f.reproduces_data) s += ", DOES NOT REPRODUCE ITS DATA (" + f.reproduction + ")";
+  return s;
 }
 
 std::string format_fit_table(const FitCommandOutput& output) {
@@ -706,8 +764,7 @@ std::string format_fit_table(const FitCommandOutput& output) {
   for (const auto& f : output.fits) {
     const auto& r = f.result;
     s += fmt::format("{}\n  {} after {} iterations, N = {}, residual RMS {:.4g} {}{}\n", f.model,
-                     r.converged ? "converged" : "NOT CONVERGED (" + r.message + ")", r.iterations,
-                     r.points, r.residual_rms, r.residual_unit,
+                     status_line(f), r.iterations, r.points, r.residual_rms, r.residual_unit,
                      r.covariance_ok ? "" : "; no covariance: " + r.message);
     for (const auto& e : r.parameters) s += line(e, "fitted");
     for (const auto& e : r.derived) s += line(e, "derived");
@@ -725,7 +782,14 @@ std::string format_fit_table(const FitCommandOutput& output) {
   return s;
 }
 
-int run_fit_command(const FitCommandArgs& args, std::ostream& out) {
+std::string fit_status(const NamedFit& fit) {
+  if (!fit.result.converged) return "not_converged";
+  if (!fit.reproduces_data) return "does_not_reproduce_data";
+  if (!fit.result.at_bound.empty()) return "at_bound";
+  return "converged";
+}
+
+int run_fit_command(const FitCommandArgs& args, std::ostream& out, std::ostream& warnings) {
   const std::filesystem::path dir = args.output.empty()
                                         ? std::filesystem::path("results") / ("fit-" + args.kind)
                                         : std::filesystem::path(args.output);
@@ -737,7 +801,14 @@ int run_fit_command(const FitCommandArgs& args, std::ostream& out) {
   folder.commit();
   out << format_fit_table(result)
       << fmt::format("results: {}/fit.json, {}/fit_curve.csv\n", dir.string(), dir.string());
-  return result.all_converged ? 0 : 3;
+  bool reproduces = true;
+  for (const NamedFit& f : result.fits) {
+    if (fit_status(f) != "converged")
+      warnings << "microcomp: warning: fit " << f.model << ": " << status_line(f) << "\n";
+    reproduces = reproduces && f.reproduces_data;
+  }
+  if (!result.all_converged) return 3;
+  return reproduces ? 0 : kExitFitDoesNotReproduceData;
 }
 
 }  // namespace microcomp::pipeline

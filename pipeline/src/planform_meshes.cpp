@@ -57,12 +57,15 @@ std::vector<WrittenMesh> write_device_meshes(const Device& device,
     if (!valve.has_planform()) continue;
     auto [mesh, seconds] = timed([&] { return valve_planform_mesh(device, valve); });
     const std::string file = "valve_" + valve.name + "_mesh.vtu";
-    write_file(folder / file, [&](std::ostream& out) { meshes::write_vtu(out, mesh, {}); });
+    write_file(folder / file, [&](std::ostream& out) {
+      meshes::write_vtu(out, mesh, {}, {}, meshes::valve_region_names(mesh));
+    });
     written.push_back({"valve " + valve.name, file, meshes::mesh_quality(mesh), seconds});
   }
   auto [mesh, seconds] = timed([&] { return diaphragm_planform_mesh(device); });
-  write_file(folder / "diaphragm_mesh.vtu",
-             [&](std::ostream& out) { meshes::write_vtu(out, mesh, {}); });
+  write_file(folder / "diaphragm_mesh.vtu", [&](std::ostream& out) {
+    meshes::write_vtu(out, mesh, {}, {}, meshes::concentric_disc_region_names(mesh));
+  });
   written.push_back({"diaphragm", "diaphragm_mesh.vtu", meshes::mesh_quality(mesh), seconds});
   return written;
 }

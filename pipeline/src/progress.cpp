@@ -15,8 +15,12 @@ Progress Progress::for_terminal(bool quiet) {
 
 void Progress::begin(const std::string& stage, int total) {
   stage_ = stage;
+  sweep_.clear();
   total_ = total;
   start_ = std::chrono::steady_clock::now();
+  sweep_start_ = start_;
+  sweep_base_ = 0;
+  last_done_ = 0;
   if (!enabled_) return;
   fmt::print(stream_, "\r\033[K[{}] ...", stage_);
   std::fflush(stream_);
@@ -24,18 +28,42 @@ void Progress::begin(const std::string& stage, int total) {
 
 void Progress::update(int done) {
   if (!enabled_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
   std::string line = fmt::format("\r\033[K[{}] ", stage_);
   if (total_ > 0) {
+    if (!sweep_.empty()) line += sweep_ + ": ";
     line += fmt::format("point {}/{}  {}", done, total_, format_duration(elapsed));
-    if (done > 0 && done < total_)
-      line += "  ETA " + format_duration(elapsed / done * (total_ - done));
+    // The rate of the points done so far (of the running sweep, if a counter
+    // restarted it) times the points left.
+    const double rate_time = std::chrono::duration<double>(now - sweep_start_).count();
+    if (done > sweep_base_ && done < total_)
+      line += "  ETA " + format_duration(rate_time / (done - sweep_base_) * (total_ - done));
   } else {
     line += format_duration(elapsed);
   }
   fmt::print(stream_, "{}", line);
   std::fflush(stream_);
+}
+
+void Progress::update(int done, int total) {
+  total_ = total;
+  update(done);
+}
+
+std::function<void(int, int)> Progress::counter(const std::string& sweep) {
+  sweep_ = sweep;
+  sweep_start_ = std::chrono::steady_clock::now();
+  sweep_base_ = 0;
+  last_done_ = 0;
+  return [this](int done, int total) {
+    if (done <= last_done_) {  // a new sweep on the same counter: its rate from here
+      sweep_start_ = std::chrono::steady_clock::now();
+      sweep_base_ = done;
+    }
+    last_done_ = done;
+    update(done, total);
+  };
 }
 
 void Progress::end() {

@@ -99,9 +99,11 @@ SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& option
       derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},
                           progress)
           .compressor;
-  const auto map =
-      lumped::phase_frequency_map(compressor, options.stage1_frequency, options.frequency_ratios,
-                                  options.phases, options.solver);
+  progress.begin("phase map");
+  const auto map = lumped::phase_frequency_map(
+      compressor, options.stage1_frequency, options.frequency_ratios, options.phases,
+      options.solver, {}, 0, progress.counter("frequency ratio x phase"));
+  progress.end();
   SimulateResult result;
   result.trace = {"phase_map.csv",
                   {std::string(kPhaseMapFirstColumn), "phase [deg]", "max_pressure_ratio [-]",

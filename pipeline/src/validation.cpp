@@ -74,6 +74,40 @@ std::vector<ValidationGroup> validation_groups() {
   return groups;
 }
 
+ValidationSummary summarize(const std::vector<ValidationCase>& cases) {
+  ValidationSummary s;
+  for (const ValidationCase& c : cases) {
+    if (c.informational) {
+      ++s.reported;
+      continue;
+    }
+    ++s.judged;
+    (c.pass ? s.passed : s.failed) += 1;
+  }
+  return s;
+}
+
+std::string headline(const ValidationSummary& s) {
+  return fmt::format(
+      "judged {}: {} passed, {} failed; reported, not judged: {} (each with its distance from "
+      "the source and the reason)",
+      s.judged, s.passed, s.failed, s.reported);
+}
+
+std::string reported_line(const ValidationCase& c) {
+  const std::string unit = c.unit == "-" ? "" : " " + c.unit;
+  std::string distance;
+  if (!std::isfinite(c.computed))
+    distance = "not computed";
+  else if (c.reference != 0.0)
+    distance = fmt::format("{:+.1f} %", 100.0 * (c.computed / c.reference - 1.0));
+  else
+    distance = fmt::format("{:+.4g}{} from a reference of 0", c.computed, unit);
+  return fmt::format("{}: {:.4g}{} vs {:.4g}{} ({}), {}; not judged: {}", c.name, c.computed, unit,
+                     c.reference, unit, c.source, distance,
+                     c.note.empty() ? "no reason given" : c.note);
+}
+
 void write_validation_report(const std::vector<ValidationCase>& cases,
                              const std::filesystem::path& folder, const std::string& version) {
   nlohmann::ordered_json doc;
@@ -110,8 +144,10 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
   write_file(folder / "validation.json", doc.dump(2) + "\n");
 
   std::ostringstream md;
+  const ValidationSummary summary = summarize(cases);
   md << "# microcomp validation\n\n"
-     << fmt::format("microcomp {}: {} of {} cases pass.\n\n", version, passed, judged)
+     << fmt::format("microcomp {}: {}.\n\n", version, headline(summary))
+     << fmt::format("{} of {} judged cases pass.\n\n", passed, judged)
      << "| case | source | reference | computed | unit | tolerance | result |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
@@ -121,7 +157,10 @@ void write_validation_report(const std::vector<ValidationCase>& cases,
                         c.pass ? "pass" : "FAIL");
   md << "\n## Comparisons reported, not judged\n\n"
      << "The model beside a printed or measured value it is not expected to match; the "
-        "note says why.\n\n"
+        "note says why.\n\n";
+  for (const auto& c : cases)
+    if (c.informational) md << "- " << reported_line(c) << "\n";
+  md << "\n"
      << "| comparison | source | reference | computed | unit |\n|---|---|---|---|---|\n";
   for (const auto& c : cases)
     if (c.informational)

@@ -19,7 +19,7 @@ constexpr double kP0 = 101325.0;
 constexpr double kN = 1.401;
 
 /// A mass-normalised first mode of the size of the built-in disc's: 4.69 kHz,
-/// theta = 1.23 N/(V kg^0.5), Gamma = 7.5e-3 m^3/kg^0.5 (C_E 1.06e-11 m^3/V,
+/// theta = 1.23 N/(V kg^0.5), Gamma = 7.5e-3 m^2/kg^0.5 (C_E 1.06e-11 m^3/V,
 /// C_P 6.5e-14 m^3/Pa).
 ml::DiaphragmMode disc_mode(double damping_ratio) {
   ml::DiaphragmMode m;

@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -580,4 +581,34 @@ TEST(ExtractSubmesh, InteriorInterfacesStayAndUntaggedCutsGetMinusOne) {
 
   EXPECT_EQ(input_error([&] { mm::extract_submesh(m, {}); }).field(), "submesh.regions");
   EXPECT_EQ(input_error([&] { mm::extract_submesh(m, {1, 9}); }).field(), "submesh.regions[1]");
+}
+
+// The VTU of a valve mesh names its regions as field data: one Int32 array per
+// region present, holding its tag; a name that is not an identifier is refused
+// before anything is written.
+TEST(TetheredValve, VtuNamesEveryRegionAsFieldData) {
+  const auto v = default_valve();
+  const mm::TriangleMesh m = mm::mesh_tethered_valve(v);
+  const std::vector<mm::RegionName> names = mm::valve_region_names(m);
+  ASSERT_EQ(names.size(), 2 + v.arms.size());  // seat hole, seat land, each arm
+  std::ostringstream vtu;
+  mm::write_vtu(vtu, m, {}, {}, names);
+  const std::string text = vtu.str();
+  const std::string::size_type field_data = text.find("<FieldData>");
+  ASSERT_NE(field_data, std::string::npos);
+  EXPECT_LT(field_data, text.find("<Piece"));  // dataset-level field data, before the piece
+  EXPECT_NE(text.find("Name=\"region_seat_hole\" NumberOfTuples=\"1\" format=\"ascii\">1<"),
+            std::string::npos);
+  EXPECT_NE(text.find("Name=\"region_seat_land\" NumberOfTuples=\"1\" format=\"ascii\">2<"),
+            std::string::npos);
+  for (std::size_t k = 0; k < v.arms.size(); ++k)
+    EXPECT_NE(text.find("Name=\"region_arm_" + std::to_string(k) +
+                        "\" NumberOfTuples=\"1\" format=\"ascii\">" +
+                        std::to_string(mm::valve_regions::arm_base + static_cast<int>(k)) + "<"),
+              std::string::npos)
+        << "arm " << k;
+  const mm::RegionName bad[] = {{1, "seat hole"}};
+  std::ostringstream rejected;
+  EXPECT_THROW(mm::write_vtu(rejected, m, {}, {}, bad), microcomp::InputError);
+  EXPECT_TRUE(rejected.str().empty());
 }

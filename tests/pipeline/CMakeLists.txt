@@ -18,7 +18,10 @@ microcomp_add_test(NAME pipeline_chain SOURCES test_chain.cpp LIBS microcomp::pi
                    LABELS slow)
 microcomp_add_test(NAME pipeline_cli_chain SOURCES test_cli_chain.cpp LIBS microcomp::pipeline
                    LABELS slow)
-foreach(t test_pipeline_cli test_pipeline_cli_validate test_pipeline_cli_output
+# Progress read back from a pseudo terminal: a four-point Navier-Stokes table (~5 s).
+microcomp_add_test(NAME pipeline_cli_progress SOURCES test_cli_progress.cpp
+                   LIBS microcomp::pipeline LABELS unit)
+foreach(t test_pipeline_cli test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
           test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)

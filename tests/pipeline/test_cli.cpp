@@ -16,6 +16,7 @@
 
 #include "cli_fixture.hpp"
 #include "device_text.hpp"
+#include "microcomp/pipeline/output.hpp"
 
 namespace fs = std::filesystem;
 
@@ -186,6 +187,9 @@ TEST_F(CliTest, ExtractWithNavierStokesValveFlowAndDiaphragmStroke) {
   const CliRun r = run("extract dev.yaml -o out -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  // The device file it ran is kept, byte for byte, and fingerprinted.
+  EXPECT_EQ(slurp(dir_ / "out" / doc["device_file_copy"].get<std::string>()), text);
+  EXPECT_EQ(doc["device_file_sha256"].get<std::string>(), microcomp::pipeline::sha256_hex(text));
   const auto& rise = doc["parameters"]["performance.max_pressure_rise"];
   EXPECT_EQ(rise["settings"]["valves"][0]["flow_model"],
             "lubrication with loss factors (Eq. 3-14)");

@@ -111,7 +111,7 @@ TEST(FitCommand, WritesJsonAndCurveAndPrintsTable) {
   a.output = (dir / "leak").string();
   a.offset = true;
   std::ostringstream printed;
-  EXPECT_EQ(mp::run_fit_command(a, printed), 0);
+  EXPECT_EQ(mp::run_fit_command(a, printed, printed), 0);
   EXPECT_NE(printed.str().find("beta"), std::string::npos);
   EXPECT_NE(printed.str().find("sccm/kPa"), std::string::npos);
   std::ifstream in(dir / "leak" / "fit.json");

@@ -356,3 +356,12 @@ TEST(WriteFile, FullDiskIsAWriteErrorNamingTheFile) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << "12: message lacks the file or reason, 13: no error";
   fs::remove_all(root);
 }
+
+// FIPS 180-4 / NIST example vectors: "abc", the empty message, and the 448-bit one.
+TEST(Sha256, MatchesTheNistExampleDigests) {
+  EXPECT_EQ(mp::sha256_hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(mp::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(mp::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}

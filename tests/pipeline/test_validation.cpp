@@ -46,3 +46,27 @@ TEST(ValidationReport, JsonHasTheDocumentedFields) {
   EXPECT_TRUE(std::filesystem::exists(dir / "validation.md"));
   std::filesystem::remove_all(dir);
 }
+
+// The headline counts judged and reported cases apart; a reported case says how far
+// it is from its source (relative, or absolute against a zero reference) and why it
+// is not judged.
+TEST(ValidationReport, HeadlineSeparatesJudgedFromReportedAndSaysHowFar) {
+  const std::vector<mp::ValidationCase> cases = {
+      mp::compare("a", "Table 1", 2.0, 2.001, "-", mp::Tolerance::relative(0.01)),
+      mp::compare("b", "Table 1", 2.0, 3.0, "-", mp::Tolerance::relative(0.01)),
+      mp::report_only("m", "Section 6.2 (measured)", 4000.0, 1000.0, "Pa", "no leak model"),
+      mp::report_only("z", "Figure 6-3", 0.0, 12.5, "Pa", "")};
+  const mp::ValidationSummary s = mp::summarize(cases);
+  EXPECT_EQ(s.judged, 2);
+  EXPECT_EQ(s.passed, 1);
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_EQ(s.reported, 2);
+  const std::string h = mp::headline(s);
+  EXPECT_NE(h.find("judged 2: 1 passed, 1 failed; reported, not judged: 2"), std::string::npos)
+      << h;
+  EXPECT_EQ(mp::reported_line(cases[2]),
+            "m: 1000 Pa vs 4000 Pa (Section 6.2 (measured)), -75.0 %; not judged: no leak model");
+  EXPECT_EQ(mp::reported_line(cases[3]),
+            "z: 12.5 Pa vs 0 Pa (Figure 6-3), +12.5 Pa from a reference of 0; not judged: no "
+            "reason given");
+}

@@ -11,3 +11,10 @@ file(GLOB_RECURSE library_sources CONFIGURE_DEPENDS
 add_test(NAME style.function_length
          COMMAND function_length ${MICROCOMP_MAX_FUNCTION_LINES} ${library_sources})
 set_tests_properties(style.function_length PROPERTIES LABELS unit)
+
+# Every relative link of the Markdown files and every Markdown file a source comment
+# names exists (validation.md is the report validate writes).
+add_executable(link_check link_check.cpp)
+microcomp_set_warnings(link_check)
+add_test(NAME style.link_check COMMAND link_check ${PROJECT_SOURCE_DIR} validation.md)
+set_tests_properties(style.link_check PROPERTIES LABELS unit)

@@ -103,7 +103,7 @@ void report_oscillators(const DiaphragmStageResult& d, nlohmann::ordered_json se
         {m.force_per_volt, "N/(V kg^0.5)", "modal force of a unit drive, theta_k = phi_k^T f(1 V)",
          std::nullopt, settings});
     out.parameters.add(fmt::format("diaphragm.mode{}_volume_per_coordinate", k + 1),
-                       {m.volume, "m^3/kg^0.5",
+                       {m.volume, "m^2/kg^0.5",
                         "displaced volume of the mode per unit modal coordinate (along the "
                         "voltage bulge)",
                         std::nullopt, settings});

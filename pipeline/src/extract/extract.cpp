@@ -56,33 +56,54 @@ struct ExtractionStage {
   const char* name;
   bool feeds_lumped;
   bool (*enabled)(const ExtractOptions&);
-  void (*run)(const Device&, DerivedModel&, ExtractOutput&);
+  void (*run)(const Device&, DerivedModel&, ExtractOutput&, Progress&);
 };
 
 bool always(const ExtractOptions&) { return true; }
+
+/// The copy of the device file in the results folder.
+constexpr const char* kDeviceCopyName = "device.yaml";
+
+/// "stage 2/6: valve plate ...": what the progress line calls a stage.
+std::string stage_label(int index, int count, const std::string& name) {
+  return fmt::format("stage {}/{}: {}", index, count, name);
+}
 
 /// The stages in the order they run. The lumped stage follows them.
 const std::vector<ExtractionStage>& extraction_stages() {
   static const std::vector<ExtractionStage> stages = {
       {"diaphragm", true, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
          m.diaphragm = extract_diaphragm(d, o);
        }},
       {"theoretical pressure ratios", false, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
          extract_theoretical_ratios(with_derived_strokes(d, *m.diaphragm, o), o);
        }},
       {"valve plate and fluid-structure (planform FE + Reynolds film)", true, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o) { m.valves = extract_valves(d, o); }},
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
+         m.valves = extract_valves(d, o);
+       }},
       {"valve gap flow", false, always,
-       [](const Device& d, DerivedModel&, ExtractOutput& o) { extract_valve_flow(d, o); }},
+       [](const Device& d, DerivedModel&, ExtractOutput& o, Progress&) {
+         extract_valve_flow(d, o);
+       }},
       {"valve loss factors (Navier-Stokes)", true,
        [](const ExtractOptions& options) { return options.navier_stokes; },
-       [](const Device& d, DerivedModel& m, ExtractOutput& o) {
-         extract_loss_factors(d, m.valves, o);
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress& p) {
+         extract_loss_factors(d, m.valves, o, p);
        }},
   };
   return stages;
+}
+
+/// The stages these options run, in order (all enabled ones, or those the lumped
+/// model takes).
+std::vector<const ExtractionStage*> chosen_stages(const ExtractOptions& options, bool lumped_only) {
+  std::vector<const ExtractionStage*> chosen;
+  for (const ExtractionStage& stage : extraction_stages())
+    if (stage.enabled(options) && (stage.feeds_lumped || !lumped_only)) chosen.push_back(&stage);
+  return chosen;
 }
 
 /// Runs the stages (all, or those the lumped model takes). With `keep_going`, a
@@ -93,10 +114,13 @@ DerivedModel run_stages(const Device& device, const ExtractOptions& options, boo
   check_lumped_inputs(device, {options.navier_stokes});
   DerivedModel derived;
   bool first = true;
-  for (const ExtractionStage& stage : extraction_stages()) {
-    if (!stage.enabled(options) || (lumped_only && !stage.feeds_lumped)) continue;
+  const std::vector<const ExtractionStage*> chosen = chosen_stages(options, lumped_only);
+  const int count = static_cast<int>(chosen.size()) + (lumped_only ? 0 : 1);  // + lumped
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const ExtractionStage& stage = *chosen[i];
     try {
-      run_stage(device, progress, stage.name, [&] { stage.run(device, derived, out); });
+      run_stage(device, progress, stage_label(static_cast<int>(i) + 1, count, stage.name),
+                [&] { stage.run(device, derived, out, progress); });
     } catch (const SolverError& e) {
       if (!keep_going || first) throw;
       out.failure = ExtractFailure{stage.name, e.what()};
@@ -114,8 +138,9 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& options, P
   const DerivedModel derived = run_stages(device, options, false, true, progress, out);
   if (out.failure) return out;
   try {
-    run_stage(device, progress, "lumped performance",
-              [&] { extract_performance(device, derived, out); });
+    const int count = static_cast<int>(chosen_stages(options, false).size()) + 1;
+    run_stage(device, progress, stage_label(count, count, "lumped performance"),
+              [&] { extract_performance(device, derived, out, progress); });
   } catch (const SolverError& e) {
     // What was computed before stays: the folder is committed, and says so.
     out.failure = ExtractFailure{"lumped performance", e.what()};
@@ -135,12 +160,16 @@ void write_extract_results(const Device& device, const ExtractOutput& output,
                            const std::string& version) {
   nlohmann::ordered_json doc = output.parameters.to_json(device.name, version);
   doc["device_file"] = device.source;
+  // The device file itself is kept beside the results (device.yaml), fingerprinted.
+  doc["device_file_copy"] = kDeviceCopyName;
+  doc["device_file_sha256"] = sha256_hex(device.text);
   doc["status"] = output.failure ? nlohmann::ordered_json{{"complete", false},
                                                           {"failed_stage", output.failure->stage},
                                                           {"error", output.failure->error}}
                                  : nlohmann::ordered_json{{"complete", true}};
   doc["lumped_inputs"] = output.lumped_inputs;
   write_file(folder.path("parameters.json"), doc.dump(2) + "\n");
+  write_file(folder.path(kDeviceCopyName), device.text);
   for (const Table& t : output.tables) write_csv(t, folder.path(t.file_name));
   for (const auto& [name, write] : output.files) write_file(folder.path(name), write);
   if (options.plots)

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <array>
+#include <functional>
 #include <memory>
 
 #include "microcomp/cfd/navier_stokes.hpp"
@@ -19,6 +21,9 @@ namespace microcomp::pipeline {
 
 namespace {
 
+/// Pressure drops at the working gap, Pa: the working range of Fig. 4-11.
+constexpr std::array<double, 4> kWorkingRangeDrops = {500.0, 2000.0, 4500.0, 7000.0};
+
 /// What the Navier-Stokes reference computed at one valve's working gap.
 struct WorkingGapFlow {
   std::vector<double> pressure_drops;          // Pa
@@ -30,10 +35,12 @@ struct WorkingGapFlow {
   fit::ValveCurveFit flow_coefficient;         // Ceres: C_f with sigma
 };
 
-WorkingGapFlow compute_working_gap_flow(const Device& device, const Valve& valve) {
+WorkingGapFlow compute_working_gap_flow(const Device& device, const Valve& valve,
+                                        const std::function<void()>& point_done) {
   WorkingGapFlow w;
   cfd::LossFactorOptions options;
-  w.pressure_drops = {500.0, 2000.0, 4500.0, 7000.0};  // the working range of Fig. 4-11
+  options.flow.point_done = point_done;
+  w.pressure_drops = {kWorkingRangeDrops.begin(), kWorkingRangeDrops.end()};
   // One sweep at the working gap: the row of the table and the field for VTU.
   const cfd::ValveFlowGeometry geometry = valve_gap_geometry(valve);
   const physics::Gas& gas = device.gas;
@@ -140,19 +147,23 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
   if (w.sweep->points.back().converged)
     out.files.emplace_back(stem + "valve_flow_field.vtu", [sweep = w.sweep](std::ostream& stream) {
       const auto fields = cfd::flow_vtu_fields(sweep->problem, sweep->last_solution);
-      meshes::write_vtu(stream, sweep->problem.mesh, fields);
+      meshes::write_vtu(stream, sweep->problem.mesh, fields, {}, cfd::valve_flow_region_names());
     });
 }
 
 }  // namespace
 
 void extract_loss_factors(const Device& device, std::vector<ValveDerivation>& valves,
-                          ExtractOutput& out) {
+                          ExtractOutput& out, Progress& progress) {
   valves.resize(device.valves.size());
+  int total = 0, done = 0;
+  for (const Valve& valve : device.valves)
+    if (valve.initial_gap > 0.0) total += static_cast<int>(kWorkingRangeDrops.size());
+  const auto count = progress.counter("Navier-Stokes points at the working gap");
   for (std::size_t v = 0; v < device.valves.size(); ++v) {
     const Valve& valve = device.valves[v];
     if (!(valve.initial_gap > 0.0)) continue;  // no working gap to evaluate
-    const WorkingGapFlow w = compute_working_gap_flow(device, valve);
+    const WorkingGapFlow w = compute_working_gap_flow(device, valve, [&] { count(++done, total); });
     report_working_gap_flow(device, valve, w, out);
     valves[v].loss_factors = w.loss_factors;
     if (w.flow_coefficient.fit.converged)

@@ -10,6 +10,6 @@ namespace microcomp::pipeline {
 
 /// xi1, xi2 and the Bernoulli C_f fitted to the same points; fills them into `valves`.
 void extract_loss_factors(const Device& device, std::vector<ValveDerivation>& valves,
-                          ExtractOutput& out);
+                          ExtractOutput& out, Progress& progress);
 
 }  // namespace microcomp::pipeline

@@ -266,7 +266,7 @@ void append_mode_candidates(const Device& device, const DiaphragmStroke* d,
     out.push_back(derived(q + "frequency", "Hz", read(m ? m->frequency : 0.0), "f_k"));
     out.push_back(derived(q + "force_per_volt", "N/(V kg^0.5)", read(m ? m->force_per_volt : 0.0),
                           "theta_k = phi_k^T f(1 V)"));
-    out.push_back(derived(q + "volume_per_coordinate", "m^3/kg^0.5",
+    out.push_back(derived(q + "volume_per_coordinate", "m^2/kg^0.5",
                           read(m ? chamber_sign * m->volume : 0.0),
                           fmt::format("Gamma_k, the mode's volume with the sign of the {} chamber",
                                       chamber_sign > 0.0 ? "bottom" : "top")));

@@ -158,7 +158,7 @@ std::vector<double> survey_frequencies(const lumped::Compressor& c) {
 /// The maximum pressure rise, the same with the device file's valve values
 /// pinned (not for long common periods), and the curve between zero and it.
 void compute_maximum_and_curve(const Device& device, const DerivedModel& derived,
-                               LumpedPerformance& r) {
+                               LumpedPerformance& r, Progress& progress) {
   const lumped::Compressor& compressor = r.model.compressor;
   r.max = lumped::max_pressure_rise(compressor, r.options);
   // A compressor that does not pump forward has no zero-flow back pressure to
@@ -176,7 +176,8 @@ void compute_maximum_and_curve(const Device& device, const DerivedModel& derived
   const double top = r.max.pumps_forward ? r.max.max_pressure_rise : 0.0;
   for (int i = 0; i < points; ++i) back_pressures.push_back(top * i / (points - 1));
   if (!r.max.pumps_forward) back_pressures.resize(1);
-  r.curve = lumped::performance_curve(compressor, back_pressures, r.options);
+  r.curve = lumped::performance_curve(compressor, back_pressures, r.options, 0,
+                                      progress.counter("performance curve"));
   for (const auto& p : r.curve)
     if (!p.converged)
       throw SolverError("performance curve point",
@@ -186,23 +187,24 @@ void compute_maximum_and_curve(const Device& device, const DerivedModel& derived
 /// The frequency survey: a survey, not the headline numbers, so a point that does
 /// not settle within a few hundred cycles is left out with a warning instead of
 /// stalling extract; refined at each peak for the dynamic diaphragm.
-void compute_frequency_survey(LumpedPerformance& r) {
+void compute_frequency_survey(LumpedPerformance& r, Progress& progress) {
   const lumped::Compressor& compressor = r.model.compressor;
   lumped::SolverOptions survey = r.options;
   survey.max_cycles = 400;
-  r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor), survey);
+  r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor), survey, {}, 0,
+                                    progress.counter("frequency survey"));
   if (compressor.stages.front().stroke_model != lumped::StrokeModel::dynamic) return;
-  r.best_pressure =
-      lumped::refine_frequency_peak(compressor, r.sweep, lumped::SweepObjective::pressure_rise,
-                                    kRefineRounds, kRefinePoints, survey);
-  r.best_flow = lumped::refine_frequency_peak(compressor, r.best_pressure.points,
-                                              lumped::SweepObjective::free_flow, kRefineRounds,
-                                              kRefinePoints, survey);
+  r.best_pressure = lumped::refine_frequency_peak(
+      compressor, r.sweep, lumped::SweepObjective::pressure_rise, kRefineRounds, kRefinePoints,
+      survey, {}, 0, progress.counter("pressure peak refinement"));
+  r.best_flow = lumped::refine_frequency_peak(
+      compressor, r.best_pressure.points, lumped::SweepObjective::free_flow, kRefineRounds,
+      kRefinePoints, survey, {}, 0, progress.counter("flow peak refinement"));
   r.sweep = r.best_flow.points;
 }
 
 LumpedPerformance compute_performance(const Device& device, const DerivedModel& derived,
-                                      LumpedModel model) {
+                                      LumpedModel model, Progress& progress) {
   LumpedPerformance r;
   r.model = std::move(model);
   // Stages at unrelated frequencies repeat only after their common period (4.8
@@ -217,8 +219,8 @@ LumpedPerformance compute_performance(const Device& device, const DerivedModel& 
     r.options.max_cycles = kLongPeriodCycles;
     r.options.subharmonic_orders = 1;
   }
-  compute_maximum_and_curve(device, derived, r);
-  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9) compute_frequency_survey(r);
+  compute_maximum_and_curve(device, derived, r, progress);
+  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9) compute_frequency_survey(r, progress);
   return r;
 }
 
@@ -481,14 +483,15 @@ void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
 
 }  // namespace
 
-void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out) {
+void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out,
+                         Progress& progress) {
   // The model and its inputs are reported before the runs, so a failed run
   // still leaves what it ran on.
   LumpedModel model = lumped_model_of(device, derived);
   out.lumped_inputs = lumped_inputs_json(model.inputs);
   out.lumped_model = model.compressor;
   note_valve_inputs(model, out);
-  const LumpedPerformance r = compute_performance(device, derived, std::move(model));
+  const LumpedPerformance r = compute_performance(device, derived, std::move(model), progress);
   if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9)
     out.notes.push_back(fmt::format(
         "performance: the stage frequencies repeat every {:.0f} strokes of stage 1 (common "

@@ -7,6 +7,7 @@
 namespace microcomp::pipeline {
 
 /// On the model the adapter builds from the device and `derived` (lumped_inputs.hpp).
-void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out);
+void extract_performance(const Device& device, const DerivedModel& derived, ExtractOutput& out,
+                         Progress& progress);
 
 }  // namespace microcomp::pipeline

@@ -26,7 +26,7 @@ void write_valve_vtu(std::ostream& out, const fem::ValvePlateCharacterization& c
   for (std::size_t k = 0; k < c.modal.w.size(); ++k)
     fields.push_back(
         {fmt::format("mode{}_{:.0f}Hz_w", k + 1, c.modal.frequency[k]), 1, c.modal.w[k]});
-  meshes::write_vtu(out, c.mesh, fields);
+  meshes::write_vtu(out, c.mesh, fields, {}, meshes::valve_region_names(c.mesh));
 }
 
 /// What each structural model is, for the parameters' model strings.

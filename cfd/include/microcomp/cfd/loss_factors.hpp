@@ -19,6 +19,7 @@
 // printed, physics::loss_factor_pressure_drop).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct LossFactorOptions {
                                         8785.7, 10857.1, 12928.6, 15000.0};
   ValveFlowOptions flow;  ///< mesh, Newton, continuation, Mach warning level
   int threads = 0;        ///< OpenMP threads over heights; 0 = the OpenMP default
+  /// Called with (points done, points in the table) after each point, one call at
+  /// a time whatever the thread count (progress reporting).
+  std::function<void(int done, int total)> on_point;
 
   /// Throws InputError ("options.gap_heights[k]", "options.pressure_drops[k]", ...).
   void validate() const;

@@ -180,6 +180,10 @@ enum ValveBoundaryTag : int {
 };
 /// Region tags of the valve mesh.
 enum ValveRegionTag : int { valve_region_hole = 1, valve_region_gap = 2, valve_region_outlet = 3 };
+/// The valve mesh's region names for VTU ("hole", "gap", "outlet").
+inline std::vector<meshes::RegionName> valve_flow_region_names() {
+  return {{valve_region_hole, "hole"}, {valve_region_gap, "gap"}, {valve_region_outlet, "outlet"}};
+}
 
 /// The Navier-Stokes valve flow domain: the seat hole, the radial gap over the seat
 /// land and the outlet beyond the plate. Its gap alone is radial_gap() (radial_gap.hpp),
@@ -234,6 +238,9 @@ struct ValveFlowOptions {
   double laminar_reynolds = 2000.0;
   /// Backflow stabilisation on the outlet (entrainment through the top face).
   bool outlet_backflow_stabilization = true;
+  /// Called after each pressure drop of a sweep, converged or failed (progress
+  /// reporting). Sweeps of a table run on several threads: it must be thread-safe.
+  std::function<void()> point_done;
 
   void validate() const;
 };

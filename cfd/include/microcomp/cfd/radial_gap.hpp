@@ -41,10 +41,10 @@ double lubrication_load(const RadialGap& gap, double pressure_drop);
 double equilibrium_gap(const RadialGap& gap, double pressure_drop, double stiffness,
                        double xi = 1.0);
 
-/// Mean radial velocity at radius r (m/s): U = Q / (2 pi r h)   (Eq. 3-6).
+/// Mean radial velocity at radius r (m/s): U = Q / (2 pi r h)   (Eq. 3-7).
 double mean_velocity(const RadialGap& gap, double volume_flow, double radius);
 
-/// Reynolds number at radius r: Re = rho U Dh / mu with Dh = 2 h   (Eq. 3-5, 3-8).
+/// Reynolds number at radius r: Re = rho U Dh / mu with Dh = 2 h   (Eq. 3-6, 3-8).
 double reynolds_number(const RadialGap& gap, const physics::Gas& gas, double volume_flow,
                        double radius);
 

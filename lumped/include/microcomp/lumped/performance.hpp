@@ -12,11 +12,16 @@
 
 namespace microcomp::lumped {
 
+/// Called with (points done, points in the sweep) after each point, one call at a
+/// time whatever the thread count (progress reporting); empty = no calls.
+using PointProgress = std::function<void(int done, int total)>;
+
 /// Flow vs back pressure: one OperatingPoint per entry of back_pressures (Pa
 /// gauge), same order. threads <= 0: OpenMP default; 1: serial.
 std::vector<OperatingPoint> performance_curve(const Compressor& compressor,
                                               const std::vector<double>& back_pressures,
-                                              const SolverOptions& options = {}, int threads = 0);
+                                              const SolverOptions& options = {}, int threads = 0,
+                                              const PointProgress& progress = {});
 
 struct MaxPressureOptions {
   double pressure_tolerance = 1.0;  // Pa, on the zero-flow back pressure
@@ -77,7 +82,8 @@ struct FrequencyPoint {
 std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
                                             const std::vector<double>& frequencies,
                                             const SolverOptions& options = {},
-                                            const MaxPressureOptions& search = {}, int threads = 0);
+                                            const MaxPressureOptions& search = {}, int threads = 0,
+                                            const PointProgress& progress = {});
 
 /// What a frequency sweep looks for: the drive frequency of the largest
 /// zero-flow pressure rise, or of the largest flow at zero back pressure.
@@ -101,7 +107,8 @@ struct FrequencyPeak {
 FrequencyPeak refine_frequency_peak(const Compressor& compressor, std::vector<FrequencyPoint> grid,
                                     SweepObjective objective, int rounds = 2, int points = 6,
                                     const SolverOptions& options = {},
-                                    const MaxPressureOptions& search = {}, int threads = 0);
+                                    const MaxPressureOptions& search = {}, int threads = 0,
+                                    const PointProgress& progress = {});
 
 /// Figure 4-28: two-stage compressor, stage 1 at f1, stage 2 at ratio*f1, its
 /// drive voltage `phase` (rad) ahead of stage 1's (Stage::set_drive: a stroke
@@ -116,6 +123,6 @@ std::vector<PhaseMapPoint> phase_frequency_map(const Compressor& two_stage, doub
                                                const std::vector<double>& phases,
                                                const SolverOptions& options = {},
                                                const MaxPressureOptions& search = {},
-                                               int threads = 0);
+                                               int threads = 0, const PointProgress& progress = {});
 
 }  // namespace microcomp::lumped

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "microcomp/meshes/triangle_mesh.hpp"
+#include "microcomp/meshes/vtu.hpp"
 
 namespace microcomp::meshes {
 
@@ -146,6 +147,14 @@ PlanarDomain concentric_disc_domain(const std::vector<double>& radii, double bou
 TriangleMesh mesh_concentric_discs(const std::vector<double>& radii,
                                    const PlanformMeshOptions& options = {},
                                    const std::string& field = "disc.radii");
+
+/// Names of the regions of a tethered-valve mesh (tethered or outline form), for
+/// VTU: "seat_hole", "seat_land", "arm_<k>" (region arm_base + k), for the tags it has.
+std::vector<RegionName> valve_region_names(const TriangleMesh& mesh);
+
+/// Names of the regions of a concentric-disc mesh: "centre_disc" (region 0),
+/// "annulus_<k>" (region k, r_(k-1) < r < r_k), for the tags the mesh has.
+std::vector<RegionName> concentric_disc_region_names(const TriangleMesh& mesh);
 
 /// A polygon with holes: outer boundary (edge tag `outer_tag`), holes (edge tag
 /// hole_tag_base + hole index), one region with `region_tag`.

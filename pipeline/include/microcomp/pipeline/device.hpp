@@ -146,6 +146,7 @@ struct Device {
   std::string name;
   std::string description;
   std::string source;  // the file it was read from ("<built-in>" for the default)
+  std::string text;    // the YAML it was parsed from, byte for byte (kept with the results)
   Diaphragm diaphragm;
   std::vector<Valve> valves;
   std::vector<Stage> stages;

@@ -73,7 +73,17 @@ struct NamedFit {
   std::vector<fit::Estimate> cross_checks;
   /// Cross-checks that could not be computed, and why (the fit itself stands).
   std::vector<std::string> notes{};
+  /// False when the fitted model does not reproduce its data (a calibration whose
+  /// best parameters still leave more than a quarter of the data's sum of squares
+  /// unexplained); `reproduction` says how far it is.
+  bool reproduces_data = true;
+  std::string reproduction{};
 };
+
+/// What became of a fit, worst first: "not_converged", "does_not_reproduce_data",
+/// "at_bound" (converged, some parameter on a bound: the best the bounds allow,
+/// its sigma only indicative), "converged".
+std::string fit_status(const NamedFit& fit);
 
 struct FitCommandOutput {
   std::vector<NamedFit> fits;
@@ -97,9 +107,14 @@ FitCommandOutput run_fit(const FitCommandArgs& args);
 std::string format_fit_table(const FitCommandOutput& output);
 
 /// run_fit, then prints the table to `out` and writes DIR/fit.json and
-/// DIR/fit_curve.csv. Returns 0 if every fit converged, 3 (the solver-failure
-/// exit code) if one did not (its results are still written, marked
-/// "converged": false).
-int run_fit_command(const FitCommandArgs& args, std::ostream& out);
+/// DIR/fit_curve.csv; a fit at a bound or one that does not reproduce its data is
+/// also warned about on `warnings` (stderr). Returns 0 if every fit converged (at a
+/// bound included), 3 (the solver-failure exit code) if one did not, 5 if one
+/// converged but does not reproduce its data; the results are written in every
+/// case, each fit with its "status".
+int run_fit_command(const FitCommandArgs& args, std::ostream& out, std::ostream& warnings);
+
+/// Exit code of a fit whose model converged but cannot reproduce its data.
+inline constexpr int kExitFitDoesNotReproduceData = 5;
 
 }  // namespace microcomp::pipeline

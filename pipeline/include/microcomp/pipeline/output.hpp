@@ -131,4 +131,8 @@ void write_file(const std::filesystem::path& path, std::string_view content);
 /// The same for content produced by `write` into a stream.
 void write_file(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
+/// SHA-256 of bytes as 64 lower-case hex digits (FIPS 180-4, by OpenSSL's libcrypto):
+/// the fingerprint of the device file a result was computed from.
+std::string sha256_hex(std::string_view bytes);
+
 }  // namespace microcomp::pipeline

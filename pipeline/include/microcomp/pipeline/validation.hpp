@@ -61,6 +61,23 @@ struct ValidationGroup {
 /// Every registered group, in a fixed order (theory, diaphragm, lumped, ...).
 std::vector<ValidationGroup> validation_groups();
 
+/// How many cases were judged (and of those passed, failed) and how many reported.
+struct ValidationSummary {
+  int judged = 0;
+  int passed = 0;
+  int failed = 0;
+  int reported = 0;  // informational: compared, not judged
+};
+ValidationSummary summarize(const std::vector<ValidationCase>& cases);
+
+/// "judged 47: 47 passed, 0 failed; reported, not judged: 32 (their distance from
+/// the source below)": the first line of validate and of validation.md.
+std::string headline(const ValidationSummary& summary);
+
+/// One line for a reported case: how far it is from its source and why it is not
+/// judged ("name: 1.23 kPa vs 4.56 kPa (Section 6.2), -73 %; not judged: <note>").
+std::string reported_line(const ValidationCase& reported);
+
 /// Writes validation.md and validation.json ({"cases": [...]}) into folder.
 void write_validation_report(const std::vector<ValidationCase>& cases,
                              const std::filesystem::path& folder, const std::string& version);
