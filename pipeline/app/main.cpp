@@ -275,14 +275,18 @@ int run_loss_factors_command(const LossFactorArgs& args) {
   const mp::Table points =
       mp::loss_factor_points_csv(table, "valve_pressure_flow_navier_stokes.csv");
   mp::write_csv(points, folder.path(points.file_name));
+  const mp::Table printed = mp::published_loss_factors("table_3_7_printed.csv");
+  mp::write_csv(printed, folder.path(printed.file_name));
   mp::render_plot({"loss_factors",
                    summary.file_name,
-                   "Loss factors from Navier-Stokes (Eq. 3-23/3-24)",
+                   "Loss factors from Navier-Stokes (Eq. 3-23/3-24) beside Table 3-7 as printed",
                    "gap height [m]",
                    "loss factor [-]",
                    {{"xi1 (total drop)", 1, 4, "linespoints"},
                     {"xi2 (total drop)", 1, 6, "linespoints"},
-                    {"xi1 (gap alone)", 1, 8, "linespoints"}},
+                    {"xi1 (gap alone)", 1, 8, "linespoints"},
+                    {"xi1, Table 3-7 (printed)", 1, 2, "points pt 7", printed.file_name},
+                    {"xi2, Table 3-7 (printed)", 1, 3, "points pt 5", printed.file_name}},
                    false,
                    false},
                   folder.path(""));

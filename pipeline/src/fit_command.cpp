@@ -24,6 +24,7 @@
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/output.hpp"
+#include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::pipeline {
@@ -789,6 +790,30 @@ std::string fit_status(const NamedFit& fit) {
   return "converged";
 }
 
+/// fit_curve's plot: the data as points against each fitted model as a line (the
+/// loss-factor fit, over several gap heights, as points: drop against flow).
+PlotSpec fit_plot(const std::string& kind, const Table& curve) {
+  PlotSpec plot;
+  plot.name = "fit_curve";
+  plot.csv_file = curve.file_name;
+  plot.title = "fit " + kind + ": data and fitted model";
+  const bool loss = kind == "loss-factors";
+  const int x = loss ? 2 : 1;
+  const int data = loss ? 3 : 2;
+  plot.x_label = curve.columns[static_cast<std::size_t>(x - 1)];
+  plot.y_label = curve.columns[static_cast<std::size_t>(data - 1)];
+  for (std::string* label : {&plot.x_label, &plot.y_label})
+    std::replace(label->begin(), label->end(), '_', ' ');
+  const bool curve_only = kind == "mount";  // f1(k_theta): a model curve, no data column
+  plot.log_x = curve_only;
+  plot.series.push_back(
+      {curve_only ? "plate FE f1" : "data", x, data, curve_only ? "lines" : "points pt 7"});
+  for (std::size_t c = static_cast<std::size_t>(data); c < curve.columns.size(); ++c)
+    plot.series.push_back({curve.columns[c].substr(0, curve.columns[c].find(" [")), x,
+                           static_cast<int>(c) + 1, loss ? "points pt 6" : "lines"});
+  return plot;
+}
+
 int run_fit_command(const FitCommandArgs& args, std::ostream& out, std::ostream& warnings) {
   const std::filesystem::path dir = args.output.empty()
                                         ? std::filesystem::path("results") / ("fit-" + args.kind)
@@ -798,6 +823,8 @@ int run_fit_command(const FitCommandArgs& args, std::ostream& out, std::ostream&
   const FitCommandOutput result = run_fit(args);
   write_file(folder.path("fit.json"), result.json.dump(2) + "\n");
   write_csv(result.curve, folder.path("fit_curve.csv"));
+  if (!result.curve.columns.empty())
+    render_plot(fit_plot(args.kind, result.curve), folder.path(""));
   folder.commit();
   out << format_fit_table(result)
       << fmt::format("results: {}/fit.json, {}/fit_curve.csv\n", dir.string(), dir.string());

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "microcomp/pipeline/csv.hpp"
+
 namespace microcomp::pipeline {
 
 cfd::ValveFlowGeometry valve_gap_geometry(const Valve& valve) {
@@ -72,6 +74,15 @@ Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::strin
                         p.converged ? 1.0 : 0.0, double(p.unknowns), double(p.newton_iterations),
                         p.mach_warning ? 1.0 : 0.0, p.hole_reynolds,
                         p.reynolds_warning ? 1.0 : 0.0});
+  return t;
+}
+
+Table published_loss_factors(const std::string& file_name) {
+  const CsvTable printed = CsvTable::embedded("validation/data/loss_factors_table_3_7.csv");
+  Table t{file_name, {"gap_height [m]", "xi1 [-]", "xi2 [-]"}, {}};
+  for (std::size_t r = 0; r < printed.rows(); ++r)
+    t.rows.push_back(
+        {printed.number(r, "h_um") * 1e-6, printed.number(r, "xi1"), printed.number(r, "xi2")});
   return t;
 }
 

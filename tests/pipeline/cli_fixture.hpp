@@ -7,12 +7,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "device_text.hpp"
+#include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::test {
 
@@ -68,5 +73,87 @@ class CliTest : public ::testing::Test {
 
   fs::path dir_;
 };
+
+/// "name [unit]" -> "unit" ("" without brackets; "-" is dimensionless too).
+inline std::string bracket_unit(const std::string& label) {
+  const auto open = label.rfind('[');
+  if (open == std::string::npos || label.empty() || label.back() != ']') return "";
+  const std::string unit = label.substr(open + 1, label.size() - open - 2);
+  return unit == "-" ? "" : unit;
+}
+
+/// Reads back one gnuplot script of a results folder: every series' CSV exists and
+/// has the plotted columns; each axis label's unit has the dimension of the CSV
+/// column's SI unit, and the script's scale factor is the ratio of the two units
+/// (by the unit parser, independently of the plot code); a rescaled axis reads in
+/// [0.1, 1e4). Returns the number of series checked.
+inline int check_plot_script(const fs::path& script) {
+  namespace mp = microcomp::pipeline;
+  std::ifstream in(script);
+  EXPECT_TRUE(in.good()) << script;
+  std::string line, x_label, y_label, plot_line;
+  static const std::regex label(R"re(set ([xy])label "(.*)")re");
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_match(line, m, label)) (m[1] == "x" ? x_label : y_label) = m[2];
+    if (line.rfind("plot ", 0) == 0 && plot_line.empty()) plot_line = line;
+  }
+  EXPECT_FALSE(plot_line.empty()) << script << ": no plot command";
+  static const std::regex series(
+      R"re("([^"]+)" using \(\$(\d+)\*([^)]+)\):\(\$(\d+)\*([^)]+)\))re");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(plot_line.begin(), plot_line.end(), series);
+       it != std::sregex_iterator(); ++it, ++checked) {
+    const fs::path csv = script.parent_path() / (*it)[1].str();
+    EXPECT_TRUE(fs::exists(csv)) << script << ": " << csv;
+    std::ifstream data(csv);
+    std::string header;
+    std::getline(data, header);
+    std::vector<std::string> columns;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
+    std::vector<std::vector<double>> values(columns.size());
+    for (std::string row; std::getline(data, row);) {
+      std::stringstream rs(row);
+      std::size_t c = 0;
+      for (std::string cell; std::getline(rs, cell, ',') && c < values.size(); ++c)
+        values[c].push_back(std::strtod(cell.c_str(), nullptr));
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::size_t column = std::stoul((*it)[axis == 0 ? 2 : 4]) - 1;
+      const double factor = std::stod((*it)[axis == 0 ? 3 : 5]);
+      EXPECT_LT(column, columns.size()) << script << ": column " << column + 1 << " of " << csv;
+      if (column >= columns.size()) continue;
+      const std::string si = bracket_unit(columns[column]);
+      const std::string shown = bracket_unit(axis == 0 ? x_label : y_label);
+      const mp::Quantity si_unit = mp::parse_unit(si), shown_unit = mp::parse_unit(shown);
+      EXPECT_TRUE(si_unit.dimension == shown_unit.dimension)
+          << script << ": axis [" << shown << "] plots column '" << columns[column] << "'";
+      EXPECT_NEAR(factor / (si_unit.value / shown_unit.value), 1.0, 1e-5)
+          << script << ": " << si << " -> " << shown;
+      double peak = 0.0;
+      for (double v : values[column])
+        if (std::isfinite(v)) peak = std::max(peak, std::abs(v) * factor);
+      if (factor != 1.0 && peak > 0.0) {
+        EXPECT_GE(peak, 0.1) << script << ": axis [" << shown << "] reads below 0.1";
+        EXPECT_LT(peak, 1e4) << script << ": axis [" << shown << "] reads 1e4 or more";
+      }
+    }
+  }
+  EXPECT_GT(checked, 0) << script;
+  return checked;
+}
+
+/// Every gnuplot script in a folder, read back; returns the script names.
+inline std::vector<std::string> check_plot_scripts(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().extension() == ".gp") {
+      check_plot_script(e.path());
+      names.push_back(e.path().stem().string());
+    }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 }  // namespace microcomp::test

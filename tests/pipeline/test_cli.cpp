@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -25,8 +26,21 @@ using microcomp::test::CliTest;
 using microcomp::test::slurp;
 
 TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
-  const CliRun r = run("extract -o out --quiet --no-plots");
+  const CliRun r = run("extract -o out --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Every plot read back from its script: its data file, its axis units.
+  const std::vector<std::string> plots = microcomp::test::check_plot_scripts(dir_ / "out");
+  for (const char* expected :
+       {"diaphragm_frequency_response", "diaphragm_profile", "frequency_sweep_deflection",
+        "frequency_sweep_flow", "frequency_sweep_pressure", "performance_curve",
+        "theoretical_ratio_vs_stages", "valve_flexible_flow", "valve_flexible_lift",
+        "valve_pressure_flow", "valve_pressure_flow_navier_stokes", "valve_ring_down"})
+    EXPECT_NE(std::find(plots.begin(), plots.end(), expected), plots.end()) << expected;
+  // The drive frequency is marked on the response, the measured end points overlaid.
+  EXPECT_NE(slurp(dir_ / "out/diaphragm_frequency_response.gp").find("stage 1 drive"),
+            std::string::npos);
+  EXPECT_NE(slurp(dir_ / "out/performance_curve.gp").find("performance_measured.csv"),
+            std::string::npos);
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   EXPECT_EQ(doc["device"], "le-single-stage");
   // Table 5-2: 1.95 for the fabricated single stage (Eq. 4-1, n = 1.401).
@@ -166,11 +180,15 @@ TEST_F(CliTest, ReadmeFitAndLossFactorExamplesRun) {
       run("fit ring-down '" MICROCOMP_SOURCE_DIR "/validation/examples/fit/ring_down.csv' -o fit");
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "fit/fit.json"));
-  EXPECT_FALSE(doc.empty());
+  EXPECT_EQ(doc["status"], "converged");
+  EXPECT_EQ(microcomp::test::check_plot_scripts(dir_ / "fit"),
+            std::vector<std::string>{"fit_curve"});
   // Thin gap, low Re: the Navier-Stokes loss factor of the total drop is close
   // to lubrication theory's 1 (hole and turns add a few per cent).
   const CliRun loss = run("loss-factors --heights '5 um' --pressures '0.5 kPa' '1 kPa' -o lf -q");
   ASSERT_EQ(loss.exit_code, 0) << loss.err;
+  // Table 3-7 as printed is overlaid on the regenerated loss factors.
+  EXPECT_EQ(microcomp::test::check_plot_script(dir_ / "lf/loss_factors.gp"), 5);
   const std::string csv = slurp(dir_ / "lf/loss_factors.csv");
   const auto line = csv.substr(csv.find('\n') + 1);
   double h = 0, a1 = 0, a2 = 0, xi1 = 0;

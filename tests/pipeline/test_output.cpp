@@ -18,6 +18,8 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/output.hpp"
+#include "microcomp/pipeline/plot.hpp"
+#include "microcomp/pipeline/units.hpp"
 
 namespace mp = microcomp::pipeline;
 namespace fs = std::filesystem;
@@ -364,4 +366,44 @@ TEST(Sha256, MatchesTheNistExampleDigests) {
   EXPECT_EQ(mp::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(mp::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+// A one-point curve carries a visible note; a log axis over less than a decade is
+// drawn linear; the engineering unit follows the data's magnitude.
+TEST(Plot, DegenerateDataIsNotedAndShortLogAxesAreLinear) {
+  const auto dir = std::filesystem::temp_directory_path() / "microcomp-test-plot";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "one.csv") << "back_pressure [Pa],flow [kg/s]\n0,3e-7\n";
+  std::ofstream(dir / "ratio.csv") << "stages [-],ratio [-]\n1,1.04\n2,1.2\n3,1.5\n";
+  mp::render_plot({"one", "one.csv", "t", "back pressure [Pa]", "flow [kg/s]", {{"m", 1, 2}}}, dir);
+  mp::render_plot({"ratio", "ratio.csv", "t", "stages", "ratio", {{"r", 1, 2}}, false, true}, dir);
+  std::stringstream one, ratio;
+  one << std::ifstream(dir / "one.gp").rdbuf();
+  ratio << std::ifstream(dir / "ratio.gp").rdbuf();
+  EXPECT_NE(one.str().find("note: one point only"), std::string::npos) << one.str();
+  EXPECT_NE(one.str().find("set ylabel \"flow [sccm]\""), std::string::npos) << one.str();
+  EXPECT_EQ(ratio.str().find("set logscale y"), std::string::npos) << ratio.str();
+  EXPECT_EQ(ratio.str().find("note:"), std::string::npos) << ratio.str();
+  std::filesystem::remove_all(dir);
+}
+
+// Each ladder step against the unit parser: the factor is SI per display unit.
+TEST(Plot, DisplayUnitsFollowTheMagnitudeAndConvertExactly) {
+  struct Case {
+    const char* si;
+    double max_abs;
+    const char* unit;
+  };
+  for (const Case& c :
+       {Case{"m", 4e-6, "um"}, Case{"m", 12.5e-3, "mm"}, Case{"m", 3e-8, "nm"},
+        Case{"Pa", 500.0, "Pa"}, Case{"Pa", 15e3, "kPa"}, Case{"Hz", 5800.0, "kHz"},
+        Case{"s", 3e-3, "ms"}, Case{"m^3/s", 1e-9, "uL/min"}, Case{"m^3/s", 3e-8, "mL/min"},
+        Case{"kg/s", 6e-7, "sccm"}, Case{"m/V", 5e-8, "nm/V"}, Case{"-", 2.0, "-"}}) {
+    const mp::DisplayUnit d = mp::display_unit(c.si, c.max_abs);
+    EXPECT_EQ(d.unit, c.unit) << c.si << " " << c.max_abs;
+    if (std::string(c.si) == "-") continue;
+    EXPECT_NEAR(d.factor * mp::parse_unit(d.unit).value / mp::parse_unit(c.si).value, 1.0, 1e-12)
+        << c.si << " -> " << d.unit;
+  }
 }

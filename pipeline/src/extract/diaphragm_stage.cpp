@@ -185,7 +185,7 @@ void report_dynamics(const Device& device, const DiaphragmStageResult& d, Extrac
 }
 
 /// The static profile per volt and per pascal, and the frequency sweep.
-void report_curves(const DiaphragmStageResult& d, ExtractOutput& out) {
+void report_curves(const Device& device, const DiaphragmStageResult& d, ExtractOutput& out) {
   Table profile{"diaphragm_profile.csv", {"r [m]", "w_per_volt [m/V]", "w_per_pascal [m/Pa]"}, {}};
   for (std::size_t i = 0; i < d.plate.per_volt.r.size(); ++i)
     profile.rows.push_back({d.plate.per_volt.r[i], d.plate.per_volt.w[i], d.plate.per_pascal.w[i]});
@@ -208,15 +208,20 @@ void report_curves(const DiaphragmStageResult& d, ExtractOutput& out) {
                              std::arg(sweep.center_deflection[i]) * 180.0 / std::numbers::pi,
                              std::abs(sweep.stroke_volume[i])});
   out.tables.push_back(std::move(response));
-  out.plots.push_back({"diaphragm_frequency_response",
-                       "diaphragm_frequency_response.csv",
-                       fmt::format("Center deflection amplitude at {:g} V (zeta = {:g})",
-                                   d.options.drive_voltage, d.options.damping_ratio),
-                       "frequency [Hz]",
-                       "center deflection amplitude [m]",
-                       {{"plate FE", 1, 2, "lines"}},
-                       false,
-                       true});
+  PlotSpec plot{"diaphragm_frequency_response",
+                "diaphragm_frequency_response.csv",
+                fmt::format("Center deflection amplitude at {:g} V (zeta = {:g}, {})",
+                            d.options.drive_voltage, d.options.damping_ratio,
+                            device.diaphragm.damping_ratio ? "device file" : "assumed"),
+                "frequency [Hz]",
+                "center deflection amplitude [m]",
+                {{"plate FE", 1, 2, "lines"}},
+                false,
+                true};
+  for (std::size_t j = 0; j < device.stages.size(); ++j)
+    plot.x_markers.push_back(
+        {device.stages[j].drive.frequency, fmt::format("stage {} drive", j + 1)});
+  out.plots.push_back(std::move(plot));
 }
 
 }  // namespace
@@ -225,7 +230,7 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
   const DiaphragmStageResult d = characterize(device);
   report_stroke_coefficients(d, out);
   report_dynamics(device, d, out);
-  report_curves(d, out);
+  report_curves(device, d, out);
   report_capacitance(d, out);
   return {d.plate.fe.stroke_volume_per_pascal, d.plate.per_volt_receptance.stroke_volume,
           d.oscillators, d.plate.clamped_capacitance};

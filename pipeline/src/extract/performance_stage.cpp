@@ -348,6 +348,9 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
   out.tables.push_back(std::move(by_frequency));
   const std::string sweep_title =
       fmt::format("Lumped model vs drive frequency (valve natural frequency {:.0f} Hz)", valve_f);
+  const std::vector<PlotMarker> drive = {
+      {r.model.compressor.stages.front().frequency, "device drive"},
+      {valve_f, "valve sqrt(k_v/m_eff)"}};
   out.plots.push_back({"frequency_sweep_pressure",
                        "frequency_sweep.csv",
                        sweep_title,
@@ -355,7 +358,8 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
                        "max pressure rise [Pa]",
                        {{"zero-flow pressure rise", 1, 2, "linespoints"}},
                        true,
-                       false});
+                       false,
+                       drive});
   out.plots.push_back({"frequency_sweep_flow",
                        "frequency_sweep.csv",
                        sweep_title,
@@ -363,7 +367,8 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
                        "flow at zero back pressure [sccm]",
                        {{"free flow", 1, 3, "linespoints"}},
                        true,
-                       false});
+                       false,
+                       drive});
   if (r.model.compressor.stages.front().stroke_model == lumped::StrokeModel::dynamic)
     out.plots.push_back({"frequency_sweep_deflection",
                          "frequency_sweep.csv",
@@ -372,7 +377,19 @@ void report_frequency_sweep(const LumpedPerformance& r, double valve_f, ExtractO
                          "center deflection amplitude [m]",
                          {{"zero flow", 1, 5, "linespoints"}, {"free flow", 1, 6, "linespoints"}},
                          true,
-                         false});
+                         false,
+                         drive});
+}
+
+/// The device's measured end points of its performance curve (zero-flow pressure
+/// rise, flow at zero back pressure), in the curve's units, for the plot overlay.
+std::optional<Table> measured_end_points(const Device& device) {
+  const Measured& m = device.measured;
+  if (!m.max_pressure_rise && !m.max_flow) return std::nullopt;
+  Table t{"performance_measured.csv", {"back_pressure [Pa]", "outlet_flow [sccm]"}, {}};
+  if (m.max_flow) t.rows.push_back({0.0, lumped::kg_per_s_to_sccm(*m.max_flow)});
+  if (m.max_pressure_rise) t.rows.push_back({*m.max_pressure_rise, 0.0});
+  return t;
 }
 
 /// The frequencies of the largest pressure rise and free flow (dynamic diaphragm).
@@ -444,7 +461,7 @@ void warn_unstopped_lift(const LumpedPerformance& r, ExtractOutput& out) {
 
 /// performance_curve.csv and frequency_sweep.csv with their plots, and the
 /// stage-1 inlet valve's natural frequency they are read against.
-void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
+void report_curves(const Device& device, const LumpedPerformance& r, ExtractOutput& out) {
   Table curve{"performance_curve.csv",
               {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
                "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]",
@@ -471,14 +488,20 @@ void report_curves(const LumpedPerformance& r, ExtractOutput& out) {
                       std::nullopt,
                       {{"stiffness", inlet.stiffness}, {"effective_mass", inlet.effective_mass}}});
   report_frequency_sweep(r, valve_f, out);
-  out.plots.push_back({"performance_curve",
-                       "performance_curve.csv",
-                       "Performance curve (lumped model, periodic steady state)",
-                       "back pressure [Pa]",
-                       "outlet flow [sccm]",
-                       {{"lumped model", 1, 3, "linespoints"}},
-                       false,
-                       false});
+  PlotSpec plot{"performance_curve",
+                "performance_curve.csv",
+                "Performance curve (lumped model, periodic steady state)",
+                "back pressure [Pa]",
+                "outlet flow [sccm]",
+                {{"lumped model", 1, 3, "linespoints"}},
+                false,
+                false};
+  if (std::optional<Table> measured = measured_end_points(device)) {
+    plot.series.push_back(
+        {"measured (device file)", 1, 2, "points pt 7 ps 1.5", measured->file_name});
+    out.tables.push_back(std::move(*measured));
+  }
+  out.plots.push_back(std::move(plot));
 }
 
 }  // namespace
@@ -501,7 +524,7 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
         r.strokes_per_period, r.common_period, kLongPeriodCycles, kLongPeriodCurvePoints));
   report_maximum(device, r, out);
   report_device_valve_values(r, out);
-  report_curves(r, out);
+  report_curves(device, r, out);
   report_best_frequencies(device, r, out);
   report_energy(r, out);
   warn_unstopped_lift(r, out);

@@ -170,16 +170,25 @@ fem::ValvePlateMaterial valve_material(const Valve& valve) {
   return {valve.material.youngs_modulus, valve.material.poisson_ratio, valve.material.density};
 }
 
+double lift_mode_frequency(const cfd::ModalBasis& basis) {
+  MICROCOMP_ASSERT(basis.mode_count() > 0);
+  int best = 0;
+  for (int k = 1; k < basis.mode_count(); ++k)
+    if (std::abs(basis.lift_per_mode[k]) > std::abs(basis.lift_per_mode[best])) best = k;
+  return std::sqrt(basis.omega_squared[best]) / (2.0 * std::numbers::pi);
+}
+
 ValveRingDown valve_ring_down(const Device& device, const ValveStructure& structure, int mode_count,
                               double time_step) {
   ValveRingDown r;
-  r.options.time_step = time_step;
-  r.options.end_time = kRingDownEndTime;
+  const cfd::ModalBasis basis = structure.modal_basis(mode_count);
+  const double period = 1.0 / lift_mode_frequency(basis);
+  r.options.time_step = std::min(time_step, period / kRingDownStepsPerPeriod);
+  r.options.end_time = kRingDownPeriods * period;
   r.options.step_pressure = kRingDownStepPressure;
   r.options.output_every = kRingDownOutputEvery;
   r.mode_count = mode_count;
-  r.transient = cfd::simulate_valve_transient(structure.film(), device.gas,
-                                              structure.modal_basis(mode_count), r.options);
+  r.transient = cfd::simulate_valve_transient(structure.film(), device.gas, basis, r.options);
   fit::RingDownRecord record;
   for (const cfd::ValveTransientSample& s : r.transient.samples) {
     record.time.push_back(s.time);

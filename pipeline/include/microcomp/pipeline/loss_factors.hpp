@@ -40,4 +40,9 @@ Table loss_factor_csv(const cfd::LossFactorTable& table, const std::vector<LossF
 /// The Navier-Stokes pressure-flow points behind the table (failed ones marked).
 Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::string& file_name);
 
+/// Table 3-7 as printed (validation/data/loss_factors_table_3_7.csv) in SI, for the
+/// overlay on the regenerated table: gap_height [m], xi1 [-], xi2 [-]. Its xi do not
+/// follow from its own a1, a2 (docs/models.md); the overlay shows the printed values.
+Table published_loss_factors(const std::string& file_name);
+
 }  // namespace microcomp::pipeline

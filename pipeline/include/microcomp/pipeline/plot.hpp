@@ -1,6 +1,13 @@
-// Plots of the curves `extract` writes, drawn by gnuplot as PNG and SVG beside
+// Plots of the curves the commands write, drawn by gnuplot as PNG and SVG beside
 // the CSV. gnuplot is optional: without it a plot is skipped with a warning,
 // never a failure.
+//
+// The CSV stays in SI; an axis label "name [SI unit]" is drawn in an engineering
+// unit chosen from the data's magnitude (display_unit: m -> nm/um/mm, Pa -> kPa,
+// kg/s -> sccm, m^3/s -> mL/min, Hz -> kHz, s -> ms/us, ...), the script scaling
+// the columns ("using ($1*1e6):($2*0.001)"). A log axis over less than a decade
+// is drawn linear (log ticks would label at most one value). A plot whose data is
+// degenerate (fewer than two points, or a constant curve) carries a visible note.
 #pragma once
 
 #include <filesystem>
@@ -14,6 +21,15 @@ struct PlotSeries {
   int x_column = 1;  // 1-based columns of the CSV
   int y_column = 2;
   std::string style = "linespoints";  // gnuplot "with" style
+  /// The series' own CSV in the same folder (a reference or measured overlay, in
+  /// the same SI units); empty = the plot's csv_file.
+  std::string csv_file{};
+};
+
+/// A vertical line at x (SI, the x axis' unit) with a label, e.g. the drive frequency.
+struct PlotMarker {
+  double x = 0.0;
+  std::string label;
 };
 
 struct PlotSpec {
@@ -24,7 +40,16 @@ struct PlotSpec {
   std::vector<PlotSeries> series;
   bool log_x = false;
   bool log_y = false;
+  std::vector<PlotMarker> x_markers{};
 };
+
+/// The engineering unit an axis in `si_unit` is drawn in for data up to max_abs:
+/// the display value is SI value * factor. Units without a rule are kept (factor 1).
+struct DisplayUnit {
+  std::string unit;
+  double factor = 1.0;
+};
+DisplayUnit display_unit(const std::string& si_unit, double max_abs);
 
 /// True if a gnuplot executable is on PATH.
 bool gnuplot_available();

@@ -76,9 +76,13 @@ fem::ValvePlateCharacterization characterize_valve(const Device& device, const V
 
 /// The valve transient of Section 3.2.6 and its fitted ring-down.
 /// Time step and mode count: converged values of the study in
-/// tests/pipeline/test_valve_dynamics.cpp (planform FE modes of the default valve).
-inline constexpr double kRingDownTimeStep = 1e-6;     // s
-inline constexpr double kRingDownEndTime = 3e-3;      // s, > 10 periods at 4-7 kHz
+/// tests/pipeline/test_valve_dynamics.cpp (planform FE modes of the default valve);
+/// a valve faster than ~6 kHz gets a step of at most a 150th of its lift period.
+/// The window is a number of periods of the lift mode (the mode that moves the plate
+/// disc most), so a fast valve's ring-down fills its plot as a slow one's does.
+inline constexpr double kRingDownTimeStep = 1e-6;  // s
+inline constexpr double kRingDownPeriods = 20.0;   // window, lift-mode periods
+inline constexpr double kRingDownStepsPerPeriod = 150.0;
 inline constexpr double kRingDownStepPressure = 7e3;  // Pa, Section 3.2.6
 inline constexpr int kRingDownModes = 6;
 inline constexpr int kRingDownOutputEvery = 2;  // trace sample every 2 steps
@@ -96,5 +100,8 @@ struct ValveRingDown {
 ValveRingDown valve_ring_down(const Device& device, const ValveStructure& structure,
                               int mode_count = kRingDownModes,
                               double time_step = kRingDownTimeStep);
+
+/// f of the mode with the largest plate-disc lift per unit modal coordinate, Hz.
+double lift_mode_frequency(const cfd::ModalBasis& basis);
 
 }  // namespace microcomp::pipeline
