@@ -60,6 +60,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp
 
 add_executable(microcomp app/main.cpp)
 set_target_properties(microcomp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(microcomp PRIVATE microcomp::pipeline CLI11::CLI11 fmt::fmt)
+# glog: Ceres logs through it (the program silences it; fits report in their results).
+target_link_libraries(microcomp PRIVATE microcomp::pipeline CLI11::CLI11 fmt::fmt glog::glog)
 microcomp_set_warnings(microcomp)
 install(TARGETS microcomp EXPORT microcompTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -513,10 +513,15 @@ FrequencyResponse AxisymmetricPlate::harmonic_response(const AxisymmetricModes& 
 }
 
 namespace {
-bool has_permittivity(const Laminate& laminate) {
-  for (const Layer& l : laminate.layers)
+/// Electrodes to have a capacitance: at least one piezo layer, each with eps33^T
+/// (a passive plate has none).
+bool has_electrodes_with_permittivity(const Laminate& laminate) {
+  bool piezo = false;
+  for (const Layer& l : laminate.layers) {
     if (l.piezoelectric && !l.permittivity) return false;
-  return true;
+    piezo = piezo || l.piezoelectric;
+  }
+  return piezo;
 }
 }  // namespace
 
@@ -540,7 +545,7 @@ DiaphragmCharacterization characterize_diaphragm(const Laminate& laminate,
     c.modal_force_per_volt.push_back(c.modes.shapes.col(k).dot(per_volt_force));
   c.per_volt = plate.solve_static(unit_drive);
   c.per_pascal = plate.solve_static(pressure_load(1.0, options.pressure_face));
-  if (has_permittivity(laminate)) {
+  if (has_electrodes_with_permittivity(laminate)) {
     c.clamped_capacitance = clamped_capacitance(laminate);
     c.free_capacitance = free_capacitance(laminate);
     c.static_capacitance = plate.static_capacitance();

@@ -14,8 +14,10 @@
 // written (the message names the file; nothing half-written is left); 4 internal error;
 // 5 a calibration (fit) converged but does not reproduce its data.
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -78,6 +80,7 @@ struct ExtractArgs {
   bool quiet = false;
   bool no_plots = false;
   bool no_navier_stokes = false;
+  std::vector<std::string> skip;  // stages left out (--skip)
   bool force = false;
 };
 
@@ -139,7 +142,12 @@ int run_extract_command(const ExtractArgs& args) {
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
   mp::ExtractOptions options;
   options.plots = !args.no_plots;
-  options.navier_stokes = !args.no_navier_stokes;
+  auto skipped = [&](const char* stage) {
+    return std::find(args.skip.begin(), args.skip.end(), stage) != args.skip.end();
+  };
+  options.navier_stokes = !args.no_navier_stokes && !skipped("navier-stokes");
+  options.fluid_structure = !skipped("valve-fluid-structure");
+  options.lumped = !skipped("lumped");
   const mp::ExtractOutput output = mp::run_extract(device, options, progress);
 
   mp::write_extract_results(device, output, options, folder, microcomp::kVersion);
@@ -386,6 +394,11 @@ CLI::App* add_extract(CLI::App& app, ExtractArgs& args) {
   extract->add_flag("--no-plots", args.no_plots, "Skip the gnuplot plots");
   extract->add_flag("--no-navier-stokes", args.no_navier_stokes,
                     "Skip the Navier-Stokes loss factors (the slowest stage)");
+  extract
+      ->add_option("--skip", args.skip,
+                   "Stages to leave out: navier-stokes, valve-fluid-structure (then the valves' "
+                   "zeta and film load come from the device file), lumped")
+      ->check(CLI::IsMember({"navier-stokes", "valve-fluid-structure", "lumped"}));
   return extract;
 }
 
@@ -512,6 +525,9 @@ int run_reporting_errors(const std::function<int()>& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ceres reports through glog; what a fit has to say is in its result (status,
+  // message), so the library's own log lines stay off the one-line stderr.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   CLI::App app{"microcomp: piezo micro gas compressor, from geometry to performance curve"};
   app.set_version_flag("--version", std::string("microcomp ") + microcomp::kVersion);
   app.require_subcommand(0, 1);

@@ -51,6 +51,15 @@ std::vector<std::string> split_line(const std::string& line) {
 CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
   CsvTable t;
   t.name_ = std::move(display_name);
+  // Encodings: a UTF-8 byte-order mark (Excel writes one) is dropped; UTF-16 and
+  // UTF-32 are refused by name rather than read as garbage.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF") ||
+      text.starts_with(std::string_view("\0\0\xFE\xFF", 4)))
+    throw InputError("", "is UTF-16 or UTF-32 encoded; save it as UTF-8 (or ASCII) CSV", t.name_);
+  if (text.find('\0') != std::string_view::npos)
+    throw InputError("", "contains NUL bytes: not a text CSV (UTF-16 without a byte-order mark?)",
+                     t.name_);
   std::istringstream in{std::string(text)};
   std::string line;
   bool have_header = false;
@@ -62,6 +71,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
         const auto open = f.find('[');
         const auto close = f.find(']');
         if (open != std::string::npos && close != std::string::npos && close > open) {
+          if (!trim(f.substr(close + 1)).empty())
+            throw InputError("", "header '" + f + "': text after the [unit]", t.name_ + ":header");
           t.header_units_.push_back(trim(f.substr(open + 1, close - open - 1)));
           f = trim(f.substr(0, open));
         } else {

@@ -1,5 +1,6 @@
 #include "microcomp/pipeline/device.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -38,6 +39,71 @@ struct Context {
   }
 };
 
+/// True if text is well-formed UTF-8 (no stray continuation bytes, no overlong
+/// or truncated sequences, no surrogates).
+bool valid_utf8(const std::string& text) {
+  static const unsigned long smallest[] = {0, 0x80, 0x800, 0x10000};  // no overlong forms
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    int n = 0;  // continuation bytes of this sequence
+    if (c >= 0x80) {
+      if ((c >> 5) == 0x6)
+        n = 1;
+      else if ((c >> 4) == 0xE)
+        n = 2;
+      else if ((c >> 3) == 0x1E)
+        n = 3;
+      else
+        return false;
+    }
+    if (i + static_cast<std::size_t>(n) >= text.size()) return false;
+    unsigned long cp = n == 0 ? c : (c & (0x3Fu >> n));
+    for (int k = 1; k <= n; ++k) {
+      const unsigned char d = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3Fu);
+    }
+    if (cp < smallest[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
+/// Resource bounds of a device (docs/device-schema.md): beyond them the solvers'
+/// cost grows past a design tool's (each arm a mesh refinement; each solid layer
+/// two node levels of the 3-D valve; each stage a chamber and two valves).
+constexpr int kMaxArms = 32;
+constexpr int kMaxSolidLayers = 16;
+constexpr std::size_t kMaxStages = 16;
+
+/// The magnitudes a device value of a dimension may have when it is not zero:
+/// orders of magnitude beyond any micro compressor on either side, so a slip of
+/// unit or exponent (1e-300 mm, 1e300 Pa) is refused before a solver sees it.
+struct Magnitude {
+  double min, max;
+};
+Magnitude plausible_magnitude(const Dimension& d) {
+  if (d == Dimension::length()) return {1e-9, 10.0};  // 1 nm .. 10 m
+  if (d == Dimension::area()) return {1e-18, 100.0};
+  if (d == Dimension::volume()) return {1e-24, 1.0};
+  if (d == Dimension::mass()) return {1e-15, 1e3};
+  if (d == Dimension::time()) return {1e-12, 1e4};
+  if (d == Dimension::frequency()) return {1e-3, 1e9};
+  if (d == Dimension::pressure()) return {1e-6, 1e13};  // pressures and moduli
+  if (d == Dimension::voltage()) return {1e-6, 1e5};
+  if (d == Dimension::density()) return {1e-6, 1e5};
+  if (d == Dimension::viscosity()) return {1e-8, 1e3};
+  if (d == Dimension::stiffness()) return {1e-6, 1e10};
+  if (d == Dimension::mass_flow()) return {1e-15, 1.0};
+  if (d == Dimension::leak_coefficient()) return {1e-20, 1e-3};
+  if (d == Dimension::piezo_coefficient()) return {1e-15, 1e-6};
+  if (d == Dimension::permittivity()) return {1e-13, 1e-5};
+  if (d == Dimension::edge_rotational_stiffness()) return {1e-9, 1e9};
+  if (d == Dimension::angle()) return {1e-9, 1e3};
+  return {1e-300, 1e300};  // dimensionless factors: finite is enough
+}
+
 std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
@@ -55,7 +121,11 @@ class MapReader {
                        ctx_.where(node_.Mark()));
     std::set<std::string> seen;
     for (const auto& entry : node_) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar())
+        throw InputError(path_.empty() ? "device" : path_,
+                         "a key must be a plain name, not a list or a mapping",
+                         ctx_.where(entry.first.Mark()));
+      const std::string key = entry.first.Scalar();
       if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
           allowed.end()) {
         std::string list;
@@ -93,17 +163,27 @@ class MapReader {
     return has(key) ? scalar(node_[key], key) : fallback;
   }
 
-  /// A quantity with a unit, converted to SI; its location is recorded.
+  /// A quantity with a unit, converted to SI, within the plausible range of its
+  /// dimension (plausible_magnitude); its location is recorded.
   double quantity(const char* key, const Dimension& dimension) const {
     const YAML::Node v = required(key);
     const std::string s = scalar(v, key);
+    double value = 0.0;
     try {
-      const double value = parse_quantity_as(s, dimension);
-      ctx_.device->locations[field(key)] = ctx_.where(v.Mark());
-      return value;
+      value = parse_quantity_as(s, dimension);
     } catch (const InputError& e) {
       throw InputError(field(key), e.message(), ctx_.where(v.Mark()));
     }
+    const Magnitude range = plausible_magnitude(dimension);
+    if (value != 0.0 && (std::abs(value) < range.min || std::abs(value) > range.max))
+      throw InputError(
+          field(key),
+          fmt::format("'{}' is outside the plausible range of a {}: {:g} to {:g} {} "
+                      "in magnitude (docs/device-schema.md)",
+                      s, dimension.describe(), range.min, range.max, dimension.si_unit()),
+          ctx_.where(v.Mark()));
+    ctx_.device->locations[field(key)] = ctx_.where(v.Mark());
+    return value;
   }
   std::optional<double> optional_quantity(const char* key, const Dimension& dimension) const {
     if (!has(key)) return std::nullopt;
@@ -132,7 +212,7 @@ class MapReader {
     return v;
   }
 
-  int integer(const char* key, int lo) const {
+  int integer(const char* key, int lo, int hi) const {
     const YAML::Node v = required(key);
     int value = 0;
     try {
@@ -140,8 +220,9 @@ class MapReader {
     } catch (const YAML::Exception&) {
       fail(key, "expected a whole number, got '" + scalar(v, key) + "'");
     }
-    if (value < lo)
-      fail(key, "must be >= " + std::to_string(lo) + ", got " + std::to_string(value));
+    if (value < lo || value > hi)
+      fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                    std::to_string(value));
     return value;
   }
 
@@ -189,6 +270,8 @@ class MapReader {
   std::string scalar(const YAML::Node& v, const char* key) const {
     if (!v.IsScalar())
       throw InputError(field(key), "expected a single value", ctx_.where(v.Mark()));
+    if (!valid_utf8(v.Scalar()))
+      throw InputError(field(key), "is not valid UTF-8 text", ctx_.where(v.Mark()));
     return v.Scalar();
   }
 
@@ -269,8 +352,7 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
     r.fail("chamber_face", "expected 'bottom' or 'top', got '" + face + "'");
   d.damping_ratio = r.optional_in_range("damping_ratio", 0.0, 1.0);
   if (r.has("modes")) {
-    d.modes = r.integer("modes", 1);
-    if (d.modes > 3) r.fail("modes", "must be <= 3, got " + std::to_string(d.modes));
+    d.modes = r.integer("modes", 1, 3);
   }
 
   const YAML::Node layers = r.sequence("layers");
@@ -295,7 +377,9 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
       std::count_if(d.layers.begin(), d.layers.end(), [](const Layer& l) { return !l.piezo; });
   const auto active = static_cast<long>(d.layers.size()) - passive;
   if (passive == 0) r.fail("layers", "needs a passive (non-piezo) plate layer");
-  if (active == 0) r.fail("layers", "needs a piezo layer (piezo: true)");
+  // A plate without a piezo layer is passive: statics and modes only (the lumped
+  // stage, which needs a drive, refuses it).
+  (void)active;
   double plate_radius = 0.0;
   for (const Layer& l : d.layers)
     if (!l.piezo) plate_radius = std::max(plate_radius, l.radius);
@@ -358,7 +442,7 @@ meshes::TetheredValvePlanform read_tether(const MapReader& valve, const Valve& v
     }
     if (planform.arms.empty()) t.fail("arms", "needs at least one arm");
   } else {
-    const int count = t.integer("arms", 1);
+    const int count = t.integer("arms", 1, kMaxArms);
     const double first =
         t.optional_quantity("first_arm_angle", Dimension::angle()).value_or(std::numbers::pi / 2);
     planform = meshes::TetheredValvePlanform::symmetric(v.plate_radius, v.seat_hole_radius, count,
@@ -500,7 +584,7 @@ std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
       v.structure_model = fem::ValveStructureModel::solid;
     else
       r.fail("model", "expected 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
-    if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1);
+    if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1, kMaxSolidLayers);
     if (r.has("lumped")) {
       const MapReader m(
           r.required("lumped"), r.field("lumped"), ctx,
@@ -587,6 +671,10 @@ double read_dead_volume(const MapReader& r, const Context& ctx) {
 void read_stages(const MapReader& top, const Context& ctx, Device& device) {
   const YAML::Node list = top.sequence("stages");
   if (list.size() == 0) top.fail("stages", "needs at least one stage");
+  if (list.size() > kMaxStages)
+    top.fail("stages", fmt::format("{} stages: at most {} (each adds a chamber and two valves "
+                                   "to every periodic solve)",
+                                   list.size(), kMaxStages));
   std::vector<std::string> inlet_where(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
     const MapReader r(list[i], indexed("stages", i), ctx,
@@ -734,6 +822,10 @@ double Diaphragm::plate_radius() const {
   return r;
 }
 
+bool Diaphragm::has_piezo_layer() const {
+  return std::any_of(layers.begin(), layers.end(), [](const Layer& l) { return l.piezo; });
+}
+
 bool ValveLumped::pinned(std::string_view key) const {
   return std::find(use.begin(), use.end(), key) != use.end();
 }
@@ -773,7 +865,7 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
   const MapReader top(root, "", ctx,
                       {"schema", "name", "description", "diaphragm", "valves", "stages",
                        "interconnects", "gas", "measured"});
-  device.schema = top.integer("schema", 1);
+  device.schema = top.integer("schema", 1, 1);
   if (device.schema != 1)
     top.fail("schema", "this microcomp reads schema 1, got " + std::to_string(device.schema));
   device.name = top.text("name");

@@ -72,17 +72,79 @@ double volume_flow_cell(const CsvTable& t, std::size_t row, const std::string& c
                    t.name() + ":header");
 }
 
+/// A given 1-sigma must be positive: 0 or less is a typo, not "no uncertainty".
+double checked_sigma(const CsvTable& t, std::size_t row, const std::string& name, double sigma) {
+  if (!(sigma > 0.0))
+    throw InputError(name, "a 1-sigma uncertainty must be > 0, got '" + t.text(row, name) + "'",
+                     t.where(row));
+  return sigma;
+}
+
 /// The optional 1-sigma column "<column>_sigma" (same dimension), 0 if absent.
 double sigma_cell(const CsvTable& t, std::size_t row, const std::string& column,
                   const Dimension& d) {
   const std::string name = column + "_sigma";
-  return t.has_column(name) ? finite_cell(t, row, name, d) : 0.0;
+  return t.has_column(name) ? checked_sigma(t, row, name, finite_cell(t, row, name, d)) : 0.0;
 }
 
 double flow_sigma_cell(const CsvTable& t, std::size_t row, const std::string& column,
                        double density) {
   const std::string name = column + "_sigma";
-  return t.has_column(name) ? volume_flow_cell(t, row, name, density) : 0.0;
+  return t.has_column(name) ? checked_sigma(t, row, name, volume_flow_cell(t, row, name, density))
+                            : 0.0;
+}
+
+/// Levenshtein distance, for "did you mean" on a misspelt column.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The columns each fit kind reads (each may have a "_sigma" partner where the
+/// kind weights by it); any other column is an error, with the nearest name.
+void check_known_columns(const CsvTable& t, const std::string& kind) {
+  static const std::map<std::string, std::vector<std::string>> known = {
+      {"loss-factors", {"flow", "pressure_drop", "gap_height", "pressure_drop_sigma"}},
+      {"ring-down", {"time", "displacement"}},
+      {"leak", {"back_pressure", "leak_flow", "leak_flow_sigma"}},
+      {"valve-curve", {"pressure", "flow", "flow_sigma"}},
+      {"performance", {"back_pressure", "flow", "flow_sigma"}},
+      {"mount", {"frequency", "frequency_sigma"}},
+  };
+  const auto it = known.find(kind);
+  if (it == known.end()) return;  // the kind itself is refused by run_fit
+  const std::vector<std::string>& names = it->second;
+  // The suggestion: the nearest of the names the file lacks (a misspelt column
+  // is usually one the fit needs and does not find).
+  std::vector<std::string> absent;
+  for (const std::string& n : names)
+    if (!t.has_column(n)) absent.push_back(n);
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  for (const std::string& column : t.header()) {
+    if (std::find(names.begin(), names.end(), column) != names.end()) continue;
+    std::string hint;
+    if (!absent.empty()) {
+      const auto nearest =
+          std::min_element(absent.begin(), absent.end(), [&](const auto& a, const auto& b) {
+            return edit_distance(column, a) < edit_distance(column, b);
+          });
+      hint = " (did you mean '" + *nearest + "'?)";
+    }
+    throw InputError(column,
+                     "unknown column for a '" + kind + "' fit" + hint + "; it reads " + list,
+                     t.name() + ":header");
+  }
 }
 
 /// A fit's InputError on "points[i]..." or "record.*[i]" re-located at the CSV
@@ -684,6 +746,18 @@ FitCommandOutput fit_performance_csv(const CsvTable& t, const Device& device,
 
 }  // namespace
 
+/// Every value and sigma a fit reports is finite: a NaN or an infinity (data far
+/// outside the model's range, an unidentifiable parameter) is a failed fit, named.
+void require_finite_estimates(const NamedFit& f) {
+  for (const auto* list : {&f.result.parameters, &f.result.derived, &f.cross_checks})
+    for (const fit::Estimate& e : *list)
+      if (!std::isfinite(e.value) || !std::isfinite(e.sigma))
+        throw SolverError("fit " + f.model,
+                          fmt::format("{} = {} +- {}: not finite (data far outside the model's "
+                                      "range, or a parameter the data cannot determine)",
+                                      e.name, e.value, e.sigma));
+}
+
 /// The worst status over the fits (fit_status order).
 std::string worst_status(const std::vector<NamedFit>& fits) {
   static const std::vector<std::string> order = {"not_converged", "does_not_reproduce_data",
@@ -700,6 +774,7 @@ FitCommandOutput run_fit(const FitCommandArgs& args) {
   const fit::FitOptions options = fit_options(args.loss);
   const Device device = args.device.empty() ? default_device() : load_device(args.device);
   const CsvTable table = CsvTable::load(args.data);
+  check_known_columns(table, args.kind);
   FitCommandOutput out;
   std::string valve_name;
   if (args.kind == "loss-factors") {
@@ -730,6 +805,7 @@ FitCommandOutput run_fit(const FitCommandArgs& args) {
   out.all_converged = true;
   nlohmann::ordered_json fits = nlohmann::ordered_json::array();
   for (const auto& f : out.fits) {
+    require_finite_estimates(f);
     out.all_converged = out.all_converged && f.result.converged;
     fits.push_back(fit_json(f));
   }

@@ -5,14 +5,38 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/output.hpp"
 
 namespace microcomp::pipeline {
 
+namespace {
+
+/// The first non-finite number in a settings tree, as "key.key[3]", or "".
+std::string non_finite_path(const nlohmann::ordered_json& j, const std::string& path) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) return path.empty() ? "." : path;
+  if (j.is_object())
+    for (const auto& [key, value] : j.items())
+      if (auto p = non_finite_path(value, path + "." + key); !p.empty()) return p;
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (auto p = non_finite_path(j[i], path + "[" + std::to_string(i) + "]"); !p.empty())
+        return p;
+  return "";
+}
+
+}  // namespace
+
 void ParameterSet::add(const std::string& name, Parameter parameter) {
   if (contains(name)) throw std::logic_error("parameter '" + name + "' added twice");
-  if (!std::isfinite(parameter.value) || (parameter.sigma && !std::isfinite(*parameter.sigma)))
-    throw std::logic_error("parameter '" + name + "' is not finite");
+  // A number that reaches a result file is finite: anything else is a failed
+  // computation, named (exit 3), never a null or an inf in the file.
+  if (!std::isfinite(parameter.value))
+    throw SolverError("result " + name, fmt::format("the value is {}", parameter.value));
+  if (parameter.sigma && !std::isfinite(*parameter.sigma))
+    throw SolverError("result " + name, fmt::format("its sigma is {}", *parameter.sigma));
+  if (const std::string at = non_finite_path(parameter.settings, ""); !at.empty())
+    throw SolverError("result " + name, "its setting " + at.substr(1) + " is not finite");
   entries_.emplace_back(name, std::move(parameter));
 }
 
@@ -54,8 +78,16 @@ void write_csv(const Table& table, const std::filesystem::path& path) {
   for (const auto& row : table.rows) {
     if (row.size() != table.columns.size())
       throw std::logic_error("table " + table.file_name + ": row width differs from header");
-    for (std::size_t c = 0; c < row.size(); ++c)
-      out += fmt::format("{}{:.10g}", c ? "," : "", row[c]);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      // NaN marks a value that does not exist (a failed point's fit): an empty
+      // cell. An infinity is a failed computation.
+      if (std::isinf(row[c]))
+        throw SolverError("table " + table.file_name,
+                          fmt::format("column '{}' is infinite in row {}", table.columns[c],
+                                      &row - table.rows.data() + 1));
+      out += c ? "," : "";
+      if (!std::isnan(row[c])) out += fmt::format("{:.10g}", row[c]);
+    }
     out += '\n';
   }
   write_file(path, out);

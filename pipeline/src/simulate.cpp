@@ -20,8 +20,16 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
       "--back-pressure", "must be above -ambient pressure (it is gauge)");
   MICROCOMP_REQUIRE(!options.frequency || *options.frequency > 0.0, "--frequency",
                     "must be > 0 Hz");
-  MICROCOMP_REQUIRE(options.cycles >= 1, "--cycles", "must be >= 1");
-  MICROCOMP_REQUIRE(options.samples_per_cycle >= 8, "--samples", "must be >= 8 per cycle");
+  MICROCOMP_REQUIRE(options.cycles >= 1 && options.cycles <= kMaxTraceCycles, "--cycles",
+                    "must be in 1.." + std::to_string(kMaxTraceCycles));
+  MICROCOMP_REQUIRE(
+      options.samples_per_cycle >= 8 && options.samples_per_cycle <= kMaxSamplesPerCycle,
+      "--samples", "must be in 8.." + std::to_string(kMaxSamplesPerCycle) + " per cycle");
+  const long long rows = static_cast<long long>(options.cycles) * options.samples_per_cycle;
+  MICROCOMP_REQUIRE(rows <= kMaxTraceRows, "--samples",
+                    fmt::format("--cycles x --samples = {} trace rows (about {:.0f} MB of CSV); at "
+                                "most {}",
+                                rows, rows * 200e-6, kMaxTraceRows));
 
   Progress progress = Progress::for_terminal(options.quiet);
   lumped::Compressor compressor =

@@ -105,13 +105,12 @@ class UnitParser {
       }
       skip_space();
       Quantity f = factor();
-      if (divide) {
-        result.value /= f.value;
-        result.dimension = result.dimension / f.dimension;
-      } else {
-        result.value *= f.value;
-        result.dimension = result.dimension * f.dimension;
-      }
+      const Dimension& d = f.dimension;
+      const long long sign = divide ? -1 : 1;
+      result.value = divide ? result.value / f.value : result.value * f.value;
+      result.dimension = checked(result.dimension, [&](int e, std::size_t k) {
+        return static_cast<long long>(e) + sign * d.exponent[k];
+      });
       first = false;
     }
     return result;
@@ -119,8 +118,12 @@ class UnitParser {
 
   Quantity factor() {
     if (pos_ < text_.size() && text_[pos_] == '(') {
+      // Bounded recursion: no unit a person writes nests deeper.
+      if (++depth_ > kMaxNesting)
+        fail("parentheses nested deeper than " + std::to_string(kMaxNesting));
       ++pos_;
       Quantity inner = product();
+      --depth_;
       if (pos_ >= text_.size() || text_[pos_] != ')') fail("missing ')'");
       ++pos_;
       return power(inner);
@@ -138,11 +141,34 @@ class UnitParser {
       const char* begin = text_.data() + pos_;
       const auto [end, ec] = std::from_chars(begin, text_.data() + text_.size(), p);
       if (ec != std::errc() || end == begin) fail("expected an integer power after '^'");
+      if (std::abs(p) > kMaxPower)
+        fail("power " + std::to_string(p) + " beyond +-" + std::to_string(kMaxPower));
       pos_ += static_cast<std::size_t>(end - begin);
       q.value = std::pow(q.value, p);
-      q.dimension = q.dimension.pow(p);
+      q.dimension =
+          checked(q.dimension, [p](int e, std::size_t) { return static_cast<long long>(e) * p; });
     }
     return q;
+  }
+
+  /// Nesting, power and exponent limits: far beyond any physical unit, and small
+  /// enough that the arithmetic stays in int and the recursion shallow.
+  static constexpr int kMaxNesting = 16;
+  static constexpr int kMaxPower = 12;
+  static constexpr long long kMaxExponent = 64;
+
+  /// Each base exponent through `combine` (in wide integers), refused beyond
+  /// +-kMaxExponent.
+  template <class Combine>
+  Dimension checked(const Dimension& d, Combine combine) const {
+    Dimension out;
+    for (std::size_t k = 0; k < d.exponent.size(); ++k) {
+      const long long e = combine(d.exponent[k], k);
+      if (e > kMaxExponent || e < -kMaxExponent)
+        fail("a base-unit exponent beyond +-" + std::to_string(kMaxExponent));
+      out.exponent[k] = static_cast<int>(e);
+    }
+    return out;
   }
 
   static bool is_symbol_char(char c) {
@@ -152,11 +178,14 @@ class UnitParser {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
   [[noreturn]] void fail(const std::string& why) const {
-    throw InputError("", "bad unit '" + std::string(text_) + "': " + why);
+    const std::string shown =
+        text_.size() <= 60 ? std::string(text_) : std::string(text_.substr(0, 57)) + "...";
+    throw InputError("", "bad unit '" + shown + "': " + why);
   }
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 std::string_view trim(std::string_view s) {
@@ -239,7 +268,13 @@ Quantity parse_quantity(std::string_view text) {
     throw InputError("", "expected a number with a unit (e.g. '0.21 mm'), got '" + buffer + "'");
   if (!std::isfinite(number)) throw InputError("", "value '" + buffer + "' is not finite");
   const Quantity unit = parse_unit(std::string_view(end));
-  return {number * unit.value, unit.dimension};
+  // Checked after the unit is applied: '1e300 km' overflows, '1e-300 nm' underflows.
+  const double si = number * unit.value;
+  if (!std::isfinite(si) || !std::isfinite(unit.value))
+    throw InputError("", "value '" + buffer + "' overflows in SI units");
+  if (number != 0.0 && (si == 0.0 || !std::isnormal(si)))
+    throw InputError("", "value '" + buffer + "' underflows in SI units");
+  return {si, unit.dimension};
 }
 
 double parse_quantity_as(std::string_view text, const Dimension& expected) {

@@ -323,3 +323,71 @@ TEST_F(CliTest, YamlSyntaxError) {
 TEST_F(CliTest, MissingFile) {
   expect_input_error(run("extract nothere.yaml -o out"), "nothere.yaml", "no such file");
 }
+
+namespace {
+
+/// The built-in device with the piezo layer removed: a clamped brass disc.
+std::string passive_plate_text() {
+  return microcomp::test::mutate(microcomp::test::single_stage_text(),
+                                 "    - name: piezo\n"
+                                 "      material: PZT-5A     # Table 3-2: E = 63 GPa, d31 = "
+                                 "175e-12 C/N; Appendix A: nu = 0.3\n"
+                                 "      thickness: 0.21 mm   # Table 3-2, T_p\n"
+                                 "      radius: 7.5 mm       # Table 3-2, R_i\n"
+                                 "      piezo: true\n",
+                                 "");
+}
+
+}  // namespace
+
+// A passive plate (no piezo layer) runs for statics and modes when the lumped
+// stage, which needs a drive, is skipped by its flag: a clamped isotropic disc
+// against its closed forms, w0 = p R^4 / (64 D) and f1 = 10.2158 / (2 pi R^2)
+// sqrt(D / (rho t)) (lambda^2 of the clamped circular plate, to its 4 decimals).
+// Tolerances: w0 to the O(h^4) error of 16 Hermite elements, (1/16)^4 = 1.5e-5;
+// f1 to the FE's rotary inertia, which classical plate theory leaves out and which
+// lowers f1 by about (lambda^2 / 24) (t/R)^2 = 1.9e-4 (measured 1.25e-4).
+TEST_F(CliTest, APassivePlateRunsStaticsAndModesWithTheLumpedStageSkipped) {
+  std::ofstream(dir_ / "dev.yaml") << passive_plate_text();
+  const CliRun refused = run("extract dev.yaml -o out -q --no-plots");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("diaphragm.layers at dev.yaml:"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--skip lumped"), std::string::npos) << refused.err;
+
+  const CliRun r =
+      run("extract dev.yaml -o out -q --no-plots --skip lumped --skip navier-stokes "
+          "--skip valve-fluid-structure");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  const auto& p = doc["parameters"];
+  const double E = 110e9, nu = 0.27, rho = 8500.0, t = 0.21e-3, R = 10e-3;  // brass, Table 3-2
+  const double D = E * t * t * t / (12.0 * (1.0 - nu * nu));
+  EXPECT_NEAR(std::abs(p["diaphragm.center_deflection_per_pascal"]["value"].get<double>()) /
+                  (R * R * R * R / (64.0 * D)),
+              1.0, 1.5e-5);
+  const double f1 = 10.2158 / (2.0 * std::numbers::pi * R * R) * std::sqrt(D / (rho * t));
+  EXPECT_NEAR(p["diaphragm.f1"]["value"].get<double>() / f1, 1.0, 3e-4);
+  EXPECT_EQ(p["diaphragm.stroke_volume_per_volt"]["value"].get<double>(), 0.0);
+  EXPECT_FALSE(p.contains("performance.max_pressure_rise"));
+  EXPECT_FALSE(p.contains("diaphragm.clamped_capacitance"));
+}
+
+// initial_gap 0 leaves the fluid-structure stage no film: an input error naming
+// the field and the flag, never a stage silently left out; with the flag, the
+// valve's zeta and film load come from the device file.
+TEST_F(CliTest, AZeroInitialGapNeedsTheFluidStructureStageSkippedByItsFlag) {
+  const std::string at =
+      write_device("    initial_gap: 10 um ", "    initial_gap: 0 um ", "initial_gap: 0 um");
+  const CliRun refused = run("extract dev.yaml -o out -q --no-plots");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("valves[0].initial_gap at " + at.substr(0, at.rfind(':'))),
+            std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("--skip valve-fluid-structure"), std::string::npos) << refused.err;
+  const CliRun r =
+      run("extract dev.yaml -o out -q --no-plots --skip valve-fluid-structure --skip lumped");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
+  EXPECT_TRUE(doc["parameters"].contains("valve.stiffness"));
+  EXPECT_FALSE(doc["parameters"].contains("valve.damping_ratio"));
+}

@@ -301,3 +301,38 @@ TEST(DeviceFilesRead, NameIsAPlainFileName) {
     EXPECT_EQ(e.location(), location_of(text, bad)) << bad;
   }
 }
+
+// Values are checked after their unit, against the plausible range of their
+// dimension; keys must be plain names; text must be UTF-8; counts are bounded.
+TEST(DeviceFilesRejectBadInput, ImplausibleValuesKeysTextAndCounts) {
+  struct Case {
+    std::string from, to, field, needle, says;
+  };
+  const std::vector<Case> cases = {
+      {"seat_hole_radius: 0.5 mm", "seat_hole_radius: 1e-300 mm", "valves[0].seat_hole_radius",
+       "1e-300 mm", "plausible range"},
+      {"viscosity: 1.983e-5 Pa s", "viscosity: 1e-300 Pa s", "gas.viscosity", "1e-300 Pa s",
+       "plausible range"},
+      {"stiffness: 473 N/m", "stiffness: 1e-300 N/m", "valves[0].lumped.stiffness", "1e-300 N/m",
+       "plausible range"},
+      {"viscosity: 1.983e-5 Pa s", "viscosity: 1e-305 uPa s", "gas.viscosity", "1e-305 uPa s",
+       "underflows"},
+      {"thickness: 0.21 mm", "thickness: 1e300 km", "diaphragm.layers[0].thickness", "1e300 km",
+       "plausible range"},
+      {"density: 1.225 kg/m^3", "density: inf kg/m^3", "gas.density", "inf kg/m^3", "not finite"},
+      {"thickness: 0.21 mm", "thickness: 0.21 (m^65536)^65536 m", "diaphragm.layers[0].thickness",
+       "0.21 (m^65536)", "power 65536"},
+      {"      arms: 3", "      arms: 2147483647", "valves[0].tether.arms", "2147483647", "1..32"},
+      {"name: le-single-stage", "name: bad\xff name", "name", "bad\xff", "UTF-8"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = mutate(single_stage_text(), c.from, c.to);
+    const auto e = parse_error(text);
+    EXPECT_EQ(e.field(), c.field) << c.to << ": " << e.what();
+    EXPECT_EQ(e.location(), location_of(text, c.needle)) << c.to << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.to << ": " << e.what();
+  }
+  const auto key = parse_error(mutate(single_stage_text(), "  name: air", "  [name]: air"));
+  EXPECT_EQ(key.field(), "gas") << key.what();
+  EXPECT_NE(std::string(key.what()).find("plain name"), std::string::npos) << key.what();
+}

@@ -147,8 +147,10 @@ TEST(FitCommand, BadFilesNameFileAndRow) {
   expect_error("leak", p, "leak_flow", p + ":row 2");
   p = write_file(dir, "inf.csv", "back_pressure [kPa],leak_flow [sccm]\n1,0.1\ninf,0.2\n3,0.4\n");
   expect_error("leak", p, "back_pressure", p + ":row 2");
-  // A missing column.
+  // A missing column, reported at the column in its place with the name it lacks.
   p = write_file(dir, "missing.csv", "back_pressure [kPa],flow [sccm]\n1,0.1\n2,0.2\n");
+  expect_error("leak", p, "flow", p + ":header");
+  p = write_file(dir, "absent.csv", "back_pressure [kPa]\n1\n2\n");
   expect_error("leak", p, "leak_flow", p + ":header");
   // A unit that is not a pressure / not a flow.
   p = write_file(dir, "unit.csv", "back_pressure [um],leak_flow [sccm]\n1,0.1\n2,0.2\n");
@@ -188,4 +190,43 @@ TEST(FitCommand, MountExampleGivesTheMeasuredInAirResonance) {
   EXPECT_THROW(mp::run_fit(args("mount", write_file(d, "f.csv", "frequency [kHz]\n5.5\n"))),
                microcomp::InputError);
   fs::remove_all(d);
+}
+
+// CSV reading: a UTF-8 byte-order mark is dropped, UTF-16 is refused by name, a
+// misspelt column gets its nearest name, a negative sigma is an error, and text
+// after a [unit] is not ignored.
+TEST(FitCommandCsv, EncodingColumnsAndSigmasAreChecked) {
+  const auto dir = std::filesystem::temp_directory_path() / "microcomp-test-fit-csv";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto run_on = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    mp::FitCommandArgs a;
+    a.kind = "leak";
+    a.data = (dir / name).string();
+    try {
+      mp::run_fit(a);
+    } catch (const microcomp::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("ok");
+  };
+  const std::string rows = "1,0.1\n2,0.2\n3,0.4\n4,0.6\n";
+  const std::string header = "back_pressure [kPa],leak_flow [sccm]\n";
+  EXPECT_EQ(run_on("bom.csv", "\xEF\xBB\xBF" + header + rows), "ok");
+  EXPECT_NE(run_on("utf16.csv", std::string("\xFF\xFE"
+                                            "b\0a\0",
+                                            6))
+                .find("UTF-16"),
+            std::string::npos);
+  const std::string typo = run_on("typo.csv", "back_pressure [kPa],leak_flw [sccm]\n" + rows);
+  EXPECT_NE(typo.find("did you mean 'leak_flow'"), std::string::npos) << typo;
+  const std::string neg = run_on("neg.csv",
+                                 "back_pressure [kPa],leak_flow [sccm],leak_flow_sigma [sccm]\n"
+                                 "1,0.1,-0.01\n2,0.2,0.01\n3,0.4,0.01\n4,0.6,0.01\n");
+  EXPECT_NE(neg.find("must be > 0"), std::string::npos) << neg;
+  const std::string after =
+      run_on("after.csv", "back_pressure [kPa] x,leak_flow [sccm]\n0,0\n5,1\n");
+  EXPECT_NE(after.find("text after the [unit]"), std::string::npos) << after;
+  std::filesystem::remove_all(dir);
 }

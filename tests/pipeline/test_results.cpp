@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
 
+#include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/progress.hpp"
 #include "microcomp/pipeline/results.hpp"
 
@@ -27,11 +32,36 @@ TEST(ParametersJson, DocumentedSchema) {
   EXPECT_DOUBLE_EQ(doc["parameters"]["valve.stiffness"]["sigma"].get<double>(), 4.0);
 }
 
-TEST(ParametersJson, RejectsNanAndDuplicates) {
+// A non-finite value, sigma or setting is a failed computation naming the result
+// (exit 3), never a null in parameters.json; a duplicate name is a programming error.
+TEST(ParametersJson, RejectsNonFiniteNumbersAndDuplicates) {
   mp::ParameterSet set;
-  EXPECT_THROW(set.add("x", {std::nan(""), "-", "m", std::nullopt, {}}), std::logic_error);
+  EXPECT_THROW(set.add("x", {std::nan(""), "-", "m", std::nullopt, {}}), microcomp::SolverError);
+  EXPECT_THROW(set.add("s", {1.0, "-", "m", std::numeric_limits<double>::infinity(), {}}),
+               microcomp::SolverError);
+  try {
+    set.add("t", {1.0, "-", "m", std::nullopt, {{"mesh", {{"h", std::nan("")}}}}});
+    ADD_FAILURE() << "a NaN setting was accepted";
+  } catch (const microcomp::SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("result t"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mesh.h"), std::string::npos) << e.what();
+  }
   set.add("y", {1.0, "-", "m", std::nullopt, {}});
   EXPECT_THROW(set.add("y", {2.0, "-", "m", std::nullopt, {}}), std::logic_error);
+}
+
+// A missing value (NaN) is an empty CSV cell; an infinity is a failed computation.
+TEST(ResultTables, NanIsAnEmptyCellAndInfinityAnError) {
+  const auto dir = std::filesystem::temp_directory_path() / "microcomp-test-csv-cells";
+  std::filesystem::create_directories(dir);
+  mp::write_csv({"t.csv", {"a [-]", "b [-]"}, {{1.0, std::nan("")}, {2.0, 3.0}}}, dir / "t.csv");
+  std::stringstream text;
+  text << std::ifstream(dir / "t.csv").rdbuf();
+  EXPECT_EQ(text.str(), "a [-],b [-]\n1,\n2,3\n");
+  EXPECT_THROW(mp::write_csv({"u.csv", {"a [-]"}, {{std::numeric_limits<double>::infinity()}}},
+                             dir / "u.csv"),
+               microcomp::SolverError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ProgressReporter, PrintsStagePointAndEtaWhenEnabledOnly) {

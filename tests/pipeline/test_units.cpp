@@ -77,3 +77,25 @@ TEST(UnitsDescribe, SiSpelling) {
   EXPECT_EQ(Dimension::pressure().si_unit(), "m^-1 kg s^-2");
   EXPECT_EQ(Dimension::none().si_unit(), "-");
 }
+
+// The parser's bounds: nesting (no stack overflow from 14000 parentheses), powers
+// and base exponents (no int overflow wrapping a unit back to metres), and the SI
+// value after the unit is applied (overflow, underflow).
+TEST(UnitsRejectBadInput, NestingPowersAndSiRangeAreBounded) {
+  const std::string deep = "1 " + std::string(14000, '(') + "m" + std::string(14000, ')');
+  EXPECT_THROW(mp::parse_quantity(deep), microcomp::InputError);
+  const std::string ok = "1 " + std::string(16, '(') + "m" + std::string(16, ')');
+  EXPECT_EQ(mp::parse_quantity_as(ok, Dimension::length()), 1.0);
+  EXPECT_THROW(mp::parse_quantity("0.21 (m^65536)^65536 m"), microcomp::InputError);
+  EXPECT_THROW(mp::parse_quantity("1 m^2147483647 m"), microcomp::InputError);
+  EXPECT_THROW(mp::parse_quantity("1 ((((m^12)^12)^12)^12)"), microcomp::InputError);
+  EXPECT_NEAR(mp::parse_quantity_as("1 m^12 m^-11", Dimension::length()), 1.0, 0.0);
+  EXPECT_NEAR(mp::parse_quantity("1e300 km^2").value / 1e306, 1.0, 1e-12);  // finite: kept
+  EXPECT_THROW(mp::parse_quantity("1e300 Gm^3"), microcomp::InputError);    // 1e327: overflows
+  EXPECT_THROW(mp::parse_quantity("1e-300 nm^2"), microcomp::InputError);   // 1e-318: subnormal
+  try {
+    mp::parse_quantity(deep);
+  } catch (const microcomp::InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 200u) << "the message quotes the unit shortened";
+  }
+}

@@ -110,7 +110,9 @@ void report_oscillators(const DiaphragmStageResult& d, nlohmann::ordered_json se
   }
   nlohmann::ordered_json ce_settings = settings;
   ce_settings["modes"] = d.oscillators.size();
-  ce_settings["share_of_fe_static"] = ce / d.plate.fe.stroke_volume_per_volt;
+  // A passive plate has no static C_E to take a share of.
+  if (d.plate.fe.stroke_volume_per_volt != 0.0)
+    ce_settings["share_of_fe_static"] = ce / d.plate.fe.stroke_volume_per_volt;
   out.parameters.add("diaphragm.modal_stroke_volume_per_volt",
                      {ce, "m^3/V",
                       "the dynamic stroke model's C_E at zero frequency, sum Gamma_k theta_k / "
@@ -129,7 +131,14 @@ void report_oscillators(const DiaphragmStageResult& d, nlohmann::ordered_json se
 /// The electrodes' capacitances: C0 at zero strain (what the dynamic model's
 /// current adds to the motional one), the free eps33^T A/t, and the bonded disc's
 /// static capacitance from the FE.
-void report_capacitance(const DiaphragmStageResult& d, ExtractOutput& out) {
+void report_capacitance(const Device& device, const DiaphragmStageResult& d, ExtractOutput& out) {
+  if (!device.diaphragm.has_piezo_layer()) {
+    out.notes.push_back(
+        "diaphragm: a passive plate (no piezo layer): statics under pressure and the modes; "
+        "C_E, the blocking pressure and the response to a drive are 0, and it has no "
+        "capacitance");
+    return;
+  }
   if (!d.plate.clamped_capacitance) {
     out.notes.push_back(
         "diaphragm: no permittivity for a piezo layer: the capacitance, the current and the "
@@ -231,7 +240,7 @@ DiaphragmStroke extract_diaphragm(const Device& device, ExtractOutput& out) {
   report_stroke_coefficients(d, out);
   report_dynamics(device, d, out);
   report_curves(device, d, out);
-  report_capacitance(d, out);
+  report_capacitance(device, d, out);
   return {d.plate.fe.stroke_volume_per_pascal, d.plate.per_volt_receptance.stroke_volume,
           d.oscillators, d.plate.clamped_capacitance};
 }

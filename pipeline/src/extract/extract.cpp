@@ -50,13 +50,20 @@ Device with_derived_strokes(const Device& device, const DiaphragmStroke& diaphra
   return resolved;
 }
 
+/// What a stage may read besides the device: the options it runs under and the
+/// progress line its sweeps count on.
+struct StageContext {
+  const ExtractOptions& options;
+  Progress& progress;
+};
+
 /// One extraction stage: what it is called, whether the lumped model takes what
 /// it derives, whether it runs with these options, and the stage itself.
 struct ExtractionStage {
   const char* name;
   bool feeds_lumped;
   bool (*enabled)(const ExtractOptions&);
-  void (*run)(const Device&, DerivedModel&, ExtractOutput&, Progress&);
+  void (*run)(const Device&, DerivedModel&, ExtractOutput&, const StageContext&);
 };
 
 bool always(const ExtractOptions&) { return true; }
@@ -73,25 +80,25 @@ std::string stage_label(int index, int count, const std::string& name) {
 const std::vector<ExtractionStage>& extraction_stages() {
   static const std::vector<ExtractionStage> stages = {
       {"diaphragm", true, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, const StageContext&) {
          m.diaphragm = extract_diaphragm(d, o);
        }},
       {"theoretical pressure ratios", false, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, const StageContext&) {
          extract_theoretical_ratios(with_derived_strokes(d, *m.diaphragm, o), o);
        }},
       {"valve plate and fluid-structure (planform FE + Reynolds film)", true, always,
-       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress&) {
-         m.valves = extract_valves(d, o);
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, const StageContext& c) {
+         m.valves = extract_valves(d, c.options.fluid_structure, o);
        }},
       {"valve gap flow", false, always,
-       [](const Device& d, DerivedModel&, ExtractOutput& o, Progress&) {
+       [](const Device& d, DerivedModel&, ExtractOutput& o, const StageContext&) {
          extract_valve_flow(d, o);
        }},
       {"valve loss factors (Navier-Stokes)", true,
        [](const ExtractOptions& options) { return options.navier_stokes; },
-       [](const Device& d, DerivedModel& m, ExtractOutput& o, Progress& p) {
-         extract_loss_factors(d, m.valves, o, p);
+       [](const Device& d, DerivedModel& m, ExtractOutput& o, const StageContext& c) {
+         extract_loss_factors(d, m.valves, o, c.progress);
        }},
   };
   return stages;
@@ -106,21 +113,50 @@ std::vector<const ExtractionStage*> chosen_stages(const ExtractOptions& options,
   return chosen;
 }
 
+/// Every device input a chosen stage cannot run on, all at once: a passive plate
+/// has no drive for the lumped stage, a tethered valve with initial_gap 0 no film
+/// for the fluid-structure stage.
+void check_stage_inputs(const Device& device, const ExtractOptions& options, bool lumped_only) {
+  std::vector<std::string> problems;
+  if ((options.lumped || lumped_only) && !device.diaphragm.has_piezo_layer())
+    problems.push_back(fmt::format(
+        "diaphragm.layers at {}: no piezo layer, so nothing drives the lumped compressor; a "
+        "passive plate runs with extract --skip lumped (statics and modes)",
+        device.location_of("diaphragm.layers")));
+  for (std::size_t v = 0; v < device.valves.size(); ++v) {
+    const Valve& valve = device.valves[v];
+    if (options.fluid_structure && valve.has_planform() && !(valve.initial_gap > 0.0)) {
+      const std::string field = fmt::format("valves[{}].initial_gap", v);
+      problems.push_back(fmt::format(
+          "{} at {}: 0 leaves no gas film for the valve fluid-structure stage; give the gap "
+          "the plate rests at, or skip the stage (--skip valve-fluid-structure)",
+          field, device.location_of(field)));
+    }
+  }
+  if (problems.empty()) return;
+  std::string list;
+  for (const std::string& p : problems) list += (list.empty() ? "" : "; ") + p;
+  throw InputError("device", list);
+}
+
 /// Runs the stages (all, or those the lumped model takes). With `keep_going`, a
 /// stage whose solver fails after the first is recorded in out.failure and the
 /// rest are skipped (they may need its results); without, the error propagates.
 DerivedModel run_stages(const Device& device, const ExtractOptions& options, bool lumped_only,
                         bool keep_going, Progress& progress, ExtractOutput& out) {
-  check_lumped_inputs(device, {options.navier_stokes});
+  check_stage_inputs(device, options, lumped_only);
+  if (options.lumped || lumped_only)
+    check_lumped_inputs(device, {options.navier_stokes, options.fluid_structure});
   DerivedModel derived;
   bool first = true;
   const std::vector<const ExtractionStage*> chosen = chosen_stages(options, lumped_only);
-  const int count = static_cast<int>(chosen.size()) + (lumped_only ? 0 : 1);  // + lumped
+  const int count = static_cast<int>(chosen.size()) + (lumped_only || !options.lumped ? 0 : 1);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const ExtractionStage& stage = *chosen[i];
     try {
-      run_stage(device, progress, stage_label(static_cast<int>(i) + 1, count, stage.name),
-                [&] { stage.run(device, derived, out, progress); });
+      run_stage(device, progress, stage_label(static_cast<int>(i) + 1, count, stage.name), [&] {
+        stage.run(device, derived, out, {options, progress});
+      });
     } catch (const SolverError& e) {
       if (!keep_going || first) throw;
       out.failure = ExtractFailure{stage.name, e.what()};
@@ -137,8 +173,12 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& options, P
   ExtractOutput out;
   const DerivedModel derived = run_stages(device, options, false, true, progress, out);
   if (out.failure) return out;
+  if (!options.lumped) {
+    out.notes.push_back("lumped performance: skipped (--skip lumped)");
+    return out;
+  }
   try {
-    const int count = static_cast<int>(chosen_stages(options, false).size()) + 1;
+    const int count = static_cast<int>(chosen_stages(options, false).size()) + 1;  // + lumped
     run_stage(device, progress, stage_label(count, count, "lumped performance"),
               [&] { extract_performance(device, derived, out, progress); });
   } catch (const SolverError& e) {

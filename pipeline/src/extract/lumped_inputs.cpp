@@ -68,11 +68,12 @@ Choice choose(const Candidate& c, const Device& device) {
 /// Which of a valve's derivations will exist (before the stages run) or exist.
 struct ValveAvailability {
   bool plate = false, film = false, navier_stokes = false;
+  DerivationScope scope{};  // what ran (or will): why a derivation is absent
 };
 
 ValveAvailability will_derive(const Valve& v, const DerivationScope& scope) {
-  return {v.has_planform(), v.has_planform() && v.initial_gap > 0.0,
-          scope.navier_stokes && v.initial_gap > 0.0};
+  return {v.has_planform(), scope.fluid_structure && v.has_planform() && v.initial_gap > 0.0,
+          scope.navier_stokes && v.initial_gap > 0.0, scope};
 }
 
 /// Reads one derived value of a valve's derivation, if its stage produced it.
@@ -123,10 +124,13 @@ struct NotDerived {
   std::string plate, film, navier_stokes;
 };
 
-NotDerived why_not_derived(const Valve& v) {
+NotDerived why_not_derived(const Valve& v, const DerivationScope& scope) {
   const std::string no_planform = "no tether or planform: the plate FE derives nothing";
-  return {no_planform,
-          v.has_planform() ? "no initial gap: no fluid-structure coupling" : no_planform,
+  const std::string film = !v.has_planform()        ? no_planform
+                           : !scope.fluid_structure ? "the valve fluid-structure stage was skipped "
+                                                      "(--skip valve-fluid-structure)"
+                                                    : "no initial gap: no fluid-structure coupling";
+  return {no_planform, film,
           v.initial_gap > 0.0 ? "the Navier-Stokes stage was skipped (--no-navier-stokes)"
                               : "no initial gap: no Navier-Stokes working gap"};
 }
@@ -138,7 +142,7 @@ void plate_inputs(const Device& device, std::size_t index, const ValveDerivation
   const ValveLumped& l = v.lumped;
   const std::string f = fmt::format("valves[{}].lumped.", index);
   const std::string p = valve_prefix(device, v);
-  const NotDerived why = why_not_derived(v);
+  const NotDerived why = why_not_derived(v, will.scope);
   const std::string model = fem::to_string(v.structure_model) + std::string(" model");
   out.push_back(derived_input("stiffness", "N/m", p + "stiffness (" + model + ")", why.plate,
                               l.stiffness, f + "stiffness", l.pinned("stiffness"), d, will.plate,
@@ -178,7 +182,7 @@ void flow_inputs(const Device& device, std::size_t index, const ValveDerivation*
   const ValveLumped& l = v.lumped;
   const std::string f = fmt::format("valves[{}].lumped.", index);
   const std::string p = valve_prefix(device, v);
-  const std::string why = why_not_derived(v).navier_stokes;
+  const std::string why = why_not_derived(v, will.scope).navier_stokes;
   switch (l.flow_model) {
     case ValveFlowModel::bernoulli:
       out.push_back(derived_input(

@@ -31,7 +31,8 @@ namespace microcomp::pipeline {
 
 /// What the extraction stages will derive for a device, known before they run.
 struct DerivationScope {
-  bool navier_stokes = true;  // the Navier-Stokes loss-factor stage runs
+  bool navier_stokes = true;    // the Navier-Stokes loss-factor stage runs
+  bool fluid_structure = true;  // the valve fluid-structure stage runs
 };
 
 /// One input of the lumped model and where it came from.

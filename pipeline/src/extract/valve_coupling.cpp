@@ -179,11 +179,12 @@ double lift_mode_frequency(const cfd::ModalBasis& basis) {
 }
 
 ValveRingDown valve_ring_down(const Device& device, const ValveStructure& structure, int mode_count,
-                              double time_step) {
+                              std::optional<double> time_step) {
   ValveRingDown r;
   const cfd::ModalBasis basis = structure.modal_basis(mode_count);
   const double period = 1.0 / lift_mode_frequency(basis);
-  r.options.time_step = std::min(time_step, period / kRingDownStepsPerPeriod);
+  r.options.time_step =
+      time_step.value_or(std::min(kRingDownTimeStep, period / kRingDownStepsPerPeriod));
   r.options.end_time = kRingDownPeriods * period;
   r.options.step_pressure = kRingDownStepPressure;
   r.options.output_every = kRingDownOutputEvery;

@@ -126,8 +126,13 @@ void report_valve_plate(const Device& device, const Valve& valve,
                          [c](std::ostream& stream) { write_valve_vtu(stream, c); });
 }
 
-std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput& out) {
+std::vector<ValveDerivation> extract_valves(const Device& device, bool fluid_structure,
+                                            ExtractOutput& out) {
   std::vector<ValveDerivation> derived(device.valves.size());
+  if (!fluid_structure)
+    out.notes.push_back(
+        "valve fluid-structure: skipped (--skip valve-fluid-structure); the plate alone is "
+        "characterised, and zeta and the film load come from the device file");
   for (std::size_t v = 0; v < device.valves.size(); ++v) {
     const Valve& valve = device.valves[v];
     if (!valve.has_planform()) {
@@ -137,11 +142,11 @@ std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput&
           valve.name));
       continue;
     }
-    // One plate FE serves the plate characterisation and the coupling (the film
-    // needs an initial gap; without one only the plate is characterised). The solid
-    // model characterises the plate on its own mesh; the coupling stays on the plate.
+    // One plate FE serves the plate characterisation and the coupling at the
+    // initial gap (checked > 0 before the stages run). The solid model
+    // characterises the plate on its own mesh; the coupling stays on the plate.
     std::optional<ValveStructure> structure;
-    if (valve.initial_gap > 0.0) structure.emplace(device, valve);
+    if (fluid_structure) structure.emplace(device, valve);
     fem::ValvePlateCharacterization c =
         characterize_valve(device, valve, structure ? &*structure : nullptr);
     report_valve_plate(device, valve, c, out);

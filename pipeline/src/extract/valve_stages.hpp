@@ -11,8 +11,10 @@
 namespace microcomp::pipeline {
 
 /// Each valve with a planform (tether or outline), on one plate FE: the plate
-/// (report_valve_plate) and, with an initial gap, its fluid-structure coupling
+/// (report_valve_plate) and, unless fluid_structure is false (--skip
+/// valve-fluid-structure), its fluid-structure coupling at its initial gap
 /// (report_valve_fsi). Returns per valve (device order) what they derived.
-std::vector<ValveDerivation> extract_valves(const Device& device, ExtractOutput& out);
+std::vector<ValveDerivation> extract_valves(const Device& device, bool fluid_structure,
+                                            ExtractOutput& out);
 
 }  // namespace microcomp::pipeline

@@ -50,10 +50,11 @@ struct Diaphragm {
   EdgeCondition edge = EdgeCondition::clamped;
   double edge_rotational_stiffness = 0.0;  // N m/(rad m), k_theta of an elastic edge
   Face chamber_face = Face::bottom;
-  std::vector<Layer> layers;            // bottom to top
+  std::vector<Layer> layers;            // bottom to top; no piezo layer = a passive plate
   std::optional<double> damping_ratio;  // -, modal; fitted later if absent
   int modes = 1;                        // axisymmetric modes of the dynamic stroke model, 1..3
   double plate_radius() const;          // m, Ro: the largest layer radius
+  bool has_piezo_layer() const;         // false: a passive plate (statics and modes only)
 };
 
 /// Lumped valve parameters a device may give. Where a solver derives one (k_v,

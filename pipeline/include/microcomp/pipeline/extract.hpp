@@ -28,9 +28,15 @@
 
 namespace microcomp::pipeline {
 
+/// What extract runs. A stage is left out only by these switches (the command
+/// line's --skip), never by a side effect of the device file: a valve whose
+/// initial_gap is 0 has no film for the fluid-structure stage, and that is an
+/// input error unless the stage is skipped.
 struct ExtractOptions {
-  bool plots = true;          // render PNG/SVG with gnuplot (skipped with a warning if absent)
-  bool navier_stokes = true;  // loss factors at the working gap (a few seconds)
+  bool plots = true;            // render PNG/SVG with gnuplot (skipped with a warning if absent)
+  bool navier_stokes = true;    // loss factors at the working gap (a few seconds)
+  bool fluid_structure = true;  // valve plate under the Reynolds film: zeta, film load, curves
+  bool lumped = true;           // the lumped compressor (performance curve, sweeps)
 };
 
 /// A stage that failed after the earlier ones had produced their results.

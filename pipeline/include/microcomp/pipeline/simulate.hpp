@@ -14,6 +14,12 @@
 
 namespace microcomp::pipeline {
 
+/// Budgets of a trace: beyond them a run writes tens of megabytes and takes
+/// minutes (about 200 bytes and one output step per row).
+inline constexpr int kMaxTraceCycles = 1000;
+inline constexpr int kMaxSamplesPerCycle = 20000;
+inline constexpr long long kMaxTraceRows = 200000;
+
 struct SimulateOptions {
   double back_pressure = 0.0;       // Pa gauge at the outlet
   std::optional<double> frequency;  // Hz for stage 1; the other stages keep their ratio to it

@@ -8,6 +8,7 @@
 
 #include <Eigen/SparseCore>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "microcomp/cfd/valve_fsi.hpp"
@@ -77,12 +78,13 @@ fem::ValvePlateCharacterization characterize_valve(const Device& device, const V
 /// The valve transient of Section 3.2.6 and its fitted ring-down.
 /// Time step and mode count: converged values of the study in
 /// tests/pipeline/test_valve_dynamics.cpp (planform FE modes of the default valve);
-/// a valve faster than ~6 kHz gets a step of at most a 150th of its lift period.
+/// the converged 1 us is 140 steps of the built-in valve's ~7 kHz lift period, and a
+/// faster valve gets the same 140 steps per period.
 /// The window is a number of periods of the lift mode (the mode that moves the plate
 /// disc most), so a fast valve's ring-down fills its plot as a slow one's does.
 inline constexpr double kRingDownTimeStep = 1e-6;  // s
 inline constexpr double kRingDownPeriods = 20.0;   // window, lift-mode periods
-inline constexpr double kRingDownStepsPerPeriod = 150.0;
+inline constexpr double kRingDownStepsPerPeriod = 140.0;
 inline constexpr double kRingDownStepPressure = 7e3;  // Pa, Section 3.2.6
 inline constexpr int kRingDownModes = 6;
 inline constexpr int kRingDownOutputEvery = 2;  // trace sample every 2 steps
@@ -97,9 +99,11 @@ struct ValveRingDown {
 /// Steps the inlet pressure to 7 kPa, integrates the modal plate with the
 /// squeeze film and fits the lift's ring-down.
 /// @throws SolverError from the transient, InputError if the fit cannot start
+/// time_step: given, used as is (a convergence study); absent, kRingDownTimeStep
+/// or kRingDownStepsPerPeriod per lift period, whichever is shorter.
 ValveRingDown valve_ring_down(const Device& device, const ValveStructure& structure,
                               int mode_count = kRingDownModes,
-                              double time_step = kRingDownTimeStep);
+                              std::optional<double> time_step = std::nullopt);
 
 /// f of the mode with the largest plate-disc lift per unit modal coordinate, Hz.
 double lift_mode_frequency(const cfd::ModalBasis& basis);
