@@ -44,29 +44,20 @@ double nominal_stroke(const Stage& s) {
 // --- validation -------------------------------------------------------------
 
 void Valve::validate(const std::string& field) const {
-  MICROCOMP_REQUIRE(finite_positive(face_area), field + ".face_area",
-                    "must be > 0 m^2, got " + format_number(face_area));
-  MICROCOMP_REQUIRE(finite_positive(discharge_coefficient), field + ".discharge_coefficient",
-                    "must be > 0 (C_d), got " + format_number(discharge_coefficient));
-  MICROCOMP_REQUIRE(
-      finite_nonnegative(reverse_leak_coefficient), field + ".reverse_leak_coefficient",
-      "must be >= 0 kg/(s Pa) (beta), got " + format_number(reverse_leak_coefficient));
-  MICROCOMP_REQUIRE(finite_positive(flow_coefficient), field + ".flow_coefficient",
-                    "must be > 0 (C_f), got " + format_number(flow_coefficient));
-  MICROCOMP_REQUIRE(finite_positive(orifice_diameter), field + ".orifice_diameter",
-                    "must be > 0 m, got " + format_number(orifice_diameter));
-  MICROCOMP_REQUIRE(finite_nonnegative(ideal_open_area), field + ".ideal_open_area",
-                    "must be >= 0 m^2, got " + format_number(ideal_open_area));
+  MICROCOMP_REQUIRE_POSITIVE(face_area, field + ".face_area", "m^2");
+  MICROCOMP_REQUIRE_POSITIVE(discharge_coefficient, field + ".discharge_coefficient", "(C_d)");
+  MICROCOMP_REQUIRE_NON_NEGATIVE(reverse_leak_coefficient, field + ".reverse_leak_coefficient",
+                                 "kg/(s Pa) (beta)");
+  MICROCOMP_REQUIRE_POSITIVE(flow_coefficient, field + ".flow_coefficient", "(C_f)");
+  MICROCOMP_REQUIRE_POSITIVE(orifice_diameter, field + ".orifice_diameter", "m");
+  MICROCOMP_REQUIRE_NON_NEGATIVE(ideal_open_area, field + ".ideal_open_area", "m^2");
   if (response == ValveResponse::dynamic) {
-    MICROCOMP_REQUIRE(finite_positive(effective_mass), field + ".effective_mass",
-                      "must be > 0 kg, got " + format_number(effective_mass));
-    MICROCOMP_REQUIRE(finite_positive(stiffness), field + ".stiffness",
-                      "must be > 0 N/m, got " + format_number(stiffness));
+    MICROCOMP_REQUIRE_POSITIVE(effective_mass, field + ".effective_mass", "kg");
+    MICROCOMP_REQUIRE_POSITIVE(stiffness, field + ".stiffness", "N/m");
     MICROCOMP_REQUIRE(std::isfinite(restitution) && restitution >= 0.0 && restitution <= 1.0,
                       field + ".restitution",
                       "must be in [0, 1], got " + format_number(restitution));
-    MICROCOMP_REQUIRE(finite_nonnegative(initial_gap), field + ".initial_gap",
-                      "must be >= 0 m, got " + format_number(initial_gap));
+    MICROCOMP_REQUIRE_NON_NEGATIVE(initial_gap, field + ".initial_gap", "m");
     MICROCOMP_REQUIRE(std::isfinite(lift_stop) && (lift_stop == 0.0 || lift_stop > initial_gap),
                       field + ".lift_stop",
                       "must be 0 (none) or above the initial gap (" + format_number(initial_gap) +
@@ -75,8 +66,7 @@ void Valve::validate(const std::string& field) const {
                       "must be >= 0, got " + format_number(damping_ratio));
   }
   if (flow_model != ValveFlowModel::bernoulli) {
-    MICROCOMP_REQUIRE(finite_positive(inner_radius), field + ".inner_radius",
-                      "must be > 0 m, got " + format_number(inner_radius));
+    MICROCOMP_REQUIRE_POSITIVE(inner_radius, field + ".inner_radius", "m");
     MICROCOMP_REQUIRE(std::isfinite(outer_radius) && outer_radius > inner_radius,
                       field + ".outer_radius",
                       "must be > inner_radius (" + format_number(inner_radius) + " m), got " +
@@ -112,20 +102,15 @@ double Valve::static_lift(double dp) const {
 }
 
 void Stage::validate(const std::string& field) const {
-  MICROCOMP_REQUIRE(finite_positive(dead_volume), field + ".dead_volume",
-                    "must be > 0 m^3, got " + format_number(dead_volume));
-  MICROCOMP_REQUIRE(finite_positive(frequency), field + ".frequency",
-                    "must be > 0 Hz, got " + format_number(frequency));
+  MICROCOMP_REQUIRE_POSITIVE(dead_volume, field + ".dead_volume", "m^3");
+  MICROCOMP_REQUIRE_POSITIVE(frequency, field + ".frequency", "Hz");
   MICROCOMP_REQUIRE(std::isfinite(phase), field + ".phase",
                     "must be finite, got " + format_number(phase));
   if (stroke_model == StrokeModel::constant) {
-    MICROCOMP_REQUIRE(finite_nonnegative(stroke_volume), field + ".stroke_volume",
-                      "must be >= 0 m^3, got " + format_number(stroke_volume));
+    MICROCOMP_REQUIRE_NON_NEGATIVE(stroke_volume, field + ".stroke_volume", "m^3");
   } else if (stroke_model == StrokeModel::dynamic) {
-    MICROCOMP_REQUIRE(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
-                      "must be >= 0 V, got " + format_number(drive_amplitude));
-    MICROCOMP_REQUIRE(finite_positive(reference_pressure), field + ".reference_pressure",
-                      "must be > 0 Pa (absolute), got " + format_number(reference_pressure));
+    MICROCOMP_REQUIRE_NON_NEGATIVE(drive_amplitude, field + ".drive_amplitude", "V");
+    MICROCOMP_REQUIRE_POSITIVE(reference_pressure, field + ".reference_pressure", "Pa (absolute)");
     MICROCOMP_REQUIRE(!diaphragm_modes.empty(), field + ".diaphragm_modes",
                       "the dynamic stroke model needs at least one diaphragm mode");
     for (std::size_t k = 0; k < diaphragm_modes.size(); ++k) {
@@ -146,12 +131,9 @@ void Stage::validate(const std::string& field) const {
   } else {
     MICROCOMP_REQUIRE(std::isfinite(electrical_compliance), field + ".electrical_compliance",
                       "must be finite m^3/V, got " + format_number(electrical_compliance));
-    MICROCOMP_REQUIRE(finite_nonnegative(drive_amplitude), field + ".drive_amplitude",
-                      "must be >= 0 V, got " + format_number(drive_amplitude));
-    MICROCOMP_REQUIRE(finite_nonnegative(pressure_compliance), field + ".pressure_compliance",
-                      "must be >= 0 m^3/Pa, got " + format_number(pressure_compliance));
-    MICROCOMP_REQUIRE(finite_positive(reference_pressure), field + ".reference_pressure",
-                      "must be > 0 Pa (absolute), got " + format_number(reference_pressure));
+    MICROCOMP_REQUIRE_NON_NEGATIVE(drive_amplitude, field + ".drive_amplitude", "V");
+    MICROCOMP_REQUIRE_NON_NEGATIVE(pressure_compliance, field + ".pressure_compliance", "m^3/Pa");
+    MICROCOMP_REQUIRE_POSITIVE(reference_pressure, field + ".reference_pressure", "Pa (absolute)");
   }
 }
 
@@ -266,16 +248,13 @@ void SolverOptions::validate() const {
                     "must be >= 1, got " + std::to_string(min_cycles));
   MICROCOMP_REQUIRE(max_cycles >= min_cycles, "solver.max_cycles",
                     "must be >= min_cycles, got " + std::to_string(max_cycles));
-  MICROCOMP_REQUIRE(finite_positive(regularization_pressure), "solver.regularization_pressure",
-                    "must be > 0 Pa, got " + format_number(regularization_pressure));
-  MICROCOMP_REQUIRE(finite_nonnegative(seat_velocity_threshold), "solver.seat_velocity_threshold",
-                    "must be >= 0 m/s, got " + format_number(seat_velocity_threshold));
+  MICROCOMP_REQUIRE_POSITIVE(regularization_pressure, "solver.regularization_pressure", "Pa");
+  MICROCOMP_REQUIRE_NON_NEGATIVE(seat_velocity_threshold, "solver.seat_velocity_threshold", "m/s");
   MICROCOMP_REQUIRE(max_steps_per_cycle > 0, "solver.max_steps_per_cycle", "must be > 0");
   MICROCOMP_REQUIRE(max_events_per_cycle > 0, "solver.max_events_per_cycle", "must be > 0");
   MICROCOMP_REQUIRE(subharmonic_orders >= 1, "solver.subharmonic_orders",
                     "must be >= 1, got " + std::to_string(subharmonic_orders));
-  MICROCOMP_REQUIRE(finite_nonnegative(cycle_period), "solver.cycle_period",
-                    "must be >= 0 s, got " + format_number(cycle_period));
+  MICROCOMP_REQUIRE_NON_NEGATIVE(cycle_period, "solver.cycle_period", "s");
 }
 
 SolverStats& SolverStats::operator+=(const SolverStats& o) {
@@ -310,8 +289,7 @@ double oscillation_frequency(const std::vector<double>& time, const std::vector<
 double common_period(const std::vector<Stage>& stages) {
   MICROCOMP_REQUIRE(!stages.empty(), "stages", "at least one stage is needed");
   const double f1 = stages.front().frequency;
-  MICROCOMP_REQUIRE(finite_positive(f1), "stages[0].frequency",
-                    "must be > 0 Hz, got " + format_number(f1));
+  MICROCOMP_REQUIRE_POSITIVE(f1, "stages[0].frequency", "Hz");
   for (int q = 1; q <= 1000; ++q) {
     const double t = q / f1;
     bool ok = true;

@@ -14,9 +14,12 @@
 #pragma once
 
 #include <cassert>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "microcomp/core/format.hpp"
 
 namespace microcomp {
 
@@ -95,6 +98,17 @@ class WriteError : public std::runtime_error {
   do {                                                                   \
     if (!(condition)) throw ::microcomp::InputError((field), (message)); \
   } while (false)
+
+/// The range checks of an input value: finite and > 0 (>= 0), else InputError
+/// "must be > 0 <unit or name>, got <value>". Lazy as MICROCOMP_REQUIRE.
+#define MICROCOMP_REQUIRE_POSITIVE(value, field, unit) \
+  MICROCOMP_REQUIRE(                                   \
+      std::isfinite(value) && (value) > 0.0, (field),  \
+      std::string("must be > 0 ") + (unit) + ", got " + ::microcomp::format_number(value))
+#define MICROCOMP_REQUIRE_NON_NEGATIVE(value, field, unit) \
+  MICROCOMP_REQUIRE(                                       \
+      std::isfinite(value) && (value) >= 0.0, (field),     \
+      std::string("must be >= 0 ") + (unit) + ", got " + ::microcomp::format_number(value))
 
 /// An internal invariant (a bug if it fails, never the user's input): checked
 /// in debug builds, compiled out with NDEBUG.

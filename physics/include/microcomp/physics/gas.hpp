@@ -26,21 +26,16 @@ struct Gas {
 
   /// Throws InputError naming field + ".<member>" for the first value out of range.
   void validate(const std::string& field = "gas") const {
-    const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-    MICROCOMP_REQUIRE(positive(viscosity), field + ".viscosity",
-                      "must be > 0 Pa s, got " + format_number(viscosity));
-    MICROCOMP_REQUIRE(positive(density), field + ".density",
-                      "must be > 0 kg/m^3, got " + format_number(density));
-    MICROCOMP_REQUIRE(positive(ambient_pressure), field + ".ambient_pressure",
-                      "must be > 0 Pa (absolute), got " + format_number(ambient_pressure));
+    MICROCOMP_REQUIRE_POSITIVE(viscosity, field + ".viscosity", "Pa s");
+    MICROCOMP_REQUIRE_POSITIVE(density, field + ".density", "kg/m^3");
+    MICROCOMP_REQUIRE_POSITIVE(ambient_pressure, field + ".ambient_pressure", "Pa (absolute)");
     MICROCOMP_REQUIRE(std::isfinite(polytropic_index) && polytropic_index >= 1.0,
                       field + ".polytropic_index",
                       "must be >= 1, got " + format_number(polytropic_index));
     MICROCOMP_REQUIRE(std::isfinite(mean_free_path) && mean_free_path >= 0.0,
                       field + ".mean_free_path",
                       "must be >= 0 m, got " + format_number(mean_free_path));
-    MICROCOMP_REQUIRE(positive(speed_of_sound), field + ".speed_of_sound",
-                      "must be > 0 m/s, got " + format_number(speed_of_sound));
+    MICROCOMP_REQUIRE_POSITIVE(speed_of_sound, field + ".speed_of_sound", "m/s");
   }
 };
 
