@@ -336,3 +336,18 @@ TEST(DeviceFilesRejectBadInput, ImplausibleValuesKeysTextAndCounts) {
   EXPECT_EQ(key.field(), "gas") << key.what();
   EXPECT_NE(std::string(key.what()).find("plain name"), std::string::npos) << key.what();
 }
+
+// The tutorial's device (docs/tutorial.md) reads back as the tutorial describes it.
+TEST(DeviceFilesRead, TutorialDeviceIsTheOneTheTutorialDescribes) {
+  const mp::Device d = mp::load_device(kDevices / "tutorial-steel-unimorph.yaml");
+  EXPECT_EQ(d.name, "tutorial-steel-unimorph");
+  ASSERT_EQ(d.diaphragm.layers.size(), 2u);
+  EXPECT_NEAR(d.diaphragm.plate_radius(), 6e-3, 1e-15);
+  EXPECT_TRUE(d.diaphragm.has_piezo_layer());
+  ASSERT_EQ(d.valves.size(), 1u);
+  ASSERT_TRUE(d.valves[0].tether.has_value());
+  EXPECT_EQ(d.valves[0].tether->arms.size(), 4u);
+  EXPECT_NEAR(d.valves[0].initial_gap, 8e-6, 1e-18);
+  ASSERT_EQ(d.stages.size(), 1u);
+  EXPECT_NEAR(d.stages[0].drive.frequency, 9e3, 1e-9);
+}
