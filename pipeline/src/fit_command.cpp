@@ -236,12 +236,10 @@ nlohmann::ordered_json fit_json(const NamedFit& nf) {
   return j;
 }
 
-// A unit a reader knows, for the printed table (the JSON stays SI).
-struct DisplayUnit {
-  std::string unit;
-  double per_si;
-};
-DisplayUnit display_unit(const std::string& si) {
+// A unit a reader knows, for the printed table (the JSON stays SI): a fixed one
+// per SI unit, so the rows of one table read alike (the plots choose theirs from
+// the data, display_unit in plot.hpp).
+DisplayUnit table_unit(const std::string& si) {
   static const std::map<std::string, DisplayUnit> m = {
       {"m", {"um", 1e6}},
       {"Pa", {"kPa", 1e-3}},
@@ -256,9 +254,9 @@ DisplayUnit display_unit(const std::string& si) {
 }
 
 std::string line(const fit::Estimate& e, const char* tag) {
-  const auto d = display_unit(e.unit);
+  const DisplayUnit d = table_unit(e.unit);
   return fmt::format("  {:<10} {:<8} {:>13.6g} +- {:<11.4g} {:<10} = {:>11.5g} +- {:<10.3g} {}\n",
-                     e.name, tag, e.value, e.sigma, e.unit, e.value * d.per_si, e.sigma * d.per_si,
+                     e.name, tag, e.value, e.sigma, e.unit, e.value * d.factor, e.sigma * d.factor,
                      d.unit);
 }
 
