@@ -16,12 +16,22 @@ add_custom_command(OUTPUT ${embedded_cpp}
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp)
 
-microcomp_add_module(NAME pipeline
+# The input half: device files, units, CSV tables and materials, read and
+# checked before any solver runs. Its own library so the sanitizer and fuzzing
+# builds (tests/fuzz) compile it without the solvers it feeds.
+microcomp_add_module(NAME pipeline_input
   SOURCES
     src/units.cpp
     src/materials.cpp
     src/device.cpp
     src/csv.cpp
+    src/suggest.cpp
+    ${embedded_cpp}
+  PUBLIC_DEPS microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::lumped
+  PRIVATE_DEPS yaml-cpp fmt::fmt)
+
+microcomp_add_module(NAME pipeline
+  SOURCES
     src/results.cpp
     src/output.cpp
     src/progress.cpp
@@ -49,8 +59,7 @@ microcomp_add_module(NAME pipeline
     src/extract/model_inputs.cpp
     src/extract/lumped_inputs.cpp
     src/extract/valve_names.cpp
-    ${embedded_cpp}
-  PUBLIC_DEPS microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
+  PUBLIC_DEPS microcomp::pipeline_input microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto)
 target_include_directories(microcomp_pipeline PUBLIC

@@ -11,6 +11,17 @@ foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
 endforeach()
 add_subdirectory(benchmarks)
 add_subdirectory(style)
+if(MICROCOMP_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  # The input readers and the fast unit tests rebuilt with clang under ASan +
+  # UBSan and run; then each reader fuzzed for a bounded time. Its own build
+  # tree (build/sanitize), so it needs nothing of this one.
+  add_test(NAME sanitize.asan_ubsan_and_fuzz
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_sanitized.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/sanitize 30)
+  set_tests_properties(sanitize.asan_ubsan_and_fuzz PROPERTIES LABELS "slow;sanitize" TIMEOUT 1500)
+endif()
 
 # The exported package works for a project outside the tree.
 add_test(NAME package.find_package_consumer

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
@@ -611,6 +613,7 @@ class CycleObserver {
 /// scale; `fast_change` over the chambers' pressures only).
 struct CycleBalance {
   std::vector<double> netflow, accumulation, mass_error;
+  std::vector<double> through;  // kg/s per node: half its gross exchange, floored
   double change = 0.0, fast_change = 0.0;
   double mass_residual = 0.0;  // largest |accumulation| / floored through-flow over the nodes
 };
@@ -626,6 +629,7 @@ CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::ve
   c.netflow.resize(nl);
   for (std::size_t k = 0; k < nl; ++k) c.netflow[k] = (rec.forward[k] - rec.reverse[k]) / period;
   c.accumulation.resize(ni);
+  c.through.resize(ni);
   c.mass_error.resize(ni);
   for (std::size_t i = 0; i < ni; ++i) {
     const int idx = b.internal[i];
@@ -648,6 +652,7 @@ CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::ve
     // the through-flow is floored at the ratio of the two times the flow scale.
     const double floor = options.periodic_tolerance / options.mass_balance_tolerance * b.flow_scale;
     const double through = std::max(0.5 * gross_in / period, floor);
+    c.through[i] = through;
     c.mass_residual = std::max(c.mass_residual, std::abs(c.accumulation[i]) / through);
     c.mass_error[i] = std::abs(dm - (in - out)) / std::max(gross_in, 1e-300);
     const double dp =
@@ -840,11 +845,116 @@ class PlenumAccelerator {
   std::vector<double> probe_p_, probe_a_;
 };
 
+/// The last cycles of a solve, to say why it did not become periodic: a state
+/// still drifting towards one (the budget was too small) differs from one that
+/// never repeats (the cycle means scatter around a steady average: valves that
+/// bounce differently each cycle, a chaotic or quasi-periodic response).
+class CycleWindow {
+ public:
+  static constexpr std::size_t kCycles = 200;
+
+  void add(const CycleBalance& c, std::size_t outlet_link, long impacts) {
+    outlet_.push_back(c.netflow[outlet_link]);
+    accumulation_.push_back(c.accumulation);
+    through_.push_back(c.through);
+    impacts_.push_back(impacts);
+    if (outlet_.size() > kCycles) {
+      outlet_.pop_front();
+      accumulation_.pop_front();
+      through_.pop_front();
+      impacts_.pop_front();
+    }
+  }
+
+  /// A full window of cycles whose means scatter far above the integration
+  /// noise around a steady average, every node balanced: more cycles will not
+  /// make it periodic.
+  bool never_repeats(double flow_scale, const SolverOptions& options) const {
+    if (outlet_.size() < kCycles) return false;
+    const Statistics w = statistics(flow_scale);
+    return !w.drifting && w.residual <= options.mass_balance_tolerance &&
+           w.relative_sd > kAperiodicScatter * options.periodic_tolerance;
+  }
+
+  /// Why the last cycles are not periodic, for OperatingPoint::message.
+  std::string diagnosis(double flow_scale, const SolverOptions& options) const {
+    if (outlet_.size() < 20) return "";
+    const Statistics w = statistics(flow_scale);
+    std::ostringstream m;
+    m.precision(3);
+    if (w.drifting || w.residual > options.mass_balance_tolerance)
+      m << "; still drifting: over the last " << w.cycles
+        << " cycles the cycle-mean outlet flow moved by " << w.relative_drift
+        << " of its mean and the nodes gain or lose up to " << w.residual
+        << " of their through-flow on average (a larger max_cycles may reach the periodic state)";
+    else
+      m << "; the response never repeats: over the last " << w.cycles
+        << " cycles the cycle-mean outlet flow scatters by " << w.relative_sd
+        << " (relative sd) around " << w.mean
+        << " kg/s without drift, every node balances on average (" << w.residual
+        << " of its through-flow) and the valves hit their seats " << w.fewest_impacts << " to "
+        << w.most_impacts
+        << " times per cycle: a chaotic or quasi-periodic state, not periodic at 1 to "
+        << options.subharmonic_orders << " drive periods";
+    return m.str();
+  }
+
+ private:
+  // Scatter of the cycle means, relative to periodic_tolerance, above which a
+  // steady window is a state that never repeats rather than integration noise
+  // (which the noise-floor path accepts at 100 rtol ~ 10x periodic_tolerance).
+  static constexpr double kAperiodicScatter = 100.0;
+
+  struct Statistics {
+    std::size_t cycles = 0;
+    double mean = 0.0, relative_sd = 0.0, relative_drift = 0.0;
+    bool drifting = false;
+    double residual = 0.0;  // largest window-mean |accumulation| / through-flow of a node
+    long fewest_impacts = 0, most_impacts = 0;
+  };
+
+  Statistics statistics(double flow_scale) const {
+    Statistics w;
+    const std::size_t n = w.cycles = outlet_.size();
+    // Halves of the window: a drift moves the mean from one to the other by
+    // more than the scatter explains (3 standard errors of the difference).
+    const std::size_t h = n / 2;
+    double m1 = 0.0, m2 = 0.0, var = 0.0;
+    for (std::size_t k = 0; k < h; ++k) m1 += outlet_[k] / double(h);
+    for (std::size_t k = n - h; k < n; ++k) m2 += outlet_[k] / double(h);
+    for (double q : outlet_) w.mean += q / double(n);
+    for (double q : outlet_) var += (q - w.mean) * (q - w.mean) / double(n - 1);
+    const double sd = std::sqrt(var), scale = std::max(std::abs(w.mean), 1e-6 * flow_scale);
+    w.drifting = std::abs(m2 - m1) > 3.0 * sd * std::sqrt(2.0 / double(h)) + 1e-12 * flow_scale;
+    w.relative_sd = sd / scale;
+    w.relative_drift = std::abs(m2 - m1) / scale;
+    // Averaged over the window, does any node still fill or empty?
+    for (std::size_t i = 0; i < accumulation_.front().size(); ++i) {
+      double acc = 0.0, through = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        acc += accumulation_[k][i];
+        through += through_[k][i];
+      }
+      w.residual = std::max(w.residual, std::abs(acc) / through);
+    }
+    const auto [lo, hi] = std::minmax_element(impacts_.begin(), impacts_.end());
+    w.fewest_impacts = *lo;
+    w.most_impacts = *hi;
+    return w;
+  }
+
+ private:
+  std::deque<double> outlet_;
+  std::deque<std::vector<double>> accumulation_, through_;
+  std::deque<long> impacts_;
+};
+
 /// Message, warm-start state, Eq. 4-3 per chamber and the counters, once the
 /// cycles are done.
 void finish_periodic(const Built& b, const detail::Integrator& integ, const std::vector<double>& y,
                      int cycles, bool converged, bool noise_limited, double change,
-                     double noise_tol, const SolverOptions& options, OperatingPoint& res) {
+                     double noise_tol, const SolverOptions& options, const std::string& diagnosis,
+                     OperatingPoint& res) {
   res.cycles = cycles;
   res.converged = converged;
   std::ostringstream m;
@@ -854,12 +964,12 @@ void finish_periodic(const Built& b, const detail::Integrator& integ, const std:
       << " <= " << (noise_limited ? noise_tol : options.periodic_tolerance)
       << (noise_limited ? ": integration noise floor 100 rtol, held for 10 cycles)" : ")");
   else if (res.mass_residual > options.mass_balance_tolerance)
-    m << "not periodic after max_cycles = " << options.max_cycles << " (a node still gains or "
-      << "loses " << res.mass_residual << " of its through-flow per cycle, more than "
-      << options.mass_balance_tolerance << "; change " << change << ")";
+    m << "not periodic (in the last cycle a node gains or loses " << res.mass_residual
+      << " of its through-flow, more than " << options.mass_balance_tolerance << "; change "
+      << change << ")" << diagnosis;
   else
-    m << "not periodic after max_cycles = " << options.max_cycles << " (change " << change << " > "
-      << options.periodic_tolerance << ")";
+    m << "not periodic (change " << change << " > " << options.periodic_tolerance << ")"
+      << diagnosis;
   res.message = m.str();
   // state at the end of the last cycle: the start of the next one (for a warm
   // start); for a periodic solution it equals the last cycle's start
@@ -886,8 +996,12 @@ std::vector<long> counted_since(const std::vector<long>& now, const std::vector<
   return d;
 }
 
+/// Cycles from warm_start (or rest) until periodic or options.max_cycles. With
+/// stop_when_never_repeats, stops as soon as a full CycleWindow shows a state
+/// that more cycles will not make periodic.
 OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_pressure,
-                                 const SolverOptions& options, const PeriodicState* warm_start) {
+                                 const SolverOptions& options, const PeriodicState* warm_start,
+                                 bool stop_when_never_repeats = false) {
   Built b = build(compressor, back_pressure, options);
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(options, b));
@@ -912,6 +1026,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   CycleRecord rec;
   CycleObserver observer(b, rec);
   PlenumAccelerator plenums(b);
+  CycleWindow window;
   std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
   bool converged = false;
   double change = std::numeric_limits<double>::infinity();
@@ -930,9 +1045,10 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
     const CycleBalance balance = balance_cycle(b, rec, y, y_start, m_start, prev_net, options);
     change = balance.change;
     prev_net = balance.netflow;
-    store_cycle(b, rec, balance, counted_since(integ.events().impacts, impacts_before),
-                counted_since(integ.events().stop_impacts, stops_before), integ.diaphragm_work(),
-                res);
+    const auto impacts = counted_since(integ.events().impacts, impacts_before);
+    store_cycle(b, rec, balance, impacts, counted_since(integ.events().stop_impacts, stops_before),
+                integ.diaphragm_work(), res);
+    window.add(balance, nl - 1, std::accumulate(impacts.begin(), impacts.end(), 0L));
 
     in_noise_band = change <= noise_tol ? in_noise_band + 1 : 0;
     // However small the change per cycle, a node that still gains (or loses) gas
@@ -945,11 +1061,16 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
       ++cycle;
       break;
     }
+    if (stop_when_never_repeats && window.never_repeats(b.flow_scale, options)) {
+      ++cycle;
+      break;
+    }
     if (options.accelerate_plenums &&
         plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
       prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
   }
-  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options, res);
+  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options,
+                  converged ? std::string() : window.diagnosis(b.flow_scale, options), res);
   return res;
 }
 
@@ -992,7 +1113,9 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
     }
   }
   o.max_cycles = std::max(options.max_cycles - used, options.min_cycles);
-  OperatingPoint rest = cycle_to_periodic(compressor, back_pressure, o, &r.state);
+  // By now the drive period and its multiples have had hundreds of cycles each:
+  // a state whose cycle means scatter steadily will not become periodic.
+  OperatingPoint rest = cycle_to_periodic(compressor, back_pressure, o, &r.state, true);
   rest.cycles += used;
   rest.stats += stats;
   return rest;

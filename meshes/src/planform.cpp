@@ -390,6 +390,11 @@ TriangleMesh mesh_tethered_valve(const TetheredValvePlanform& valve,
   for (const TetherArm& a : valve.arms)
     for (const BeamSegment& s : a.segments) w = std::min(w, s.width);
   const double h = valve_element_size(options, w, valve.plate_radius);
+  double arm_area = 0.0;
+  for (const TetherArm& a : valve.arms)
+    for (const BeamSegment& s : a.segments) arm_area += s.length * s.width;
+  check_valve_mesh_budget(options, h, std::numbers::pi * valve.plate_radius * valve.plate_radius,
+                          arm_area, w, field);
   const auto [d, g] = valve_domain(valve, h, field);
   std::vector<Point2> refine;  // arm roots and anchor corners
   for (const ArmOutline& a : g.arms)

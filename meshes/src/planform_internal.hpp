@@ -37,6 +37,7 @@ inline constexpr int kMinCircleEdges = 48;
 
 inline std::string num(double v) { return format_number(v); }
 inline std::string mm(double v) { return format_number(v * 1e3) + " mm"; }
+inline std::string um(double v) { return format_number(v * 1e6) + " um"; }
 inline std::string idx(const std::string& name, std::size_t k) {
   return name + "[" + std::to_string(k) + "]";
 }
@@ -163,6 +164,37 @@ inline double valve_element_size(const PlanformMeshOptions& o, double narrowest_
                                  double plate_radius) {
   return o.element_size > 0.0 ? o.element_size
                               : std::min(narrowest_width / 2.5, plate_radius / 8.0);
+}
+
+/// Meshing budget of a valve planform: beyond it, meshing alone takes tens of
+/// seconds and gigabytes (and no structural model of it fits the solve budget).
+constexpr double kMaxValveTriangles = 2.0e6;
+/// Triangles of a refined valve mesh per triangle of a uniform one of the same
+/// element size over the same area: the refinement at arm roots and anchors
+/// and the narrow arms roughly double the count (2.2 to 2.4 on the built-in
+/// valve at 65 and 20 um).
+constexpr double kRefinementFactor = 2.5;
+
+/// Refuses, before any point is placed, a valve mesh whose estimated triangle
+/// count (kRefinementFactor x area over equilateral triangles of side h, with
+/// the disc at plate_element_size if given) exceeds kMaxValveTriangles.
+/// disc_area: the plate disc; arm_area: the rest of the planform, m^2.
+inline void check_valve_mesh_budget(const PlanformMeshOptions& o, double h, double disc_area,
+                                    double arm_area, double narrowest_width,
+                                    const std::string& field) {
+  auto triangle = [](double side) { return std::sqrt(3.0) / 4.0 * side * side; };
+  const double disc_h = o.plate_element_size > 0.0 ? o.plate_element_size : h;
+  const double estimate =
+      kRefinementFactor * (disc_area / triangle(disc_h) + arm_area / triangle(h));
+  if (!(estimate > kMaxValveTriangles)) return;
+  const std::string why = o.element_size > 0.0
+                              ? "element size " + um(h)
+                              : "the automatic element size " + um(h) + " (the narrowest arm, " +
+                                    um(narrowest_width) + " wide, / 2.5)";
+  throw InputError(o.element_size > 0.0 ? field + ".mesh_size" : field,
+                   "a mesh at " + why + " would have about " + num(estimate) +
+                       " triangles, more than the budget of " + num(kMaxValveTriangles) +
+                       ": give a larger mesh_size or wider arms");
 }
 
 /// Refinement criteria of a valve mesh of element size h, refined to

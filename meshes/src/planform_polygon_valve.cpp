@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <string>
 #include <utility>
@@ -354,6 +355,10 @@ TriangleMesh mesh_polygon_valve(const PolygonValvePlanform& valve,
   double w = std::numeric_limits<double>::max();
   for (const OutlineArm& a : outline.arms) w = std::min(w, a.width);
   const double h = valve_element_size(options, w, valve.plate_radius);
+  double area = std::abs(polygon_area(valve.outline.outer));
+  for (const auto& hole : valve.outline.holes) area -= std::abs(polygon_area(hole));
+  const double disc = std::numbers::pi * valve.plate_radius * valve.plate_radius;
+  check_valve_mesh_budget(options, h, disc, std::max(area - disc, 0.0), w, field);
   const auto [d, g] = outline_valve_domain(valve, std::move(outline), h);
   const int n = static_cast<int>(g.ring.size());
   std::vector<Point2> refine;  // arm roots and anchor corners

@@ -503,6 +503,10 @@ CLI::App* add_phase_map(CLI::App& app, PhaseMapArgs& args) {
 int run_reporting_errors(const std::function<int()>& command) {
   try {
     return command();
+  } catch (const microcomp::InputErrors& e) {
+    for (const microcomp::InputError& p : e.problems())
+      std::cerr << "microcomp: error: " << p.what() << '\n';
+    return kExitInputError;
   } catch (const microcomp::InputError& e) {
     std::cerr << "microcomp: error: " << e.what() << '\n';
     return kExitInputError;

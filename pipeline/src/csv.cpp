@@ -1,6 +1,7 @@
 #include "microcomp/pipeline/csv.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -140,6 +141,10 @@ double CsvTable::number(std::size_t row, std::string_view column_name) const {
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size())
     throw InputError(std::string(column_name), "expected a number, got '" + s + "'", where(row));
+  // strtod reads "inf", "nan" and saturates "1e400" to infinity: none is a measurement.
+  if (!std::isfinite(v))
+    throw InputError(std::string(column_name), "expected a finite number, got '" + s + "'",
+                     where(row));
   return v;
 }
 

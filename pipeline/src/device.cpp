@@ -12,9 +12,11 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/suggest.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::pipeline {
@@ -26,49 +28,53 @@ std::string format_si(double v) {
   return s.str();
 }
 
-/// What every reader needs: the file's display name and the device whose
-/// location map it fills.
+/// The problems found so far in one file. A reader that hits a problem throws
+/// InputError; the item it was reading (a layer, a valve, a stage, a top-level
+/// block) is dropped, the problem kept, and reading goes on with the next item,
+/// so independent problems are all reported together.
+struct Problems {
+  std::vector<InputError> found;
+  /// Valves named in the file, read or not: a stage referring to a valve whose
+  /// own block failed is not a second problem.
+  std::set<std::string> valve_names;
+  /// False if the valves block itself failed: valve names are then unknown.
+  bool valve_list_read = true;
+
+  void add(const InputError& e) {
+    for (const InputError& p : found)
+      if (std::string_view(p.what()) == e.what()) return;  // the same block read twice
+    found.push_back(e);
+  }
+};
+
+/// What every reader needs: the file's display name, the device whose
+/// location map it fills and the problems found so far.
 struct Context {
   std::string file;
   std::filesystem::path base_dir;
   Device* device = nullptr;
+  Problems* problems = nullptr;
+
+  /// Runs read(); an InputError it throws is kept as a problem. True if read()
+  /// completed.
+  template <class Read>
+  bool attempt(Read&& read) const {
+    try {
+      read();
+      return true;
+    } catch (const InputErrors& many) {
+      for (const InputError& e : many.problems()) problems->add(e);
+    } catch (const InputError& e) {
+      problems->add(e);
+    }
+    return false;
+  }
 
   std::string where(const YAML::Mark& mark) const {
     if (mark.is_null()) return file;
     return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
   }
 };
-
-/// True if text is well-formed UTF-8 (no stray continuation bytes, no overlong
-/// or truncated sequences, no surrogates).
-bool valid_utf8(const std::string& text) {
-  static const unsigned long smallest[] = {0, 0x80, 0x800, 0x10000};  // no overlong forms
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    int n = 0;  // continuation bytes of this sequence
-    if (c >= 0x80) {
-      if ((c >> 5) == 0x6)
-        n = 1;
-      else if ((c >> 4) == 0xE)
-        n = 2;
-      else if ((c >> 3) == 0x1E)
-        n = 3;
-      else
-        return false;
-    }
-    if (i + static_cast<std::size_t>(n) >= text.size()) return false;
-    unsigned long cp = n == 0 ? c : (c & (0x3Fu >> n));
-    for (int k = 1; k <= n; ++k) {
-      const unsigned char d = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
-      if ((d >> 6) != 0x2) return false;
-      cp = (cp << 6) | (d & 0x3Fu);
-    }
-    if (cp < smallest[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    i += static_cast<std::size_t>(n) + 1;
-  }
-  return true;
-}
 
 /// Resource bounds of a device (docs/device-schema.md): beyond them the solvers'
 /// cost grows past a design tool's (each arm a mesh refinement; each solid layer
@@ -119,22 +125,26 @@ class MapReader {
     if (!node_.IsMap())
       throw InputError(path_.empty() ? "device" : path_, "expected a mapping of keys to values",
                        ctx_.where(node_.Mark()));
+    // A block's own location, for problems found later in the block as a whole
+    // ("valves[0].tether": its mesh would be too large).
+    if (!path_.empty()) ctx_.device->locations.emplace(path_, ctx_.where(node_.Mark()));
     std::set<std::string> seen;
     for (const auto& entry : node_) {
-      if (!entry.first.IsScalar())
-        throw InputError(path_.empty() ? "device" : path_,
-                         "a key must be a plain name, not a list or a mapping",
-                         ctx_.where(entry.first.Mark()));
+      // A bad key is a problem of its own; the rest of the mapping is still read.
+      if (!entry.first.IsScalar()) {
+        ctx_.problems->add(InputError(path_.empty() ? "device" : path_,
+                                      "a key must be a plain name, not a list or a mapping",
+                                      ctx_.where(entry.first.Mark())));
+        continue;
+      }
       const std::string key = entry.first.Scalar();
       if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
           allowed.end()) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        throw InputError(join(path_, key), "unknown key (allowed here: " + list + ")",
-                         ctx_.where(entry.first.Mark()));
+        report_unknown_key(key, allowed, entry.first.Mark());
+      } else if (!seen.insert(key).second) {
+        ctx_.problems->add(
+            InputError(join(path_, key), "duplicate key", ctx_.where(entry.first.Mark())));
       }
-      if (!seen.insert(key).second)
-        throw InputError(join(path_, key), "duplicate key", ctx_.where(entry.first.Mark()));
     }
   }
 
@@ -144,8 +154,11 @@ class MapReader {
 
   YAML::Node required(const char* key) const {
     YAML::Node v = node_[key];
-    if (!v || v.IsNull())
+    if (!v || v.IsNull()) {
+      // Missing because misspelt: the misspelling is the one problem.
+      if (const auto typo = misspelt_.find(key); typo != misspelt_.end()) throw typo->second;
       throw InputError(field(key), "missing required key", ctx_.where(node_.Mark()));
+    }
     return v;
   }
   YAML::Node optional(const char* key) const { return node_[key]; }
@@ -275,9 +288,30 @@ class MapReader {
     return v.Scalar();
   }
 
+  /// An unknown key is kept as a problem, with the nearest allowed key this
+  /// mapping lacks as a suggestion (at most a third of its letters changed).
+  void report_unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
+                          const YAML::Mark& mark) {
+    std::string list;
+    std::vector<std::string> absent;
+    for (const char* a : allowed) {
+      list += std::string(list.empty() ? "" : ", ") + a;
+      if (!has(a)) absent.emplace_back(a);
+    }
+    const auto nearest = nearest_name(key, absent, std::max<std::size_t>(1, key.size() / 3));
+    const InputError problem(join(path_, key),
+                             "unknown key (" +
+                                 (nearest ? "did you mean '" + *nearest + "'? " : std::string()) +
+                                 "allowed here: " + list + ")",
+                             ctx_.where(mark));
+    if (nearest) misspelt_.emplace(*nearest, problem);
+    ctx_.problems->add(problem);
+  }
+
   YAML::Node node_;
   std::string path_;
   const Context& ctx_;
+  std::map<std::string, InputError> misspelt_;  // allowed key -> the unknown key near it
 };
 
 std::string indexed(const std::string& path, std::size_t i) {
@@ -358,21 +392,26 @@ Diaphragm read_diaphragm(const MapReader& top, const Context& ctx) {
   const YAML::Node layers = r.sequence("layers");
   if (layers.size() == 0) r.fail("layers", "needs at least one layer");
   std::vector<std::string> radius_where;
+  bool all_layers_read = true;
   for (std::size_t i = 0; i < layers.size(); ++i) {
-    const MapReader l(layers[i], indexed("diaphragm.layers", i), ctx,
-                      {"name", "material", "thickness", "radius", "piezo"});
-    Layer layer;
-    layer.name = l.text_or("name", "layer" + std::to_string(i));
-    layer.material = read_material(l, "material", ctx);
-    layer.thickness = l.positive("thickness", Dimension::length());
-    layer.radius = l.positive("radius", Dimension::length());
-    layer.piezo = l.boolean_or("piezo", false);
-    if (layer.piezo && !layer.material.d31)
-      l.fail("material", "a piezo layer needs a material with d31 (material '" +
-                             layer.material.name + "' has none)");
-    radius_where.push_back(l.where("radius"));
-    d.layers.push_back(std::move(layer));
+    all_layers_read &= ctx.attempt([&] {
+      const MapReader l(layers[i], indexed("diaphragm.layers", i), ctx,
+                        {"name", "material", "thickness", "radius", "piezo"});
+      Layer layer;
+      layer.name = l.text_or("name", "layer" + std::to_string(i));
+      layer.material = read_material(l, "material", ctx);
+      layer.thickness = l.positive("thickness", Dimension::length());
+      layer.radius = l.positive("radius", Dimension::length());
+      layer.piezo = l.boolean_or("piezo", false);
+      if (layer.piezo && !layer.material.d31)
+        l.fail("material", "a piezo layer needs a material with d31 (material '" +
+                               layer.material.name + "' has none)");
+      radius_where.push_back(l.where("radius"));
+      d.layers.push_back(std::move(layer));
+    });
   }
+  // The checks across layers need every layer; a missing one is reported already.
+  if (!all_layers_read) return d;
   const auto passive =
       std::count_if(d.layers.begin(), d.layers.end(), [](const Layer& l) { return !l.piezo; });
   const auto active = static_cast<long>(d.layers.size()) - passive;
@@ -543,101 +582,109 @@ void read_loss_table(const MapReader& m, const Context& ctx, ValveLumped& p) {
   p.loss_table_source = path.string();
 }
 
+Valve read_valve(const YAML::Node& node, const std::string& path, const std::vector<Valve>& valves,
+                 const Context& ctx);
+
+/// Every valve of the list; one that fails is reported and left out.
 std::vector<Valve> read_valves(const MapReader& top, const Context& ctx) {
   std::vector<Valve> valves;
   const YAML::Node list = top.sequence("valves");
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = indexed("valves", i);
-    const MapReader r(list[i], path, ctx,
-                      {"name", "seat_hole_radius", "plate_radius", "plate_thickness", "material",
-                       "initial_gap", "tether", "planform", "model", "solid_layers", "lumped"});
-    Valve v;
-    v.name = r.text("name");
-    for (const Valve& other : valves)
-      if (other.name == v.name) r.fail("name", "a valve named '" + v.name + "' exists already");
-    v.seat_hole_radius = r.positive("seat_hole_radius", Dimension::length());
-    v.plate_radius = r.positive("plate_radius", Dimension::length());
-    if (v.plate_radius <= v.seat_hole_radius)
-      r.fail("plate_radius", "must be larger than seat_hole_radius (the plate covers the hole)");
-    v.plate_thickness = r.positive("plate_thickness", Dimension::length());
-    v.material = read_material(r, "material", ctx);
-    v.initial_gap = r.non_negative("initial_gap", Dimension::length());
-    if (r.has("tether")) {
-      v.tether = read_tether(r, v, ctx);
-      const MapReader t(r.required("tether"), r.field("tether"), ctx,
-                        {"arms", "first_arm_angle", "segments", "mesh_size"});
-      v.tether_mesh_size = t.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
-    }
-    if (r.has("planform")) {
-      if (v.tether) r.fail("planform", "give either tether (arm chains) or planform (outline)");
-      v.outline = read_outline(r, v, ctx);
-      const MapReader o(r.required("planform"), r.field("planform"), ctx,
-                        {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
-      v.tether_mesh_size = o.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
-    }
-    const std::string model = r.text_or("model", "plate");
-    if (model == "plate")
-      v.structure_model = fem::ValveStructureModel::plate;
-    else if (model == "kirchhoff_plate")
-      v.structure_model = fem::ValveStructureModel::kirchhoff_plate;
-    else if (model == "solid")
-      v.structure_model = fem::ValveStructureModel::solid;
-    else
-      r.fail("model", "expected 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
-    if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1, kMaxSolidLayers);
-    if (r.has("lumped")) {
-      const MapReader m(
-          r.required("lumped"), r.field("lumped"), ctx,
-          {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
-           "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
-           "flow_model", "loss_factor_viscous", "loss_factor_inertial", "loss_table", "rest_gap",
-           "lift_stop", "use"});
-      ValveLumped& p = v.lumped;
-      p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
-      p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
-      p.damping_ratio = m.optional_in_range("damping_ratio", 0.0, 10.0);
-      p.restitution = m.optional_in_range("restitution", 0.0, 1.0);
-      p.discharge_coefficient = m.optional_in_range("discharge_coefficient", 1e-6, 10.0);
-      p.flow_coefficient = m.optional_in_range("flow_coefficient", 1e-6, 10.0);
-      p.face_area = m.optional_positive("face_area", Dimension::area());
-      p.orifice_diameter = m.optional_positive("orifice_diameter", Dimension::length());
-      const std::string flow = m.text_or("flow_model", "bernoulli");
-      if (flow == "bernoulli")
-        p.flow_model = ValveFlowModel::bernoulli;
-      else if (flow == "lubrication")
-        p.flow_model = ValveFlowModel::lubrication;
-      else if (flow == "navier_stokes")
-        p.flow_model = ValveFlowModel::navier_stokes;
-      else if (flow == "loss_table")
-        p.flow_model = ValveFlowModel::loss_table;
-      else
-        m.fail("flow_model",
-               "expected 'bernoulli', 'lubrication', 'navier_stokes' or "
-               "'loss_table', got '" +
-                   flow + "'");
-      if (p.flow_model == ValveFlowModel::loss_table)
-        read_loss_table(m, ctx, p);
-      else if (m.has("loss_table"))
-        m.fail("loss_table", "is read only with flow_model: loss_table");
-      p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
-      if (m.has("loss_factor_inertial"))
-        p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());
-      if (m.has("reverse_leak_coefficient"))
-        p.reverse_leak_coefficient =
-            m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
-      if (m.has("rest_gap")) p.rest_gap = m.non_negative("rest_gap", Dimension::length());
-      p.lift_stop = m.optional_positive("lift_stop", Dimension::length());
-      if (p.lift_stop && *p.lift_stop <= p.rest_gap.value_or(v.initial_gap))
-        m.fail("lift_stop", "must lie above the gap the plate rests at (" +
-                                format_si(p.rest_gap.value_or(v.initial_gap)) + " m)");
-      p.use = m.key_list("use", {"stiffness", "effective_mass", "damping_ratio",
-                                 "discharge_coefficient", "flow_coefficient"});
-      if (p.pinned("discharge_coefficient") && !m.has("face_area"))
-        m.fail("use", "pins 'discharge_coefficient' (the force C_d A_v): give face_area too");
-    }
-    valves.push_back(std::move(v));
+    ctx.attempt([&] { valves.push_back(read_valve(list[i], indexed("valves", i), valves, ctx)); });
   }
   return valves;
+}
+
+Valve read_valve(const YAML::Node& node, const std::string& path, const std::vector<Valve>& valves,
+                 const Context& ctx) {
+  const MapReader r(node, path, ctx,
+                    {"name", "seat_hole_radius", "plate_radius", "plate_thickness", "material",
+                     "initial_gap", "tether", "planform", "model", "solid_layers", "lumped"});
+  Valve v;
+  v.name = r.text("name");
+  ctx.problems->valve_names.insert(v.name);
+  for (const Valve& other : valves)
+    if (other.name == v.name) r.fail("name", "a valve named '" + v.name + "' exists already");
+  v.seat_hole_radius = r.positive("seat_hole_radius", Dimension::length());
+  v.plate_radius = r.positive("plate_radius", Dimension::length());
+  if (v.plate_radius <= v.seat_hole_radius)
+    r.fail("plate_radius", "must be larger than seat_hole_radius (the plate covers the hole)");
+  v.plate_thickness = r.positive("plate_thickness", Dimension::length());
+  v.material = read_material(r, "material", ctx);
+  v.initial_gap = r.non_negative("initial_gap", Dimension::length());
+  if (r.has("tether")) {
+    v.tether = read_tether(r, v, ctx);
+    const MapReader t(r.required("tether"), r.field("tether"), ctx,
+                      {"arms", "first_arm_angle", "segments", "mesh_size"});
+    v.tether_mesh_size = t.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
+  }
+  if (r.has("planform")) {
+    if (v.tether) r.fail("planform", "give either tether (arm chains) or planform (outline)");
+    v.outline = read_outline(r, v, ctx);
+    const MapReader o(r.required("planform"), r.field("planform"), ctx,
+                      {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
+    v.tether_mesh_size = o.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
+  }
+  const std::string model = r.text_or("model", "plate");
+  if (model == "plate")
+    v.structure_model = fem::ValveStructureModel::plate;
+  else if (model == "kirchhoff_plate")
+    v.structure_model = fem::ValveStructureModel::kirchhoff_plate;
+  else if (model == "solid")
+    v.structure_model = fem::ValveStructureModel::solid;
+  else
+    r.fail("model", "expected 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
+  if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1, kMaxSolidLayers);
+  if (r.has("lumped")) {
+    const MapReader m(r.required("lumped"), r.field("lumped"), ctx,
+                      {"stiffness", "effective_mass", "damping_ratio", "restitution",
+                       "discharge_coefficient", "flow_coefficient", "face_area", "orifice_diameter",
+                       "reverse_leak_coefficient", "flow_model", "loss_factor_viscous",
+                       "loss_factor_inertial", "loss_table", "rest_gap", "lift_stop", "use"});
+    ValveLumped& p = v.lumped;
+    p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
+    p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
+    p.damping_ratio = m.optional_in_range("damping_ratio", 0.0, 10.0);
+    p.restitution = m.optional_in_range("restitution", 0.0, 1.0);
+    p.discharge_coefficient = m.optional_in_range("discharge_coefficient", 1e-6, 10.0);
+    p.flow_coefficient = m.optional_in_range("flow_coefficient", 1e-6, 10.0);
+    p.face_area = m.optional_positive("face_area", Dimension::area());
+    p.orifice_diameter = m.optional_positive("orifice_diameter", Dimension::length());
+    const std::string flow = m.text_or("flow_model", "bernoulli");
+    if (flow == "bernoulli")
+      p.flow_model = ValveFlowModel::bernoulli;
+    else if (flow == "lubrication")
+      p.flow_model = ValveFlowModel::lubrication;
+    else if (flow == "navier_stokes")
+      p.flow_model = ValveFlowModel::navier_stokes;
+    else if (flow == "loss_table")
+      p.flow_model = ValveFlowModel::loss_table;
+    else
+      m.fail("flow_model",
+             "expected 'bernoulli', 'lubrication', 'navier_stokes' or "
+             "'loss_table', got '" +
+                 flow + "'");
+    if (p.flow_model == ValveFlowModel::loss_table)
+      read_loss_table(m, ctx, p);
+    else if (m.has("loss_table"))
+      m.fail("loss_table", "is read only with flow_model: loss_table");
+    p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
+    if (m.has("loss_factor_inertial"))
+      p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());
+    if (m.has("reverse_leak_coefficient"))
+      p.reverse_leak_coefficient =
+          m.non_negative("reverse_leak_coefficient", Dimension::leak_coefficient());
+    if (m.has("rest_gap")) p.rest_gap = m.non_negative("rest_gap", Dimension::length());
+    p.lift_stop = m.optional_positive("lift_stop", Dimension::length());
+    if (p.lift_stop && *p.lift_stop <= p.rest_gap.value_or(v.initial_gap))
+      m.fail("lift_stop", "must lie above the gap the plate rests at (" +
+                              format_si(p.rest_gap.value_or(v.initial_gap)) + " m)");
+    p.use = m.key_list("use", {"stiffness", "effective_mass", "damping_ratio",
+                               "discharge_coefficient", "flow_coefficient"});
+    if (p.pinned("discharge_coefficient") && !m.has("face_area"))
+      m.fail("use", "pins 'discharge_coefficient' (the force C_d A_v): give face_area too");
+  }
+  return v;
 }
 
 Drive read_drive(const MapReader& stage, const Context& ctx) {
@@ -676,41 +723,49 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
                                    "to every periodic solve)",
                                    list.size(), kMaxStages));
   std::vector<std::string> inlet_where(list.size());
+  bool all_stages_read = true;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const MapReader r(list[i], indexed("stages", i), ctx,
-                      {"name", "stroke_volume", "dead_volume", "dead_volume_parts", "inlet_valve",
-                       "outlet_valve", "drive", "stroke_model", "use"});
-    Stage s;
-    s.name = r.text_or("name", "stage" + std::to_string(i + 1));
-    s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
-    s.dead_volume = read_dead_volume(r, ctx);
-    s.use = r.key_list("use", {"stroke_volume"});
-    // A pinned stroke is a kinematic stroke: without a stroke_model it selects the
-    // constant one; the diaphragm models make their own stroke.
-    const bool pinned_stroke = s.pinned("stroke_volume");
-    const std::string stroke = r.text_or("stroke_model", pinned_stroke ? "constant" : "dynamic");
-    if (stroke == "constant")
-      s.stroke_model = StrokeModel::constant;
-    else if (stroke == "diaphragm")
-      s.stroke_model = StrokeModel::diaphragm;
-    else if (stroke == "dynamic")
-      s.stroke_model = StrokeModel::dynamic;
-    else
-      r.fail("stroke_model", "expected 'constant', 'diaphragm' or 'dynamic', got '" + stroke + "'");
-    if (pinned_stroke && s.stroke_model != StrokeModel::constant)
-      r.fail("use", "stroke_volume can be pinned only with stroke_model: constant (the " + stroke +
-                        " model makes its own stroke)");
-    auto valve_ref = [&](const char* key) {
-      const std::string name = r.text(key);
-      if (!device.find_valve(name)) r.fail(key, "no valve named '" + name + "' under valves");
-      return name;
-    };
-    if (r.has("inlet_valve")) s.inlet_valve = valve_ref("inlet_valve");
-    s.outlet_valve = valve_ref("outlet_valve");
-    inlet_where[i] = r.where("inlet_valve");
-    s.drive = read_drive(r, ctx);
-    device.stages.push_back(std::move(s));
+    all_stages_read &= ctx.attempt([&] {
+      const MapReader r(list[i], indexed("stages", i), ctx,
+                        {"name", "stroke_volume", "dead_volume", "dead_volume_parts", "inlet_valve",
+                         "outlet_valve", "drive", "stroke_model", "use"});
+      Stage s;
+      s.name = r.text_or("name", "stage" + std::to_string(i + 1));
+      s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
+      s.dead_volume = read_dead_volume(r, ctx);
+      s.use = r.key_list("use", {"stroke_volume"});
+      // A pinned stroke is a kinematic stroke: without a stroke_model it selects the
+      // constant one; the diaphragm models make their own stroke.
+      const bool pinned_stroke = s.pinned("stroke_volume");
+      const std::string stroke = r.text_or("stroke_model", pinned_stroke ? "constant" : "dynamic");
+      if (stroke == "constant")
+        s.stroke_model = StrokeModel::constant;
+      else if (stroke == "diaphragm")
+        s.stroke_model = StrokeModel::diaphragm;
+      else if (stroke == "dynamic")
+        s.stroke_model = StrokeModel::dynamic;
+      else
+        r.fail("stroke_model",
+               "expected 'constant', 'diaphragm' or 'dynamic', got '" + stroke + "'");
+      if (pinned_stroke && s.stroke_model != StrokeModel::constant)
+        r.fail("use", "stroke_volume can be pinned only with stroke_model: constant (the " +
+                          stroke + " model makes its own stroke)");
+      auto valve_ref = [&](const char* key) {
+        const std::string name = r.text(key);
+        if (!device.find_valve(name) && ctx.problems->valve_list_read &&
+            !ctx.problems->valve_names.contains(name))
+          r.fail(key, "no valve named '" + name + "' under valves");
+        return name;
+      };
+      if (r.has("inlet_valve")) s.inlet_valve = valve_ref("inlet_valve");
+      s.outlet_valve = valve_ref("outlet_valve");
+      inlet_where[i] = r.where("inlet_valve");
+      s.drive = read_drive(r, ctx);
+      device.stages.push_back(std::move(s));
+    });
   }
+  // The wiring checks pair stage i with interconnect i: they need every stage.
+  if (!all_stages_read) return;
 
   const std::size_t gaps = device.stages.size() - 1;
   device.interconnects.assign(gaps, Interconnect{});
@@ -814,6 +869,30 @@ std::string device_name_problem(const std::string& name) {
   return "";
 }
 
+/// The top-level blocks, each read on its own: a problem in one does not hide
+/// those of the others.
+void read_blocks(const YAML::Node& root, const Context& ctx, Device& device) {
+  const MapReader top(root, "", ctx,
+                      {"schema", "name", "description", "diaphragm", "valves", "stages",
+                       "interconnects", "gas", "measured"});
+  ctx.attempt([&] {
+    device.schema = top.integer("schema", 1, 1);
+    if (device.schema != 1)
+      top.fail("schema", "this microcomp reads schema 1, got " + std::to_string(device.schema));
+  });
+  ctx.attempt([&] {
+    device.name = top.text("name");
+    if (const std::string problem = device_name_problem(device.name); !problem.empty())
+      top.fail("name", problem);
+  });
+  ctx.attempt([&] { device.description = top.text_or("description", ""); });
+  ctx.attempt([&] { device.diaphragm = read_diaphragm(top, ctx); });
+  ctx.problems->valve_list_read = ctx.attempt([&] { device.valves = read_valves(top, ctx); });
+  ctx.attempt([&] { read_stages(top, ctx, device); });
+  ctx.attempt([&] { device.gas = read_gas(top, ctx, device.gas_name); });
+  ctx.attempt([&] { device.measured = read_measured(top, ctx); });
+}
+
 }  // namespace
 
 double Diaphragm::plate_radius() const {
@@ -854,7 +933,8 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
   Device device;
   device.source = display_name;
   device.text = std::string(yaml_text);
-  const Context ctx{display_name, base_dir, &device};
+  Problems problems;
+  const Context ctx{display_name, base_dir, &device, &problems};
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
@@ -862,21 +942,20 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
     throw InputError("", "YAML syntax error: " + e.msg, ctx.where(e.mark));
   }
   if (!root || root.IsNull()) throw InputError("", "the device file is empty", display_name);
-  const MapReader top(root, "", ctx,
-                      {"schema", "name", "description", "diaphragm", "valves", "stages",
-                       "interconnects", "gas", "measured"});
-  device.schema = top.integer("schema", 1, 1);
-  if (device.schema != 1)
-    top.fail("schema", "this microcomp reads schema 1, got " + std::to_string(device.schema));
-  device.name = top.text("name");
-  if (const std::string problem = device_name_problem(device.name); !problem.empty())
-    top.fail("name", problem);
-  device.description = top.text_or("description", "");
-  device.diaphragm = read_diaphragm(top, ctx);
-  device.valves = read_valves(top, ctx);
-  read_stages(top, ctx, device);
-  device.gas = read_gas(top, ctx, device.gas_name);
-  device.measured = read_measured(top, ctx);
+  read_blocks(root, ctx, device);
+  if (problems.found.size() == 1) throw problems.found.front();
+  if (!problems.found.empty()) {
+    // A file that is not a device file at all can have thousands of problems;
+    // the first ones tell the user what to fix.
+    constexpr std::size_t kMaxReported = 20;
+    if (problems.found.size() > kMaxReported) {
+      const std::size_t more = problems.found.size() - kMaxReported;
+      problems.found.erase(problems.found.begin() + kMaxReported, problems.found.end());
+      problems.found.emplace_back("", fmt::format("and {} more problems not shown", more),
+                                  display_name);
+    }
+    throw InputErrors(std::move(problems.found));
+  }
   return device;
 }
 

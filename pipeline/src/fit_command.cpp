@@ -25,6 +25,7 @@
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/plot.hpp"
+#include "microcomp/pipeline/suggest.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::pipeline {
@@ -94,22 +95,6 @@ double flow_sigma_cell(const CsvTable& t, std::size_t row, const std::string& co
                             : 0.0;
 }
 
-/// Levenshtein distance, for "did you mean" on a misspelt column.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 /// The columns each fit kind reads (each may have a "_sigma" partner where the
 /// kind weights by it); any other column is an error, with the nearest name.
 void check_known_columns(const CsvTable& t, const std::string& kind) {
@@ -134,13 +119,8 @@ void check_known_columns(const CsvTable& t, const std::string& kind) {
   for (const std::string& column : t.header()) {
     if (std::find(names.begin(), names.end(), column) != names.end()) continue;
     std::string hint;
-    if (!absent.empty()) {
-      const auto nearest =
-          std::min_element(absent.begin(), absent.end(), [&](const auto& a, const auto& b) {
-            return edit_distance(column, a) < edit_distance(column, b);
-          });
+    if (const auto nearest = nearest_name(column, absent, column.size() + absent.size()))
       hint = " (did you mean '" + *nearest + "'?)";
-    }
     throw InputError(column,
                      "unknown column for a '" + kind + "' fit" + hint + "; it reads " + list,
                      t.name() + ":header");

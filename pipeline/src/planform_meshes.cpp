@@ -32,7 +32,10 @@ meshes::TriangleMesh valve_planform_mesh(const Device& device, const Valve& valv
     return meshes::mesh_tethered_valve(*valve.tether, options, field);
   } catch (const InputError& e) {
     if (!e.location().empty()) throw;
-    throw e.located(device.location_of(field));
+    // The mesher names a field of the planform block ("...tether.mesh_size") or
+    // the block; a library field ("mesh.element_size") is located at the block.
+    const bool in_block = e.field().starts_with(field);
+    throw e.located(device.location_of(in_block ? e.field() : field));
   }
 }
 

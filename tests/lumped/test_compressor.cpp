@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "microcomp/lumped/compressor.hpp"
@@ -110,6 +111,26 @@ TEST(LumpedCompressor, APeriodicStateTakesInNoGasThatNeverLeaves) {
   ASSERT_TRUE(loose.converged) << loose.message;
   EXPECT_GT(std::abs(loose.inlet_mass_flow), 1.5e-5 * flow_scale);
   EXPECT_LT(loose.cycles, op.cycles);
+}
+
+// A budget too small for the periodic state: the message says the state is
+// still drifting (the first cycles from rest fill the chamber), not that it
+// never repeats.
+TEST(LumpedCompressor, ABudgetTooSmallIsReportedAsADrift) {
+  const ml::Compressor c = single(1000.0);
+  const double bp = 60e3;  // beyond zero flow: the chamber settles slowly
+  ml::SolverOptions o;
+  o.subharmonic_orders = 1;
+  const ml::OperatingPoint full = ml::solve_periodic(c, bp, o);
+  ASSERT_TRUE(full.converged) << full.message;
+  ASSERT_GE(full.cycles, 40) << "the case needs a slow approach to test a drift";
+  o.max_cycles = full.cycles / 2;
+  const ml::OperatingPoint op = ml::solve_periodic(c, bp, o);
+  ASSERT_FALSE(op.converged);
+  EXPECT_NE(
+      op.message.find("still drifting: over the last " + std::to_string(o.max_cycles) + " cycles"),
+      std::string::npos)
+      << op.message;
 }
 
 TEST(LumpedCompressor, BothChamberFormsAgree) {

@@ -196,6 +196,33 @@ TEST(TetheredValve, RefinesAtAnchorsAndRoots) {
   }
 }
 
+// The mesh budget is judged before any point is placed, from the area over
+// equilateral triangles of the element size times 2.5: a refined valve mesh has
+// between one and 2.5 times the triangles of a uniform one (checked here at
+// 20 um), so a refused mesh would have been at least 0.4x the budget.
+TEST(TetheredValve, MeshBudgetRefusesBeforeMeshing) {
+  const mm::TetheredValvePlanform v = default_valve();
+  const double area = pi * kR2 * kR2 + 3 * (0.25e-3 + 1.2e-3 + 0.25e-3) * kW;
+  mm::PlanformMeshOptions o;
+  o.element_size = 20e-6;
+  const mm::TriangleMesh mesh = mm::mesh_tethered_valve(v, o);
+  const double uniform = area / (std::sqrt(3.0) / 4.0 * o.element_size * o.element_size);
+  EXPECT_GT(mesh.triangle_count(), uniform);
+  EXPECT_LT(mesh.triangle_count(), 2.5 * uniform);
+
+  o.element_size = 2e-6;  // about 2.7e6 triangles estimated
+  const auto fine = input_error([&] { mm::mesh_tethered_valve(v, o, "valves[0].tether"); });
+  EXPECT_EQ(fine.field(), "valves[0].tether.mesh_size");
+  EXPECT_TRUE(contains(fine.message(), "more than the budget of 2e+06")) << fine.message();
+
+  // Arms 1 nm wide: the automatic size (w / 2.5) would need ~1e13 triangles.
+  const auto narrow = mm::TetheredValvePlanform::symmetric(
+      kR2, kR1, 3, {{0.25e-3, 1e-9, 0.0}, {1.2e-3, 1e-9, 90.0}, {0.25e-3, 1e-9, -90.0}});
+  const auto e = input_error([&] { mm::mesh_tethered_valve(narrow, {}, "valves[0].tether"); });
+  EXPECT_EQ(e.field(), "valves[0].tether");
+  EXPECT_TRUE(contains(e.message(), "the narrowest arm, 0.001 um wide")) << e.message();
+}
+
 TEST(TetheredValve, NoHoleCircleMeansOneSeatLandRegion) {
   auto v = default_valve();
   v.seat_hole_radius = 0.0;

@@ -1,5 +1,5 @@
-microcomp_add_test(NAME pipeline_units SOURCES test_units.cpp LIBS microcomp::pipeline LABELS unit)
-microcomp_add_test(NAME pipeline_device SOURCES test_device.cpp LIBS microcomp::pipeline LABELS unit)
+microcomp_add_test(NAME pipeline_units SOURCES test_units.cpp LIBS microcomp::pipeline_input LABELS unit)
+microcomp_add_test(NAME pipeline_device SOURCES test_device.cpp LIBS microcomp::pipeline_input LABELS unit)
 microcomp_add_test(NAME pipeline_results SOURCES test_results.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_output SOURCES test_output.cpp LIBS microcomp::pipeline LABELS unit)
 microcomp_add_test(NAME pipeline_validation SOURCES test_validation.cpp
@@ -21,7 +21,10 @@ microcomp_add_test(NAME pipeline_cli_chain SOURCES test_cli_chain.cpp LIBS micro
 # Progress read back from a pseudo terminal: a four-point Navier-Stokes table (~5 s).
 microcomp_add_test(NAME pipeline_cli_progress SOURCES test_cli_progress.cpp
                    LIBS microcomp::pipeline LABELS unit)
-foreach(t test_pipeline_cli test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
+# A device with no periodic state: the diagnosis and the early stop (~16 s).
+microcomp_add_test(NAME pipeline_cli_aperiodic SOURCES test_cli_aperiodic.cpp
+                   LIBS microcomp::pipeline LABELS slow)
+foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
           test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)

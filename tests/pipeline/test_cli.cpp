@@ -295,6 +295,43 @@ TEST_F(CliTest, UnknownKey) {
   expect_input_error(run("extract dev.yaml -o out"), at, "diaphragm.layers[0].thikness");
 }
 
+// Two problems in two blocks: two lines, each the one-line form with its location.
+TEST_F(CliTest, EveryProblemOfTheFileOnItsOwnLine) {
+  const std::string text = microcomp::test::mutate(
+      microcomp::test::mutate(microcomp::test::single_stage_text(), "plate_thickness: 100 um",
+                              "plate_thickness: 100 kg"),
+      "  viscosity: 1.983e-5 Pa s", "");
+  std::ofstream(dir_ / "dev.yaml") << text;
+  const auto r = run("extract dev.yaml -o out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string first =
+      "microcomp: error: " + microcomp::test::location_of(text, "100 kg", "dev.yaml") +
+      ": valves[0].plate_thickness: ";
+  const std::string second =
+      "microcomp: error: " + microcomp::test::location_of(text, "name: air", "dev.yaml") +
+      ": gas.viscosity: missing required key\n";
+  EXPECT_EQ(r.err.rfind(first, 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("\n" + second), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// A valve mesh whose structural model exceeds the solve budget is refused after
+// meshing (about a second), before the factorisation that would take minutes.
+// The count of unknowns is the plate's: 3 per vertex (DKT) and 2 per vertex and
+// edge midpoint (LST), with about V + T edges.
+TEST_F(CliTest, StructureOverItsBudgetIsRefusedWithItsCost) {
+  const std::string text =
+      microcomp::test::mutate(microcomp::test::mutate(microcomp::test::single_stage_text(),
+                                                      "    model: solid ", "    model: plate "),
+                              "      arms: 3  ", "      mesh_size: 10 um\n      arms: 3  ");
+  std::ofstream(dir_ / "dev.yaml") << text;
+  const auto r = run("extract dev.yaml -o out -q --no-plots");
+  expect_input_error(r, microcomp::test::location_of(text, "10 um\n      arms", "dev.yaml"),
+                     "valves[0].tether.mesh_size");
+  EXPECT_NE(r.err.find("unknowns, more than the budget of 6e+05"), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, MissingRequiredKey) {
   const auto at = write_device("  viscosity: 1.983e-5 Pa s", "", "name: air");
   expect_input_error(run("extract dev.yaml -o out"), at, "gas.viscosity");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -141,6 +142,51 @@ TEST(DeviceFilesRejectBadInput, UnknownKey) {
   EXPECT_EQ(e.field(), "diaphragm.layers[0].thikness");
   EXPECT_EQ(e.location(), location_of(text, "thikness"));
   EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
+}
+
+// Independent problems in different blocks are reported together, each with
+// its own field and location; a misspelt key is one problem (with the key it
+// resembles), not also a missing one; a stage naming a valve whose own block
+// failed is not a second problem.
+TEST(DeviceFilesRejectBadInput, AllProblemsOfAFileAtOnce) {
+  std::string text = single_stage_text();
+  text = mutate(text, "      thickness: 0.21 mm   # Table 3-2, T_d", "      thikness: 0.21 mm");
+  text = mutate(text, "plate_thickness: 100 um", "plate_thickness: -100 um");
+  text = mutate(text, "  viscosity: 1.983e-5 Pa s", "");
+  text = mutate(text, "stages:", "colour: blue\nstages:");
+  try {
+    mp::parse_device(text, "dev.yaml");
+    FAIL() << "expected InputErrors";
+  } catch (const microcomp::InputErrors& e) {
+    std::vector<std::string> fields;
+    for (const auto& p : e.problems()) fields.push_back(p.field());
+    const std::vector<std::string> expected = {"colour", "diaphragm.layers[0].thikness",
+                                               "valves[0].plate_thickness", "gas.viscosity"};
+    EXPECT_EQ(fields, expected);
+    EXPECT_EQ(e.problems()[0].location(), location_of(text, "colour"));
+    EXPECT_EQ(e.problems()[1].location(), location_of(text, "thikness"));
+    EXPECT_NE(e.problems()[1].message().find("did you mean 'thickness'?"), std::string::npos);
+    EXPECT_EQ(e.problems()[2].location(), location_of(text, "-100 um"));
+    EXPECT_EQ(e.problems()[3].location(), location_of(text, "name: air"));
+    // what() is the problems one per line, the first problem first.
+    EXPECT_EQ(std::count(e.what(), e.what() + std::strlen(e.what()), '\n'), 3);
+    EXPECT_EQ(e.field(), "colour");
+  }
+}
+
+// A file of many bad keys reports the first twenty and counts the rest.
+TEST(DeviceFilesRejectBadInput, ManyProblemsAreCappedWithACount) {
+  std::string text = "schema: 1\nname: x\n";
+  for (int i = 0; i < 30; ++i) text += "bad" + std::to_string(i) + ": 1\n";
+  try {
+    mp::parse_device(text, "dev.yaml");
+    FAIL() << "expected InputErrors";
+  } catch (const microcomp::InputErrors& e) {
+    ASSERT_EQ(e.problems().size(), 21u);
+    EXPECT_EQ(e.problems()[0].field(), "bad0");
+    // 30 unknown keys + the missing diaphragm, valves, stages and gas blocks.
+    EXPECT_EQ(e.problems()[20].message(), "and 14 more problems not shown");
+  }
 }
 
 TEST(DeviceFilesRejectBadInput, MissingRequiredKey) {

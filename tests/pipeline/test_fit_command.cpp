@@ -193,8 +193,8 @@ TEST(FitCommand, MountExampleGivesTheMeasuredInAirResonance) {
 }
 
 // CSV reading: a UTF-8 byte-order mark is dropped, UTF-16 is refused by name, a
-// misspelt column gets its nearest name, a negative sigma is an error, and text
-// after a [unit] is not ignored.
+// misspelt column gets its nearest name, a negative sigma is an error, text
+// after a [unit] is not ignored, and a cell that reads as inf or nan is refused.
 TEST(FitCommandCsv, EncodingColumnsAndSigmasAreChecked) {
   const auto dir = std::filesystem::temp_directory_path() / "microcomp-test-fit-csv";
   std::filesystem::remove_all(dir);
@@ -228,5 +228,12 @@ TEST(FitCommandCsv, EncodingColumnsAndSigmasAreChecked) {
   const std::string after =
       run_on("after.csv", "back_pressure [kPa] x,leak_flow [sccm]\n0,0\n5,1\n");
   EXPECT_NE(after.find("text after the [unit]"), std::string::npos) << after;
+  for (const char* cell : {"inf", "nan", "1e400"}) {
+    const std::string bad = run_on("nonfinite.csv", header + rows + "5," + cell + "\n");
+    EXPECT_NE(bad.find("expected a finite number, got '" + std::string(cell) + "'"),
+              std::string::npos)
+        << bad;
+    EXPECT_NE(bad.find("row 5"), std::string::npos) << bad;
+  }
   std::filesystem::remove_all(dir);
 }

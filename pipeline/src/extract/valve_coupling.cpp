@@ -1,10 +1,13 @@
 #include "microcomp/pipeline/valve_coupling.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/format.hpp"
 #include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
 #include "microcomp/pipeline/planform_meshes.hpp"
@@ -28,6 +31,49 @@ meshes::PlanformMeshOptions structure_mesh_options(const Valve& valve) {
   return options;
 }
 
+// Unknowns of a valve's structural model on its planform mesh (V vertices, T
+// triangles, about V + T edges): the solid's quadratic wedges carry three
+// displacements at every vertex and edge midpoint on 2L + 1 node levels; the
+// plate three DKT unknowns per vertex and two LST membrane displacements per
+// vertex and edge midpoint.
+double structure_unknowns(const Valve& valve, const meshes::TriangleMesh& mesh) {
+  const double v = mesh.vertex_count(), t = mesh.triangle_count(), quadratic_nodes = v + (v + t);
+  if (valve.structure_model == fem::ValveStructureModel::solid)
+    return 3.0 * quadratic_nodes * (2.0 * valve.solid_layers + 1.0);
+  return 3.0 * v + 2.0 * quadratic_nodes;
+}
+
+// The cost budget of a valve's structure, from timed solves on one core (the
+// factorisation and the modal solve): 790,000 plate unknowns take 62 s and
+// 2.5 GB, 390,000 solid ones (quadratic wedges, denser) 45 s. Beyond the budget
+// a design tool would run for minutes, so the mesh is refused before the solve
+// with the numbers that set its size.
+constexpr double kMaxPlateUnknowns = 6.0e5;  // about 47 s
+constexpr double kMaxSolidUnknowns = 4.5e5;  // about 52 s
+
+void check_structure_budget(const Device& device, const Valve& valve,
+                            const meshes::TriangleMesh& mesh) {
+  const bool solid = valve.structure_model == fem::ValveStructureModel::solid;
+  const double unknowns = structure_unknowns(valve, mesh);
+  const double budget = solid ? kMaxSolidUnknowns : kMaxPlateUnknowns;
+  if (unknowns <= budget) return;
+  const std::size_t index = static_cast<std::size_t>(&valve - device.valves.data());
+  const std::string planform =
+      "valves[" + std::to_string(index) + "]." + (valve.outline ? "planform" : "tether");
+  const std::string field = valve.tether_mesh_size > 0.0 ? planform + ".mesh_size" : planform;
+  const std::string size = valve.tether_mesh_size > 0.0
+                               ? "mesh_size " + format_number(valve.tether_mesh_size * 1e6) + " um"
+                               : "the automatic element size (the narrowest arm width / 2.5)";
+  throw InputError(field,
+                   fmt::format("the {} model of this mesh ({} triangles from {}{}) has about "
+                               "{:.2g} unknowns, more than the budget of {:.2g} (about 50 s on "
+                               "one core): give a larger mesh_size{}",
+                               fem::to_string(valve.structure_model), mesh.triangle_count(), size,
+                               solid ? ", " + std::to_string(valve.solid_layers) + " layers" : "",
+                               unknowns, budget, solid ? " or fewer solid_layers" : ""),
+                   device.location_of(field));
+}
+
 // The plate FE with Saint-Venant torsion on the arm segments (a tether gives their
 // axes, an outline's are read off its mesh), unless the valve asks for the Kirchhoff
 // plate.
@@ -40,6 +86,7 @@ std::vector<fem::ArmStrip> torsion_strips(const Valve& valve, const meshes::Tria
 
 ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
   meshes::TriangleMesh planform = valve_planform_mesh(device, valve, structure_mesh_options(valve));
+  check_structure_budget(device, valve, planform);
   Eigen::SparseMatrix<double> land_load;
   if (valve.structure_model == fem::ValveStructureModel::solid) {
     solid_ = std::make_shared<const fem::ExtrudedSolid>(fem::valve_solid_model(
@@ -155,6 +202,7 @@ fem::ValvePlateCharacterization characterize_valve(const Device& device, const V
                                       options);
   } else {
     meshes::TriangleMesh mesh = valve_planform_mesh(device, valve, options.mesh);
+    check_structure_budget(device, valve, mesh);
     std::vector<fem::ArmStrip> strips = torsion_strips(valve, mesh);
     c = fem::characterize_valve_plate_mesh(std::move(mesh), material, valve.plate_thickness,
                                            options, strips);

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "microcomp/core/format.hpp"
 
@@ -52,9 +53,31 @@ class InputError : public std::runtime_error {
     std::string s;
     if (!location.empty()) s += location + ": ";
     if (!field.empty()) s += field + ": ";
-    return s + message;
+    // Messages quote what the user typed, which may hold newlines or bytes
+    // that are not text: the line printed is escaped, the parts are kept as given.
+    return printable_line(s + message);
   }
   std::string field_, message_, location_;
+};
+
+/// Several independent problems of one input file, found in one reading so the
+/// user fixes them in one go. Each problem is a located InputError of one line;
+/// what() holds them one per line, and field(), message() and location() are
+/// those of the first.
+class InputErrors : public InputError {
+ public:
+  explicit InputErrors(std::vector<InputError> problems)
+      : InputError(problems.at(0)), problems_(std::move(problems)) {
+    for (const InputError& p : problems_)
+      text_ += (text_.empty() ? "" : "\n") + std::string(p.what());
+  }
+
+  const std::vector<InputError>& problems() const noexcept { return problems_; }
+  const char* what() const noexcept override { return text_.c_str(); }
+
+ private:
+  std::vector<InputError> problems_;
+  std::string text_;
 };
 
 class SolverError : public std::runtime_error {
