@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libcgal-dev libceres-dev
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libfmt-dev libsundials-dev libspectra-dev gnuplot-nox libssl-dev
+  libfmt-dev libsundials-dev libspectra-dev gnuplot-nox libssl-dev libsqlite3-dev
   clang libclang-rt-14-dev  # the ASan + UBSan and libFuzzer test (tests/fuzz)
 )
 

@@ -11,6 +11,8 @@ find_package(spectra REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(CGAL 5 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+# The results store of design studies (microcomp sweep).
+find_package(SQLite3 3.30 REQUIRED)
 
 # SuiteSparse 5.12 ships no CMake package: find CHOLMOD and UMFPACK by hand.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

@@ -39,6 +39,8 @@ microcomp_add_module(NAME pipeline
     src/validation.cpp
     src/simulate.cpp
     src/fit_command.cpp
+    src/study.cpp
+    src/sweep.cpp
     src/planform_meshes.cpp
     src/validation/theory_cases.cpp
     src/validation/gap_flow_cases.cpp
@@ -61,7 +63,7 @@ microcomp_add_module(NAME pipeline
     src/extract/valve_names.cpp
   PUBLIC_DEPS microcomp::pipeline_input microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto)
+  PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto SQLite::SQLite3 OpenMP::OpenMP_CXX)
 target_include_directories(microcomp_pipeline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp

@@ -26,6 +26,7 @@
 #include <limits>
 #include <map>
 #include <regex>
+#include <thread>
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
@@ -37,6 +38,7 @@
 #include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/simulate.hpp"
+#include "microcomp/pipeline/sweep.hpp"
 #include "microcomp/pipeline/units.hpp"
 #include "microcomp/pipeline/validation.hpp"
 #include "microcomp/pipeline/version.hpp"
@@ -66,6 +68,8 @@ std::string subcommand_footer(const std::string& name) {
        "  microcomp simulate --frequency '1 kHz' --back-pressure '5 kPa' --trace t.csv"},
       {"fit", "  microcomp fit ring-down validation/examples/fit/ring_down.csv -o fit"},
       {"phase-map", "  microcomp phase-map validation/devices/le-two-stage.yaml --f1 '1 kHz'"},
+      {"sweep",
+       "  microcomp sweep validation/studies/diaphragm-thickness.yaml -o study --threads 2"},
       {"help", "  microcomp help"}};
   const auto it = examples.find(name);
   return (it == examples.end() ? std::string() : "Example:\n" + it->second + "\n") + kExitCodesHelp;
@@ -73,6 +77,13 @@ std::string subcommand_footer(const std::string& name) {
 
 constexpr const char* kForceFolderHelp =
     "Replace a non-empty folder at -o that microcomp did not write (never a file)";
+
+struct SweepArgs {
+  std::string study;
+  std::string output;
+  int threads = 0;  // 0: one per core
+  bool quiet = false;
+};
 
 struct ExtractArgs {
   std::string device;
@@ -161,6 +172,25 @@ int run_extract_command(const ExtractArgs& args) {
               << out_dir.string() << ")\n";
     return kExitSolverError;
   }
+  return 0;
+}
+
+int run_sweep_command(const SweepArgs& args) {
+  const mp::Study study = mp::read_study(args.study);
+  mp::SweepOptions options;
+  options.output = output_folder(args.output, study.name);
+  options.threads =
+      args.threads > 0 ? args.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  mp::Progress progress = mp::Progress::for_terminal(args.quiet);
+  progress.begin("sweep " + study.name);
+  options.on_point = progress.counter("points");
+  const mp::SweepSummary s = mp::run_sweep(study, options);
+  progress.end();
+  std::cout << fmt::format(
+      "study {}: {} points, {} run now ({} were done before), {} ok, {} with an error\n"
+      "results: {} (one row per point), {}\n",
+      study.name, s.points, s.run, s.already_done, s.ok, s.failed, s.database.string(),
+      s.table.string());
   return 0;
 }
 
@@ -419,6 +449,18 @@ CLI::App* add_loss_factors(CLI::App& app, LossFactorArgs& args) {
   return loss;
 }
 
+CLI::App* add_sweep(CLI::App& app, SweepArgs& args) {
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a design study: a base device with inputs varied, every point through extract");
+  sweep->add_option("study", args.study, "Study file (docs/studies.md)")->required();
+  sweep->add_option("-o,--output", args.output,
+                    "Study folder (default: results/<study name>); rerun to resume");
+  sweep->add_option("--threads", args.threads, "Points run at once (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_flag("-q,--quiet", args.quiet, "No progress output");
+  return sweep;
+}
+
 CLI::App* add_mesh(CLI::App& app, MeshArgs& args) {
   CLI::App* mesh = app.add_subcommand("mesh", "Write the device's planform meshes (VTU) only");
   mesh->add_option("device", args.device, "Device file; default: built-in");
@@ -555,6 +597,8 @@ int main(int argc, char** argv) {
   CLI::App* fit_cmd = add_fit(app, fit_args);
   PhaseMapArgs phase_args;
   CLI::App* phase_map = add_phase_map(app, phase_args);
+  SweepArgs sweep_args;
+  CLI::App* sweep = add_sweep(app, sweep_args);
   auto* help = app.add_subcommand("help", "Show this help");
   // A subcommand inherits the top-level footer: each gets its own examples instead.
   for (CLI::App* sub : app.get_subcommands({})) sub->footer(subcommand_footer(sub->get_name()));
@@ -573,6 +617,7 @@ int main(int argc, char** argv) {
     if (*loss) return run_loss_factors_command(loss_args);
     if (*mesh) return run_mesh_command(mesh_args);
     if (*phase_map) return run_phase_map_command(phase_args);
+    if (*sweep) return run_sweep_command(sweep_args);
     if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout, std::cerr);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);

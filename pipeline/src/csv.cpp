@@ -69,8 +69,13 @@ CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
     auto fields = split_line(line);
     if (!have_header) {
       for (auto& f : fields) {
-        const auto open = f.find('[');
-        const auto close = f.find(']');
+        // The unit bracket opens the cell or follows a space: a name may hold an
+        // index ("valves[0].seat_hole_radius [m]", a design study's column).
+        auto open = f.find('[');
+        while (open != std::string::npos && open > 0 &&
+               !std::isspace(static_cast<unsigned char>(f[open - 1])))
+          open = f.find('[', open + 1);
+        const auto close = open == std::string::npos ? open : f.find(']', open);
         if (open != std::string::npos && close != std::string::npos && close > open) {
           if (!trim(f.substr(close + 1)).empty())
             throw InputError("", "header '" + f + "': text after the [unit]", t.name_ + ":header");

@@ -24,7 +24,11 @@ microcomp_add_test(NAME pipeline_cli_progress SOURCES test_cli_progress.cpp
 # A device with no periodic state: the diagnosis and the early stop (~16 s).
 microcomp_add_test(NAME pipeline_cli_aperiodic SOURCES test_cli_aperiodic.cpp
                    LIBS microcomp::pipeline LABELS slow)
-foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
+# Design studies: paths, study files, sampling, and `microcomp sweep` end to end
+# (a modulus Monte Carlo, 100 points with 5 bad, 1 vs 2 threads, kill and resume; ~2 min).
+microcomp_add_test(NAME pipeline_sweep SOURCES test_sweep.cpp
+                   LIBS microcomp::pipeline SQLite::SQLite3 fmt::fmt LABELS slow)
+foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_sweep test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
           test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)

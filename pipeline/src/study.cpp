@@ -1,0 +1,620 @@
+#include "microcomp/pipeline/study.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/embedded_files.hpp"
+
+namespace microcomp::pipeline {
+namespace {
+
+/// Points a study may have: each is a full extract (seconds), so beyond this a
+/// study is cluster work that should be split.
+constexpr int kMaxStudyPoints = 100000;
+
+std::string where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.is_null()) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+/// The problems of one study file, kept so all are reported together.
+struct StudyReader {
+  std::string file;
+  std::vector<InputError> problems;
+
+  void fail(const std::string& field, const std::string& message, const YAML::Node& at) {
+    problems.emplace_back(field, message, where(file, at));
+  }
+  template <class Read>
+  void attempt(Read&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      problems.push_back(e);
+    }
+  }
+  [[noreturn]] void raise(const std::string& field, const std::string& message,
+                          const YAML::Node& at) const {
+    throw InputError(field, message, where(file, at));
+  }
+  std::string scalar(const YAML::Node& node, const std::string& field) const {
+    if (!node || !node.IsScalar()) raise(field, "expected a single value", node);
+    return node.Scalar();
+  }
+  Quantity quantity(const YAML::Node& node, const std::string& field) const {
+    const std::string text = scalar(node, field);
+    try {
+      return parse_quantity(text);
+    } catch (const InputError& e) {
+      raise(field, e.message(), node);
+    }
+  }
+  void check_keys(const YAML::Node& node, const std::string& field,
+                  std::initializer_list<const char*> allowed) {
+    if (!node.IsMap()) raise(field, "expected a mapping of keys to values", node);
+    for (const auto& entry : node) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(field.empty() ? key : field + "." + key, "unknown key (allowed here: " + list + ")",
+             entry.first);
+      }
+    }
+  }
+};
+
+/// The unit part of "3 kHz" ("kHz") and its SI scale.
+std::pair<std::string, double> unit_of(const std::string& text) {
+  const std::string buffer(text);
+  char* end = nullptr;
+  std::strtod(buffer.c_str(), &end);
+  std::string unit(end);
+  unit.erase(0, unit.find_first_not_of(' '));
+  unit.erase(unit.find_last_not_of(' ') + 1);
+  return {unit, parse_unit(unit).value};
+}
+
+/// A value in the input's unit, as written in a point's device file.
+std::string written_value(const StudyInput& input, double si) {
+  return fmt::format("{:.12g}{}{}", si / input.unit_scale, input.unit.empty() ? "" : " ",
+                     input.unit);
+}
+
+void read_values(StudyReader& r, const YAML::Node& node, const std::string& field, StudyInput& in) {
+  if (!node.IsSequence() || node.size() == 0)
+    r.raise(field, "expected a non-empty list of values with units", node);
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string f = field + "[" + std::to_string(k) + "]";
+    const Quantity q = r.quantity(node[k], f);
+    if (k == 0) {
+      in.dimension = q.dimension;
+      std::tie(in.unit, in.unit_scale) = unit_of(node[k].Scalar());
+    } else if (!(q.dimension == in.dimension)) {
+      r.raise(f,
+              "is a " + q.dimension.describe() + ", the first value a " + in.dimension.describe(),
+              node[k]);
+    }
+    in.values.push_back(node[k].Scalar());
+  }
+}
+
+/// range: {from, to, count} (grid: count values, linear; sampled: uniform).
+void read_range(StudyReader& r, const YAML::Node& node, const std::string& field, StudyInput& in,
+                bool grid) {
+  r.check_keys(node, field, {"from", "to", "count"});
+  if (!node["from"] || !node["to"]) r.raise(field, "needs from and to", node);
+  const Quantity from = r.quantity(node["from"], field + ".from");
+  const Quantity to = r.quantity(node["to"], field + ".to");
+  if (!(from.dimension == to.dimension))
+    r.raise(field + ".to",
+            "is a " + to.dimension.describe() + ", from a " + from.dimension.describe(),
+            node["to"]);
+  if (!(to.value > from.value)) r.raise(field + ".to", "must be larger than from", node["to"]);
+  in.dimension = from.dimension;
+  std::tie(in.unit, in.unit_scale) = unit_of(node["from"].Scalar());
+  if (!grid) {
+    if (node["count"]) r.raise(field + ".count", "is read only with sampling: grid", node["count"]);
+    in.distribution = InputDistribution{InputDistribution::Kind::uniform, from.value, to.value};
+    return;
+  }
+  if (!node["count"]) r.raise(field, "needs count (the number of values, >= 2)", node);
+  int count = 0;
+  try {
+    count = node["count"].as<int>();
+  } catch (const YAML::Exception&) {
+    r.raise(field + ".count", "expected a whole number", node["count"]);
+  }
+  if (count < 2 || count > kMaxStudyPoints)
+    r.raise(field + ".count", fmt::format("must be in 2..{}", kMaxStudyPoints), node["count"]);
+  for (int k = 0; k < count; ++k)
+    in.values.push_back(
+        written_value(in, from.value + (to.value - from.value) * k / double(count - 1)));
+}
+
+/// distribution: {kind: uniform, low, high} | {kind: normal, mean, sd} |
+/// {kind: log_normal, median, sigma_ln}.
+void read_distribution(StudyReader& r, const YAML::Node& node, const std::string& field,
+                       StudyInput& in) {
+  r.check_keys(node, field, {"kind", "low", "high", "mean", "sd", "median", "sigma_ln"});
+  const std::string kind = r.scalar(node["kind"], field + ".kind");
+  auto need = [&](const char* a, const char* b) {
+    if (!node[a] || !node[b])
+      r.raise(field, fmt::format("a {} distribution needs {} and {}", kind, a, b), node);
+    const Quantity qa = r.quantity(node[a], field + "." + a);
+    in.dimension = qa.dimension;
+    std::tie(in.unit, in.unit_scale) = unit_of(node[a].Scalar());
+    return std::pair{qa, r.quantity(node[b], field + "." + b)};
+  };
+  InputDistribution d;
+  if (kind == "uniform") {
+    const auto [lo, hi] = need("low", "high");
+    if (!(lo.dimension == hi.dimension) || !(hi.value > lo.value))
+      r.raise(field + ".high", "must be larger than low, in the same unit dimension", node["high"]);
+    d = {InputDistribution::Kind::uniform, lo.value, hi.value};
+  } else if (kind == "normal") {
+    const auto [mean, sd] = need("mean", "sd");
+    if (!(mean.dimension == sd.dimension) || !(sd.value > 0.0))
+      r.raise(field + ".sd", "must be > 0, in the unit dimension of mean", node["sd"]);
+    d = {InputDistribution::Kind::normal, mean.value, sd.value};
+  } else if (kind == "log_normal") {
+    const auto [median, sigma] = need("median", "sigma_ln");
+    if (!(median.value > 0.0)) r.raise(field + ".median", "must be > 0", node["median"]);
+    if (!(sigma.dimension == Dimension::none()) || !(sigma.value > 0.0))
+      r.raise(field + ".sigma_ln", "must be a number > 0 (the sigma of ln x)", node["sigma_ln"]);
+    d = {InputDistribution::Kind::log_normal, median.value, sigma.value};
+  } else {
+    r.raise(field + ".kind", "expected uniform, normal or log_normal, got '" + kind + "'",
+            node["kind"]);
+  }
+  in.distribution = d;
+}
+
+StudyInput read_input(StudyReader& r, const YAML::Node& node, const std::string& field,
+                      Sampling sampling) {
+  r.check_keys(node, field, {"path", "values", "range", "distribution"});
+  StudyInput in;
+  in.path = r.scalar(node["path"], field + ".path");
+  const int given =
+      int(bool(node["values"])) + int(bool(node["range"])) + int(bool(node["distribution"]));
+  if (given != 1) r.raise(field, "give exactly one of values, range or distribution", node);
+  const bool grid = sampling == Sampling::grid;
+  if (node["values"]) {
+    if (!grid) r.raise(field + ".values", "a value list is read only with sampling: grid", node);
+    read_values(r, node["values"], field + ".values", in);
+  } else if (node["range"]) {
+    read_range(r, node["range"], field + ".range", in, grid);
+  } else {
+    if (grid)
+      r.raise(field + ".distribution",
+              "a distribution is sampled: use sampling: latin_hypercube or monte_carlo",
+              node["distribution"]);
+    read_distribution(r, node["distribution"], field + ".distribution", in);
+  }
+  return in;
+}
+
+/// The base device: a path relative to the study file, or "built-in".
+void read_base_device(StudyReader& r, const YAML::Node& node, const std::filesystem::path& dir,
+                      Study& s) {
+  const std::string name = r.scalar(node, "device");
+  if (name == "built-in") {
+    s.base_device_text = std::string(*embedded_file("validation/devices/le-single-stage.yaml"));
+    s.base_device_name = "built-in";
+    s.base_dir = dir;
+    return;
+  }
+  std::filesystem::path p = name;
+  if (p.is_relative()) p = dir / p;
+  std::ifstream in(p, std::ios::binary);
+  if (!in || std::filesystem::is_directory(p))
+    r.raise("device", "cannot read the base device file " + p.string(), node);
+  std::ostringstream text;
+  text << in.rdbuf();
+  s.base_device_text = text.str();
+  s.base_device_name = p.string();
+  s.base_dir = p.parent_path();
+}
+
+ExtractOptions read_skip(StudyReader& r, const YAML::Node& node) {
+  ExtractOptions o;
+  o.plots = false;
+  if (!node) return o;
+  if (!node.IsSequence()) r.raise("skip", "expected a list of stages", node);
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string stage = r.scalar(node[k], "skip[" + std::to_string(k) + "]");
+    if (stage == "navier-stokes")
+      o.navier_stokes = false;
+    else if (stage == "valve-fluid-structure")
+      o.fluid_structure = false;
+    else if (stage == "lumped")
+      o.lumped = false;
+    else
+      r.fail("skip[" + std::to_string(k) + "]",
+             "expected navier-stokes, valve-fluid-structure or lumped, got '" + stage + "'",
+             node[k]);
+  }
+  return o;
+}
+
+void read_sampling(StudyReader& r, const YAML::Node& root, Study& s) {
+  const std::string sampling = root["sampling"] ? r.scalar(root["sampling"], "sampling") : "grid";
+  if (sampling == "grid")
+    s.sampling = Sampling::grid;
+  else if (sampling == "latin_hypercube")
+    s.sampling = Sampling::latin_hypercube;
+  else if (sampling == "monte_carlo")
+    s.sampling = Sampling::monte_carlo;
+  else
+    r.raise("sampling", "expected grid, latin_hypercube or monte_carlo, got '" + sampling + "'",
+            root["sampling"]);
+  if (s.sampling == Sampling::grid) {
+    if (root["samples"]) r.raise("samples", "is read only with a sampled study", root["samples"]);
+    return;
+  }
+  if (!root["samples"]) r.raise("samples", "a sampled study needs samples (the point count)", root);
+  try {
+    s.samples = root["samples"].as<int>();
+  } catch (const YAML::Exception&) {
+    r.raise("samples", "expected a whole number", root["samples"]);
+  }
+  if (s.samples < 1 || s.samples > kMaxStudyPoints)
+    r.raise("samples", fmt::format("must be in 1..{}", kMaxStudyPoints), root["samples"]);
+  if (root["seed"]) {
+    try {
+      s.seed = root["seed"].as<std::uint64_t>();
+    } catch (const YAML::Exception&) {
+      r.raise("seed", "expected a whole number >= 0", root["seed"]);
+    }
+  }
+}
+
+void read_outputs(StudyReader& r, const YAML::Node& node, Study& s) {
+  if (!node || !node.IsSequence() || node.size() == 0)
+    r.raise("outputs", "expected a list of parameters.json names to keep", node);
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string name = r.scalar(node[k], "outputs[" + std::to_string(k) + "]");
+    if (!seen.insert(name).second)
+      r.raise("outputs[" + std::to_string(k) + "]", "'" + name + "' is listed twice", node[k]);
+    s.outputs.push_back(name);
+  }
+}
+
+// ------------------------------------------------------------- device paths
+
+/// "valves[0].tether.segments[*].width" -> {"valves", "[0]", "tether", "segments", "[*]", "width"}.
+std::vector<std::string> path_tokens(const std::string& path) {
+  std::vector<std::string> tokens;
+  std::string key;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const char c = path[i];
+    if (c == '.' || c == '[') {
+      if (!key.empty()) tokens.push_back(key);
+      key.clear();
+      if (c == '[') {
+        const std::size_t close = path.find(']', i);
+        if (close == std::string::npos) throw InputError(path, "an index '[' has no closing ']'");
+        tokens.push_back(path.substr(i, close - i + 1));
+        i = close;
+      }
+    } else {
+      key += c;
+    }
+  }
+  if (!key.empty()) tokens.push_back(key);
+  if (tokens.empty()) throw InputError(path, "an empty path");
+  return tokens;
+}
+
+/// What is done at each value a path reaches: the scalar node and its full path.
+using LeafVisitor = std::function<void(YAML::Node, const std::string&)>;
+
+/// Calls leaf on every scalar that tokens[k..] reach below node ("[*]": every
+/// element). Throws InputError(path, ...) naming the first step that fails.
+void visit_at(YAML::Node node, const std::vector<std::string>& tokens, std::size_t k,
+              const std::string& done, const std::string& path, const LeafVisitor& leaf) {
+  const std::string& t = tokens[k];
+  const bool last = k + 1 == tokens.size();
+  auto descend = [&](YAML::Node child, const std::string& at) {
+    if (last) {
+      if (!child.IsScalar())
+        throw InputError(path, at + " is a block, not a value: the path must end at a value");
+      leaf(child, at);
+    } else {
+      visit_at(child, tokens, k + 1, at, path, leaf);
+    }
+  };
+  if (t.front() == '[') {
+    if (!node.IsSequence())
+      throw InputError(path, (done.empty() ? "the device" : done) + " is not a list");
+    const std::string index = t.substr(1, t.size() - 2);
+    if (index == "*") {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        descend(node[i], done + "[" + std::to_string(i) + "]");
+      return;
+    }
+    std::size_t i = 0;
+    try {
+      i = std::stoul(index);
+    } catch (const std::exception&) {
+      throw InputError(path, "index '" + index + "' is not a whole number or *");
+    }
+    if (i >= node.size())
+      throw InputError(path, fmt::format("{} has {} entries, no [{}]", done, node.size(), i));
+    descend(node[i], done + t);
+    return;
+  }
+  const std::string at = done.empty() ? t : done + "." + t;
+  if (!node.IsMap())
+    throw InputError(path, (done.empty() ? "the device" : done) +
+                               " is a single value, not a block with keys (e.g. a built-in "
+                               "material name: give the material inline to vary it)");
+  if (!node[t]) throw InputError(path, "the base device has no " + at);
+  descend(node[t], at);
+}
+
+/// Counter-based 64-bit generator (splitmix64): the same stream on every
+/// platform and library, unlike the std distributions.
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return (double(next() >> 11) + 0.5) * 0x1.0p-53; }  // in (0, 1)
+};
+
+/// Standard normal quantile: Acklam's rational approximation (relative error
+/// 1.15e-9) refined by one Halley step on erfc, to about 1e-15.
+double standard_normal_quantile(double u) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  const double lo = 0.02425;
+  double x = 0.0;
+  if (u < lo) {
+    const double q = std::sqrt(-2.0 * std::log(u));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  } else if (u <= 1.0 - lo) {
+    const double q = u - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+  } else {
+    const double q = std::sqrt(-2.0 * std::log(1.0 - u));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  const double e = 0.5 * std::erfc(-x / std::numbers::sqrt2) - u;
+  const double step = e * std::sqrt(2.0 * std::numbers::pi) * std::exp(x * x / 2.0);
+  return x - step / (1.0 + x * step / 2.0);
+}
+
+/// Unit-cube samples, one row per point: stratified per column with a random
+/// permutation of the strata (Latin hypercube) or independent.
+std::vector<std::vector<double>> unit_samples(const Study& s) {
+  SplitMix64 rng{s.seed};
+  const std::size_t n = static_cast<std::size_t>(s.samples), m = s.inputs.size();
+  std::vector<std::vector<double>> u(n, std::vector<double>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    std::vector<std::size_t> strata(n);
+    for (std::size_t i = 0; i < n; ++i) strata[i] = i;
+    if (s.sampling == Sampling::latin_hypercube)
+      for (std::size_t i = n; i > 1; --i) std::swap(strata[i - 1], strata[rng.next() % i]);
+    for (std::size_t i = 0; i < n; ++i)
+      u[i][j] = s.sampling == Sampling::latin_hypercube ? (double(strata[i]) + rng.uniform()) / n
+                                                        : rng.uniform();
+  }
+  return u;
+}
+
+/// Every varied path reaches at least one value of the base device, and that
+/// value has the dimension the study gives it.
+void check_paths(StudyReader& r, const YAML::Node& vary, const Study& s) {
+  const YAML::Node base = YAML::Load(s.base_device_text);
+  for (std::size_t k = 0; k < s.inputs.size(); ++k) {
+    const StudyInput& in = s.inputs[k];
+    const std::string field = "vary[" + std::to_string(k) + "].path";
+    r.attempt([&] {
+      try {
+        int reached = 0;
+        visit_at(YAML::Clone(base), path_tokens(in.path), 0, "", in.path,
+                 [&](YAML::Node leaf, const std::string& at) {
+                   ++reached;
+                   Quantity q;
+                   try {
+                     q = parse_quantity(leaf.Scalar());
+                   } catch (const InputError&) {
+                     throw InputError(in.path, at + " is '" + leaf.Scalar() +
+                                                   "' in the base device, not a number");
+                   }
+                   if (!(q.dimension == in.dimension))
+                     throw InputError(in.path, at + " is a " + q.dimension.describe() +
+                                                   " in the base device; the study gives a " +
+                                                   in.dimension.describe());
+                 });
+        if (reached == 0) throw InputError(in.path, "reaches no value (an empty list)");
+      } catch (const InputError& e) {
+        r.raise(field, e.message(), vary[k]["path"]);
+      }
+    });
+  }
+}
+
+}  // namespace
+
+std::string named_si_unit(const Dimension& d) {
+  for (const char* name : {"m", "m^2", "m^3", "kg", "s", "Hz", "Pa", "V", "rad", "kg/m^3", "Pa s",
+                           "N/m", "kg/s", "kg/(s Pa)", "m/V", "F/m"}) {
+    const Quantity q = parse_unit(name);
+    if (q.dimension == d && q.value == 1.0) return name;
+  }
+  return d.si_unit();
+}
+
+double InputDistribution::quantile(double u) const {
+  switch (kind) {
+    case Kind::uniform:
+      return a + (b - a) * u;
+    case Kind::normal:
+      return a + b * standard_normal_quantile(u);
+    case Kind::log_normal:
+      return a * std::exp(b * standard_normal_quantile(u));
+  }
+  return a;
+}
+
+std::string set_device_value(const std::string& device_text, const std::string& path,
+                             const std::string& value) {
+  YAML::Node root = YAML::Load(device_text);
+  visit_at(root, path_tokens(path), 0, "", path,
+           [&](YAML::Node leaf, const std::string&) { leaf = value; });
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+Study parse_study(std::string_view yaml_text, const std::string& display_name,
+                  const std::filesystem::path& base_dir) {
+  StudyReader r{display_name, {}};
+  Study s;
+  s.text = std::string(yaml_text);
+  YAML::Node root;
+  try {
+    root = YAML::Load(s.text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError("", "YAML syntax error: " + e.msg,
+                     display_name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                         std::to_string(e.mark.column + 1));
+  }
+  if (!root || !root.IsMap())
+    throw InputError("", "expected a study (a YAML mapping)", display_name);
+  r.attempt([&] {
+    r.check_keys(
+        root, "",
+        {"study", "name", "device", "skip", "sampling", "samples", "seed", "vary", "outputs"});
+  });
+  r.attempt([&] {
+    if (!root["study"] || r.scalar(root["study"], "study") != "1")
+      r.raise("study", "this microcomp reads study files of version 1 (study: 1)", root);
+  });
+  s.name = root["name"] && root["name"].IsScalar()
+               ? root["name"].Scalar()
+               : std::filesystem::path(display_name).stem().string();
+  r.attempt([&] { read_base_device(r, root["device"], base_dir, s); });
+  r.attempt([&] { s.extract = read_skip(r, root["skip"]); });
+  r.attempt([&] { read_sampling(r, root, s); });
+  r.attempt([&] {
+    const YAML::Node vary = root["vary"];
+    if (!vary || !vary.IsSequence() || vary.size() == 0)
+      r.raise("vary", "expected a list of inputs to vary ({path, values|range|distribution})",
+              vary ? vary : root);
+    for (std::size_t k = 0; k < vary.size(); ++k)
+      r.attempt([&] {
+        s.inputs.push_back(read_input(r, vary[k], "vary[" + std::to_string(k) + "]", s.sampling));
+      });
+  });
+  r.attempt([&] { read_outputs(r, root["outputs"], s); });
+  if (r.problems.empty()) {
+    r.attempt([&] {
+      std::size_t points = 1;
+      if (s.sampling == Sampling::grid)
+        for (const StudyInput& in : s.inputs) points *= std::max<std::size_t>(in.values.size(), 1);
+      else
+        points = static_cast<std::size_t>(s.samples);
+      if (points > std::size_t(kMaxStudyPoints))
+        r.raise("vary",
+                fmt::format("the grid has {} points, more than {}: split the study", points,
+                            kMaxStudyPoints),
+                root["vary"]);
+    });
+    // The base device is read as a device file: its problems are the study's.
+    r.attempt([&] { (void)parse_device(s.base_device_text, s.base_device_name, s.base_dir); });
+    if (r.problems.empty()) check_paths(r, root["vary"], s);
+  }
+  if (r.problems.size() == 1) throw r.problems.front();
+  if (!r.problems.empty()) throw InputErrors(std::move(r.problems));
+  return s;
+}
+
+Study read_study(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path))
+    throw InputError(
+        "", std::filesystem::exists(path) ? "cannot read the study file" : "no such study file",
+        path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  Study s =
+      parse_study(text.str(), path.string(),
+                  path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
+  s.file = path;
+  return s;
+}
+
+std::vector<StudyPoint> study_points(const Study& study) {
+  // The value of every input at every point, SI and as written.
+  std::vector<std::vector<std::pair<double, std::string>>> rows;
+  if (study.sampling == Sampling::grid) {
+    rows.emplace_back();
+    for (const StudyInput& in : study.inputs) {
+      std::vector<std::vector<std::pair<double, std::string>>> next;
+      for (const auto& row : rows)
+        for (const std::string& v : in.values) {
+          auto r = row;
+          r.emplace_back(parse_quantity(v).value, v);
+          next.push_back(std::move(r));
+        }
+      rows = std::move(next);
+    }
+  } else {
+    for (const auto& u : unit_samples(study)) {
+      std::vector<std::pair<double, std::string>> row;
+      for (std::size_t j = 0; j < study.inputs.size(); ++j) {
+        const StudyInput& in = study.inputs[j];
+        // Written to 12 digits in the input's unit, and used as written.
+        const std::string text = written_value(in, in.distribution->quantile(u[j]));
+        row.emplace_back(parse_quantity(text).value, text);
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  const YAML::Node base = YAML::Load(study.base_device_text);
+  std::vector<StudyPoint> points;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    YAML::Node device = YAML::Clone(base);
+    StudyPoint p;
+    p.id = static_cast<int>(i);
+    for (std::size_t j = 0; j < study.inputs.size(); ++j) {
+      visit_at(device, path_tokens(study.inputs[j].path), 0, "", study.inputs[j].path,
+               [&](YAML::Node leaf, const std::string&) { leaf = rows[i][j].second; });
+      p.input_values.push_back(rows[i][j].first);
+    }
+    YAML::Emitter out;
+    out << device;
+    p.device_text = std::string(out.c_str()) + "\n";
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+}  // namespace microcomp::pipeline

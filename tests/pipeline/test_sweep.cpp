@@ -1,0 +1,336 @@
+// Design studies: device paths set the values they name; study files are read
+// with located errors, all at once; sampling against its definitions (strata of
+// a Latin hypercube, the normal quantile); and `microcomp sweep` end to end:
+// the SU-8 modulus through the valve plate (k_v is linear in E), a study with
+// bad points, the same table on 1 and 2 threads, and a run killed half-way and
+// resumed with every point done exactly once.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_fixture.hpp"
+#include "device_text.hpp"
+#include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/csv.hpp"
+#include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/study.hpp"
+#include "microcomp/pipeline/sweep.hpp"
+#include "microcomp/pipeline/units.hpp"
+
+namespace fs = std::filesystem;
+namespace mp = microcomp::pipeline;
+using microcomp::test::CliRun;
+using microcomp::test::CliTest;
+using microcomp::test::mutate;
+using microcomp::test::single_stage_text;
+using microcomp::test::slurp;
+
+namespace {
+
+std::string two_stage_text() {
+  return slurp(fs::path(MICROCOMP_SOURCE_DIR) / "validation/devices/le-two-stage.yaml");
+}
+
+/// The built-in device with a plate-model valve, an inline SU-8 and a coarse
+/// valve mesh: about a second a point without the lumped stage.
+std::string fast_device_text() {
+  std::string t = mutate(single_stage_text(), "    model: solid ", "    model: plate ");
+  t = mutate(t, "    material: SU-8 ",
+             "    material: {name: SU-8, youngs_modulus: 4.02 GPa, poisson_ratio: 0.22, "
+             "density: 1145 kg/m^3} ");
+  return mutate(t, "      arms: 3  ", "      mesh_size: 80 um\n      arms: 3  ");
+}
+
+std::string study_head(const std::string& device, const std::string& sampling) {
+  return "study: 1\nname: t\ndevice: " + device +
+         "\nskip: [navier-stokes, valve-fluid-structure, lumped]\nsampling: " + sampling + "\n";
+}
+
+microcomp::InputError study_error(const std::string& text, const fs::path& dir) {
+  try {
+    mp::parse_study(text, "s.yaml", dir);
+  } catch (const microcomp::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return microcomp::InputError("", "");
+}
+
+/// id -> row of a study.csv (the columns by name).
+std::map<int, std::map<std::string, std::string>> csv_rows(const fs::path& file) {
+  const mp::CsvTable t = mp::CsvTable::load(file.string());
+  std::map<int, std::map<std::string, std::string>> rows;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    std::map<std::string, std::string> row;
+    for (const std::string& h : t.header()) {
+      const std::string name = h.substr(0, h.find(" ["));
+      row[name] = t.text(r, name);
+    }
+    rows[std::stoi(row["id"])] = row;
+  }
+  return rows;
+}
+
+int stored_points(const fs::path& db) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open_v2(db.string().c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(h);
+    return 0;
+  }
+  sqlite3_busy_timeout(h, 2000);
+  sqlite3_stmt* s = nullptr;
+  int n = 0;
+  if (sqlite3_prepare_v2(h, "SELECT COUNT(*) FROM points", -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
+    n = sqlite3_column_int(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return n;
+}
+
+}  // namespace
+
+TEST(DevicePaths, SetEveryElementOrOneAndReadBack) {
+  const std::string two =
+      mp::set_device_value(two_stage_text(), "stages[*].drive.frequency", "3 kHz");
+  const mp::Device d = mp::parse_device(two, "two.yaml");
+  ASSERT_EQ(d.stages.size(), 2u);
+  EXPECT_EQ(d.stages[0].drive.frequency, 3000.0);
+  EXPECT_EQ(d.stages[1].drive.frequency, 3000.0);
+  const std::string one =
+      mp::set_device_value(single_stage_text(), "valves[0].tether.segments[1].width", "0.2 mm");
+  const mp::Device e = mp::parse_device(one, "one.yaml");
+  EXPECT_NEAR(e.valves[0].tether->arms[0].segments[1].width, 0.2e-3, 1e-18);
+  EXPECT_NEAR(e.valves[0].tether->arms[0].segments[0].width, 0.163e-3, 1e-18);
+
+  auto error = [](const std::string& path) {
+    try {
+      mp::set_device_value(single_stage_text(), path, "1 mm");
+    } catch (const microcomp::InputError& err) {
+      return std::string(err.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("valves[3].plate_radius").find("valves has 1 entries, no [3]"),
+            std::string::npos);
+  EXPECT_NE(error("diaphragm.colour").find("the base device has no diaphragm.colour"),
+            std::string::npos);
+  EXPECT_NE(error("valves[0].material.youngs_modulus").find("give the material inline"),
+            std::string::npos);
+  EXPECT_NE(error("diaphragm.layers").find("is a block, not a value"), std::string::npos);
+}
+
+TEST(StudyFiles, ProblemsAreLocatedAndReportedTogether) {
+  const fs::path dir = fs::path(MICROCOMP_SOURCE_DIR) / "validation/devices";
+  const std::string text = study_head("le-single-stage.yaml", "grid") +
+                           "colour: blue\n"
+                           "vary:\n"
+                           "  - path: diaphragm.layers[0].thickness\n"
+                           "    distribution: {kind: uniform, low: 1 mm, high: 2 mm}\n"
+                           "  - path: diaphragm.layers[1].radius\n"
+                           "    values: [6 mm, 7 kg]\n"
+                           "outputs: [diaphragm.f1]\n";
+  try {
+    mp::parse_study(text, "s.yaml", dir);
+    FAIL() << "expected InputErrors";
+  } catch (const microcomp::InputErrors& many) {
+    std::vector<std::string> fields;
+    for (const auto& p : many.problems()) fields.push_back(p.field());
+    EXPECT_EQ(fields,
+              (std::vector<std::string>{"colour", "vary[0].distribution", "vary[1].values[1]"}));
+    EXPECT_EQ(many.problems()[2].location(), microcomp::test::location_of(text, "7 kg", "s.yaml"));
+  }
+
+  // A path the base device does not have, or a value of the wrong dimension.
+  const std::string bad_path = study_head("le-single-stage.yaml", "grid") +
+                               "vary:\n  - path: valves[0].plate_radius\n    values: [5 kHz]\n"
+                               "outputs: [valve.stiffness]\n";
+  const auto p = study_error(bad_path, dir);
+  EXPECT_EQ(p.field(), "vary[0].path");
+  EXPECT_NE(std::string(p.what()).find(
+                "valves[0].plate_radius is a length (m) in the base device; the study gives a "
+                "frequency (Hz)"),
+            std::string::npos)
+      << p.what();
+}
+
+// A Latin hypercube puts exactly one point in each of the n equal-probability
+// strata of every input; the normal quantile matches its tabulated values.
+TEST(StudySampling, LatinHypercubeStrataAndNormalQuantile) {
+  const fs::path dir = fs::path(MICROCOMP_SOURCE_DIR) / "validation/devices";
+  const int n = 16;
+  const std::string text = study_head("le-single-stage.yaml", "latin_hypercube") +
+                           "samples: " + std::to_string(n) + "\nseed: 7\n" +
+                           "vary:\n"
+                           "  - path: diaphragm.layers[0].thickness\n"
+                           "    range: {from: 0.1 mm, to: 0.3 mm}\n"
+                           "  - path: stages[0].drive.frequency\n"
+                           "    distribution: {kind: normal, mean: 5 kHz, sd: 0.2 kHz}\n"
+                           "outputs: [diaphragm.f1]\n";
+  const mp::Study s = mp::parse_study(text, "s.yaml", dir);
+  const auto points = mp::study_points(s);
+  ASSERT_EQ(points.size(), std::size_t(n));
+  std::set<int> thickness_strata, frequency_strata;
+  for (const auto& p : points) {
+    // Written to 12 digits, so a value sits within 1e-11 of its stratum.
+    thickness_strata.insert(int(std::floor((p.input_values[0] - 0.1e-3) / 0.2e-3 * n)));
+    const double z = (p.input_values[1] - 5000.0) / 200.0;
+    frequency_strata.insert(int(std::floor(0.5 * std::erfc(-z / std::sqrt(2.0)) * n)));
+    EXPECT_EQ(mp::parse_device(p.device_text, "p.yaml").stages[0].drive.frequency,
+              p.input_values[1]);
+  }
+  EXPECT_EQ(thickness_strata.size(), std::size_t(n));
+  EXPECT_EQ(frequency_strata.size(), std::size_t(n));
+  // The same seed gives the same points; another seed others.
+  EXPECT_EQ(mp::study_points(s)[3].device_text, points[3].device_text);
+  mp::InputDistribution normal{mp::InputDistribution::Kind::normal, 0.0, 1.0};
+  EXPECT_NEAR(normal.quantile(0.975), 1.959963984540054, 1e-12);
+  EXPECT_NEAR(normal.quantile(1e-6), -4.753424308822899, 1e-10);
+  mp::InputDistribution log_normal{mp::InputDistribution::Kind::log_normal, 2.0, 0.5};
+  EXPECT_NEAR(log_normal.quantile(0.5), 2.0, 1e-14);
+}
+
+// Monte Carlo of the SU-8 modulus, uniform 2..5 GPa: the plate is linear in E,
+// so k_v / E is the same at every point to the solver's round-off; the study
+// store carries each point's own modulus to its own device file.
+TEST_F(CliTest, SweepMonteCarloModulusGivesStiffnessProportionalToE) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "mc.yaml") << study_head("dev.yaml", "monte_carlo")
+                                  << "samples: 12\nseed: 3\nvary:\n"
+                                     "  - path: valves[0].material.youngs_modulus\n"
+                                     "    distribution: {kind: uniform, low: 2 GPa, high: 5 GPa}\n"
+                                     "outputs: [valve.stiffness, valve.f1]\n";
+  const CliRun r = run("sweep mc.yaml -o mc --threads 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = csv_rows(dir_ / "mc/study.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  const double ratio0 = std::stod(rows.at(0).at("valve.stiffness")) /
+                        std::stod(rows.at(0).at("valves[0].material.youngs_modulus"));
+  double lo = 1e300, hi = 0.0, worst = 0.0;
+  for (const auto& [id, row] : rows) {
+    ASSERT_EQ(row.at("status"), "ok") << row.at("error");
+    const double e = std::stod(row.at("valves[0].material.youngs_modulus"));
+    lo = std::min(lo, e), hi = std::max(hi, e);
+    // The static solve's round-off (the plate stiffness matrix's condition
+    // number, ~1e7 on this mesh, times 2.2e-16) and the CSV's 10 digits: 1e-8.
+    const double deviation = std::abs(std::stod(row.at("valve.stiffness")) / e / ratio0 - 1.0);
+    worst = std::max(worst, deviation);
+    EXPECT_LT(deviation, 1e-8) << id;
+  }
+  EXPECT_GE(lo, 2e9);
+  EXPECT_LE(hi, 5e9);
+  EXPECT_GT(hi - lo, 1e9);  // 12 draws spread over the range
+  std::printf("k_v / E over %zu Monte Carlo points: largest relative deviation %.2e\n", rows.size(),
+              worst);
+}
+
+// 100 points, 5 with a seat hole larger than the plate: 95 result rows and 5
+// rows naming the error.
+TEST_F(CliTest, SweepKeepsBadPointsAsRowsNamingTheirErrors) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::string values;
+  for (int k = 0; k < 100; ++k) {
+    const bool bad = k % 20 == 7;  // 5 points
+    values += std::string(values.empty() ? "" : ", ") +
+              (bad ? "0.9 mm" : std::to_string(0.30 + 0.004 * k).substr(0, 5) + " mm");
+  }
+  std::ofstream(dir_ / "bad.yaml") << study_head("dev.yaml", "grid")
+                                   << "vary:\n  - path: valves[0].seat_hole_radius\n    values: ["
+                                   << values << "]\noutputs: [valve.stiffness, valve.f1]\n";
+  const CliRun two = run("sweep bad.yaml -o two --threads 2 -q");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_NE(two.out.find("100 points, 100 run now (0 were done before), 95 ok, 5 with an error"),
+            std::string::npos)
+      << two.out;
+  const auto rows = csv_rows(dir_ / "two/study.csv");
+  ASSERT_EQ(rows.size(), 100u);
+  int bad = 0;
+  for (const auto& [id, row] : rows) {
+    if (id % 20 == 7) {
+      ++bad;
+      EXPECT_EQ(row.at("status"), "input_error");
+      EXPECT_NE(row.at("error").find("points/" + mp::point_file_name(id)), std::string::npos);
+      EXPECT_NE(row.at("error").find("must be larger than seat_hole_radius"), std::string::npos)
+          << row.at("error");
+      EXPECT_EQ(row.at("valve.stiffness"), "");
+    } else {
+      EXPECT_EQ(row.at("status"), "ok") << row.at("error");
+      EXPECT_GT(std::stod(row.at("valve.stiffness")), 0.0);
+    }
+    EXPECT_TRUE(fs::exists(dir_ / "two/points" / mp::point_file_name(id)));
+  }
+  EXPECT_EQ(bad, 5);
+}
+
+// SIGKILL half-way (one thread), then the same command (two threads): the
+// store has every point exactly once, the resumed run ran only the missing
+// ones, and the table equals an uninterrupted run on one thread.
+TEST_F(CliTest, SweepKilledHalfWayResumesEveryPointOnce) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "k.yaml") << study_head("dev.yaml", "grid")
+                                 << "vary:\n  - path: diaphragm.layers[0].thickness\n"
+                                    "    range: {from: 0.15 mm, to: 0.3 mm, count: 12}\n"
+                                    "outputs: [diaphragm.f1, valve.stiffness]\n";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (::chdir(dir_.c_str()) != 0) ::_exit(126);
+    ::execl(MICROCOMP_EXE, MICROCOMP_EXE, "sweep", "k.yaml", "-o", "k", "--threads", "1", "-q",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (stored_points(dir_ / "k/study.sqlite") < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it was killed";
+  const int before = stored_points(dir_ / "k/study.sqlite");
+  ASSERT_GE(before, 4);
+  ASSERT_LT(before, 12);
+  EXPECT_FALSE(fs::exists(dir_ / "k/study.csv"));
+
+  const CliRun resumed = run("sweep k.yaml -o k --threads 2 -q");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find(
+                fmt::format("12 points, {} run now ({} were done before)", 12 - before, before)),
+            std::string::npos)
+      << resumed.out;
+  EXPECT_EQ(stored_points(dir_ / "k/study.sqlite"), 12);
+  const CliRun fresh = run("sweep k.yaml -o fresh --threads 1 -q");
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
+  const auto a = csv_rows(dir_ / "k/study.csv"), b = csv_rows(dir_ / "fresh/study.csv");
+  ASSERT_EQ(a.size(), 12u);
+  for (const auto& [id, row] : a)
+    for (const auto& [column, value] : row)
+      if (column != "wall_seconds") {
+        EXPECT_EQ(b.at(id).at(column), value) << id << column;
+      }
+
+  // A changed study never writes into the old one's folder; nor into a user's folder.
+  std::ofstream(dir_ / "k.yaml", std::ios::app) << "# changed\n";
+  const CliRun changed = run("sweep k.yaml -o k -q");
+  EXPECT_EQ(changed.exit_code, 2);
+  EXPECT_NE(changed.err.find("holds the results of a different study"), std::string::npos)
+      << changed.err;
+  fs::create_directories(dir_ / "mine");
+  std::ofstream(dir_ / "mine/notes.txt") << "keep";
+  const CliRun user = run("sweep k.yaml -o mine -q");
+  EXPECT_EQ(user.exit_code, 2);
+  EXPECT_EQ(slurp(dir_ / "mine/notes.txt"), "keep");
+}
