@@ -13,6 +13,9 @@ find_package(CGAL 5 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 # The results store of design studies (microcomp sweep).
 find_package(SQLite3 3.30 REQUIRED)
+# Sweeps across processes and machines (mpirun -np N microcomp sweep): optional,
+# on when OpenMPI (libopenmpi-dev) is found.
+find_package(MPI COMPONENTS CXX QUIET)
 
 # SuiteSparse 5.12 ships no CMake package: find CHOLMOD and UMFPACK by hand.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

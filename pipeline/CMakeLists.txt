@@ -41,6 +41,8 @@ microcomp_add_module(NAME pipeline
     src/fit_command.cpp
     src/study.cpp
     src/sweep.cpp
+    src/sweep_mpi.cpp
+    src/sensitivity.cpp
     src/planform_meshes.cpp
     src/validation/theory_cases.cpp
     src/validation/gap_flow_cases.cpp
@@ -64,6 +66,10 @@ microcomp_add_module(NAME pipeline
   PUBLIC_DEPS microcomp::pipeline_input microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto SQLite::SQLite3 OpenMP::OpenMP_CXX)
+if(MICROCOMP_HAVE_MPI)
+  target_link_libraries(microcomp_pipeline PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(microcomp_pipeline PRIVATE MICROCOMP_HAVE_MPI)
+endif()
 target_include_directories(microcomp_pipeline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/microcomp/pipeline/version.hpp

@@ -37,6 +37,7 @@
 #include "microcomp/pipeline/planform_meshes.hpp"
 #include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
+#include "microcomp/pipeline/sensitivity.hpp"
 #include "microcomp/pipeline/simulate.hpp"
 #include "microcomp/pipeline/sweep.hpp"
 #include "microcomp/pipeline/units.hpp"
@@ -70,6 +71,7 @@ std::string subcommand_footer(const std::string& name) {
       {"phase-map", "  microcomp phase-map validation/devices/le-two-stage.yaml --f1 '1 kHz'"},
       {"sweep",
        "  microcomp sweep validation/studies/diaphragm-thickness.yaml -o study --threads 2"},
+      {"sensitivity", "  microcomp sensitivity --inputs valves[0] diaphragm.layers[0] -o sens"},
       {"help", "  microcomp help"}};
   const auto it = examples.find(name);
   return (it == examples.end() ? std::string() : "Example:\n" + it->second + "\n") + kExitCodesHelp;
@@ -77,6 +79,17 @@ std::string subcommand_footer(const std::string& name) {
 
 constexpr const char* kForceFolderHelp =
     "Replace a non-empty folder at -o that microcomp did not write (never a file)";
+
+struct SensitivityArgs {
+  std::string device;
+  std::string output;
+  std::vector<std::string> outputs;  // parameters.json names; empty: the defaults
+  std::vector<std::string> inputs;   // path prefixes; empty: all
+  std::vector<std::string> skip;
+  double step = 0.05;
+  int threads = 0;
+  bool quiet = false;
+};
 
 struct SweepArgs {
   std::string study;
@@ -137,6 +150,18 @@ struct ValidateArgs {
   bool force = false;
 };
 
+/// The stages of extract a --skip list (and --no-navier-stokes) leaves in.
+mp::ExtractOptions extract_options(const std::vector<std::string>& skip, bool no_navier_stokes) {
+  auto skipped = [&](const char* stage) {
+    return std::find(skip.begin(), skip.end(), stage) != skip.end();
+  };
+  mp::ExtractOptions options;
+  options.navier_stokes = !no_navier_stokes && !skipped("navier-stokes");
+  options.fluid_structure = !skipped("valve-fluid-structure");
+  options.lumped = !skipped("lumped");
+  return options;
+}
+
 /// The results folder of a command: -o if given, else results/<default_name>.
 /// The output is checked (and its work folder made) before any computation.
 std::filesystem::path output_folder(const std::string& option_value,
@@ -151,14 +176,8 @@ int run_extract_command(const ExtractArgs& args) {
   const std::filesystem::path out_dir = output_folder(args.output, device.name);
   mp::ResultsDirectory folder(out_dir, {.option = "-o", .command = "extract", .force = args.force});
   mp::Progress progress = mp::Progress::for_terminal(args.quiet);
-  mp::ExtractOptions options;
+  mp::ExtractOptions options = extract_options(args.skip, args.no_navier_stokes);
   options.plots = !args.no_plots;
-  auto skipped = [&](const char* stage) {
-    return std::find(args.skip.begin(), args.skip.end(), stage) != args.skip.end();
-  };
-  options.navier_stokes = !args.no_navier_stokes && !skipped("navier-stokes");
-  options.fluid_structure = !skipped("valve-fluid-structure");
-  options.lumped = !skipped("lumped");
   const mp::ExtractOutput output = mp::run_extract(device, options, progress);
 
   mp::write_extract_results(device, output, options, folder, microcomp::kVersion);
@@ -175,22 +194,55 @@ int run_extract_command(const ExtractArgs& args) {
   return 0;
 }
 
-int run_sweep_command(const SweepArgs& args) {
+int run_sweep_command(const SweepArgs& args, const mp::MpiSession& mpi) {
   const mp::Study study = mp::read_study(args.study);
   mp::SweepOptions options;
+  options.mpi = &mpi;
   options.output = output_folder(args.output, study.name);
   options.threads =
       args.threads > 0 ? args.threads : std::max(1, int(std::thread::hardware_concurrency()));
-  mp::Progress progress = mp::Progress::for_terminal(args.quiet);
+  mp::Progress progress = mp::Progress::for_terminal(args.quiet || mpi.rank() > 0);
   progress.begin("sweep " + study.name);
   options.on_point = progress.counter("points");
   const mp::SweepSummary s = mp::run_sweep(study, options);
   progress.end();
+  if (mpi.size() > 1)
+    std::cout << fmt::format("{} MPI ranks, one point at a time each\n", mpi.size());
   std::cout << fmt::format(
       "study {}: {} points, {} run now ({} were done before), {} ok, {} with an error\n"
       "results: {} (one row per point), {}\n",
       study.name, s.points, s.run, s.already_done, s.ok, s.failed, s.database.string(),
       s.table.string());
+  return 0;
+}
+
+int run_sensitivity_command(const SensitivityArgs& args, const mp::MpiSession& mpi) {
+  const bool builtin = args.device.empty();
+  const mp::Device device = builtin ? mp::default_device() : mp::load_device(args.device);
+  mp::SensitivityOptions options;
+  if (!args.outputs.empty()) options.outputs = args.outputs;
+  options.only = args.inputs;
+  options.step = args.step;
+  options.extract = extract_options(args.skip, false);
+  options.sweep.output = output_folder(args.output, device.name + "-sensitivity");
+  options.sweep.threads =
+      args.threads > 0 ? args.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  options.sweep.mpi = &mpi;
+  mp::Progress progress = mp::Progress::for_terminal(args.quiet || mpi.rank() > 0);
+  progress.begin("sensitivity " + device.name);
+  options.sweep.on_point = progress.counter("points");
+  const std::filesystem::path base_dir =
+      builtin || std::filesystem::path(args.device).parent_path().empty()
+          ? std::filesystem::path(".")
+          : std::filesystem::path(args.device).parent_path();
+  const mp::SensitivityResult r =
+      mp::run_sensitivity(device.text, device.source, base_dir, options);
+  progress.end();
+  if (mpi.rank() > 0) return 0;
+  mp::write_sensitivity_results(r, options.sweep.output);
+  std::cout << mp::format_sensitivity_summary(r)
+            << fmt::format("results: {}/sensitivity.csv, {} (one row per point)\n",
+                           options.sweep.output.string(), r.sweep.database.string());
   return 0;
 }
 
@@ -449,6 +501,30 @@ CLI::App* add_loss_factors(CLI::App& app, LossFactorArgs& args) {
   return loss;
 }
 
+CLI::App* add_sensitivity(CLI::App& app, SensitivityArgs& args) {
+  CLI::App* sens = app.add_subcommand(
+      "sensitivity",
+      "Normalised sensitivities d ln y / d ln x of the performance to every input, ranked");
+  sens->add_option("device", args.device, "Device file; default: built-in");
+  sens->add_option("-o,--output", args.output,
+                   "Folder (default: results/<device>-sensitivity); rerun to resume");
+  sens->add_option("--outputs", args.outputs,
+                   "parameters.json names (default: max pressure rise, max mass flow, "
+                   "best efficiency, best frequency for pressure)");
+  sens->add_option("--inputs", args.inputs,
+                   "Device paths (prefixes) to perturb, e.g. valves[0] diaphragm.layers[1] "
+                   "(default: every geometric, material and drive input)");
+  sens->add_option("--step", args.step, "Relative step h (the check repeats at h/2)")
+      ->capture_default_str();
+  sens->add_option("--skip", args.skip,
+                   "Stages to leave out: navier-stokes, valve-fluid-structure, lumped")
+      ->check(CLI::IsMember({"navier-stokes", "valve-fluid-structure", "lumped"}));
+  sens->add_option("--threads", args.threads, "Points run at once (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  sens->add_flag("-q,--quiet", args.quiet, "No progress output");
+  return sens;
+}
+
 CLI::App* add_sweep(CLI::App& app, SweepArgs& args) {
   CLI::App* sweep = app.add_subcommand(
       "sweep", "Run a design study: a base device with inputs varied, every point through extract");
@@ -574,6 +650,12 @@ int main(int argc, char** argv) {
   // Ceres reports through glog; what a fit has to say is in its result (status,
   // message), so the library's own log lines stay off the one-line stderr.
   FLAGS_minloglevel = google::GLOG_FATAL;
+  // Under mpirun: one process per rank; only rank 0 speaks (and writes).
+  const mp::MpiSession mpi(argc, argv);
+  if (mpi.rank() > 0) {
+    std::cout.rdbuf(nullptr);
+    std::cerr.rdbuf(nullptr);
+  }
   CLI::App app{"microcomp: piezo micro gas compressor, from geometry to performance curve"};
   app.set_version_flag("--version", std::string("microcomp ") + microcomp::kVersion);
   app.require_subcommand(0, 1);
@@ -599,6 +681,8 @@ int main(int argc, char** argv) {
   CLI::App* phase_map = add_phase_map(app, phase_args);
   SweepArgs sweep_args;
   CLI::App* sweep = add_sweep(app, sweep_args);
+  SensitivityArgs sensitivity_args;
+  CLI::App* sensitivity = add_sensitivity(app, sensitivity_args);
   auto* help = app.add_subcommand("help", "Show this help");
   // A subcommand inherits the top-level footer: each gets its own examples instead.
   for (CLI::App* sub : app.get_subcommands({})) sub->footer(subcommand_footer(sub->get_name()));
@@ -611,13 +695,17 @@ int main(int argc, char** argv) {
   }
 
   return run_reporting_errors([&] {
+    if (mpi.size() > 1 && !*sweep && !*sensitivity)
+      throw microcomp::InputError("mpirun",
+                                  "only `microcomp sweep` and `sensitivity` run across MPI ranks");
     if (*extract) return run_extract_command(extract_args);
     if (*validate) return run_validate_command(validate_args);
     if (*simulate) return run_simulate_command(simulate_args);
     if (*loss) return run_loss_factors_command(loss_args);
     if (*mesh) return run_mesh_command(mesh_args);
     if (*phase_map) return run_phase_map_command(phase_args);
-    if (*sweep) return run_sweep_command(sweep_args);
+    if (*sweep) return run_sweep_command(sweep_args, mpi);
+    if (*sensitivity) return run_sensitivity_command(sensitivity_args, mpi);
     if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout, std::cerr);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);

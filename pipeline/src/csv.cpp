@@ -1,5 +1,7 @@
 #include "microcomp/pipeline/csv.hpp"
 
+#include <fmt/format.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -167,7 +169,17 @@ double CsvTable::number_as(std::size_t row, std::string_view column_name,
     throw InputError(std::string(column_name),
                      "column unit '" + unit + "' is not a " + expected.describe(),
                      name_ + ":header");
-  return number(row, column_name) * scale.value;
+  const double value = number(row, column_name) * scale.value;
+  const PlausibleMagnitude range = plausible_magnitude(expected);
+  if (!std::isfinite(value) ||
+      (value != 0.0 && (std::abs(value) < range.min || std::abs(value) > range.max)))
+    throw InputError(std::string(column_name),
+                     fmt::format("'{} {}' is outside the plausible range of a {}: {:g} to {:g} {} "
+                                 "in magnitude (docs/device-schema.md)",
+                                 text(row, column_name), unit, expected.describe(), range.min,
+                                 range.max, named_si_unit(expected)),
+                     where(row));
+  return value;
 }
 
 double CsvTable::lookup(std::string_view key_column, std::string_view key,

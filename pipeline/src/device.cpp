@@ -83,33 +83,6 @@ constexpr int kMaxArms = 32;
 constexpr int kMaxSolidLayers = 16;
 constexpr std::size_t kMaxStages = 16;
 
-/// The magnitudes a device value of a dimension may have when it is not zero:
-/// orders of magnitude beyond any micro compressor on either side, so a slip of
-/// unit or exponent (1e-300 mm, 1e300 Pa) is refused before a solver sees it.
-struct Magnitude {
-  double min, max;
-};
-Magnitude plausible_magnitude(const Dimension& d) {
-  if (d == Dimension::length()) return {1e-9, 10.0};  // 1 nm .. 10 m
-  if (d == Dimension::area()) return {1e-18, 100.0};
-  if (d == Dimension::volume()) return {1e-24, 1.0};
-  if (d == Dimension::mass()) return {1e-15, 1e3};
-  if (d == Dimension::time()) return {1e-12, 1e4};
-  if (d == Dimension::frequency()) return {1e-3, 1e9};
-  if (d == Dimension::pressure()) return {1e-6, 1e13};  // pressures and moduli
-  if (d == Dimension::voltage()) return {1e-6, 1e5};
-  if (d == Dimension::density()) return {1e-6, 1e5};
-  if (d == Dimension::viscosity()) return {1e-8, 1e3};
-  if (d == Dimension::stiffness()) return {1e-6, 1e10};
-  if (d == Dimension::mass_flow()) return {1e-15, 1.0};
-  if (d == Dimension::leak_coefficient()) return {1e-20, 1e-3};
-  if (d == Dimension::piezo_coefficient()) return {1e-15, 1e-6};
-  if (d == Dimension::permittivity()) return {1e-13, 1e-5};
-  if (d == Dimension::edge_rotational_stiffness()) return {1e-9, 1e9};
-  if (d == Dimension::angle()) return {1e-9, 1e3};
-  return {1e-300, 1e300};  // dimensionless factors: finite is enough
-}
-
 std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
@@ -187,13 +160,13 @@ class MapReader {
     } catch (const InputError& e) {
       throw InputError(field(key), e.message(), ctx_.where(v.Mark()));
     }
-    const Magnitude range = plausible_magnitude(dimension);
+    const PlausibleMagnitude range = plausible_magnitude(dimension);
     if (value != 0.0 && (std::abs(value) < range.min || std::abs(value) > range.max))
       throw InputError(
           field(key),
           fmt::format("'{}' is outside the plausible range of a {}: {:g} to {:g} {} "
                       "in magnitude (docs/device-schema.md)",
-                      s, dimension.describe(), range.min, range.max, dimension.si_unit()),
+                      s, dimension.describe(), range.min, range.max, named_si_unit(dimension)),
           ctx_.where(v.Mark()));
     ctx_.device->locations[field(key)] = ctx_.where(v.Mark());
     return value;
@@ -960,6 +933,8 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
 }
 
 Device load_device(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path))
+    throw InputError("", "is a folder, not a device file", path.string());
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(

@@ -75,8 +75,9 @@ struct StudyReader {
   }
 };
 
-/// The unit part of "3 kHz" ("kHz") and its SI scale.
-std::pair<std::string, double> unit_of(const std::string& text) {
+}  // namespace
+
+std::pair<std::string, double> written_unit(const std::string& text) {
   const std::string buffer(text);
   char* end = nullptr;
   std::strtod(buffer.c_str(), &end);
@@ -85,6 +86,8 @@ std::pair<std::string, double> unit_of(const std::string& text) {
   unit.erase(unit.find_last_not_of(' ') + 1);
   return {unit, parse_unit(unit).value};
 }
+
+namespace {
 
 /// A value in the input's unit, as written in a point's device file.
 std::string written_value(const StudyInput& input, double si) {
@@ -100,7 +103,7 @@ void read_values(StudyReader& r, const YAML::Node& node, const std::string& fiel
     const Quantity q = r.quantity(node[k], f);
     if (k == 0) {
       in.dimension = q.dimension;
-      std::tie(in.unit, in.unit_scale) = unit_of(node[k].Scalar());
+      std::tie(in.unit, in.unit_scale) = written_unit(node[k].Scalar());
     } else if (!(q.dimension == in.dimension)) {
       r.raise(f,
               "is a " + q.dimension.describe() + ", the first value a " + in.dimension.describe(),
@@ -123,7 +126,7 @@ void read_range(StudyReader& r, const YAML::Node& node, const std::string& field
             node["to"]);
   if (!(to.value > from.value)) r.raise(field + ".to", "must be larger than from", node["to"]);
   in.dimension = from.dimension;
-  std::tie(in.unit, in.unit_scale) = unit_of(node["from"].Scalar());
+  std::tie(in.unit, in.unit_scale) = written_unit(node["from"].Scalar());
   if (!grid) {
     if (node["count"]) r.raise(field + ".count", "is read only with sampling: grid", node["count"]);
     in.distribution = InputDistribution{InputDistribution::Kind::uniform, from.value, to.value};
@@ -154,7 +157,7 @@ void read_distribution(StudyReader& r, const YAML::Node& node, const std::string
       r.raise(field, fmt::format("a {} distribution needs {} and {}", kind, a, b), node);
     const Quantity qa = r.quantity(node[a], field + "." + a);
     in.dimension = qa.dimension;
-    std::tie(in.unit, in.unit_scale) = unit_of(node[a].Scalar());
+    std::tie(in.unit, in.unit_scale) = written_unit(node[a].Scalar());
     return std::pair{qa, r.quantity(node[b], field + "." + b)};
   };
   InputDistribution d;
@@ -462,15 +465,6 @@ void check_paths(StudyReader& r, const YAML::Node& vary, const Study& s) {
 
 }  // namespace
 
-std::string named_si_unit(const Dimension& d) {
-  for (const char* name : {"m", "m^2", "m^3", "kg", "s", "Hz", "Pa", "V", "rad", "kg/m^3", "Pa s",
-                           "N/m", "kg/s", "kg/(s Pa)", "m/V", "F/m"}) {
-    const Quantity q = parse_unit(name);
-    if (q.dimension == d && q.value == 1.0) return name;
-  }
-  return d.si_unit();
-}
-
 double InputDistribution::quantile(double u) const {
   switch (kind) {
     case Kind::uniform:
@@ -491,6 +485,15 @@ std::string set_device_value(const std::string& device_text, const std::string& 
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";
+}
+
+std::string device_value(const std::string& device_text, const std::string& path) {
+  std::string value;
+  visit_at(YAML::Load(device_text), path_tokens(path), 0, "", path,
+           [&](YAML::Node leaf, const std::string&) {
+             if (value.empty()) value = leaf.Scalar();
+           });
+  return value;
 }
 
 Study parse_study(std::string_view yaml_text, const std::string& display_name,

@@ -289,4 +289,34 @@ double parse_quantity_as(std::string_view text, const Dimension& expected) {
   return q.value;
 }
 
+PlausibleMagnitude plausible_magnitude(const Dimension& d) {
+  if (d == Dimension::length()) return {1e-9, 10.0};  // 1 nm .. 10 m
+  if (d == Dimension::area()) return {1e-18, 100.0};
+  if (d == Dimension::volume()) return {1e-24, 1.0};
+  if (d == Dimension::mass()) return {1e-15, 1e3};
+  if (d == Dimension::time()) return {1e-12, 1e4};
+  if (d == Dimension::frequency()) return {1e-3, 1e9};
+  if (d == Dimension::pressure()) return {1e-6, 1e13};  // pressures and moduli
+  if (d == Dimension::voltage()) return {1e-6, 1e5};
+  if (d == Dimension::density()) return {1e-6, 1e5};
+  if (d == Dimension::viscosity()) return {1e-8, 1e3};
+  if (d == Dimension::stiffness()) return {1e-6, 1e10};
+  if (d == Dimension::mass_flow()) return {1e-15, 1.0};
+  if (d == Dimension::leak_coefficient()) return {1e-20, 1e-3};
+  if (d == Dimension::piezo_coefficient()) return {1e-15, 1e-6};
+  if (d == Dimension::permittivity()) return {1e-13, 1e-5};
+  if (d == Dimension::edge_rotational_stiffness()) return {1e-9, 1e9};
+  if (d == Dimension::angle()) return {1e-9, 1e3};
+  return {1e-300, 1e300};  // dimensionless factors: finite is enough
+}
+
+std::string named_si_unit(const Dimension& d) {
+  for (const char* name : {"m", "m^2", "m^3", "kg", "s", "Hz", "Pa", "V", "rad", "kg/m^3", "Pa s",
+                           "N/m", "kg/s", "kg/(s Pa)", "m/V", "F/m"}) {
+    const Quantity q = parse_unit(name);
+    if (q.dimension == d && q.value == 1.0) return name;
+  }
+  return d.si_unit();
+}
+
 }  // namespace microcomp::pipeline

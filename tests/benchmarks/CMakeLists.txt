@@ -10,3 +10,11 @@ if(TARGET bench_pipeline)
                              MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(bench_pipeline microcomp)
 endif()
+# Design studies across MPI ranks (needs mpirun): 64 diaphragm + lumped points on 1 and 2 ranks.
+if(MICROCOMP_HAVE_MPI AND MICROCOMP_BUILD_BENCHMARKS)
+  microcomp_add_benchmark(NAME sweep SOURCES bench_sweep.cpp LIBS microcomp::pipeline_input)
+  target_compile_definitions(bench_sweep PRIVATE MICROCOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             MICROCOMP_EXE="$<TARGET_FILE:microcomp>"
+                             MICROCOMP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(bench_sweep microcomp)
+endif()

@@ -28,6 +28,9 @@ microcomp_add_test(NAME pipeline_cli_aperiodic SOURCES test_cli_aperiodic.cpp
 # (a modulus Monte Carlo, 100 points with 5 bad, 1 vs 2 threads, kill and resume; ~2 min).
 microcomp_add_test(NAME pipeline_sweep SOURCES test_sweep.cpp
                    LIBS microcomp::pipeline SQLite::SQLite3 fmt::fmt LABELS slow)
+if(MICROCOMP_HAVE_MPI)  # the 2-rank mpirun test
+  target_compile_definitions(test_pipeline_sweep PRIVATE MICROCOMP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_sweep test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
           test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
@@ -43,3 +46,8 @@ microcomp_add_test(NAME pipeline_valve_dynamics SOURCES test_valve_dynamics.cpp
                    LIBS microcomp::pipeline LABELS validation slow)
 microcomp_add_test(NAME pipeline_loss_factor_table SOURCES test_loss_factor_table.cpp
                    LIBS microcomp::pipeline LABELS validation slow)
+# One hostile input of each class that once crashed, hung or misreported (~5 s).
+add_test(NAME pipeline.hostile_inputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.sh $<TARGET_FILE:microcomp>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile-inputs)
+set_tests_properties(pipeline.hostile_inputs PROPERTIES LABELS unit TIMEOUT 300)

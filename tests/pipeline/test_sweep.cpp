@@ -85,6 +85,18 @@ std::map<int, std::map<std::string, std::string>> csv_rows(const fs::path& file)
   return rows;
 }
 
+/// Two study tables agree in every cell but the wall time (which differs run to run).
+void expect_same_table(const std::map<int, std::map<std::string, std::string>>& expected,
+                       const std::map<int, std::map<std::string, std::string>>& actual,
+                       const std::string& what) {
+  ASSERT_EQ(actual.size(), expected.size()) << what;
+  for (const auto& [id, row] : expected)
+    for (const auto& [column, value] : row)
+      if (column != "wall_seconds") {
+        EXPECT_EQ(actual.at(id).at(column), value) << what << ": point " << id << ", " << column;
+      }
+}
+
 int stored_points(const fs::path& db) {
   sqlite3* h = nullptr;
   if (sqlite3_open_v2(db.string().c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
@@ -314,13 +326,9 @@ TEST_F(CliTest, SweepKilledHalfWayResumesEveryPointOnce) {
   EXPECT_EQ(stored_points(dir_ / "k/study.sqlite"), 12);
   const CliRun fresh = run("sweep k.yaml -o fresh --threads 1 -q");
   ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
-  const auto a = csv_rows(dir_ / "k/study.csv"), b = csv_rows(dir_ / "fresh/study.csv");
-  ASSERT_EQ(a.size(), 12u);
-  for (const auto& [id, row] : a)
-    for (const auto& [column, value] : row)
-      if (column != "wall_seconds") {
-        EXPECT_EQ(b.at(id).at(column), value) << id << column;
-      }
+  const auto resumed_table = csv_rows(dir_ / "k/study.csv");
+  ASSERT_EQ(resumed_table.size(), 12u);
+  expect_same_table(resumed_table, csv_rows(dir_ / "fresh/study.csv"), "resumed vs fresh");
 
   // A changed study never writes into the old one's folder; nor into a user's folder.
   std::ofstream(dir_ / "k.yaml", std::ios::app) << "# changed\n";
@@ -333,4 +341,107 @@ TEST_F(CliTest, SweepKilledHalfWayResumesEveryPointOnce) {
   const CliRun user = run("sweep k.yaml -o mine -q");
   EXPECT_EQ(user.exit_code, 2);
   EXPECT_EQ(slurp(dir_ / "mine/notes.txt"), "keep");
+}
+
+#ifdef MICROCOMP_MPIEXEC
+// The same study on threads, on one MPI rank and on two (rank 0 hands out the
+// points and stores them; both compute): the same table, wall time aside.
+TEST_F(CliTest, SweepSameTableOnThreadsAndOnOneOrTwoMpiRanks) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "m.yaml") << study_head("dev.yaml", "latin_hypercube")
+                                 << "samples: 8\nseed: 11\nvary:\n"
+                                    "  - path: diaphragm.layers[0].thickness\n"
+                                    "    range: {from: 0.15 mm, to: 0.3 mm}\n"
+                                    "  - path: valves[0].plate_thickness\n"
+                                    "    distribution: {kind: normal, mean: 100 um, sd: 5 um}\n"
+                                    "outputs: [diaphragm.f1, valve.stiffness, valve.f1]\n";
+  const std::string mpirun = MICROCOMP_MPIEXEC " --allow-run-as-root --oversubscribe -np ";
+  const CliRun threads = run("sweep m.yaml -o threads --threads 2 -q");
+  ASSERT_EQ(threads.exit_code, 0) << threads.err;
+  auto launch = [&](int ranks, const std::string& out) {
+    const std::string cmd = "cd '" + dir_.string() + "' && " + mpirun + std::to_string(ranks) +
+                            " '" MICROCOMP_EXE "' sweep m.yaml -o " + out + " --threads 1 -q > " +
+                            out + ".log 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(launch(1, "one"), 0) << slurp(dir_ / "one.log");
+  ASSERT_EQ(launch(2, "two"), 0) << slurp(dir_ / "two.log");
+  EXPECT_NE(slurp(dir_ / "two.log").find("2 MPI ranks"), std::string::npos);
+  const auto reference = csv_rows(dir_ / "threads/study.csv");
+  ASSERT_EQ(reference.size(), 8u);
+  for (const char* out : {"one", "two"}) {
+    expect_same_table(reference, csv_rows(dir_ / out / "study.csv"), out);
+  }
+  // Under mpirun only sweep runs: another command would have every rank write.
+  const std::string other = "cd '" + dir_.string() + "' && " + mpirun +
+                            "2 '" MICROCOMP_EXE "' extract dev.yaml -o x -q > x.log 2>&1";
+  EXPECT_NE(std::system(other.c_str()), 0);
+  EXPECT_NE(
+      slurp(dir_ / "x.log").find("only `microcomp sweep` and `sensitivity` run across MPI ranks"),
+      std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+#endif
+
+namespace {
+
+/// The fast device without its piezo layer: one homogeneous brass plate,
+/// clamped, whose first frequency is the closed form
+///   f1 = (lambda^2 / 2 pi R^2) sqrt(D / (rho t)),  D = E t^3 / (12 (1 - nu^2)),
+/// with lambda^2 = 10.2158 for every nu (a clamped edge).
+std::string passive_plate_text() {
+  std::string t = fast_device_text();
+  const std::size_t from = t.find("    - name: piezo");
+  const std::size_t to = t.find("      piezo: true", from);
+  t.erase(from, t.find('\n', to) + 1 - from);
+  return t;
+}
+
+}  // namespace
+
+// The sensitivities of the passive plate's f1 against the closed form's
+// exponents: E^(1/2) and rho^(-1/2) exactly, t^1 and R^-2 to the thin-plate
+// and mesh corrections, and (1 - nu^2)^(-1/2) through its own central
+// difference at the same steps.
+TEST_F(CliTest, SensitivityOfPlateFrequencyMatchesClosedFormExponents) {
+  std::ofstream(dir_ / "plate.yaml") << passive_plate_text();
+  const CliRun r =
+      run("sensitivity plate.yaml -o s --skip lumped --outputs diaphragm.f1 "
+          "--inputs diaphragm.layers[0] --step 0.04 --threads 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mp::CsvTable t = mp::CsvTable::load((dir_ / "s/sensitivity.csv").string());
+  std::map<std::string, std::pair<double, double>> s;  // input -> S(h), S(h/2)
+  for (std::size_t row = 0; row < t.rows(); ++row) {
+    EXPECT_EQ(t.text(row, "steps_agree"), "yes") << t.text(row, "input");
+    s[t.text(row, "input")] = {t.number(row, "coefficient"),
+                               t.number(row, "coefficient_half_step")};
+  }
+  const std::string l = "diaphragm.layers[0].";
+  ASSERT_EQ(s.size(), 5u) << r.out;
+  // Power laws at a fixed mesh: the FE scales exactly (round-off and the CSV's
+  // 6 digits).
+  EXPECT_NEAR(s[l + "material.youngs_modulus"].first, 0.5, 1e-5);
+  EXPECT_NEAR(s[l + "material.density"].first, -0.5, 1e-5);
+  // Thickness: K ~ t^3, M ~ t in a Kirchhoff plate; the FE's rotary inertia
+  // and shear correct f1 by O((t/R)^2) = 4.4e-4 here, which depends on t.
+  EXPECT_NEAR(s[l + "thickness"].first, 1.0, 1e-3);
+  // Radius: the mesh follows the radius; its discretisation error (f1 converged
+  // to ~1e-4 on the diaphragm mesh) bounds the difference.
+  EXPECT_NEAR(s[l + "radius"].first, -2.0, 2e-3);
+  // Poisson's ratio: the central difference of -1/2 ln(1 - nu^2) at the written steps.
+  const double nu = 0.27;
+  auto exact = [&](double h) {
+    const double up = nu * (1 + h), down = nu * (1 - h);
+    return (-0.5 * std::log(1 - up * up) + 0.5 * std::log(1 - down * down)) /
+           (std::log(up) - std::log(down));
+  };
+  EXPECT_NEAR(s[l + "material.poisson_ratio"].first, exact(0.04), 1e-5);
+  EXPECT_NEAR(s[l + "material.poisson_ratio"].second, exact(0.02), 1e-5);
+  EXPECT_NE(r.out.find("d ln y / d ln x of diaphragm.f1"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "s/tornado_diaphragm_f1.csv"));
+
+  const CliRun none = run("sensitivity plate.yaml -o n --skip lumped --inputs gas -q");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("--inputs: selects none of the device's inputs"), std::string::npos)
+      << none.err;
 }

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "microcomp/pipeline/extract.hpp"
@@ -76,8 +77,11 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
 /// path does not exist in the base device (naming the path and the missing key).
 std::vector<StudyPoint> study_points(const Study& study);
 
-/// The SI unit a study's table gives an input of dimension d ("Pa", "Hz", "N/m").
-std::string named_si_unit(const Dimension& d);
+/// The value at `path` in the device text as written ("0.21 mm"); with "[*]", the first.
+std::string device_value(const std::string& device_text, const std::string& path);
+
+/// The unit of a written value ("kHz" of "3 kHz", "" of "1.4") and its SI scale.
+std::pair<std::string, double> written_unit(const std::string& value_text);
 
 /// The device text with the value at `path` ("valves[0].tether.segments[*].width")
 /// replaced by `value`; "[*]" sets every element. Throws InputError(path, ...).

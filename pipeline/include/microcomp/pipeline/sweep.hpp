@@ -38,9 +38,35 @@ struct PointResult {
 PointResult run_study_point(const Study& study, const StudyPoint& point,
                             const std::string& device_file_name);
 
+/// The processes of `mpirun -np N microcomp sweep ...`: MPI_Init_thread on
+/// construction and MPI_Finalize on destruction, when the program was started
+/// by an MPI launcher and built with MPI (MICROCOMP_MPI); otherwise one rank.
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  /// True if an MPI launcher started this process (it sets OMPI_COMM_WORLD_SIZE,
+  /// PMI_SIZE or PMIX_RANK).
+  static bool launched_by_mpirun();
+  /// True if this microcomp was built with MPI.
+  static bool built_with_mpi();
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool initialized_ = false;
+};
+
 struct SweepOptions {
   std::filesystem::path output;  // DIR
-  int threads = 1;               // points run at once in this process
+  int threads = 1;               // points run at once in this process (one rank)
+  /// The MPI session of `mpirun -np N`: rank 0 hands out points one by one and is
+  /// the only writer of DIR; every rank computes. Null or one rank: threads.
+  const MpiSession* mpi = nullptr;
   /// Called after each point is stored: (points finished, points in the study).
   std::function<void(int, int)> on_point;
 };
@@ -57,6 +83,23 @@ struct SweepSummary {
 /// DIR must be new, empty, or a folder of this same study (else InputError:
 /// results of another study, or a user's files, are never touched).
 SweepSummary run_sweep(const Study& study, const SweepOptions& options);
+
+/// The same for points made by the caller (a sensitivity's perturbations): ids
+/// 0..n-1, input values in the order of study.inputs. Every rank of an MPI run
+/// must pass the same points.
+SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points,
+                       const SweepOptions& options);
+
+/// A point as the store holds it.
+struct StoredPoint {
+  int id = 0;
+  std::string status, error;
+  std::vector<std::optional<double>> outputs;  // in the order of Study::outputs
+};
+
+/// Every stored point of a study's store (DIR/study.sqlite), by id.
+std::vector<StoredPoint> read_stored_points(const Study& study,
+                                            const std::filesystem::path& database);
 
 /// The file name of point `id`'s device file ("point-000042.yaml").
 std::string point_file_name(int id);

@@ -56,6 +56,19 @@ struct Quantity {
   Dimension dimension;
 };
 
+/// The SI unit of a dimension as engineers write it ("Pa", "Hz", "N/m"), the
+/// base-unit form ("m^-1 kg s^-2") where no named one fits.
+std::string named_si_unit(const Dimension& d);
+
+/// The magnitudes a non-zero value of a dimension may have, SI: orders of
+/// magnitude beyond any micro compressor on either side, so a slip of unit or
+/// exponent (1e-300 mm, 1e300 Pa) is refused before a solver sees it
+/// (docs/device-schema.md). Dimensionless and other dimensions: finite.
+struct PlausibleMagnitude {
+  double min, max;
+};
+PlausibleMagnitude plausible_magnitude(const Dimension& d);
+
 /// Parses a unit expression ("mm", "kg/m^3", "sccm/kPa"; "" is dimensionless).
 /// Throws InputError (no field, no location) naming the bad symbol.
 Quantity parse_unit(std::string_view unit);
