@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <set>
 
 #include "microcomp/core/errors.hpp"
@@ -20,13 +19,14 @@ namespace {
 
 /// Keys whose values are not physical inputs of the design: names and
 /// choices, counts, the mesh (a numerical setting), angles (a turn of 90 deg
-/// is a topology, and 0 has no logarithm) and pinned lumped values (overrides).
+/// is a topology, and 0 has no logarithm), pinned lumped values (overrides)
+/// and the vertices of a planform outline (coordinates, not sizes).
 const std::set<std::string>& skipped_keys() {
   static const std::set<std::string> keys = {
       "name",         "material",    "edge",         "chamber_face",    "model",
       "piezo",        "arms",        "solid_layers", "modes",           "use",
       "mesh_size",    "turn",        "phase",        "first_arm_angle", "lumped",
-      "stroke_model", "inlet_valve", "outlet_valve", "planform",        "dead_volume_parts"};
+      "stroke_model", "inlet_valve", "outlet_valve", "planform"};
   return keys;
 }
 

@@ -164,6 +164,17 @@ class StudyStore {
     return rows;
   }
 
+  /// Outputs no stored point has a value for: a name that is not a
+  /// parameters.json name of these points (misspelt, or of a skipped stage).
+  std::vector<std::string> unreported_outputs() {
+    std::vector<std::string> names;
+    for (const std::string& out : study_.outputs) {
+      Statement s(db_, "SELECT COUNT(" + quoted(out) + ") FROM " + kPointsTable);
+      if (s.step() && sqlite3_column_int(s.get(), 0) == 0) names.push_back(out);
+    }
+    return names;
+  }
+
   /// Statuses of all stored points: (ok, other).
   std::pair<int, int> counts() {
     Statement s(db_, std::string("SELECT status = 'ok', COUNT(*) FROM ") + kPointsTable +

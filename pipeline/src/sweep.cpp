@@ -4,6 +4,7 @@
 #include <omp.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -39,12 +40,15 @@ PointResult run_study_point(const Study& study, const StudyPoint& point,
     const Device device = parse_device(point.device_text, device_file_name, study.base_dir);
     Progress quiet(false);
     const ExtractOutput out = run_extract(device, study.extract, quiet);
-    for (std::size_t j = 0; j < study.outputs.size(); ++j)
-      if (out.parameters.contains(study.outputs[j])) {
-        const Parameter& p = out.parameters.at(study.outputs[j]);
-        r.outputs[j] = p.value;
-        r.output_units[j] = p.unit;
-      }
+    // The outputs are parameters.json names, as the user asked for them: they
+    // are picked from the named report, the one place those names live.
+    for (const auto& [name, parameter] : out.parameters.entries()) {
+      const auto it = std::find(study.outputs.begin(), study.outputs.end(), name);
+      if (it == study.outputs.end()) continue;
+      const auto j = static_cast<std::size_t>(it - study.outputs.begin());
+      r.outputs[j] = parameter.value;
+      r.output_units[j] = parameter.unit;
+    }
     r.status = out.failure ? "incomplete" : "ok";
     if (out.failure) r.error = out.failure->stage + ": " + out.failure->error;
   } catch (const InputErrors& e) {
@@ -132,6 +136,7 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
   if (failure) std::rethrow_exception(failure);
   write_atomically(summary.table, store.csv());
   std::tie(summary.ok, summary.failed) = store.counts();
+  summary.unreported_outputs = store.unreported_outputs();
   return summary;
 }
 

@@ -59,8 +59,10 @@ std::string to_message(int id, const PointResult& r) {
   nlohmann::json outputs = nlohmann::json::array();
   for (const auto& v : r.outputs) outputs.push_back(v ? nlohmann::json(*v) : nlohmann::json());
   j["outputs"] = outputs;
-  // Binary-exact doubles: JSON numbers print with 17 digits (round trip).
-  return j.dump();
+  // Doubles print as the shortest text that reads back to the same double, so
+  // rank 0 stores exactly what the worker computed; text that is not UTF-8 (a
+  // solver message quoting bytes) is replaced rather than thrown on.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 PointResult from_message(const std::string& message, int& id) {
@@ -293,6 +295,7 @@ SweepSummary run_across_ranks(const Study& study, const SweepOptions& options,
   }
   study_store::write_atomically(summary.table, store->csv());
   std::tie(summary.ok, summary.failed) = store->counts();
+  summary.unreported_outputs = store->unreported_outputs();
   return summary;
 }
 #else

@@ -230,6 +230,7 @@ TEST_F(CliTest, SweepMonteCarloModulusGivesStiffnessProportionalToE) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = csv_rows(dir_ / "mc/study.csv");
   ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const double ratio0 = std::stod(rows.at(0).at("valve.stiffness")) /
                         std::stod(rows.at(0).at("valves[0].material.youngs_modulus"));
   double lo = 1e300, hi = 0.0, worst = 0.0;
@@ -248,6 +249,27 @@ TEST_F(CliTest, SweepMonteCarloModulusGivesStiffnessProportionalToE) {
   EXPECT_GT(hi - lo, 1e9);  // 12 draws spread over the range
   std::printf("k_v / E over %zu Monte Carlo points: largest relative deviation %.2e\n", rows.size(),
               worst);
+}
+
+// An output no point reports (a misspelt name) leaves an empty column and a
+// warning naming it, never silence.
+TEST_F(CliTest, SweepWarnsOfAnOutputNoPointReports) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "w.yaml") << study_head("dev.yaml", "grid")
+                                 << "vary:\n  - path: valves[0].plate_thickness\n"
+                                    "    values: [90 um, 110 um]\n"
+                                    "outputs: [valve.stiffness, valve.stifness]\n";
+  const CliRun r = run("sweep w.yaml -o w --threads 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: no point reported output 'valve.stifness'"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("'valve.stiffness'"), std::string::npos) << r.err;
+  const auto rows = csv_rows(dir_ / "w/study.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows.at(0).at("valve.stifness"), "");
+  // Stiffer with a thicker plate: k_v grows about as t^3 for bending arms.
+  EXPECT_GT(std::stod(rows.at(1).at("valve.stiffness")),
+            std::stod(rows.at(0).at("valve.stiffness")));
 }
 
 // 100 points, 5 with a seat hole larger than the plate: 95 result rows and 5
@@ -286,6 +308,7 @@ TEST_F(CliTest, SweepKeepsBadPointsAsRowsNamingTheirErrors) {
     EXPECT_TRUE(fs::exists(dir_ / "two/points" / mp::point_file_name(id)));
   }
   EXPECT_EQ(bad, 5);
+  EXPECT_EQ(two.err.find("warning"), std::string::npos) << two.err;
 }
 
 // SIGKILL half-way (one thread), then the same command (two threads): the

@@ -51,8 +51,9 @@ struct SensitivityResult {
 std::string with_inline_materials(const std::string& device_text);
 
 /// The inputs of a device a sensitivity perturbs: every non-zero dimensional
-/// value (and Poisson's ratio) under diaphragm, valves and stages, except
-/// counts, names, mesh sizes, angles and pinned lumped values.
+/// value (and Poisson's ratio, loss tangent) under diaphragm, valves and
+/// stages, except counts, names, mesh sizes, angles, pinned lumped values and
+/// planform outline vertices.
 std::vector<std::string> sensitivity_inputs(const std::string& device_text);
 
 /// Runs the base point and the four perturbed points of every input, and the

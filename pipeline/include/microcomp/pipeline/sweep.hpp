@@ -77,6 +77,9 @@ struct SweepSummary {
   int run = 0;             // run by this call
   int ok = 0, failed = 0;  // over all points in the store
   std::filesystem::path database, table;
+  /// Outputs that no point reported: not a parameters.json name of these
+  /// points (misspelt, or the output of a skipped stage).
+  std::vector<std::string> unreported_outputs;
 };
 
 /// Runs every point not yet in DIR/study.sqlite and exports DIR/study.csv.
