@@ -40,6 +40,7 @@ microcomp_add_module(NAME pipeline
     src/simulate.cpp
     src/fit_command.cpp
     src/study.cpp
+    src/study_store.cpp
     src/sweep.cpp
     src/sweep_mpi.cpp
     src/sensitivity.cpp

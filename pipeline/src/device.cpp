@@ -265,19 +265,10 @@ class MapReader {
   /// mapping lacks as a suggestion (at most a third of its letters changed).
   void report_unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
                           const YAML::Mark& mark) {
-    std::string list;
-    std::vector<std::string> absent;
-    for (const char* a : allowed) {
-      list += std::string(list.empty() ? "" : ", ") + a;
-      if (!has(a)) absent.emplace_back(a);
-    }
-    const auto nearest = nearest_name(key, absent, std::max<std::size_t>(1, key.size() / 3));
-    const InputError problem(join(path_, key),
-                             "unknown key (" +
-                                 (nearest ? "did you mean '" + *nearest + "'? " : std::string()) +
-                                 "allowed here: " + list + ")",
-                             ctx_.where(mark));
-    if (nearest) misspelt_.emplace(*nearest, problem);
+    const UnknownKey unknown =
+        pipeline::unknown_key(key, allowed, [&](const char* a) { return has(a); });
+    const InputError problem(join(path_, key), unknown.message, ctx_.where(mark));
+    if (unknown.meant) misspelt_.emplace(*unknown.meant, problem);
     ctx_.problems->add(problem);
   }
 

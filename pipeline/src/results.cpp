@@ -71,9 +71,18 @@ nlohmann::ordered_json ParameterSet::to_json(const std::string& device,
   return doc;
 }
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char c : text)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' || c == '\r' ? ' ' : c);
+  return q + "\"";
+}
+
 void write_csv(const Table& table, const std::filesystem::path& path) {
   std::string out;
-  for (std::size_t c = 0; c < table.columns.size(); ++c) out += (c ? "," : "") + table.columns[c];
+  for (std::size_t c = 0; c < table.columns.size(); ++c)
+    out += (c ? "," : "") + csv_field(table.columns[c]);
   out += '\n';
   for (const auto& row : table.rows) {
     if (row.size() != table.columns.size())

@@ -98,8 +98,7 @@ std::vector<StudyPoint> sensitivity_points(const Study& s, double h) {
     p.device_text = s.base_device_text;
     if (factor != 1.0) {
       const double si = base[j] * factor;
-      const std::string written = fmt::format("{:.15g}{}{}", si / units[j].second,
-                                              units[j].first.empty() ? "" : " ", units[j].first);
+      const std::string written = written_value(si, units[j].first, units[j].second);
       p.input_values[j] = parse_quantity(written).value;
       p.device_text = set_device_value(s.base_device_text, s.inputs[j].path, written);
     }
@@ -226,13 +225,6 @@ SensitivityResult run_sensitivity(const std::string& device_text, const std::str
 
 namespace {
 
-std::string csv_text(const std::string& text) {
-  if (text.find_first_of(",\"") == std::string::npos) return text;
-  std::string q = "\"";
-  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 /// "performance.max_pressure_rise" -> "performance_max_pressure_rise" (a file stem).
 std::string file_stem(const std::string& name) {
   std::string stem;
@@ -260,12 +252,12 @@ void write_sensitivity_results(const SensitivityResult& result,
       if (c.output != output) continue;
       ++rank;
       const bool have = c.note.empty();
-      csv += fmt::format("{},{},{},{:.10g},{},{},{},{},{}\n", csv_text(c.output), rank,
-                         csv_text(c.input), c.input_value,
+      csv += fmt::format("{},{},{},{:.10g},{},{},{},{},{}\n", csv_field(c.output), rank,
+                         csv_field(c.input), c.input_value,
                          have ? fmt::format("{:.10g}", c.output_value) : "",
                          have ? fmt::format("{:.6g}", c.coefficient) : "",
                          have ? fmt::format("{:.6g}", c.coefficient_half_step) : "",
-                         have ? (c.steps_agree ? "yes" : "no") : "", csv_text(c.note));
+                         have ? (c.steps_agree ? "yes" : "no") : "", csv_field(c.note));
       if (have) tornado.rows.push_back({double(rank), c.coefficient, c.coefficient_half_step});
     }
     write_csv(tornado, folder / tornado.file_name);

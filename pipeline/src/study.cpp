@@ -14,6 +14,7 @@
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/suggest.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -60,18 +61,20 @@ struct StudyReader {
       raise(field, e.message(), node);
     }
   }
-  void check_keys(const YAML::Node& node, const std::string& field,
+  /// Keeps a problem for each key not allowed; false if there was one.
+  bool check_keys(const YAML::Node& node, const std::string& field,
                   std::initializer_list<const char*> allowed) {
     if (!node.IsMap()) raise(field, "expected a mapping of keys to values", node);
+    const std::size_t before = problems.size();
     for (const auto& entry : node) {
       const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        fail(field.empty() ? key : field + "." + key, "unknown key (allowed here: " + list + ")",
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }))
+        fail(field.empty() ? key : field + "." + key,
+             unknown_key(key, allowed, [&](const char* a) { return static_cast<bool>(node[a]); })
+                 .message,
              entry.first);
-      }
     }
+    return problems.size() == before;
   }
 };
 
@@ -87,12 +90,15 @@ std::pair<std::string, double> written_unit(const std::string& text) {
   return {unit, parse_unit(unit).value};
 }
 
+std::string written_value(double si, const std::string& unit, double unit_scale) {
+  return fmt::format("{:.15g}{}{}", si / unit_scale, unit.empty() ? "" : " ", unit);
+}
+
 namespace {
 
 /// A value in the input's unit, as written in a point's device file.
 std::string written_value(const StudyInput& input, double si) {
-  return fmt::format("{:.12g}{}{}", si / input.unit_scale, input.unit.empty() ? "" : " ",
-                     input.unit);
+  return pipeline::written_value(si, input.unit, input.unit_scale);
 }
 
 void read_values(StudyReader& r, const YAML::Node& node, const std::string& field, StudyInput& in) {
@@ -186,11 +192,17 @@ void read_distribution(StudyReader& r, const YAML::Node& node, const std::string
 
 StudyInput read_input(StudyReader& r, const YAML::Node& node, const std::string& field,
                       Sampling sampling) {
-  r.check_keys(node, field, {"path", "values", "range", "distribution"});
+  const bool keys_known = r.check_keys(node, field, {"path", "values", "range", "distribution"});
   StudyInput in;
   in.path = r.scalar(node["path"], field + ".path");
   const int given =
       int(bool(node["values"])) + int(bool(node["range"])) + int(bool(node["distribution"]));
+  // None given because one is misspelt: the misspelling is the one problem.
+  if (given == 0 && !keys_known) {
+    const InputError misspelt = r.problems.back();
+    r.problems.pop_back();
+    throw misspelt;
+  }
   if (given != 1) r.raise(field, "give exactly one of values, range or distribution", node);
   const bool grid = sampling == Sampling::grid;
   if (node["values"]) {

@@ -35,4 +35,19 @@ std::optional<std::string> nearest_name(const std::string& typed,
   return best;
 }
 
+UnknownKey unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
+                       const std::function<bool(const char*)>& present) {
+  std::string list;
+  std::vector<std::string> absent;
+  for (const char* a : allowed) {
+    list += std::string(list.empty() ? "" : ", ") + a;
+    if (!present(a)) absent.emplace_back(a);
+  }
+  UnknownKey u;
+  u.meant = nearest_name(key, absent, std::max<std::size_t>(1, key.size() / 3));
+  u.message = "unknown key (" + (u.meant ? "did you mean '" + *u.meant + "'? " : std::string()) +
+              "allowed here: " + list + ")";
+  return u;
+}
+
 }  // namespace microcomp::pipeline

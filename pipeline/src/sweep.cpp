@@ -22,11 +22,8 @@
 
 namespace microcomp::pipeline {
 namespace fs = std::filesystem;
-using study_store::check_study_folder;
 using study_store::StudyStore;
 using study_store::write_atomically;
-
-namespace {}  // namespace
 
 std::string point_file_name(int id) { return fmt::format("point-{:06d}.yaml", id); }
 
@@ -88,18 +85,9 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
   MICROCOMP_REQUIRE(options.threads >= 1, "--threads", "must be >= 1");
   if (options.mpi && options.mpi->size() > 1)
     return sweep_internal::run_across_ranks(study, options, points);
-  check_study_folder(options.output);
-  fs::create_directories(options.output / "points");
   SweepSummary summary;
-  summary.points = static_cast<int>(points.size());
-  summary.database = options.output / "study.sqlite";
-  summary.table = options.output / "study.csv";
-  StudyStore store(summary.database, study);
-  const std::set<int> done = store.finished();
-  summary.already_done = static_cast<int>(done.size());
-  std::vector<const StudyPoint*> todo;
-  for (const StudyPoint& p : points)
-    if (!done.contains(p.id)) todo.push_back(&p);
+  auto [opened_store, todo] = study_store::open_study(study, points, options.output, summary);
+  StudyStore& store = *opened_store;
 
   std::mutex store_mutex;
   std::atomic<std::size_t> next{0};
@@ -134,9 +122,7 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
-  write_atomically(summary.table, store.csv());
-  std::tie(summary.ok, summary.failed) = store.counts();
-  summary.unreported_outputs = store.unreported_outputs();
+  study_store::close_study(store, summary);
   return summary;
 }
 

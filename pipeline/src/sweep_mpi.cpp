@@ -267,35 +267,25 @@ SweepSummary run_across_ranks(const Study& study, const SweepOptions& options,
     work(study, points);
     return summary;
   }
-  std::optional<study_store::StudyStore> store;
-  std::vector<const StudyPoint*> todo;
+  study_store::OpenedStudy opened;
   int ready = 0;
   try {
-    study_store::check_study_folder(options.output);
-    std::filesystem::create_directories(options.output / "points");
-    summary.database = options.output / "study.sqlite";
-    summary.table = options.output / "study.csv";
-    store.emplace(summary.database, study);
-    const std::set<int> done = store->finished();
-    summary.already_done = static_cast<int>(done.size());
-    for (const StudyPoint& p : points)
-      if (!done.contains(p.id)) todo.push_back(&p);
+    opened = study_store::open_study(study, points, options.output, summary);
     ready = 1;
   } catch (...) {
     MPI_Bcast(&ready, 1, MPI_INT, 0, MPI_COMM_WORLD);
     throw;
   }
   MPI_Bcast(&ready, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  Coordinator coordinator(study, options, std::move(todo), *store, summary, options.mpi->size());
+  Coordinator coordinator(study, options, std::move(opened.todo), *opened.store, summary,
+                          options.mpi->size());
   try {
     coordinator.run();
   } catch (...) {
     coordinator.stop_all();
     throw;
   }
-  study_store::write_atomically(summary.table, store->csv());
-  std::tie(summary.ok, summary.failed) = store->counts();
-  summary.unreported_outputs = store->unreported_outputs();
+  study_store::close_study(*opened.store, summary);
   return summary;
 }
 #else

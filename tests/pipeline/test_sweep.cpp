@@ -155,6 +155,8 @@ TEST(StudyFiles, ProblemsAreLocatedAndReportedTogether) {
                            "    distribution: {kind: uniform, low: 1 mm, high: 2 mm}\n"
                            "  - path: diaphragm.layers[1].radius\n"
                            "    values: [6 mm, 7 kg]\n"
+                           "  - path: diaphragm.layers[1].thickness\n"
+                           "    vaules: [6 um]\n"
                            "outputs: [diaphragm.f1]\n";
   try {
     mp::parse_study(text, "s.yaml", dir);
@@ -162,9 +164,13 @@ TEST(StudyFiles, ProblemsAreLocatedAndReportedTogether) {
   } catch (const microcomp::InputErrors& many) {
     std::vector<std::string> fields;
     for (const auto& p : many.problems()) fields.push_back(p.field());
-    EXPECT_EQ(fields,
-              (std::vector<std::string>{"colour", "vary[0].distribution", "vary[1].values[1]"}));
+    ASSERT_EQ(fields, (std::vector<std::string>{"colour", "vary[0].distribution",
+                                                "vary[1].values[1]", "vary[2].vaules"}));
     EXPECT_EQ(many.problems()[2].location(), microcomp::test::location_of(text, "7 kg", "s.yaml"));
+    // A misspelt key is named with the key it likely meant, as in device files.
+    EXPECT_NE(std::string(many.problems()[3].what()).find("did you mean 'values'?"),
+              std::string::npos)
+        << many.problems()[3].what();
   }
 
   // A path the base device does not have, or a value of the wrong dimension.

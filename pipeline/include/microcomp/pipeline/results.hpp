@@ -51,4 +51,8 @@ struct Table {
 /// WriteError naming the file if it cannot be written to the end.
 void write_csv(const Table& table, const std::filesystem::path& path);
 
+/// A text cell of a CSV file: quoted (RFC 4180) if it holds a comma, a quote or
+/// a line break; a line break becomes a space, so a row stays one line.
+std::string csv_field(const std::string& text);
+
 }  // namespace microcomp::pipeline

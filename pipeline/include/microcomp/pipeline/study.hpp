@@ -83,6 +83,10 @@ std::string device_value(const std::string& device_text, const std::string& path
 /// The unit of a written value ("kHz" of "3 kHz", "" of "1.4") and its SI scale.
 std::pair<std::string, double> written_unit(const std::string& value_text);
 
+/// An SI value as a device file holds it, in `unit` (SI per unit: unit_scale):
+/// 15 significant digits, so it reads back to within 1e-15 relative.
+std::string written_value(double si, const std::string& unit, double unit_scale);
+
 /// The device text with the value at `path` ("valves[0].tether.segments[*].width")
 /// replaced by `value`; "[*]" sets every element. Throws InputError(path, ...).
 std::string set_device_value(const std::string& device_text, const std::string& path,

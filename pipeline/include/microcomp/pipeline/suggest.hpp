@@ -2,6 +2,8 @@
 // for misspelt device keys and CSV columns.
 #pragma once
 
+#include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,5 +19,15 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 std::optional<std::string> nearest_name(const std::string& typed,
                                         const std::vector<std::string>& candidates,
                                         std::size_t max_edits);
+
+/// A key a mapping does not allow: the message that says so ("unknown key (did
+/// you mean 'thickness'? allowed here: ...)") and the allowed key it likely
+/// misspells, if one the mapping lacks is within a third of its length in edits.
+struct UnknownKey {
+  std::string message;
+  std::optional<std::string> meant;
+};
+UnknownKey unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
+                       const std::function<bool(const char*)>& present);
 
 }  // namespace microcomp::pipeline
