@@ -42,6 +42,7 @@ microcomp_add_module(NAME pipeline
     src/study.cpp
     src/study_store.cpp
     src/sweep.cpp
+    src/uncertainty.cpp
     src/sweep_mpi.cpp
     src/sensitivity.cpp
     src/planform_meshes.cpp

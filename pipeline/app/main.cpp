@@ -213,6 +213,10 @@ int run_sweep_command(const SweepArgs& args, const mp::MpiSession& mpi) {
       "results: {} (one row per point), {}\n",
       study.name, s.points, s.run, s.already_done, s.ok, s.failed, s.database.string(),
       s.table.string());
+  if (!s.uncertainty.empty())
+    std::cout << mp::format_uncertainty(s.uncertainty)
+              << fmt::format("summaries: {} (histogram_*.csv and plots beside it)\n",
+                             (options.output / "uncertainty.csv").string());
   for (const std::string& name : s.unreported_outputs)
     std::cerr << "warning: no point reported output '" << name
               << "': not a parameters.json name of these points (misspelt, or the output of a "

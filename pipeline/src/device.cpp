@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
@@ -223,8 +224,7 @@ class MapReader {
 
   /// A list of keys of this same mapping, each one of `allowed` and given here
   /// ("use: [stiffness, effective_mass]"); absent = empty.
-  std::vector<std::string> key_list(const char* key,
-                                    std::initializer_list<const char*> allowed) const {
+  std::vector<std::string> key_list(const char* key, std::span<const char* const> allowed) const {
     std::vector<std::string> keys;
     if (!has(key)) return keys;
     const YAML::Node list = node_[key];
@@ -643,8 +643,7 @@ Valve read_valve(const YAML::Node& node, const std::string& path, const std::vec
     if (p.lift_stop && *p.lift_stop <= p.rest_gap.value_or(v.initial_gap))
       m.fail("lift_stop", "must lie above the gap the plate rests at (" +
                               format_si(p.rest_gap.value_or(v.initial_gap)) + " m)");
-    p.use = m.key_list("use", {"stiffness", "effective_mass", "damping_ratio",
-                               "discharge_coefficient", "flow_coefficient"});
+    p.use = m.key_list("use", ValveLumped::kPinnable);
     if (p.pinned("discharge_coefficient") && !m.has("face_area"))
       m.fail("use", "pins 'discharge_coefficient' (the force C_d A_v): give face_area too");
   }
@@ -697,7 +696,7 @@ void read_stages(const MapReader& top, const Context& ctx, Device& device) {
       s.name = r.text_or("name", "stage" + std::to_string(i + 1));
       s.stroke_volume = r.optional_positive("stroke_volume", Dimension::volume());
       s.dead_volume = read_dead_volume(r, ctx);
-      s.use = r.key_list("use", {"stroke_volume"});
+      s.use = r.key_list("use", Stage::kPinnable);
       // A pinned stroke is a kinematic stroke: without a stroke_model it selects the
       // constant one; the diaphragm models make their own stroke.
       const bool pinned_stroke = s.pinned("stroke_volume");

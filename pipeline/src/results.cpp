@@ -79,6 +79,12 @@ std::string csv_field(const std::string& text) {
   return q + "\"";
 }
 
+std::string file_stem(const std::string& name) {
+  std::string stem;
+  for (char c : name) stem += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return stem;
+}
+
 void write_csv(const Table& table, const std::filesystem::path& path) {
   std::string out;
   for (std::size_t c = 0; c < table.columns.size(); ++c)

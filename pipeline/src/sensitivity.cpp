@@ -223,17 +223,6 @@ SensitivityResult run_sensitivity(const std::string& device_text, const std::str
   return result;
 }
 
-namespace {
-
-/// "performance.max_pressure_rise" -> "performance_max_pressure_rise" (a file stem).
-std::string file_stem(const std::string& name) {
-  std::string stem;
-  for (char c : name) stem += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return stem;
-}
-
-}  // namespace
-
 void write_sensitivity_results(const SensitivityResult& result,
                                const std::filesystem::path& folder) {
   std::string csv =

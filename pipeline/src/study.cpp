@@ -7,7 +7,9 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <numbers>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -242,6 +244,138 @@ void read_base_device(StudyReader& r, const YAML::Node& node, const std::filesys
   s.base_dir = p.parent_path();
 }
 
+/// The lower Cholesky factor of a covariance matrix; a direction of zero variance
+/// (a parameter with sigma 0, or two correlated exactly) gets a zero column.
+std::vector<std::vector<double>> cholesky_of(const std::vector<std::vector<double>>& c) {
+  const std::size_t n = c.size();
+  std::vector<std::vector<double>> l(n, std::vector<double>(n, 0.0));
+  for (std::size_t j = 0; j < n; ++j) {
+    double d = c[j][j];
+    for (std::size_t k = 0; k < j; ++k) d -= l[j][k] * l[j][k];
+    if (d < -1e-12 * std::max(c[j][j], 0.0) || !std::isfinite(d))
+      throw InputError("", "the covariance is not positive semi-definite");
+    if (d <= 1e-14 * c[j][j]) continue;  // no variance left in this direction
+    l[j][j] = std::sqrt(d);
+    for (std::size_t i = j + 1; i < n; ++i) {
+      double s = c[i][j];
+      for (std::size_t k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+      l[i][j] = s / l[j][j];
+    }
+  }
+  return l;
+}
+
+/// The fit of a fit.json the study samples: the one named by `model` (the start
+/// of its model text), or the file's only fit.
+const nlohmann::json& chosen_fit(StudyReader& r, const nlohmann::json& doc,
+                                 const YAML::Node& node) {
+  if (!doc.is_object() || !doc.contains("fits") || !doc["fits"].is_array() || doc["fits"].empty())
+    r.raise("fitted.file", "is not the fit.json of microcomp fit (no fits)", node["file"]);
+  std::string models;
+  for (const auto& f : doc["fits"])
+    models += (models.empty() ? "'" : ", '") + f.value("model", std::string()) + "'";
+  if (!node["model"]) {
+    if (doc["fits"].size() > 1)
+      r.raise("fitted", "the file holds several fits: name one with model (" + models + ")", node);
+    return doc["fits"][0];
+  }
+  const std::string wanted = r.scalar(node["model"], "fitted.model");
+  for (const auto& f : doc["fits"])
+    if (f.value("model", std::string()).starts_with(wanted)) return f;
+  r.raise("fitted.model",
+          "no fit of the file has a model starting '" + wanted + "' (" + models + ")",
+          node["model"]);
+}
+
+/// `fitted: {file, model, parameters: {NAME: device path}}`: the named fit
+/// parameters become inputs sampled from the fit's covariance.
+void read_fitted(StudyReader& r, const YAML::Node& node, const std::filesystem::path& dir,
+                 Study& s) {
+  r.check_keys(node, "fitted", {"file", "model", "parameters"});
+  if (s.sampling == Sampling::grid)
+    r.raise("fitted", "fitted parameters are sampled: use sampling: monte_carlo or latin_hypercube",
+            node);
+  FittedInputs f;
+  f.file = r.scalar(node["file"], "fitted.file");
+  std::filesystem::path p = f.file;
+  if (p.is_relative()) p = dir / p;
+  std::ifstream in(p, std::ios::binary);
+  if (!in || std::filesystem::is_directory(p))
+    r.raise("fitted.file", "cannot read the fit result " + p.string(), node["file"]);
+  std::ostringstream text;
+  text << in.rdbuf();
+  f.text = text.str();
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(f.text);
+  } catch (const nlohmann::json::exception& e) {
+    r.raise("fitted.file", "is not JSON (" + std::string(e.what()) + ")", node["file"]);
+  }
+  const nlohmann::json& fit = chosen_fit(r, doc, node);
+  f.model = fit.value("model", std::string());
+  // Only a fit that converged and has a covariance says how uncertain it is.
+  if (!fit.value("converged", false) || !fit.value("covariance_ok", false))
+    r.raise("fitted",
+            "the fit '" + f.model + "' has no covariance to sample (status " +
+                fit.value("status", std::string("?")) + ")",
+            node);
+  const YAML::Node params = node["parameters"];
+  if (!params || !params.IsMap() || params.size() == 0)
+    r.raise("fitted.parameters", "expected a mapping of fit parameters to device paths", node);
+  const auto& names = fit.at("correlation").at("names");
+  const auto& corr = fit.at("correlation").at("matrix");
+  std::vector<std::string> fitted_names;
+  for (const auto& n : names) fitted_names.push_back(n.get<std::string>());
+  std::vector<std::size_t> index;
+  for (const auto& entry : params) {
+    const std::string name = r.scalar(entry.first, "fitted.parameters");
+    const std::string field = "fitted.parameters." + name;
+    const auto it = std::find(fitted_names.begin(), fitted_names.end(), name);
+    if (it == fitted_names.end()) {
+      const auto near = nearest_name(name, fitted_names, std::max<std::size_t>(1, name.size() / 3));
+      std::string list;
+      for (const auto& n : fitted_names) list += (list.empty() ? "" : ", ") + n;
+      r.raise(field,
+              "is not a parameter of the fit (" + (near ? "did you mean '" + *near + "'? " : "") +
+                  "its parameters: " + list + ")",
+              entry.first);
+    }
+    for (const auto& b : fit.value("at_bound", nlohmann::json::array()))
+      if (b.is_string() && b.get<std::string>() == name)
+        r.raise(field, "is at a bound of its fit: its sigma is only indicative", entry.first);
+    const auto& est = fit.at("parameters").at(name);
+    StudyInput input;
+    input.path = r.scalar(entry.second, field);
+    input.dimension = parse_unit(est.at("unit").get<std::string>()).dimension;
+    // Sampled values are written in the unit of the base device's value.
+    input.unit = named_si_unit(input.dimension);
+    try {
+      std::tie(input.unit, input.unit_scale) =
+          written_unit(device_value(s.base_device_text, input.path));
+    } catch (const InputError&) {
+      // A path the base device lacks: check_paths names it.
+    }
+    const double mean = est.at("value").get<double>(), sigma = est.at("sigma").get<double>();
+    input.distribution = InputDistribution{InputDistribution::Kind::normal, mean, sigma};
+    f.parameters.push_back(name);
+    f.mean.push_back(mean);
+    index.push_back(static_cast<std::size_t>(it - fitted_names.begin()));
+    f.inputs.push_back(s.inputs.size());
+    s.inputs.push_back(std::move(input));
+  }
+  std::vector<std::vector<double>> cov(index.size(), std::vector<double>(index.size()));
+  for (std::size_t a = 0; a < index.size(); ++a)
+    for (std::size_t b = 0; b < index.size(); ++b)
+      cov[a][b] = s.inputs[f.inputs[a]].distribution->b * s.inputs[f.inputs[b]].distribution->b *
+                  corr.at(index[a]).at(index[b]).get<double>();
+  try {
+    f.cholesky = cholesky_of(cov);
+  } catch (const InputError& e) {
+    r.raise("fitted.file", "the fit's " + e.message(), node["file"]);
+  }
+  s.fitted = std::move(f);
+}
+
 ExtractOptions read_skip(StudyReader& r, const YAML::Node& node) {
   ExtractOptions o;
   o.plots = false;
@@ -442,13 +576,61 @@ std::vector<std::vector<double>> unit_samples(const Study& s) {
   return u;
 }
 
+/// A value the solvers derive (a valve's lumped stiffness, a stage's stroke
+/// volume) is used only where the device pins it with `use`: varying it
+/// unpinned would give every point the same result.
+void check_value_is_used(const YAML::Node& base, const std::string& path) {
+  static const std::regex derived(R"(^(valves|stages)\[(\d+|\*)\]\.(lumped\.)?(\w+)$)");
+  std::smatch m;
+  if (!std::regex_match(path, m, derived)) return;
+  const bool valve = m[1] == "valves";
+  if (valve != m[3].matched) return;  // valves[i].lumped.KEY or stages[i].KEY
+  const std::string key = m[4];
+  const auto pinnable = [&](const auto& keys) {
+    return std::any_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; });
+  };
+  if (!(valve ? pinnable(ValveLumped::kPinnable) : pinnable(Stage::kPinnable))) return;
+  const YAML::Node list = base[std::string(m[1])];
+  for (std::size_t i = 0; list && list.IsSequence() && i < list.size(); ++i) {
+    if (m[2] != "*" && std::to_string(i) != m[2]) continue;
+    const YAML::Node block = valve ? list[i]["lumped"] : list[i];
+    bool pinned = false;
+    if (block && block["use"] && block["use"].IsSequence())
+      for (const auto& u : block["use"]) pinned |= u.IsScalar() && u.Scalar() == key;
+    if (!pinned)
+      throw InputError(path,
+                       fmt::format("{}[{}] derives its {} by the solvers, so a value set here "
+                                   "is not used: pin it in the base device (use: [{}])",
+                                   std::string(m[1]), i, key, key));
+  }
+}
+
+/// The fitted parameters of one point: x = mean + L z with z_k the standard
+/// normal quantiles of the point's unit samples, so x has the fit's covariance.
+void sample_fitted(const FittedInputs& f, const std::vector<double>& u, std::vector<double>& si) {
+  std::vector<double> z;
+  for (std::size_t input : f.inputs) z.push_back(standard_normal_quantile(u[input]));
+  for (std::size_t a = 0; a < f.inputs.size(); ++a) {
+    double x = f.mean[a];
+    for (std::size_t b = 0; b <= a; ++b) x += f.cholesky[a][b] * z[b];
+    si[f.inputs[a]] = x;
+  }
+}
+
 /// Every varied path reaches at least one value of the base device, and that
 /// value has the dimension the study gives it.
-void check_paths(StudyReader& r, const YAML::Node& vary, const Study& s) {
+void check_paths(StudyReader& r, const YAML::Node& root, const Study& s) {
   const YAML::Node base = YAML::Load(s.base_device_text);
+  const std::size_t varied = root["vary"] ? root["vary"].size() : 0;
   for (std::size_t k = 0; k < s.inputs.size(); ++k) {
     const StudyInput& in = s.inputs[k];
-    const std::string field = "vary[" + std::to_string(k) + "].path";
+    // `vary` entries, then the fitted parameters.
+    const bool fitted = k >= varied;
+    const std::string field = fitted ? "fitted.parameters." + s.fitted->parameters[k - varied]
+                                     : "vary[" + std::to_string(k) + "].path";
+    const YAML::Node path_node =
+        fitted ? root["fitted"]["parameters"][s.fitted->parameters[k - varied]]
+               : root["vary"][k]["path"];
     r.attempt([&] {
       try {
         int reached = 0;
@@ -468,8 +650,9 @@ void check_paths(StudyReader& r, const YAML::Node& vary, const Study& s) {
                                                    in.dimension.describe());
                  });
         if (reached == 0) throw InputError(in.path, "reaches no value (an empty list)");
+        check_value_is_used(base, in.path);
       } catch (const InputError& e) {
-        r.raise(field, e.message(), vary[k]["path"]);
+        r.raise(field, e.message(), path_node);
       }
     });
   }
@@ -524,9 +707,9 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
   if (!root || !root.IsMap())
     throw InputError("", "expected a study (a YAML mapping)", display_name);
   r.attempt([&] {
-    r.check_keys(
-        root, "",
-        {"study", "name", "device", "skip", "sampling", "samples", "seed", "vary", "outputs"});
+    r.check_keys(root, "",
+                 {"study", "name", "device", "skip", "sampling", "samples", "seed", "vary",
+                  "fitted", "outputs"});
   });
   r.attempt([&] {
     if (!root["study"] || r.scalar(root["study"], "study") != "1")
@@ -540,6 +723,7 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
   r.attempt([&] { read_sampling(r, root, s); });
   r.attempt([&] {
     const YAML::Node vary = root["vary"];
+    if (!vary && root["fitted"]) return;  // only fitted parameters vary
     if (!vary || !vary.IsSequence() || vary.size() == 0)
       r.raise("vary", "expected a list of inputs to vary ({path, values|range|distribution})",
               vary ? vary : root);
@@ -548,6 +732,8 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
         s.inputs.push_back(read_input(r, vary[k], "vary[" + std::to_string(k) + "]", s.sampling));
       });
   });
+  if (root["fitted"] && r.problems.empty())
+    r.attempt([&] { read_fitted(r, root["fitted"], base_dir, s); });
   r.attempt([&] { read_outputs(r, root["outputs"], s); });
   if (r.problems.empty()) {
     r.attempt([&] {
@@ -564,7 +750,7 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
     });
     // The base device is read as a device file: its problems are the study's.
     r.attempt([&] { (void)parse_device(s.base_device_text, s.base_device_name, s.base_dir); });
-    if (r.problems.empty()) check_paths(r, root["vary"], s);
+    if (r.problems.empty()) check_paths(r, root, s);
   }
   if (r.problems.size() == 1) throw r.problems.front();
   if (!r.problems.empty()) throw InputErrors(std::move(r.problems));
@@ -603,11 +789,14 @@ std::vector<StudyPoint> study_points(const Study& study) {
     }
   } else {
     for (const auto& u : unit_samples(study)) {
+      std::vector<double> si(study.inputs.size());
+      for (std::size_t j = 0; j < study.inputs.size(); ++j)
+        si[j] = study.inputs[j].distribution->quantile(u[j]);
+      if (study.fitted) sample_fitted(*study.fitted, u, si);
       std::vector<std::pair<double, std::string>> row;
       for (std::size_t j = 0; j < study.inputs.size(); ++j) {
-        const StudyInput& in = study.inputs[j];
-        // Written to 12 digits in the input's unit, and used as written.
-        const std::string text = written_value(in, in.distribution->quantile(u[j]));
+        // Written to 15 digits in the input's unit, and used as written.
+        const std::string text = written_value(study.inputs[j], si[j]);
         row.emplace_back(parse_quantity(text).value, text);
       }
       rows.push_back(std::move(row));

@@ -58,7 +58,9 @@ StudyStore::StudyStore(const fs::path& path, const Study& study) : study_(study)
   columns += ", error TEXT, wall_seconds REAL NOT NULL, version TEXT NOT NULL";
   exec(std::string("CREATE TABLE IF NOT EXISTS ") + kPointsTable + " (" + columns + ")");
   exec("CREATE TABLE IF NOT EXISTS units (name TEXT PRIMARY KEY, unit TEXT NOT NULL)");
-  const std::string fingerprint = sha256_hex(study.text + '\0' + study.base_device_text);
+  const std::string fingerprint =
+      sha256_hex(study.text + '\0' + study.base_device_text +
+                 (study.fitted ? '\0' + study.fitted->text : std::string()));
   const std::optional<std::string> stored = value("fingerprint");
   if (stored && *stored != fingerprint)
     throw InputError("-o",
@@ -250,10 +252,34 @@ OpenedStudy open_study(const Study& study, const std::vector<StudyPoint>& points
   return opened;
 }
 
-void close_study(StudyStore& store, SweepSummary& summary) {
+std::vector<std::string> StudyStore::output_units() {
+  std::vector<std::string> units;
+  for (const std::string& out : study_.outputs) {
+    Statement s(db_, "SELECT unit FROM units WHERE name = ?");
+    sqlite3_bind_text(s.get(), 1, out.c_str(), -1, SQLITE_TRANSIENT);
+    units.push_back(s.step() ? reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0)) : "");
+  }
+  return units;
+}
+
+void close_study(const Study& study, StudyStore& store, SweepSummary& summary,
+                 const fs::path& folder) {
   write_atomically(summary.table, store.csv());
   std::tie(summary.ok, summary.failed) = store.counts();
   summary.unreported_outputs = store.unreported_outputs();
+  if (study.sampling == Sampling::grid) return;
+  // A sampled study is a statement about its outputs' distribution.
+  const std::vector<std::string> units = store.output_units();
+  const std::vector<StoredPoint> points = store.points();
+  std::vector<OutputSamples> samples;
+  for (std::size_t j = 0; j < study.outputs.size(); ++j) {
+    OutputSamples o{study.outputs[j], units[j], {}};
+    for (const StoredPoint& p : points)
+      if (p.status == "ok" && p.outputs[j]) o.values.push_back(*p.outputs[j]);
+    if (!o.values.empty()) samples.push_back(std::move(o));
+  }
+  for (const OutputSamples& o : samples) summary.uncertainty.push_back(summarize_samples(o));
+  write_uncertainty(samples, summary.uncertainty, study.name, folder);
 }
 
 }  // namespace microcomp::pipeline::study_store

@@ -47,6 +47,8 @@ class StudyStore {
   std::vector<std::string> unreported_outputs();
   /// Statuses of all stored points: (ok, other).
   std::pair<int, int> counts();
+  /// The SI unit of each output as a point reported it ("" if none did).
+  std::vector<std::string> output_units();
 
  private:
   void exec(const std::string& sql);
@@ -77,7 +79,9 @@ struct OpenedStudy {
 OpenedStudy open_study(const Study& study, const std::vector<StudyPoint>& points,
                        const fs::path& output, SweepSummary& summary);
 
-/// Writes study.csv from the store and fills the summary's final counts.
-void close_study(StudyStore& store, SweepSummary& summary);
+/// Writes study.csv from the store and fills the summary's final counts; for a
+/// sampled study also the outputs' summaries (uncertainty.csv, histograms).
+void close_study(const Study& study, StudyStore& store, SweepSummary& summary,
+                 const fs::path& folder);
 
 }  // namespace microcomp::pipeline::study_store

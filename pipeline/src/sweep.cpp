@@ -122,7 +122,7 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
-  study_store::close_study(store, summary);
+  study_store::close_study(study, store, summary, options.output);
   return summary;
 }
 

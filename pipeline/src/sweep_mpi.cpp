@@ -285,7 +285,7 @@ SweepSummary run_across_ranks(const Study& study, const SweepOptions& options,
     coordinator.stop_all();
     throw;
   }
-  study_store::close_study(*opened.store, summary);
+  study_store::close_study(study, *opened.store, summary, options.output);
   return summary;
 }
 #else

@@ -29,6 +29,7 @@
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/study.hpp"
 #include "microcomp/pipeline/sweep.hpp"
+#include "microcomp/pipeline/uncertainty.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace fs = std::filesystem;
@@ -255,6 +256,132 @@ TEST_F(CliTest, SweepMonteCarloModulusGivesStiffnessProportionalToE) {
   EXPECT_GT(hi - lo, 1e9);  // 12 draws spread over the range
   std::printf("k_v / E over %zu Monte Carlo points: largest relative deviation %.2e\n", rows.size(),
               worst);
+
+  // The summary: k_v's percentiles are k_ref E_p / E_ref at E's own percentiles
+  // (a linear map keeps order and interpolation), to the same 1e-8.
+  std::vector<double> moduli;
+  for (const auto& [id, row] : rows)
+    moduli.push_back(std::stod(row.at("valves[0].material.youngs_modulus")));
+  const mp::CsvTable summary = mp::CsvTable::load((dir_ / "mc/uncertainty.csv").string());
+  ASSERT_EQ(summary.rows(), 2u);
+  ASSERT_EQ(summary.text(0, "output"), "valve.stiffness");
+  EXPECT_EQ(summary.text(0, "count"), "12");
+  for (const auto& [column, p] : {std::pair{"p5", 0.05}, {"p50", 0.5}, {"p95", 0.95}}) {
+    const double expected = ratio0 * mp::sample_quantile(moduli, p);
+    EXPECT_NEAR(std::stod(summary.text(0, column)) / expected, 1.0, 1e-8) << column;
+    std::printf("k_v %s: %.6f N/m, k_ref E_%s / E_ref %.6f N/m\n", column,
+                std::stod(summary.text(0, column)), column, expected);
+  }
+  // The histogram holds every ok point once.
+  const mp::CsvTable histogram =
+      mp::CsvTable::load((dir_ / "mc/histogram_valve_stiffness.csv").string());
+  double counted = 0.0;
+  for (std::size_t b = 0; b < histogram.rows(); ++b) counted += histogram.number(b, "points");
+  EXPECT_EQ(counted, 12.0);
+}
+
+// Percentiles by linear interpolation between order statistics (NumPy's
+// default): hand values; mean and sample standard deviation of a textbook set.
+TEST(StudySummaries, PercentilesMeanAndSigmaMatchHandValues) {
+  EXPECT_DOUBLE_EQ(mp::sample_quantile({4.0, 1.0, 3.0, 2.0}, 0.05), 1.15);
+  EXPECT_DOUBLE_EQ(mp::sample_quantile({4.0, 1.0, 3.0, 2.0}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(mp::sample_quantile({4.0, 1.0, 3.0, 2.0}, 0.95), 3.85);
+  EXPECT_DOUBLE_EQ(mp::sample_quantile({7.0}, 0.95), 7.0);
+  const mp::SampleSummary s =
+      mp::summarize_samples({"x", "m", {2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0}});
+  EXPECT_DOUBLE_EQ(s.mean, 5.0);
+  EXPECT_NEAR(s.sigma, std::sqrt(32.0 / 7.0), 1e-15);
+  EXPECT_EQ(s.min, 2.0);
+  EXPECT_EQ(s.max, 9.0);
+  EXPECT_EQ(mp::histogram_counts({0.0, 0.1, 0.5, 0.99, 1.0}, 0.0, 1.0, 2),
+            (std::vector<int>{2, 3}));
+}
+
+namespace {
+
+/// A fit result as `microcomp fit` writes it: two parameters with their sigma
+/// and correlation.
+std::string two_parameter_fit_json(double rho) {
+  return "{\"command\": \"fit test\", \"fits\": [{\"model\": \"plate (synthetic)\", "
+         "\"status\": \"converged\", \"converged\": true, \"covariance_ok\": true, "
+         "\"at_bound\": [], \"parameters\": {"
+         "\"E\": {\"value\": 4.0e9, \"sigma\": 0.4e9, \"unit\": \"Pa\"}, "
+         "\"t\": {\"value\": 4.0e-5, \"sigma\": 2.0e-6, \"unit\": \"m\"}}, "
+         "\"correlation\": {\"names\": [\"E\", \"t\"], \"matrix\": [[1.0, " +
+         std::to_string(rho) + "], [" + std::to_string(rho) + ", 1.0]]}}]}";
+}
+
+}  // namespace
+
+// Fitted parameters are sampled from their fit's covariance: over 4000 Latin
+// hypercube points the sample means, sigmas and correlation are the fit's within
+// four standard errors (sigma/sqrt(n), sigma/sqrt(2n), (1 - rho^2)/sqrt(n)).
+TEST(StudyFitted, SamplesHaveTheFitsMeanSigmaAndCorrelation) {
+  const fs::path dir = fs::temp_directory_path() / "microcomp_study_fitted";
+  fs::create_directories(dir);
+  std::ofstream(dir / "fit.json") << two_parameter_fit_json(-0.6);
+  std::ofstream(dir / "dev.yaml") << fast_device_text();
+  const std::string text = study_head("dev.yaml", "latin_hypercube") +
+                           "samples: 4000\nseed: 5\n"
+                           "fitted:\n  file: fit.json\n  parameters:\n"
+                           "    E: valves[0].material.youngs_modulus\n"
+                           "    t: valves[0].plate_thickness\n"
+                           "outputs: [valve.stiffness]\n";
+  const mp::Study s = mp::parse_study(text, "s.yaml", dir);
+  ASSERT_EQ(s.inputs.size(), 2u);
+  const std::vector<mp::StudyPoint> points = mp::study_points(s);
+  const double n = double(points.size());
+  double me = 0, mt = 0;
+  for (const auto& p : points) me += p.input_values[0] / n, mt += p.input_values[1] / n;
+  double see = 0, stt = 0, set = 0;
+  for (const auto& p : points) {
+    const double de = p.input_values[0] - me, dt = p.input_values[1] - mt;
+    see += de * de / (n - 1), stt += dt * dt / (n - 1), set += de * dt / (n - 1);
+  }
+  const double rho = set / std::sqrt(see * stt);
+  EXPECT_NEAR(me, 4.0e9, 4 * 0.4e9 / std::sqrt(n));
+  EXPECT_NEAR(mt, 4.0e-5, 4 * 2.0e-6 / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(see), 0.4e9, 4 * 0.4e9 / std::sqrt(2 * n));
+  EXPECT_NEAR(std::sqrt(stt), 2.0e-6, 4 * 2.0e-6 / std::sqrt(2 * n));
+  EXPECT_NEAR(rho, -0.6, 4 * (1 - 0.36) / std::sqrt(n));
+  std::printf("fitted E, t over %zu points: means %.4g Pa, %.4g m; sigmas %.4g, %.4g; rho %.4f\n",
+              points.size(), me, mt, std::sqrt(see), std::sqrt(stt), rho);
+  // The point files hold the sampled values, in the base device's units.
+  EXPECT_NE(points[0].device_text.find("youngs_modulus: "), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A fitted block's problems are named: a parameter the fit does not have, a
+// value the solvers derive unless pinned, a grid study.
+TEST(StudyFitted, ProblemsNameTheParameterAndWhatToDo) {
+  const fs::path dir = fs::temp_directory_path() / "microcomp_study_fitted_errors";
+  fs::create_directories(dir);
+  std::ofstream(dir / "fit.json") << two_parameter_fit_json(0.0);
+  std::ofstream(dir / "dev.yaml") << fast_device_text();
+  auto study = [&](const std::string& sampling, const std::string& parameters) {
+    return study_head("dev.yaml", sampling) + (sampling == "grid" ? "" : "samples: 4\n") +
+           "fitted:\n  file: fit.json\n  parameters:\n" + parameters +
+           "outputs: [valve.stiffness]\n";
+  };
+  const auto misspelt =
+      study_error(study("monte_carlo", "    EE: valves[0].plate_thickness\n"), dir);
+  EXPECT_EQ(misspelt.field(), "fitted.parameters.EE");
+  EXPECT_NE(std::string(misspelt.what()).find("did you mean 'E'?"), std::string::npos)
+      << misspelt.what();
+  const auto grid = study_error(study("grid", "    t: valves[0].plate_thickness\n"), dir);
+  EXPECT_EQ(grid.field(), "fitted");
+  // A value the chain derives (k_v of the valve's structure) is not used unless
+  // pinned: a study varying it would vary nothing.
+  const auto unpinned = study_error(study_head("dev.yaml", "monte_carlo") +
+                                        "samples: 4\nvary:\n  - path: valves[0].lumped.stiffness\n"
+                                        "    distribution: {kind: uniform, low: 400 N/m, high: 500 "
+                                        "N/m}\noutputs: [valve.stiffness]\n",
+                                    dir);
+  EXPECT_EQ(unpinned.field(), "vary[0].path");
+  EXPECT_NE(std::string(unpinned.what()).find("pin it in the base device (use: [stiffness])"),
+            std::string::npos)
+      << unpinned.what();
+  fs::remove_all(dir);
 }
 
 // An output no point reports (a misspelt name) leaves an empty column and a
@@ -473,4 +600,26 @@ TEST_F(CliTest, SensitivityOfPlateFrequencyMatchesClosedFormExponents) {
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("--inputs: selects none of the device's inputs"), std::string::npos)
       << none.err;
+}
+
+// The fit.json `microcomp fit` writes is a study input as it stands: the leak
+// fit's beta is sampled into each point's device file in the base device's unit.
+TEST_F(CliTest, SweepSamplesTheFitOfMicrocompFit) {
+  const fs::path data = fs::path(MICROCOMP_SOURCE_DIR) / "validation/examples/fit/leak.csv";
+  ASSERT_EQ(run("fit leak " + data.string() + " -o fit").exit_code, 0);
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "f.yaml") << study_head("dev.yaml", "monte_carlo")
+                                 << "samples: 3\nfitted:\n  file: fit/fit.json\n  parameters:\n"
+                                    "    beta: valves[*].lumped.reverse_leak_coefficient\n"
+                                    "outputs: [valve.stiffness]\n";
+  const CliRun r = run("sweep f.yaml -o f --threads 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = csv_rows(dir_ / "f/study.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const std::string point = slurp(dir_ / "f/points" / mp::point_file_name(0));
+  EXPECT_NE(point.find("sccm/kPa"), std::string::npos);
+  // The leak fit's beta is 3.18e-12 kg/(s Pa) with a sigma under 1 %.
+  const double beta = std::stod(rows.at(0).at("valves[*].lumped.reverse_leak_coefficient"));
+  EXPECT_NEAR(beta, 3.18e-12, 0.05 * 3.18e-12);
+  EXPECT_NE(r.out.find("valve.stiffness [N/m] (3 points)"), std::string::npos) << r.out;
 }

@@ -3,6 +3,7 @@
 // later check (or a solver's InputError) can point at file:line:column.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -82,6 +83,9 @@ struct ValveLumped {
   /// the force C_d A_v), "flow_coefficient").
   std::vector<std::string> use;
   bool pinned(std::string_view key) const;
+  /// The keys `use` may list: values a solver derives.
+  static constexpr std::array<const char*, 5> kPinnable = {
+      "stiffness", "effective_mass", "damping_ratio", "discharge_coefficient", "flow_coefficient"};
 };
 
 struct Valve {
@@ -119,6 +123,8 @@ struct Stage {
   StrokeModel stroke_model = StrokeModel::dynamic;
   std::vector<std::string> use;  // "stroke_volume": pin it for the lumped model
   bool pinned(std::string_view key) const;
+  /// The keys `use` may list: the stroke the diaphragm's response derives.
+  static constexpr std::array<const char*, 1> kPinnable = {"stroke_volume"};
   double dead_volume = 0.0;  // m^3
   std::string inlet_valve;   // valve name; empty where config A feeds it
   std::string outlet_valve;

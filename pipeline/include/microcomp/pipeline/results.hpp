@@ -55,4 +55,8 @@ void write_csv(const Table& table, const std::filesystem::path& path);
 /// a line break; a line break becomes a space, so a row stays one line.
 std::string csv_field(const std::string& text);
 
+/// A name as part of a file name: "performance.max_pressure_rise" ->
+/// "performance_max_pressure_rise" (letters and digits kept, all else '_').
+std::string file_stem(const std::string& name);
+
 }  // namespace microcomp::pipeline

@@ -44,6 +44,19 @@ struct StudyInput {
   std::optional<InputDistribution> distribution;  // latin_hypercube / monte_carlo
 };
 
+/// Fitted parameters sampled together from a `microcomp fit` result (its
+/// fit.json): the multivariate normal of their values and covariance, or its
+/// marginal over the parameters the study names, each set at a device path.
+struct FittedInputs {
+  std::string file;                           // the fit.json as read (its path)
+  std::string text;                           // its contents, for the store's fingerprint
+  std::string model;                          // the fit's model ("leak M = beta dP ...")
+  std::vector<std::string> parameters;        // fit parameter names, one per input
+  std::vector<std::size_t> inputs;            // their indices in Study::inputs
+  std::vector<double> mean;                   // SI
+  std::vector<std::vector<double>> cholesky;  // lower L with L L^T = covariance (SI)
+};
+
 struct Study {
   std::string name;
   std::filesystem::path file;      // the study file ("" if parsed from text)
@@ -55,7 +68,8 @@ struct Study {
   Sampling sampling = Sampling::grid;
   int samples = 0;  // latin_hypercube, monte_carlo
   std::uint64_t seed = 1;
-  std::vector<StudyInput> inputs;
+  std::vector<StudyInput> inputs;  // `vary`, then the fitted parameters
+  std::optional<FittedInputs> fitted;
   std::vector<std::string> outputs;  // parameters.json names
 };
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "microcomp/pipeline/study.hpp"
+#include "microcomp/pipeline/uncertainty.hpp"
 
 namespace microcomp::pipeline {
 
@@ -80,6 +81,8 @@ struct SweepSummary {
   /// Outputs that no point reported: not a parameters.json name of these
   /// points (misspelt, or the output of a skipped stage).
   std::vector<std::string> unreported_outputs;
+  /// A sampled study's outputs over its ok points (uncertainty.csv); empty for a grid.
+  std::vector<SampleSummary> uncertainty;
 };
 
 /// Runs every point not yet in DIR/study.sqlite and exports DIR/study.csv.
