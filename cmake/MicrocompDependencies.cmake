@@ -13,6 +13,8 @@ find_package(CGAL 5 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 # The results store of design studies (microcomp sweep).
 find_package(SQLite3 3.30 REQUIRED)
+# The derivative-free bounded search of microcomp design (libnlopt-cxx-dev).
+find_package(NLopt 2.7 REQUIRED)
 # Sweeps across processes and machines (mpirun -np N microcomp sweep): optional,
 # on when OpenMPI (libopenmpi-dev) is found.
 find_package(MPI COMPONENTS CXX QUIET)

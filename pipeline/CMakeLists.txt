@@ -42,6 +42,7 @@ microcomp_add_module(NAME pipeline
     src/study.cpp
     src/study_store.cpp
     src/sweep.cpp
+    src/design.cpp
     src/uncertainty.cpp
     src/sweep_mpi.cpp
     src/sensitivity.cpp
@@ -67,7 +68,7 @@ microcomp_add_module(NAME pipeline
     src/extract/valve_names.cpp
   PUBLIC_DEPS microcomp::pipeline_input microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::cfd microcomp::fit
               microcomp::lumped nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto SQLite::SQLite3 OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS yaml-cpp fmt::fmt OpenSSL::Crypto SQLite::SQLite3 NLopt::nlopt OpenMP::OpenMP_CXX)
 if(MICROCOMP_HAVE_MPI)
   target_link_libraries(microcomp_pipeline PRIVATE MPI::MPI_CXX)
   target_compile_definitions(microcomp_pipeline PRIVATE MICROCOMP_HAVE_MPI)

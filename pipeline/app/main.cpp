@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/design.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
@@ -72,6 +73,7 @@ std::string subcommand_footer(const std::string& name) {
       {"sweep",
        "  microcomp sweep validation/studies/diaphragm-thickness.yaml -o study --threads 2"},
       {"sensitivity", "  microcomp sensitivity --inputs valves[0] diaphragm.layers[0] -o sens"},
+      {"design", "  microcomp design validation/designs/built-in-frequency.yaml -o design"},
       {"help", "  microcomp help"}};
   const auto it = examples.find(name);
   return (it == examples.end() ? std::string() : "Example:\n" + it->second + "\n") + kExitCodesHelp;
@@ -89,6 +91,14 @@ struct SensitivityArgs {
   double step = 0.05;
   int threads = 0;
   bool quiet = false;
+};
+
+struct DesignArgs {
+  std::string target;
+  std::string output;
+  int threads = 0;  // 0: one per core
+  bool quiet = false;
+  bool force = false;
 };
 
 struct SweepArgs {
@@ -221,6 +231,26 @@ int run_sweep_command(const SweepArgs& args, const mp::MpiSession& mpi) {
     std::cerr << "warning: no point reported output '" << name
               << "': not a parameters.json name of these points (misspelt, or the output of a "
                  "skipped stage); its column is empty\n";
+  return 0;
+}
+
+int run_design_command(const DesignArgs& args) {
+  const mp::Design design = mp::read_design(args.target);
+  const std::filesystem::path out_dir = output_folder(args.output, design.name);
+  mp::ResultsDirectory folder(out_dir, {.option = "-o", .command = "design", .force = args.force});
+  mp::DesignOptions options;
+  options.threads =
+      args.threads > 0 ? args.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  mp::Progress progress = mp::Progress::for_terminal(args.quiet);
+  progress.begin("design " + design.name);
+  options.on_evaluation = progress.counter("evaluations (at most)");
+  const mp::DesignResult r = mp::run_design(design, options);
+  progress.end();
+  mp::write_design_results(design, r, folder.path(""));
+  folder.commit();
+  std::cout << mp::format_design_summary(design, r)
+            << fmt::format("results: {} (design.json, design_evaluations.csv, best_device.yaml)\n",
+                           out_dir.string());
   return 0;
 }
 
@@ -533,6 +563,18 @@ CLI::App* add_sensitivity(CLI::App& app, SensitivityArgs& args) {
   return sens;
 }
 
+CLI::App* add_design(CLI::App& app, DesignArgs& args) {
+  CLI::App* d = app.add_subcommand(
+      "design", "Search inputs and stage count for a target pressure ratio (at a flow), bounded");
+  d->add_option("target", args.target, "Design file (docs/design.md)")->required();
+  d->add_option("-o,--output", args.output, "Results folder (default: results/<design name>)");
+  d->add_option("--threads", args.threads, "Starts searched at once (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  d->add_flag("-q,--quiet", args.quiet, "No progress output");
+  d->add_flag("--force", args.force, kForceFolderHelp);
+  return d;
+}
+
 CLI::App* add_sweep(CLI::App& app, SweepArgs& args) {
   CLI::App* sweep = app.add_subcommand(
       "sweep", "Run a design study: a base device with inputs varied, every point through extract");
@@ -691,6 +733,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep = add_sweep(app, sweep_args);
   SensitivityArgs sensitivity_args;
   CLI::App* sensitivity = add_sensitivity(app, sensitivity_args);
+  DesignArgs design_args;
+  CLI::App* design = add_design(app, design_args);
   auto* help = app.add_subcommand("help", "Show this help");
   // A subcommand inherits the top-level footer: each gets its own examples instead.
   for (CLI::App* sub : app.get_subcommands({})) sub->footer(subcommand_footer(sub->get_name()));
@@ -714,6 +758,7 @@ int main(int argc, char** argv) {
     if (*phase_map) return run_phase_map_command(phase_args);
     if (*sweep) return run_sweep_command(sweep_args, mpi);
     if (*sensitivity) return run_sensitivity_command(sensitivity_args, mpi);
+    if (*design) return run_design_command(design_args);
     if (*fit_cmd) return mp::run_fit_command(fit_args, std::cout, std::cerr);
     // The top-level help, also after `help` was parsed as a subcommand.
     std::cout << app.get_formatter()->make_help(&app, "microcomp", CLI::AppFormatMode::Normal);

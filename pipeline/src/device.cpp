@@ -266,7 +266,8 @@ class MapReader {
   void report_unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
                           const YAML::Mark& mark) {
     const UnknownKey unknown =
-        pipeline::unknown_key(key, allowed, [&](const char* a) { return has(a); });
+        pipeline::unknown_key(key, std::span<const char* const>(allowed.begin(), allowed.size()),
+                              [&](const char* a) { return has(a); });
     const InputError problem(join(path_, key), unknown.message, ctx_.where(mark));
     if (unknown.meant) misspelt_.emplace(*unknown.meant, problem);
     ctx_.problems->add(problem);

@@ -166,6 +166,16 @@ std::string gnuplot_script(const PlotSpec& plot, const std::filesystem::path& fo
   gp << "set title " << quoted(plot.title) << "\n";
   gp << "set xlabel " << quoted(label(x_name, x_unit, x_si)) << "\nset ylabel "
      << quoted(label(y_name, y_unit, y_si)) << "\n";
+  if (!plot.y_categories.empty()) {
+    std::size_t longest = 0;
+    gp << "set ytics (";
+    for (std::size_t k = 0; k < plot.y_categories.size(); ++k) {
+      gp << (k ? ", " : "") << quoted(plot.y_categories[k]) << " " << k + 1;
+      longest = std::max(longest, plot.y_categories[k].size());
+    }
+    gp << ")\nset yrange [" << plot.y_categories.size() + 0.5 << ":0.5]\nset grid noytics\n"
+       << "set lmargin " << std::min<std::size_t>(longest + 2, 60) << "\n";
+  }
   if (log_x) gp << "set logscale x\n";
   if (log_y) gp << "set logscale y\n";
   if (plot.log_x != log_x || plot.log_y != log_y)
@@ -185,9 +195,13 @@ std::string gnuplot_script(const PlotSpec& plot, const std::filesystem::path& fo
   std::string plot_cmd = "plot ";
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries& s = plot.series[i];
-    plot_cmd += fmt::format("{}{} using (${}*{:g}):(${}*{:g}) with {} title {}", i ? ", " : "",
-                            quoted(s.csv_file.empty() ? plot.csv_file : s.csv_file), s.x_column,
-                            x_unit.factor, s.y_column, y_unit.factor, s.style, quoted(s.title));
+    const std::string columns = s.using_columns.empty()
+                                    ? fmt::format("(${}*{:g}):(${}*{:g})", s.x_column,
+                                                  x_unit.factor, s.y_column, y_unit.factor)
+                                    : s.using_columns;
+    plot_cmd += fmt::format("{}{} using {} with {} title {}", i ? ", " : "",
+                            quoted(s.csv_file.empty() ? plot.csv_file : s.csv_file), columns,
+                            s.style, quoted(s.title));
   }
   // noenhanced: names like P_out are text, not subscripts.
   for (const char* term : {"pngcairo noenhanced size 900,600", "svg noenhanced size 900,600"}) {

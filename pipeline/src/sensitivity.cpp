@@ -234,9 +234,10 @@ void write_sensitivity_results(const SensitivityResult& result,
       outputs.push_back(c.output);
   for (const std::string& output : outputs) {
     Table tornado{"tornado_" + file_stem(output) + ".csv",
-                  {"rank", "coefficient", "coefficient_half_step"},
+                  {"bar", "coefficient", "coefficient_half_step"},
                   {}};
     int rank = 0;
+    std::vector<std::string> names;
     for (const Sensitivity& c : result.coefficients) {
       if (c.output != output) continue;
       ++rank;
@@ -247,16 +248,23 @@ void write_sensitivity_results(const SensitivityResult& result,
                          have ? fmt::format("{:.6g}", c.coefficient) : "",
                          have ? fmt::format("{:.6g}", c.coefficient_half_step) : "",
                          have ? (c.steps_agree ? "yes" : "no") : "", csv_field(c.note));
-      if (have) tornado.rows.push_back({double(rank), c.coefficient, c.coefficient_half_step});
+      if (have) {
+        tornado.rows.push_back(
+            {double(tornado.rows.size() + 1), c.coefficient, c.coefficient_half_step});
+        names.push_back(c.input);
+      }
     }
     write_csv(tornado, folder / tornado.file_name);
     PlotSpec plot;
     plot.name = "tornado_" + file_stem(output);
     plot.csv_file = tornado.file_name;
-    plot.title = "d ln y / d ln x of " + output + " (inputs by rank: sensitivity.csv)";
-    plot.x_label = "rank";
-    plot.y_label = "normalised sensitivity [-]";
-    plot.series = {{"step h", 1, 2, "boxes"}, {"step h/2", 1, 3, "points"}};
+    plot.title = "d ln y / d ln x of " + output + " (inputs by |S|: sensitivity.csv)";
+    plot.x_label = "normalised sensitivity d ln y / d ln x";
+    plot.y_label = "";
+    // A tornado: one horizontal bar per input from 0 to S(h), S(h/2) as a point.
+    plot.series = {{"step h", 2, 1, "boxxyerror fs solid 0.5", "", "($2/2):1:(abs($2)/2):(0.35)"},
+                   {"step h/2", 3, 1, "points pt 7", "", "3:1"}};
+    plot.y_categories = names;
     render_plot(plot, folder);
   }
   write_file(folder / "sensitivity.csv", csv);

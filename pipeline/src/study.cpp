@@ -11,6 +11,7 @@
 #include <numbers>
 #include <regex>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
@@ -66,6 +67,10 @@ struct StudyReader {
   /// Keeps a problem for each key not allowed; false if there was one.
   bool check_keys(const YAML::Node& node, const std::string& field,
                   std::initializer_list<const char*> allowed) {
+    return check_keys(node, field, std::span<const char* const>(allowed.begin(), allowed.size()));
+  }
+  bool check_keys(const YAML::Node& node, const std::string& field,
+                  std::span<const char* const> allowed) {
     if (!node.IsMap()) raise(field, "expected a mapping of keys to values", node);
     const std::size_t before = problems.size();
     for (const auto& entry : node) {
@@ -691,8 +696,17 @@ std::string device_value(const std::string& device_text, const std::string& path
   return value;
 }
 
-Study parse_study(std::string_view yaml_text, const std::string& display_name,
-                  const std::filesystem::path& base_dir) {
+namespace {
+
+/// A study file, or the design space of a design file: its base device, skipped
+/// stages and bounded inputs, the rest (`own_keys`) the design reader's.
+struct FileKind {
+  bool design = false;
+  std::vector<const char*> own_keys;
+};
+
+Study parse_study_file(std::string_view yaml_text, const std::string& display_name,
+                       const std::filesystem::path& base_dir, const FileKind& kind) {
   StudyReader r{display_name, {}};
   Study s;
   s.text = std::string(yaml_text);
@@ -704,23 +718,35 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
                      display_name + ":" + std::to_string(e.mark.line + 1) + ":" +
                          std::to_string(e.mark.column + 1));
   }
+  const char* version_key = kind.design ? "design" : "study";
   if (!root || !root.IsMap())
-    throw InputError("", "expected a study (a YAML mapping)", display_name);
+    throw InputError("", std::string("expected a ") + version_key + " (a YAML mapping)",
+                     display_name);
+  std::vector<const char*> keys = {"name", "device", "skip", "vary"};
+  if (kind.design)
+    keys.insert(keys.end(), kind.own_keys.begin(), kind.own_keys.end());
+  else
+    keys.insert(keys.end(), {"sampling", "samples", "seed", "fitted", "outputs"});
+  keys.insert(keys.begin(), version_key);
+  r.attempt([&] { r.check_keys(root, "", std::span<const char* const>(keys)); });
   r.attempt([&] {
-    r.check_keys(root, "",
-                 {"study", "name", "device", "skip", "sampling", "samples", "seed", "vary",
-                  "fitted", "outputs"});
-  });
-  r.attempt([&] {
-    if (!root["study"] || r.scalar(root["study"], "study") != "1")
-      r.raise("study", "this microcomp reads study files of version 1 (study: 1)", root);
+    if (!root[version_key] || r.scalar(root[version_key], version_key) != "1")
+      r.raise(version_key,
+              fmt::format("this microcomp reads {0} files of version 1 ({0}: 1)", version_key),
+              root);
   });
   s.name = root["name"] && root["name"].IsScalar()
                ? root["name"].Scalar()
                : std::filesystem::path(display_name).stem().string();
   r.attempt([&] { read_base_device(r, root["device"], base_dir, s); });
   r.attempt([&] { s.extract = read_skip(r, root["skip"]); });
-  r.attempt([&] { read_sampling(r, root, s); });
+  if (kind.design) {
+    // Bounds are sampled for the search's starts: a range without count.
+    s.sampling = Sampling::latin_hypercube;
+    s.samples = 1;
+  } else {
+    r.attempt([&] { read_sampling(r, root, s); });
+  }
   r.attempt([&] {
     const YAML::Node vary = root["vary"];
     if (!vary && root["fitted"]) return;  // only fitted parameters vary
@@ -729,12 +755,17 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
               vary ? vary : root);
     for (std::size_t k = 0; k < vary.size(); ++k)
       r.attempt([&] {
-        s.inputs.push_back(read_input(r, vary[k], "vary[" + std::to_string(k) + "]", s.sampling));
+        const std::string field = "vary[" + std::to_string(k) + "]";
+        if (kind.design && vary[k].IsMap() && !vary[k]["range"])
+          r.raise(field, "a design input is bounded: give range: {from, to}", vary[k]);
+        s.inputs.push_back(read_input(r, vary[k], field, s.sampling));
       });
   });
-  if (root["fitted"] && r.problems.empty())
-    r.attempt([&] { read_fitted(r, root["fitted"], base_dir, s); });
-  r.attempt([&] { read_outputs(r, root["outputs"], s); });
+  if (!kind.design) {
+    if (root["fitted"] && r.problems.empty())
+      r.attempt([&] { read_fitted(r, root["fitted"], base_dir, s); });
+    r.attempt([&] { read_outputs(r, root["outputs"], s); });
+  }
   if (r.problems.empty()) {
     r.attempt([&] {
       std::size_t points = 1;
@@ -755,6 +786,19 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
   if (r.problems.size() == 1) throw r.problems.front();
   if (!r.problems.empty()) throw InputErrors(std::move(r.problems));
   return s;
+}
+
+}  // namespace
+
+Study parse_study(std::string_view yaml_text, const std::string& display_name,
+                  const std::filesystem::path& base_dir) {
+  return parse_study_file(yaml_text, display_name, base_dir, {});
+}
+
+Study parse_design_space(std::string_view yaml_text, const std::string& display_name,
+                         const std::filesystem::path& base_dir,
+                         std::initializer_list<const char*> own_keys) {
+  return parse_study_file(yaml_text, display_name, base_dir, {true, own_keys});
 }
 
 Study read_study(const std::filesystem::path& path) {

@@ -35,7 +35,7 @@ std::optional<std::string> nearest_name(const std::string& typed,
   return best;
 }
 
-UnknownKey unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
+UnknownKey unknown_key(const std::string& key, std::span<const char* const> allowed,
                        const std::function<bool(const char*)>& present) {
   std::string list;
   std::vector<std::string> absent;

@@ -31,7 +31,10 @@ microcomp_add_test(NAME pipeline_sweep SOURCES test_sweep.cpp
 if(MICROCOMP_HAVE_MPI)  # the 2-rank mpirun test
   target_compile_definitions(test_pipeline_sweep PRIVATE MICROCOMP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_sweep test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
+# microcomp design: stage counts, design files, and the search on a fast device (~30 s).
+microcomp_add_test(NAME pipeline_design SOURCES test_design.cpp
+                   LIBS microcomp::pipeline yaml-cpp LABELS slow)
+foreach(t test_pipeline_cli test_pipeline_cli_aperiodic test_pipeline_sweep test_pipeline_design test_pipeline_cli_validate test_pipeline_cli_output test_pipeline_cli_progress
           test_pipeline_cli_full_disk test_pipeline_cli_chain)
   target_compile_definitions(${t} PRIVATE MICROCOMP_EXE="$<TARGET_FILE:microcomp>")
   add_dependencies(${t} microcomp)

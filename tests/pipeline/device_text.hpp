@@ -103,4 +103,14 @@ inline OutlineDevice outline_device(double w_mm, double r_end_mm) {
   return {text, anchors};
 }
 
+/// The built-in device with a plate-model valve, an inline SU-8 and a coarse
+/// valve mesh: about a second a point without the lumped stage.
+inline std::string fast_device_text() {
+  std::string t = mutate(single_stage_text(), "    model: solid ", "    model: plate ");
+  t = mutate(t, "    material: SU-8 ",
+             "    material: {name: SU-8, youngs_modulus: 4.02 GPa, poisson_ratio: 0.22, "
+             "density: 1145 kg/m^3} ");
+  return mutate(t, "      arms: 3  ", "      mesh_size: 80 um\n      arms: 3  ");
+}
+
 }  // namespace microcomp::test

@@ -36,6 +36,7 @@ namespace fs = std::filesystem;
 namespace mp = microcomp::pipeline;
 using microcomp::test::CliRun;
 using microcomp::test::CliTest;
+using microcomp::test::fast_device_text;
 using microcomp::test::mutate;
 using microcomp::test::single_stage_text;
 using microcomp::test::slurp;
@@ -44,16 +45,6 @@ namespace {
 
 std::string two_stage_text() {
   return slurp(fs::path(MICROCOMP_SOURCE_DIR) / "validation/devices/le-two-stage.yaml");
-}
-
-/// The built-in device with a plate-model valve, an inline SU-8 and a coarse
-/// valve mesh: about a second a point without the lumped stage.
-std::string fast_device_text() {
-  std::string t = mutate(single_stage_text(), "    model: solid ", "    model: plate ");
-  t = mutate(t, "    material: SU-8 ",
-             "    material: {name: SU-8, youngs_modulus: 4.02 GPa, poisson_ratio: 0.22, "
-             "density: 1145 kg/m^3} ");
-  return mutate(t, "      arms: 3  ", "      mesh_size: 80 um\n      arms: 3  ");
 }
 
 std::string study_head(const std::string& device, const std::string& sampling) {
@@ -595,6 +586,10 @@ TEST_F(CliTest, SensitivityOfPlateFrequencyMatchesClosedFormExponents) {
   EXPECT_NEAR(s[l + "material.poisson_ratio"].second, exact(0.02), 1e-5);
   EXPECT_NE(r.out.find("d ln y / d ln x of diaphragm.f1"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir_ / "s/tornado_diaphragm_f1.csv"));
+  // The tornado chart names its inputs on the bars' axis, largest |S| on top.
+  const std::string script = slurp(dir_ / "s/tornado_diaphragm_f1.gp");
+  EXPECT_NE(script.find("set ytics (\"" + l + "radius\" 1"), std::string::npos) << script;
+  EXPECT_NE(script.find("with boxxyerror"), std::string::npos);
 
   const CliRun none = run("sensitivity plate.yaml -o n --skip lumped --inputs gas -q");
   EXPECT_EQ(none.exit_code, 2);

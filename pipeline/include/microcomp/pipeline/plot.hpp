@@ -24,6 +24,9 @@ struct PlotSeries {
   /// The series' own CSV in the same folder (a reference or measured overlay, in
   /// the same SI units); empty = the plot's csv_file.
   std::string csv_file{};
+  /// A gnuplot "using" of the series' own ("($2/2):1:(abs($2)/2):(0.35)" for a
+  /// horizontal bar), for dimensionless axes only (no unit scaling); empty = the columns.
+  std::string using_columns{};
 };
 
 /// A vertical line at x (SI, the x axis' unit) with a label, e.g. the drive frequency.
@@ -41,6 +44,9 @@ struct PlotSpec {
   bool log_x = false;
   bool log_y = false;
   std::vector<PlotMarker> x_markers{};
+  /// A categorical y axis: these labels at y = 1, 2, ..., the first on top
+  /// (a tornado chart's inputs by rank).
+  std::vector<std::string> y_categories{};
 };
 
 /// The engineering unit an axis in `si_unit` is drawn in for data up to max_abs:

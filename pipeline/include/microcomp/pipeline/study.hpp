@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -86,6 +87,14 @@ struct StudyPoint {
 Study read_study(const std::filesystem::path& path);
 Study parse_study(std::string_view yaml_text, const std::string& display_name,
                   const std::filesystem::path& base_dir);
+
+/// The design space of a `microcomp design` file (docs/design.md), read and
+/// checked as a study is: `design: 1`, the base device, `skip`, and the inputs,
+/// each bounded by `range: {from, to}` (as uniform distributions). `own_keys`
+/// are the design file's other top-level keys, left to its reader.
+Study parse_design_space(std::string_view yaml_text, const std::string& display_name,
+                         const std::filesystem::path& base_dir,
+                         std::initializer_list<const char*> own_keys);
 
 /// The study's points, deterministic for its seed. Throws InputError when a
 /// path does not exist in the base device (naming the path and the missing key).

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <functional>
-#include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,7 +27,7 @@ struct UnknownKey {
   std::string message;
   std::optional<std::string> meant;
 };
-UnknownKey unknown_key(const std::string& key, std::initializer_list<const char*> allowed,
+UnknownKey unknown_key(const std::string& key, std::span<const char* const> allowed,
                        const std::function<bool(const char*)>& present);
 
 }  // namespace microcomp::pipeline
