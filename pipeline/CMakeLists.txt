@@ -26,6 +26,7 @@ microcomp_add_module(NAME pipeline_input
     src/device.cpp
     src/csv.cpp
     src/suggest.cpp
+    src/input_file.cpp
     ${embedded_cpp}
   PUBLIC_DEPS microcomp::core microcomp::physics microcomp::meshes microcomp::fem microcomp::lumped
   PRIVATE_DEPS yaml-cpp fmt::fmt)

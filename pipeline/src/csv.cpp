@@ -11,6 +11,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/input_file.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -108,11 +109,7 @@ CsvTable CsvTable::parse(std::string_view text, std::string display_name) {
 }
 
 CsvTable CsvTable::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("", "cannot open CSV file", path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse(s.str(), path);
+  return parse(read_input_file(path, "CSV file"), path);
 }
 
 CsvTable CsvTable::embedded(std::string_view relative_path) {

@@ -1,27 +1,30 @@
 #include "microcomp/pipeline/design.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
+#include <span>
 #include <sstream>
-#include <thread>
 
 #include "extract/lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/theory.hpp"
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/input_file.hpp"
 #include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/results.hpp"
+#include "microcomp/pipeline/suggest.hpp"
 #include "microcomp/pipeline/units.hpp"
+#include "sweep_internal.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -36,6 +39,15 @@ std::string where(const std::string& file, const YAML::Node& node) {
   const YAML::Mark m = node.Mark();
   if (m.is_null()) return file;
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+constexpr std::array<const char*, 2> kTargetKeys = {"pressure_ratio", "flow"};
+constexpr std::array<const char*, 3> kSearchKeys = {"starts", "evaluations", "seed"};
+
+std::string unknown(const std::string& key, std::span<const char* const> allowed,
+                    const YAML::Node& block) {
+  return unknown_key(key, allowed, [&](const char* a) { return static_cast<bool>(block[a]); })
+      .message;
 }
 
 /// target: {pressure_ratio, flow}; stages: [...]; search: {starts, evaluations, seed}.
@@ -65,8 +77,7 @@ void read_design_keys(const YAML::Node& root, const std::string& file, Design& d
       throw InputError("target", "expected {pressure_ratio, flow}", where(file, t ? t : root));
     for (const auto& e : t)
       if (const std::string k = e.first.as<std::string>(); k != "pressure_ratio" && k != "flow")
-        throw InputError("target." + k, "unknown key (allowed here: pressure_ratio, flow)",
-                         where(file, e.first));
+        throw InputError("target." + k, unknown(k, kTargetKeys, t), where(file, e.first));
     if (!t["pressure_ratio"])
       throw InputError("target.pressure_ratio", "missing (P_out / P_in, e.g. 4)", where(file, t));
     const Quantity r = parse_quantity(t["pressure_ratio"].Scalar());
@@ -104,8 +115,7 @@ void read_design_keys(const YAML::Node& root, const std::string& file, Design& d
       else if (k == "seed")
         d.search.seed = static_cast<std::uint64_t>(whole(e.second, "search.seed", 0, 1 << 30));
       else
-        throw InputError("search." + k, "unknown key (allowed here: starts, evaluations, seed)",
-                         where(file, e.first));
+        throw InputError("search." + k, unknown(k, kSearchKeys, s), where(file, e.first));
     }
   });
 }
@@ -435,14 +445,7 @@ Design parse_design(std::string_view yaml_text, const std::string& display_name,
 }
 
 Design read_design(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw InputError(
-        "", std::filesystem::exists(path) ? "cannot read the design file" : "no such design file",
-        path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_design(text.str(), path.string(),
+  return parse_design(read_input_file(path, "design file"), path.string(),
                       path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
 }
 
@@ -469,21 +472,14 @@ DesignResult run_design(const Design& d, const DesignOptions& options) {
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (options.on_evaluation) options.on_evaluation(++done, total);
   };
-  auto worker = [&](bool share_cores) {
-    // Starts in parallel, each on one core: a start's trail does not depend on
-    // how many run beside it.
-    if (share_cores) omp_set_num_threads(1);
+  // Starts in parallel, each on one core: a start's trail does not depend on
+  // how many run beside it.
+  auto worker = [&] {
     for (std::size_t i = next++; i < tasks.size(); i = next++)
       trails[i] = search_from(evaluators[tasks[i].count], starts[tasks[i].start],
                               static_cast<int>(tasks[i].start), evaluated);
   };
-  if (options.threads == 1) {
-    worker(false);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < options.threads; ++t) pool.emplace_back(worker, true);
-    for (std::thread& t : pool) t.join();
-  }
+  sweep_internal::run_on_threads(options.threads, worker);
 
   DesignResult r;
   for (std::size_t c = 0; c < d.stage_counts.size(); ++c) {

@@ -17,6 +17,7 @@
 #include "microcomp/meshes/planform.hpp"
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/input_file.hpp"
 #include "microcomp/pipeline/suggest.hpp"
 #include "microcomp/pipeline/units.hpp"
 
@@ -924,18 +925,7 @@ Device parse_device(std::string_view yaml_text, const std::string& display_name,
 }
 
 Device load_device(const std::filesystem::path& path) {
-  if (std::filesystem::is_directory(path))
-    throw InputError("", "is a folder, not a device file", path.string());
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(
-        "",
-        "cannot open device file (" +
-            std::string(std::filesystem::exists(path) ? "not readable" : "no such file") + ")",
-        path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_device(text.str(), path.string(),
+  return parse_device(read_input_file(path, "device file"), path.string(),
                       path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
 }
 

@@ -17,6 +17,7 @@
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
+#include "microcomp/pipeline/input_file.hpp"
 #include "microcomp/pipeline/suggest.hpp"
 
 namespace microcomp::pipeline {
@@ -239,12 +240,11 @@ void read_base_device(StudyReader& r, const YAML::Node& node, const std::filesys
   }
   std::filesystem::path p = name;
   if (p.is_relative()) p = dir / p;
-  std::ifstream in(p, std::ios::binary);
-  if (!in || std::filesystem::is_directory(p))
-    r.raise("device", "cannot read the base device file " + p.string(), node);
-  std::ostringstream text;
-  text << in.rdbuf();
-  s.base_device_text = text.str();
+  try {
+    s.base_device_text = read_input_file(p, "base device file");
+  } catch (const InputError& e) {
+    r.raise("device", e.message() + ": " + p.string(), node);
+  }
   s.base_device_name = p.string();
   s.base_dir = p.parent_path();
 }
@@ -304,12 +304,11 @@ void read_fitted(StudyReader& r, const YAML::Node& node, const std::filesystem::
   f.file = r.scalar(node["file"], "fitted.file");
   std::filesystem::path p = f.file;
   if (p.is_relative()) p = dir / p;
-  std::ifstream in(p, std::ios::binary);
-  if (!in || std::filesystem::is_directory(p))
-    r.raise("fitted.file", "cannot read the fit result " + p.string(), node["file"]);
-  std::ostringstream text;
-  text << in.rdbuf();
-  f.text = text.str();
+  try {
+    f.text = read_input_file(p, "fit result");
+  } catch (const InputError& e) {
+    r.raise("fitted.file", e.message() + ": " + p.string(), node["file"]);
+  }
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(f.text);
@@ -802,15 +801,9 @@ Study parse_design_space(std::string_view yaml_text, const std::string& display_
 }
 
 Study read_study(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw InputError(
-        "", std::filesystem::exists(path) ? "cannot read the study file" : "no such study file",
-        path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_input_file(path, "study file");
   Study s =
-      parse_study(text.str(), path.string(),
+      parse_study(text, path.string(),
                   path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
   s.file = path;
   return s;

@@ -25,6 +25,20 @@ namespace fs = std::filesystem;
 using study_store::StudyStore;
 using study_store::write_atomically;
 
+void sweep_internal::run_on_threads(int threads, const std::function<void()>& work) {
+  if (threads == 1) {
+    work();
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      omp_set_num_threads(1);
+      work();
+    });
+  for (std::thread& t : pool) t.join();
+}
+
 std::string point_file_name(int id) { return fmt::format("point-{:06d}.yaml", id); }
 
 PointResult run_study_point(const Study& study, const StudyPoint& point,
@@ -93,10 +107,7 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{summary.already_done};
   std::exception_ptr failure;
-  auto worker = [&](bool share_cores) {
-    // Points in parallel: each runs its own solvers on one core, so a point's
-    // result does not depend on how many run beside it.
-    if (share_cores) omp_set_num_threads(1);
+  auto worker = [&] {
     for (std::size_t i = next++; i < todo.size(); i = next++) {
       const StudyPoint& p = *todo[i];
       try {
@@ -114,13 +125,7 @@ SweepSummary run_sweep(const Study& study, const std::vector<StudyPoint>& points
       }
     }
   };
-  if (options.threads == 1) {
-    worker(false);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < options.threads; ++t) pool.emplace_back(worker, true);
-    for (std::thread& t : pool) t.join();
-  }
+  sweep_internal::run_on_threads(options.threads, worker);
   if (failure) std::rethrow_exception(failure);
   study_store::close_study(study, store, summary, options.output);
   return summary;

@@ -1,12 +1,19 @@
 // Pieces of `microcomp sweep` shared by its thread and MPI drivers.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "microcomp/pipeline/sweep.hpp"
 
 namespace microcomp::pipeline::sweep_internal {
+
+/// Runs `work` once on each of `threads` threads (on the calling thread for 1)
+/// and waits for all. With more than one, each thread runs its solvers on one
+/// core: points in parallel, each with a result that does not depend on how
+/// many run beside it.
+void run_on_threads(int threads, const std::function<void()>& work);
 
 /// A point's result as one message between ranks, and back.
 std::string to_message(int id, const PointResult& result);

@@ -68,7 +68,7 @@ TEST(DesignFiles, ProblemsAreLocatedAndReportedTogether) {
   const std::string text =
       "design: 1\ndevice: dev.yaml\ntarget: {pressure_ratio: 0.8}\n"
       "stages: [1, 40]\nvary:\n  - path: stages[*].drive.frequency\n"
-      "    values: [3 kHz]\nsearch: {starts: 2, evals: 3}\n";
+      "    values: [3 kHz]\nsearch: {starts: 2, evaluatons: 3}\n";
   try {
     mp::parse_design(text, "d.yaml", dir);
     FAIL() << "expected InputErrors";
@@ -76,7 +76,10 @@ TEST(DesignFiles, ProblemsAreLocatedAndReportedTogether) {
     std::vector<std::string> fields;
     for (const auto& p : many.problems()) fields.push_back(p.field());
     EXPECT_EQ(fields, (std::vector<std::string>{"vary[0]", "target.pressure_ratio", "stages[1]",
-                                                "search.evals"}));
+                                                "search.evaluatons"}));
+    EXPECT_NE(std::string(many.problems()[3].what()).find("did you mean 'evaluations'?"),
+              std::string::npos)
+        << many.problems()[3].what();
     EXPECT_EQ(many.problems()[1].location(), microcomp::test::location_of(text, "0.8", "d.yaml"));
   }
   fs::remove_all(dir);
