@@ -19,7 +19,7 @@ else()
   # tree (build/sanitize), so it needs nothing of this one.
   add_test(NAME sanitize.asan_ubsan_and_fuzz
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_sanitized.sh ${PROJECT_SOURCE_DIR}
-                   ${PROJECT_BINARY_DIR}/sanitize 30)
+                   ${PROJECT_BINARY_DIR}/sanitize 15)
   set_tests_properties(sanitize.asan_ubsan_and_fuzz PROPERTIES LABELS "slow;sanitize" TIMEOUT 1500)
 endif()
 

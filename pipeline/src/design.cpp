@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
@@ -378,6 +379,18 @@ void diagnose(const Design& d, DesignResult& r) {
         r.best.mass_flow, 100.0 * r.best.mass_flow / d.target.mass_flow, d.target.mass_flow));
 }
 
+/// How many candidates failed, and the most frequent reason (in design_evaluations.csv).
+std::pair<int, std::string> failures_of(const std::vector<DesignEvaluation>& es) {
+  std::map<std::string, int> reasons;
+  int failed = 0;
+  for (const DesignEvaluation& e : es)
+    if (!e.ok) ++failed, ++reasons[e.error];
+  const auto most =
+      std::max_element(reasons.begin(), reasons.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  return {failed, most == reasons.end() ? std::string() : most->first};
+}
+
 }  // namespace
 
 std::string with_stage_count(const std::string& device_text, int stages) {
@@ -556,6 +569,7 @@ void write_design_results(const Design& d, const DesignResult& r,
       {"what_it_would_take", r.what_it_would_take},
       {"best_by_stage_count", by_stages},
       {"evaluations", r.evaluations.size()},
+      {"failed_evaluations", failures_of(r.evaluations).first},
       {"units", "SI"}};
   write_file(folder / "design.json", j.dump(2) + "\n");
 }
@@ -565,6 +579,8 @@ std::string format_design_summary(const Design& d, const DesignResult& r) {
   t += d.target.mass_flow > 0.0 ? fmt::format(" at {:.4g} kg/s", d.target.mass_flow)
                                 : std::string(" at zero flow");
   t += fmt::format(", {} evaluations\n", r.evaluations.size());
+  if (const auto [failed, why] = failures_of(r.evaluations); failed > 0)
+    t += fmt::format("  {} candidates failed, most often: {}\n", failed, why);
   for (const DesignEvaluation& e : r.best_by_stages)
     t += fmt::format("  {} stage{}: best ratio {:.5g}{}, margin {:+.3g} %{}\n", e.stages,
                      e.stages > 1 ? "s" : "", e.pressure_ratio,
