@@ -99,8 +99,12 @@ void read_design_keys(const YAML::Node& root, const std::string& file, Design& d
     if (!s) return;
     if (!s.IsSequence() || s.size() == 0)
       throw InputError("stages", "expected a list of stage counts, e.g. [1, 2, 3]", where(file, s));
-    for (std::size_t k = 0; k < s.size(); ++k)
-      d.stage_counts.push_back(whole(s[k], fmt::format("stages[{}]", k), 1, kMaxStages));
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const int n = whole(s[k], fmt::format("stages[{}]", k), 1, kMaxStages);
+      if (std::find(d.stage_counts.begin(), d.stage_counts.end(), n) != d.stage_counts.end())
+        throw InputError(fmt::format("stages[{}]", k), "is listed twice", where(file, s[k]));
+      d.stage_counts.push_back(n);
+    }
   });
   attempt([&] {
     const YAML::Node s = root["search"];
@@ -183,6 +187,7 @@ DesignLimits limits_of(const lumped::Compressor& c) {
   l.dead_volume_ratio = lumped::stage_pressure_ratios_with_interconnects(chambers, interconnects,
                                                                          c.gas.polytropic_index);
   l.polytropic_index = c.gas.polytropic_index;
+  l.ambient_pressure = c.gas.ambient_pressure;
   l.dead_volume_ceiling = 1.0;
   for (double r : l.dead_volume_ratio) l.dead_volume_ceiling *= r;
   const bool every_stage_blocks = std::all_of(
@@ -207,8 +212,7 @@ struct Evaluator {
     return text;
   }
 
-  DesignEvaluation evaluate(const std::vector<double>& si,
-                            lumped::Compressor* model = nullptr) const {
+  DesignEvaluation evaluate(const std::vector<double>& si) const {
     DesignEvaluation e;
     e.inputs = si;
     try {
@@ -232,7 +236,7 @@ struct Evaluator {
         e.margin = e.mass_flow / design.target.mass_flow - 1.0;
       }
       e.ok = true;
-      if (model) *model = lm.compressor;
+      e.limits = limits_of(lm.compressor);
     } catch (const InputErrors& many) {
       e.error = many.what();
     } catch (const std::exception& ex) {
@@ -328,7 +332,7 @@ void diagnose(const Design& d, DesignResult& r) {
       r.inputs_at_bounds.push_back(
           fmt::format("{} at its {} bound", d.space.inputs[j].path, u <= 1e-3 ? "lower" : "upper"));
   }
-  const DesignLimits& l = r.limits;
+  const DesignLimits& l = r.best.limits;
   const double achieved = r.best.pressure_ratio;
   const int n = r.best.stages;
   const bool blocking_binds =
@@ -338,7 +342,7 @@ void diagnose(const Design& d, DesignResult& r) {
     r.active_limit = fmt::format(
         "the diaphragms' blocking pressure: {:.3g} kPa over {} stage{} puts the quasi-static "
         "zero-flow ratio near {:.4g}, below the dead volume's {:.4g}",
-        (l.blocking_ceiling - 1.0) * r.ambient_pressure / 1e3, n, n > 1 ? "s" : "",
+        (l.blocking_ceiling - 1.0) * l.ambient_pressure / 1e3, n, n > 1 ? "s" : "",
         l.blocking_ceiling, l.dead_volume_ceiling);
   else
     r.active_limit = fmt::format(
@@ -364,8 +368,8 @@ void diagnose(const Design& d, DesignResult& r) {
   r.what_it_would_take.push_back(fmt::format(
       "a blocking pressure of at least {:.3g} kPa per stage over {} stage{} (now {:.3g} kPa "
       "in all): a stiffer or thicker piezo, a higher drive voltage",
-      (target - 1.0) * r.ambient_pressure / n / 1e3, n, n > 1 ? "s" : "",
-      l.blocking_ceiling > 0.0 ? (l.blocking_ceiling - 1.0) * r.ambient_pressure / 1e3 : 0.0));
+      (target - 1.0) * l.ambient_pressure / n / 1e3, n, n > 1 ? "s" : "",
+      l.blocking_ceiling > 0.0 ? (l.blocking_ceiling - 1.0) * l.ambient_pressure / 1e3 : 0.0));
   // Per stage by Eq. 4-1, ((V_s + V_d)/V_d)^n = target^(1/N): V_d = V_s / (r^(1/n) - 1).
   const double needed = std::pow(target, 1.0 / n);
   const double stroke = *std::min_element(l.stroke_volume.begin(), l.stroke_volume.end());
@@ -513,17 +517,12 @@ DesignResult run_design(const Design& d, const DesignOptions& options) {
   r.feasible = feasible != r.best_by_stages.end();
   r.best = r.feasible ? *feasible : best_of(r.best_by_stages);
   if (!r.best.ok)
-    throw SolverError("design search", "no candidate could be evaluated; the base device's: " +
-                                           best_of(r.evaluations).error);
+    throw SolverError("design search",
+                      "every candidate failed, most often: " + failures_of(r.evaluations).second);
   const auto c = static_cast<std::size_t>(
       std::find(d.stage_counts.begin(), d.stage_counts.end(), r.best.stages) -
       d.stage_counts.begin());
-  const Evaluator& ev = evaluators[c];
-  r.best_device = ev.device_text(r.best.inputs);
-  lumped::Compressor model;
-  (void)ev.evaluate(r.best.inputs, &model);
-  r.limits = limits_of(model);
-  r.ambient_pressure = model.gas.ambient_pressure;
+  r.best_device = evaluators[c].device_text(r.best.inputs);
   diagnose(d, r);
   return r;
 }
@@ -560,10 +559,10 @@ void write_design_results(const Design& d, const DesignResult& r,
       {"feasible", r.feasible},
       {"best", point(r.best)},
       {"limits",
-       {{"blocking_pressure", r.limits.blocking_pressure},
-        {"dead_volume_ratio", r.limits.dead_volume_ratio},
-        {"blocking_ceiling", r.limits.blocking_ceiling},
-        {"dead_volume_ceiling", r.limits.dead_volume_ceiling}}},
+       {{"blocking_pressure", r.best.limits.blocking_pressure},
+        {"dead_volume_ratio", r.best.limits.dead_volume_ratio},
+        {"blocking_ceiling", r.best.limits.blocking_ceiling},
+        {"dead_volume_ceiling", r.best.limits.dead_volume_ceiling}}},
       {"active_limit", r.active_limit},
       {"inputs_at_bounds", r.inputs_at_bounds},
       {"what_it_would_take", r.what_it_would_take},

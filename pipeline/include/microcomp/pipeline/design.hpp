@@ -52,6 +52,20 @@ Design parse_design(std::string_view yaml_text, const std::string& display_name,
 /// follow (one per gap, copies of the last, default config A).
 std::string with_stage_count(const std::string& device_text, int stages);
 
+/// The quasi-static limits of a design, per stage j: the blocking pressure
+/// P_b = C_E U_a / C_P (the rise at which the chamber pressure cancels the
+/// stroke) and the dead volume's zero-flow ratio ((V_s + V_d)/V_d)^n (Eq. 4-1);
+/// over the stages, the ceilings 1 + sum P_b / P0 and prod r_j.
+struct DesignLimits {
+  std::vector<double> blocking_pressure;  // Pa, per stage (0: a constant-stroke stage)
+  std::vector<double> dead_volume_ratio;  // -, per stage
+  std::vector<double> stroke_volume;      // m^3, per stage, quasi-static peak to peak
+  double polytropic_index = 1.0;          // n of the gas
+  double ambient_pressure = 0.0;          // Pa, P0 = P_in
+  double blocking_ceiling = 0.0;          // -, 1 + sum P_b / P0
+  double dead_volume_ceiling = 0.0;       // -, prod of the stage ratios
+};
+
 /// One candidate the search ran.
 struct DesignEvaluation {
   int start = 0;  // which start of its stage count
@@ -62,19 +76,7 @@ struct DesignEvaluation {
   double pressure_ratio = 0.0;  // zero-flow search: the maximum ratio
   double mass_flow = 0.0;       // kg/s at the target ratio (flow target)
   double margin = 0.0;          // achieved / required - 1: >= 0 meets the target
-};
-
-/// The quasi-static limits of a design, per stage j: the blocking pressure
-/// P_b = C_E U_a / C_P (the rise at which the chamber pressure cancels the
-/// stroke) and the dead volume's zero-flow ratio ((V_s + V_d)/V_d)^n (Eq. 4-1);
-/// over the stages, the ceilings 1 + sum P_b / P0 and prod r_j.
-struct DesignLimits {
-  std::vector<double> blocking_pressure;  // Pa, per stage (0: a constant-stroke stage)
-  std::vector<double> dead_volume_ratio;  // -, per stage
-  std::vector<double> stroke_volume;      // m^3, per stage, quasi-static peak to peak
-  double polytropic_index = 1.0;          // n of the gas
-  double blocking_ceiling = 0.0;          // -, 1 + sum P_b / P0
-  double dead_volume_ceiling = 0.0;       // -, prod of the stage ratios
+  DesignLimits limits;          // of this candidate's lumped model (ok only)
 };
 
 struct DesignResult {
@@ -83,11 +85,9 @@ struct DesignResult {
   DesignEvaluation best;    // the fewest stages that meet the target, else the best margin
   std::string best_device;  // its device file text
   bool feasible = false;
-  DesignLimits limits;                          // of the best design
-  std::string active_limit;                     // the binding one, in words
+  std::string active_limit;                     // the binding one of best.limits, in words
   std::vector<std::string> inputs_at_bounds;    // "stages[*].drive.frequency at its upper bound"
   std::vector<std::string> what_it_would_take;  // when out of reach
-  double ambient_pressure = 0.0;                // Pa, P_in
 };
 
 struct DesignOptions {
