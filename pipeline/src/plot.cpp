@@ -176,6 +176,14 @@ std::string gnuplot_script(const PlotSpec& plot, const std::filesystem::path& fo
     gp << ")\nset yrange [" << plot.y_categories.size() + 0.5 << ":0.5]\nset grid noytics\n"
        << "set lmargin " << std::min<std::size_t>(longest + 2, 60) << "\n";
   }
+  if (plot.histogram && !data.empty()) {
+    // The outer bars reach half a bin beyond the outer centres; headroom above
+    // the tallest bar for the markers' labels.
+    const std::size_t bins = column_values(data.front(), plot.series.front().x_column).size();
+    const double half = bins > 1 ? 0.5 / double(bins - 1) : 0.5;
+    gp << "set autoscale xfix\nset yrange [0:*]\n"
+       << fmt::format("set offsets graph {0:.6g}, graph {0:.6g}, graph 0.15, 0\n", half);
+  }
   if (log_x) gp << "set logscale x\n";
   if (log_y) gp << "set logscale y\n";
   if (plot.log_x != log_x || plot.log_y != log_y)
@@ -183,10 +191,12 @@ std::string gnuplot_script(const PlotSpec& plot, const std::filesystem::path& fo
   for (std::size_t k = 0; k < plot.x_markers.size(); ++k) {
     const double x = plot.x_markers[k].x * x_unit.factor;
     gp << fmt::format(
-              "set arrow {} from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc 'gray40'\n",
+              "set arrow {} from {:.9g}, graph 0 to {:.9g}, graph 1 nohead dt 2 lc 'gray40' "
+              "front\n",
               k + 1, x, x)
-       << fmt::format("set label {} {} at {:.9g}, graph {:.2f} offset 0.5, 0 tc 'gray40'\n", k + 1,
-                      quoted(plot.x_markers[k].label), x, 0.95 - 0.06 * static_cast<double>(k));
+       << fmt::format("set label {} {} at {:.9g}, graph {:.2f} offset 0.5, 0 tc 'gray40' front\n",
+                      k + 1, quoted(plot.x_markers[k].label), x,
+                      0.95 - 0.06 * static_cast<double>(k));
   }
   const std::string note = degenerate_note(plot, data);
   if (!note.empty())

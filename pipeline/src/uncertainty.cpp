@@ -79,7 +79,8 @@ void write_uncertainty(const std::vector<OutputSamples>& samples,
     plot.title = fmt::format("{} over {} points (study {})", s.name, s.count, study_name);
     plot.x_label = s.name + unit;
     plot.y_label = "points";
-    plot.series = {{"points per bin", 1, 2, "boxes"}};
+    plot.series = {{"points per bin", 1, 2, "boxes fs solid 0.5"}};
+    plot.histogram = true;
     plot.x_markers = {{s.p5, "5 %"}, {s.p50, "50 %"}, {s.p95, "95 %"}};
     render_plot(plot, folder);
   }

@@ -47,6 +47,9 @@ struct PlotSpec {
   /// A categorical y axis: these labels at y = 1, 2, ..., the first on top
   /// (a tornado chart's inputs by rank).
   std::vector<std::string> y_categories{};
+  /// A histogram: bars of equal width centred on the x values (the first
+  /// series' rows), drawn whole, with the y axis from 0.
+  bool histogram = false;
 };
 
 /// The engineering unit an axis in `si_unit` is drawn in for data up to max_abs:
