@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libfmt-dev libsundials-dev libspectra-dev gnuplot-nox libssl-dev libsqlite3-dev
   libnlopt-cxx-dev  # microcomp design: the bounded derivative-free search
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # the Python module
   libopenmpi-dev openmpi-bin  # microcomp sweep across processes (mpirun)
   python3  # the hostile-input test builds its device files
   clang libclang-rt-14-dev  # the ASan + UBSan and libFuzzer test (tests/fuzz)

@@ -15,6 +15,20 @@ find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(SQLite3 3.30 REQUIRED)
 # The derivative-free bounded search of microcomp design (libnlopt-cxx-dev).
 find_package(NLopt 2.7 REQUIRED)
+# The Python module (pybind11-dev, python3-dev): optional, on when found. Built
+# for Debian's interpreter, the one its python3-numpy and python3-pytest serve,
+# unless -DPython_EXECUTABLE names another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(MICROCOMP_PYTHON "Build the microcomp Python module" ON)
+set(MICROCOMP_HAVE_PYTHON OFF)
+if(MICROCOMP_PYTHON AND pybind11_FOUND AND Python_FOUND)
+  set(MICROCOMP_HAVE_PYTHON ON)
+endif()
 # Sweeps across processes and machines (mpirun -np N microcomp sweep): optional,
 # on when OpenMPI (libopenmpi-dev) is found.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -10,6 +10,14 @@ foreach(mod IN LISTS MICROCOMP_TEST_MODULES)
   endif()
 endforeach()
 add_subdirectory(benchmarks)
+if(MICROCOMP_HAVE_PYTHON)
+  # The Python module against the program (pytest, Debian python3-pytest).
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS "slow"
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;MICROCOMP_SOURCE_DIR=${PROJECT_SOURCE_DIR};MICROCOMP_EXE=$<TARGET_FILE:microcomp>")
+endif()
 add_subdirectory(style)
 if(MICROCOMP_FUZZ)
   add_subdirectory(fuzz)

@@ -24,7 +24,7 @@ for tool in clang++; do
 done
 
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_COMPILER=clang++ -DMICROCOMP_SANITIZE=ON -DMICROCOMP_FUZZ=ON \
+  -DCMAKE_CXX_COMPILER=clang++ -DMICROCOMP_SANITIZE=ON -DMICROCOMP_FUZZ=ON -DMICROCOMP_PYTHON=OFF \
   -DMICROCOMP_BUILD_BENCHMARKS=OFF -DMICROCOMP_TEST_MODULES="core;physics;meshes;lumped;pipeline" \
   >"$work/configure.log" 2>&1 || { cat "$work/configure.log" >&2; exit 1; }
 
