@@ -26,6 +26,7 @@
 #include "microcomp/pipeline/suggest.hpp"
 #include "microcomp/pipeline/units.hpp"
 #include "sweep_internal.hpp"
+#include "yaml_location.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -35,12 +36,6 @@ constexpr int kMaxEvaluations = 5000;  // per start: beyond it the search is not
 /// A candidate that failed (geometry the chain refuses, no periodic state): a
 /// margin below any a working design has, so the search moves away from it.
 constexpr double kFailedMargin = -1e3;
-
-std::string where(const std::string& file, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  if (m.is_null()) return file;
-  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-}
 
 constexpr std::array<const char*, 2> kTargetKeys = {"pressure_ratio", "flow"};
 constexpr std::array<const char*, 3> kSearchKeys = {"starts", "evaluations", "seed"};

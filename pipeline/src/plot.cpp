@@ -17,6 +17,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/output.hpp"
+#include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/units.hpp"
 
 namespace microcomp::pipeline {
@@ -84,15 +85,6 @@ std::vector<std::vector<double>> read_columns(const std::filesystem::path& path)
 std::vector<double> column_values(const std::vector<std::vector<double>>& columns, int column) {
   if (column < 1 || static_cast<std::size_t>(column) > columns.size()) return {};
   return columns[static_cast<std::size_t>(column - 1)];
-}
-
-/// "name [unit]" -> {"name", "unit"}; no brackets -> {label, ""}.
-std::pair<std::string, std::string> split_label(const std::string& label) {
-  const auto open = label.rfind('[');
-  if (open == std::string::npos || label.back() != ']') return {label, ""};
-  std::string name = label.substr(0, open);
-  while (!name.empty() && name.back() == ' ') name.pop_back();
-  return {name, label.substr(open + 1, label.size() - open - 2)};
 }
 
 /// What the data of one axis looks like: its largest magnitude, its positive

@@ -79,6 +79,14 @@ std::string csv_field(const std::string& text) {
   return q + "\"";
 }
 
+std::pair<std::string, std::string> split_label(const std::string& label) {
+  const auto open = label.rfind('[');
+  if (open == std::string::npos || label.back() != ']') return {label, ""};
+  std::string name = label.substr(0, open);
+  while (!name.empty() && name.back() == ' ') name.pop_back();
+  return {name, label.substr(open + 1, label.size() - open - 2)};
+}
+
 std::string file_stem(const std::string& name) {
   std::string stem;
   for (char c : name) stem += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';

@@ -19,6 +19,7 @@
 #include "microcomp/pipeline/embedded_files.hpp"
 #include "microcomp/pipeline/input_file.hpp"
 #include "microcomp/pipeline/suggest.hpp"
+#include "yaml_location.hpp"
 
 namespace microcomp::pipeline {
 namespace {
@@ -26,12 +27,6 @@ namespace {
 /// Points a study may have: each is a full extract (seconds), so beyond this a
 /// study is cluster work that should be split.
 constexpr int kMaxStudyPoints = 100000;
-
-std::string where(const std::string& file, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  if (m.is_null()) return file;
-  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-}
 
 /// The problems of one study file, kept so all are reported together.
 struct StudyReader {

@@ -13,6 +13,7 @@
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/progress.hpp"
+#include "microcomp/pipeline/results.hpp"
 #include "microcomp/pipeline/simulate.hpp"
 #include "microcomp/pipeline/version.hpp"
 
@@ -52,16 +53,12 @@ struct Extraction {
 std::pair<py::dict, py::dict> columns_of(const mp::Table& t) {
   py::dict arrays, units;
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    const std::string& column = t.columns[c];
-    const auto bracket = column.find(" [");
-    const std::string name = column.substr(0, bracket);
+    const auto [name, unit] = mp::split_label(t.columns[c]);
     py::array_t<double> values(static_cast<py::ssize_t>(t.rows.size()));
     auto v = values.mutable_unchecked<1>();
     for (std::size_t k = 0; k < t.rows.size(); ++k) v(static_cast<py::ssize_t>(k)) = t.rows[k][c];
     arrays[py::str(name)] = values;
-    units[py::str(name)] = bracket == std::string::npos
-                               ? "-"
-                               : column.substr(bracket + 2, column.size() - bracket - 3);
+    units[py::str(name)] = unit.empty() ? "-" : unit;
   }
   return {arrays, units};
 }

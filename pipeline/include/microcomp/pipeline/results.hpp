@@ -47,6 +47,10 @@ struct Table {
   std::vector<std::vector<double>> rows;
 };
 
+/// A column name or axis label "name [unit]" -> {"name", "unit"}; without
+/// brackets -> {label, ""}.
+std::pair<std::string, std::string> split_label(const std::string& label);
+
 /// Writes a Table as CSV (10 significant digits, '.' decimal point). Throws
 /// WriteError naming the file if it cannot be written to the end.
 void write_csv(const Table& table, const std::filesystem::path& path);
