@@ -41,3 +41,27 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build "$build_dir" -j "$jobs"
+
+# The Python module on the path of the interpreters it was built for: a .pth
+# file naming the build tree's module folder (an editable install), so that
+# `python3 -c "import microcomp"` works after the build with no other step and
+# always loads the module just built. Debian's python3 first; the python3 on
+# PATH as well when it is another interpreter of the same version.
+module_dir=$(cd "$build_dir" && pwd)/python
+if ls "$module_dir"/microcomp.*.so >/dev/null 2>&1; then
+  built_for=$(sed -n 's/^Python_EXECUTABLE:[A-Z]*=//p' "$build_dir/CMakeCache.txt")
+  for interpreter in "${built_for:-/usr/bin/python3}" "$(command -v python3 || true)"; do
+    [ -x "$interpreter" ] || continue
+    "$interpreter" - "$module_dir" "${built_for:-/usr/bin/python3}" <<'PY' || true
+import os, subprocess, sys, sysconfig
+module_dir, built_for = sys.argv[1], sys.argv[2]
+version = subprocess.run([built_for, "-c", "import sys; print(sys.version_info[:2])"],
+                         capture_output=True, text=True).stdout.strip()
+if str(sys.version_info[:2]) == version:
+    site = sysconfig.get_paths()["purelib"]
+    os.makedirs(site, exist_ok=True)
+    with open(os.path.join(site, "microcomp-build-tree.pth"), "w") as f:
+        f.write(module_dir + "\n")
+PY
+  done
+fi

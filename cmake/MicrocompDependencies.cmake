@@ -22,7 +22,9 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
-find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+# Development.Embed: the benchmark that runs the module's loop in an embedded interpreter.
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module OPTIONAL_COMPONENTS
+             Development.Embed QUIET)
 find_package(pybind11 2.6 CONFIG QUIET)
 option(MICROCOMP_PYTHON "Build the microcomp Python module" ON)
 set(MICROCOMP_HAVE_PYTHON OFF)

@@ -11,6 +11,7 @@
 
 #include "microcomp/core/errors.hpp"
 #include "microcomp/core/format.hpp"
+#include "microcomp/core/interrupt.hpp"
 #include "network.hpp"
 
 namespace microcomp::lumped {
@@ -286,6 +287,16 @@ double oscillation_frequency(const std::vector<double>& time, const std::vector<
     throw SolverError("oscillation frequency", "fewer than two upward crossings in " +
                                                    std::to_string(signal.size()) + " samples");
   return double(crossings.size() - 1) / (crossings.back() - crossings.front());
+}
+
+Compressor driven_at(const Compressor& compressor, double stage1_frequency) {
+  MICROCOMP_REQUIRE(!compressor.stages.empty(), "stages", "at least one stage is needed");
+  MICROCOMP_REQUIRE(std::isfinite(stage1_frequency) && stage1_frequency > 0.0, "frequency",
+                    "must be > 0 Hz, got " + format_number(stage1_frequency));
+  Compressor c = compressor;
+  const double scale = stage1_frequency / compressor.stages.front().frequency;
+  for (Stage& s : c.stages) s.set_drive(s.frequency * scale, s.drive_phase);
+  return c;
 }
 
 double common_period(const std::vector<Stage>& stages) {
@@ -1032,6 +1043,9 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   double change = std::numeric_limits<double>::infinity();
   int cycle = 0;
   for (; cycle < options.max_cycles; ++cycle) {
+    if (interrupt_requested())
+      throw Interrupted("periodic solve at back pressure " + format_number(back_pressure) +
+                        " Pa after " + std::to_string(cycle) + " cycles");
     const std::vector<double> y_start = y;
     std::vector<double> m_start(ni);
     for (std::size_t i = 0; i < ni; ++i) m_start[i] = net.mass(b.internal[i], 0.0, y.data());

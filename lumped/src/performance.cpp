@@ -289,11 +289,8 @@ std::vector<FrequencyPoint> frequency_sweep(const Compressor& compressor,
                       "must be > 0 Hz, got " + format_number(frequencies[i]));
   std::vector<FrequencyPoint> out(frequencies.size());
   parallel_points(frequencies.size(), threads, progress, [&](std::size_t i) {
-    Compressor c = compressor;
-    const double scale = frequencies[i] / compressor.stages.front().frequency;
-    for (Stage& s : c.stages) s.set_drive(s.frequency * scale, s.drive_phase);
     out[i].frequency = frequencies[i];
-    out[i].result = max_pressure_rise(c, options, search);
+    out[i].result = max_pressure_rise(driven_at(compressor, frequencies[i]), options, search);
   });
   return out;
 }

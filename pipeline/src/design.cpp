@@ -17,6 +17,7 @@
 
 #include "extract/lumped_inputs.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/interrupt.hpp"
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/theory.hpp"
 #include "microcomp/pipeline/device.hpp"
@@ -234,6 +235,8 @@ struct Evaluator {
       e.limits = limits_of(lm.compressor);
     } catch (const InputErrors& many) {
       e.error = many.what();
+    } catch (const Interrupted&) {
+      throw;  // the user stops the search, not this candidate
     } catch (const std::exception& ex) {
       e.error = ex.what();
     }

@@ -749,9 +749,13 @@ std::string worst_status(const std::vector<NamedFit>& fits) {
 }
 
 FitCommandOutput run_fit(const FitCommandArgs& args) {
-  const fit::FitOptions options = fit_options(args.loss);
+  fit_options(args.loss);  // a bad --loss is named before any file is read
   const Device device = args.device.empty() ? default_device() : load_device(args.device);
-  const CsvTable table = CsvTable::load(args.data);
+  return run_fit(args, CsvTable::load(args.data), device);
+}
+
+FitCommandOutput run_fit(const FitCommandArgs& args, const CsvTable& table, const Device& device) {
+  const fit::FitOptions options = fit_options(args.loss);
   check_known_columns(table, args.kind);
   FitCommandOutput out;
   std::string valve_name;
@@ -788,7 +792,7 @@ FitCommandOutput run_fit(const FitCommandArgs& args) {
     fits.push_back(fit_json(f));
   }
   out.json = {{"command", "fit " + args.kind},
-              {"data", args.data},
+              {"data", table.name()},
               {"device", device.name},
               {"valve", valve_name},
               {"loss", args.loss},

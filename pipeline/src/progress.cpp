@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "microcomp/core/interrupt.hpp"
+
 namespace microcomp::pipeline {
 
 Progress::Progress(bool enabled, std::FILE* stream) : enabled_(enabled), stream_(stream) {}
@@ -14,6 +16,7 @@ Progress Progress::for_terminal(bool quiet) {
 }
 
 void Progress::begin(const std::string& stage, int total) {
+  if (interrupt_requested()) throw Interrupted("before " + stage);
   stage_ = stage;
   sweep_.clear();
   total_ = total;

@@ -14,6 +14,29 @@
 
 namespace microcomp::pipeline {
 
+Table trace_table(const lumped::Trace& trace) {
+  Table t;
+  t.file_name = "trace.csv";
+  t.columns.push_back(std::string(kTraceFirstColumn));
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_pressure [Pa]");
+  for (std::size_t v = 0; v < trace.valve_lifts.size(); ++v)
+    t.columns.push_back(fmt::format("valve{}_lift [m]", v + 1));
+  for (std::size_t v = 0; v < trace.valve_mass_flows.size(); ++v)
+    t.columns.push_back(fmt::format("valve{}_mass_flow [kg/s]", v + 1));
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_volume [m^3]");
+  for (const auto& name : trace.node_names) t.columns.push_back(name + "_drive_voltage [V]");
+  for (std::size_t i = 0; i < trace.time.size(); ++i) {
+    std::vector<double> row{trace.time[i]};
+    for (const auto& p : trace.node_pressures) row.push_back(p[i]);
+    for (const auto& z : trace.valve_lifts) row.push_back(z[i]);
+    for (const auto& m : trace.valve_mass_flows) row.push_back(m[i]);
+    for (const auto& v : trace.node_volumes) row.push_back(v[i]);
+    for (const auto& u : trace.drive_voltages) row.push_back(u[i]);
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 SimulateResult run_simulate(const Device& device, const SimulateOptions& options) {
   MICROCOMP_REQUIRE(
       std::isfinite(options.back_pressure) && options.back_pressure > -device.gas.ambient_pressure,
@@ -36,10 +59,7 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
       derive_lumped_model(device, {.plots = false, .navier_stokes = options.navier_stokes},
                           progress)
           .compressor;
-  if (options.frequency) {
-    const double scale = *options.frequency / compressor.stages.front().frequency;
-    for (auto& s : compressor.stages) s.set_drive(s.frequency * scale, s.drive_phase);
-  }
+  if (options.frequency) compressor = lumped::driven_at(compressor, *options.frequency);
   lumped::TraceOptions trace_options;
   trace_options.cycles = options.cycles;
   trace_options.samples_per_cycle = options.samples_per_cycle;
@@ -52,25 +72,8 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
 
   SimulateResult result;
   result.compressor = compressor;
-  Table& t = result.trace;
-  t.file_name = "trace.csv";
-  t.columns.push_back(std::string(kTraceFirstColumn));
-  for (const auto& name : trace.node_names) t.columns.push_back(name + "_pressure [Pa]");
-  for (std::size_t v = 0; v < trace.valve_lifts.size(); ++v)
-    t.columns.push_back(fmt::format("valve{}_lift [m]", v + 1));
-  for (std::size_t v = 0; v < trace.valve_mass_flows.size(); ++v)
-    t.columns.push_back(fmt::format("valve{}_mass_flow [kg/s]", v + 1));
-  for (const auto& name : trace.node_names) t.columns.push_back(name + "_volume [m^3]");
-  for (const auto& name : trace.node_names) t.columns.push_back(name + "_drive_voltage [V]");
-  for (std::size_t i = 0; i < trace.time.size(); ++i) {
-    std::vector<double> row{trace.time[i]};
-    for (const auto& p : trace.node_pressures) row.push_back(p[i]);
-    for (const auto& z : trace.valve_lifts) row.push_back(z[i]);
-    for (const auto& m : trace.valve_mass_flows) row.push_back(m[i]);
-    for (const auto& v : trace.node_volumes) row.push_back(v[i]);
-    for (const auto& u : trace.drive_voltages) row.push_back(u[i]);
-    t.rows.push_back(std::move(row));
-  }
+  result.trace = trace_table(trace);
+  result.periodic = op;
 
   std::string s = fmt::format(
       "microcomp simulate: {} at back pressure {:.4g} kPa, stage 1 at {:.6g} Hz\n"

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/interrupt.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/output.hpp"
 #include "microcomp/pipeline/version.hpp"
@@ -62,6 +63,8 @@ PointResult run_study_point(const Study& study, const StudyPoint& point,
     }
     r.status = out.failure ? "incomplete" : "ok";
     if (out.failure) r.error = out.failure->stage + ": " + out.failure->error;
+  } catch (const Interrupted&) {
+    throw;  // the user stops the study, not this point
   } catch (const InputErrors& e) {
     r.status = "input_error";
     for (const InputError& p : e.problems())

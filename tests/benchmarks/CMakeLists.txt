@@ -18,3 +18,12 @@ if(MICROCOMP_HAVE_MPI AND MICROCOMP_BUILD_BENCHMARKS)
                              MICROCOMP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(bench_sweep microcomp)
 endif()
+# The Python module's overhead on a loop of lumped solves (an embedded interpreter
+# imports the module from the build tree).
+if(MICROCOMP_HAVE_PYTHON AND Python_Development.Embed_FOUND AND MICROCOMP_BUILD_BENCHMARKS)
+  microcomp_add_benchmark(NAME python SOURCES bench_python.cpp
+                          LIBS microcomp::pipeline pybind11::embed)
+  target_compile_definitions(bench_python PRIVATE
+                             MICROCOMP_PYTHON_DIR="$<TARGET_FILE_DIR:microcomp_python>")
+  add_dependencies(bench_python microcomp_python)
+endif()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/interrupt.hpp"
 #include "microcomp/lumped/compressor.hpp"
 #include "microcomp/lumped/performance.hpp"
 #include "microcomp/lumped/valve_response.hpp"
@@ -104,4 +105,34 @@ TEST(LumpedInput, FailedIntegrationReportsTimeCycleAndState) {
     EXPECT_NE(p.find("P[chamber1]"), std::string::npos) << p;
     EXPECT_NE(p.find("z[valve0]"), std::string::npos) << p;
   }
+}
+
+// A user's stop request ends a periodic solve before its next cycle, says where,
+// and a parallel curve passes it on instead of keeping it as a point's failure.
+TEST(LumpedInput, InterruptStopsTheSolveAndSaysWhere) {
+  const ml::Compressor c = design();
+  microcomp::request_interrupt();
+  try {
+    ml::solve_periodic(c, 1500.0);
+    ADD_FAILURE() << "no Interrupted";
+  } catch (const microcomp::Interrupted& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "interrupted: periodic solve at back pressure 1500 Pa after 0 cycles");
+  }
+  EXPECT_THROW(ml::performance_curve(c, {0.0, 1000.0, 2000.0}, {}, 2), microcomp::Interrupted);
+  microcomp::clear_interrupt();
+  EXPECT_TRUE(ml::solve_periodic(c, 0.0).converged);
+}
+
+TEST(LumpedInput, DrivenAtScalesEveryStageAndKeepsTheRatios) {
+  ml::Compressor c = design();
+  c.stages.push_back(ml::Stage{});
+  c.stages[1].frequency = 2000.0;
+  c.stages[1].drive_phase = 0.5;
+  c.interconnect_volumes = {0.0};
+  const ml::Compressor d = ml::driven_at(c, 1500.0);
+  EXPECT_EQ(d.stages[0].frequency, 1500.0);
+  EXPECT_DOUBLE_EQ(d.stages[1].frequency, 3000.0);
+  EXPECT_EQ(d.stages[1].drive_phase, 0.5);
+  EXPECT_THROW(ml::driven_at(c, 0.0), microcomp::InputError);
 }

@@ -1,7 +1,7 @@
 // The piezo diaphragm: C_E, C_P (Eq. 3-2), modes, harmonic response, blocking pressure.
 #pragma once
 
-#include "derived_model.hpp"
+#include "microcomp/pipeline/derived_model.hpp"
 #include "microcomp/pipeline/extract.hpp"
 
 namespace microcomp::pipeline {

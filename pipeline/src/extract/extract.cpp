@@ -195,6 +195,43 @@ LumpedModel derive_lumped_model(const Device& device, const ExtractOptions& opti
   return lumped_model_of(device, derived);
 }
 
+// One stage on its own: its reports are not wanted, its typed result is returned.
+
+DiaphragmStroke derive_diaphragm(const Device& device) {
+  Progress quiet(false);
+  ExtractOutput reports;
+  DiaphragmStroke stroke;
+  run_stage(device, quiet, "diaphragm", [&] { stroke = extract_diaphragm(device, reports); });
+  return stroke;
+}
+
+std::vector<ValveDerivation> derive_valves(const Device& device, bool fluid_structure) {
+  ExtractOptions options;
+  options.fluid_structure = fluid_structure;
+  options.lumped = false;
+  check_stage_inputs(device, options, false);
+  Progress quiet(false);
+  ExtractOutput reports;
+  std::vector<ValveDerivation> valves;
+  run_stage(device, quiet, "valve plate",
+            [&] { valves = extract_valves(device, fluid_structure, reports); });
+  return valves;
+}
+
+void derive_loss_factors(const Device& device, std::vector<ValveDerivation>& valves,
+                         Progress& progress) {
+  ExtractOutput reports;
+  run_stage(device, progress, "valve loss factors (Navier-Stokes)",
+            [&] { extract_loss_factors(device, valves, reports, progress); });
+}
+
+std::vector<Table> derive_valve_gap_flow(const Device& device) {
+  Progress quiet(false);
+  ExtractOutput reports;
+  run_stage(device, quiet, "valve gap flow", [&] { extract_valve_flow(device, reports); });
+  return reports.tables;
+}
+
 void write_extract_results(const Device& device, const ExtractOutput& output,
                            const ExtractOptions& options, const ResultsDirectory& folder,
                            const std::string& version) {

@@ -21,11 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "derived_model.hpp"
 #include "microcomp/lumped/compressor.hpp"
+#include "microcomp/pipeline/derived_model.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/progress.hpp"
+#include "microcomp/pipeline/stages.hpp"
 
 namespace microcomp::pipeline {
 
@@ -35,21 +36,6 @@ struct DerivationScope {
   bool fluid_structure = true;  // the valve fluid-structure stage runs
 };
 
-/// One input of the lumped model and where it came from.
-struct LumpedInput {
-  std::string component;  // "valve 1 (stage 1 inlet, su8-tether)", "stage 1"
-  std::string quantity;   // "stiffness", "stroke_volume", ...
-  double value = 0.0;
-  std::string unit;    // SI
-  std::string source;  // "derived: valve.stiffness", "device: dev.yaml:33:18", "default"
-  std::string reason;  // why this source (and, for a pinned value, the derived one beside it)
-};
-
-struct LumpedModel {
-  lumped::Compressor compressor;
-  std::vector<LumpedInput> inputs;  // flow-order valves, then stages
-};
-
 /// Throws one InputError naming every lumped input that will be neither derived
 /// (in `scope`) nor given nor defaulted, each with its device location.
 void check_lumped_inputs(const Device& device, const DerivationScope& scope);
@@ -57,12 +43,6 @@ void check_lumped_inputs(const Device& device, const DerivationScope& scope);
 /// The compressor the lumped model integrates, every input chosen by the rule
 /// above from `derived` and the device. Throws InputError for a missing input.
 LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived);
-
-/// The lumped model as extract builds it: the check, the stages whose results it
-/// takes (the same stages, options and adapter as extract), without their reports.
-/// simulate, fit performance and phase-map run on it. (Defined in extract.cpp.)
-LumpedModel derive_lumped_model(const Device& device, const ExtractOptions& options,
-                                Progress& progress);
 
 /// parameters.json's "lumped_inputs": one entry per input.
 nlohmann::ordered_json lumped_inputs_json(const std::vector<LumpedInput>& inputs);

@@ -1,7 +1,7 @@
 // The lumped compressor: max pressure rise, max flow, performance curve.
 #pragma once
 
-#include "derived_model.hpp"
+#include "microcomp/pipeline/derived_model.hpp"
 #include "microcomp/pipeline/extract.hpp"
 
 namespace microcomp::pipeline {

@@ -4,10 +4,10 @@
 
 #include <optional>
 
-#include "derived_model.hpp"
 #include "microcomp/cfd/valve_fsi.hpp"
 #include "microcomp/fem/valve_plate.hpp"
 #include "microcomp/fit/valve_curve.hpp"
+#include "microcomp/pipeline/derived_model.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/valve_coupling.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "derived_model.hpp"
+#include "microcomp/pipeline/derived_model.hpp"
 #include "microcomp/pipeline/extract.hpp"
 
 namespace microcomp::pipeline {

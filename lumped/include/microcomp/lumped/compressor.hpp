@@ -383,6 +383,11 @@ Trace simulate(const Compressor& compressor, double back_pressure,
 /// between samples. Throws SolverError with fewer than two crossings.
 double oscillation_frequency(const std::vector<double>& time, const std::vector<double>& signal);
 
+/// The compressor with every stage's drive scaled so that stage 1 runs at
+/// `stage1_frequency` (Hz): the stages keep their frequency ratios and drive
+/// phases (Stage::set_drive re-derives a stroke with a volume_per_volt).
+Compressor driven_at(const Compressor& compressor, double stage1_frequency);
+
 /// Smallest T with f_j T integer for all stages (ratios with denominator <= 1000).
 double common_period(const std::vector<Stage>& stages);
 

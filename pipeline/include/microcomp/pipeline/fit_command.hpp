@@ -43,6 +43,7 @@
 
 #include "microcomp/fit/fit_result.hpp"
 #include "microcomp/lumped/compressor.hpp"
+#include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
 
@@ -102,6 +103,10 @@ lumped::Compressor fit_performance_base_model(const Device& device);
 /// Throws InputError naming the file and row (or header) for bad data: a
 /// missing column, a unit of the wrong dimension, a non-number, NaN or Inf.
 FitCommandOutput run_fit(const FitCommandArgs& args);
+/// The same on a table already read and a device already loaded (args.data and
+/// args.device are not opened): the Python module's arrays, as CSV text with
+/// their "name [unit]" headers, and its Device.
+FitCommandOutput run_fit(const FitCommandArgs& args, const CsvTable& data, const Device& device);
 
 /// The printed table: one line per value, "name  value  sigma  unit".
 std::string format_fit_table(const FitCommandOutput& output);

@@ -21,6 +21,8 @@ class Progress {
   static Progress for_terminal(bool quiet);
 
   /// Starts a stage of `total` points (total = 0: a stage without a count).
+  /// Throws Interrupted when the user has asked to stop (interrupt.hpp): the
+  /// stages are where extract can stop cleanly.
   void begin(const std::string& stage, int total = 0);
   /// Reports that `done` of the stage's points are finished.
   void update(int done);

@@ -35,13 +35,19 @@ inline constexpr std::string_view kTraceFirstColumn = "time [s]";
 inline constexpr std::string_view kPhaseMapFirstColumn = "frequency_ratio [-]";
 
 struct SimulateResult {
-  lumped::Compressor compressor;  // the model it ran on (as extract builds it)
+  lumped::Compressor compressor;    // the model it ran on (as extract builds it)
+  lumped::OperatingPoint periodic;  // the periodic state the trace starts from
   Table trace;          // time [s], P per node [Pa], lift per valve [m], flow per valve [kg/s],
                         // volume per node [m^3], drive voltage per node [V] (0 for a plenum)
   std::string summary;  // the operating point, for the terminal
   std::vector<std::string> warnings;  // one line each, for stderr
   bool complete = true;               // every point solved (else exit 3 after writing)
 };
+
+/// trace.csv's table of a recorded trace: time [s], P per node [Pa], lift per
+/// valve [m], flow per valve [kg/s], volume per node [m^3], drive voltage per
+/// node [V] (0 for a plenum).
+Table trace_table(const lumped::Trace& trace);
 
 /// Throws InputError (bad options, missing lumped parameters, located in the
 /// device file) and SolverError (a failed step or no periodic state).
