@@ -396,6 +396,16 @@ ExtractOptions read_skip(StudyReader& r, const YAML::Node& node) {
   return o;
 }
 
+/// `stages: needed` (the default): each point runs the stages in order until
+/// every output is reported; `stages: all`: every stage `skip` leaves in.
+void read_stages(StudyReader& r, const YAML::Node& node, Study& s) {
+  const std::string stages = node ? r.scalar(node, "stages") : "needed";
+  if (stages == "needed")
+    s.extract.wanted = s.outputs;
+  else if (stages != "all")
+    r.raise("stages", "expected needed or all, got '" + stages + "'", node);
+}
+
 void read_sampling(StudyReader& r, const YAML::Node& root, Study& s) {
   const std::string sampling = root["sampling"] ? r.scalar(root["sampling"], "sampling") : "grid";
   if (sampling == "grid")
@@ -720,7 +730,7 @@ Study parse_study_file(std::string_view yaml_text, const std::string& display_na
   if (kind.design)
     keys.insert(keys.end(), kind.own_keys.begin(), kind.own_keys.end());
   else
-    keys.insert(keys.end(), {"sampling", "samples", "seed", "fitted", "outputs"});
+    keys.insert(keys.end(), {"sampling", "samples", "seed", "fitted", "outputs", "stages"});
   keys.insert(keys.begin(), version_key);
   r.attempt([&] { r.check_keys(root, "", std::span<const char* const>(keys)); });
   r.attempt([&] {
@@ -759,6 +769,7 @@ Study parse_study_file(std::string_view yaml_text, const std::string& display_na
     if (root["fitted"] && r.problems.empty())
       r.attempt([&] { read_fitted(r, root["fitted"], base_dir, s); });
     r.attempt([&] { read_outputs(r, root["outputs"], s); });
+    r.attempt([&] { read_stages(r, root["stages"], s); });
   }
   if (r.problems.empty()) {
     r.attempt([&] {

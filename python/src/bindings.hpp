@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "microcomp/core/interrupt.hpp"
+#include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/results.hpp"
 
 namespace microcomp::python {
@@ -43,6 +44,10 @@ auto solve(Solve&& work) {
   py::gil_scoped_release release;
   return std::forward<Solve>(work)();
 }
+
+/// The stages extract runs, as extract --skip chooses them (plots never: the
+/// module returns numbers; write them with the program).
+pipeline::ExtractOptions extract_options(bool navier_stokes, bool fluid_structure, bool lumped);
 
 /// A table's "name [unit]" columns as {name: NumPy array} and {name: SI unit}.
 std::pair<py::dict, py::dict> columns_of(const pipeline::Table& table);

@@ -97,11 +97,8 @@ void bind_model(py::module_& m) {
       [](const mp::Device& d, bool navier_stokes, bool fluid_structure) {
         return solve([&] {
           mp::Progress quiet(false);
-          mp::ExtractOptions o;
-          o.plots = false;
-          o.navier_stokes = navier_stokes;
-          o.fluid_structure = fluid_structure;
-          return mp::derive_lumped_model(d, o, quiet);
+          return mp::derive_lumped_model(d, extract_options(navier_stokes, fluid_structure, true),
+                                         quiet);
         });
       },
       py::arg("device"), py::arg("navier_stokes") = true, py::arg("fluid_structure") = true,

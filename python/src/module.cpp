@@ -16,6 +16,15 @@
 
 namespace microcomp::python {
 
+pipeline::ExtractOptions extract_options(bool navier_stokes, bool fluid_structure, bool lumped) {
+  pipeline::ExtractOptions o;
+  o.plots = false;
+  o.navier_stokes = navier_stokes;
+  o.fluid_structure = fluid_structure;
+  o.lumped = lumped;
+  return o;
+}
+
 std::pair<py::dict, py::dict> columns_of(const pipeline::Table& table) {
   py::dict arrays, units;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {

@@ -13,17 +13,6 @@ namespace {
 
 namespace mp = microcomp::pipeline;
 
-/// The stages `extract` runs, as extract --skip chooses them (plots never: the
-/// module returns numbers; write them with the program).
-mp::ExtractOptions stages(bool navier_stokes, bool fluid_structure, bool lumped) {
-  mp::ExtractOptions o;
-  o.plots = false;
-  o.navier_stokes = navier_stokes;
-  o.fluid_structure = fluid_structure;
-  o.lumped = lumped;
-  return o;
-}
-
 /// What extract derived: parameters.json's numbers and its tables as arrays.
 struct Extraction {
   py::dict parameters;  // {name: Parameter}
@@ -215,7 +204,8 @@ void bind_stages(py::module_& m) {
       [](const mp::Device& device, bool navier_stokes, bool fluid_structure, bool lumped) {
         const mp::ExtractOutput out = solve([&] {
           mp::Progress quiet(false);
-          return mp::run_extract(device, stages(navier_stokes, fluid_structure, lumped), quiet);
+          return mp::run_extract(device, extract_options(navier_stokes, fluid_structure, lumped),
+                                 quiet);
         });
         if (out.failure) throw microcomp::SolverError(out.failure->stage, out.failure->error);
         return extraction_of(out);

@@ -27,6 +27,7 @@
 #include "microcomp/core/errors.hpp"
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/study.hpp"
 #include "microcomp/pipeline/sweep.hpp"
 #include "microcomp/pipeline/uncertainty.hpp"
@@ -617,4 +618,48 @@ TEST_F(CliTest, SweepSamplesTheFitOfMicrocompFit) {
   const double beta = std::stod(rows.at(0).at("valves[*].lumped.reverse_leak_coefficient"));
   EXPECT_NEAR(beta, 3.18e-12, 0.05 * 3.18e-12);
   EXPECT_NE(r.out.find("valve.stiffness [N/m] (3 points)"), std::string::npos) << r.out;
+}
+
+// A study runs only the stages its outputs need: extract's stages in order
+// until every output is reported. The numbers are those of the longer run.
+TEST(StudyStages, PointsStopOnceEveryOutputIsReported) {
+  const fs::path dir = fs::temp_directory_path() / "microcomp_study_stages";
+  fs::create_directories(dir);
+  std::ofstream(dir / "dev.yaml") << fast_device_text();
+  const std::string head =
+      "study: 1\nname: t\ndevice: dev.yaml\nvary:\n  - path: "
+      "stages[0].drive.frequency\n    values: [1 kHz]\n";
+  const mp::Study needed = mp::parse_study(head + "outputs: [diaphragm.f1]\n", "s.yaml", dir);
+  EXPECT_EQ(needed.extract.wanted, std::vector<std::string>{"diaphragm.f1"});
+  const mp::Study all =
+      mp::parse_study(head + "outputs: [diaphragm.f1]\nstages: all\n", "s.yaml", dir);
+  EXPECT_TRUE(all.extract.wanted.empty());
+  EXPECT_EQ(study_error(head + "outputs: [diaphragm.f1]\nstages: some\n", dir).field(), "stages");
+
+  const mp::Device device = mp::parse_device(fast_device_text(), "dev.yaml");
+  mp::Progress quiet(false);
+  mp::ExtractOptions diaphragm_only;
+  diaphragm_only.plots = false;
+  diaphragm_only.wanted = {"diaphragm.f1"};
+  const mp::ExtractOutput a = mp::run_extract(device, diaphragm_only, quiet);
+  EXPECT_FALSE(a.parameters.contains("valve.stiffness"));
+  ASSERT_FALSE(a.notes.empty());
+  EXPECT_EQ(a.notes.back(),
+            "theoretical pressure ratios and the stages after it: not run, every output asked "
+            "for is reported before it");
+
+  mp::ExtractOptions valve_too = diaphragm_only;
+  valve_too.wanted = {"diaphragm.f1", "valve.stiffness"};
+  const mp::ExtractOutput b = mp::run_extract(device, valve_too, quiet);
+  EXPECT_TRUE(b.parameters.contains("valve.stiffness"));
+  EXPECT_FALSE(b.parameters.contains("performance.max_pressure_rise"));
+  EXPECT_EQ(b.parameters.at("diaphragm.f1").value, a.parameters.at("diaphragm.f1").value);
+
+  // The same numbers as a run of the stages the switches choose.
+  mp::ExtractOptions switched;
+  switched.plots = false;
+  switched.navier_stokes = switched.fluid_structure = switched.lumped = false;
+  const mp::ExtractOutput c = mp::run_extract(device, switched, quiet);
+  EXPECT_EQ(c.parameters.at("valve.stiffness").value, b.parameters.at("valve.stiffness").value);
+  fs::remove_all(dir);
 }

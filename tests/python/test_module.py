@@ -105,6 +105,34 @@ def test_stage_results_equal_parameters_json(cli_extract):
     assert diaphragm.clamped_capacitance == params["diaphragm.clamped_capacitance"]["value"]
 
 
+def test_fluid_structure_and_gap_flow_stages_equal_the_programs(cli_extract):
+    import numpy as np
+    params = json.loads((cli_extract / "parameters.json").read_text())["parameters"]
+    device = microcomp.default_device()
+    valve = microcomp.valve_plates(device, fluid_structure=True)[0]
+    assert valve.damping_ratio.value == params["valve.damping_ratio"]["value"]
+    assert valve.film_load_per_pascal == params["valve.film_load_per_pascal"]["value"]
+    tables = microcomp.gap_flow(device)
+    written = np.genfromtxt(cli_extract / "valve_pressure_flow.csv", delimiter=",", names=True)
+    mine = tables["valve_pressure_flow"]
+    assert mine["pressure_drop"].shape == written.shape
+    # The CSV holds 10 significant digits.
+    assert np.allclose(mine["fixed_plate_flow"], written["fixed_plate_flow_m3s"], rtol=1e-9)
+
+
+def test_loss_factor_stage_equals_the_programs(tmp_path):
+    out = tmp_path / "ns"
+    subprocess.run([EXE, "extract", str(PLANFORM), "-o", str(out), "-q", "--skip", "lumped",
+                    "valve-fluid-structure", "--no-plots"], check=True, capture_output=True)
+    params = json.loads((out / "parameters.json").read_text())["parameters"]
+    device = microcomp.load_device(str(PLANFORM))
+    valve = microcomp.loss_factors(device, microcomp.valve_plates(device))[0]
+    assert valve.xi1.value == params["valve.loss_factor_viscous"]["value"]
+    assert valve.xi2.value == params["valve.loss_factor_inertial"]["value"]
+    assert valve.flow_coefficient.value == params["valve.flow_coefficient_navier_stokes"]["value"]
+    assert valve.xi1.sigma > 0.0
+
+
 def test_performance_curve_equals_the_programs(cli_extract, built_in_model):
     import numpy as np
     curve = np.genfromtxt(cli_extract / "performance_curve.csv", delimiter=",", names=True)

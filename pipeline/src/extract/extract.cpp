@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -139,11 +140,28 @@ void check_stage_inputs(const Device& device, const ExtractOptions& options, boo
   throw InputError("device", list);
 }
 
+/// True when the caller named the parameters it needs and all are reported.
+bool wanted_all_reported(const ExtractOptions& options, const ExtractOutput& out) {
+  return !options.wanted.empty() &&
+         std::all_of(options.wanted.begin(), options.wanted.end(),
+                     [&](const std::string& name) { return out.parameters.contains(name); });
+}
+
+/// The note of the stages left out because the wanted parameters were all there.
+std::string not_needed_note(const std::string& first_stage_left_out) {
+  return fmt::format(
+      "{} and the stages after it: not run, every output asked for is reported before it",
+      first_stage_left_out);
+}
+
 /// Runs the stages (all, or those the lumped model takes). With `keep_going`, a
 /// stage whose solver fails after the first is recorded in out.failure and the
 /// rest are skipped (they may need its results); without, the error propagates.
+/// When the options' wanted parameters are all reported the remaining stages are
+/// left out, and `left_out` (if given) says so.
 DerivedModel run_stages(const Device& device, const ExtractOptions& options, bool lumped_only,
-                        bool keep_going, Progress& progress, ExtractOutput& out) {
+                        bool keep_going, Progress& progress, ExtractOutput& out,
+                        bool* left_out = nullptr) {
   check_stage_inputs(device, options, lumped_only);
   if (options.lumped || lumped_only)
     check_lumped_inputs(device, {options.navier_stokes, options.fluid_structure});
@@ -153,6 +171,11 @@ DerivedModel run_stages(const Device& device, const ExtractOptions& options, boo
   const int count = static_cast<int>(chosen.size()) + (lumped_only || !options.lumped ? 0 : 1);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const ExtractionStage& stage = *chosen[i];
+    if (!lumped_only && wanted_all_reported(options, out)) {
+      out.notes.push_back(not_needed_note(stage.name));
+      if (left_out) *left_out = true;
+      break;
+    }
     try {
       run_stage(device, progress, stage_label(static_cast<int>(i) + 1, count, stage.name), [&] {
         stage.run(device, derived, out, {options, progress});
@@ -171,10 +194,16 @@ DerivedModel run_stages(const Device& device, const ExtractOptions& options, boo
 
 ExtractOutput run_extract(const Device& device, const ExtractOptions& options, Progress& progress) {
   ExtractOutput out;
-  const DerivedModel derived = run_stages(device, options, false, true, progress, out);
+  bool stages_left_out = false;
+  const DerivedModel derived =
+      run_stages(device, options, false, true, progress, out, &stages_left_out);
   if (out.failure) return out;
   if (!options.lumped) {
     out.notes.push_back("lumped performance: skipped (--skip lumped)");
+    return out;
+  }
+  if (wanted_all_reported(options, out)) {
+    if (!stages_left_out) out.notes.push_back(not_needed_note("lumped performance"));
     return out;
   }
   try {
