@@ -302,8 +302,19 @@ std::vector<DesignEvaluation> search_from(const Evaluator& ev, const std::vector
   // than that are noise, and inputs within 1e-3 of the range are one design.
   opt.set_ftol_abs(1e-4);
   opt.set_xtol_abs(1e-3);
+  // NLopt turns an exception in the objective into a bare failure: a stop the
+  // user asked for is kept here, the search told to stop, and it is rethrown.
+  std::exception_ptr stopped;
   using Objective = std::function<double(const std::vector<double>&)>;
-  Objective objective = record;
+  Objective objective = [&](const std::vector<double>& u) {
+    try {
+      return record(u);
+    } catch (const Interrupted&) {
+      stopped = std::current_exception();
+      opt.force_stop();
+      return kFailedMargin;
+    }
+  };
   opt.set_max_objective([](const std::vector<double>& u, std::vector<double>&,
                            void* data) { return (*static_cast<Objective*>(data))(u); },
                         &objective);
@@ -313,7 +324,10 @@ std::vector<DesignEvaluation> search_from(const Evaluator& ev, const std::vector
     opt.optimize(u, best);
   } catch (const nlopt::roundoff_limited&) {
     // converged as far as the objective's noise allows: the trail holds the best
+  } catch (const nlopt::forced_stop&) {
+    if (!stopped) throw;
   }
+  if (stopped) std::rethrow_exception(stopped);
   return trail;
 }
 

@@ -396,12 +396,22 @@ ExtractOptions read_skip(StudyReader& r, const YAML::Node& node) {
   return o;
 }
 
+/// Whether the report names every one of `outputs` (parameters.json names).
+bool every_output_reported(const std::vector<std::string>& outputs, const ParameterSet& reported) {
+  std::size_t found = 0;
+  for (const auto& entry : reported.entries())
+    found += std::count(outputs.begin(), outputs.end(), entry.first) > 0 ? 1 : 0;
+  return found == outputs.size();
+}
+
 /// `stages: needed` (the default): each point runs the stages in order until
 /// every output is reported; `stages: all`: every stage `skip` leaves in.
 void read_stages(StudyReader& r, const YAML::Node& node, Study& s) {
   const std::string stages = node ? r.scalar(node, "stages") : "needed";
   if (stages == "needed")
-    s.extract.wanted = s.outputs;
+    s.extract.reported_enough = [outputs = s.outputs](const ParameterSet& reported) {
+      return every_output_reported(outputs, reported);
+    };
   else if (stages != "all")
     r.raise("stages", "expected needed or all, got '" + stages + "'", node);
 }

@@ -32,12 +32,20 @@ void sweep_internal::run_on_threads(int threads, const std::function<void()>& wo
     return;
   }
   std::vector<std::thread> pool;
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // the first exception of any thread, rethrown after the join
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&] {
       omp_set_num_threads(1);
-      work();
+      try {
+        work();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
     });
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 std::string point_file_name(int id) { return fmt::format("point-{:06d}.yaml", id); }

@@ -12,7 +12,8 @@ namespace microcomp::pipeline::sweep_internal {
 /// Runs `work` once on each of `threads` threads (on the calling thread for 1)
 /// and waits for all. With more than one, each thread runs its solvers on one
 /// core: points in parallel, each with a result that does not depend on how
-/// many run beside it.
+/// many run beside it. The first exception a thread throws is rethrown once all
+/// have finished (the others run to their end).
 void run_on_threads(int threads, const std::function<void()>& work);
 
 /// A point's result as one message between ranks, and back.

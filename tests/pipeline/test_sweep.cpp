@@ -630,27 +630,24 @@ TEST(StudyStages, PointsStopOnceEveryOutputIsReported) {
       "study: 1\nname: t\ndevice: dev.yaml\nvary:\n  - path: "
       "stages[0].drive.frequency\n    values: [1 kHz]\n";
   const mp::Study needed = mp::parse_study(head + "outputs: [diaphragm.f1]\n", "s.yaml", dir);
-  EXPECT_EQ(needed.extract.wanted, std::vector<std::string>{"diaphragm.f1"});
+  ASSERT_TRUE(needed.extract.reported_enough);
   const mp::Study all =
       mp::parse_study(head + "outputs: [diaphragm.f1]\nstages: all\n", "s.yaml", dir);
-  EXPECT_TRUE(all.extract.wanted.empty());
+  EXPECT_FALSE(all.extract.reported_enough);
   EXPECT_EQ(study_error(head + "outputs: [diaphragm.f1]\nstages: some\n", dir).field(), "stages");
 
   const mp::Device device = mp::parse_device(fast_device_text(), "dev.yaml");
   mp::Progress quiet(false);
-  mp::ExtractOptions diaphragm_only;
-  diaphragm_only.plots = false;
-  diaphragm_only.wanted = {"diaphragm.f1"};
-  const mp::ExtractOutput a = mp::run_extract(device, diaphragm_only, quiet);
+  const mp::ExtractOutput a = mp::run_extract(device, needed.extract, quiet);
   EXPECT_FALSE(a.parameters.contains("valve.stiffness"));
   ASSERT_FALSE(a.notes.empty());
   EXPECT_EQ(a.notes.back(),
             "theoretical pressure ratios and the stages after it: not run, every output asked "
             "for is reported before it");
 
-  mp::ExtractOptions valve_too = diaphragm_only;
-  valve_too.wanted = {"diaphragm.f1", "valve.stiffness"};
-  const mp::ExtractOutput b = mp::run_extract(device, valve_too, quiet);
+  const mp::Study valve_too =
+      mp::parse_study(head + "outputs: [diaphragm.f1, valve.stiffness]\n", "s.yaml", dir);
+  const mp::ExtractOutput b = mp::run_extract(device, valve_too.extract, quiet);
   EXPECT_TRUE(b.parameters.contains("valve.stiffness"));
   EXPECT_FALSE(b.parameters.contains("performance.max_pressure_rise"));
   EXPECT_EQ(b.parameters.at("diaphragm.f1").value, a.parameters.at("diaphragm.f1").value);

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -140,14 +139,12 @@ void check_stage_inputs(const Device& device, const ExtractOptions& options, boo
   throw InputError("device", list);
 }
 
-/// True when the caller named the parameters it needs and all are reported.
-bool wanted_all_reported(const ExtractOptions& options, const ExtractOutput& out) {
-  return !options.wanted.empty() &&
-         std::all_of(options.wanted.begin(), options.wanted.end(),
-                     [&](const std::string& name) { return out.parameters.contains(name); });
+/// True when the caller needs no more than what is reported.
+bool reported_enough(const ExtractOptions& options, const ExtractOutput& out) {
+  return options.reported_enough && options.reported_enough(out.parameters);
 }
 
-/// The note of the stages left out because the wanted parameters were all there.
+/// The note of the stages left out because what was reported was enough.
 std::string not_needed_note(const std::string& first_stage_left_out) {
   return fmt::format(
       "{} and the stages after it: not run, every output asked for is reported before it",
@@ -157,8 +154,8 @@ std::string not_needed_note(const std::string& first_stage_left_out) {
 /// Runs the stages (all, or those the lumped model takes). With `keep_going`, a
 /// stage whose solver fails after the first is recorded in out.failure and the
 /// rest are skipped (they may need its results); without, the error propagates.
-/// When the options' wanted parameters are all reported the remaining stages are
-/// left out, and `left_out` (if given) says so.
+/// Once the options say the reported parameters are enough the remaining stages
+/// are left out, and `left_out` (if given) says so.
 DerivedModel run_stages(const Device& device, const ExtractOptions& options, bool lumped_only,
                         bool keep_going, Progress& progress, ExtractOutput& out,
                         bool* left_out = nullptr) {
@@ -171,7 +168,7 @@ DerivedModel run_stages(const Device& device, const ExtractOptions& options, boo
   const int count = static_cast<int>(chosen.size()) + (lumped_only || !options.lumped ? 0 : 1);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const ExtractionStage& stage = *chosen[i];
-    if (!lumped_only && wanted_all_reported(options, out)) {
+    if (!lumped_only && reported_enough(options, out)) {
       out.notes.push_back(not_needed_note(stage.name));
       if (left_out) *left_out = true;
       break;
@@ -202,7 +199,7 @@ ExtractOutput run_extract(const Device& device, const ExtractOptions& options, P
     out.notes.push_back("lumped performance: skipped (--skip lumped)");
     return out;
   }
-  if (wanted_all_reported(options, out)) {
+  if (reported_enough(options, out)) {
     if (!stages_left_out) out.notes.push_back(not_needed_note("lumped performance"));
     return out;
   }

@@ -37,10 +37,10 @@ struct ExtractOptions {
   bool navier_stokes = true;    // loss factors at the working gap (a few seconds)
   bool fluid_structure = true;  // valve plate under the Reynolds film: zeta, film load, curves
   bool lumped = true;           // the lumped compressor (performance curve, sweeps)
-  /// parameters.json names the caller needs (a study's outputs): the stages run
-  /// in order until every one is reported, and the later ones are left out (said
-  /// in a note). Empty: every stage the switches above choose.
-  std::vector<std::string> wanted{};
+  /// Whether what is reported so far is all the caller needs (a study: every
+  /// output it keeps): asked after each stage, and once it says yes the later
+  /// stages are left out (said in a note). Empty: every stage the switches choose.
+  std::function<bool(const ParameterSet&)> reported_enough{};
 };
 
 /// A stage that failed after the earlier ones had produced their results.
