@@ -257,7 +257,7 @@ void bind_solves(py::module_& m) {
         o.navier_stokes = navier_stokes;
         o.quiet = true;
         const mp::SimulateResult r = solve([&] { return mp::run_simulate(device, o); });
-        Simulation s = simulation_of(r.trace, {});
+        Simulation s = simulation_of(r.trace, r.periodic);
         s.summary = r.summary;
         s.warnings = r.warnings;
         return s;

@@ -94,6 +94,13 @@ void bind_diaphragm(py::module_& m) {
       "extract's diaphragm stage (axisymmetric plate FE): C_P, S(f), modes, C0.");
 }
 
+/// One loss factor of a valve's Navier-Stokes fit, or None where the stage did not run.
+template <fit::Estimate fit::LossFactorFit::*factor>
+std::optional<fit::Estimate> loss_factor(const mp::ValveDerivation& v) {
+  if (!v.loss_factors) return std::nullopt;
+  return (*v.loss_factors).*factor;
+}
+
 void bind_valve_plate(py::module_& m) {
   using fem::ValveMode;
   using fem::ValvePlateCharacterization;
@@ -146,20 +153,10 @@ void bind_valve_plate(py::module_& m) {
           "zeta from the fluid-structure ring-down (Estimate), or None")
       .def_readonly("film_load_per_pascal", &mp::ValveDerivation::film_load_per_pascal,
                     "C_d A_v, m^2: the film's load per pascal, or None")
-      .def_property_readonly(
-          "xi1",
-          [](const mp::ValveDerivation& v) -> std::optional<fit::Estimate> {
-            if (!v.loss_factors) return std::nullopt;
-            return v.loss_factors->xi1;
-          },
-          "Navier-Stokes viscous loss factor (Estimate), or None")
-      .def_property_readonly(
-          "xi2",
-          [](const mp::ValveDerivation& v) -> std::optional<fit::Estimate> {
-            if (!v.loss_factors) return std::nullopt;
-            return v.loss_factors->xi2;
-          },
-          "Navier-Stokes quadratic loss factor (Estimate), or None")
+      .def_property_readonly("xi1", loss_factor<&fit::LossFactorFit::xi1>,
+                             "Navier-Stokes viscous loss factor (Estimate), or None")
+      .def_property_readonly("xi2", loss_factor<&fit::LossFactorFit::xi2>,
+                             "Navier-Stokes quadratic loss factor (Estimate), or None")
       .def_readonly("flow_coefficient", &mp::ValveDerivation::flow_coefficient,
                     "Bernoulli C_f from the Navier-Stokes points (Estimate), or None");
   m.def(
