@@ -1,6 +1,5 @@
 #include "shift_invert_modes.hpp"
 
-#include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 
 #include <Eigen/CholmodSupport>
@@ -66,6 +65,28 @@ class CholmodShiftInvert {
   const Factor* active_ = nullptr;
 };
 
+// y = M x for Spectra's B-inner products, M symmetric and stored whole (both
+// triangles, as the assemblers build it). Read as its row-major transpose (the same
+// matrix) each y_i is one row's dot product: Eigen spreads the rows over the
+// OpenMP threads, and every row is summed by one thread in one order, so the
+// result does not depend on the thread count. Spectra calls this once or twice
+// per Arnoldi step, about as often as the factor solve.
+class SymmetricMassProduct {
+ public:
+  using Scalar = double;
+  explicit SymmetricMassProduct(const SpMat& M) : Mt_(M.transpose()) {}
+  Eigen::Index rows() const { return Mt_.rows(); }
+  Eigen::Index cols() const { return Mt_.cols(); }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, cols());
+    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    y.noalias() = Mt_ * x;
+  }
+
+ private:
+  Eigen::SparseMatrix<double, Eigen::RowMajor> Mt_;
+};
+
 }  // namespace
 
 Eigenpairs shift_invert_eigenpairs(const SpMat& K, const SpMat& M, const StaticSolve& k_solve,
@@ -73,9 +94,9 @@ Eigenpairs shift_invert_eigenpairs(const SpMat& K, const SpMat& M, const StaticS
   const int n = static_cast<int>(K.rows());
   const int nev = options.count;
   CholmodShiftInvert op(K, M, k_solve);
-  Spectra::SparseSymMatProd<double> bop(M);
+  SymmetricMassProduct bop(M);
   const int ncv = std::min(n, std::max(2 * nev + 1, 20));
-  Spectra::SymGEigsShiftSolver<CholmodShiftInvert, Spectra::SparseSymMatProd<double>,
+  Spectra::SymGEigsShiftSolver<CholmodShiftInvert, SymmetricMassProduct,
                                Spectra::GEigsMode::ShiftInvert>
       eig(op, bop, nev, ncv, options.sigma);
   eig.init();

@@ -176,10 +176,31 @@ const char* to_string(ValveStructureModel model) {
       return "kirchhoff_plate";
     case ValveStructureModel::solid:
       return "solid";
+    case ValveStructureModel::coarse_solid:
+      return "coarse_solid";
     case ValveStructureModel::plate:
       break;
   }
   return "plate";
+}
+
+bool is_solid(ValveStructureModel model) {
+  return model == ValveStructureModel::solid || model == ValveStructureModel::coarse_solid;
+}
+
+meshes::PlanformMeshOptions structure_mesh_options(ValveStructureModel model,
+                                                   meshes::PlanformMeshOptions mesh,
+                                                   double plate_radius, double thickness) {
+  if (model == ValveStructureModel::coarse_solid) {
+    mesh.elements_across_arm = 1.0;
+    mesh.elements_across_radius = 4.0;
+    if (mesh.plate_element_size == 0.0)
+      mesh.plate_element_size =
+          std::max(mesh.element_size, std::min(4.0 * thickness, plate_radius / 4.0));
+  } else if (model == ValveStructureModel::solid && mesh.plate_element_size == 0.0) {
+    mesh.plate_element_size = std::max(mesh.element_size, thickness);
+  }
+  return mesh;
 }
 
 std::vector<ArmStrip> arm_strips(const meshes::TetheredValvePlanform& valve) {
@@ -285,12 +306,17 @@ std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
 double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double youngs_modulus,
                               double thickness) {
   valve.validate();
+  return beam_formula_stiffness(valve.arms, youngs_modulus, thickness);
+}
+
+double beam_formula_stiffness(const std::vector<meshes::TetherArm>& arms, double youngs_modulus,
+                              double thickness) {
   MICROCOMP_REQUIRE(std::isfinite(youngs_modulus) && youngs_modulus > 0.0, "youngs_modulus",
                     "must be > 0 Pa");
   MICROCOMP_REQUIRE(std::isfinite(thickness) && thickness > 0.0, "thickness", "must be > 0 m");
   const double t3 = thickness * thickness * thickness;
   double k = 0.0;
-  for (const meshes::TetherArm& arm : valve.arms) {
+  for (const meshes::TetherArm& arm : arms) {
     double compliance = 0.0;  // Eq. 3-30: 1/k_a = sum 1/k_i
     for (const meshes::BeamSegment& s : arm.segments) {
       // Eq. 3-31, 3-32: k_i = 12 E I / L^3, I = w t^3 / 12
@@ -390,7 +416,7 @@ ValvePlateCharacterization characterize_valve_plate(const PlanformPlate& plate,
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  MICROCOMP_REQUIRE(options.model != ValveStructureModel::solid, "options.model",
+  MICROCOMP_REQUIRE(!is_solid(options.model), "options.model",
                     "an assembled plate cannot be characterised as a solid");
   ValvePlateCharacterization c = start_characterization(plate.model().strip_torsion.empty()
                                                             ? ValveStructureModel::kirchhoff_plate
@@ -436,7 +462,8 @@ ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
   ValvePlateCharacterization c =
-      start_characterization(ValveStructureModel::solid, solid.model().planform, solid.dof_count());
+      start_characterization(is_solid(options.model) ? options.model : ValveStructureModel::solid,
+                             solid.model().planform, solid.dof_count());
   c.solid_layers = solid.model().layers;
   const std::vector<int> disc = disc_regions_of(c.mesh);
   const int mid = solid.levels() / 2;
@@ -471,7 +498,7 @@ ValvePlateCharacterization characterize_valve_plate_mesh(meshes::TriangleMesh me
                                                          const ValvePlateOptions& options,
                                                          const std::vector<ArmStrip>& strips) {
   check_plate_inputs(material, thickness, options);
-  if (options.model == ValveStructureModel::solid) {
+  if (is_solid(options.model)) {
     MICROCOMP_REQUIRE(options.solid_layers >= 1, "options.solid_layers", "must be >= 1");
     const ExtrudedSolid solid(
         valve_solid_model(std::move(mesh), material, thickness, options.solid_layers));
@@ -490,9 +517,10 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::TetheredValveP
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  ValvePlateCharacterization c =
-      characterize_valve_plate_mesh(meshes::mesh_tethered_valve(valve, options.mesh), material,
-                                    thickness, options, arm_strips(valve));
+  ValvePlateCharacterization c = characterize_valve_plate_mesh(
+      meshes::mesh_tethered_valve(valve, structure_mesh_options(options.model, options.mesh,
+                                                                valve.plate_radius, thickness)),
+      material, thickness, options, arm_strips(valve));
   c.beam_formula_stiffness = beam_formula_stiffness(valve, material.youngs_modulus, thickness);
   return c;
 }
@@ -502,8 +530,13 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePl
                                                     double thickness,
                                                     const ValvePlateOptions& options) {
   check_plate_inputs(material, thickness, options);
-  return characterize_valve_plate_mesh(meshes::mesh_polygon_valve(valve, options.mesh), material,
-                                       thickness, options);
+  ValvePlateCharacterization c = characterize_valve_plate_mesh(
+      meshes::mesh_polygon_valve(valve, structure_mesh_options(options.model, options.mesh,
+                                                               valve.plate_radius, thickness)),
+      material, thickness, options);
+  if (const auto chains = meshes::outline_arm_chains(valve))
+    c.beam_formula_stiffness = beam_formula_stiffness(*chains, material.youngs_modulus, thickness);
+  return c;
 }
 
 }  // namespace microcomp::fem

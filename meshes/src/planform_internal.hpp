@@ -156,14 +156,21 @@ inline void check_mesh_options(const PlanformMeshOptions& o) {
   MICROCOMP_REQUIRE(std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0,
                     "mesh.plate_element_size",
                     "must be >= 0 m (0 = element_size), got " + num(o.plate_element_size));
+  MICROCOMP_REQUIRE(std::isfinite(o.elements_across_arm) && o.elements_across_arm > 0.0,
+                    "mesh.elements_across_arm", "must be > 0, got " + num(o.elements_across_arm));
+  MICROCOMP_REQUIRE(std::isfinite(o.elements_across_radius) && o.elements_across_radius > 0.0,
+                    "mesh.elements_across_radius",
+                    "must be > 0, got " + num(o.elements_across_radius));
 }
 
-/// The valve meshers' element size: options.element_size, or automatically 2.5
-/// elements across the narrowest arm and at least 8 across the plate radius.
+/// The valve meshers' element size: options.element_size, or automatically
+/// elements_across_arm across the narrowest arm and at least elements_across_radius
+/// across the plate radius.
 inline double valve_element_size(const PlanformMeshOptions& o, double narrowest_width,
                                  double plate_radius) {
   return o.element_size > 0.0 ? o.element_size
-                              : std::min(narrowest_width / 2.5, plate_radius / 8.0);
+                              : std::min(narrowest_width / o.elements_across_arm,
+                                         plate_radius / o.elements_across_radius);
 }
 
 /// Meshing budget of a valve planform: beyond it, meshing alone takes tens of

@@ -337,7 +337,92 @@ std::pair<PlanarDomain, OutlineValve> outline_valve_domain(const PolygonValvePla
   return {std::move(d), std::move(g)};
 }
 
+// The centreline of a pair of parallel side edges: a point on it (the midpoint of
+// any two points, one on each line) and the common direction.
+struct Midline {
+  Point2 point, direction;
+};
+
+// Where a point p + s d of the line meets the line q + t e (they are not parallel).
+Point2 line_intersection(Point2 p, Point2 d, Point2 q, Point2 e) {
+  const double s = cross(add(q, scale(p, -1.0)), e) / cross(d, e);
+  return add(p, scale(d, s));
+}
+
+double heading_change_degrees(Point2 from, Point2 to) {
+  return degrees(std::atan2(cross(from, to), dot(from, to)));
+}
+
+// One arm as a chain of beams, or nothing when its sides do not pair up.
+std::optional<TetherArm> arm_chain(const OutlineArm& a, int ring_size, double r2) {
+  constexpr double kParallel = 2e-3;  // rad: CAD rounding, 0.05 um on a 25 um edge
+  if (!a.holes.empty() || a.anchored.size() != 1) return std::nullopt;
+  const std::vector<Point2>& chain = a.chain;
+  const int cap = (a.anchored.front() - a.root_right + ring_size) % ring_size;  // its start
+  const int edges = cap;  // side edges per side
+  if (edges < 1 || static_cast<int>(chain.size()) != 2 * edges + 2) return std::nullopt;
+  const auto right = [&](int i) { return chain[i]; };
+  const auto left = [&](int i) { return chain[chain.size() - 1 - i]; };
+  std::vector<Midline> lines;
+  std::vector<double> widths;
+  for (int i = 0; i < edges; ++i) {
+    const Point2 dr = add(right(i + 1), scale(right(i), -1.0));
+    const Point2 dl = add(left(i + 1), scale(left(i), -1.0));
+    const double lr = norm(dr), ll = norm(dl);
+    if (lr <= 0.0 || ll <= 0.0) return std::nullopt;
+    const Point2 ur = scale(dr, 1.0 / lr), ul = scale(dl, 1.0 / ll);
+    if (std::abs(cross(ur, ul)) > kParallel || dot(ur, ul) <= 0.0) return std::nullopt;
+    const Point2 u = scale(add(ur, ul), 1.0 / norm(add(ur, ul)));
+    // Width: the left edge's two ends from the right edge's line, averaged.
+    widths.push_back(0.5 * std::abs(cross(u, add(left(i), scale(right(i), -1.0))) +
+                                    cross(u, add(left(i + 1), scale(right(i), -1.0)))));
+    lines.push_back({scale(add(right(i), left(i)), 0.5), u});
+  }
+  // Joints: the root on r2 (the root of |m + t u| = r2 nearest to m), the midline
+  // crossings, the anchored edge.
+  std::vector<Point2> joints;
+  const Midline& first = lines.front();
+  const double b = dot(first.point, first.direction);
+  const double q = dot(first.point, first.point) - r2 * r2;
+  if (b * b - q < 0.0) return std::nullopt;
+  const double t0 = std::abs(-b + std::sqrt(b * b - q)) < std::abs(-b - std::sqrt(b * b - q))
+                        ? -b + std::sqrt(b * b - q)
+                        : -b - std::sqrt(b * b - q);
+  joints.push_back(add(first.point, scale(first.direction, t0)));
+  for (int i = 1; i < edges; ++i) {
+    const Midline &m0 = lines[i - 1], &m1 = lines[i];
+    if (std::abs(cross(m0.direction, m1.direction)) < 1e-9) return std::nullopt;
+    joints.push_back(line_intersection(m0.point, m0.direction, m1.point, m1.direction));
+  }
+  const Point2 cap_dir = add(left(edges), scale(right(edges), -1.0));
+  joints.push_back(
+      line_intersection(lines.back().point, lines.back().direction, right(edges), cap_dir));
+  TetherArm arm;
+  arm.root_angle_degrees = degrees(std::atan2(joints.front().y, joints.front().x));
+  Point2 heading = scale(joints.front(), 1.0 / norm(joints.front()));  // radially out
+  for (int i = 0; i < edges; ++i) {
+    const Point2 d = add(joints[i + 1], scale(joints[i], -1.0));
+    if (dot(d, lines[i].direction) <= 0.0) return std::nullopt;  // a side folds back
+    arm.segments.push_back({norm(d), widths[i], heading_change_degrees(heading, d)});
+    heading = d;
+  }
+  return arm;
+}
+
 }  // namespace
+
+std::optional<std::vector<TetherArm>> outline_arm_chains(const PolygonValvePlanform& valve,
+                                                         const std::string& field) {
+  const OutlineValve g = build_outline_valve(valve, field);
+  std::vector<TetherArm> arms;
+  for (const OutlineArm& a : g.arms) {
+    std::optional<TetherArm> arm =
+        arm_chain(a, static_cast<int>(g.ring.size()), valve.plate_radius);
+    if (!arm) return std::nullopt;
+    arms.push_back(std::move(*arm));
+  }
+  return arms;
+}
 
 void PolygonValvePlanform::validate(const std::string& field) const {
   build_outline_valve(*this, field);

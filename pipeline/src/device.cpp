@@ -591,15 +591,18 @@ Valve read_valve(const YAML::Node& node, const std::string& path, const std::vec
                       {"unit", "outer", "holes", "anchored_edges", "mesh_size"});
     v.tether_mesh_size = o.optional_positive("mesh_size", Dimension::length()).value_or(0.0);
   }
-  const std::string model = r.text_or("model", "plate");
-  if (model == "plate")
+  const std::string model = r.text_or("model", "coarse_solid");
+  if (model == "coarse_solid")
+    v.structure_model = fem::ValveStructureModel::coarse_solid;
+  else if (model == "plate")
     v.structure_model = fem::ValveStructureModel::plate;
   else if (model == "kirchhoff_plate")
     v.structure_model = fem::ValveStructureModel::kirchhoff_plate;
   else if (model == "solid")
     v.structure_model = fem::ValveStructureModel::solid;
   else
-    r.fail("model", "expected 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
+    r.fail("model",
+           "expected 'coarse_solid', 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
   if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1, kMaxSolidLayers);
   if (r.has("lumped")) {
     const MapReader m(r.required("lumped"), r.field("lumped"), ctx,

@@ -36,12 +36,12 @@ py::object python_of(const YAML::Node& node) {
     case YAML::NodeType::Map: {
       py::dict d;
       for (const auto& kv : node) d[py::str(kv.first.as<std::string>())] = python_of(kv.second);
-      return std::move(d);
+      return d;
     }
     case YAML::NodeType::Sequence: {
       py::list l;
       for (const auto& item : node) l.append(python_of(item));
-      return std::move(l);
+      return l;
     }
     case YAML::NodeType::Scalar:
       return scalar_of(node.Scalar());

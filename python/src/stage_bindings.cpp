@@ -119,7 +119,7 @@ void bind_valve_plate(py::module_& m) {
       m, "ValvePlate", "The tethered valve plate by planform FE (or the 3-D solid reference).")
       .def_property_readonly(
           "model", [](const ValvePlateCharacterization& v) { return fem::to_string(v.model); },
-          "plate, kirchhoff_plate or solid")
+          "coarse_solid, plate, kirchhoff_plate or solid")
       .def_readonly("stiffness", &ValvePlateCharacterization::stiffness,
                     "k_v, N/m: p A_plate / mean plate deflection under a uniform p")
       .def_readonly("effective_mass", &ValvePlateCharacterization::effective_mass,

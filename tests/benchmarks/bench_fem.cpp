@@ -158,8 +158,7 @@ void BM_BuiltInValve(benchmark::State& state) {
   const auto valve = mm::TetheredValvePlanform::symmetric(
       0.8e-3, 0.5e-3, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
   mf::ValvePlateOptions o;
-  o.model = static_cast<mf::ValveStructureModel>(state.range(0));
-  if (o.model == mf::ValveStructureModel::solid) o.mesh.plate_element_size = 100e-6;
+  o.model = static_cast<mf::ValveStructureModel>(state.range(0));  // each on its own mesh
   double k = 0.0;
   int dofs = 0;
   for (auto _ : state) {
@@ -172,6 +171,7 @@ void BM_BuiltInValve(benchmark::State& state) {
   state.SetLabel(mf::to_string(o.model));
 }
 BENCHMARK(BM_BuiltInValve)
+    ->Arg(static_cast<int>(mf::ValveStructureModel::coarse_solid))
     ->Arg(static_cast<int>(mf::ValveStructureModel::plate))
     ->Arg(static_cast<int>(mf::ValveStructureModel::solid))
     ->Iterations(1)

@@ -1,6 +1,7 @@
-// The valve's production plate model (Saint-Venant torsion on the arms) against
-// the 3-D solid reference and the Kirchhoff plate on folded arms: Z and U shapes,
-// three and four arms, arm width over thickness 0.6, 1.27 and 3.
+// The valve's structural models on folded arms (Z and U shapes, three and four
+// arms, arm width over thickness 0.3..3): the production mesh of the 3-D solid
+// (coarse_solid) against the solid on its reference mesh, and the plate FE with
+// Saint-Venant torsion between the solid and the Kirchhoff plate.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,8 +39,7 @@ mf::ValvePlateCharacterization characterize(const Design& d, mf::ValveStructureM
   const mm::TetheredValvePlanform valve =
       mm::TetheredValvePlanform::symmetric(0.8e-3, 0.5e-3, d.arms, d.segments);
   mf::ValvePlateOptions o;
-  o.model = model;
-  if (model == mf::ValveStructureModel::solid) o.mesh.plate_element_size = kT;
+  o.model = model;  // on the model's own mesh (structure_mesh_options)
   return mf::characterize_valve_plate(valve, {kE, kNu, kRho}, kT, o);
 }
 
@@ -53,6 +53,36 @@ std::vector<Design> designs() {
 double deviation(double a, double b) { return a / b - 1.0; }
 
 }  // namespace
+
+// The production mesh has 2.5x the reference's element size across the arm and 4x
+// on the disc. Halving the reference's arm elements moves k_v by 0.3 %; at the
+// second-order rate that the corner singularities leave, 2.5x coarser is a
+// discretisation error of about 2 % on k_v. A frequency ~ sqrt(k / m) carries half
+// of it, and the piston's modal mass (the disc's, integrated exactly on both
+// meshes) only the mode shape's second-order share.
+TEST(ValveModels, ProductionMeshMatchesTheReferenceSolidFromNarrowToWideArms) {
+  std::vector<Design> cases = designs();
+  cases.insert(cases.begin(), {"U3", 3, 0.3 * kT, u_arm(0.3 * kT, 1.0e-3)});
+  for (const Design& d : cases) {
+    SCOPED_TRACE(d.name + " w/t " + std::to_string(d.width / kT));
+    const auto s = characterize(d, mf::ValveStructureModel::solid);
+    const auto c = characterize(d, mf::ValveStructureModel::coarse_solid);
+    std::printf(
+        "%-4s %5.2f | k %9.2f %+.2f %% | piston %8.0f %+.2f %% | tilt %8.0f %+.2f %% | "
+        "m_eff %9.3e %+.2f %% | dofs %d / %d\n",
+        d.name.c_str(), d.width / kT, s.stiffness, 100 * deviation(c.stiffness, s.stiffness),
+        s.piston_mode_frequency, 100 * deviation(c.piston_mode_frequency, s.piston_mode_frequency),
+        s.tilt_mode_frequency, 100 * deviation(c.tilt_mode_frequency, s.tilt_mode_frequency),
+        s.effective_mass, 100 * deviation(c.effective_mass, s.effective_mass), c.dof_count,
+        s.dof_count);
+    EXPECT_EQ(c.model, mf::ValveStructureModel::coarse_solid);
+    EXPECT_LT(c.dof_count, s.dof_count);
+    EXPECT_NEAR(c.stiffness / s.stiffness, 1.0, 0.02);
+    EXPECT_NEAR(c.piston_mode_frequency / s.piston_mode_frequency, 1.0, 0.01);
+    EXPECT_NEAR(c.tilt_mode_frequency / s.tilt_mode_frequency, 1.0, 0.01);
+    EXPECT_NEAR(c.effective_mass / s.effective_mass, 1.0, 0.005);
+  }
+}
 
 TEST(ValveModels, ProductionPlateLiesBetweenTheSolidAndTheKirchhoffPlate) {
   std::printf("%-4s %5s | %9s %9s %9s | %8s %8s | %8s %8s | %9s %9s\n", "arm", "w/t", "k solid",

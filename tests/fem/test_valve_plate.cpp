@@ -30,6 +30,7 @@ mm::TetheredValvePlanform valve(double width, double tangential = 1.0e-3) {
 
 mf::ValvePlateCharacterization run(double width, double h, double tangential = 1.0e-3) {
   mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::plate;
   o.mesh.element_size = h;
   return mf::characterize_valve_plate(valve(width, tangential), {kE, kNu, kRho}, kT, o);
 }
@@ -105,7 +106,9 @@ TEST(ValvePlate, TangentialFirstSegmentsHaveTheBeamFormulaAndArmTorsion) {
   const double w = 100e-6;
   const auto tv = mm::TetheredValvePlanform::symmetric(0.8e-3, 0.5e-3, 3,
                                                        {{0.8e-3, w, 90.0}, {0.3e-3, w, -90.0}});
-  const auto c = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT);
+  mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::plate;
+  const auto c = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
   const double Ewt3 = kE * w * std::pow(kT, 3);
   const double per_arm = 1.0 / ((std::pow(0.8e-3, 3) + std::pow(0.3e-3, 3)) / Ewt3);
   EXPECT_NEAR(c.beam_formula_stiffness / (3 * per_arm), 1.0, 1e-14);

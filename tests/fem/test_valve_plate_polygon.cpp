@@ -55,8 +55,10 @@ void expect_same_valve(const char* name, const mm::TetheredValvePlanform& tv, do
   EXPECT_NEAR(p.plate_mass / t.plate_mass, 1.0, 1e-9);
   EXPECT_NEAR(p.total_mass / t.total_mass, 1.0, 1e-9);
   EXPECT_EQ(p.modes[0].kind, t.modes[0].kind);
-  EXPECT_EQ(p.beam_formula_stiffness, 0.0);  // no beam chain known for an outline
+  // The outline's arms are chains of straight beams: the same formula from the chains
+  // recovered off the outline (line intersections: round-off only).
   EXPECT_GT(t.beam_formula_stiffness, 0.0);
+  EXPECT_NEAR(p.beam_formula_stiffness / t.beam_formula_stiffness, 1.0, 1e-9);
 }
 
 }  // namespace
@@ -78,6 +80,7 @@ TEST(ValvePlatePolygon, OutlineArmsGetTheSaintVenantTorsionOfTheirSegments) {
   const auto tv = mm::TetheredValvePlanform::symmetric(
       kR2, kR1, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
   mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::plate;
   o.mesh.element_size = h;
   o.mode_count = 3;
   const auto t = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
@@ -110,6 +113,7 @@ TEST(ValvePlatePolygon, MeshLevelCharacterizationIsTheTetheredOneWithoutTheBeamF
   const auto tv = mm::TetheredValvePlanform::symmetric(
       kR2, kR1, 3, {{0.25e-3, w, 0.0}, {1.2e-3, w, 90.0}, {0.25e-3, w, -90.0}});
   mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::plate;
   o.mesh.element_size = 100e-6;
   o.mode_count = 3;
   const auto a = mf::characterize_valve_plate(tv, {kE, kNu, kRho}, kT, o);
@@ -127,6 +131,7 @@ TEST(ValvePlatePolygon, BadInputNamesTheField) {
   const double w = 0.127e-3;
   const auto tv = mm::TetheredValvePlanform::symmetric(kR2, kR1, 3, {{0.3e-3, w, 0.0}});
   mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::plate;
   o.mesh.element_size = 100e-6;
   mm::TriangleMesh m = mm::mesh_tethered_valve(tv, o.mesh);
   auto field_of = [](auto f) -> std::string {

@@ -162,6 +162,57 @@ TEST(PolygonValve, ClockwiseOutlineGivesTheSameMesh) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(len.at({ve::anchor_base + k, true}), kW, 1e-12 * kW);
 }
 
+// The arm chains read back off the union outline are the tethered arms: every
+// segment's length, width and turn and every root angle, in either ring orientation
+// (exact geometry: round-off of the line intersections), and within the rounding of
+// a CAD export (0.1 um grid: a length or width moves by about the grid, a turn by
+// grid / segment length).
+TEST(PolygonValve, ArmChainsOfTheOutlineAreTheTetheredArms) {
+  const mm::TetheredValvePlanform tv = default_valve();
+  const mm::PolygonValvePlanform exact = union_outline(tv, kW, circle_step(kR2, 80e-6));
+  mm::PolygonValvePlanform cad = exact;
+  const double grid = 1e-7;
+  for (mm::Point2& p : cad.outline.outer)
+    p = {std::round(p.x / grid) * grid, std::round(p.y / grid) * grid};
+  struct Case {
+    const char* name;
+    mm::PolygonValvePlanform valve;
+    double length_tol, angle_tol_degrees;
+  };
+  for (const Case& c :
+       {Case{"exact", exact, 1e-15, 1e-9}, Case{"clockwise", reversed(exact), 1e-15, 1e-9},
+        Case{"CAD grid", cad, 2 * grid, 2 * grid / 0.25e-3 * 180 / pi}}) {
+    SCOPED_TRACE(c.name);
+    const auto chains = mm::outline_arm_chains(c.valve);
+    ASSERT_TRUE(chains.has_value());
+    ASSERT_EQ(chains->size(), tv.arms.size());
+    for (std::size_t k = 0; k < tv.arms.size(); ++k) {
+      const mm::TetherArm &a = (*chains)[k], &b = tv.arms[k];
+      EXPECT_NEAR(std::remainder(a.root_angle_degrees - b.root_angle_degrees, 360.0), 0.0,
+                  c.angle_tol_degrees);
+      ASSERT_EQ(a.segments.size(), b.segments.size());
+      for (std::size_t i = 0; i < b.segments.size(); ++i) {
+        EXPECT_NEAR(a.segments[i].length, b.segments[i].length, c.length_tol + 1e-12 * kR2);
+        EXPECT_NEAR(a.segments[i].width, b.segments[i].width, c.length_tol + 1e-12 * kR2);
+        EXPECT_NEAR(a.segments[i].turn_degrees, b.segments[i].turn_degrees, c.angle_tol_degrees);
+      }
+    }
+  }
+}
+
+// An arm that is not a chain of constant-width beams gives no chains: a tapered end
+// (one anchor corner moved out by 5 um: 0.02 rad on the 0.25 mm leg), or a hole in
+// an arm (ArmsAreNumberedByRootAngleAndHoleInAnArm).
+TEST(PolygonValve, ATaperedArmIsNoBeamChain) {
+  mm::PolygonValvePlanform tapered = union_outline(default_valve(), kW, circle_step(kR2, 80e-6));
+  const int corner = tapered.anchored_edges.front();
+  mm::Point2& p = tapered.outline.outer[corner];
+  const double r = std::hypot(p.x, p.y);
+  p = {p.x * (1 + 5e-6 / r), p.y * (1 + 5e-6 / r)};
+  ASSERT_NO_THROW(tapered.validate());
+  EXPECT_FALSE(mm::outline_arm_chains(tapered).has_value());
+}
+
 TEST(PolygonValve, CadRoundedOutlineStillFindsTheRim) {
   // A CAD export with 4 decimals in mm: every coordinate rounded to 0.1 um, so the rim
   // vertices sit up to 0.07 um (9e-5 r2) off the circle, inside the 1e-4 r2 tolerance.
@@ -222,6 +273,24 @@ TEST(PolygonValve, ArmsAreNumberedByRootAngleAndHoleInAnArm) {
   auto rot45 = [&](double r, double s) { return mm::Point2{c * (r - s), c * (r + s)}; };
   v.outline.holes = {{rot45(1.0e-3, -0.04e-3), rot45(1.2e-3, -0.04e-3), rot45(1.2e-3, 0.04e-3),
                       rot45(1.0e-3, 0.04e-3)}};
+  // Without the hole every arm is one radial beam from the rim: L long, w wide, no turn,
+  // rooted at its ray; with it the 45 deg arm is no beam chain.
+  const mm::PolygonValvePlanform solid_arms = [v]() mutable {
+    v.outline.holes.clear();
+    return v;
+  }();
+  const auto chains = mm::outline_arm_chains(solid_arms);
+  ASSERT_TRUE(chains.has_value());
+  ASSERT_EQ(chains->size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    const mm::TetherArm& a = (*chains)[k];
+    EXPECT_NEAR(std::remainder(a.root_angle_degrees - (45.0 + 90.0 * k), 360.0), 0.0, 1e-9);
+    ASSERT_EQ(a.segments.size(), 1u);
+    EXPECT_NEAR(a.segments[0].length, L, 1e-12 * kR2);
+    EXPECT_NEAR(a.segments[0].width, w, 1e-12 * kR2);
+    EXPECT_NEAR(a.segments[0].turn_degrees, 0.0, 1e-9);
+  }
+  EXPECT_FALSE(mm::outline_arm_chains(v).has_value());
   mm::PlanformMeshOptions o;
   o.element_size = 40e-6;
   const mm::TriangleMesh m = mm::mesh_polygon_valve(v, o);

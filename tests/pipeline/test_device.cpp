@@ -132,6 +132,31 @@ TEST(DeviceFilesRead, ValveFlowAndStrokeModels) {
             "stages[0].stroke_model");
 }
 
+// The valve's structural model: the built-in device's reference solid, the production
+// mesh of the solid when the file names none, and every other model by its name.
+TEST(DeviceFilesRead, ValveStructureModels) {
+  using microcomp::fem::ValveStructureModel;
+  const std::string text = single_stage_text();
+  EXPECT_EQ(mp::parse_device(text, "dev.yaml").valves[0].structure_model,
+            ValveStructureModel::solid);
+  const std::size_t at = text.find("    model: solid ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string without = text.substr(0, at) + text.substr(text.find('\n', at) + 1);
+  EXPECT_EQ(mp::parse_device(without, "dev.yaml").valves[0].structure_model,
+            ValveStructureModel::coarse_solid);
+  for (const auto model : {ValveStructureModel::coarse_solid, ValveStructureModel::plate,
+                           ValveStructureModel::kirchhoff_plate}) {
+    const std::string named =
+        mutate(text, "    model: solid ",
+               "    model: " + std::string(microcomp::fem::to_string(model)) + " ");
+    EXPECT_EQ(mp::parse_device(named, "dev.yaml").valves[0].structure_model, model);
+  }
+  const microcomp::InputError e =
+      parse_error(mutate(text, "    model: solid ", "    model: shell "));
+  EXPECT_EQ(e.field(), "valves[0].model");
+  EXPECT_NE(std::string(e.what()).find("'coarse_solid'"), std::string::npos) << e.what();
+}
+
 // --- bad input: each names the field and file:line:column ---------------------
 
 TEST(DeviceFilesRejectBadInput, UnknownKey) {

@@ -111,6 +111,7 @@ TEST(ValvePlateDefaultGeometry, StiffnessConvergesUnderMeshRefinement) {
   std::vector<double> k, f;
   for (double size : {0.0, 35e-6, 25e-6}) {
     microcomp::fem::ValvePlateOptions options;
+    options.model = microcomp::fem::ValveStructureModel::plate;
     options.mesh.element_size = size;
     const auto c = microcomp::fem::characterize_valve_plate(*valve.tether, material,
                                                             valve.plate_thickness, options);

@@ -28,8 +28,9 @@ valves:
     plate_thickness: 100 um    # Table 3-6, t_v
     material: SU-8             # Section 3.2
     initial_gap: 10 um         # Table 3-6, h
-    model: solid               # 3-D elasticity for k_v, m_eff and the modes: the arms are about
-                               # as wide as thick, where the plate models are 12-30 % too stiff
+    model: solid               # 3-D elasticity on its reference mesh, for final numbers
+                               # (the default, coarse_solid, is 1 % stiffer; the plate models
+                               # are 12-30 % too stiff for arms about as wide as thick)
     tether:                    # Section 3.2.5: 3 arms of 3 beams in series. The text gives no
       arms: 3                  # arm dimensions: this default is sized so that the solid model
       segments:                # gives k_v = 473 N/m (Section 4.1.3) with SU-8 at 4.02 GPa

@@ -22,13 +22,13 @@ const std::vector<int> kPlateDisc = {meshes::valve_regions::seat_hole,
 
 namespace {
 
-// The planform mesh options of a valve on its structural model: the solid meshes the
-// plate disc no finer than the plate thickness (it is stiff and thick beside the arms).
+// The planform mesh options of a valve on its structural model (the device's
+// mesh_size, else the model's own discretisation).
 meshes::PlanformMeshOptions structure_mesh_options(const Valve& valve) {
-  meshes::PlanformMeshOptions options = valve_mesh_options(valve);
-  if (valve.structure_model == fem::ValveStructureModel::solid)
-    options.plate_element_size = std::max(options.element_size, valve.plate_thickness);
-  return options;
+  const double plate_radius =
+      valve.tether ? valve.tether->plate_radius : valve.outline->plate_radius;
+  return fem::structure_mesh_options(valve.structure_model, valve_mesh_options(valve), plate_radius,
+                                     valve.plate_thickness);
 }
 
 // Unknowns of a valve's structural model on its planform mesh (V vertices, T
@@ -38,7 +38,7 @@ meshes::PlanformMeshOptions structure_mesh_options(const Valve& valve) {
 // vertex and edge midpoint.
 double structure_unknowns(const Valve& valve, const meshes::TriangleMesh& mesh) {
   const double v = mesh.vertex_count(), t = mesh.triangle_count(), quadratic_nodes = v + (v + t);
-  if (valve.structure_model == fem::ValveStructureModel::solid)
+  if (fem::is_solid(valve.structure_model))
     return 3.0 * quadratic_nodes * (2.0 * valve.solid_layers + 1.0);
   return 3.0 * v + 2.0 * quadratic_nodes;
 }
@@ -53,7 +53,7 @@ constexpr double kMaxSolidUnknowns = 4.5e5;  // about 52 s
 
 void check_structure_budget(const Device& device, const Valve& valve,
                             const meshes::TriangleMesh& mesh) {
-  const bool solid = valve.structure_model == fem::ValveStructureModel::solid;
+  const bool solid = fem::is_solid(valve.structure_model);
   const double unknowns = structure_unknowns(valve, mesh);
   const double budget = solid ? kMaxSolidUnknowns : kMaxPlateUnknowns;
   if (unknowns <= budget) return;
@@ -88,7 +88,7 @@ ValveStructure::ValveStructure(const Device& device, const Valve& valve) {
   meshes::TriangleMesh planform = valve_planform_mesh(device, valve, structure_mesh_options(valve));
   check_structure_budget(device, valve, planform);
   Eigen::SparseMatrix<double> land_load;
-  if (valve.structure_model == fem::ValveStructureModel::solid) {
+  if (fem::is_solid(valve.structure_model)) {
     solid_ = std::make_shared<const fem::ExtrudedSolid>(fem::valve_solid_model(
         std::move(planform), valve_material(valve), valve.plate_thickness, valve.solid_layers));
     // The gas film wets the bottom face (the seat side); the inlet pushes it along +z.
@@ -207,10 +207,15 @@ fem::ValvePlateCharacterization characterize_valve(const Device& device, const V
     c = fem::characterize_valve_plate_mesh(std::move(mesh), material, valve.plate_thickness,
                                            options, strips);
   }
-  // The beam formula needs the arm chains; an outline valve has none.
-  if (valve.tether)
+  // The beam formula needs the arm chains: the tether's, or an outline's when its arms
+  // are chains of straight beams.
+  if (valve.tether) {
     c.beam_formula_stiffness = fem::beam_formula_stiffness(
         *valve.tether, valve.material.youngs_modulus, valve.plate_thickness);
+  } else if (const auto chains = meshes::outline_arm_chains(*valve.outline)) {
+    c.beam_formula_stiffness =
+        fem::beam_formula_stiffness(*chains, valve.material.youngs_modulus, valve.plate_thickness);
+  }
   return c;
 }
 

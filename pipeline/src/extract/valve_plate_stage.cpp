@@ -33,10 +33,11 @@ void write_valve_vtu(std::ostream& out, const fem::ValvePlateCharacterization& c
 std::string structure_description(const fem::ValvePlateCharacterization& c) {
   switch (c.model) {
     case fem::ValveStructureModel::solid:
+    case fem::ValveStructureModel::coarse_solid:
       return fmt::format(
           "3-D solid FE (18-node quadratic wedges, {} layers through the "
-          "thickness), clamped anchor faces",
-          c.solid_layers);
+          "thickness, {} mesh), clamped anchor faces",
+          c.solid_layers, c.model == fem::ValveStructureModel::solid ? "reference" : "production");
     case fem::ValveStructureModel::kirchhoff_plate:
       return "planform plate FE (DKT bending + membrane triangles, Kirchhoff torsion), clamped "
              "at the anchors";

@@ -5,8 +5,10 @@
 //    (5%), the diaphragm meshed as triangles against the axisymmetric FE (1%),
 //    the coupling's rigid plate on a spring against the corrected Eq. 3-26/3-27
 //    (1%), the film's squeeze damping of a rigid disc against 3 pi mu R^4/(2 h^3) (1%);
+//    The production mesh (coarse_solid) against the reference solid: k_v (2 %) and
+//    the piston frequency (1 %);
 //  - reported: m_eff, f1, zeta and the loaded frequency beside Table 3-10, the
-//    beam formula (Eq. 3-29..3-32) and the production plate model beside the FE.
+//    beam formula (Eq. 3-29..3-32) and the plate FE beside the solid.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -62,14 +64,32 @@ std::vector<ValidationCase> default_valve_cases() {
       "fixed-guided; the turned joints twist and the root and anchor are elastic, which the "
       "FE includes"));
   if (c.model == fem::ValveStructureModel::solid) {
-    Device as_plate = device;  // the same valve on the production plate
-    as_plate.valves.front().structure_model = fem::ValveStructureModel::plate;
-    const double plate_stiffness =
-        characterize_valve(as_plate, as_plate.valves.front(), nullptr).stiffness;
+    // The same valve on the production mesh and on the plate FE, against the reference.
+    const auto on_model = [&device](fem::ValveStructureModel model) {
+      Device d = device;
+      d.valves.front().structure_model = model;
+      return characterize_valve(d, d.valves.front(), nullptr);
+    };
+    const fem::ValvePlateCharacterization coarse = on_model(fem::ValveStructureModel::coarse_solid);
+    // The production mesh has 2.5x the reference's arm elements; halving the reference's
+    // moves k_v by 0.33 %, and at the observed second-order rate 2.5x coarser is about
+    // 2 % (the corners' stress singularities keep the rate below the smooth h^4).
+    cases.push_back(compare(
+        "valve.default_geometry.production_model_stiffness",
+        "the solid model's k_v on the reference mesh", c.stiffness, coarse.stiffness, "N/m",
+        Tolerance::relative(0.02),
+        "computed = coarse_solid (one element across the arm, the disc at 4 t), reference = "
+        "solid (2.5 across, the disc at t): the discretisation error of the production mesh"));
+    cases.push_back(
+        compare("valve.default_geometry.production_model_piston_frequency",
+                "the solid model's piston mode on the reference mesh", c.piston_mode_frequency,
+                coarse.piston_mode_frequency, "Hz", Tolerance::relative(0.01),
+                "frequency ~ sqrt(k / m): half of k_v's discretisation error, the modal mass being "
+                "the disc's, which both meshes carry alike"));
     cases.push_back(report_only(
         "valve.default_geometry.plate_model_stiffness", "the solid model's k_v (3-D elasticity)",
-        c.stiffness, plate_stiffness, "N/m",
-        "computed = production plate (Saint-Venant torsion on the arms), reference = solid: the "
+        c.stiffness, on_model(fem::ValveStructureModel::plate).stiffness, "N/m",
+        "computed = plate FE (Saint-Venant torsion on the arms), reference = solid: the "
         "plate omits the transverse shear and the through-thickness flexibility of the joints, "
         "roots and anchors of arms about as wide as thick"));
   }

@@ -1,14 +1,29 @@
 // The tethered valve plate: an SU-8 disc held by arms of straight beam
 // segments, clamped at the arm anchors. It extracts the valve spring constant
 // k_v, the effective mass m_eff, the lowest modes (classified by their whole
-// motion) and the fixed-guided beam formula of Eq. 3-29..3-32, on one of three
+// motion) and the fixed-guided beam formula of Eq. 3-29..3-32, on one of four
 // structural models:
 //
 //  - solid: 3-D elasticity (extruded_solid.hpp), quadratic wedges through the
 //    thickness, the anchor side faces clamped, the pressure on the bottom face of
 //    the plate disc. It assumes nothing about the arms' width-to-thickness ratio
-//    and is the reference the others are judged against.
-//  - plate (production): the planform plate FE (DKT + LST, planform_plate.hpp)
+//    and is the reference the others are judged against: 2.5 elements across the
+//    narrowest arm, the plate disc at the plate thickness, 2 layers (3 layers or
+//    half the arm elements move the built-in valve's k_v by -0.2 % and -0.3 %).
+//  - coarse_solid (production, the default): the same 3-D elasticity on the
+//    coarsest mesh that keeps it within about 1 % of the reference: one element
+//    across the narrowest arm (and 4 across r2), the disc at min(4 t, r2 / 4),
+//    2 layers. One layer
+//    is not enough (+6.5 % on k_v at every w / t <= 0.6: a single quadratic
+//    element through the thickness cannot follow the warping of a bar that is
+//    narrower than it is thick), while the in-plane size hardly matters (2 or 3
+//    elements across the arm change k_v by 0.2 %). Measured against the reference
+//    on folded Z and U arms, three and four of them, w / t = 0.3..3: k_v within
+//    1.1 %, piston and tilt frequencies within 0.6 %, m_eff within 0.2 %, at a
+//    fifth to a third of its unknowns (the built-in valve: 25,000, 1.4 s).
+//    Nothing of the plate models' assumptions is left, so it holds for the
+//    narrow arms where they fail.
+//  - plate: the planform plate FE (DKT + LST, planform_plate.hpp)
 //    with Saint-Venant torsion on the arms (StripTorsion): each arm triangle's
 //    twisting stiffness along its segment is scaled by J(w, t) / (w t^3 / 3)
 //    (bar_section.hpp). A Kirchhoff strip twists with G w t^3 / 3 whatever its
@@ -18,7 +33,10 @@
 //    Kirchhoff element omits is 2.93 (t / L)^2 of a segment's bending compliance
 //    (2 % for L / t = 12, 33 % for the short L / t = 3 legs, which carry little
 //    of the compliance). Outline valves have no segment list: their strips'
-//    axes and widths are read off the mesh (mesh_arm_strips).
+//    axes and widths are read off the mesh (mesh_arm_strips). Against the solid
+//    it is within 3 % at w / t = 0.3 but 8..18 % stiff at w / t = 0.6..3: what
+//    no Kirchhoff element has, the short legs' transverse shear and the
+//    through-thickness flexibility of roots, corners and anchors, is missing.
 //  - kirchhoff_plate: the same plate FE without the torsion correction.
 //
 // Modes are told apart by their whole motion: the share of the modal kinetic
@@ -49,17 +67,34 @@ struct ValvePlateMaterial {
 };
 
 enum class ValveStructureModel {
-  plate,            ///< planform plate FE with Saint-Venant torsion on the arms (production)
+  coarse_solid,     ///< 3-D elasticity on the production mesh (the default)
+  plate,            ///< planform plate FE with Saint-Venant torsion on the arms
   kirchhoff_plate,  ///< planform plate FE, Kirchhoff torsion everywhere
-  solid,            ///< 3-D elasticity, quadratic wedges (the reference)
+  solid,            ///< 3-D elasticity, quadratic wedges, on the reference mesh
 };
 
+/// solid or coarse_solid: the model is ExtrudedSolid.
+bool is_solid(ValveStructureModel model);
+
 struct ValvePlateOptions {
-  meshes::PlanformMeshOptions mesh;  ///< element_size 0 = automatic (2.5 per arm width)
-  int mode_count = 6;                ///< modes computed and classified (>= 1)
-  ValveStructureModel model = ValveStructureModel::plate;
-  int solid_layers = 2;  ///< solid: quadratic element layers through the thickness
+  /// element_size and plate_element_size 0 = the model's automatic mesh
+  /// (structure_mesh_options)
+  meshes::PlanformMeshOptions mesh;
+  int mode_count = 6;  ///< modes computed and classified (>= 1)
+  ValveStructureModel model = ValveStructureModel::coarse_solid;
+  int solid_layers = 2;  ///< solid models: quadratic element layers through the thickness
 };
+
+/// The planform mesh a structural model is meant to run on (the header's
+/// discretisations), filled in where `mesh` leaves the automatic 0: plate models
+/// 2.5 elements across the narrowest arm and 8 across r2; solid the same with the
+/// plate disc no finer than the thickness t; coarse_solid one element across the
+/// narrowest arm and 4 across r2, the disc at min(4 t, r2 / 4) (never finer than
+/// the arms).
+/// @param plate_radius  r2, m; @param thickness  t, m
+meshes::PlanformMeshOptions structure_mesh_options(ValveStructureModel model,
+                                                   meshes::PlanformMeshOptions mesh,
+                                                   double plate_radius, double thickness);
 
 enum class ValveModeKind {
   piston,         ///< the plate disc translates: its mean w dominates
@@ -88,7 +123,7 @@ struct ValveMode {
 };
 
 struct ValvePlateCharacterization {
-  ValveStructureModel model = ValveStructureModel::plate;
+  ValveStructureModel model = ValveStructureModel::coarse_solid;
   /// k_v = p A_plate / mean plate deflection under uniform p on the plate disc (N/m)
   double stiffness = 0;
   /// F / w(centre) under a central point force (N/m); 0 for the solid (a point
@@ -138,6 +173,10 @@ std::vector<StripTorsion> arm_strip_torsion(const meshes::TriangleMesh& mesh,
 /// (fixed-guided beams in series, arms in parallel), N/m.
 /// @throws InputError ("valve.tether...", "youngs_modulus", "thickness")
 double beam_formula_stiffness(const meshes::TetheredValvePlanform& valve, double youngs_modulus,
+                              double thickness);
+/// The same for arm chains alone (e.g. meshes::outline_arm_chains of an outline valve).
+/// @throws InputError ("youngs_modulus", "thickness")
+double beam_formula_stiffness(const std::vector<meshes::TetherArm>& arms, double youngs_modulus,
                               double thickness);
 
 /// Meshes the planform (meshes::mesh_tethered_valve), clamps every anchor edge
@@ -201,7 +240,8 @@ ValvePlateCharacterization characterize_valve_plate(const ExtrudedSolid& solid,
 
 /// A valve given as an outline (meshes::PolygonValvePlanform): meshes it
 /// (meshes::mesh_polygon_valve with options.mesh) and runs
-/// characterize_valve_plate_mesh; beam_formula_stiffness is 0.
+/// characterize_valve_plate_mesh; beam_formula_stiffness from the arm chains of
+/// meshes::outline_arm_chains, 0 when the arms are not chains of straight beams.
 /// @throws InputError ("valve.planform..." geometry, material, thickness, options); SolverError
 ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePlanform& valve,
                                                     const ValvePlateMaterial& material,
@@ -210,7 +250,7 @@ ValvePlateCharacterization characterize_valve_plate(const meshes::PolygonValvePl
 
 /// "piston", "tilt", "plate_bending", "arm", "in_plane", "other".
 const char* to_string(ValveModeKind kind);
-/// "plate", "kirchhoff_plate", "solid".
+/// "coarse_solid", "plate", "kirchhoff_plate", "solid".
 const char* to_string(ValveStructureModel model);
 
 }  // namespace microcomp::fem

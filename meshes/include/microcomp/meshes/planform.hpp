@@ -11,6 +11,7 @@
 // Coordinates in m; the plate centre is the origin.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,11 @@ struct PlanformMeshOptions {
   /// fraction of element_size, in (0, 1]; growth rate (>= 0) away from them.
   double refine_fraction = 0.35;
   double refine_growth = 0.3;
+  /// Valve meshers only: the automatic element_size puts this many elements
+  /// across the narrowest arm and at least elements_across_radius across the plate
+  /// radius r2 (both > 0; the plate models want 2.5 and 8, the coarse solid 1 and 4).
+  double elements_across_arm = 2.5;
+  double elements_across_radius = 8.0;
   /// Valve meshers only: bound on the edge length over the plate disc (r < r2), m;
   /// 0 = element_size. The disc is stiff and thick next to narrow arms, so a solid
   /// model can mesh it coarser than the arms.
@@ -130,7 +136,8 @@ PlanarDomain tethered_valve_domain(const TetheredValvePlanform& valve, double bo
 /// Meshes the valve planform, refined near every anchor and arm root (a
 /// PointRefinement of refine_fraction * element_size at the two anchor corners
 /// and the two rim crossings of every arm). Automatic element_size:
-/// min(narrowest arm width / 2.5, r2 / 8); the circles use it as boundary_size.
+/// min(narrowest arm width / elements_across_arm, r2 / elements_across_radius); the
+/// circles use it as boundary_size.
 TriangleMesh mesh_tethered_valve(const TetheredValvePlanform& valve,
                                  const PlanformMeshOptions& options = {},
                                  const std::string& field = "valve.tether");
@@ -258,7 +265,8 @@ PlanarDomain polygon_valve_domain(const PolygonValvePlanform& valve, double boun
 
 /// Meshes the outline valve, refined as mesh_tethered_valve: a PointRefinement of
 /// refine_fraction * element_size at both root crossings of every arm and at both ends
-/// of every anchored edge. Automatic element_size: min(w / 2.5, r2 / 8) with w the
+/// of every anchored edge. Automatic element_size: min(w / elements_across_arm,
+/// r2 / elements_across_radius) with w the
 /// narrowest arm width estimate, min over arms of (root chord, 2 area / perimeter of
 /// the arm; the first is w for a straight root, the second w L / (L + w) for a w x L
 /// strip). The circles use
@@ -266,5 +274,18 @@ PlanarDomain polygon_valve_domain(const PolygonValvePlanform& valve, double boun
 TriangleMesh mesh_polygon_valve(const PolygonValvePlanform& valve,
                                 const PlanformMeshOptions& options = {},
                                 const std::string& field = "valve.planform");
+
+/// The arms of an outline valve as chains of straight beams (the tethered form), when
+/// every arm is one: no holes, one anchored edge (the end cap), and its two sides
+/// made of the same number of edges, pair by pair parallel within 2e-3 rad (a
+/// CAD export's rounding). Segment i's centreline is the midline of its two side
+/// edges and its width their distance; the joints are where consecutive midlines
+/// meet, the first segment starts where its midline leaves the rim circle r2 (a
+/// root on the rim) and the last ends on the anchored edge. A straight run drawn
+/// as two segments is one (the outline has no vertex between them). Empty when
+/// some arm is not such a chain.
+/// @throws InputError as PolygonValvePlanform::validate
+std::optional<std::vector<TetherArm>> outline_arm_chains(
+    const PolygonValvePlanform& valve, const std::string& field = "valve.planform");
 
 }  // namespace microcomp::meshes

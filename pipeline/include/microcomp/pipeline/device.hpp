@@ -102,9 +102,9 @@ struct Valve {
   std::optional<meshes::PolygonValvePlanform> outline;
   double tether_mesh_size = 0.0;  // m, element size of the planform mesh; 0 = automatic
   /// Structural model of the plate and arms for k_v, m_eff and the modes (valve_plate.hpp);
-  /// the fluid-structure coupling always runs on the plate FE.
-  fem::ValveStructureModel structure_model = fem::ValveStructureModel::plate;
-  int solid_layers = 2;  // quadratic layers through the thickness (model: solid)
+  /// the fluid-structure coupling runs on the same model.
+  fem::ValveStructureModel structure_model = fem::ValveStructureModel::coarse_solid;
+  int solid_layers = 2;  // quadratic layers through the thickness (the solid models)
   bool has_planform() const { return tether.has_value() || outline.has_value(); }
   ValveLumped lumped;
 };
