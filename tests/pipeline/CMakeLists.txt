@@ -54,3 +54,13 @@ add_test(NAME pipeline.hostile_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.sh $<TARGET_FILE:microcomp>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile-inputs)
 set_tests_properties(pipeline.hostile_inputs PROPERTIES LABELS unit TIMEOUT 300)
+# Seeded random mutations of the built-in device (values, numbers, units, keys, lines,
+# junk, truncation, bytes), each through extract's input side and the structural
+# stages: exit 0 with finite results, or a located exit 2, or exit 3 (~15 s).
+add_test(NAME pipeline.mutated_devices
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutate_devices.py
+                 --exe $<TARGET_FILE:microcomp>
+                 --base ${PROJECT_SOURCE_DIR}/validation/devices/le-single-stage.yaml
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/mutated-devices --count 60 --seed 1 --fast
+                 --skip navier-stokes --skip valve-fluid-structure --skip lumped)
+set_tests_properties(pipeline.mutated_devices PROPERTIES LABELS unit TIMEOUT 300)
