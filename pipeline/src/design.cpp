@@ -196,16 +196,11 @@ DesignLimits limits_of(const lumped::Compressor& c) {
 /// the zero-flow pressure search or one periodic solve at the target ratio.
 struct Evaluator {
   const Design& design;
-  const std::string base_text;  // with the stage count applied
+  int stage_count;
   std::vector<InputScale> scales;
 
   std::string device_text(const std::vector<double>& si) const {
-    std::string text = base_text;
-    for (std::size_t j = 0; j < si.size(); ++j) {
-      const StudyInput& in = design.space.inputs[j];
-      text = set_device_value(text, in.path, written_value(si[j], in.unit, in.unit_scale));
-    }
-    return text;
+    return candidate_device(design, stage_count, si);
   }
 
   DesignEvaluation evaluate(const std::vector<double>& si) const {
@@ -245,14 +240,23 @@ struct Evaluator {
   }
 };
 
-/// The starts of one stage count: the base device's values (clamped into the
-/// bounds), then a Latin hypercube over the bounds.
+/// The largest stage count the design searches (at least the base device's).
+int most_stages(const Design& d) {
+  const int listed = *std::max_element(d.stage_counts.begin(), d.stage_counts.end());
+  const YAML::Node base = YAML::Load(d.space.base_device_text);
+  return std::max(listed, static_cast<int>(base["stages"].size()));
+}
+
+/// The starts of one stage count: the base device's values (a later stage's
+/// from its copy of the last, clamped into the bounds), then a Latin hypercube
+/// over the bounds.
 std::vector<std::vector<double>> start_points(const Design& d,
                                               const std::vector<InputScale>& scales) {
   std::vector<std::vector<double>> starts;
   std::vector<double> base;
+  const std::string most = with_stage_count(d.space.base_device_text, most_stages(d));
   for (std::size_t j = 0; j < d.space.inputs.size(); ++j) {
-    double x = parse_quantity(device_value(d.space.base_device_text, d.space.inputs[j].path)).value;
+    double x = parse_quantity(device_value(most, d.space.inputs[j].path)).value;
     base.push_back(scales[j].to_unit(x));
   }
   starts.push_back(base);
@@ -444,12 +448,47 @@ std::string with_stage_count(const std::string& device_text, int stages) {
   return std::string(e.c_str()) + "\n";
 }
 
+std::string candidate_device(const Design& d, int stages, const std::vector<double>& si) {
+  MICROCOMP_ASSERT(si.size() == d.space.inputs.size());
+  std::string text = with_stage_count(d.space.base_device_text, stages);
+  const std::string base = text;
+  for (std::size_t j = 0; j < si.size(); ++j) {
+    const StudyInput& in = d.space.inputs[j];
+    try {
+      if (device_value(base, in.path).empty()) continue;
+    } catch (const InputError&) {
+      continue;  // a stage this count does not have: the input changes nothing here
+    }
+    text = set_device_value(text, in.path, written_value(si[j], in.unit, in.unit_scale));
+  }
+  return text;
+}
+
+namespace {
+
+/// The largest whole number of a design file's `stages` list, read leniently before
+/// the design's own reader (which reports any problem of the list): 0 if none.
+int largest_listed_stage_count(std::string_view yaml_text) {
+  int most = 0;
+  try {
+    const YAML::Node s = YAML::Load(std::string(yaml_text))["stages"];
+    if (s && s.IsSequence())
+      for (const auto& n : s)
+        if (n.IsScalar()) most = std::max(most, std::clamp(n.as<int>(0), 0, kMaxStages));
+  } catch (const YAML::Exception&) {
+  }
+  return most;
+}
+
+}  // namespace
+
 Design parse_design(std::string_view yaml_text, const std::string& display_name,
                     const std::filesystem::path& base_dir) {
   Design d;
   std::vector<InputError> problems;
   try {
-    d.space = parse_design_space(yaml_text, display_name, base_dir, {"target", "stages", "search"});
+    d.space = parse_design_space(yaml_text, display_name, base_dir, {"target", "stages", "search"},
+                                 largest_listed_stage_count(yaml_text));
   } catch (const InputErrors& many) {
     problems = many.problems();
   } catch (const InputError& one) {
@@ -489,8 +528,7 @@ DesignResult run_design(const Design& d, const DesignOptions& options) {
   for (std::size_t c = 0; c < d.stage_counts.size(); ++c)
     for (std::size_t s = 0; s < starts.size(); ++s) tasks.push_back({c, s});
   std::vector<Evaluator> evaluators;
-  for (int n : d.stage_counts)
-    evaluators.push_back({d, with_stage_count(d.space.base_device_text, n), scales});
+  for (int n : d.stage_counts) evaluators.push_back({d, n, scales});
 
   std::vector<std::vector<DesignEvaluation>> trails(tasks.size());
   std::atomic<std::size_t> next{0};

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/pipeline/design.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/embedded_files.hpp"
 #include "microcomp/pipeline/input_file.hpp"
@@ -636,10 +637,14 @@ void sample_fitted(const FittedInputs& f, const std::vector<double>& u, std::vec
   }
 }
 
-/// Every varied path reaches at least one value of the base device, and that
+/// Every varied path reaches at least one value of the base device (a design's at
+/// its largest stage count, whose later stages are copies of the last), and that
 /// value has the dimension the study gives it.
-void check_paths(StudyReader& r, const YAML::Node& root, const Study& s) {
-  const YAML::Node base = YAML::Load(s.base_device_text);
+void check_paths(StudyReader& r, const YAML::Node& root, const Study& s, int path_stages) {
+  YAML::Node base = YAML::Load(s.base_device_text);
+  if (path_stages > 0 && base["stages"] && base["stages"].IsSequence() &&
+      static_cast<int>(base["stages"].size()) < path_stages)
+    base = YAML::Load(with_stage_count(s.base_device_text, path_stages));
   const std::size_t varied = root["vary"] ? root["vary"].size() : 0;
   for (std::size_t k = 0; k < s.inputs.size(); ++k) {
     const StudyInput& in = s.inputs[k];
@@ -717,6 +722,7 @@ namespace {
 struct FileKind {
   bool design = false;
   std::vector<const char*> own_keys;
+  int path_stages = 0;  // a design's largest stage count: its paths may reach those stages
 };
 
 Study parse_study_file(std::string_view yaml_text, const std::string& display_name,
@@ -796,7 +802,7 @@ Study parse_study_file(std::string_view yaml_text, const std::string& display_na
     });
     // The base device is read as a device file: its problems are the study's.
     r.attempt([&] { (void)parse_device(s.base_device_text, s.base_device_name, s.base_dir); });
-    if (r.problems.empty()) check_paths(r, root, s);
+    if (r.problems.empty()) check_paths(r, root, s, kind.path_stages);
   }
   if (r.problems.size() == 1) throw r.problems.front();
   if (!r.problems.empty()) throw InputErrors(std::move(r.problems));
@@ -812,8 +818,8 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
 
 Study parse_design_space(std::string_view yaml_text, const std::string& display_name,
                          const std::filesystem::path& base_dir,
-                         std::initializer_list<const char*> own_keys) {
-  return parse_study_file(yaml_text, display_name, base_dir, {true, own_keys});
+                         std::initializer_list<const char*> own_keys, int path_stages) {
+  return parse_study_file(yaml_text, display_name, base_dir, {true, own_keys, path_stages});
 }
 
 Study read_study(const std::filesystem::path& path) {

@@ -2,6 +2,7 @@
 // with every problem located, and the search end to end on a fast device: a
 // target it meets (the best design rerun by extract gives the same ratio) and
 // the 4:1 it cannot (the limits checked against extract's own diaphragm report).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -58,6 +59,42 @@ TEST(DesignStages, StageCountWrittenIntoTheDevice) {
   const YAML::Node one = YAML::Load(mp::with_stage_count(two_stage, 1));
   EXPECT_EQ(one["stages"].size(), 1u);
   EXPECT_FALSE(one["interconnects"]);
+}
+
+// A design input may address a stage that only the larger stage counts have: the
+// path is checked against the base device at the largest count, the input sets that
+// stage where it exists and changes nothing where it does not; beyond the largest
+// count it is an error naming the path.
+TEST(DesignStages, InputsMayAddressTheStagesOfTheLargerCounts) {
+  const fs::path dir = fs::temp_directory_path() / "microcomp_design_stage_inputs";
+  fs::create_directories(dir);
+  std::ofstream(dir / "dev.yaml") << fast_device_text();
+  const std::string vary =
+      "vary:\n  - path: stages[0].drive.frequency\n    range: {from: 3 kHz, to: 9 kHz}\n"
+      "  - path: stages[2].drive.phase\n    range: {from: 0 deg, to: 180 deg}\n";
+  const std::string head = "design: 1\ndevice: dev.yaml\ntarget: {pressure_ratio: 1.5}\n";
+  const mp::Design d = mp::parse_design(head + "stages: [1, 3]\n" + vary, "d.yaml", dir);
+  ASSERT_EQ(d.space.inputs.size(), 2u);
+  const std::vector<double> si = {7000.0, 2.0};  // 7 kHz, 2 rad
+  const YAML::Node one = YAML::Load(mp::candidate_device(d, 1, si));
+  ASSERT_EQ(one["stages"].size(), 1u);
+  EXPECT_EQ(one["stages"][0]["drive"]["frequency"].Scalar(), "7 kHz");
+  const YAML::Node base_one = YAML::Load(fast_device_text());
+  EXPECT_EQ(one["stages"][0]["drive"]["phase"].Scalar(),
+            base_one["stages"][0]["drive"]["phase"].Scalar());
+  const YAML::Node three = YAML::Load(mp::candidate_device(d, 3, si));
+  ASSERT_EQ(three["stages"].size(), 3u);
+  EXPECT_EQ(three["stages"][0]["drive"]["frequency"].Scalar(), "7 kHz");
+  EXPECT_EQ(three["stages"][2]["drive"]["phase"].Scalar(),
+            fmt::format("{:.15g} deg", 2.0 * 180.0 / std::acos(-1.0)));
+  EXPECT_EQ(three["stages"][1]["drive"]["phase"].Scalar(),
+            base_one["stages"][0]["drive"]["phase"].Scalar());  // a copy of the last
+  try {
+    mp::parse_design(head + "stages: [1, 2]\n" + vary, "d.yaml", dir);
+    FAIL() << "stages[2] does not exist with at most two stages";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "vary[1].path");
+  }
 }
 
 // A design file's problems, all at once, each with its field and line.

@@ -52,6 +52,11 @@ Design parse_design(std::string_view yaml_text, const std::string& display_name,
 /// follow (one per gap, copies of the last, default config A).
 std::string with_stage_count(const std::string& device_text, int stages);
 
+/// A candidate's device text: the base device at `stages` stages with every input's
+/// SI value `si[j]` written at its path, in its unit. An input of a stage this count
+/// does not have (`stages[2]...` with two stages) is left out: it changes nothing.
+std::string candidate_device(const Design& d, int stages, const std::vector<double>& si);
+
 /// The quasi-static limits of a design, per stage j: the blocking pressure
 /// P_b = C_E U_a / C_P (the rise at which the chamber pressure cancels the
 /// stroke) and the dead volume's zero-flow ratio ((V_s + V_d)/V_d)^n (Eq. 4-1);

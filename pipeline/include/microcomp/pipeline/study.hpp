@@ -91,10 +91,12 @@ Study parse_study(std::string_view yaml_text, const std::string& display_name,
 /// The design space of a `microcomp design` file (docs/design.md), read and
 /// checked as a study is: `design: 1`, the base device, `skip`, and the inputs,
 /// each bounded by `range: {from, to}` (as uniform distributions). `own_keys`
-/// are the design file's other top-level keys, left to its reader.
+/// are the design file's other top-level keys, left to its reader. A path may
+/// reach a stage up to `path_stages` (the design's largest stage count) that the
+/// base device lacks (its copy of the last stage, with_stage_count).
 Study parse_design_space(std::string_view yaml_text, const std::string& display_name,
                          const std::filesystem::path& base_dir,
-                         std::initializer_list<const char*> own_keys);
+                         std::initializer_list<const char*> own_keys, int path_stages = 0);
 
 /// The study's points, deterministic for its seed. Throws InputError when a
 /// path does not exist in the base device (naming the path and the missing key).
