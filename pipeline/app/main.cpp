@@ -137,6 +137,7 @@ struct SimulateArgs {
   bool force = false;
   bool no_navier_stokes = false;
   bool quiet = false;
+  bool no_plots = false;
 };
 
 struct PhaseMapArgs {
@@ -146,6 +147,7 @@ struct PhaseMapArgs {
   std::vector<double> phases_deg = {0, 180};
   std::string output = "phase_map.csv";
   bool force = false;
+  bool no_plots = false;
 };
 
 struct MeshArgs {
@@ -293,6 +295,14 @@ double option_quantity(const std::string& text, const mp::Dimension& d, const st
   }
 }
 
+/// The pictures of a table just written at `csv`, drawn beside it (render_plot
+/// keeps any picture microcomp did not write).
+void draw_beside(const std::filesystem::path& csv, const mp::Table& table,
+                 std::vector<mp::PlotSpec> (*plots)(const mp::Table&, const std::string&)) {
+  const std::filesystem::path folder = csv.parent_path().empty() ? "." : csv.parent_path();
+  for (const mp::PlotSpec& p : plots(table, csv.filename().string())) mp::render_plot(p, folder);
+}
+
 int run_simulate_command(const SimulateArgs& args) {
   const mp::Device device =
       args.device.empty() ? mp::default_device() : mp::load_device(args.device);
@@ -311,6 +321,7 @@ int run_simulate_command(const SimulateArgs& args) {
   const mp::SimulateResult result = mp::run_simulate(device, options);
   mp::write_csv(result.trace, trace.path());
   trace.commit();
+  if (!args.no_plots) draw_beside(trace.final_path(), result.trace, mp::trace_plots);
   std::cout << result.summary
             << fmt::format("trace: {} ({} samples)\n", trace.final_path().string(),
                            result.trace.rows.size());
@@ -331,6 +342,7 @@ int run_phase_map_command(const PhaseMapArgs& args) {
   const mp::SimulateResult result = mp::run_phase_map(device, options);
   mp::write_csv(result.trace, table.path());
   table.commit();
+  if (!args.no_plots) draw_beside(table.final_path(), result.trace, mp::phase_map_plots);
   std::cout << result.summary << "table: " << table.final_path().string() << "\n";
   for (const std::string& w : result.warnings) std::cerr << "microcomp: warning: " << w << "\n";
   if (!result.complete) {
@@ -620,6 +632,8 @@ CLI::App* add_simulate(CLI::App& app, SimulateArgs& args) {
   simulate->add_flag("--no-navier-stokes", args.no_navier_stokes,
                      "Skip the Navier-Stokes stage (C_f from the device file)");
   simulate->add_flag("-q,--quiet", args.quiet, "No progress output");
+  simulate->add_flag("--no-plots", args.no_plots,
+                     "Skip the gnuplot plots (TRACE_pressure, TRACE_lift beside the trace)");
   simulate->add_flag("--force", args.force,
                      "Replace an existing file at --trace that is not a microcomp trace");
   return simulate;
@@ -662,6 +676,7 @@ CLI::App* add_phase_map(CLI::App& app, PhaseMapArgs& args) {
   phase_map->add_option("--phases", args.phases_deg, "Stage 2 phase offsets in degrees")
       ->capture_default_str();
   phase_map->add_option("-o,--output", args.output, "CSV to write")->capture_default_str();
+  phase_map->add_flag("--no-plots", args.no_plots, "Skip the gnuplot plot beside the CSV");
   phase_map->add_flag("--force", args.force,
                       "Replace an existing file at -o that is not a microcomp phase map");
   return phase_map;

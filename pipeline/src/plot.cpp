@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -22,6 +23,9 @@
 
 namespace microcomp::pipeline {
 namespace {
+
+// How a script (and so the pictures beside it) is known to be microcomp's.
+constexpr std::string_view kScriptFirstLine = "# gnuplot script written by microcomp";
 
 std::string quoted(const std::string& s) {
   std::string out = "\"";
@@ -148,7 +152,7 @@ std::string gnuplot_script(const PlotSpec& plot, const std::filesystem::path& fo
   const bool log_y = plot.log_y && spans_a_decade(y_data);
 
   std::ostringstream gp;
-  gp << "# gnuplot script written by microcomp; run: gnuplot " << plot.name << ".gp\n";
+  gp << kScriptFirstLine << "; run: gnuplot " << plot.name << ".gp\n";
   gp << "# data in SI; axes in " << (x_si.empty() ? "-" : x_unit.unit) << " (x = SI * "
      << fmt::format("{:g}", x_unit.factor) << "), " << (y_si.empty() ? "-" : y_unit.unit)
      << " (y = SI * " << fmt::format("{:g}", y_unit.factor) << ")\n";
@@ -245,8 +249,30 @@ DisplayUnit display_unit(const std::string& si, double max_abs) {
 
 bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+namespace {
+
+// A plot may replace its own earlier files (the script says it wrote them), never
+// a picture or script of someone else's: those are kept and the plot skipped.
+bool plot_files_are_ours(const PlotSpec& plot, const std::filesystem::path& folder) {
+  const auto script = folder / (plot.name + ".gp");
+  bool any = false;
+  for (const char* ext : {".gp", ".png", ".svg"})
+    any |= std::filesystem::exists(folder / (plot.name + ext));
+  if (!any) return true;
+  std::ifstream in(script);
+  std::string first;
+  return in && std::getline(in, first) && first.starts_with(kScriptFirstLine);
+}
+
+}  // namespace
+
 bool render_plot(const PlotSpec& plot, const std::filesystem::path& folder) {
   const auto script = folder / (plot.name + ".gp");
+  if (!plot_files_are_ours(plot, folder)) {
+    std::cerr << "microcomp: warning: " << (folder / plot.name).string()
+              << ".{gp,png,svg}: not written by microcomp, left as they are (no plot drawn)\n";
+    return false;
+  }
   write_file(script, gnuplot_script(plot, folder));
   if (!gnuplot_available()) {
     warn_once("gnuplot not found");

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "extract/lumped_inputs.hpp"
@@ -35,6 +37,52 @@ Table trace_table(const lumped::Trace& trace) {
     t.rows.push_back(std::move(row));
   }
   return t;
+}
+
+namespace {
+
+std::string stem_of(const std::string& csv_file) {
+  return std::filesystem::path(csv_file).stem().string();
+}
+
+// The columns whose label ends with `suffix` (1-based, as gnuplot counts), each
+// as a series titled by the label's start.
+std::vector<PlotSeries> columns_ending(const Table& t, const std::string& suffix) {
+  std::vector<PlotSeries> series;
+  for (std::size_t c = 1; c < t.columns.size(); ++c)
+    if (t.columns[c].ends_with(suffix))
+      series.push_back({t.columns[c].substr(0, t.columns[c].size() - suffix.size()), 1,
+                        static_cast<int>(c) + 1, "lines"});
+  return series;
+}
+
+}  // namespace
+
+std::vector<PlotSpec> trace_plots(const Table& trace, const std::string& csv_file) {
+  const std::string stem = stem_of(csv_file);
+  PlotSpec pressure{stem + "_pressure", csv_file,        "Node pressures over the recorded cycles",
+                    "time [s]",         "pressure [Pa]", columns_ending(trace, "_pressure [Pa]")};
+  PlotSpec lift{stem + "_lift", csv_file,   "Valve lifts over the recorded cycles",
+                "time [s]",     "lift [m]", columns_ending(trace, "_lift [m]")};
+  return {pressure, lift};
+}
+
+std::vector<PlotSpec> phase_map_plots(const Table& map, const std::string& csv_file) {
+  PlotSpec plot{stem_of(csv_file),
+                csv_file,
+                "Two-stage zero-flow pressure ratio against stage 2's phase",
+                "phase [deg]",
+                "max_pressure_ratio [-]",
+                {}};
+  std::vector<double> ratios;
+  for (const auto& row : map.rows)
+    if (std::find(ratios.begin(), ratios.end(), row[0]) == ratios.end()) ratios.push_back(row[0]);
+  // One curve per f2/f1: the rows of that ratio (the others undefined, 1/0).
+  for (double r : ratios)
+    plot.series.push_back(
+        {fmt::format("f2/f1 = {:g}", r), 2, 3, "linespoints", "",
+         fmt::format("2:(abs($1 - {0:.17g}) <= 1e-12 * {0:.17g} ? $3 : 1/0)", r)});
+  return {plot};
 }
 
 SimulateResult run_simulate(const Device& device, const SimulateOptions& options) {

@@ -257,6 +257,13 @@ TEST_F(CliTest, PhaseMapOfTheTwoStageDevice) {
   // them; 180 degrees apart they do, yet never beyond Table 5-2's 3.8 (Eq. 4-5).
   EXPECT_LT(in_phase, opposed);
   EXPECT_LT(opposed, 3.80229);
+  // The map drawn beside its CSV: one curve per frequency ratio, the ratio against
+  // the phase (columns 2 and 3), the other ratios' rows left undefined.
+  const std::string script = slurp(dir_ / "map.gp");
+  EXPECT_NE(script.find("\"map.csv\" using 2:(abs($1 - 1) <= 1e-12 * 1 ? $3 : 1/0)"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("title \"f2/f1 = 1\""), std::string::npos) << script;
   EXPECT_EQ(run("phase-map -o m.csv").exit_code, 2);  // the built-in device has one stage
 }
 

@@ -143,6 +143,29 @@ TEST_F(CliOutputTest, TraceOntoAFolderOrAForeignFileIsRefused) {
   EXPECT_EQ(count_lines(slurp(dir_ / "table.csv")), 22u);
 }
 
+// simulate draws its trace beside it (pressures and lifts against time, axes in
+// the columns' units) and replaces its own pictures on a rerun, never a picture
+// that microcomp did not write.
+TEST_F(CliOutputTest, SimulateDrawsBesideItsTraceAndKeepsPicturesNotItsOwn) {
+  const std::string simulate = "simulate --no-navier-stokes -q --cycles 1 --samples 20 ";
+  ASSERT_EQ(run(simulate + "--trace t.csv").exit_code, 0);
+  EXPECT_GE(microcomp::test::check_plot_script(dir_ / "t_pressure.gp"), 1);
+  EXPECT_EQ(microcomp::test::check_plot_script(dir_ / "t_lift.gp"), 2);  // inlet and outlet
+  const auto first = fs::last_write_time(dir_ / "t_lift.gp");
+  ASSERT_EQ(run(simulate + "--trace t.csv").exit_code, 0);
+  EXPECT_GE(fs::last_write_time(dir_ / "t_lift.gp"), first);
+  put(dir_ / "u_lift.png", "someone's picture");
+  const CliRun r = run(simulate + "--trace u.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(dir_ / "u_lift.png"), "someone's picture");
+  EXPECT_FALSE(fs::exists(dir_ / "u_lift.gp"));
+  EXPECT_NE(r.err.find("u_lift.{gp,png,svg}: not written by microcomp"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "u_pressure.gp"));
+  ASSERT_EQ(run(simulate + "--no-plots --trace v.csv").exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "v_pressure.gp"));
+}
+
 // Pairs of runs started together into one folder: both finish (the commits take
 // turns), and the folder holds one complete result.
 TEST_F(CliOutputTest, ConcurrentRunsIntoOneFolderEndWithOneCompleteResult) {

@@ -10,6 +10,7 @@
 
 #include "microcomp/lumped/compressor.hpp"
 #include "microcomp/pipeline/device.hpp"
+#include "microcomp/pipeline/plot.hpp"
 #include "microcomp/pipeline/results.hpp"
 
 namespace microcomp::pipeline {
@@ -71,5 +72,14 @@ struct PhaseMapOptions {
 /// with what it reached, and named in `warnings`; the result is then not
 /// `complete`. Throws InputError unless the device has 2 stages.
 SimulateResult run_phase_map(const Device& device, const PhaseMapOptions& options);
+
+/// The pictures of a trace written as `csv_file` (a trace_table): STEM_pressure
+/// (every node's pressure against time) and STEM_lift (every valve's lift), STEM
+/// the file's stem.
+std::vector<PlotSpec> trace_plots(const Table& trace, const std::string& csv_file);
+
+/// The picture of a phase map written as `csv_file`: STEM, the zero-flow pressure
+/// ratio against stage 2's phase, one curve per frequency ratio.
+std::vector<PlotSpec> phase_map_plots(const Table& map, const std::string& csv_file);
 
 }  // namespace microcomp::pipeline
