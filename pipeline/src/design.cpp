@@ -262,6 +262,7 @@ std::vector<std::vector<double>> start_points(const Design& d,
   starts.push_back(base);
   if (d.search.starts > 1) {
     Study lhs = d.space;
+    lhs.base_device_text = most;  // every input's path reaches a value there
     lhs.sampling = Sampling::latin_hypercube;
     lhs.samples = d.search.starts - 1;
     lhs.seed = d.search.seed;

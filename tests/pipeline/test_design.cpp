@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,28 @@ TEST_F(CliTest, DesignFindsAFeasibleDesignThatExtractConfirms) {
   const double extract_ratio = p["performance.max_pressure_ratio"]["value"].get<double>();
   EXPECT_NEAR(ratio, extract_ratio, 2.0 / 101325.0);
   std::printf("design best ratio %.6f, extract on best_device.yaml %.6f\n", ratio, extract_ratio);
+}
+
+// A design whose input addresses the second stage runs at both stage counts: the
+// one-stage candidates without it, the two-stage ones with it, from a start whose
+// phase is the copy's 0 deg clamped into the range (90 deg).
+TEST_F(CliTest, DesignWithAnInputOfALaterStageSearchesEveryCount) {
+  std::ofstream(dir_ / "dev.yaml") << fast_device_text();
+  std::ofstream(dir_ / "p.yaml") << design_head("{pressure_ratio: 1.04}")
+                                 << "  - path: stages[1].drive.phase\n"
+                                    "    range: {from: 90 deg, to: 180 deg}\n"
+                                    "stages: [1, 2]\nsearch: {starts: 2, evaluations: 2}\n";
+  const CliRun r = run("design p.yaml -o out --threads 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = slurp(dir_ / "out/design_evaluations.csv");
+  // Columns: stages, start, f [Hz], phase [rad], ratio, flow, margin, ok, error.
+  EXPECT_NE(csv.find("stages[1].drive.phase [rad]"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,0,5800,1.570796327,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2,0,5800,1.570796327,"), std::string::npos) << csv;  // 90 deg
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);                                                   // the header
+  while (std::getline(rows, row)) EXPECT_TRUE(row.ends_with(",1,")) << row;  // ok, no error
 }
 
 // 4:1 on one stage is out of reach: the answer names the binding limit and what

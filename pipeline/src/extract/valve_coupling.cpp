@@ -63,7 +63,8 @@ void check_structure_budget(const Device& device, const Valve& valve,
   const std::string field = valve.tether_mesh_size > 0.0 ? planform + ".mesh_size" : planform;
   const std::string size = valve.tether_mesh_size > 0.0
                                ? "mesh_size " + format_number(valve.tether_mesh_size * 1e6) + " um"
-                               : "the automatic element size (the narrowest arm width / 2.5)";
+                               : fmt::format("the {} model's automatic element size",
+                                             fem::to_string(valve.structure_model));
   throw InputError(field,
                    fmt::format("the {} model of this mesh ({} triangles from {}{}) has about "
                                "{:.2g} unknowns, more than the budget of {:.2g} (about 50 s on "
