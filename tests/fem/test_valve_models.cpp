@@ -118,3 +118,25 @@ TEST(ValveModels, ProductionPlateLiesBetweenTheSolidAndTheKirchhoffPlate) {
       }
   }
 }
+
+// Where Kirchhoff holds: long, thin, wide arms (three straight radial arms 1.5 mm
+// long, t = 30 um, w / t = 5, L / t = 50). The transverse shear a Kirchhoff element
+// omits is 2.93 (t / L)^2 = 0.1 % of the bending compliance and the root's 3-D
+// flexibility about t / L = 2 %; J / (w t^3 / 3) = 0.87 matters little for arms that
+// bend without twisting. The production solid agrees with the Kirchhoff plate to
+// that 2 % (measured -1.0 %; at w / t = 10 -0.04 %, at L / t = 25 and w / t = 3
+// -2.3 %, where the root's share doubles).
+TEST(ValveModels, ThinLongArmsAgreeWithTheKirchhoffPlate) {
+  const double t = 30e-6, w = 5.0 * t;
+  const mm::TetheredValvePlanform valve =
+      mm::TetheredValvePlanform::symmetric(0.8e-3, 0.5e-3, 3, {{1.5e-3, w, 0.0}});
+  mf::ValvePlateOptions o;
+  o.model = mf::ValveStructureModel::coarse_solid;
+  const auto c = mf::characterize_valve_plate(valve, {kE, kNu, kRho}, t, o);
+  o.model = mf::ValveStructureModel::kirchhoff_plate;
+  const auto k = mf::characterize_valve_plate(valve, {kE, kNu, kRho}, t, o);
+  std::printf("thin long arms: k_v coarse_solid %.3f N/m, Kirchhoff plate %.3f N/m (%+.2f %%)\n",
+              c.stiffness, k.stiffness, 100 * deviation(c.stiffness, k.stiffness));
+  EXPECT_NEAR(c.stiffness / k.stiffness, 1.0, 0.02);
+  EXPECT_LT(c.stiffness, k.stiffness);  // 3-D elasticity is the softer
+}
