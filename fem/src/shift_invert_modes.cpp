@@ -66,25 +66,24 @@ class CholmodShiftInvert {
 };
 
 // y = M x for Spectra's B-inner products, M symmetric and stored whole (both
-// triangles, as the assemblers build it). Read as its row-major transpose (the same
-// matrix) each y_i is one row's dot product: Eigen spreads the rows over the
-// OpenMP threads, and every row is summed by one thread in one order, so the
-// result does not depend on the thread count. Spectra calls this once or twice
-// per Arnoldi step, about as often as the factor solve.
+// triangles, as the assemblers build it). Taken as M^T x (the same vector) each
+// y_i is one column's dot product with x, read in place: no copy of M, and every
+// y_i summed in one order whatever the thread count. Spectra calls this once or
+// twice per Arnoldi step, about as often as the factor solve.
 class SymmetricMassProduct {
  public:
   using Scalar = double;
-  explicit SymmetricMassProduct(const SpMat& M) : Mt_(M.transpose()) {}
-  Eigen::Index rows() const { return Mt_.rows(); }
-  Eigen::Index cols() const { return Mt_.cols(); }
+  explicit SymmetricMassProduct(const SpMat& M) : M_(M) {}
+  Eigen::Index rows() const { return M_.rows(); }
+  Eigen::Index cols() const { return M_.cols(); }
   void perform_op(const double* x_in, double* y_out) const {
     Eigen::Map<const Eigen::VectorXd> x(x_in, cols());
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
-    y.noalias() = Mt_ * x;
+    y.noalias() = M_.transpose() * x;
   }
 
  private:
-  Eigen::SparseMatrix<double, Eigen::RowMajor> Mt_;
+  const SpMat& M_;
 };
 
 }  // namespace
