@@ -296,11 +296,23 @@ double option_quantity(const std::string& text, const mp::Dimension& d, const st
 }
 
 /// The pictures of a table just written at `csv`, drawn beside it (render_plot
-/// keeps any picture microcomp did not write).
+/// keeps any picture microcomp did not write). The table is the result, already
+/// complete: a picture that cannot be written to the end (a full disk) is removed
+/// with its script and said, not left cut, and the command still succeeds.
 void draw_beside(const std::filesystem::path& csv, const mp::Table& table,
                  std::vector<mp::PlotSpec> (*plots)(const mp::Table&, const std::string&)) {
   const std::filesystem::path folder = csv.parent_path().empty() ? "." : csv.parent_path();
-  for (const mp::PlotSpec& p : plots(table, csv.filename().string())) mp::render_plot(p, folder);
+  for (const mp::PlotSpec& p : plots(table, csv.filename().string())) {
+    try {
+      mp::render_plot(p, folder);
+    } catch (const microcomp::WriteError& e) {
+      std::error_code ignored;
+      for (const char* ext : {".gp", ".png", ".svg"})
+        std::filesystem::remove(folder / (p.name + ext), ignored);
+      std::cerr << "microcomp: warning: " << (folder / p.name).string()
+                << ".png not drawn: " << e.what() << "\n";
+    }
+  }
 }
 
 int run_simulate_command(const SimulateArgs& args) {
