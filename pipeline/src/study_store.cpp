@@ -42,11 +42,18 @@ std::string quoted(const std::string& name) {
   return q + "\"";
 }
 
+// How long a write waits for a reader's lock, ms: a reader's query takes
+// milliseconds; a minute is a lock that is not going away.
+constexpr int kBusyTimeoutMs = 60000;
+
 }  // namespace
 
 StudyStore::StudyStore(const fs::path& path, const Study& study) : study_(study) {
   if (sqlite3_open(path.string().c_str(), &db_) != SQLITE_OK)
     throw WriteError(path.string(), db_ ? sqlite3_errmsg(db_) : "cannot open");
+  // Another process reading the store (a progress query, the sqlite3 shell) holds a
+  // shared lock for the moment of its query: wait for it instead of failing the study.
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
   // A point committed is on disk (synchronous=FULL, rollback journal): a
   // killed run loses at most the points it was computing.
   exec("PRAGMA journal_mode=DELETE");
