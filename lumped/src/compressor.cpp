@@ -258,6 +258,10 @@ void SolverOptions::validate() const {
   MICROCOMP_REQUIRE(subharmonic_orders >= 1, "solver.subharmonic_orders",
                     "must be >= 1, got " + std::to_string(subharmonic_orders));
   MICROCOMP_REQUIRE_NON_NEGATIVE(cycle_period, "solver.cycle_period", "s");
+  MICROCOMP_REQUIRE(running_mean_window >= 1, "solver.running_mean_window",
+                    "must be >= 1, got " + std::to_string(running_mean_window));
+  MICROCOMP_REQUIRE(finite_positive(running_mean_tolerance), "solver.running_mean_tolerance",
+                    "must be > 0, got " + format_number(running_mean_tolerance));
 }
 
 SolverStats& SolverStats::operator+=(const SolverStats& o) {
@@ -299,7 +303,7 @@ Compressor driven_at(const Compressor& compressor, double stage1_frequency) {
   return c;
 }
 
-double common_period(const std::vector<Stage>& stages) {
+std::optional<double> find_common_period(const std::vector<Stage>& stages) {
   MICROCOMP_REQUIRE(!stages.empty(), "stages", "at least one stage is needed");
   const double f1 = stages.front().frequency;
   MICROCOMP_REQUIRE_POSITIVE(f1, "stages[0].frequency", "Hz");
@@ -316,6 +320,11 @@ double common_period(const std::vector<Stage>& stages) {
     }
     if (ok) return t;
   }
+  return std::nullopt;
+}
+
+double common_period(const std::vector<Stage>& stages) {
+  if (const std::optional<double> t = find_common_period(stages)) return *t;
   throw InputError("stages.frequency",
                    "the stage frequencies have no common period within 1000 cycles of stage 1: "
                    "choose frequencies whose ratios to stage 1's are fractions p/q with q <= 1000 "
@@ -550,6 +559,47 @@ void report_diaphragm_energy(const Built& b, const std::vector<double>& work,
   res.efficiency = res.electrical_power > 0.0 ? res.pneumatic_power / res.electrical_power : 0.0;
 }
 
+/// The cycle's energy balance (EnergyBalance) from the valve quadratures, the
+/// impacts and the stored energies at the cycle's start and end; needs every
+/// chamber on the dynamic diaphragm (a prescribed volume's work is not integrated).
+void report_energy_balance(const Built& b, const detail::Integrator& integ,
+                           const detail::Network::StoredEnergy& start,
+                           const detail::Network::StoredEnergy& end, OperatingPoint& res) {
+  const detail::Network& net = b.net;
+  constexpr int nv = detail::Network::kValveEnergyRates;
+  const std::vector<double>& valve = integ.valve_energy();
+  res.energy = {};
+  std::size_t chambers = 0;
+  for (int node : b.internal)
+    if (net.nodes()[node].kind == detail::Node::Kind::chamber) ++chambers;
+  if (valve.empty() || net.dynamic_chambers().size() != chambers) return;
+  const double period = b.period;
+  EnergyBalance& e = res.energy;
+  for (std::size_t k = 0; k < net.links().size(); ++k) {
+    ValveResult& v = res.valves[k];
+    v.flow_dissipation = valve[nv * k] / period;
+    v.plate_pressure_work = valve[nv * k + 2] / period;
+    v.plate_damping = valve[nv * k + 3] / period;
+    v.impact_loss = integ.impact_losses()[k] / period;
+    e.flow_dissipation += v.flow_dissipation;
+    e.compression_power += valve[nv * k + 1] / period;
+    e.plate_pressure_work += v.plate_pressure_work;
+    e.plate_damping += v.plate_damping;
+    e.impact_loss += v.impact_loss;
+  }
+  for (const NodeResult& n : res.nodes) {
+    e.electrical_input += n.electrical_power;
+    e.dielectric_loss += n.electrical_power - n.drive_power;
+    e.diaphragm_damping += n.damping_power;
+  }
+  e.stored_change = (end.gas_and_diaphragms - start.gas_and_diaphragms) / period;
+  e.residual = e.electrical_input - e.dielectric_loss - e.diaphragm_damping - e.compression_power -
+               e.flow_dissipation - e.stored_change;
+  e.plate_stored_change = (end.plates - start.plates) / period;
+  e.plate_residual =
+      e.plate_pressure_work - e.plate_damping - e.impact_loss - e.plate_stored_change;
+}
+
 }  // namespace
 
 namespace {
@@ -683,7 +733,8 @@ CycleBalance balance_cycle(const Built& b, const CycleRecord& rec, const std::ve
 /// The cycle's results into `res` (kept if it is the last).
 void store_cycle(const Built& b, const CycleRecord& rec, const CycleBalance& c,
                  const std::vector<long>& impacts, const std::vector<long>& stop_impacts,
-                 const std::vector<double>& diaphragm_work, OperatingPoint& res) {
+                 const detail::Integrator& integ, const detail::Network::StoredEnergy& start,
+                 const detail::Network::StoredEnergy& end, OperatingPoint& res) {
   const std::size_t nl = b.net.links().size(), ni = b.internal.size();
   const double period = b.period;
   res.outlet_mass_flow = c.netflow[nl - 1];
@@ -713,7 +764,8 @@ void store_cycle(const Built& b, const CycleRecord& rec, const CycleBalance& c,
     n.max_volume = rec.volume[i].hi;
     n.center_deflection_amplitude = 0.5 * rec.deflection[i].span();
   }
-  report_diaphragm_energy(b, diaphragm_work, rec.imax, period, res);
+  report_diaphragm_energy(b, integ.diaphragm_work(), rec.imax, period, res);
+  report_energy_balance(b, integ, start, end, res);
   const double in_net = rec.forward[0] - rec.reverse[0];
   const double out_net = rec.forward[nl - 1] - rec.reverse[nl - 1];
   res.inlet_outlet_mismatch =
@@ -1007,12 +1059,104 @@ std::vector<long> counted_since(const std::vector<long>& now, const std::vector<
   return d;
 }
 
+/// Flows of a quasi-periodic state (stage drives with no common period): running
+/// means over windows (SolverOptions::running_mean_window), each window's masses
+/// kept so the two halves of the averaging time can be compared. The averaging
+/// starts at window min_cycles and again after a plenum jump.
+class RunningMean {
+ public:
+  RunningMean(const Built& b, const SolverOptions& o) : b_(b), o_(o) {}
+
+  void restart() { windows_.clear(); }
+
+  /// Adds a window (its record and balance); true once the means have converged.
+  bool add(int cycle, const CycleRecord& rec, const CycleBalance& c) {
+    if (cycle + 1 < o_.min_cycles) return false;
+    windows_.push_back({rec.forward, rec.reverse, c.accumulation, c.through});
+    const std::size_t n = windows_.size();
+    if (n < 4 || (n & (n - 1)) != 0) return false;  // judged at 4, 8, 16, ... windows
+    change_ = 0.0;
+    const std::vector<double> first = net_means(0, n / 2), second = net_means(n / 2, n);
+    for (std::size_t k = 0; k < first.size(); ++k)
+      change_ = std::max(change_, std::abs(second[k] - first[k]) / b_.flow_scale);
+    residual_ = 0.0;
+    for (std::size_t i = 0; i < b_.internal.size(); ++i) {
+      double accumulation = 0.0, through = 0.0;
+      for (const Window& w : windows_) {
+        accumulation += w.accumulation[i];
+        through += w.through[i];
+      }
+      residual_ = std::max(residual_, std::abs(accumulation) / through);
+    }
+    return change_ <= o_.running_mean_tolerance && residual_ <= o_.mass_balance_tolerance;
+  }
+
+  /// The running means into `res` (flows, per valve; the rest stays the last
+  /// window's) and its message.
+  void report(bool converged, OperatingPoint& res) const {
+    const std::size_t n = windows_.size(), nl = b_.net.links().size();
+    if (n == 0) {
+      res.message =
+          "quasi-periodic, not converged: the stage drives share no period, and the budget "
+          "ended before the running means started (min_cycles windows)";
+      return;
+    }
+    const double time = n * b_.period;
+    for (std::size_t k = 0; k < nl; ++k) {
+      double forward = 0.0, reverse = 0.0;
+      for (const Window& w : windows_) {
+        forward += w.forward[k];
+        reverse += w.reverse[k];
+      }
+      ValveResult& v = res.valves[k];
+      v.forward_mass_flow = forward / time;
+      v.reverse_mass_flow = reverse / time;
+      v.net_mass_flow = (forward - reverse) / time;
+    }
+    res.inlet_mass_flow = res.valves.front().net_mass_flow;
+    res.outlet_mass_flow = res.valves.back().net_mass_flow;
+    res.averaging_time = time;
+    res.cycle_change = change_;
+    res.mass_residual = residual_;
+    std::ostringstream m;
+    m.precision(3);
+    m << (converged ? "quasi-periodic: " : "quasi-periodic, not converged: ")
+      << "the stage drives share no period, so the flows are running means over " << n
+      << " windows of " << o_.running_mean_window << " strokes of stage 1 (" << time
+      << " s); its two halves differ by " << change_ << " of the flow scale ("
+      << (converged ? "<= " : "tolerance ") << o_.running_mean_tolerance
+      << ") and the nodes balance to " << residual_ << " of their through-flow";
+    res.message = m.str();
+  }
+
+ private:
+  struct Window {
+    std::vector<double> forward, reverse, accumulation, through;
+  };
+  std::vector<double> net_means(std::size_t from, std::size_t to) const {
+    std::vector<double> net(b_.net.links().size(), 0.0);
+    for (std::size_t j = from; j < to; ++j)
+      for (std::size_t k = 0; k < net.size(); ++k)
+        net[k] += (windows_[j].forward[k] - windows_[j].reverse[k]) / ((to - from) * b_.period);
+    return net;
+  }
+  const Built& b_;
+  const SolverOptions& o_;
+  std::vector<Window> windows_;
+  double change_ = std::numeric_limits<double>::infinity();
+  double residual_ = std::numeric_limits<double>::infinity();
+};
+
 /// Cycles from warm_start (or rest) until periodic or options.max_cycles. With
 /// stop_when_never_repeats, stops as soon as a full CycleWindow shows a state
 /// that more cycles will not make periodic.
+/// With quasi_periodic (drives with no common period, options.cycle_period the
+/// window) the drives run on from window to window and RunningMean judges the
+/// flows instead of the periodicity criterion.
 OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_pressure,
                                  const SolverOptions& options, const PeriodicState* warm_start,
-                                 bool stop_when_never_repeats = false) {
+                                 bool stop_when_never_repeats = false,
+                                 bool quasi_periodic = false) {
   Built b = build(compressor, back_pressure, options);
   detail::Network& net = b.net;
   detail::Integrator integ(net, settings_for(options, b));
@@ -1038,6 +1182,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
   CycleObserver observer(b, rec);
   PlenumAccelerator plenums(b);
   CycleWindow window;
+  RunningMean running(b, options);
   std::vector<double> prev_net(nl, std::numeric_limits<double>::quiet_NaN());
   bool converged = false;
   double change = std::numeric_limits<double>::infinity();
@@ -1050,6 +1195,7 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
     std::vector<double> m_start(ni);
     for (std::size_t i = 0; i < ni; ++i) m_start[i] = net.mass(b.internal[i], 0.0, y.data());
     observer.start(y);
+    const detail::Network::StoredEnergy stored_start = net.stored_energy(0.0, y.data());
     const std::vector<long> impacts_before = integ.events().impacts;
     const std::vector<long> stops_before = integ.events().stop_impacts;
     integ.run(0.0, b.period, y, rec.forward, rec.reverse, std::ref(observer),
@@ -1061,8 +1207,20 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
     prev_net = balance.netflow;
     const auto impacts = counted_since(integ.events().impacts, impacts_before);
     store_cycle(b, rec, balance, impacts, counted_since(integ.events().stop_impacts, stops_before),
-                integ.diaphragm_work(), res);
+                integ, stored_start, net.stored_energy(b.period, y.data()), res);
     window.add(balance, nl - 1, std::accumulate(impacts.begin(), impacts.end(), 0L));
+    if (quasi_periodic) {
+      net.shift_drive_time(b.period);  // the next window continues the drives
+      if (running.add(cycle, rec, balance)) {
+        converged = true;
+        ++cycle;
+        break;
+      }
+      if (options.accelerate_plenums &&
+          plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
+        running.restart();
+      continue;
+    }
 
     in_noise_band = change <= noise_tol ? in_noise_band + 1 : 0;
     // However small the change per cycle, a node that still gains (or loses) gas
@@ -1083,8 +1241,15 @@ OperatingPoint cycle_to_periodic(const Compressor& compressor, double back_press
         plenums.after_cycle(cycle, balance, periodic_tol, b, y, y_start, res.plenum_jumps))
       prev_net.assign(nl, std::numeric_limits<double>::quiet_NaN());
   }
-  finish_periodic(b, integ, y, cycle, converged, noise_limited, change, noise_tol, options,
-                  converged ? std::string() : window.diagnosis(b.flow_scale, options), res);
+  if (quasi_periodic) running.report(converged, res);  // before Eq. 4-3 reads the valves
+  const std::string message = res.message;
+  finish_periodic(
+      b, integ, y, cycle, converged, noise_limited, change, noise_tol, options,
+      converged || quasi_periodic ? std::string() : window.diagnosis(b.flow_scale, options), res);
+  if (quasi_periodic) {
+    res.message = message;
+    res.cycles = cycle * options.running_mean_window;  // strokes of stage 1
+  }
   return res;
 }
 
@@ -1098,6 +1263,11 @@ OperatingPoint solve_periodic(const Compressor& compressor, double back_pressure
       std::isfinite(back_pressure) && compressor.gas.ambient_pressure + back_pressure > 0.0,
       "back_pressure",
       "must give a positive absolute outlet pressure, got " + format_number(back_pressure) + " Pa");
+  if (options.cycle_period <= 0.0 && !find_common_period(compressor.stages)) {
+    SolverOptions o = options;
+    o.cycle_period = options.running_mean_window / compressor.stages.front().frequency;
+    return cycle_to_periodic(compressor, back_pressure, o, warm_start, false, true);
+  }
   if (options.cycle_period > 0.0 || options.subharmonic_orders <= 1 ||
       options.max_cycles <= kSubharmonicProbe)
     return cycle_to_periodic(compressor, back_pressure, options, warm_start);
@@ -1167,6 +1337,11 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
   out.valve_lifts.assign(nl, {});
   out.valve_mass_flows.assign(nl, {});
   const double period = b.period;
+  // quasi-periodic drives: the solve ended with the drives moved on by its
+  // windows; the trace continues from there, window after window
+  const bool quasi_periodic = trace.from_periodic_state && out.periodic.averaging_time > 0.0;
+  if (quasi_periodic)
+    net.shift_drive_time(period * (out.periodic.cycles / options.running_mean_window));
   const int ns = trace.samples_per_cycle;
   std::vector<double> ys(y.size());
   auto record = [&](double ts, double tcycle, const double* state) {
@@ -1209,6 +1384,7 @@ Trace simulate(const Compressor& compressor, double back_pressure, const SolverO
       }
     };
     integ.run(0.0, period, y, fw, rv, observer, "trace cycle " + std::to_string(c + 1));
+    if (quasi_periodic) net.shift_drive_time(period);
   }
   out.stats = integ.stats();
   for (std::size_t k = 0; k < nl; ++k) {

@@ -181,6 +181,56 @@ void Network::work_rates(int node, double t, const double* y, double* rates) con
   rates[3] = charge;
 }
 
+void Network::valve_energy_rates(int link, double t, const double* y, double* rates) const {
+  const Link& l = links_[link];
+  const double p_up = pressure(l.up, t, y), p_dn = pressure(l.down, t, y);
+  const double m = flow_between(link, p_up, p_dn, y);
+  const double h_up = gas_.polytropic_head(p_up), h_dn = gas_.polytropic_head(p_dn);
+  rates[0] = m * (h_up - h_dn);
+  rates[1] = 0.0;
+  if (nodes_[l.down].kind == Node::Kind::reservoir) rates[1] += m * h_dn;
+  if (nodes_[l.up].kind == Node::Kind::reservoir) rates[1] -= m * h_up;
+  const bool moving = l.state >= 0 && !seated[link];
+  const double zd = moving ? y[l.state + 1] : 0.0;
+  // the force of Eq. 4-18/4-19, C_d A_v (P_up - P_down), on the moving plate
+  rates[2] = l.valve.discharge_coefficient * l.valve.face_area * (p_up - p_dn) * zd;
+  rates[3] = l.damping * zd * zd;
+}
+
+Network::StoredEnergy Network::stored_energy(double t, const double* y) const {
+  StoredEnergy e;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    if (n.state < 0) continue;
+    const int node = static_cast<int>(i);
+    const double p = pressure(node, t, y);
+    const double v = volume(node, t, p, y);
+    const double p_ref = n.kind == Node::Kind::chamber ? n.stage.reference_pressure : 0.0;
+    e.gas_and_diaphragms += gas_.density_at(p) * v * gas_.polytropic_head(p) - (p - p_ref) * v;
+    if (!n.dynamic()) continue;
+    for (std::size_t k = 0; k < n.stage.diaphragm_modes.size(); ++k) {
+      const DiaphragmMode& m = n.stage.diaphragm_modes[k];
+      const double q = y[n.mode_state + 2 * k], qd = y[n.mode_state + 2 * k + 1];
+      e.gas_and_diaphragms += 0.5 * (m.modal_mass * qd * qd + m.modal_stiffness * q * q);
+    }
+  }
+  for (const Link& l : links_) {
+    if (l.state < 0) continue;
+    const double z = y[l.state] - l.valve.initial_gap, zd = y[l.state + 1];
+    e.plates += 0.5 * (l.valve.effective_mass * zd * zd + l.valve.stiffness * z * z);
+  }
+  return e;
+}
+
+void Network::shift_drive_time(double dt) {
+  for (Node& n : nodes_)
+    if (n.kind == Node::Kind::chamber) {
+      const double cycles = n.stage.frequency * dt;
+      n.stage.phase =
+          std::fmod(n.stage.phase + 2.0 * kPi * (cycles - std::floor(cycles)), 2.0 * kPi);
+    }
+}
+
 double Network::motional_current(int node, const double* y) const {
   const Node& n = nodes_[node];
   double i = 0.0;
@@ -232,9 +282,12 @@ double Network::lift(int link, const double* y) const {
 
 double Network::flow(int link, double t, const double* y) const {
   const Link& l = links_[link];
+  return flow_between(link, pressure(l.up, t, y), pressure(l.down, t, y), y);
+}
+
+double Network::flow_between(int link, double p_up, double p_dn, const double* y) const {
+  const Link& l = links_[link];
   const Valve& v = l.valve;
-  const double p_up = pressure(l.up, t, y);
-  const double p_dn = pressure(l.down, t, y);
   const double dp = p_up - p_dn;
   // upstream density: the side the gas comes from (Eq. 4-12..4-15)
   const double rho_up = gas_.density_at(dp >= 0.0 ? p_up : p_dn);
@@ -424,7 +477,10 @@ struct Integrator::Impl {
   Network* net = nullptr;
   int n = 0;   // network states
   int nq = 0;  // quadrature states appended: forward, reverse mass per link
-  int nw = 0;  // CVODES quadratures: Network::kWorkRates per dynamic chamber
+  // CVODES quadratures: Network::kWorkRates per dynamic chamber, then
+  // Network::kValveEnergyRates per valve (only with a dynamic chamber)
+  int nw = 0;
+  bool valve_energy = false;  // the valve block is integrated
   mutable std::vector<double> dky_buffer;
 
   ~Impl() {
@@ -468,6 +524,11 @@ struct Integrator::Impl {
       self->net->work_rates(node, t, yy, w);
       w += Network::kWorkRates;
     }
+    if (self->valve_energy)
+      for (std::size_t k = 0; k < self->net->links().size(); ++k) {
+        self->net->valve_energy_rates(static_cast<int>(k), t, yy, w);
+        w += Network::kValveEnergyRates;
+      }
     for (int i = 0; i < self->nw; ++i)
       if (!std::isfinite(N_VGetArrayPointer(wdot)[i])) return 1;
     return 0;
@@ -513,9 +574,13 @@ Integrator::Integrator(Network& network, const IntegratorSettings& settings)
   m.net = &net_;
   m.n = net_.state_size();
   m.nq = 2 * static_cast<int>(net_.links().size());
-  m.nw = Network::kWorkRates * static_cast<int>(net_.dynamic_chambers().size());
-  work_.assign(Network::kWorkRates * net_.dynamic_chambers().size(), 0.0);
   const std::size_t nl = net_.links().size();
+  const std::size_t n_dynamic = net_.dynamic_chambers().size();
+  work_.assign(Network::kWorkRates * n_dynamic, 0.0);
+  valve_energy_.assign(n_dynamic > 0 ? Network::kValveEnergyRates * nl : 0, 0.0);
+  impact_losses_.assign(nl, 0.0);
+  m.nw = static_cast<int>(work_.size() + valve_energy_.size());
+  m.valve_energy = !valve_energy_.empty();
   events_.impacts.assign(nl, 0);
   events_.lift_offs.assign(nl, 0);
   events_.stop_impacts.assign(nl, 0);
@@ -609,6 +674,51 @@ void Integrator::interpolate(double t, double* out) const {
   std::copy(m.dky_buffer.begin(), m.dky_buffer.begin() + m.n, out);
 }
 
+int Integrator::apply_events(double t, const std::vector<int>& found, std::vector<double>& y) {
+  const std::size_t nl = net_.links().size();
+  int k = 0, events = 0;
+  for (std::size_t i = 0; i < nl; ++i) {
+    const Link& l = net_.links()[i];
+    if (l.state < 0) continue;
+    const bool seat_root = found[k++] != 0, stop_root = found[k++] != 0;
+    if (stop_root && !net_.seated[i]) {
+      // the plate hits its lift stop: z'(t+) = -r z'(t-), as at the seat
+      const double v_before = std::max(y[l.state + 1], 0.0);
+      y[l.state] = l.valve.lift_stop;
+      y[l.state + 1] = -l.valve.restitution * v_before;
+      impact_losses_[i] +=
+          0.5 * l.valve.effective_mass * (v_before * v_before - y[l.state + 1] * y[l.state + 1]);
+      ++events_.stop_impacts[i];
+      ++events;
+    }
+    if (!seat_root) continue;
+    if (!net_.seated[i]) {
+      // seat impact, Eq. 4-20: z'(t+) = -r z'(t-)
+      const double v_before = y[l.state + 1];
+      const double v_after = -l.valve.restitution * v_before;
+      y[l.state] = 0.0;
+      ++events_.impacts[i];
+      if (settings_.record_impact_times) events_.impact_times[i].push_back(t);
+      if (v_after < settings_.seat_velocity_threshold) {
+        y[l.state + 1] = 0.0;
+        net_.seated[i] = net_.unseating_force(static_cast<int>(i), t, y.data()) > 0.0 ? 0 : 1;
+      } else {
+        y[l.state + 1] = v_after;
+      }
+      impact_losses_[i] +=
+          0.5 * l.valve.effective_mass * (v_before * v_before - y[l.state + 1] * y[l.state + 1]);
+    } else {
+      // lift-off: the net force on the seated plate turned positive
+      net_.seated[i] = 0;
+      y[l.state] = 0.0;
+      y[l.state + 1] = 0.0;
+      ++events_.lift_offs[i];
+    }
+    ++events;
+  }
+  return events;
+}
+
 void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<double>& forward,
                      std::vector<double>& reverse, const Observer& observer,
                      const std::string& context) {
@@ -617,6 +727,8 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
   forward.assign(nl, 0.0);
   reverse.assign(nl, 0.0);
   std::fill(work_.begin(), work_.end(), 0.0);
+  std::fill(valve_energy_.begin(), valve_energy_.end(), 0.0);
+  std::fill(impact_losses_.begin(), impact_losses_.end(), 0.0);
   if (m.n == 0) return;
   double* yy = N_VGetArrayPointer(m.y);
   double* ww = m.nw > 0 ? N_VGetArrayPointer(m.yq) : nullptr;
@@ -647,7 +759,8 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
     if (!ww) return;
     double tq = 0.0;
     check(CVodeGetQuad(m.mem, &tq, m.yq), "CVodeGetQuad");
-    std::copy(ww, ww + m.nw, work_.begin());
+    std::copy(ww, ww + work_.size(), work_.begin());
+    std::copy(ww + work_.size(), ww + m.nw, valve_energy_.begin());
   };
   net_.settle_modes(t0, y);
   restart(t0);
@@ -675,40 +788,7 @@ void Integrator::run(double t0, double t1, std::vector<double>& y, std::vector<d
       harvest();
       check(CVodeGetRootInfo(m.mem, found.data()), "CVodeGetRootInfo");
       std::copy(yy, yy + m.n, y.begin());
-      int k = 0;
-      for (std::size_t i = 0; i < nl; ++i) {
-        const Link& l = net_.links()[i];
-        if (l.state < 0) continue;
-        const bool seat_root = found[k++] != 0, stop_root = found[k++] != 0;
-        if (stop_root && !net_.seated[i]) {
-          // the plate hits its lift stop: z'(t+) = -r z'(t-), as at the seat
-          y[l.state] = l.valve.lift_stop;
-          y[l.state + 1] = -l.valve.restitution * std::max(y[l.state + 1], 0.0);
-          ++events_.stop_impacts[i];
-          ++events;
-        }
-        if (!seat_root) continue;
-        if (!net_.seated[i]) {
-          // seat impact, Eq. 4-20: z'(t+) = -r z'(t-)
-          const double v_after = -l.valve.restitution * y[l.state + 1];
-          y[l.state] = 0.0;
-          ++events_.impacts[i];
-          if (settings_.record_impact_times) events_.impact_times[i].push_back(t);
-          if (v_after < settings_.seat_velocity_threshold) {
-            y[l.state + 1] = 0.0;
-            net_.seated[i] = net_.unseating_force(static_cast<int>(i), t, y.data()) > 0.0 ? 0 : 1;
-          } else {
-            y[l.state + 1] = v_after;
-          }
-        } else {
-          // lift-off: the net force on the seated plate turned positive
-          net_.seated[i] = 0;
-          y[l.state] = 0.0;
-          y[l.state + 1] = 0.0;
-          ++events_.lift_offs[i];
-        }
-        ++events;
-      }
+      events += apply_events(t, found, y);
       if (events > settings_.max_events)
         throw SolverError("too many valve events (chattering) in lumped integration (max " +
                               std::to_string(settings_.max_events) + ")",

@@ -79,8 +79,32 @@ class Network {
   /// part of the reactive power over omega, V C.
   static constexpr int kWorkRates = 4;
   void work_rates(int node, double t, const double* y, double* rates) const;
+  /// Energy rates of a valve (kValveEnergyRates of them), W:
+  ///   [0] flow dissipation m (h(P_up) - h(P_down)), h the gas's polytropic head:
+  ///       what throttling through the gap costs the gas (>= 0, the flow runs
+  ///       down the pressure);
+  ///   [1] compression power delivered: m h(P_res) into a reservoir at either
+  ///       end (out of it counts negative);
+  ///   [2] the pressure's work on the plate F z'; [3] the plate's damping c z'^2.
+  static constexpr int kValveEnergyRates = 4;
+  void valve_energy_rates(int link, double t, const double* y, double* rates) const;
+  /// Stored energy at (t, y), J, split as the two balances need it:
+  ///   gas_and_diaphragms: sum over the diaphragms' modes of (m q'^2 + k q^2)/2,
+  ///     plus per internal node m h(P) - (P - P_ref) V (P_ref of the chamber's
+  ///     diaphragm, 0 for a plenum): with dE = h dm - P dV of the polytropic gas
+  ///     its rate is the net enthalpy inflow less the plate's work on the gas;
+  ///   plates: sum over valves of (m_v z'^2 + k_v (z - h0)^2)/2.
+  struct StoredEnergy {
+    double gas_and_diaphragms = 0.0;
+    double plates = 0.0;
+  };
+  StoredEnergy stored_energy(double t, const double* y) const;
   /// Motional current sum theta_k q_k' of a dynamic chamber's piezo, A.
   double motional_current(int node, const double* y) const;
+  /// Moves every chamber's drive on by dt (its phase by 2 pi f dt, kept in
+  /// [0, 2 pi)): integrating from t = 0 afterwards continues the drives of
+  /// t = dt, for drives that share no period to restart on.
+  void shift_drive_time(double dt);
   /// Internal nodes with a dynamic diaphragm, in node order.
   const std::vector<int>& dynamic_chambers() const { return dynamic_chambers_; }
   /// Puts the diaphragm of each dynamic chamber on its steady harmonic motion
@@ -117,6 +141,8 @@ class Network {
 
  private:
   double pressure_from_mass(const Node& n, double t, double m, const double* y) const;
+  /// flow() with the pressures on the two sides given.
+  double flow_between(int link, double p_up, double p_dn, const double* y) const;
   /// The modal equations of a dynamic chamber's diaphragm into ydot.
   void diaphragm_rhs(const Node& node, double t, const double* y, double* ydot) const;
   Gas gas_;
@@ -177,15 +203,27 @@ class Integrator {
   /// Work of the last run per dynamic chamber (Network::dynamic_chambers order),
   /// Network::kWorkRates entries each: drive, damping, gas (J), U Q (V C s).
   const std::vector<double>& diaphragm_work() const { return work_; }
+  /// Energies of the last run per valve, Network::kValveEnergyRates entries
+  /// each (J); integrated only when the network has a dynamic diaphragm (else 0).
+  const std::vector<double>& valve_energy() const { return valve_energy_; }
+  /// Kinetic energy the valve plates lost in seat and stop impacts during the
+  /// last run, J per valve: m_v (v_before^2 - v_after^2) / 2.
+  const std::vector<double>& impact_losses() const { return impact_losses_; }
   void reset_events();
 
  private:
+  /// The valve events CVODE located at t (`found`: two roots per dynamic link)
+  /// applied to y: seat and stop impacts (Eq. 4-20, with their kinetic energy
+  /// lost), rest on the seat, lift-off. Returns how many.
+  int apply_events(double t, const std::vector<int>& found, std::vector<double>& y);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Network& net_;
   IntegratorSettings settings_;
   EventCounts events_;
   std::vector<double> work_;
+  std::vector<double> valve_energy_;
+  std::vector<double> impact_losses_;
   SolverStats base_;  // counters before the last CVodeInit
 };
 

@@ -125,9 +125,10 @@ SimulateResult run_simulate(const Device& device, const SimulateOptions& options
 
   std::string s = fmt::format(
       "microcomp simulate: {} at back pressure {:.4g} kPa, stage 1 at {:.6g} Hz\n"
-      "  periodic after {} cycles (change {:.2e}, mass residual {:.2e}); outlet flow {:.4g} sccm "
+      "  {} after {} cycles (change {:.2e}, mass residual {:.2e}); outlet flow {:.4g} sccm "
       "({:.4e} kg/s); pressure ratio {:.5f}\n",
-      device.name, options.back_pressure / 1e3, compressor.stages.front().frequency, op.cycles,
+      device.name, options.back_pressure / 1e3, compressor.stages.front().frequency,
+      op.averaging_time > 0.0 ? "quasi-periodic (running means)" : "periodic", op.cycles,
       op.cycle_change, op.mass_residual, lumped::kg_per_s_to_sccm(op.outlet_mass_flow),
       op.outlet_mass_flow, op.pressure_ratio);
   for (std::size_t j = 0; j < op.rectification_efficiency.size(); ++j)

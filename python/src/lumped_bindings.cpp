@@ -123,7 +123,23 @@ void bind_results(py::module_& m) {
       .def_readonly("max_lift", &ml::ValveResult::max_lift, "m")
       .def_readonly("min_lift", &ml::ValveResult::min_lift, "m")
       .def_readonly("open_fraction", &ml::ValveResult::open_fraction, "-")
-      .def_readonly("impacts", &ml::ValveResult::impacts, "seat impacts per cycle");
+      .def_readonly("impacts", &ml::ValveResult::impacts, "seat impacts per cycle")
+      .def_readonly("flow_dissipation", &ml::ValveResult::flow_dissipation,
+                    "W, mean m (h(P_up) - h(P_down)) (dynamic model)")
+      .def_readonly("plate_damping", &ml::ValveResult::plate_damping, "W (dynamic model)");
+  py::class_<ml::EnergyBalance>(m, "EnergyBalance",
+                                "Where a periodic cycle's power goes, W (dynamic model).")
+      .def_readonly("electrical_input", &ml::EnergyBalance::electrical_input, "W, mean U I")
+      .def_readonly("dielectric_loss", &ml::EnergyBalance::dielectric_loss, "W")
+      .def_readonly("diaphragm_damping", &ml::EnergyBalance::diaphragm_damping, "W")
+      .def_readonly("compression_power", &ml::EnergyBalance::compression_power,
+                    "W, m h(P_out) delivered (polytropic head)")
+      .def_readonly("flow_dissipation", &ml::EnergyBalance::flow_dissipation,
+                    "W, throttling in the valves")
+      .def_readonly("residual", &ml::EnergyBalance::residual, "W, what the quadratures leave")
+      .def_readonly("plate_pressure_work", &ml::EnergyBalance::plate_pressure_work, "W")
+      .def_readonly("plate_damping", &ml::EnergyBalance::plate_damping, "W")
+      .def_readonly("impact_loss", &ml::EnergyBalance::impact_loss, "W");
   py::class_<ml::NodeResult>(m, "NodeResult", "One chamber or plenum over the periodic cycle.")
       .def_readonly("is_plenum", &ml::NodeResult::is_plenum)
       .def_readonly("min_pressure", &ml::NodeResult::min_pressure, "Pa abs")
@@ -145,6 +161,7 @@ void bind_results(py::module_& m) {
       .def_readonly("electrical_power", &ml::OperatingPoint::electrical_power, "W")
       .def_readonly("pneumatic_power", &ml::OperatingPoint::pneumatic_power, "W")
       .def_readonly("efficiency", &ml::OperatingPoint::efficiency, "-")
+      .def_readonly("energy", &ml::OperatingPoint::energy, "EnergyBalance")
       .def_readonly("valves", &ml::OperatingPoint::valves, "ValveResult list, flow order")
       .def_readonly("nodes", &ml::OperatingPoint::nodes, "NodeResult list, flow order")
       .def("__repr__", [](const ml::OperatingPoint& p) {

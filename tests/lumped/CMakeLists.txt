@@ -11,6 +11,6 @@ microcomp_add_test(NAME lumped_studies SOURCES test_studies.cpp LIBS microcomp::
                    LABELS validation slow)
 
 microcomp_add_test(NAME lumped_dynamic_diaphragm SOURCES test_dynamic_diaphragm.cpp
-                   LIBS microcomp::lumped LABELS validation)
+                   LIBS microcomp::lumped Eigen3::Eigen LABELS validation)
 microcomp_add_test(NAME lumped_performance_search SOURCES test_performance_search.cpp
                    LIBS microcomp::lumped LABELS unit)

@@ -3,7 +3,9 @@
 // the quasi-static diaphragm model) and its own work balance.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -96,6 +98,73 @@ TEST(DynamicDiaphragm, LargeChamberRingsAtTheFreeDiscFrequency) {
   EXPECT_NEAR(sealed_ring_frequency(7.86e-6), expected, 1e-5 * expected);
 }
 
+namespace {
+
+/// Three mass-normalised modes of a clamped disc's axisymmetric family: the
+/// first as disc_mode, the second and third at the clamped plate's eigenvalue
+/// ratios 39.771/10.2158 and 89.104/10.2158, with the smaller, alternating net
+/// volumes of their nodal rings.
+std::vector<ml::DiaphragmMode> three_disc_modes() {
+  std::vector<ml::DiaphragmMode> modes(3, disc_mode(0.0));
+  const double f1 = 4691.0;
+  const double ratio[3] = {1.0, 39.771 / 10.2158, 89.104 / 10.2158};
+  const double gamma[3] = {7.5e-3, -2.1e-3, 1.1e-3};
+  for (int k = 0; k < 3; ++k) {
+    modes[k].modal_stiffness = std::pow(2.0 * kPi * f1 * ratio[k], 2);
+    modes[k].volume_per_coordinate = gamma[k];
+  }
+  return modes;
+}
+
+}  // namespace
+
+// With N modes the sealed chamber couples them through the one gas spring: the
+// mass-normalised system q'' + (Omega^2 + g g^T) q = 0, g = Gamma / sqrt(C_gas),
+// C_gas = V / (n P0), whose eigenvalues (a 3x3 symmetric eigenproblem, Eigen)
+// are the coupled resonances. Released along one coupled mode shape, with the
+// gas at the mass it holds at rest, the chamber rings at that one frequency.
+// Same timing as the one-mode ring: 1e-5 (the third mode at ~41 kHz still has
+// ~200 samples per period).
+TEST(DynamicDiaphragm, ThreeSealedModesRingAtTheCoupledEigenfrequencies) {
+  const double vd = 7.86e-9;
+  const std::vector<ml::DiaphragmMode> modes = three_disc_modes();
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d g;
+  for (int k = 0; k < 3; ++k) {
+    a(k, k) = modes[k].modal_stiffness;
+    g(k) = modes[k].volume_per_coordinate / std::sqrt(vd / (kN * kP0));
+  }
+  a += g * g.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  for (int j = 0; j < 3; ++j) {
+    ml::Compressor c = dynamic_stage(200.0, vd, 0.0, 0.0);
+    c.stages[0].diaphragm_modes = modes;
+    c.valve.response = ml::ValveResponse::ideal;
+    c.valve.ideal_open_area = 1e-30;
+    const Eigen::Vector3d shape = eig.eigenvectors().col(j);
+    double dv = 0.0;
+    for (int k = 0; k < 3; ++k) dv += modes[k].volume_per_coordinate * shape(k);
+    const double scale = 1e-4 * vd / std::abs(dv);
+    ml::PeriodicState start;
+    start.node_pressures = {kP0 * std::pow(vd / (vd + scale * dv), kN)};  // the rest mass
+    start.lifts = start.velocities = {0.0, 0.0};
+    start.seated = {1, 1};
+    for (int k = 0; k < 3; ++k) start.modal_coordinates.push_back(scale * shape(k));
+    start.modal_velocities.assign(3, 0.0);
+    ml::SolverOptions o;
+    o.relative_tolerance = 1e-9;
+    ml::TraceOptions t;
+    t.from_periodic_state = false;
+    t.initial_state = &start;
+    t.samples_per_cycle = 40000;
+    const ml::Trace trace = ml::simulate(c, 0.0, o, t);
+    const double expected = std::sqrt(eig.eigenvalues()(j)) / (2.0 * kPi);
+    EXPECT_NEAR(ml::oscillation_frequency(trace.time, trace.node_volumes[0]), expected,
+                1e-5 * expected)
+        << "coupled mode " << j + 1;
+  }
+}
+
 // Far below the disc's resonance (10 Hz against 4.7 kHz: dynamic amplification
 // (f/f1)^2 = 5e-6) the modes follow the load: the chamber sees the diaphragm
 // model's volume C_E U(t) + C_P (P - P_ref) with the modes' C_E and C_P, so the
@@ -156,4 +225,92 @@ TEST(DynamicDiaphragm, DriveWorkIsDampingPlusGasWorkOverACycle) {
   EXPECT_GT(n.drive_power, 0.0);
   EXPECT_GT(n.damping_power, 0.0);
   EXPECT_NEAR(n.drive_power, n.damping_power + n.gas_power, 1e-6 * n.drive_power);
+}
+
+namespace {
+
+/// The whole cycle's balance, printed for a reader of the test log.
+void print_balance(const ml::EnergyBalance& e) {
+  std::printf(
+      "electrical %.9e dielectric %.6e damping %.6e compression %.6e throttling %.6e stored "
+      "%.3e residual %.3e (%.2e)\nplates: pressure work %.6e damping %.6e impacts %.6e stored "
+      "%.3e residual %.3e (%.2e)\n",
+      e.electrical_input, e.dielectric_loss, e.diaphragm_damping, e.compression_power,
+      e.flow_dissipation, e.stored_change, e.residual, e.residual / e.electrical_input,
+      e.plate_pressure_work, e.plate_damping, e.impact_loss, e.plate_stored_change,
+      e.plate_residual, e.plate_residual / e.plate_pressure_work);
+}
+
+/// Both balances of EnergyBalance closed to the quadratures' error. The terms are
+/// CVODES quadratures at rtol 1e-9; cycle means inherit up to ~100 rtol from the
+/// restarts at the seat events (SolverOptions), and the bound is 10x that, as the
+/// SUNDIALS examples loosen theirs: 1e-6 of the power in.
+void expect_closed(const ml::OperatingPoint& r) {
+  const ml::EnergyBalance& e = r.energy;
+  print_balance(e);
+  EXPECT_GT(e.electrical_input, 0.0);
+  EXPECT_NEAR(e.residual, 0.0, 1e-6 * e.electrical_input);
+  EXPECT_NEAR(e.plate_residual, 0.0, 1e-6 * e.plate_pressure_work);
+  for (const ml::ValveResult& v : r.valves) {
+    // m (h(P_up) - h(P_down)) >= 0 at every instant: the flow runs down the pressure
+    EXPECT_GT(v.flow_dissipation, -1e-9 * e.electrical_input);
+    EXPECT_GE(v.plate_damping, 0.0);
+    EXPECT_GE(v.impact_loss, 0.0);
+  }
+}
+
+ml::SolverOptions tight() {
+  ml::SolverOptions o;
+  o.relative_tolerance = 1e-9;
+  o.periodic_tolerance = 1e-7;
+  return o;
+}
+
+}  // namespace
+
+// Where the electrical power goes: the piezo's dielectric loss, the plate's
+// damping, and through the gas either to the outlet (compression power
+// m h(P_out)) or into the valves' throttling; the plates' own balance beside it.
+TEST(EnergyBalance, ElectricalEnergyIsDampingCompressionAndThrottling) {
+  ml::Compressor c = dynamic_stage(5800.0, 7.86e-9, 30.0, 0.02);
+  c.stages[0].clamped_capacitance = 8e-9;
+  c.stages[0].dielectric_loss_tangent = 0.02;
+  const ml::OperatingPoint r = ml::solve_periodic(c, 3000.0, tight());
+  ASSERT_TRUE(r.converged) << r.message;
+  expect_closed(r);
+  // omega C0 U_a^2 tan_d / 2, to round-off
+  const double dielectric = 2.0 * kPi * 5800.0 * 8e-9 * 30.0 * 30.0 * 0.02 / 2.0;
+  EXPECT_NEAR(r.energy.dielectric_loss, dielectric, 1e-12 * dielectric);
+}
+
+// Two stages with a plenum between them, plates resting open at their bonded gap
+// with a lift stop and a seated leak: every valve, impact and node in one balance.
+TEST(EnergyBalance, TwoStagesWithAPlenumRestGapsAndStops) {
+  ml::Compressor c = dynamic_stage(5800.0, 7.86e-9, 30.0, 0.02);
+  c.stages.push_back(c.stages[0]);
+  c.stages[1].phase = kPi;
+  c.interconnect_volumes = {2e-8};
+  c.valve.initial_gap = 5e-6;
+  c.valve.lift_stop = 30e-6;
+  c.valve.reverse_leak_coefficient = 1e-12;
+  const ml::OperatingPoint r = ml::solve_periodic(c, 1000.0, tight());
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_EQ(r.valves.size(), 4u);
+  expect_closed(r);
+  long stops = 0;
+  for (const ml::ValveResult& v : r.valves) stops += v.stop_impacts;
+  EXPECT_GT(stops, 0);  // the stop takes part
+}
+
+// With an isothermal gas (n = 1) the polytropic head is (P0/rho0) ln(P/P0): the
+// compression power of the balance is the isothermal pneumatic power, two
+// quadratures of the one outlet flow (1e-6 as above).
+TEST(EnergyBalance, IsothermalCompressionPowerIsThePneumaticPower) {
+  ml::Compressor c = dynamic_stage(1000.0, 7.86e-9, 30.0, 0.02);
+  c.gas.polytropic_index = 1.0;
+  const ml::OperatingPoint r = ml::solve_periodic(c, 500.0, tight());
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_GT(r.outlet_mass_flow, 0.0);
+  expect_closed(r);
+  EXPECT_NEAR(r.energy.compression_power, r.pneumatic_power, 1e-6 * r.pneumatic_power);
 }

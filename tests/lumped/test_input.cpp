@@ -71,8 +71,14 @@ TEST(LumpedInput, BadValuesNameTheirField) {
   c = design();
   c.stages[0].frequency = 1000;
   c.stages.push_back(c.stages[0]);
-  c.stages[1].frequency = 1000 * std::sqrt(2.0);  // no common period
-  EXPECT_EQ(field_of(c), "stages.frequency");
+  c.stages[1].frequency = 1000 * std::sqrt(2.0);  // no common period: quasi-periodic, no error
+  EXPECT_FALSE(ml::find_common_period(c.stages).has_value());
+  try {
+    ml::common_period(c.stages);  // asked for one, it names the frequencies
+    ADD_FAILURE() << "no InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "stages.frequency");
+  }
 }
 
 TEST(LumpedInput, BadOptionsAndArguments) {

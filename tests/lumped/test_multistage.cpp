@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "microcomp/lumped/compressor.hpp"
@@ -90,4 +91,33 @@ TEST(LumpedMultistage, MassConservedThroughThreeNodes) {
   for (const auto& v : op.valves)
     EXPECT_NEAR(v.net_mass_flow, op.outlet_mass_flow, 2e-6 * 1.225 * 3e-9 * 1000.0);  // 2x tol
   for (const auto& n : op.nodes) EXPECT_LT(n.mass_balance_error, 1e-11);
+}
+
+// Stage drives that share no period (5.2613/4.8 = 52613/48000) never repeat; the
+// flows are running means. Against the exactly periodic neighbour 5.26 kHz
+// (263/240: a common period of 240 strokes): the frequency moves by 2.5e-4,
+// and the flow is smooth in it.
+TEST(LumpedMultistage, DrivesWithNoCommonPeriodGiveRunningMeans) {
+  ml::Compressor c = two_stage(4800.0, 0.0, 7.86e-9);
+  ml::Compressor exact = c;
+  c.stages[1].frequency = 5261.3;
+  exact.stages[1].frequency = 5260.0;
+  EXPECT_FALSE(ml::find_common_period(c.stages).has_value());
+  ASSERT_TRUE(ml::find_common_period(exact.stages).has_value());
+  const ml::SolverOptions o;
+  const ml::OperatingPoint q = ml::solve_periodic(c, 2000.0, o);
+  const ml::OperatingPoint p = ml::solve_periodic(exact, 2000.0, o);
+  ASSERT_TRUE(q.converged) << q.message;
+  ASSERT_TRUE(p.converged) << p.message;
+  std::printf("running mean %.6e kg/s over %.4g s (%d strokes; %s); periodic %.6e\n",
+              q.outlet_mass_flow, q.averaging_time, q.cycles, q.message.c_str(),
+              p.outlet_mass_flow);
+  EXPECT_GT(q.averaging_time, 0.0);
+  EXPECT_EQ(p.averaging_time, 0.0);
+  // The halves of the averaging time agree to running_mean_tolerance of the flow
+  // scale rho0 V_s f, so the whole mean is within it; the drive's 2.5e-4 shift
+  // moves a flow of this scale by less.
+  const double flow_scale = 1.225 * c.stages[1].stroke_volume * c.stages[1].frequency;
+  EXPECT_NEAR(q.outlet_mass_flow, p.outlet_mass_flow, o.running_mean_tolerance * flow_scale);
+  EXPECT_NEAR(q.inlet_mass_flow, q.outlet_mass_flow, o.mass_balance_tolerance * flow_scale);
 }

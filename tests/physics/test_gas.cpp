@@ -19,6 +19,30 @@ TEST(Gas, DensityFollowsThePolytropicLaw) {
   EXPECT_NEAR(air.density_at(0.7 * air.ambient_pressure) / air.density, 0.7, 1e-14);
 }
 
+// h(P) = int_P0^P dp / rho(p): against a composite Simpson quadrature of 1/rho
+// (2000 panels; its error ~ (dP)^4 max|d^4(1/rho)/dp^4| / 180 per panel is below 1e-13
+// of h here), at air's n and near the isothermal limit, where the closed form's (n-1) cancels.
+TEST(Gas, PolytropicHeadIsTheIntegralOfOneOverDensity) {
+  for (double n : {1.401, 1.0 + 1e-7, 1.0}) {
+    physics::Gas air;
+    air.polytropic_index = n;
+    for (double ratio : {0.6, 1.02, 2.5}) {
+      const double p0 = air.ambient_pressure, p = ratio * p0;
+      const int panels = 2000;
+      const double dp = (p - p0) / panels;
+      double sum = 0.0;
+      for (int i = 0; i <= panels; ++i) {
+        const double w = (i == 0 || i == panels) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        sum += w / air.density_at(p0 + i * dp);
+      }
+      const double simpson = sum * dp / 3.0;
+      EXPECT_NEAR(air.polytropic_head(p), simpson, 1e-10 * std::abs(simpson))
+          << "n = " << n << ", P/P0 = " << ratio;
+    }
+    EXPECT_EQ(air.polytropic_head(air.ambient_pressure), 0.0);
+  }
+}
+
 TEST(Gas, ValidateNamesTheFieldThatIsOutOfRange) {
   const auto field_of = [](const physics::Gas& g) {
     try {

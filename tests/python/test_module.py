@@ -146,6 +146,10 @@ def test_performance_curve_equals_the_programs(cli_extract, built_in_model):
     # Elsewhere the CSV's back pressures are rounded to 10 digits; the solves agree
     # to the integration tolerance (rtol 1e-6, seat-event timing amplifying it).
     assert np.allclose(flows, curve["outlet_mass_flow_kgs"], rtol=1e-4, atol=0)
+    # The power split is the CSV's, and the balance closes (lumped::EnergyBalance).
+    e = points[0].energy
+    assert e.flow_dissipation == pytest.approx(curve["flow_dissipation_W"][0], rel=1e-9)
+    assert abs(e.residual) < 1e-3 * e.electrical_input
     single = microcomp.operating_point(built_in_model, 0.0)
     assert single.outlet_mass_flow == points[0].outlet_mass_flow
     assert len(single.valves) == 2 and len(single.nodes) == 1

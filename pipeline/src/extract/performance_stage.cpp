@@ -25,6 +25,9 @@ namespace {
 constexpr int kCurvePoints = 16;
 constexpr double kMaxStrokesPerPeriod = 4.0;  // longer common periods: see compute_performance
 constexpr int kLongPeriodCycles = 40;         // common periods per periodic solve, at most
+// windows per quasi-periodic solve, at most: the running means are judged at 4, 8,
+// ..., 128 windows (2560 strokes at 20 per window)
+constexpr int kRunningMeanWindows = 130;
 constexpr int kLongPeriodCurvePoints = 6;
 // The dynamic diaphragm's survey (see survey_frequencies) and its refinement at
 // each peak: 2 rounds of 4 points each shrink the bracket from the survey's
@@ -77,7 +80,10 @@ nlohmann::ordered_json solver_settings(const lumped::SolverOptions& o, const Lum
           {"periodic_tolerance", o.periodic_tolerance},
           {"stages", c.stages.size()},
           {"stroke_model", stroke_model_name(c.stages.front().stroke_model)},
-          {"cycle", "periodic over the common period of the stage drives"},
+          {"cycle", lumped::find_common_period(c.stages)
+                        ? "periodic over the common period of the stage drives"
+                        : "running means over windows of strokes: the stage drives share no "
+                          "period"},
           {"valves", valve_settings(model)},
           {"inputs", "lumped_inputs of parameters.json: every input with its source"}};
 }
@@ -125,7 +131,8 @@ struct LumpedPerformance {
   LumpedModel model;
   lumped::SolverOptions options;
   double common_period = 0.0;       // s, of the stage drives
-  double strokes_per_period = 0.0;  // of stage 1 in the common period
+  double strokes_per_period = 0.0;  // of stage 1 in the common period (or the window)
+  bool quasi_periodic = false;      // no common period: running means over windows
   lumped::MaxPressureResult max;
   std::vector<lumped::OperatingPoint> curve;       // 0 .. max pressure rise
   std::vector<lumped::FrequencyPoint> sweep;       // zero-flow rise and free flow vs drive
@@ -213,10 +220,14 @@ LumpedPerformance compute_performance(const Device& device, const DerivedModel& 
   // cost of hundreds of strokes per cycle; the curve is thinned and the
   // frequency survey and the device-valve comparison are left out (and said so).
   const lumped::Compressor& c = r.model.compressor;
-  r.common_period = lumped::common_period(c.stages);
+  // Drives that share no period at all are quasi-periodic: each solve averages
+  // windows of strokes (lumped::SolverOptions::running_mean_window), thinned alike.
+  const std::optional<double> period = lumped::find_common_period(c.stages);
+  r.quasi_periodic = !period;
+  r.common_period = period ? *period : r.options.running_mean_window / c.stages.front().frequency;
   r.strokes_per_period = r.common_period * c.stages.front().frequency;
   if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9) {
-    r.options.max_cycles = kLongPeriodCycles;
+    r.options.max_cycles = r.quasi_periodic ? kRunningMeanWindows : kLongPeriodCycles;
     r.options.subharmonic_orders = 1;
   }
   compute_maximum_and_curve(device, derived, r, progress);
@@ -423,6 +434,14 @@ void report_energy(const LumpedPerformance& r, ExtractOutput& out) {
                                      {"dielectric_loss_tangent", s.dielectric_loss_tangent},
                                      {"reactive_power", total_reactive_power(free_flow)},
                                      {"current_amplitude", free_flow.nodes[0].current_amplitude}};
+  // where the power goes (lumped::EnergyBalance): what is not delivered is
+  // dissipated in the plate, the piezo or the valves' gaps
+  const lumped::EnergyBalance& e = free_flow.energy;
+  settings["dielectric_loss"] = e.dielectric_loss;
+  settings["diaphragm_damping"] = e.diaphragm_damping;
+  settings["compression_power"] = e.compression_power;
+  settings["flow_dissipation"] = e.flow_dissipation;
+  settings["balance_residual"] = e.residual;
   out.parameters.add("performance.electrical_power",
                      {free_flow.electrical_power, "W",
                       "mean U I at zero back pressure: the piezo's work on the plate plus the "
@@ -440,6 +459,8 @@ void report_energy(const LumpedPerformance& r, ExtractOutput& out) {
        std::nullopt,
        {{"back_pressure", best->back_pressure},
         {"pneumatic_power", best->pneumatic_power},
+        {"compression_power", best->energy.compression_power},
+        {"flow_dissipation", best->energy.flow_dissipation},
         {"electrical_power", best->electrical_power}}});
 }
 
@@ -462,20 +483,24 @@ void warn_unstopped_lift(const LumpedPerformance& r, ExtractOutput& out) {
 /// performance_curve.csv and frequency_sweep.csv with their plots, and the
 /// stage-1 inlet valve's natural frequency they are read against.
 void report_curves(const Device& device, const LumpedPerformance& r, ExtractOutput& out) {
-  Table curve{"performance_curve.csv",
-              {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]",
-               "pressure_ratio [-]", "rectification_efficiency_stage1 [-]", "cycles [-]",
-               "electrical_power [W]", "reactive_power [var]", "pneumatic_power [W]",
-               "efficiency [-]", "center_deflection_amplitude_stage1 [m]",
-               "stroke_volume_stage1 [m^3]", "periodic_change [-]", "mass_residual [-]"},
-              {}};
+  Table curve{
+      "performance_curve.csv",
+      {"back_pressure [Pa]", "outlet_mass_flow [kg/s]", "outlet_flow [sccm]", "pressure_ratio [-]",
+       "rectification_efficiency_stage1 [-]", "cycles [-]", "electrical_power [W]",
+       "reactive_power [var]", "pneumatic_power [W]", "efficiency [-]",
+       "center_deflection_amplitude_stage1 [m]", "stroke_volume_stage1 [m^3]",
+       "periodic_change [-]", "mass_residual [-]", "compression_power [W]", "flow_dissipation [W]",
+       "diaphragm_damping [W]", "valve_plate_damping [W]"},
+      {}};
   for (const auto& p : r.curve)
-    curve.rows.push_back(
-        {p.back_pressure, p.outlet_mass_flow, lumped::kg_per_s_to_sccm(p.outlet_mass_flow),
-         p.pressure_ratio, p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
-         double(p.cycles), p.electrical_power, total_reactive_power(p), p.pneumatic_power,
-         p.efficiency, p.nodes[0].center_deflection_amplitude,
-         p.nodes[0].max_volume - p.nodes[0].min_volume, p.cycle_change, p.mass_residual});
+    curve.rows.push_back({p.back_pressure, p.outlet_mass_flow,
+                          lumped::kg_per_s_to_sccm(p.outlet_mass_flow), p.pressure_ratio,
+                          p.rectification_efficiency.empty() ? 0.0 : p.rectification_efficiency[0],
+                          double(p.cycles), p.electrical_power, total_reactive_power(p),
+                          p.pneumatic_power, p.efficiency, p.nodes[0].center_deflection_amplitude,
+                          p.nodes[0].max_volume - p.nodes[0].min_volume, p.cycle_change,
+                          p.mass_residual, p.energy.compression_power, p.energy.flow_dissipation,
+                          p.energy.diaphragm_damping, p.energy.plate_damping});
   out.tables.push_back(std::move(curve));
   // Where the device pumps, beside the valve's own natural frequency sqrt(k/m)/(2 pi).
   const lumped::Valve& inlet = r.model.compressor.valve_at(0);
@@ -515,7 +540,15 @@ void extract_performance(const Device& device, const DerivedModel& derived, Extr
   out.lumped_model = model.compressor;
   note_valve_inputs(model, out);
   const LumpedPerformance r = compute_performance(device, derived, std::move(model), progress);
-  if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9)
+  if (r.quasi_periodic)
+    out.notes.push_back(fmt::format(
+        "performance: the stage frequencies share no period (none within 1000 strokes of "
+        "stage 1); each operating point is a running mean over windows of {:.0f} strokes, grown "
+        "until its halves agree to {:g} of the flow scale ({} windows at most), the curve has "
+        "{} points, and the frequency survey and the device-valve comparison are left out",
+        r.strokes_per_period, r.options.running_mean_tolerance, kRunningMeanWindows,
+        kLongPeriodCurvePoints));
+  else if (r.strokes_per_period > kMaxStrokesPerPeriod + 1e-9)
     out.notes.push_back(fmt::format(
         "performance: the stage frequencies repeat every {:.0f} strokes of stage 1 (common "
         "period {:.4g} s); each operating point is periodic over whole common periods ({} of "

@@ -134,6 +134,26 @@ void energy_case(const lumped::Compressor& device, std::vector<ValidationCase>& 
                                       "change over the last of {} cycles (periodic tolerance "
                                       "1e-7) and the valve events' restarts",
                                       p.cycles)));
+  const lumped::EnergyBalance& e = p.energy;
+  cases.push_back(compare(
+      "dynamic.energy_balance_3kPa.electrical_power",
+      "dielectric loss + diaphragm damping + compression power + flow dissipation + stored change",
+      e.dielectric_loss + e.diaphragm_damping + e.compression_power + e.flow_dissipation +
+          e.stored_change,
+      e.electrical_input, "W", Tolerance::relative(1e-5),
+      fmt::format("CVODES quadratures at rtol 1e-9 of one periodic cycle; of {:.4g} W: damping "
+                  "{:.3g}, delivered {:.3g} (m h_n(P_out), n = {}), throttled in the valves "
+                  "{:.3g}, dielectric {:.3g}, stored change {:.2g}",
+                  e.electrical_input, e.diaphragm_damping, e.compression_power,
+                  device.gas.polytropic_index, e.flow_dissipation, e.dielectric_loss,
+                  e.stored_change)));
+  cases.push_back(compare("dynamic.energy_balance_3kPa.valve_plate_pressure_work",
+                          "plate damping + seat and stop impact losses + stored change",
+                          e.plate_damping + e.impact_loss + e.plate_stored_change,
+                          e.plate_pressure_work, "W", Tolerance::relative(1e-5),
+                          fmt::format("the valve plates' own balance (their pressure force is "
+                                      "not drawn from the gas); damping {:.3g} W, impacts {:.3g} W",
+                                      e.plate_damping, e.impact_loss)));
 }
 
 /// The piezo layer's capacitance: the FE's reciprocity on a lone free disc.

@@ -252,6 +252,17 @@ struct SolverOptions {
   long max_steps_per_cycle = 200000;      // CVODE step budget per cycle
   int max_events_per_cycle = 20000;       // seat impacts + lift-offs per cycle
   double cycle_period = 0.0;              // s; 0 = smallest common period of the stage drives
+  // Stage drives with no common period within 1000 strokes of stage 1 (and
+  // cycle_period 0) never repeat: the state is quasi-periodic. The flows are
+  // then running means, each "cycle" a window of running_mean_window strokes of
+  // stage 1 (max_cycles counts windows), averaged from min_cycles windows on (and
+  // afresh after a plenum jump) and grown until the two halves of the averaging
+  // time give every valve's net flow to running_mean_tolerance of the flow scale
+  // (the mean over the whole is then closer than that) and no node gains or
+  // loses mass_balance_tolerance of its through-flow over it. A quasi-periodic
+  // mean converges as 1/(averaging time), so 1e-3 takes some hundreds of strokes.
+  int running_mean_window = 20;
+  double running_mean_tolerance = 1e-3;
   // If the drive period does not settle within 400 cycles, periods of k = 2..this
   // many drive periods are tried (bouncing plates can respond subharmonically);
   // OperatingPoint::cycle_period and message then say which. 1 disables it.
@@ -283,6 +294,41 @@ struct ValveResult {
   double open_fraction = 0.0;      // -, fraction of the cycle with z > 0 (or open)
   double phase_of_max_lift = 0.0;  // rad, of the cycle (2 pi t/T) at max lift
   long impacts = 0;                // seat impacts in the cycle
+  // energy (dynamic diaphragm; 0 otherwise), cycle means, W:
+  double flow_dissipation = 0.0;     // mean m (h(P_up) - h(P_down)): throttling in the gap
+  double plate_pressure_work = 0.0;  // mean F z': the pressure's work on the plate
+  double plate_damping = 0.0;        // mean c z'^2
+  double impact_loss = 0.0;          // kinetic energy lost at seat and stop impacts / period
+};
+
+/// Where the energy of a periodic cycle goes (dynamic diaphragm on every
+/// chamber; all 0 otherwise), cycle means in W. h is the gas's polytropic head
+/// (physics::Gas::polytropic_head), the specific enthalpy of the model's gas.
+///
+/// The electrical energy drives the plate, which compresses the gas; the gas
+/// delivers it to the outlet or throttles it away in the valves:
+///   electrical = dielectric loss + diaphragm damping + compression + flow
+///                dissipation + stored change
+/// The valve plates balance on their own: the pressure force C_d A_v dP of Eq.
+/// 4-18 is not drawn from the gas (the plate's swept volume is not part of a
+/// chamber's volume), so their damping is not a share of the electrical power:
+///   plate pressure work = plate damping + impact loss + stored change
+/// The stored changes are the energies at the cycle's end less those at its
+/// start (Network's modes, gas and plates), zero in an exact periodic state; the
+/// residuals are what the quadratures leave.
+struct EnergyBalance {
+  double electrical_input = 0.0;     // mean U I over the stages
+  double dielectric_loss = 0.0;      // omega C0 U_a^2 tan_d / 2 per stage
+  double diaphragm_damping = 0.0;    // mean sum c_k q_k'^2
+  double compression_power = 0.0;    // mean m h(P_res) delivered into the reservoirs
+  double flow_dissipation = 0.0;     // sum over valves
+  double stored_change = 0.0;        // modes and gas, / period
+  double residual = 0.0;             // electrical - all of the above
+  double plate_pressure_work = 0.0;  // sum over valves
+  double plate_damping = 0.0;
+  double impact_loss = 0.0;
+  double plate_stored_change = 0.0;  // / period
+  double plate_residual = 0.0;       // pressure work - the three above
 };
 
 /// Per internal node (chamber or plenum) cycle results.
@@ -326,9 +372,12 @@ struct OperatingPoint {
   double outlet_mass_flow = 0.0;  // kg/s, cycle-mean net flow into the outlet
   double inlet_mass_flow = 0.0;   // kg/s, cycle-mean net flow out of the inlet
   double cycle_period = 0.0;      // s, of the periodic state (k x drive if subharmonic)
-  int cycles = 0;                 // drive periods integrated (all attempts)
-  int plenum_jumps = 0;           // accelerations applied
-  double cycle_change = 0.0;      // last relative change (criterion value)
+  // s, quasi-periodic drives (SolverOptions::running_mean_window): the time the
+  // flows are averaged over (0 for a periodic state); cycle_period is the window
+  double averaging_time = 0.0;
+  int cycles = 0;             // drive periods integrated (all attempts)
+  int plenum_jumps = 0;       // accelerations applied
+  double cycle_change = 0.0;  // last relative change (criterion value)
   // largest node |net mass change| / through-flow, the through-flow floored at
   // periodic_tolerance / mass_balance_tolerance x the flow scale (the criterion)
   double mass_residual = 0.0;
@@ -341,6 +390,7 @@ struct OperatingPoint {
   double electrical_power = 0.0;  // W, summed over the stages
   double pneumatic_power = 0.0;   // W
   double efficiency = 0.0;        // -, pneumatic / electrical (0 without electrical power)
+  EnergyBalance energy;
   std::vector<ValveResult> valves;
   std::vector<NodeResult> nodes;  // internal nodes: chambers and plenums in flow order
   PeriodicState state;            // at the end of the last cycle (= next start)
@@ -388,7 +438,10 @@ double oscillation_frequency(const std::vector<double>& time, const std::vector<
 /// phases (Stage::set_drive re-derives a stroke with a volume_per_volt).
 Compressor driven_at(const Compressor& compressor, double stage1_frequency);
 
-/// Smallest T with f_j T integer for all stages (ratios with denominator <= 1000).
+/// Smallest T with f_j T integer for all stages (ratios with denominator <= 1000),
+/// or nothing: the drives are then quasi-periodic (see SolverOptions).
+std::optional<double> find_common_period(const std::vector<Stage>& stages);
+/// find_common_period, or InputError naming the stage frequencies.
 double common_period(const std::vector<Stage>& stages);
 
 }  // namespace microcomp::lumped

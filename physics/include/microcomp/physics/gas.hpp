@@ -24,6 +24,19 @@ struct Gas {
     return density * std::pow(pressure / ambient_pressure, 1.0 / polytropic_index);
   }
 
+  /// Polytropic head of the gas at `pressure`, J/kg: h(P) = int_P0^P dp / rho(p)
+  /// along Eq. 4-9, the work per kilogram to compress it from P0 to P,
+  ///   n = 1:  (P0/rho0) ln(P/P0)                                 (isothermal)
+  ///   n > 1:  n/(n-1) (P0/rho0) ((P/P0)^((n-1)/n) - 1)           (polytropic).
+  /// It is the specific enthalpy of the polytropic gas (dh = dp/rho), so a flow m
+  /// from P_up to P_down dissipates m (h(P_up) - h(P_down)).
+  double polytropic_head(double pressure) const {
+    const double base = ambient_pressure / density, ratio = pressure / ambient_pressure;
+    const double n = polytropic_index, exponent = (n - 1.0) / n;
+    if (exponent == 0.0) return base * std::log(ratio);
+    return base * std::expm1(exponent * std::log(ratio)) / exponent;
+  }
+
   /// Throws InputError naming field + ".<member>" for the first value out of range.
   void validate(const std::string& field = "gas") const {
     MICROCOMP_REQUIRE_POSITIVE(viscosity, field + ".viscosity", "Pa s");
