@@ -192,3 +192,23 @@ static void BM_TwoStageUnrelatedFrequencies(benchmark::State& state) {
   state.counters["sccm"] = p.outlet_mass_flow / 2.15483e-8;
 }
 BENCHMARK(BM_TwoStageUnrelatedFrequencies)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// The same device with stage 2 at 5.2613 kHz: no common period, so the operating
+// point is a running mean over windows of 20 strokes (quasi-periodic), cold start.
+static void BM_TwoStageNoCommonPeriod(benchmark::State& state) {
+  static const microcomp::lumped::Compressor c = [] {
+    microcomp::lumped::Compressor d = derived_compressor(mp::load_device(
+        std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage.yaml"));
+    d.stages[1].frequency = 5261.3;
+    return d;
+  }();
+  microcomp::lumped::OperatingPoint p;
+  for (auto _ : state) {
+    p = microcomp::lumped::solve_periodic(c, 0.0);
+    benchmark::DoNotOptimize(&p);
+  }
+  state.counters["strokes"] = p.cycles;
+  state.counters["converged"] = p.converged ? 1.0 : 0.0;
+  state.counters["sccm"] = p.outlet_mass_flow / 2.15483e-8;
+}
+BENCHMARK(BM_TwoStageNoCommonPeriod)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
