@@ -815,6 +815,21 @@ Measured read_measured(const MapReader& top, const Context& ctx) {
   return m;
 }
 
+FrequencySweep read_frequency_sweep(const MapReader& top, const Context& ctx) {
+  FrequencySweep sweep;
+  if (!top.has("frequency_sweep")) return sweep;
+  const MapReader r(top.required("frequency_sweep"), "frequency_sweep", ctx,
+                    {"from", "to", "points", "refine_rounds"});
+  sweep.from = r.optional_positive("from", Dimension::frequency());
+  sweep.to = r.optional_positive("to", Dimension::frequency());
+  if (sweep.from && sweep.to && !(*sweep.from < *sweep.to))
+    r.fail("to", "must be above from (" + format_si(*sweep.from) + " Hz), got " +
+                     format_si(*sweep.to) + " Hz");
+  if (r.has("points")) sweep.points = r.integer("points", 2, 200);
+  if (r.has("refine_rounds")) sweep.refine_rounds = r.integer("refine_rounds", 0, 6);
+  return sweep;
+}
+
 /// Why `name` cannot name a device, or "" if it can. The name becomes the
 /// default results folder (results/<name>), so it is a plain file name: letters,
 /// digits and "-_.", not starting with a dot, at most 128 characters.
@@ -842,7 +857,7 @@ std::string device_name_problem(const std::string& name) {
 void read_blocks(const YAML::Node& root, const Context& ctx, Device& device) {
   const MapReader top(root, "", ctx,
                       {"schema", "name", "description", "diaphragm", "valves", "stages",
-                       "interconnects", "gas", "measured"});
+                       "interconnects", "gas", "measured", "frequency_sweep"});
   ctx.attempt([&] {
     device.schema = top.integer("schema", 1, 1);
     if (device.schema != 1)
@@ -859,6 +874,7 @@ void read_blocks(const YAML::Node& root, const Context& ctx, Device& device) {
   ctx.attempt([&] { read_stages(top, ctx, device); });
   ctx.attempt([&] { device.gas = read_gas(top, ctx, device.gas_name); });
   ctx.attempt([&] { device.measured = read_measured(top, ctx); });
+  ctx.attempt([&] { device.frequency_sweep = read_frequency_sweep(top, ctx); });
 }
 
 }  // namespace

@@ -435,3 +435,28 @@ TEST_F(CliTest, AZeroInitialGapNeedsTheFluidStructureStageSkippedByItsFlag) {
   EXPECT_TRUE(doc["parameters"].contains("valve.stiffness"));
   EXPECT_FALSE(doc["parameters"].contains("valve.damping_ratio"));
 }
+
+// The device's frequency_sweep sets extract's survey: three points evenly over
+// 5..7 kHz plus the 5.8 kHz drive, no refinement; bounds out of order are an
+// input error naming the field.
+TEST_F(CliTest, FrequencySweepOfTheDeviceSetsTheSurvey) {
+  std::ofstream(dir_ / "sweep.yaml")
+      << microcomp::test::single_stage_text()
+      << "\nfrequency_sweep: {from: 5 kHz, to: 7 kHz, points: 3, refine_rounds: 0}\n";
+  const CliRun r =
+      run("extract sweep.yaml -o out -q --no-plots --skip navier-stokes "
+          "--skip valve-fluid-structure");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream csv(slurp(dir_ / "out/frequency_sweep.csv"));
+  std::string line;
+  std::getline(csv, line);  // header
+  std::vector<double> frequencies;
+  while (std::getline(csv, line)) frequencies.push_back(std::stod(line));
+  EXPECT_EQ(frequencies, (std::vector<double>{5000.0, 5800.0, 6000.0, 7000.0}));
+  std::ofstream(dir_ / "bad.yaml")
+      << microcomp::test::single_stage_text() << "\nfrequency_sweep: {from: 7 kHz, to: 5 kHz}\n";
+  const CliRun bad = run("extract bad.yaml -o bad -q");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("frequency_sweep.to"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}

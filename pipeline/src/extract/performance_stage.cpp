@@ -30,10 +30,9 @@ constexpr int kLongPeriodCycles = 40;         // common periods per periodic sol
 constexpr int kRunningMeanWindows = 130;
 constexpr int kLongPeriodCurvePoints = 6;
 // The dynamic diaphragm's survey (see survey_frequencies) and its refinement at
-// each peak: 2 rounds of 4 points each shrink the bracket from the survey's
-// spacing (1/8 of the sealed resonance) by 5 x 5 = 25, to 0.5% of it.
-constexpr int kSurveyPoints = 9;
-constexpr int kRefineRounds = 2;
+// each peak: by default (FrequencySweep) 9 points and 2 rounds of 4 points each,
+// which shrink the bracket from the survey's spacing (1/8 of the sealed
+// resonance) by 5 x 5 = 25, to 0.5% of it.
 constexpr int kRefinePoints = 4;
 // Without a lift stop a plate lifting this many rest gaps is suspect (it would
 // hit the housing long before in most devices).
@@ -142,19 +141,27 @@ struct LumpedPerformance {
   std::string device_valve_pins;
 };
 
-/// The frequencies of the survey and the drive itself: a decade grid for the
-/// kinematic stroke models; for the dynamic diaphragm, kSurveyPoints evenly over
-/// 0.5 .. 1.5 x stage 1's sealed-chamber resonance (its first mode on the gas
-/// spring), where the pump's response peaks. (Far below it the open valves ring
-/// for hundreds of drive periods and the periodic search costs more than it tells.)
-std::vector<double> survey_frequencies(const lumped::Compressor& c) {
+/// The frequencies of the survey and the drive itself: the device's
+/// `frequency_sweep` points evenly from .. to; without bounds, a decade grid for
+/// the kinematic stroke models and 0.5 .. 1.5 x stage 1's sealed-chamber
+/// resonance (its first mode on the gas spring) for the dynamic diaphragm, where
+/// the pump's response peaks. (Far below it the open valves ring for hundreds of
+/// drive periods and the periodic search costs more than it tells; a survey
+/// reaching there leaves those points out with a warning.)
+std::vector<double> survey_frequencies(const lumped::Compressor& c, const FrequencySweep& sweep) {
   const lumped::Stage& s = c.stages.front();
   std::vector<double> freqs = {100, 200, 500, 1000, 2000, 3000, 4000, 5000, 7000, 10000};
-  if (s.stroke_model == lumped::StrokeModel::dynamic) {
-    const double fc = s.sealed_chamber_frequency(c.gas);
+  const bool dynamic = s.stroke_model == lumped::StrokeModel::dynamic;
+  if (dynamic || sweep.from || sweep.to) {
+    const double fc = dynamic ? s.sealed_chamber_frequency(c.gas) : s.frequency;
+    const double lo = sweep.from.value_or(0.5 * fc), hi = sweep.to.value_or(1.5 * fc);
+    MICROCOMP_REQUIRE(lo < hi, "frequency_sweep",
+                      fmt::format("the survey runs from {:.4g} Hz to {:.4g} Hz: give from below "
+                                  "to (the default bound is {:.4g} Hz)",
+                                  lo, hi, sweep.from ? 1.5 * fc : 0.5 * fc));
     freqs.clear();
-    for (int i = 0; i < kSurveyPoints; ++i)
-      freqs.push_back(fc * (0.5 + double(i) / (kSurveyPoints - 1)));
+    for (int i = 0; i < sweep.points; ++i)
+      freqs.push_back(lo + (hi - lo) * double(i) / (sweep.points - 1));
   }
   freqs.push_back(s.frequency);
   std::sort(freqs.begin(), freqs.end());
@@ -194,18 +201,19 @@ void compute_maximum_and_curve(const Device& device, const DerivedModel& derived
 /// The frequency survey: a survey, not the headline numbers, so a point that does
 /// not settle within a few hundred cycles is left out with a warning instead of
 /// stalling extract; refined at each peak for the dynamic diaphragm.
-void compute_frequency_survey(LumpedPerformance& r, Progress& progress) {
+void compute_frequency_survey(const Device& device, LumpedPerformance& r, Progress& progress) {
   const lumped::Compressor& compressor = r.model.compressor;
   lumped::SolverOptions survey = r.options;
   survey.max_cycles = 400;
-  r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor), survey, {}, 0,
-                                    progress.counter("frequency survey"));
+  const FrequencySweep& sweep = device.frequency_sweep;
+  r.sweep = lumped::frequency_sweep(compressor, survey_frequencies(compressor, sweep), survey, {},
+                                    0, progress.counter("frequency survey"));
   if (compressor.stages.front().stroke_model != lumped::StrokeModel::dynamic) return;
   r.best_pressure = lumped::refine_frequency_peak(
-      compressor, r.sweep, lumped::SweepObjective::pressure_rise, kRefineRounds, kRefinePoints,
-      survey, {}, 0, progress.counter("pressure peak refinement"));
+      compressor, r.sweep, lumped::SweepObjective::pressure_rise, sweep.refine_rounds,
+      kRefinePoints, survey, {}, 0, progress.counter("pressure peak refinement"));
   r.best_flow = lumped::refine_frequency_peak(
-      compressor, r.best_pressure.points, lumped::SweepObjective::free_flow, kRefineRounds,
+      compressor, r.best_pressure.points, lumped::SweepObjective::free_flow, sweep.refine_rounds,
       kRefinePoints, survey, {}, 0, progress.counter("flow peak refinement"));
   r.sweep = r.best_flow.points;
 }
@@ -231,7 +239,8 @@ LumpedPerformance compute_performance(const Device& device, const DerivedModel& 
     r.options.subharmonic_orders = 1;
   }
   compute_maximum_and_curve(device, derived, r, progress);
-  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9) compute_frequency_survey(r, progress);
+  if (r.strokes_per_period <= kMaxStrokesPerPeriod + 1e-9)
+    compute_frequency_survey(device, r, progress);
   return r;
 }
 

@@ -148,6 +148,17 @@ struct Measured {
   std::vector<MeasuredCurve> curves;
 };
 
+/// The frequency survey of `extract` (stage 1's drive; the other stages keep
+/// their frequency ratios). Bounds left out: 0.5 and 1.5 x stage 1's
+/// sealed-chamber resonance for the dynamic diaphragm; for the kinematic stroke
+/// models without bounds a fixed list from 100 Hz to 10 kHz.
+struct FrequencySweep {
+  std::optional<double> from;  // Hz
+  std::optional<double> to;    // Hz
+  int points = 9;              // evenly spaced from .. to (the drive is added)
+  int refine_rounds = 2;       // dynamic diaphragm: rounds of 4 points at each peak
+};
+
 struct Device {
   int schema = 1;
   std::string name;
@@ -161,6 +172,7 @@ struct Device {
   std::string gas_name = "air";
   physics::Gas gas;  // mean free path and sound speed: the air defaults (not in the schema)
   Measured measured;
+  FrequencySweep frequency_sweep;
 
   const Valve* find_valve(std::string_view valve_name) const;
   /// Where each field was read, by dotted path ("stages[0].dead_volume" -> "f.yaml:12:18").
