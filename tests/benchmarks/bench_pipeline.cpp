@@ -176,39 +176,35 @@ static void BM_BuiltInPerformanceCurve16(benchmark::State& state) {
 }
 BENCHMARK(BM_BuiltInPerformanceCurve16)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The fabricated two-stage device at its 4.8 / 5.26 kHz drives: one periodic
-// operating point over whole common periods (50 ms, 240 strokes of stage 1) at
-// zero back pressure, cold start.
-static void BM_TwoStageUnrelatedFrequencies(benchmark::State& state) {
-  static const microcomp::lumped::Compressor c = derived_compressor(
+/// The fabricated two-stage device with stage 2 at `stage2_frequency` (Hz): one
+/// operating point at zero back pressure from a cold start.
+static void two_stage_operating_point(benchmark::State& state, double stage2_frequency) {
+  static const microcomp::lumped::Compressor device = derived_compressor(
       mp::load_device(std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage.yaml"));
+  microcomp::lumped::Compressor c = device;
+  c.stages[1].frequency = stage2_frequency;
   microcomp::lumped::OperatingPoint p;
   for (auto _ : state) {
     p = microcomp::lumped::solve_periodic(c, 0.0);
     benchmark::DoNotOptimize(&p);
   }
-  state.counters["common_periods"] = p.cycles;
+  // strokes of stage 1: counted as such when quasi-periodic, else common periods
+  state.counters["strokes"] =
+      p.averaging_time > 0.0 ? p.cycles : p.cycles * p.cycle_period * c.stages[0].frequency;
   state.counters["converged"] = p.converged ? 1.0 : 0.0;
   state.counters["sccm"] = p.outlet_mass_flow / 2.15483e-8;
 }
+
+// At its 4.8 / 5.26 kHz drives: periodic over whole common periods (50 ms, 240
+// strokes of stage 1).
+static void BM_TwoStageUnrelatedFrequencies(benchmark::State& state) {
+  two_stage_operating_point(state, 5260.0);
+}
 BENCHMARK(BM_TwoStageUnrelatedFrequencies)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-// The same device with stage 2 at 5.2613 kHz: no common period, so the operating
-// point is a running mean over windows of 20 strokes (quasi-periodic), cold start.
+// Stage 2 at 5.2613 kHz: no common period, so the operating point is a running
+// mean over windows of 20 strokes (quasi-periodic).
 static void BM_TwoStageNoCommonPeriod(benchmark::State& state) {
-  static const microcomp::lumped::Compressor c = [] {
-    microcomp::lumped::Compressor d = derived_compressor(mp::load_device(
-        std::string(MICROCOMP_SOURCE_DIR) + "/validation/devices/le-two-stage.yaml"));
-    d.stages[1].frequency = 5261.3;
-    return d;
-  }();
-  microcomp::lumped::OperatingPoint p;
-  for (auto _ : state) {
-    p = microcomp::lumped::solve_periodic(c, 0.0);
-    benchmark::DoNotOptimize(&p);
-  }
-  state.counters["strokes"] = p.cycles;
-  state.counters["converged"] = p.converged ? 1.0 : 0.0;
-  state.counters["sccm"] = p.outlet_mass_flow / 2.15483e-8;
+  two_stage_operating_point(state, 5261.3);
 }
 BENCHMARK(BM_TwoStageNoCommonPeriod)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
