@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <numeric>
 #include <string>
 
 #include "microcomp/core/errors.hpp"
@@ -49,6 +50,9 @@ LossFactorRow loss_factor_row(const ValveFlowSweep& sweep, double gap_height) {
       continue;
     }
     ++row.converged_points;
+    if (!pt.accurate) ++row.inaccurate_points;
+    if (std::isfinite(pt.volume_flow_error))
+      row.max_volume_flow_error = std::max(row.max_volume_flow_error, pt.volume_flow_error);
     row.max_reynolds = std::max(row.max_reynolds, pt.reynolds);
     row.max_mach = std::max(row.max_mach, pt.mach);
     row.mach_warning = row.mach_warning || pt.mach_warning;
@@ -81,9 +85,16 @@ LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
     };
   }
 
-  // Each iteration owns its row and its solver: no shared scratch.
+  // Each iteration owns its row and its solver: no shared scratch. The widest
+  // gaps (highest Reynolds number, most mesh adaptations) start first, so the
+  // threads finish together.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return options.gap_heights[a] > options.gap_heights[b]; });
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
+  for (int j = 0; j < n; ++j) {
+    const int i = order[j];
     LossFactorRow& row = table.rows[i];
     row.gap_height = options.gap_heights[i];
     ValveFlowGeometry g = geometry;
@@ -99,6 +110,9 @@ LossFactorTable generate_loss_factor_table(const ValveFlowGeometry& geometry,
   table.complete = true;
   for (const LossFactorRow& r : table.rows)
     table.complete = table.complete && r.failed_points == 0 && r.message == "ok";
+  table.accurate = table.complete;
+  for (const LossFactorRow& r : table.rows)
+    table.accurate = table.accurate && r.inaccurate_points == 0;
   return table;
 }
 

@@ -134,6 +134,27 @@ struct NavierStokesSolver::Impl {
   int dof_uz(int node) const { return n2 + node; }
   int dof_p(int vertex) const { return 2 * n2 + vertex; }
 
+  /// The unknowns U of a field on this mesh (InputError naming `field` otherwise).
+  Eigen::VectorXd unknowns_of(const NavierStokesSolution& f, const char* field) const {
+    MICROCOMP_REQUIRE(static_cast<int>(f.velocity_r.size()) == n2 &&
+                          static_cast<int>(f.velocity_z.size()) == n2 &&
+                          static_cast<int>(f.pressure.size()) == n1,
+                      field, "does not match the mesh");
+    Eigen::VectorXd u(ndof);
+    for (int i = 0; i < n2; ++i) u[dof_ur(i)] = f.velocity_r[i], u[dof_uz(i)] = f.velocity_z[i];
+    for (int k = 0; k < n1; ++k) u[dof_p(k)] = f.pressure[k];
+    return u;
+  }
+  NavierStokesSolution field_of(const Eigen::VectorXd& u) const {
+    NavierStokesSolution f;
+    f.velocity_r.resize(n2);
+    f.velocity_z.resize(n2);
+    f.pressure.resize(n1);
+    for (int i = 0; i < n2; ++i) f.velocity_r[i] = u[dof_ur(i)], f.velocity_z[i] = u[dof_uz(i)];
+    for (int k = 0; k < n1; ++k) f.pressure[k] = u[dof_p(k)];
+    return f;
+  }
+
   void local_dofs(int t, int g[15]) const {
     const auto& tri = problem.mesh.triangles[t];
     for (int a = 0; a < 6; ++a) g[a] = dof_ur(tri[a]), g[6 + a] = dof_uz(tri[a]);
@@ -350,6 +371,78 @@ NavierStokesSolver& NavierStokesSolver::operator=(NavierStokesSolver&&) noexcept
 
 const NavierStokesProblem& NavierStokesSolver::problem() const { return impl_->problem; }
 int NavierStokesSolver::velocity_dofs() const { return 2 * impl_->n2; }
+
+std::vector<double> NavierStokesSolver::flux_error_contributions(
+    const NavierStokesSolution& solution, const NavierStokesSolution& approximation, int tag,
+    const meshes::QuadraticTriangleMesh& coarse, const meshes::RefinedTriangleMesh& refined) {
+  Impl& s = *impl_;
+  const Eigen::VectorXd u = s.unknowns_of(solution, "solution");
+  const Eigen::VectorXd v = s.unknowns_of(approximation, "approximation");
+  // dJ/dU of the flux J = int u . n (2 pi r) ds over the edges with `tag` (as boundary_flux).
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(s.ndof);
+  const auto& m = s.problem.mesh;
+  for (const auto& edge : m.edges) {
+    if (edge.tag != tag) continue;
+    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
+    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
+    const double nx = dy / len, ny = -dx / len;
+    const int nodes[3] = {edge.a, edge.mid, edge.b};
+    for (int q = 0; q < 3; ++q) {
+      const double t = kEdgeT[q];
+      const double phi[3] = {(1 - t) * (1 - 2 * t), 4 * t * (1 - t), t * (2 * t - 1)};
+      const double w =
+          kEdgeW[q] * len * (s.axisymmetric ? 2.0 * std::numbers::pi * (pa.x + t * dx) : 1.0);
+      for (int a = 0; a < 3; ++a) {
+        g[s.dof_ur(nodes[a])] += w * phi[a] * nx;
+        g[s.dof_uz(nodes[a])] += w * phi[a] * ny;
+      }
+    }
+  }
+  for (int i = 0; i < s.ndof; ++i)
+    if (s.fixed[i]) g[i] = 0.0;
+  // Adjoint of the midpoint Jacobian: R'((u + v)/2)^T z = dJ/dU.
+  Eigen::VectorXd res;
+  s.assemble(0.5 * (u + v), res, true);
+  const SparseMatrix transposed = s.jacobian.transpose();
+  Eigen::UmfPackLU<SparseMatrix> adjoint;
+  adjoint.compute(transposed);
+  MICROCOMP_REQUIRE(adjoint.info() == Eigen::Success, "flux_error_contributions",
+                    "the adjoint (transposed Jacobian) could not be factorised");
+  Eigen::VectorXd z = adjoint.solve(g);
+  // z - I z: the coarse P2 nodes are the refined mesh's vertices (same numbers),
+  // so I z takes z there and prolong_to_refined spreads it back.
+  MICROCOMP_REQUIRE(coarse.node_count() <= s.n1 && coarse.vertex_count <= s.n1,
+                    "flux_error_contributions", "the coarse mesh does not match the refined one");
+  NavierStokesSolution zc;
+  zc.velocity_r.resize(coarse.node_count());
+  zc.velocity_z.resize(coarse.node_count());
+  zc.pressure.resize(coarse.vertex_count);
+  for (int i = 0; i < coarse.node_count(); ++i)
+    zc.velocity_r[i] = z[s.dof_ur(i)], zc.velocity_z[i] = z[s.dof_uz(i)];
+  for (int k = 0; k < coarse.vertex_count; ++k) zc.pressure[k] = z[s.dof_p(k)];
+  const NavierStokesSolution iz = prolong_to_refined(coarse, refined, m, zc);
+  for (int i = 0; i < s.n2; ++i)
+    z[s.dof_ur(i)] -= iz.velocity_r[i], z[s.dof_uz(i)] -= iz.velocity_z[i];
+  for (int k = 0; k < s.n1; ++k) z[s.dof_p(k)] -= iz.pressure[k];
+  // J(u) - J(v) = -sum_i z_i R_i(v): each unknown's term shared equally by the
+  // triangles around it (the assembled R_i is small where v is nearly right;
+  // split element by element instead, its parts would be large and cancel).
+  s.assemble(v, res, false);
+  std::vector<int> sharing(s.ndof, 0);
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    int dofs[15];
+    s.local_dofs(t, dofs);
+    for (int a : dofs) ++sharing[a];
+  }
+  std::vector<double> contributions(m.triangle_count(), 0.0);
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    int dofs[15];
+    s.local_dofs(t, dofs);
+    for (int a : dofs)
+      if (!s.fixed[a]) contributions[t] -= z[a] * res[a] / sharing[a];
+  }
+  return contributions;
+}
 int NavierStokesSolver::pressure_dofs() const { return impl_->n1; }
 
 void NavierStokesSolver::set_boundary_conditions(std::vector<FlowBoundaryCondition> conditions) {
@@ -368,15 +461,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   options.validate();
   Impl& s = *impl_;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(s.ndof);
-  if (initial_guess != nullptr) {
-    MICROCOMP_REQUIRE(static_cast<int>(initial_guess->velocity_r.size()) == s.n2 &&
-                          static_cast<int>(initial_guess->velocity_z.size()) == s.n2 &&
-                          static_cast<int>(initial_guess->pressure.size()) == s.n1,
-                      "initial_guess", "does not match the mesh");
-    for (int i = 0; i < s.n2; ++i)
-      u[s.dof_ur(i)] = initial_guess->velocity_r[i], u[s.dof_uz(i)] = initial_guess->velocity_z[i];
-    for (int k = 0; k < s.n1; ++k) u[s.dof_p(k)] = initial_guess->pressure[k];
-  }
+  if (initial_guess != nullptr) u = s.unknowns_of(*initial_guess, "initial_guess");
   for (int i = 0; i < s.ndof; ++i)
     if (s.fixed[i]) u[i] = s.fixed_value[i];
 
@@ -388,7 +473,8 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   const double r0 = std::max(rnorm, std::numeric_limits<double>::min());
   NavierStokesSolution sol;
   int it = 0;
-  for (it = 1; it <= options.max_newton; ++it) {
+  bool have_factors = false;  // the LU holds a Jacobian of this solve
+  const auto factorise = [&] {
     if (!s.analysed) {
       // Symmetric strategy (AMD on A + A^T): the FE pattern is structurally
       // symmetric; no iterative refinement (Newton corrects the step anyway).
@@ -402,11 +488,35 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
       throw SolverError(what, "iteration " + std::to_string(it) +
                                   ": UMFPACK factorisation failed (singular Jacobian), residual " +
                                   format_number(rnorm));
+    have_factors = true;
+  };
+  const auto solve_step = [&] {
     const Eigen::VectorXd rhs = -res;
-    const Eigen::VectorXd step = s.lu.solve(rhs);
+    Eigen::VectorXd step = s.lu.solve(rhs);
     if (!step.allFinite())
       throw SolverError(what, "iteration " + std::to_string(it) +
                                   ": non-finite Newton step, residual " + format_number(rnorm));
+    return step;
+  };
+  for (it = 1; it <= options.max_newton; ++it) {
+    bool chord = options.reuse_factorisation && have_factors;
+    if (!chord) factorise();
+    Eigen::VectorXd step = solve_step();
+    Eigen::VectorXd trial;
+    double trial_norm = 0.0;
+    if (chord) {
+      // A chord step is kept only if it halves the residual; otherwise the
+      // Jacobian at u is factorised and the iteration is a Newton step.
+      trial = u + step;
+      s.assemble(trial, trial_res, false);  // chord: the Jacobian is not needed
+      trial_norm = s.residual_norm(trial_res);
+      if (!(std::isfinite(trial_norm) && trial_norm <= 0.5 * rnorm)) {
+        s.assemble(u, res, true);
+        factorise();
+        step = solve_step();
+        chord = false;
+      }
+    }
     // A full step below the tolerance: accept it without a line search (at
     // round-off the residual cannot decrease any more).
     double umax0 = 0, pmax0 = 0, du0 = 0, dp0 = 0;
@@ -422,9 +532,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
       break;
     }
     double alpha = 1.0;
-    Eigen::VectorXd trial;
-    double trial_norm = 0.0;
-    for (int bt = 0;; ++bt) {
+    for (int bt = 0; !chord; ++bt) {
       trial = u + alpha * step;
       s.assemble(trial, trial_res, true);
       trial_norm = s.residual_norm(trial_res);
@@ -453,12 +561,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
                                   format_number(rnorm / r0) + " of the first), update " +
                                   format_number(du / std::max(umax, 1e-300)) + " of max |u|");
   }
-  sol.velocity_r.resize(s.n2);
-  sol.velocity_z.resize(s.n2);
-  sol.pressure.resize(s.n1);
-  for (int i = 0; i < s.n2; ++i)
-    sol.velocity_r[i] = u[s.dof_ur(i)], sol.velocity_z[i] = u[s.dof_uz(i)];
-  for (int k = 0; k < s.n1; ++k) sol.pressure[k] = u[s.dof_p(k)];
+  sol = s.field_of(u);
   sol.newton_iterations = it;
   sol.residual = rnorm / r0;
   sol.converged = true;
@@ -539,6 +642,41 @@ FlowErrorNorms flow_error_norms(
   e.pressure_l2 = std::sqrt(std::max(0.0, ep - ep1 * ep1 / wsum));
   e.pressure_norm = std::sqrt(std::max(0.0, np - np1 * np1 / wsum));
   return e;
+}
+
+NavierStokesSolution prolong_to_refined(const meshes::QuadraticTriangleMesh& coarse,
+                                        const meshes::RefinedTriangleMesh& refined,
+                                        const meshes::QuadraticTriangleMesh& fine,
+                                        const NavierStokesSolution& solution) {
+  MICROCOMP_REQUIRE(fine.triangle_count() == static_cast<int>(refined.parent.size()) &&
+                        static_cast<int>(solution.velocity_r.size()) == coarse.node_count() &&
+                        static_cast<int>(solution.pressure.size()) == coarse.vertex_count,
+                    "prolongation", "the solution, the coarse and the refined mesh do not match");
+  NavierStokesSolution out;
+  out.converged = false;
+  out.message = "prolonged from the coarse mesh";
+  out.velocity_r.assign(fine.node_count(), 0.0);
+  out.velocity_z.assign(fine.node_count(), 0.0);
+  out.pressure.assign(fine.vertex_count, 0.0);
+  std::vector<char> done(fine.node_count(), 0);
+  for (int k = 0; k < fine.triangle_count(); ++k) {
+    const auto& parent = coarse.triangles[refined.parent[k]];
+    const meshes::TriangleGeometry g = meshes::triangle_geometry(
+        coarse.nodes[parent[0]], coarse.nodes[parent[1]], coarse.nodes[parent[2]]);
+    for (int node : fine.triangles[k]) {
+      if (done[node] != 0) continue;
+      done[node] = 1;
+      const std::array<double, 3> L = g.area_coordinates(fine.nodes[node]);
+      const meshes::P2Values N = meshes::p2_shape(L, g);
+      for (int a = 0; a < 6; ++a) {
+        out.velocity_r[node] += N.N[a] * solution.velocity_r[parent[a]];
+        out.velocity_z[node] += N.N[a] * solution.velocity_z[parent[a]];
+      }
+      if (node < fine.vertex_count)
+        for (int a = 0; a < 3; ++a) out.pressure[node] += L[a] * solution.pressure[parent[a]];
+    }
+  }
+  return out;
 }
 
 std::vector<meshes::VtuField> flow_vtu_fields(const NavierStokesProblem& problem,

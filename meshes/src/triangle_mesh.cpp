@@ -123,4 +123,107 @@ QuadraticTriangleMesh make_quadratic(const TriangleMesh& mesh) {
   return q;
 }
 
+RefinedTriangleMesh refine_uniformly(const TriangleMesh& mesh) {
+  // The midpoints are numbered exactly as make_quadratic numbers its midside
+  // nodes, so a coarse P2 field's nodal values are the refined mesh's vertex values.
+  const QuadraticTriangleMesh q = make_quadratic(mesh);
+  RefinedTriangleMesh r;
+  r.mesh.vertices = q.nodes;
+  r.mesh.triangles.reserve(4 * q.triangles.size());
+  r.mesh.triangle_region.reserve(4 * q.triangles.size());
+  r.parent.reserve(4 * q.triangles.size());
+  for (std::size_t t = 0; t < q.triangles.size(); ++t) {
+    const auto& n = q.triangles[t];  // v0 v1 v2 m01 m12 m20
+    const std::array<std::array<int, 3>, 4> children = {
+        {{n[0], n[3], n[5]}, {n[3], n[1], n[4]}, {n[5], n[4], n[2]}, {n[3], n[4], n[5]}}};
+    for (const auto& c : children) {
+      r.mesh.triangles.push_back(c);
+      r.mesh.triangle_region.push_back(q.triangle_region[t]);
+      r.parent.push_back(static_cast<int>(t));
+    }
+  }
+  r.mesh.edges.reserve(2 * q.edges.size());
+  for (const QuadraticTriangleMesh::Edge& e : q.edges) {
+    r.mesh.edges.push_back({e.a, e.mid, e.tag, e.boundary});
+    r.mesh.edges.push_back({e.mid, e.b, e.tag, e.boundary});
+  }
+  return r;
+}
+
+void label_longest_edges(TriangleMesh& mesh) {
+  const auto length2 = [&](int a, int b) {
+    const Point2 &p = mesh.vertices[a], &q = mesh.vertices[b];
+    return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y);
+  };
+  for (auto& t : mesh.triangles) {
+    int longest = 0;  // edge k joins t[k] and t[k+1]
+    for (int k = 1; k < 3; ++k)
+      if (length2(t[k], t[(k + 1) % 3]) > length2(t[longest], t[(longest + 1) % 3])) longest = k;
+    std::rotate(t.begin(), t.begin() + longest, t.end());
+  }
+}
+
+namespace {
+using EdgeKey = std::pair<int, int>;
+EdgeKey edge_key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+}  // namespace
+
+RefinedTriangleMesh refine_locally(const TriangleMesh& mesh, std::span<const char> marked) {
+  MICROCOMP_REQUIRE(marked.size() == mesh.triangles.size(), "marked",
+                    "needs one flag per triangle (" + std::to_string(mesh.triangles.size()) +
+                        "), got " + std::to_string(marked.size()));
+  // Edges to split, each with the midpoint vertex it will get.
+  std::map<EdgeKey, int> split;
+  for (std::size_t t = 0; t < marked.size(); ++t)
+    if (marked[t] != 0) split.emplace(edge_key(mesh.triangles[t][0], mesh.triangles[t][1]), -1);
+  // Closure: a triangle with any split edge splits its refinement edge too.
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& t : mesh.triangles) {
+      const EdgeKey ref = edge_key(t[0], t[1]);
+      if (split.count(ref) != 0) continue;
+      if (split.count(edge_key(t[1], t[2])) != 0 || split.count(edge_key(t[2], t[0])) != 0) {
+        split.emplace(ref, -1);
+        grew = true;
+      }
+    }
+  }
+  RefinedTriangleMesh r;
+  r.mesh.vertices = mesh.vertices;
+  for (auto& [edge, mid] : split) {
+    const Point2 &a = mesh.vertices[edge.first], &b = mesh.vertices[edge.second];
+    mid = static_cast<int>(r.mesh.vertices.size());
+    r.mesh.vertices.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
+  }
+  const auto midpoint = [&](int a, int b) {
+    const auto it = split.find(edge_key(a, b));
+    return it == split.end() ? -1 : it->second;
+  };
+  // Bisect on the refinement edge; a child bisects again where its refinement
+  // edge (one of the parent's other edges) is split.
+  const auto emit = [&](const std::array<int, 3>& t, int parent, auto&& self) -> void {
+    const int m = midpoint(t[0], t[1]);
+    if (m < 0) {
+      r.mesh.triangles.push_back(t);
+      r.mesh.triangle_region.push_back(mesh.triangle_region[parent]);
+      r.parent.push_back(parent);
+      return;
+    }
+    self(std::array<int, 3>{t[2], t[0], m}, parent, self);
+    self(std::array<int, 3>{t[1], t[2], m}, parent, self);
+  };
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    emit(mesh.triangles[t], static_cast<int>(t), emit);
+  for (const TaggedEdge& e : mesh.edges) {
+    const int m = midpoint(e.a, e.b);
+    if (m < 0) {
+      r.mesh.edges.push_back(e);
+      continue;
+    }
+    r.mesh.edges.push_back({e.a, m, e.tag, e.boundary});
+    r.mesh.edges.push_back({m, e.b, e.tag, e.boundary});
+  }
+  return r;
+}
+
 }  // namespace microcomp::meshes

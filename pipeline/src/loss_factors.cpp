@@ -65,15 +65,16 @@ Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::strin
   Table t{file_name,
           {"gap_height [m]", "pressure_drop [Pa]", "volume_flow [m^3/s]", "gap_pressure_drop [Pa]",
            "reynolds [-]", "mach [-]", "converged [-]", "unknowns [-]", "newton_iterations [-]",
-           "mach_above_0.3 [-]", "hole_reynolds [-]", "beyond_laminar [-]"},
+           "mach_above_0.3 [-]", "hole_reynolds [-]", "beyond_laminar [-]",
+           "volume_flow_error_estimate [-]", "mesh_adaptations [-]", "accurate [-]"},
           {}};
   for (const auto& row : table.rows)
     for (const auto& p : row.points)
       t.rows.push_back({p.gap_height, p.pressure_drop, p.converged ? p.volume_flow : 0.0,
                         p.converged ? p.gap_pressure_drop : 0.0, p.reynolds, p.mach,
                         p.converged ? 1.0 : 0.0, double(p.unknowns), double(p.newton_iterations),
-                        p.mach_warning ? 1.0 : 0.0, p.hole_reynolds,
-                        p.reynolds_warning ? 1.0 : 0.0});
+                        p.mach_warning ? 1.0 : 0.0, p.hole_reynolds, p.reynolds_warning ? 1.0 : 0.0,
+                        p.volume_flow_error, double(p.adaptations), p.accurate ? 1.0 : 0.0});
   return t;
 }
 

@@ -1,5 +1,6 @@
 // cfd benchmarks: the default loss-factor table (8 heights x 8 pressure drops,
-// Table 3-6 geometry; target < 60 s on 2 cores) and the time of one valve
+// Table 3-6 geometry; every point to 0.2 %, target < 60 s on 2 cores), against
+// the same table on one mesh without an estimate, and the time of one valve
 // Navier-Stokes point against the mesh size. Prints the regenerated table.
 // The 7 kPa valve transient (modal plate + squeeze film) through its ring-down:
 // target < 10 s on 2 cores.
@@ -20,28 +21,43 @@ static void BM_DefaultLossFactorTable(benchmark::State& state) {
   const cfd::ValveFlowGeometry geometry;  // Table 3-6
   const microcomp::physics::Gas air;
   cfd::LossFactorTable table;
+  cfd::LossFactorOptions options;
+  options.flow.flow_tolerance = 1e-4 * static_cast<double>(state.range(0));
   for (auto _ : state) {
-    table = cfd::generate_loss_factor_table(geometry, air);
+    table = cfd::generate_loss_factor_table(geometry, air, options);
     benchmark::DoNotOptimize(table);
   }
-  int failed = 0;
-  std::printf("\n h_um  maxRe  maxMa  warn failed  vel_dofs\n");
+  int failed = 0, inaccurate = 0;
+  double worst = 0.0;
+  std::printf("\n h_um  maxRe  maxMa  warn failed inaccurate max_error base_vel_dofs\n");
   for (const auto& r : table.rows) {
     failed += r.failed_points;
-    std::printf("%5.0f  %6.1f %5.3f  %d    %d      %d\n", r.gap_height * 1e6, r.max_reynolds,
-                r.max_mach, r.mach_warning ? 1 : 0, r.failed_points, r.velocity_dofs);
+    inaccurate += r.inaccurate_points;
+    worst = std::max(worst, r.max_volume_flow_error);
+    std::printf("%5.0f  %6.1f %5.3f  %d    %d      %d       %.2e    %d\n", r.gap_height * 1e6,
+                r.max_reynolds, r.max_mach, r.mach_warning ? 1 : 0, r.failed_points,
+                r.inaccurate_points, r.max_volume_flow_error, r.velocity_dofs);
   }
   for (const auto& r : table.rows)
     for (const auto& p : r.points)
       std::printf(
-          "point h %4.0f um dp %8.1f Pa conv %d Q %.5e m^3/s gap_dp %9.2f Pa Re %7.2f Ma %.3f it "
-          "%d\n",
+          "point h %4.0f um dp %8.1f Pa conv %d Q %.6e m^3/s err %.2e adapt %d unknowns %d "
+          "gap_dp %9.2f Pa Re %7.2f Ma %.3f it %d\n",
           r.gap_height * 1e6, p.pressure_drop, p.converged ? 1 : 0, p.volume_flow,
-          p.gap_pressure_drop, p.reynolds, p.mach, p.newton_iterations);
+          p.volume_flow_error, p.adaptations, p.unknowns, p.gap_pressure_drop, p.reynolds, p.mach,
+          p.newton_iterations);
   state.counters["points"] = 64;
   state.counters["failed"] = failed;
+  state.counters["inaccurate"] = inaccurate;
+  state.counters["max_error"] = worst;
 }
-BENCHMARK(BM_DefaultLossFactorTable)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// Arg: the flow tolerance in units of 1e-4 (20: the default 0.2 %; 0: one mesh, no estimate).
+BENCHMARK(BM_DefaultLossFactorTable)
+    ->Arg(20)
+    ->Arg(0)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // One point (h = 10 um, dp = 5 kPa, from rest) against elements across the gap.
 static void BM_ValvePointVsMesh(benchmark::State& state) {
@@ -49,6 +65,7 @@ static void BM_ValvePointVsMesh(benchmark::State& state) {
   geometry.gap_height = 10e-6;
   cfd::ValveFlowOptions options;
   options.mesh.elements_across_gap = static_cast<int>(state.range(0));
+  options.flow_tolerance = 0.0;  // the one mesh of the argument, no adaptation
   const std::vector<double> dps = {5000.0};
   cfd::ValveFlowSweep sweep;
   for (auto _ : state) {

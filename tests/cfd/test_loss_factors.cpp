@@ -3,6 +3,7 @@
 // input. (The Eq. 3-22 fit itself is the fit module's, tested there.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ TEST(LossFactorTable, KeepsConvergedPointsAndMarksFailedOnes) {
   o.flow.mesh.elements_across_gap = 4;  // coarse: this test checks bookkeeping, not accuracy
   o.flow.newton.max_newton = 6;  // enough at 5 um (Re < 5), not at 40 um from rest (Re ~ 55+)
   o.flow.max_step_halvings = 0;
+  o.flow.flow_tolerance = 0.0;  // one mesh, no adaptation
   const cfd::LossFactorTable t = cfd::generate_loss_factor_table(kValve, kAir, o);
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_FALSE(t.complete);
@@ -48,6 +50,31 @@ TEST(LossFactorTable, KeepsConvergedPointsAndMarksFailedOnes) {
   const cfd::LossFactorTable s = cfd::generate_loss_factor_table(kValve, kAir, serial);
   EXPECT_EQ(s.rows[0].points[1].volume_flow, ok.points[1].volume_flow);
   EXPECT_EQ(s.rows[0].points[1].gap_pressure_drop, ok.points[1].gap_pressure_drop);
+}
+
+TEST(LossFactorTable, PointsAboveTheFlowToleranceAreKeptAndCounted) {
+  // A tolerance the coarse pair cannot meet, with no adaptation allowed: every
+  // point converges, carries its estimate, and is counted as not accurate.
+  cfd::LossFactorOptions o;
+  o.gap_heights = {5e-6};
+  o.pressure_drops = {500.0, 1000.0};
+  o.flow.mesh.elements_across_gap = 4;
+  o.flow.flow_tolerance = 1e-7;
+  o.flow.max_adaptations = 0;
+  const cfd::LossFactorTable t = cfd::generate_loss_factor_table(kValve, kAir, o);
+  const cfd::LossFactorRow& row = t.rows.at(0);
+  EXPECT_TRUE(t.complete);
+  EXPECT_FALSE(t.accurate);
+  EXPECT_EQ(row.converged_points, 2);
+  EXPECT_EQ(row.inaccurate_points, 2);
+  for (const cfd::ValveFlowPoint& p : row.points) {
+    EXPECT_FALSE(p.accurate);
+    EXPECT_GT(p.volume_flow_error, 1e-7);
+    EXPECT_LT(p.volume_flow_error, 0.05);  // a coarse but sane pair
+    EXPECT_NE(p.message.find("above the tolerance"), std::string::npos) << p.message;
+  }
+  EXPECT_EQ(row.max_volume_flow_error,
+            std::max(row.points[0].volume_flow_error, row.points[1].volume_flow_error));
 }
 
 TEST(LossFactorTable, BadInputThrowsInputError) {

@@ -1,5 +1,7 @@
 // Mesh convergence of the valve Navier-Stokes flow Q at h = 10 and 40 um
-// (Table 3-6 geometry): under 0.5 % change at the next refinement. Slow (~20 s).
+// (Table 3-6 geometry): under 0.5 % change at the next refinement; and the
+// adaptive sweep's error estimate against a reference three uniform refinements
+// finer, at the widest gap and the largest drop (Re ~ 300). Slow (~4 min).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,8 +9,10 @@
 #include <vector>
 
 #include "microcomp/cfd/navier_stokes.hpp"
+#include "microcomp/meshes/triangle_mesh.hpp"
 
 namespace cfd = microcomp::cfd;
+namespace mm = microcomp::meshes;
 
 namespace {
 const microcomp::physics::Gas kAir{};
@@ -30,6 +34,7 @@ TEST(ValveGapFlowConvergence, VolumeFlowChangesLessThanHalfAPercentAtTheNextRefi
     for (double refinement : {1.0, 1.5}) {
       cfd::ValveFlowOptions o;
       o.mesh.refinement = refinement;
+      o.flow_tolerance = 0.0;  // the given mesh only: this is a study of the mesh itself
       const cfd::ValveFlowSweep s = cfd::solve_valve_gap_flow(table_3_6(h), kAir, dps, o);
       ASSERT_TRUE(s.points.at(1).converged) << s.points[1].message;
       q[k++] = s.points[1].volume_flow;
@@ -39,4 +44,49 @@ TEST(ValveGapFlowConvergence, VolumeFlowChangesLessThanHalfAPercentAtTheNextRefi
                 q[0], q[1], 100 * change);
     EXPECT_LT(change, 0.005);  // 0.5 %: below the digits Table 3-7 prints its xi to
   }
+}
+
+TEST(ValveGapFlowConvergence, AdaptiveEstimateHoldsAgainstAUniformlyRefinedReference) {
+  // h = 40 um, up to 15 kPa: the exit jet and the hole corner make Q converge
+  // non-monotonically on uniform meshes (+4.3 %, then -1.3 %), the case where a
+  // two-mesh estimate can agree by chance. Reference: the base mesh refined
+  // uniformly three times (nested, about 64x the unknowns), whose own error is
+  // bounded by its last change |Q_3 - Q_2|.
+  const cfd::ValveFlowGeometry g = table_3_6(40e-6);
+  const std::vector<double> dps = {2000.0, 8000.0, 15000.0};
+  const cfd::ValveFlowSweep adaptive = cfd::solve_valve_gap_flow(g, kAir, dps);
+  const cfd::ValveFlowPoint& p = adaptive.points.back();
+  ASSERT_TRUE(p.converged) << p.message;
+  ASSERT_TRUE(p.accurate) << p.message;
+
+  cfd::ValveFlowOptions one_mesh;
+  one_mesh.flow_tolerance = 0.0;
+  const cfd::ValveFlowSweep base = cfd::solve_valve_gap_flow(g, kAir, dps, one_mesh);
+  ASSERT_TRUE(base.points.back().converged) << base.points.back().message;
+  mm::TriangleMesh linear = cfd::make_valve_gap_mesh(g);
+  mm::label_longest_edges(linear);  // the numbering solve_valve_gap_flow's base mesh has
+  cfd::NavierStokesProblem problem = base.problem;
+  cfd::NavierStokesSolution field = base.last_solution;
+  double q[4] = {base.points.back().volume_flow, 0, 0, 0};
+  for (int level = 1; level <= 3; ++level) {
+    const mm::RefinedTriangleMesh r = mm::refine_uniformly(linear);
+    cfd::NavierStokesProblem fine = problem;
+    fine.mesh = mm::make_quadratic(r.mesh);
+    const cfd::NavierStokesSolution start =
+        cfd::prolong_to_refined(problem.mesh, r, fine.mesh, field);
+    cfd::NavierStokesSolver solver(fine);
+    cfd::NavierStokesOptions chord;
+    chord.reuse_factorisation = true;
+    field = solver.solve(chord, &start);
+    q[level] = -cfd::boundary_flux(fine, field, cfd::valve_inlet);
+    linear = r.mesh;
+    problem = std::move(fine);
+  }
+  const double reference_bound = std::abs(q[3] - q[2]) / q[3];
+  std::printf(
+      "h = 40 um, 15 kPa: uniform Q %.6e %.6e %.6e %.6e; adaptive Q %.6e (estimate %.3f %%, "
+      "%d unknowns); difference to the reference %.3f %% (reference's own bound %.3f %%)\n",
+      q[0], q[1], q[2], q[3], p.volume_flow, 100 * p.volume_flow_error, p.unknowns,
+      100 * (p.volume_flow / q[3] - 1), 100 * reference_bound);
+  EXPECT_LE(std::abs(p.volume_flow / q[3] - 1), p.volume_flow_error + reference_bound);
 }

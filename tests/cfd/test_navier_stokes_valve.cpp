@@ -134,3 +134,99 @@ TEST(ValveGapFlow, BadInputThrowsInputError) {
   const std::vector<double> bad = {1000.0, -5.0};
   EXPECT_THROW(cfd::solve_valve_gap_flow(table_3_6(10e-6), kAir, bad), microcomp::InputError);
 }
+
+namespace {
+
+/// The valve problem of Table 3-6 at gap h and drop dp on a labelled base mesh.
+struct ValveProblemOnMesh {
+  mm::TriangleMesh linear;
+  cfd::NavierStokesProblem problem;
+};
+
+ValveProblemOnMesh valve_problem(double h, double dp, double density) {
+  ValveProblemOnMesh v;
+  v.linear = cfd::make_valve_gap_mesh(table_3_6(h));
+  mm::label_longest_edges(v.linear);
+  v.problem.mesh = mm::make_quadratic(v.linear);
+  v.problem.viscosity = kAir.viscosity;
+  v.problem.density = density;
+  v.problem.boundary_conditions = {
+      cfd::pressure_opening(cfd::valve_inlet, dp, true, false), cfd::no_slip_wall(cfd::valve_wall),
+      cfd::pressure_opening(cfd::valve_outlet, 0.0), cfd::symmetry_axis(cfd::valve_axis)};
+  return v;
+}
+
+}  // namespace
+
+TEST(ValveGapFlow, ProlongationReproducesQuadraticVelocityAndLinearPressure) {
+  // The refined P2/P1 spaces contain the coarse ones: a field that is exactly
+  // quadratic (velocity) and linear (pressure) is reproduced at every refined
+  // node, for the uniform and for a local (bisection) refinement.
+  const ValveProblemOnMesh v = valve_problem(20e-6, 1000.0, kAir.density);
+  const auto ur = [](mm::Point2 p) { return 3e6 * p.x * p.x - 2e6 * p.x * p.y + 5e5 * p.y * p.y; };
+  const auto uz = [](mm::Point2 p) { return 1.0 + 4e3 * p.x - 7e6 * p.y * p.y; };
+  const auto pr = [](mm::Point2 p) { return 100.0 + 2e5 * p.x - 3e5 * p.y; };
+  cfd::NavierStokesSolution coarse;
+  for (const mm::Point2& p : v.problem.mesh.nodes) {
+    coarse.velocity_r.push_back(ur(p));
+    coarse.velocity_z.push_back(uz(p));
+  }
+  for (int k = 0; k < v.problem.mesh.vertex_count; ++k)
+    coarse.pressure.push_back(pr(v.problem.mesh.nodes[k]));
+  std::vector<char> every_third(v.linear.triangles.size(), 0);
+  for (std::size_t t = 0; t < every_third.size(); t += 3) every_third[t] = 1;
+  for (const mm::RefinedTriangleMesh& r :
+       {mm::refine_uniformly(v.linear), mm::refine_locally(v.linear, every_third)}) {
+    const mm::QuadraticTriangleMesh fine = mm::make_quadratic(r.mesh);
+    const cfd::NavierStokesSolution f = cfd::prolong_to_refined(v.problem.mesh, r, fine, coarse);
+    double worst = 0.0;
+    for (int i = 0; i < fine.node_count(); ++i) {
+      worst = std::max(worst, std::abs(f.velocity_r[i] - ur(fine.nodes[i])) / 3.0);
+      worst = std::max(worst, std::abs(f.velocity_z[i] - uz(fine.nodes[i])) / 8.0);
+    }
+    for (int k = 0; k < fine.vertex_count; ++k)
+      worst = std::max(worst, std::abs(f.pressure[k] - pr(fine.nodes[k])) / 400.0);
+    EXPECT_LT(worst, 1e-12);  // round-off of the area coordinates (|u| ~ 1-8 m/s, |p| ~ 400 Pa)
+  }
+}
+
+TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
+  // Coarse solution, prolonged to the uniform refinement, against the refined
+  // solution: the contributions sum to the change of the inlet flux. Exact for
+  // Stokes (linear); for Navier-Stokes exact but for the quadrature of the
+  // r-weighted convection (degree 6 against the degree-5 rule), which breaks the
+  // Galerkin orthogonality of the nested spaces by a small amount.
+  for (double density : {0.0, kAir.density}) {
+    const ValveProblemOnMesh v = valve_problem(40e-6, 2571.4, density);
+    cfd::NavierStokesSolver coarse_solver(v.problem);
+    cfd::NavierStokesOptions newton;
+    const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
+    cfd::NavierStokesSolution coarse;
+    for (double dp : ramp) {  // continuation in the drop
+      auto bcs = v.problem.boundary_conditions;
+      bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
+      coarse_solver.set_boundary_conditions(bcs);
+      coarse = coarse_solver.solve(newton, dp == ramp.front() ? nullptr : &coarse);
+    }
+    const mm::RefinedTriangleMesh r = mm::refine_uniformly(v.linear);
+    cfd::NavierStokesProblem fine_problem = coarse_solver.problem();
+    fine_problem.mesh = mm::make_quadratic(r.mesh);
+    cfd::NavierStokesSolver fine_solver(fine_problem);
+    const cfd::NavierStokesSolution start =
+        cfd::prolong_to_refined(v.problem.mesh, r, fine_problem.mesh, coarse);
+    const cfd::NavierStokesSolution fine = fine_solver.solve(newton, &start);
+    const std::vector<double> terms =
+        fine_solver.flux_error_contributions(fine, start, cfd::valve_inlet, v.problem.mesh, r);
+    double sum = 0.0, magnitude = 0.0;
+    for (double t : terms) sum += t, magnitude += std::abs(t);
+    const double change = cfd::boundary_flux(fine_problem, fine, cfd::valve_inlet) -
+                          cfd::boundary_flux(fine_problem, start, cfd::valve_inlet);
+    std::printf("rho %g: flux change %.5e, contributions %.5e (sum of magnitudes %.3e) m^3/s\n",
+                density, change, sum, magnitude);
+    EXPECT_GE(magnitude, std::abs(sum));
+    if (density == 0.0)
+      EXPECT_NEAR(sum / change, 1.0, 1e-6);  // Newton's tolerance 1e-9 of the fields
+    else
+      EXPECT_NEAR(sum / change, 1.0, 5e-3);  // measured 1e-3: the quadrature, see above
+  }
+}

@@ -153,3 +153,125 @@ TEST(TriangleMesh, BadInputThrowsInputError) {
   d.regions.push_back({{5.0, 5.0}, 3});
   EXPECT_THROW(mm::triangulate(d, c), microcomp::InputError);
 }
+
+namespace {
+
+/// Every edge of a conforming mesh is shared by two triangles, or by one on the
+/// boundary; a hanging node would leave an edge with one triangle inside.
+std::map<std::pair<int, int>, int> edge_use(const mm::TriangleMesh& m) {
+  std::map<std::pair<int, int>, int> use;
+  for (const auto& t : m.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      ++use[{std::min(a, b), std::max(a, b)}];
+    }
+  return use;
+}
+
+double signed_area(const mm::TriangleMesh& m, const std::array<int, 3>& t) {
+  const mm::Point2 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+  return 0.5 * ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
+}
+
+/// The refined mesh tiles its parents: every child is counter-clockwise, lies in
+/// its parent, and the children of a parent add up to its area.
+void expect_nested(const mm::TriangleMesh& coarse, const mm::RefinedTriangleMesh& r) {
+  std::vector<double> area(coarse.triangles.size(), 0.0);
+  ASSERT_EQ(r.parent.size(), r.mesh.triangles.size());
+  for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {
+    const auto& child = r.mesh.triangles[t];
+    const double a = signed_area(r.mesh, child);
+    EXPECT_GT(a, 0.0);
+    area[r.parent[t]] += a;
+    const auto& p = coarse.triangles[r.parent[t]];
+    const double parent_area = signed_area(coarse, p);
+    for (int v : child) {  // area coordinates of each child vertex in the parent
+      const mm::Point2 q = r.mesh.vertices[v];
+      for (int k = 0; k < 3; ++k) {
+        const mm::Point2 &b = coarse.vertices[p[(k + 1) % 3]], &c = coarse.vertices[p[(k + 2) % 3]];
+        const double sub = 0.5 * ((c.x - b.x) * (q.y - b.y) - (q.x - b.x) * (c.y - b.y));
+        EXPECT_GE(sub / parent_area, -1e-12);
+      }
+    }
+    EXPECT_EQ(r.mesh.triangle_region[t], coarse.triangle_region[r.parent[t]]);
+  }
+  for (std::size_t t = 0; t < coarse.triangles.size(); ++t)
+    EXPECT_NEAR(area[t], signed_area(coarse, coarse.triangles[t]),
+                1e-12 * signed_area(coarse, coarse.triangles[t]));
+}
+
+void expect_conforming(const mm::TriangleMesh& m) {
+  int boundary = 0;
+  for (const auto& [edge, n] : edge_use(m)) {
+    EXPECT_LE(n, 2);
+    if (n == 1) ++boundary;
+  }
+  int tagged_boundary = 0;
+  for (const auto& e : m.edges) tagged_boundary += e.boundary ? 1 : 0;
+  // every boundary edge lies on a tagged input segment: no hanging nodes inside
+  EXPECT_EQ(boundary, tagged_boundary);
+}
+
+double min_angle(const mm::TriangleMesh& m) { return mm::mesh_quality(m).min_angle_degrees; }
+
+}  // namespace
+
+TEST(TriangleMesh, UniformRefinementIsNestedConformingAndKeepsTags) {
+  mm::MeshSizeCriteria c;
+  c.max_size = 0.3;
+  const mm::TriangleMesh coarse = mm::triangulate(two_region_domain(), c);
+  const mm::RefinedTriangleMesh r = mm::refine_uniformly(coarse);
+  EXPECT_EQ(r.mesh.triangle_count(), 4 * coarse.triangle_count());
+  expect_nested(coarse, r);
+  expect_conforming(r.mesh);
+  // The refined vertices are the quadratic mesh's nodes, in its numbering.
+  const mm::QuadraticTriangleMesh q = mm::make_quadratic(coarse);
+  ASSERT_EQ(r.mesh.vertex_count(), q.node_count());
+  for (int i = 0; i < q.node_count(); ++i) {
+    EXPECT_EQ(r.mesh.vertices[i].x, q.nodes[i].x);
+    EXPECT_EQ(r.mesh.vertices[i].y, q.nodes[i].y);
+  }
+  // Tagged lengths are kept; the four children are similar to the parent.
+  const auto before = tagged_length(coarse, false), after = tagged_length(r.mesh, false);
+  for (const auto& [tag, len] : before) EXPECT_NEAR(after.at(tag), len, 1e-12 * len);
+  EXPECT_NEAR(min_angle(r.mesh), min_angle(coarse), 1e-9);
+}
+
+TEST(TriangleMesh, BisectionRefinesLocallyConformingAndWithBoundedAngles) {
+  mm::MeshSizeCriteria c;
+  c.max_size = 0.3;
+  mm::TriangleMesh m = mm::triangulate(two_region_domain(), c);
+  mm::label_longest_edges(m);
+  for (const auto& t : m.triangles) {  // v0-v1 is the longest edge
+    const auto len = [&](int a, int b) {
+      return std::hypot(m.vertices[a].x - m.vertices[b].x, m.vertices[a].y - m.vertices[b].y);
+    };
+    EXPECT_GE(len(t[0], t[1]), len(t[1], t[2]));
+    EXPECT_GE(len(t[0], t[1]), len(t[2], t[0]));
+    EXPECT_GT(signed_area(m, t), 0.0);
+  }
+  const auto lengths = tagged_length(m, false);
+  // Refine the triangles touching the corner (1, 0) twelve times.
+  double min_after_four = 180.0;
+  const int first = m.triangle_count();
+  for (int round = 1; round <= 12; ++round) {
+    std::vector<char> marked(m.triangles.size(), 0);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      for (int v : m.triangles[t])
+        if (std::hypot(m.vertices[v].x - 1.0, m.vertices[v].y) < 1e-12) marked[t] = 1;
+    const mm::RefinedTriangleMesh r = mm::refine_locally(m, marked);
+    expect_nested(m, r);
+    expect_conforming(r.mesh);
+    m = r.mesh;
+    if (round == 4) min_after_four = min_angle(m);
+  }
+  // Local: twelve halvings of the corner's neighbourhood add a few hundred
+  // triangles, not the 4^6 x a uniform refinement would.
+  EXPECT_LT(m.triangle_count(), first + 1000);
+  for (const auto& [tag, len] : lengths)
+    EXPECT_NEAR(tagged_length(m, false).at(tag), len, 1e-12 * len);
+  // Newest-vertex bisection makes at most four similarity classes of each first
+  // triangle, all within the first generations: later rounds add no new angle.
+  EXPECT_GE(min_angle(m), min_after_four - 1e-9);
+  EXPECT_THROW(mm::refine_locally(m, std::vector<char>(3, 1)), microcomp::InputError);
+}

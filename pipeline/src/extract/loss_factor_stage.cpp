@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <memory>
@@ -80,6 +81,13 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
                              ExtractOutput& out) {
   const std::string prefix = valve_prefix(device, valve);
   const cfd::LossFactorRow& row = w.table.rows.front();
+  double max_error = 0.0;
+  int inaccurate = 0;
+  for (const cfd::ValveFlowPoint& p : row.points) {
+    if (!p.converged) continue;
+    max_error = std::max(max_error, p.volume_flow_error);
+    if (!p.accurate) ++inaccurate;
+  }
   const nlohmann::ordered_json settings = {
       {"model", "axisymmetric Navier-Stokes (Taylor-Hood P2-P1), fit p = a1 Q + a2 Q^2"},
       {"gap_height", row.gap_height},
@@ -87,6 +95,8 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
       {"converged_points", row.converged_points},
       {"fit_rms_residual", w.loss_factors.fit.residual_rms},
       {"velocity_dofs", row.velocity_dofs},
+      {"flow_tolerance", cfd::ValveFlowOptions{}.flow_tolerance},
+      {"max_volume_flow_error_estimate", max_error},
       {"min_angle_deg", row.mesh_quality.min_angle_degrees},
       {"gap_alone_xi1", w.gap_alone.xi1.value},
       {"gap_alone_xi2", w.gap_alone.xi2.value},
@@ -119,6 +129,11 @@ void report_working_gap_flow(const Device& device, const Valve& valve, const Wor
     out.warnings.push_back(valve.name +
                            ": C_f fit to the Navier-Stokes points failed: " + cf.fit.message);
   }
+  if (inaccurate > 0)
+    out.warnings.push_back(fmt::format(
+        "{}: {} Navier-Stokes point(s) at the working gap above the flow tolerance {:g} "
+        "(largest estimate {:.3g}; marked accurate = 0 in valve_pressure_flow_navier_stokes.csv)",
+        valve.name, inaccurate, cfd::ValveFlowOptions{}.flow_tolerance, max_error));
   if (row.mach_warning)
     out.warnings.push_back(fmt::format("{}: Navier-Stokes points above Mach {:g}", valve.name,
                                        cfd::LossFactorOptions{}.flow.mach_warning));

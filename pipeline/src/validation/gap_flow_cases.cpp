@@ -47,7 +47,11 @@ std::vector<ValidationCase> gap_flow_cases() {
 
 /// Navier-Stokes on Table 3-6's valve, the full Table 3-7 grid (8 heights x 8
 /// drops, ~35 s on 2 cores): the lubrication limit at 5 um and the fit quality
-/// (judged), and the regenerated loss factors beside Table 3-7 (reported).
+/// (judged), and the regenerated loss factors beside Table 3-7 (reported). One
+/// mesh per height, no adaptation: these cases judge the model (its limit and
+/// its loss law; at 10 um the base mesh's Q is within 0.03 % of that of its
+/// uniform refinement). The accuracy of the adapted points is checked against
+/// uniformly refined references by the test suite.
 std::vector<ValidationCase> navier_stokes_cases() {
   const CsvTable t = CsvTable::embedded("validation/data/valve_geometry.csv");
   const CsvTable printed = CsvTable::embedded("validation/data/loss_factors_table_3_7.csv");
@@ -59,7 +63,8 @@ std::vector<ValidationCase> navier_stokes_cases() {
   gas.viscosity = quantity(t, "air_viscosity");
   gas.density = quantity(t, "air_density");
   gas.ambient_pressure = quantity(t, "atmospheric_pressure");
-  const cfd::LossFactorOptions options;  // Table 3-7's heights 5..40 um, 0.5..15 kPa
+  cfd::LossFactorOptions options;  // Table 3-7's heights 5..40 um, 0.5..15 kPa
+  options.flow.flow_tolerance = 0.0;
   const cfd::LossFactorTable table = cfd::generate_loss_factor_table(geometry, gas, options);
   const std::vector<LossFactorRowFit> fits = fit_loss_factor_rows(table);
   const auto value = [](const std::optional<fit::LossFactorFit>& f, auto member) {

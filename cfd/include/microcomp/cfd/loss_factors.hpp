@@ -48,12 +48,14 @@ struct LossFactorOptions {
 struct LossFactorRow {
   double gap_height = 0.0;  ///< h, m
   std::vector<ValveFlowPoint>
-      points;                     ///< one per pressure drop; failed ones have converged = false
-  int converged_points = 0;       ///< points a loss-factor fit may use
-  double max_reynolds = 0.0;      ///< over the converged points (Eq. 3-8 at r1)
-  double max_mach = 0.0;          ///< over the converged points (Eq. 3-10 at r1)
-  bool mach_warning = false;      ///< some point above ValveFlowOptions::mach_warning
-  bool reynolds_warning = false;  ///< some point above ValveFlowOptions::laminar_reynolds
+      points;                 ///< one per pressure drop; failed ones have converged = false
+  int converged_points = 0;   ///< points a loss-factor fit may use
+  int inaccurate_points = 0;  ///< converged, but the estimate of Q above the tolerance
+  double max_volume_flow_error = 0.0;  ///< largest estimate of the converged points
+  double max_reynolds = 0.0;           ///< over the converged points (Eq. 3-8 at r1)
+  double max_mach = 0.0;               ///< over the converged points (Eq. 3-10 at r1)
+  bool mach_warning = false;           ///< some point above ValveFlowOptions::mach_warning
+  bool reynolds_warning = false;       ///< some point above ValveFlowOptions::laminar_reynolds
   int failed_points = 0;
   meshes::MeshQuality mesh_quality;
   int velocity_dofs = 0;
@@ -63,6 +65,7 @@ struct LossFactorRow {
 
 struct LossFactorTable {
   bool complete = false;            ///< every point of every row converged
+  bool accurate = false;            ///< ... and met the flow tolerance
   std::vector<LossFactorRow> rows;  ///< one per gap height, in the order of options.gap_heights
   ValveFlowGeometry geometry;
   physics::Gas gas;

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -85,6 +86,12 @@ struct NavierStokesOptions {
                            ///< than rel_tol times their maxima
   int max_newton = 30;     ///< iterations before SolverError
   int max_backtracks = 8;  ///< line-search halvings per iteration
+  /// Chord (simplified Newton) iterations: keep the LU factors of the Jacobian
+  /// while each step at least halves the residual, refactorising only when it
+  /// does not. From a close start (a prolonged coarse solution) the chord steps
+  /// converge linearly at a rate of the start's error, and each costs one
+  /// back-substitution instead of a factorisation.
+  bool reuse_factorisation = false;
 
   /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks").
   void validate() const;
@@ -122,6 +129,24 @@ class NavierStokesSolver {
                              const NavierStokesSolution* initial_guess = nullptr,
                              const std::string& context = {});
 
+  /// Goal-oriented (dual-weighted residual) split of J(solution) - J(approximation)
+  /// by triangle, J the flux boundary_flux(tag). R(u) = 0 at the converged
+  /// `solution` u; the residual is quadratic in U (convection), so
+  /// R(v) = R'((u + v) / 2) (v - u) exactly, and with the adjoint z of that
+  /// midpoint Jacobian, R'((u + v)/2)^T z = dJ/dU, J(u) - J(v) = -z . R(v) (exact
+  /// but for the outlet's backflow switch). The terms -z_i R_i(v) of the unknowns
+  /// are shared equally among the triangles around each unknown.
+  /// `approximation` is the solution of `coarse` prolonged to this mesh, the
+  /// uniform refinement `refined` of it. Its residual vanishes against every
+  /// coarse test function (Galerkin orthogonality of nested spaces), so z may be
+  /// replaced by z - I z, I z its interpolant in the coarse space, without
+  /// changing the sum; the entries are then local (no cancelling of large terms
+  /// of both signs) and say where the coarse mesh loses flux.
+  std::vector<double> flux_error_contributions(const NavierStokesSolution& solution,
+                                               const NavierStokesSolution& approximation, int tag,
+                                               const meshes::QuadraticTriangleMesh& coarse,
+                                               const meshes::RefinedTriangleMesh& refined);
+
   int velocity_dofs() const;  ///< 2 x P2 nodes
   int pressure_dofs() const;  ///< P1 vertices
 
@@ -153,6 +178,15 @@ FlowErrorNorms flow_error_norms(
     const NavierStokesProblem& problem, const NavierStokesSolution& solution,
     const std::function<std::array<double, 2>(double, double)>& velocity,
     const std::function<double(double, double)>& pressure);
+
+/// A solution on `coarse` carried to the P2 mesh of its uniform refinement
+/// (`fine` = make_quadratic(refined.mesh)). Exact: the refined P2 velocity and P1
+/// pressure spaces contain the coarse ones, so interpolating at the fine nodes
+/// reproduces the coarse field. The start of Newton on the refined mesh.
+NavierStokesSolution prolong_to_refined(const meshes::QuadraticTriangleMesh& coarse,
+                                        const meshes::RefinedTriangleMesh& refined,
+                                        const meshes::QuadraticTriangleMesh& fine,
+                                        const NavierStokesSolution& solution);
 
 /// Fields for meshes::write_vtu on problem.mesh: "velocity_m_s" (2 components)
 /// and "pressure_Pa" (P1, interpolated to the midside nodes).
@@ -238,6 +272,27 @@ struct ValveFlowOptions {
   double laminar_reynolds = 2000.0;
   /// Backflow stabilisation on the outlet (entrainment through the top face).
   bool outlet_backflow_stabilization = true;
+  /// Discretisation accuracy of Q. The points of a sweep share a mesh M that
+  /// is adapted to them: each is solved on M and on its uniform refinement R(M)
+  /// (nested: the refined spaces contain the coarse ones), and Q of R(M) is
+  /// reported with an estimate of its relative error: the sum of the magnitudes
+  /// of the goal-oriented contributions to Q_R - Q_M per triangle of M
+  /// (NavierStokesSolver::flux_error_contributions), over Q_R. It is at least
+  /// |Q_R - Q_M| / Q_R, and no cancellation between regions can make it small.
+  /// It bounds the error of Q_R whenever Q converges at least linearly in the
+  /// element size: the re-entrant corners at the hole edge and the plate rim
+  /// limit the flux to an order 2 lambda ~ 1.09 (lambda = 0.5445, the Stokes
+  /// corner exponent of a 270-degree corner); smooth regions converge faster.
+  /// While a point's estimate is above this, the triangles of M holding
+  /// marking_fraction of the contributions are halved (two newest-vertex
+  /// bisections) and the pair is solved again. 0: one mesh (M), no estimate.
+  double flow_tolerance = 2e-3;
+  /// Adaptations of M a sweep may take; a point still above flow_tolerance after
+  /// the last is kept with its estimate and counted as not accurate.
+  int max_adaptations = 8;
+  /// Doerfler marking: the fewest elements holding this share of the summed
+  /// indicator are bisected in an adaptation.
+  double marking_fraction = 0.5;
   /// Called after each pressure drop of a sweep, converged or failed (progress
   /// reporting). Sweeps of a table run on several threads: it must be thread-safe.
   std::function<void()> point_done;
@@ -263,25 +318,34 @@ struct ValveFlowPoint {
   bool mach_warning = false;  ///< mach > options.mach_warning: incompressibility is doubtful
   /// reynolds or hole_reynolds > options.laminar_reynolds: laminar flow is doubtful.
   bool reynolds_warning = false;
-  int newton_iterations = 0;  ///< total, including continuation steps
-  int unknowns = 0;           ///< velocity + pressure degrees of freedom of its mesh
+  int newton_iterations = 0;  ///< total over the meshes, including continuation steps
+  int unknowns = 0;           ///< velocity + pressure degrees of freedom of its (finest) mesh
+  /// Estimated relative discretisation error of volume_flow (see
+  /// ValveFlowOptions::flow_tolerance); NaN when no estimate was asked for.
+  double volume_flow_error = std::numeric_limits<double>::quiet_NaN();
+  int adaptations = 0;    ///< adaptations of the sweep's mesh before the estimate met the tolerance
+  bool accurate = false;  ///< converged with volume_flow_error <= flow_tolerance (or no tolerance)
 };
 
 /// Pressure-flow points of one gap height, solved in the order of
 /// `pressure_drops` by continuation (each from the previous converged point).
 struct ValveFlowSweep {
   std::vector<ValveFlowPoint> points;  ///< one per requested pressure drop, same order
-  meshes::MeshQuality mesh_quality;
+  meshes::MeshQuality mesh_quality;    ///< of the base mesh, as the dofs
   int velocity_dofs = 0;
   int pressure_dofs = 0;
-  NavierStokesProblem problem;         ///< mesh and boundary conditions of the last point
-  NavierStokesSolution last_solution;  ///< field of the last converged point (for VTU)
+  /// The last converged point on the finest mesh it was solved on (for VTU).
+  NavierStokesProblem problem;
+  NavierStokesSolution last_solution;
 };
 
-/// Solves the valve flow at every pressure drop (Pa, > 0). A point whose Newton
-/// iteration fails is kept with converged = false and the SolverError message
-/// (h, dp, iteration, residual); the sweep continues from the last converged
-/// point. Throws InputError for bad geometry, gas or options.
+/// Solves the valve flow at every pressure drop (Pa, > 0), each to the accuracy
+/// options.flow_tolerance on nested meshes: the base mesh by continuation in the
+/// drop, each refinement by Newton (chord iterations) from the prolonged field of
+/// the level below. A point whose Newton iteration fails is kept with
+/// converged = false and the SolverError message (h, dp, iteration, residual);
+/// the sweep continues from the last converged point.
+/// Throws InputError for bad geometry, gas or options.
 ValveFlowSweep solve_valve_gap_flow(const ValveFlowGeometry& geometry, const physics::Gas& gas,
                                     std::span<const double> pressure_drops,
                                     const ValveFlowOptions& options = {});

@@ -75,6 +75,12 @@ struct TriangleGeometry {
     return {L[0] * vertices[0].x + L[1] * vertices[1].x + L[2] * vertices[2].x,
             L[0] * vertices[0].y + L[1] * vertices[1].y + L[2] * vertices[2].y};
   }
+  /// The area coordinates of p (inverse of point_at; outside the triangle some are < 0).
+  std::array<double, 3> area_coordinates(const Point2& p) const {
+    const double dx = p.x - vertices[0].x, dy = p.y - vertices[0].y;
+    const double L1 = dLdx[1] * dx + dLdy[1] * dy, L2 = dLdx[2] * dx + dLdy[2] * dy;
+    return {1.0 - L1 - L2, L1, L2};
+  }
 };
 
 inline TriangleGeometry triangle_geometry(const Point2& p0, const Point2& p1, const Point2& p2) {

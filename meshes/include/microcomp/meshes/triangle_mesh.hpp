@@ -139,4 +139,37 @@ struct QuadraticTriangleMesh {
 /// Adds one midside node per edge (shared between the two triangles of an edge).
 QuadraticTriangleMesh make_quadratic(const TriangleMesh& mesh);
 
+/// A uniformly refined mesh and where each of its triangles came from.
+struct RefinedTriangleMesh {
+  TriangleMesh mesh;
+  /// Triangle 4 t + c (c = 0..3) is child c of the coarse triangle t: the three
+  /// corner triangles (at v0, v1, v2) and the middle one, all counter-clockwise.
+  std::vector<int> parent;
+};
+
+/// Uniform ("red") refinement: every triangle is split into four similar ones by
+/// its edge midpoints, so the element size halves and the angles are kept. The
+/// refined space contains the coarse one (nested meshes), which is what makes a
+/// two-mesh (Richardson) error estimate meaningful. Vertex k of the refined mesh
+/// is node k of make_quadratic(mesh): the coarse vertices, then the midpoints.
+/// Tagged edges are split in two with their tag, orientation and boundary flag;
+/// every child keeps its parent's region tag.
+RefinedTriangleMesh refine_uniformly(const TriangleMesh& mesh);
+
+/// Orders every triangle's vertices (a rotation, so still counter-clockwise) so
+/// that its longest edge is v0-v1: the refinement edge of newest-vertex bisection
+/// (refine_locally). Bisecting the longest edge first keeps the angles bounded.
+void label_longest_edges(TriangleMesh& mesh);
+
+/// Local refinement by newest-vertex bisection: every marked triangle is bisected
+/// on its refinement edge v0-v1 (midpoint m; children (v2, v0, m) and (v1, v2, m),
+/// whose refinement edges are the parent's other two edges), and so is every
+/// triangle sharing a split edge, until the mesh is conforming (each triangle
+/// ends as 1, 2, 3 or 4 pieces). Nested: every new triangle lies in one coarse
+/// triangle (`parent`, here in no fixed order of children). Tagged edges are split
+/// with their tag. The mesh must be labelled (label_longest_edges) once; the
+/// children carry the labels on, so repeated refinement keeps the angles of the
+/// first mesh's similarity classes.
+RefinedTriangleMesh refine_locally(const TriangleMesh& mesh, std::span<const char> marked);
+
 }  // namespace microcomp::meshes
