@@ -33,6 +33,29 @@ constexpr double kEdgeW[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
 
 using meshes::TriangleGeometry;
 
+/// The flux through the edges with `tag`, J = int u . n ds (times 2 pi r when
+/// axisymmetric), is linear in the nodal velocities: J = sum w_r u_r + w_z u_z.
+/// Calls add(node, w_r, w_z) for every quadrature point's share of each edge
+/// node (3-point Gauss, exact for P2 on a straight edge in planar geometry).
+template <class Add>
+void for_each_flux_weight(const NavierStokesProblem& problem, int tag, Add&& add) {
+  const auto& m = problem.mesh;
+  const bool axi = problem.geometry == FlowGeometry::axisymmetric;
+  for (const auto& edge : m.edges) {
+    if (edge.tag != tag) continue;
+    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
+    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
+    const double nx = dy / len, ny = -dx / len;  // outward: the domain is on the left
+    const int nodes[3] = {edge.a, edge.mid, edge.b};
+    for (int q = 0; q < 3; ++q) {
+      const double t = kEdgeT[q];
+      const double phi[3] = {(1 - t) * (1 - 2 * t), 4 * t * (1 - t), t * (2 * t - 1)};
+      const double w = kEdgeW[q] * len * (axi ? 2.0 * std::numbers::pi * (pa.x + t * dx) : 1.0);
+      for (int a = 0; a < 3; ++a) add(nodes[a], w * phi[a] * nx, w * phi[a] * ny);
+    }
+  }
+}
+
 TriangleGeometry triangle_geometry(const meshes::QuadraticTriangleMesh& m, int t) {
   const auto& tri = m.triangles[t];
   return meshes::triangle_geometry(m.nodes[tri[0]], m.nodes[tri[1]], m.nodes[tri[2]]);
@@ -381,23 +404,10 @@ std::vector<double> NavierStokesSolver::flux_error_contributions(
   // dJ/dU of the flux J = int u . n (2 pi r) ds over the edges with `tag` (as boundary_flux).
   Eigen::VectorXd g = Eigen::VectorXd::Zero(s.ndof);
   const auto& m = s.problem.mesh;
-  for (const auto& edge : m.edges) {
-    if (edge.tag != tag) continue;
-    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
-    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
-    const double nx = dy / len, ny = -dx / len;
-    const int nodes[3] = {edge.a, edge.mid, edge.b};
-    for (int q = 0; q < 3; ++q) {
-      const double t = kEdgeT[q];
-      const double phi[3] = {(1 - t) * (1 - 2 * t), 4 * t * (1 - t), t * (2 * t - 1)};
-      const double w =
-          kEdgeW[q] * len * (s.axisymmetric ? 2.0 * std::numbers::pi * (pa.x + t * dx) : 1.0);
-      for (int a = 0; a < 3; ++a) {
-        g[s.dof_ur(nodes[a])] += w * phi[a] * nx;
-        g[s.dof_uz(nodes[a])] += w * phi[a] * ny;
-      }
-    }
-  }
+  for_each_flux_weight(s.problem, tag, [&](int node, double wr, double wz) {
+    g[s.dof_ur(node)] += wr;
+    g[s.dof_uz(node)] += wz;
+  });
   for (int i = 0; i < s.ndof; ++i)
     if (s.fixed[i]) g[i] = 0.0;
   // Adjoint of the midpoint Jacobian: R'((u + v)/2)^T z = dJ/dU.
@@ -571,25 +581,10 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
 
 double boundary_flux(const NavierStokesProblem& problem, const NavierStokesSolution& solution,
                      int tag) {
-  const auto& m = problem.mesh;
-  const bool axi = problem.geometry == FlowGeometry::axisymmetric;
   double flux = 0.0;
-  for (const auto& edge : m.edges) {
-    if (edge.tag != tag) continue;
-    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
-    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
-    const double nx = dy / len, ny = -dx / len;
-    const int nodes[3] = {edge.a, edge.mid, edge.b};
-    for (int q = 0; q < 3; ++q) {
-      const double s = kEdgeT[q];
-      const double phi[3] = {(1 - s) * (1 - 2 * s), 4 * s * (1 - s), s * (2 * s - 1)};
-      const double x = pa.x + s * dx;
-      double un = 0.0;
-      for (int a = 0; a < 3; ++a)
-        un += phi[a] * (solution.velocity_r[nodes[a]] * nx + solution.velocity_z[nodes[a]] * ny);
-      flux += kEdgeW[q] * len * un * (axi ? 2.0 * std::numbers::pi * x : 1.0);
-    }
-  }
+  for_each_flux_weight(problem, tag, [&](int node, double wr, double wz) {
+    flux += wr * solution.velocity_r[node] + wz * solution.velocity_z[node];
+  });
   return flux;
 }
 
