@@ -16,7 +16,13 @@ namespace mp = microcomp::pipeline;
 
 TEST(LossFactorTableDefault, Table3_6GeometryIsConsistentAndPhysical) {
   const microcomp::physics::Gas air;
-  const cfd::LossFactorTable t = cfd::generate_loss_factor_table(cfd::ValveFlowGeometry{}, air);
+  // One mesh per height: this checks the table's physics and bookkeeping; the
+  // accuracy of adapted points is checked in the cfd suite, its cost in
+  // the benchmarks.
+  cfd::LossFactorOptions options;
+  options.flow.flow_tolerance = 0.0;
+  const cfd::LossFactorTable t =
+      cfd::generate_loss_factor_table(cfd::ValveFlowGeometry{}, air, options);
   ASSERT_EQ(t.rows.size(), 8u);
   const std::vector<mp::LossFactorRowFit> fits = mp::fit_loss_factor_rows(t);
   double previous_a1 = 1e300;
