@@ -423,6 +423,15 @@ std::vector<double> NavierStokesSolver::flux_error_contributions(
   // so I z takes z there and prolong_to_refined spreads it back.
   MICROCOMP_REQUIRE(coarse.node_count() <= s.n1 && coarse.vertex_count <= s.n1,
                     "flux_error_contributions", "the coarse mesh does not match the refined one");
+  // The numbering of a uniform refinement; 1e-12 m is round-off against the
+  // smallest element (a tenth of a micrometre).
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12; };
+  for (int i = 0; i < coarse.node_count(); ++i)
+    MICROCOMP_REQUIRE(
+        same(coarse.nodes[i].x, m.nodes[i].x) && same(coarse.nodes[i].y, m.nodes[i].y),
+        "flux_error_contributions",
+        "coarse node " + std::to_string(i) + " is not vertex " + std::to_string(i) +
+            " of the refined mesh (it must be the uniform refinement of coarse)");
   NavierStokesSolution zc;
   zc.velocity_r.resize(coarse.node_count());
   zc.velocity_z.resize(coarse.node_count());

@@ -94,6 +94,7 @@ void Valve::validate(const std::string& field) const {
       MICROCOMP_REQUIRE(std::isfinite(loss_table[i].xi2), f + ".xi2", "must be finite");
     }
   }
+  if (flow_model == ValveFlowModel::flow_table) flow_table.validate(field + ".flow_table");
 }
 
 double Valve::damping() const {

@@ -303,6 +303,9 @@ double Network::flow_between(int link, double p_up, double p_dn, const double* y
     return physics::curtain_mass_flow(v.flow_coefficient, v.orifice_diameter, z, rho_up,
                                       signed_root(dp, rp_));  // Eq. 4-12..4-17
   }
+  const double sign = dp >= 0.0 ? 1.0 : -1.0;
+  if (v.flow_model == ValveFlowModel::flow_table)
+    return sign * rho_up * v.flow_table.volume_flow(z, std::abs(dp), rho_up, gas_.viscosity);
   // Eq. 3-14 solved for Q: dp = a Q + b Q^2 (see Valve in compressor.hpp)
   double xi1 = v.xi1, xi2 = v.xi2;
   if (v.flow_model == ValveFlowModel::loss_table) {
@@ -328,7 +331,7 @@ double Network::flow_between(int link, double p_up, double p_dn, const double* y
   const double a = xi1 * physics::viscous_coefficient(gap, gas_.viscosity, z);
   const double b = xi2 * physics::inertial_coefficient(gap, rho_up, z);
   const double q = physics::quadratic_loss_flow(a, b, std::abs(dp));
-  return (dp >= 0.0 ? 1.0 : -1.0) * rho_up * q;
+  return sign * rho_up * q;
 }
 
 void Network::rhs(double t, const double* y, double* ydot) const {

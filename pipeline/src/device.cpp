@@ -548,6 +548,56 @@ void read_loss_table(const MapReader& m, const Context& ctx, ValveLumped& p) {
   p.loss_table_source = path.string();
 }
 
+/// The Navier-Stokes flows a `flow_table` valve interpolates: the
+/// valve_pressure_flow_navier_stokes.csv of `microcomp loss-factors` (columns
+/// gap_height, pressure_drop, volume_flow, converged, accurate and the geometry
+/// and gas of the table). Failed points are left out; the geometry must be this
+/// valve's (the flow of another r1, r2 or t_v does not apply).
+void read_flow_table(const MapReader& m, const Context& ctx, const Valve& v, ValveLumped& p) {
+  if (!m.has("flow_table"))
+    m.fail("flow_model",
+           "'flow_table' needs the key flow_table: the Navier-Stokes points "
+           "(valve_pressure_flow_navier_stokes.csv of `microcomp loss-factors`)");
+  std::filesystem::path path = m.text("flow_table");
+  if (path.is_relative()) path = ctx.base_dir / path;
+  if (!std::filesystem::exists(path)) m.fail("flow_table", "file not found: " + path.string());
+  const CsvTable t = CsvTable::load(path.string());
+  if (t.rows() == 0) m.fail("flow_table", path.string() + " has no rows");
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
+  const std::array<std::pair<const char*, double>, 3> geometry = {
+      {{"hole_radius", v.seat_hole_radius},
+       {"plate_radius", v.plate_radius},
+       {"plate_thickness", v.plate_thickness}}};
+  lumped::FlowTable& table = p.flow_table;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    for (const auto& [column, value] : geometry)
+      if (!same(t.number_as(i, column, Dimension::length()), value))
+        throw InputError(column,
+                         fmt::format("the table is for {} = {} m, this valve has {} m", column,
+                                     t.number_as(i, column, Dimension::length()), value),
+                         t.where(i));
+    table.density = t.number_as(i, "density", Dimension::density());
+    table.viscosity = t.number_as(i, "viscosity", Dimension::viscosity());
+    if (t.number(i, "converged") == 0.0) continue;
+    if (t.number(i, "accurate") == 0.0) ++p.flow_table_inaccurate_points;
+    const double h = t.number_as(i, "gap_height", Dimension::length());
+    if (table.rows.empty() || !same(table.rows.back().gap, h)) table.rows.push_back({h, {}, {}});
+    table.rows.back().pressure_drop.push_back(
+        t.number_as(i, "pressure_drop", Dimension::pressure()));
+    table.rows.back().volume_flow.push_back(
+        t.number_as(i, "volume_flow", Dimension::volume() / Dimension::time()));
+  }
+  try {
+    table.validate("flow_table");
+  } catch (const InputError& e) {
+    // Rows are counted per gap height and points per row, failed points left out.
+    throw InputError(m.field("flow_table"),
+                     fmt::format("{}: {} {}", path.string(), e.field(), e.message()),
+                     m.where("flow_table"));
+  }
+  p.flow_table_source = path.string();
+}
+
 Valve read_valve(const YAML::Node& node, const std::string& path, const std::vector<Valve>& valves,
                  const Context& ctx);
 
@@ -605,11 +655,12 @@ Valve read_valve(const YAML::Node& node, const std::string& path, const std::vec
            "expected 'coarse_solid', 'plate', 'kirchhoff_plate' or 'solid', got '" + model + "'");
   if (r.has("solid_layers")) v.solid_layers = r.integer("solid_layers", 1, kMaxSolidLayers);
   if (r.has("lumped")) {
-    const MapReader m(r.required("lumped"), r.field("lumped"), ctx,
-                      {"stiffness", "effective_mass", "damping_ratio", "restitution",
-                       "discharge_coefficient", "flow_coefficient", "face_area", "orifice_diameter",
-                       "reverse_leak_coefficient", "flow_model", "loss_factor_viscous",
-                       "loss_factor_inertial", "loss_table", "rest_gap", "lift_stop", "use"});
+    const MapReader m(
+        r.required("lumped"), r.field("lumped"), ctx,
+        {"stiffness", "effective_mass", "damping_ratio", "restitution", "discharge_coefficient",
+         "flow_coefficient", "face_area", "orifice_diameter", "reverse_leak_coefficient",
+         "flow_model", "loss_factor_viscous", "loss_factor_inertial", "loss_table", "flow_table",
+         "rest_gap", "lift_stop", "use"});
     ValveLumped& p = v.lumped;
     p.stiffness = m.optional_positive("stiffness", Dimension::stiffness());
     p.effective_mass = m.optional_positive("effective_mass", Dimension::mass());
@@ -628,15 +679,21 @@ Valve read_valve(const YAML::Node& node, const std::string& path, const std::vec
       p.flow_model = ValveFlowModel::navier_stokes;
     else if (flow == "loss_table")
       p.flow_model = ValveFlowModel::loss_table;
+    else if (flow == "flow_table")
+      p.flow_model = ValveFlowModel::flow_table;
     else
       m.fail("flow_model",
-             "expected 'bernoulli', 'lubrication', 'navier_stokes' or "
-             "'loss_table', got '" +
+             "expected 'bernoulli', 'lubrication', 'navier_stokes', 'loss_table' or "
+             "'flow_table', got '" +
                  flow + "'");
     if (p.flow_model == ValveFlowModel::loss_table)
       read_loss_table(m, ctx, p);
     else if (m.has("loss_table"))
       m.fail("loss_table", "is read only with flow_model: loss_table");
+    if (p.flow_model == ValveFlowModel::flow_table)
+      read_flow_table(m, ctx, v, p);
+    else if (m.has("flow_table"))
+      m.fail("flow_table", "is read only with flow_model: flow_table");
     p.loss_factor_viscous = m.optional_positive("loss_factor_viscous", Dimension::none());
     if (m.has("loss_factor_inertial"))
       p.loss_factor_inertial = m.quantity("loss_factor_inertial", Dimension::none());

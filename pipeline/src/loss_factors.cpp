@@ -63,19 +63,67 @@ Table loss_factor_csv(const cfd::LossFactorTable& table,
 
 Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::string& file_name) {
   Table t{file_name,
-          {"gap_height [m]", "pressure_drop [Pa]", "volume_flow [m^3/s]", "gap_pressure_drop [Pa]",
-           "reynolds [-]", "mach [-]", "converged [-]", "unknowns [-]", "newton_iterations [-]",
-           "mach_above_0.3 [-]", "hole_reynolds [-]", "beyond_laminar [-]",
-           "volume_flow_error_estimate [-]", "mesh_adaptations [-]", "accurate [-]"},
+          {"gap_height [m]",
+           "pressure_drop [Pa]",
+           "volume_flow [m^3/s]",
+           "gap_pressure_drop [Pa]",
+           "reynolds [-]",
+           "mach [-]",
+           "converged [-]",
+           "unknowns [-]",
+           "newton_iterations [-]",
+           "mach_above_0.3 [-]",
+           "hole_reynolds [-]",
+           "beyond_laminar [-]",
+           "volume_flow_error_estimate [-]",
+           "mesh_adaptations [-]",
+           "accurate [-]",
+           "hole_radius [m]",
+           "plate_radius [m]",
+           "plate_thickness [m]",
+           "density [kg/m^3]",
+           "viscosity [Pa s]"},
           {}};
+  const cfd::ValveFlowGeometry& g = table.geometry;
   for (const auto& row : table.rows)
     for (const auto& p : row.points)
-      t.rows.push_back({p.gap_height, p.pressure_drop, p.converged ? p.volume_flow : 0.0,
-                        p.converged ? p.gap_pressure_drop : 0.0, p.reynolds, p.mach,
-                        p.converged ? 1.0 : 0.0, double(p.unknowns), double(p.newton_iterations),
-                        p.mach_warning ? 1.0 : 0.0, p.hole_reynolds, p.reynolds_warning ? 1.0 : 0.0,
-                        p.volume_flow_error, double(p.adaptations), p.accurate ? 1.0 : 0.0});
+      t.rows.push_back({p.gap_height,
+                        p.pressure_drop,
+                        p.converged ? p.volume_flow : 0.0,
+                        p.converged ? p.gap_pressure_drop : 0.0,
+                        p.reynolds,
+                        p.mach,
+                        p.converged ? 1.0 : 0.0,
+                        double(p.unknowns),
+                        double(p.newton_iterations),
+                        p.mach_warning ? 1.0 : 0.0,
+                        p.hole_reynolds,
+                        p.reynolds_warning ? 1.0 : 0.0,
+                        p.volume_flow_error,
+                        double(p.adaptations),
+                        p.accurate ? 1.0 : 0.0,
+                        g.hole_radius,
+                        g.plate_radius,
+                        g.plate_thickness,
+                        table.gas.density,
+                        table.gas.viscosity});
   return t;
+}
+
+lumped::FlowTable flow_table_of(const cfd::LossFactorTable& table) {
+  lumped::FlowTable out;
+  out.density = table.gas.density;
+  out.viscosity = table.gas.viscosity;
+  for (const auto& row : table.rows) {
+    lumped::FlowTableRow r{row.gap_height, {}, {}};
+    for (const auto& p : row.points)
+      if (p.converged) {
+        r.pressure_drop.push_back(p.pressure_drop);
+        r.volume_flow.push_back(p.volume_flow);
+      }
+    if (r.pressure_drop.size() >= 2) out.rows.push_back(std::move(r));
+  }
+  return out;
 }
 
 Table published_loss_factors(const std::string& file_name) {

@@ -2,6 +2,8 @@
 # invariants), validation (against theory / the dissertation's setups), slow.
 microcomp_add_test(NAME lumped_theory SOURCES test_theory.cpp LIBS microcomp::lumped LABELS unit)
 microcomp_add_test(NAME lumped_valve SOURCES test_valve.cpp LIBS microcomp::lumped LABELS unit)
+microcomp_add_test(NAME lumped_flow_table SOURCES test_flow_table.cpp LIBS microcomp::lumped
+                   LABELS unit)
 microcomp_add_test(NAME lumped_input SOURCES test_input.cpp LIBS microcomp::lumped LABELS unit)
 microcomp_add_test(NAME lumped_compressor SOURCES test_compressor.cpp LIBS microcomp::lumped
                    LABELS validation)

@@ -170,3 +170,35 @@ TEST(LumpedValve, LossTableInterpolatesXiInGap) {
                    (6.0 * xi1 * g.viscosity * std::log(0.8 / 0.5));
   EXPECT_NEAR(tr.mass_flow[0].back(), m, 1e-10 * m);  // same h: round-off only
 }
+
+TEST(LumpedValve, FlowTableOfOneLossLawRunsThatLaw) {
+  // A flow table of Eq. 3-14 with xi1 = 0.97, xi2 = 7.11 at 5 and 30 um for air
+  // at P0: the valve between reservoirs must pass the law's flow at its lift,
+  // upstream gas denser than the table's (Reynolds similarity carries it).
+  const ml::Gas g;
+  const double xi1 = 0.97, xi2 = 7.11;
+  const auto law = [&](double h, double rho, double dp) {
+    const double a = xi1 * 6.0 * g.viscosity * std::log(0.8 / 0.5) / (kPi * h * h * h);
+    const double b = xi2 * rho / (4.0 * kPi * kPi * h * h * 1.3e-3 * 1.3e-3);
+    return 2.0 * dp / (a + std::sqrt(a * a + 4.0 * b * dp));
+  };
+  ml::Valve v;
+  v.flow_model = ml::ValveFlowModel::flow_table;
+  v.flow_table.density = g.density;
+  v.flow_table.viscosity = g.viscosity;
+  for (double h : {5e-6, 30e-6}) {
+    ml::FlowTableRow row{h, {}, {}};
+    for (double dp : {1000.0, 4000.0, 10000.0}) {
+      row.pressure_drop.push_back(dp);
+      row.volume_flow.push_back(law(h, g.density, dp));
+    }
+    v.flow_table.rows.push_back(row);
+  }
+  const double dp = 7000.0;
+  const auto tr = step_trace(v, dp, 8e-3);
+  const double h = tr.lift[0].back();
+  const double rho = g.density_at(g.ambient_pressure + dp);
+  const double m = rho * law(h, rho, dp);
+  EXPECT_NEAR(tr.mass_flow[0].back(), m, 1e-10 * m);                 // same h: round-off only
+  EXPECT_GT(std::abs(rho * law(h, g.density, dp) / m - 1.0), 1e-3);  // the density matters
+}

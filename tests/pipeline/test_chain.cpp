@@ -12,9 +12,11 @@
 
 #include "device_text.hpp"
 #include "microcomp/core/errors.hpp"
+#include "microcomp/physics/radial_gap.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
 #include "microcomp/pipeline/fit_command.hpp"
+#include "microcomp/pipeline/loss_factors.hpp"
 #include "microcomp/pipeline/progress.hpp"
 #include "microcomp/pipeline/simulate.hpp"
 
@@ -389,6 +391,91 @@ TEST(OneChain, AConstantLossTableRunsTheLubricationModelsCycle) {
   } catch (const microcomp::InputError& e) {
     EXPECT_EQ(e.field(), "gap_height");
     EXPECT_NE(e.location().find("row 2"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The Navier-Stokes points file (as `loss-factors` writes it) is what a
+// flow_table valve interpolates; points of one quadratic loss law over all
+// heights must run the cycle the lubrication model runs with that law.
+TEST(OneChain, AFlowTableOfOneLossLawRunsTheLubricationModelsCycle) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "microcomp-flow-table-test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "valve_pressure_flow_navier_stokes.csv";
+  namespace ph = microcomp::physics;
+  microcomp::cfd::LossFactorTable table;  // the valve of kDiscAndValve, Appendix B air
+  table.geometry.hole_radius = 0.5e-3;
+  table.geometry.plate_radius = 0.8e-3;
+  table.geometry.plate_thickness = 100e-6;
+  const ph::RadialGapGeometry gap{0.5e-3, 0.8e-3};
+  for (double h : {5e-6, 20e-6, 40e-6}) {
+    microcomp::cfd::LossFactorRow row;
+    row.gap_height = h;
+    for (double dp : {500.0, 5000.0, 10000.0, 15000.0}) {
+      microcomp::cfd::ValveFlowPoint p;
+      p.gap_height = h;
+      p.pressure_drop = dp;
+      p.converged = dp != 10000.0 || h != 20e-6;  // a failed point is left out
+      p.accurate = true;
+      p.volume_flow =
+          ph::quadratic_loss_flow(1.3 * ph::viscous_coefficient(gap, table.gas.viscosity, h),
+                                  4.0 * ph::inertial_coefficient(gap, table.gas.density, h), dp);
+      row.points.push_back(p);
+    }
+    table.rows.push_back(row);
+  }
+  mp::write_csv(mp::loss_factor_points_csv(table, file.filename().string()), file);
+  const auto device_with = [&](const std::string& flow) {
+    return mp::parse_device(std::string("schema: 1\nname: table\ndiaphragm:\n") + kDiscAndValve +
+                                R"(    lumped:
+      stiffness: 473 N/m
+      effective_mass: 7.49e-7 kg
+      damping_ratio: 0.1
+      face_area: 2e-6 m^2
+      discharge_coefficient: 1
+      use: [stiffness, effective_mass, damping_ratio, discharge_coefficient]
+)" + flow + "\n" + kOneStageAt1kHz,
+                            "table.yaml");
+  };
+  const mp::Device tabulated =
+      device_with("      flow_model: flow_table\n      flow_table: " + file.string());
+  const auto& rows = tabulated.valves[0].lumped.flow_table.rows;
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].pressure_drop.size(), 3u);  // the failed point is not interpolated
+  const mp::Device constant = device_with(
+      "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n"
+      "      loss_factor_inertial: 4");
+  const mp::SimulateOptions so = short_run(1, 8, false);
+  const mp::SimulateResult a = mp::run_simulate(tabulated, so);
+  const mp::SimulateResult b = mp::run_simulate(constant, so);
+  EXPECT_EQ(a.compressor.valve_at(0).flow_model, ml::ValveFlowModel::flow_table);
+  EXPECT_EQ(b.compressor.valve_at(0).flow_model, ml::ValveFlowModel::lubrication);
+  // The two flow laws agree to round-off, so the periodic states differ by the
+  // integration's error control only: integrated to rtol 1e-9 and a periodic
+  // criterion of 1e-9, their mean flows agree to 100 rtol of the flow (the
+  // amplification of seat-event timing, SolverOptions), where they pump.
+  ml::SolverOptions tight;
+  tight.relative_tolerance = 1e-9;
+  tight.periodic_tolerance = 1e-9;
+  const double back_pressure = 2000.0;
+  const ml::OperatingPoint pa = ml::solve_periodic(a.compressor, back_pressure, tight);
+  const ml::OperatingPoint pb = ml::solve_periodic(b.compressor, back_pressure, tight);
+  ASSERT_TRUE(pa.converged) << pa.message;
+  ASSERT_TRUE(pb.converged) << pb.message;
+  ASSERT_GT(pb.outlet_mass_flow, 0.0);
+  EXPECT_NEAR(pa.outlet_mass_flow, pb.outlet_mass_flow,
+              100.0 * tight.relative_tolerance * pb.outlet_mass_flow);
+
+  // A table of another valve's geometry is refused, naming the column and row.
+  table.geometry.plate_radius = 0.9e-3;
+  mp::write_csv(mp::loss_factor_points_csv(table, file.filename().string()), file);
+  try {
+    device_with("      flow_model: flow_table\n      flow_table: " + file.string());
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "plate_radius");
+    EXPECT_NE(e.location().find("row 1"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
 }

@@ -216,6 +216,7 @@ void flow_inputs(const Device& device, std::size_t index, const ValveDerivation*
           }));
       break;
     case ValveFlowModel::loss_table:
+    case ValveFlowModel::flow_table:
       break;  // the table itself is the input (recorded when the model is built)
   }
 }
@@ -382,6 +383,51 @@ std::vector<Candidate> stage_candidates(const Device& device, std::size_t j,
   return out;
 }
 
+/// The lumped valve's flow law from the device's choice; a table the law
+/// interpolates is recorded as an input of its own (its file and range).
+void set_flow_law(const std::string& component, const ValveLumped& l,
+                  std::map<std::string, double>& x, lumped::Valve& lv,
+                  std::vector<LumpedInput>& inputs) {
+  switch (l.flow_model) {
+    case ValveFlowModel::bernoulli:
+      lv.flow_model = lumped::ValveFlowModel::bernoulli;
+      lv.flow_coefficient = x["flow_coefficient"];
+      return;
+    case ValveFlowModel::loss_table:
+      lv.flow_model = lumped::ValveFlowModel::loss_table;  // Eq. 3-14 with xi1(h), xi2(h)
+      lv.loss_table = l.loss_table;
+      inputs.push_back(
+          {component, "loss_table_heights", double(lv.loss_table.size()), "-",
+           "device: " + l.loss_table_source,
+           fmt::format("xi1(h), xi2(h) interpolated linearly in the gap between {:g} and {:g} um, "
+                       "held at the end values outside",
+                       lv.loss_table.front().gap * 1e6, lv.loss_table.back().gap * 1e6)});
+      return;
+    case ValveFlowModel::flow_table: {
+      lv.flow_model = lumped::ValveFlowModel::flow_table;  // Q(h, dp) interpolated
+      lv.flow_table = l.flow_table;
+      const auto& rows = lv.flow_table.rows;
+      std::size_t points = 0;
+      for (const auto& row : rows) points += row.pressure_drop.size();
+      inputs.push_back(
+          {component, "flow_table_points", double(points), "-", "device: " + l.flow_table_source,
+           fmt::format("Q(h, dp) at {} gap heights {:g}..{:g} um, interpolated (Reynolds "
+                       "similarity in the gas, the loss law through neighbouring drops, the "
+                       "resistance R h^3 linear in h at fixed Q, the end heights' loss factors "
+                       "held outside); {} point(s) above their flow tolerance",
+                       rows.size(), rows.front().gap * 1e6, rows.back().gap * 1e6,
+                       l.flow_table_inaccurate_points)});
+      return;
+    }
+    case ValveFlowModel::lubrication:
+    case ValveFlowModel::navier_stokes:
+      lv.flow_model = lumped::ValveFlowModel::lubrication;  // Eq. 3-14
+      lv.xi1 = x["xi1"];
+      lv.xi2 = x["xi2"];
+      return;
+  }
+}
+
 std::string valve_role(std::size_t stage, bool inlet) {
   return fmt::format("stage {} {}", stage + 1, inlet ? "inlet" : "outlet");
 }
@@ -472,23 +518,7 @@ LumpedModel lumped_model_of(const Device& device, const DerivedModel& derived) {
     lv.lift_stop = x["lift_stop"];
     lv.inner_radius = v.seat_hole_radius;
     lv.outer_radius = v.plate_radius;
-    if (v.lumped.flow_model == ValveFlowModel::bernoulli) {
-      lv.flow_model = lumped::ValveFlowModel::bernoulli;
-      lv.flow_coefficient = x["flow_coefficient"];
-    } else if (v.lumped.flow_model == ValveFlowModel::loss_table) {
-      lv.flow_model = lumped::ValveFlowModel::loss_table;  // Eq. 3-14 with xi1(h), xi2(h)
-      lv.loss_table = v.lumped.loss_table;
-      model.inputs.push_back(
-          {component, "loss_table_heights", double(lv.loss_table.size()), "-",
-           "device: " + v.lumped.loss_table_source,
-           fmt::format("xi1(h), xi2(h) interpolated linearly in the gap between {:g} and {:g} um, "
-                       "held at the end values outside",
-                       lv.loss_table.front().gap * 1e6, lv.loss_table.back().gap * 1e6)});
-    } else {
-      lv.flow_model = lumped::ValveFlowModel::lubrication;  // Eq. 3-14
-      lv.xi1 = x["xi1"];
-      lv.xi2 = x["xi2"];
-    }
+    set_flow_law(component, v.lumped, x, lv, model.inputs);
     c.valves.push_back(lv);
   }
   if (!missing.empty()) throw_missing(missing);

@@ -38,16 +38,27 @@ constexpr int kRefinePoints = 4;
 // hit the housing long before in most devices).
 constexpr double kUnstoppedLiftWarning = 10.0;
 
+const char* flow_law_name(lumped::ValveFlowModel model) {
+  switch (model) {
+    case lumped::ValveFlowModel::bernoulli:
+      return "Bernoulli (Eq. 4-12..4-17)";
+    case lumped::ValveFlowModel::lubrication:
+      return "lubrication with loss factors (Eq. 3-14)";
+    case lumped::ValveFlowModel::loss_table:
+      return "lubrication with loss factors interpolated in the gap (Eq. 3-14)";
+    case lumped::ValveFlowModel::flow_table:
+      return "Navier-Stokes flow table Q(h, dp), interpolated";
+  }
+  return "";
+}
+
 /// Per flow-order valve: its flow model and where its damping came from.
 nlohmann::ordered_json valve_settings(const LumpedModel& model) {
   nlohmann::ordered_json valves = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < model.compressor.valves.size(); ++i) {
     const lumped::Valve& v = model.compressor.valves[i];
-    nlohmann::ordered_json entry = {
-        {"flow_model", v.flow_model == lumped::ValveFlowModel::bernoulli
-                           ? "Bernoulli (Eq. 4-12..4-17)"
-                           : "lubrication with loss factors (Eq. 3-14)"},
-        {"damping_ratio", v.damping_ratio}};
+    nlohmann::ordered_json entry = {{"flow_model", flow_law_name(v.flow_model)},
+                                    {"damping_ratio", v.damping_ratio}};
     for (const LumpedInput& in : model.inputs)
       if (in.component.starts_with(fmt::format("valve {} (", i + 1))) {
         if (entry.find("component") == entry.end()) entry["component"] = in.component;

@@ -10,6 +10,7 @@
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/radial_gap.hpp"
 #include "microcomp/cfd/radial_reynolds.hpp"
+#include "microcomp/lumped/flow_table.hpp"
 #include "microcomp/physics/radial_gap.hpp"
 #include "microcomp/pipeline/csv.hpp"
 #include "microcomp/pipeline/loss_factors.hpp"
@@ -45,6 +46,66 @@ std::vector<ValidationCase> gap_flow_cases() {
                   "pressure integrated over hole and gap; " + where)};
 }
 
+/// The largest relative error of the flow table at the points of `table` left
+/// out one at a time: every interior drop of a row (interpolated in the drop)
+/// or every point of an interior height (interpolated in the gap).
+struct LeftOut {
+  double error = 0.0, reference = 0.0, interpolated = 0.0, gap = 0.0, drop = 0.0;
+};
+
+void keep_worst(LeftOut& worst, const lumped::FlowTable& without, double h, double dp, double q) {
+  const double qi = without.volume_flow(h, dp, without.density, without.viscosity);
+  if (std::abs(qi / q - 1.0) > std::abs(worst.error)) worst = {qi / q - 1.0, q, qi, h, dp};
+}
+
+LeftOut leave_one_drop_out(const lumped::FlowTable& table) {
+  LeftOut worst;
+  for (std::size_t i = 0; i < table.rows.size(); ++i)
+    for (std::size_t j = 1; j + 1 < table.rows[i].pressure_drop.size(); ++j) {
+      lumped::FlowTable without = table;
+      auto& row = without.rows[i];
+      row.pressure_drop.erase(row.pressure_drop.begin() + long(j));
+      row.volume_flow.erase(row.volume_flow.begin() + long(j));
+      keep_worst(worst, without, row.gap, table.rows[i].pressure_drop[j],
+                 table.rows[i].volume_flow[j]);
+    }
+  return worst;
+}
+
+LeftOut leave_one_gap_out(const lumped::FlowTable& table) {
+  LeftOut worst;
+  for (std::size_t i = 1; i + 1 < table.rows.size(); ++i) {
+    lumped::FlowTable without = table;
+    without.rows.erase(without.rows.begin() + long(i));
+    const lumped::FlowTableRow& row = table.rows[i];
+    for (std::size_t j = 0; j < row.pressure_drop.size(); ++j)
+      keep_worst(worst, without, row.gap, row.pressure_drop[j], row.volume_flow[j]);
+  }
+  return worst;
+}
+
+/// How far the lumped valve's flow table can be trusted between its points:
+/// each Navier-Stokes point predicted from the table without it. Leaving a
+/// point out doubles the spacing there, so the interpolation error of the
+/// whole table is about a quarter of these (second order). Reported, not
+/// judged: the figure measures the table's spacing, not a model to a reference.
+std::vector<ValidationCase> flow_table_cases(const cfd::LossFactorTable& table) {
+  const lumped::FlowTable ft = flow_table_of(table);
+  std::vector<ValidationCase> cases;
+  const auto add = [&](const char* name, const char* how, const LeftOut& w) {
+    cases.push_back(report_only(
+        fmt::format("gap_flow.flow_table.leave_one_{}_out", name), "Navier-Stokes point",
+        w.reference, w.interpolated, "m^3/s",
+        fmt::format("largest error {:+.3f} % of the {} points interpolated {} with the point left "
+                    "out, at h = {:g} um, dp = {:g} Pa; the full table's spacing is half as wide "
+                    "(error about a quarter, second order)",
+                    100.0 * w.error, ft.rows.size(), how, w.gap * 1e6, w.drop)));
+  };
+  add("drop", "in the drop", leave_one_drop_out(ft));
+  add("gap", "in the gap", leave_one_gap_out(ft));
+  return cases;
+}
+
 /// Navier-Stokes on Table 3-6's valve, the full Table 3-7 grid (8 heights x 8
 /// drops, ~35 s on 2 cores): the lubrication limit at 5 um and the fit quality
 /// (judged), and the regenerated loss factors beside Table 3-7 (reported). One
@@ -71,7 +132,7 @@ std::vector<ValidationCase> navier_stokes_cases() {
     return f ? (*f).*member : fit::Estimate{"", "", std::nan(""), 0.0};
   };
 
-  std::vector<ValidationCase> cases;
+  std::vector<ValidationCase> cases = flow_table_cases(table);
   const cfd::LossFactorRow& thin = table.rows.front();
   cases.push_back(compare(
       "gap_flow.navier_stokes.lubrication_limit_5um.xi1_gap_alone", "Reynolds theory: xi1 = 1", 1.0,

@@ -22,6 +22,7 @@
 //             (seat impact and lift-off are CVODE root-finding events)
 //   flow      Bernoulli: m = C_f pi D z sqrt(2 rho_up |dP|)             Eq. 4-12..4-17
 //             lubrication / loss table: Eq. 3-14 solved for Q           (see Valve)
+//             flow table: Q(h, dp) interpolated                         (see FlowTable)
 //             sealed-reverse leak when seated: m = beta dP (dP < 0)     Eq. 5-1..5-3
 // The gas flows from high to low pressure; rho_up is the density on the side it
 // comes from.
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "microcomp/core/modal_receptance.hpp"
+#include "microcomp/lumped/flow_table.hpp"
 #include "microcomp/physics/gas.hpp"
 
 namespace microcomp::lumped {
@@ -50,7 +52,8 @@ enum class ValveResponse {
 enum class ValveFlowModel {
   bernoulli,    // m = C_f pi D z sqrt(2 rho_up |dP|)             (Eq. 4-12..4-17)
   lubrication,  // Eq. 3-14 with constant xi1, xi2 (radial gap r1 -> r2, gap h = z)
-  loss_table    // Eq. 3-14 with xi1(h), xi2(h) interpolated linearly in h (clamped)
+  loss_table,   // Eq. 3-14 with xi1(h), xi2(h) interpolated linearly in h (clamped)
+  flow_table    // Q(h, dp) interpolated in a computed table (FlowTable, flow_table.hpp)
 };
 
 /// One row of a loss-factor table (Table 3-7 form).
@@ -99,6 +102,7 @@ struct Valve {
   double xi1 = 1.0;                         // -, lubrication model
   double xi2 = 0.0;                         // -, lubrication model
   std::vector<LossFactorPoint> loss_table;  // loss_table model, gaps increasing
+  FlowTable flow_table;                     // flow_table model: Q(h, dp) for this r1, r2
   double reverse_leak_coefficient = 0.0;    // kg/(s Pa), beta (Eq. 5-1); sccm_per_kpa()
   // ideal response: open area when P_up > P_down; 0 means the port area pi D^2/4
   double ideal_open_area = 0.0;  // m^2

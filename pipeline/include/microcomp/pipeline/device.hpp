@@ -23,15 +23,14 @@ using fem::EdgeCondition;
 using fem::Face;                         // the chamber face: bottom = free face of the first layer
 enum class InterconnectConfig { A, B };  // A: one valve; B: plenum, a valve each side
 
-/// Flow through the open valve in the lumped model: "bernoulli" (Eq. 4-12..4-17,
-/// C_f and pi D z), "lubrication" (Eq. 3-14 with the device's loss factors), or
-/// "navier_stokes" (Eq. 3-14 with xi1, xi2 from the Navier-Stokes loss factors at
-/// the working gap).
-/// How the lumped valve's flow follows its gap and drop: the orifice law, Eq. 3-14
-/// with the device's xi1, xi2, with the Navier-Stokes xi1, xi2 at the working
-/// gap, or with xi1(h), xi2(h) interpolated in a loss-factor table over gaps
-/// (the `loss_factors.csv` that `microcomp loss-factors` writes).
-enum class ValveFlowModel { bernoulli, lubrication, navier_stokes, loss_table };
+/// How the lumped valve's flow follows its gap and drop: "bernoulli" (the orifice
+/// law, Eq. 4-12..4-17, C_f and pi D z), "lubrication" (Eq. 3-14 with the
+/// device's xi1, xi2), "navier_stokes" (Eq. 3-14 with the Navier-Stokes xi1, xi2
+/// at the working gap), "loss_table" (xi1(h), xi2(h) interpolated in the
+/// loss_factors.csv of `microcomp loss-factors`) or "flow_table" (the volume flow
+/// Q(h, dp) itself interpolated in its valve_pressure_flow_navier_stokes.csv,
+/// where one quadratic law does not hold over the operating range).
+enum class ValveFlowModel { bernoulli, lubrication, navier_stokes, loss_table, flow_table };
 /// How a stage's chamber volume follows the drive in the lumped model:
 /// "constant" (Eq. 4-11, a fixed stroke), "diaphragm" (C_E U(t) + C_P (P_c -
 /// P_ref): the stroke falls with back pressure) or "dynamic" (the diaphragm's
@@ -78,6 +77,9 @@ struct ValveLumped {
   std::optional<double> loss_factor_inertial;       // -, xi2 > 0 a loss (lubrication; default 0)
   std::vector<lumped::LossFactorPoint> loss_table;  // loss_table model: xi1, xi2 by gap
   std::string loss_table_source;                    // the table's file
+  lumped::FlowTable flow_table;          // flow_table model: Q(h, dp) of this valve's geometry
+  std::string flow_table_source;         // its file
+  int flow_table_inaccurate_points = 0;  // points kept above their flow tolerance
   /// Keys of this block whose device value overrides the derived one ("stiffness",
   /// "effective_mass", "damping_ratio", "discharge_coefficient" (with face_area:
   /// the force C_d A_v), "flow_coefficient").

@@ -9,6 +9,7 @@
 
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/fit/loss_factors.hpp"
+#include "microcomp/lumped/flow_table.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/results.hpp"
 
@@ -37,8 +38,14 @@ std::vector<LossFactorRowFit> fit_loss_factor_rows(const cfd::LossFactorTable& t
 /// NaN coefficients.
 Table loss_factor_csv(const cfd::LossFactorTable& table, const std::vector<LossFactorRowFit>& fits);
 
-/// The Navier-Stokes pressure-flow points behind the table (failed ones marked).
+/// The Navier-Stokes pressure-flow points behind the table (failed ones marked),
+/// each with the valve geometry (r1, r2, t_v) and gas (rho, mu) it was computed
+/// for: the file a `flow_table` valve reads (read_flow_table in device.cpp).
 Table loss_factor_points_csv(const cfd::LossFactorTable& table, const std::string& file_name);
+
+/// The converged points of the table as the lumped valve's flow table (rows of
+/// fewer than 2 converged points left out), for the table's gas.
+lumped::FlowTable flow_table_of(const cfd::LossFactorTable& table);
 
 /// Table 3-7 as printed (validation/data/loss_factors_table_3_7.csv) in SI, for the
 /// overlay on the regenerated table: gap_height [m], xi1 [-], xi2 [-]. Its xi do not
