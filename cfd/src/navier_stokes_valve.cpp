@@ -187,6 +187,8 @@ class AdaptiveRow {
     coarse_.resize(n);
     coarse_flow_.assign(n, std::numeric_limits<double>::quiet_NaN());
     reported_.assign(n, 0);
+    solved_on_mesh_.assign(n, 0);
+    paired_on_mesh_.assign(n, 0);
     sweep.points.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       sweep.points[k].gap_height = setting.geometry.gap_height;
@@ -202,14 +204,26 @@ class AdaptiveRow {
     start_mesh(nullptr);
     sweep_.velocity_dofs = solver_->velocity_dofs();
     sweep_.pressure_dofs = solver_->pressure_dofs();
+    // The mesh is adapted to one point at a time, the lead: the open point with
+    // the largest estimate. The others ride along (their fields carried over)
+    // and are solved again once the lead is accurate, or at the last adaptation.
+    // A mesh that resolves the hardest point of a row mostly resolves the rest.
+    int lead = -1;  // -1: every open point
     for (int cycle = 0;; ++cycle) {
-      solve_coarse(cycle);
+      solve_coarse(cycle, lead);
       if (o.flow_tolerance <= 0.0) {
         for (std::size_t k = 0; k < drops_.size(); ++k) finish(k, sweep_.points[k].converged);
         return;
       }
-      const std::vector<double> eta = solve_refined_pairs(cycle);
+      std::vector<double> eta = solve_refined_pairs(cycle, lead);
+      const bool lead_done = lead >= 0 && (sweep_.points[lead].accurate ||
+                                           std::accumulate(eta.begin(), eta.end(), 0.0) <= 0.0);
+      if (lead_done || (lead >= 0 && cycle == o.max_adaptations)) {
+        solve_coarse(cycle, -1);
+        eta = solve_refined_pairs(cycle, -1);
+      }
       if (all_accurate() || cycle == o.max_adaptations) return;
+      lead = hardest_open_point();
       adapt(eta);
     }
   }
@@ -241,12 +255,13 @@ class AdaptiveRow {
 
   /// Every point not yet accurate on M: by continuation on the first mesh, from
   /// its field of the mesh before (chord iterations) on an adapted one.
-  void solve_coarse(int cycle) {
+  void solve_coarse(int cycle, int only) {
     const std::string where = mesh_context(setting_.geometry.gap_height, cycle, false);
     Continuation c;
     for (std::size_t k = 0; k < drops_.size(); ++k) {
       ValveFlowPoint& p = sweep_.points[k];
-      if (p.accurate) continue;
+      if (p.accurate || (only >= 0 && k != std::size_t(only)) || solved_on_mesh_[k]) continue;
+      solved_on_mesh_[k] = 1;
       const std::optional<NavierStokesSolution> start = std::move(coarse_[k]);
       coarse_[k].reset();
       coarse_flow_[k] = std::numeric_limits<double>::quiet_NaN();
@@ -271,7 +286,7 @@ class AdaptiveRow {
   /// The points solved on M again on R(M) with their estimates, and the
   /// indicators of those still above the tolerance, each point's normalised to
   /// a sum of 1 so that every point counts alike.
-  std::vector<double> solve_refined_pairs(int cycle) {
+  std::vector<double> solve_refined_pairs(int cycle, int only) {
     const meshes::RefinedTriangleMesh r = meshes::refine_uniformly(mesh_);
     NavierStokesProblem problem = solver_->problem();
     problem.mesh = meshes::make_quadratic(r.mesh);
@@ -282,7 +297,9 @@ class AdaptiveRow {
     Continuation c;
     for (std::size_t k = 0; k < drops_.size(); ++k) {
       ValveFlowPoint& p = sweep_.points[k];
-      if (p.accurate || !coarse_[k]) continue;
+      if (p.accurate || !coarse_[k] || (only >= 0 && k != std::size_t(only)) || paired_on_mesh_[k])
+        continue;
+      paired_on_mesh_[k] = 1;
       const NavierStokesSolution start =
           prolong_to_refined(solver_->problem().mesh, r, fine.problem().mesh, *coarse_[k]);
       Attempt a = refine_point(fine, c, drops_[k], &start, setting_.options, where);
@@ -342,6 +359,20 @@ class AdaptiveRow {
     for (int& parent : twice.parent) parent = once.parent[parent];
     mesh_ = twice.mesh;
     start_mesh(&twice);
+    std::fill(solved_on_mesh_.begin(), solved_on_mesh_.end(), 0);
+    std::fill(paired_on_mesh_.begin(), paired_on_mesh_.end(), 0);
+  }
+
+  /// The open point with the largest estimate; -1 if none has one.
+  int hardest_open_point() const {
+    int hardest = -1;
+    for (std::size_t k = 0; k < drops_.size(); ++k) {
+      const ValveFlowPoint& p = sweep_.points[k];
+      if (p.accurate || !coarse_[k] || !std::isfinite(p.volume_flow_error)) continue;
+      if (hardest < 0 || p.volume_flow_error > sweep_.points[hardest].volume_flow_error)
+        hardest = int(k);
+    }
+    return hardest;
   }
 
   bool all_accurate() const {
@@ -370,6 +401,8 @@ class AdaptiveRow {
   std::vector<std::optional<NavierStokesSolution>> coarse_;  // converged on M, per drop
   std::vector<double> coarse_flow_;                          // Q on M
   std::vector<char> reported_;
+  std::vector<char> solved_on_mesh_;  // per drop: solved on the current M already
+  std::vector<char> paired_on_mesh_;  // ... and on its refinement R(M)
   int last_converged_ = -1;
 };
 

@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "microcomp/core/errors.hpp"
+#include "microcomp/core/memory.hpp"
 #include "microcomp/pipeline/design.hpp"
 #include "microcomp/pipeline/device.hpp"
 #include "microcomp/pipeline/extract.hpp"
@@ -753,6 +754,7 @@ int main(int argc, char** argv) {
   // Ceres reports through glog; what a fit has to say is in its result (status,
   // message), so the library's own log lines stay off the one-line stderr.
   FLAGS_minloglevel = google::GLOG_FATAL;
+  microcomp::keep_freed_memory_for_reuse();
   // Under mpirun: one process per rank; only rank 0 speaks (and writes).
   const mp::MpiSession mpi(argc, argv);
   if (mpi.rank() > 0) {

@@ -285,7 +285,10 @@ struct ValveFlowOptions {
   /// corner exponent of a 270-degree corner); smooth regions converge faster.
   /// While a point's estimate is above this, the triangles of M holding
   /// marking_fraction of the contributions are halved (two newest-vertex
-  /// bisections) and the pair is solved again. 0: one mesh (M), no estimate.
+  /// bisections) and the pair is solved again. After the first pair of every
+  /// point, M follows one point, the open one with the largest estimate; the
+  /// others are solved again once it is accurate (or at the last adaptation).
+  /// 0: one mesh (M), no estimate.
   double flow_tolerance = 2e-3;
   /// Adaptations of M a sweep may take; a point still above flow_tolerance after
   /// the last is kept with its estimate and counted as not accurate.

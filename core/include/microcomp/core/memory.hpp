@@ -1,0 +1,31 @@
+// How the process hands memory back: kept for reuse.
+//
+// A Navier-Stokes point at an adapted valve mesh allocates and frees a few
+// hundred megabytes per factorisation (the sparse LU factors, the Jacobian and
+// its pattern), and a loss-factor table factorises some thousands of times.
+// glibc serves blocks above 128 kB to 32 MB as fresh mappings and returns them
+// on free, so each factorisation first-touches its memory again, one page fault
+// per 4 kB page. Served from the heap and kept there after free, the next
+// factorisation reuses memory already mapped: an adaptive row of the table at
+// 40 um takes about 40 % less time on a 2-core machine. Results do not change,
+// only the time.
+#pragma once
+
+#if defined(__linux__) && defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace microcomp {
+
+/// Call once at program start, before any thread: every block comes from the
+/// heap (no per-block mappings), and up to 1 GB freed at its top is kept
+/// instead of being returned to the system. A no-op outside Linux/glibc.
+inline void keep_freed_memory_for_reuse() {
+#if defined(__linux__) && defined(__GLIBC__)
+  constexpr int kKeptAtTop = 1 << 30;  // bytes
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, kKeptAtTop);
+#endif
+}
+
+}  // namespace microcomp
