@@ -518,6 +518,18 @@ meshes::PolygonValvePlanform read_outline(const MapReader& valve, const Valve& v
   return planform;
 }
 
+/// The CSV a table valve names under `key` (relative to the device file), with
+/// its path; a missing or empty file is an error at the key.
+std::pair<CsvTable, std::string> load_valve_table(const MapReader& m, const Context& ctx,
+                                                  const char* key) {
+  std::filesystem::path path = m.text(key);
+  if (path.is_relative()) path = ctx.base_dir / path;
+  if (!std::filesystem::exists(path)) m.fail(key, "file not found: " + path.string());
+  CsvTable t = CsvTable::load(path.string());
+  if (t.rows() == 0) m.fail(key, path.string() + " has no rows");
+  return {std::move(t), path.string()};
+}
+
 /// The loss-factor table a `loss_table` valve interpolates: a CSV with the
 /// columns gap_height [length], xi1 and xi2 (what `microcomp loss-factors`
 /// writes), gaps increasing, every row with a fitted xi1 > 0 and a finite xi2.
@@ -527,11 +539,7 @@ void read_loss_table(const MapReader& m, const Context& ctx, ValveLumped& p) {
            "'loss_table' needs the key loss_table: the loss-factor CSV "
            "(gap_height, xi1, xi2), e.g. the loss_factors.csv of "
            "`microcomp loss-factors`");
-  std::filesystem::path path = m.text("loss_table");
-  if (path.is_relative()) path = ctx.base_dir / path;
-  if (!std::filesystem::exists(path)) m.fail("loss_table", "file not found: " + path.string());
-  const CsvTable t = CsvTable::load(path.string());
-  if (t.rows() == 0) m.fail("loss_table", path.string() + " has no rows");
+  const auto [t, path] = load_valve_table(m, ctx, "loss_table");
   for (std::size_t i = 0; i < t.rows(); ++i) {
     lumped::LossFactorPoint row{t.number_as(i, "gap_height", Dimension::length()),
                                 t.number(i, "xi1"), t.number(i, "xi2")};
@@ -545,7 +553,7 @@ void read_loss_table(const MapReader& m, const Context& ctx, ValveLumped& p) {
                        t.where(i));
     p.loss_table.push_back(row);
   }
-  p.loss_table_source = path.string();
+  p.loss_table_source = path;
 }
 
 /// The Navier-Stokes flows a `flow_table` valve interpolates: the
@@ -558,11 +566,7 @@ void read_flow_table(const MapReader& m, const Context& ctx, const Valve& v, Val
     m.fail("flow_model",
            "'flow_table' needs the key flow_table: the Navier-Stokes points "
            "(valve_pressure_flow_navier_stokes.csv of `microcomp loss-factors`)");
-  std::filesystem::path path = m.text("flow_table");
-  if (path.is_relative()) path = ctx.base_dir / path;
-  if (!std::filesystem::exists(path)) m.fail("flow_table", "file not found: " + path.string());
-  const CsvTable t = CsvTable::load(path.string());
-  if (t.rows() == 0) m.fail("flow_table", path.string() + " has no rows");
+  const auto [t, path] = load_valve_table(m, ctx, "flow_table");
   const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
   const std::array<std::pair<const char*, double>, 3> geometry = {
       {{"hole_radius", v.seat_hole_radius},
@@ -591,11 +595,10 @@ void read_flow_table(const MapReader& m, const Context& ctx, const Valve& v, Val
     table.validate("flow_table");
   } catch (const InputError& e) {
     // Rows are counted per gap height and points per row, failed points left out.
-    throw InputError(m.field("flow_table"),
-                     fmt::format("{}: {} {}", path.string(), e.field(), e.message()),
+    throw InputError(m.field("flow_table"), fmt::format("{}: {} {}", path, e.field(), e.message()),
                      m.where("flow_table"));
   }
-  p.flow_table_source = path.string();
+  p.flow_table_source = path;
 }
 
 Valve read_valve(const YAML::Node& node, const std::string& path, const std::vector<Valve>& valves,

@@ -339,6 +339,41 @@ TEST(OneChain, PhaseMapKeepsAndMarksAPointThatDidNotConverge) {
   EXPECT_NE(map.warnings[0].find("max_cycles"), std::string::npos) << map.warnings[0];
 }
 
+namespace {
+
+// The one loss law both table tests tabulate: Eq. 3-14 with xi1 = 1.3, xi2 = 4.
+constexpr const char* kLossLaw =
+    "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n      loss_factor_inertial: 4";
+
+// One stage on valve v, its plate values pinned, with the given lines of its
+// lumped flow law (indented for the valve's lumped block).
+mp::Device device_with(const std::string& flow_law) {
+  return mp::parse_device(std::string("schema: 1\nname: table\ndiaphragm:\n") + kDiscAndValve +
+                              R"(    lumped:
+      stiffness: 473 N/m
+      effective_mass: 7.49e-7 kg
+      damping_ratio: 0.1
+      face_area: 2e-6 m^2
+      discharge_coefficient: 1
+      use: [stiffness, effective_mass, damping_ratio, discharge_coefficient]
+)" + flow_law + "\n" + kOneStageAt1kHz,
+                          "table.yaml");
+}
+
+/// Reading the device fails with an InputError at `field`, located at `row` of
+/// the table file.
+void expect_refused(const std::string& flow_law, const std::string& field, const std::string& row) {
+  try {
+    device_with(flow_law);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), field);
+    EXPECT_NE(e.location().find(row), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
 // A loss-factor table over gaps is what the lumped valve interpolates in its
 // gap; a table whose rows all carry one (xi1, xi2) must run the cycle the
 // lubrication model runs with that pair, step for step.
@@ -351,25 +386,11 @@ TEST(OneChain, AConstantLossTableRunsTheLubricationModelsCycle) {
     std::ofstream csv(table);
     csv << "gap_height [um],xi1 [-],xi2 [-]\n5,1.3,4\n20,1.3,4\n40,1.3,4\n";
   }
-  const auto device_with = [&](const std::string& flow) {
-    return mp::parse_device(std::string("schema: 1\nname: table\ndiaphragm:\n") + kDiscAndValve +
-                                R"(    lumped:
-      stiffness: 473 N/m
-      effective_mass: 7.49e-7 kg
-      damping_ratio: 0.1
-      face_area: 2e-6 m^2
-      discharge_coefficient: 1
-      use: [stiffness, effective_mass, damping_ratio, discharge_coefficient]
-)" + flow + "\n" + kOneStageAt1kHz,
-                            "table.yaml");
-  };
   const mp::Device tabulated =
       device_with("      flow_model: loss_table\n      loss_table: " + table.string());
   ASSERT_EQ(tabulated.valves[0].lumped.loss_table.size(), 3u);
   EXPECT_DOUBLE_EQ(tabulated.valves[0].lumped.loss_table[1].gap, 20e-6);  // [um] read as SI
-  const mp::Device constant = device_with(
-      "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n"
-      "      loss_factor_inertial: 4");
+  const mp::Device constant = device_with(kLossLaw);
   const mp::SimulateOptions so = short_run(2, 16, false);
   const mp::SimulateResult a = mp::run_simulate(tabulated, so);
   const mp::SimulateResult b = mp::run_simulate(constant, so);
@@ -385,13 +406,8 @@ TEST(OneChain, AConstantLossTableRunsTheLubricationModelsCycle) {
     std::ofstream csv(table);
     csv << "gap_height [m],xi1 [-],xi2 [-]\n2e-5,1.3,4\n1e-5,1.3,4\n";
   }
-  try {
-    device_with("      flow_model: loss_table\n      loss_table: " + table.string());
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const microcomp::InputError& e) {
-    EXPECT_EQ(e.field(), "gap_height");
-    EXPECT_NE(e.location().find("row 2"), std::string::npos) << e.what();
-  }
+  expect_refused("      flow_model: loss_table\n      loss_table: " + table.string(), "gap_height",
+                 "row 2");
   std::filesystem::remove_all(dir);
 }
 
@@ -426,26 +442,12 @@ TEST(OneChain, AFlowTableOfOneLossLawRunsTheLubricationModelsCycle) {
     table.rows.push_back(row);
   }
   mp::write_csv(mp::loss_factor_points_csv(table, file.filename().string()), file);
-  const auto device_with = [&](const std::string& flow) {
-    return mp::parse_device(std::string("schema: 1\nname: table\ndiaphragm:\n") + kDiscAndValve +
-                                R"(    lumped:
-      stiffness: 473 N/m
-      effective_mass: 7.49e-7 kg
-      damping_ratio: 0.1
-      face_area: 2e-6 m^2
-      discharge_coefficient: 1
-      use: [stiffness, effective_mass, damping_ratio, discharge_coefficient]
-)" + flow + "\n" + kOneStageAt1kHz,
-                            "table.yaml");
-  };
   const mp::Device tabulated =
       device_with("      flow_model: flow_table\n      flow_table: " + file.string());
   const auto& rows = tabulated.valves[0].lumped.flow_table.rows;
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[1].pressure_drop.size(), 3u);  // the failed point is not interpolated
-  const mp::Device constant = device_with(
-      "      flow_model: lubrication\n      loss_factor_viscous: 1.3\n"
-      "      loss_factor_inertial: 4");
+  const mp::Device constant = device_with(kLossLaw);
   const mp::SimulateOptions so = short_run(1, 8, false);
   const mp::SimulateResult a = mp::run_simulate(tabulated, so);
   const mp::SimulateResult b = mp::run_simulate(constant, so);
@@ -470,12 +472,7 @@ TEST(OneChain, AFlowTableOfOneLossLawRunsTheLubricationModelsCycle) {
   // A table of another valve's geometry is refused, naming the column and row.
   table.geometry.plate_radius = 0.9e-3;
   mp::write_csv(mp::loss_factor_points_csv(table, file.filename().string()), file);
-  try {
-    device_with("      flow_model: flow_table\n      flow_table: " + file.string());
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const microcomp::InputError& e) {
-    EXPECT_EQ(e.field(), "plate_radius");
-    EXPECT_NE(e.location().find("row 1"), std::string::npos) << e.what();
-  }
+  expect_refused("      flow_model: flow_table\n      flow_table: " + file.string(), "plate_radius",
+                 "row 1");
   std::filesystem::remove_all(dir);
 }
