@@ -1,9 +1,8 @@
 // cfd benchmarks: the default loss-factor table (8 heights x 8 pressure drops,
-// Table 3-6 geometry; every point to 0.2 %, target < 60 s on 2 cores), against
+// Table 3-6 geometry; every point to 0.2 %), against
 // the same table on one mesh without an estimate, and the time of one valve
 // Navier-Stokes point against the mesh size. Prints the regenerated table.
-// The 7 kPa valve transient (modal plate + squeeze film) through its ring-down:
-// target < 10 s on 2 cores.
+// The 7 kPa valve transient (modal plate + squeeze film) through its ring-down.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -2,8 +2,7 @@
 // operating points of the built-in device (back pressures 0, 50, ..., 4950 Pa,
 // cold starts, one thread) once in C++ and once from Python through the module,
 // on the same lumped model as extract builds it (Reynolds-theory loss factors,
-// built once outside the timing). The target: the Python loop costs within 5 %
-// of the C++ one. The interpreter is embedded, so both run in one process;
+// built once outside the timing). The interpreter is embedded, so both run in one process;
 // BM_LumpedLoopPythonOverCpp runs them in turn and gives their ratio.
 #include <benchmark/benchmark.h>
 #include <pybind11/embed.h>
