@@ -51,11 +51,14 @@ std::vector<ValidationCase> gap_flow_cases() {
 /// or every point of an interior height (interpolated in the gap).
 struct LeftOut {
   double error = 0.0, reference = 0.0, interpolated = 0.0, gap = 0.0, drop = 0.0;
+  int points = 0;  // predicted
 };
 
 void keep_worst(LeftOut& worst, const lumped::FlowTable& without, double h, double dp, double q) {
   const double qi = without.volume_flow(h, dp, without.density, without.viscosity);
-  if (std::abs(qi / q - 1.0) > std::abs(worst.error)) worst = {qi / q - 1.0, q, qi, h, dp};
+  const int points = worst.points + 1;
+  if (std::abs(qi / q - 1.0) > std::abs(worst.error)) worst = {qi / q - 1.0, q, qi, h, dp, 0};
+  worst.points = points;
 }
 
 LeftOut leave_one_drop_out(const lumped::FlowTable& table) {
@@ -99,7 +102,7 @@ std::vector<ValidationCase> flow_table_cases(const cfd::LossFactorTable& table) 
         fmt::format("largest error {:+.3f} % of the {} points interpolated {} with the point left "
                     "out, at h = {:g} um, dp = {:g} Pa; the full table's spacing is half as wide "
                     "(error about a quarter, second order)",
-                    100.0 * w.error, ft.rows.size(), how, w.gap * 1e6, w.drop)));
+                    100.0 * w.error, w.points, how, w.gap * 1e6, w.drop)));
   };
   add("drop", "in the drop", leave_one_drop_out(ft));
   add("gap", "in the gap", leave_one_gap_out(ft));
