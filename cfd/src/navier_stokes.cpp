@@ -33,6 +33,34 @@ constexpr double kEdgeW[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
 
 using meshes::TriangleGeometry;
 
+/// One Gauss point of a straight P2 edge: the edge's nodes (end, midside, end),
+/// their shape values there, the point, its weight len * w_q (before any 2 pi r
+/// of an axisymmetric integral) and the outward normal (the domain on the left).
+struct EdgePoint {
+  int nodes[3];
+  double phi[3];
+  double x, y, weight, nx, ny;
+};
+
+/// Calls visit(EdgePoint) at the 3 Gauss points of an edge (exact for P2
+/// products up to degree 5 on a straight edge).
+template <class Visit>
+void for_each_edge_point(const meshes::QuadraticTriangleMesh& m,
+                         const meshes::QuadraticTriangleMesh::Edge& edge, Visit&& visit) {
+  const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
+  const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
+  for (int q = 0; q < 3; ++q) {
+    const double t = kEdgeT[q];
+    visit(EdgePoint{{edge.a, edge.mid, edge.b},
+                    {(1 - t) * (1 - 2 * t), 4 * t * (1 - t), t * (2 * t - 1)},
+                    pa.x + t * dx,
+                    pa.y + t * dy,
+                    kEdgeW[q] * len,
+                    dy / len,
+                    -dx / len});
+  }
+}
+
 /// The flux through the edges with `tag`, J = int u . n ds (times 2 pi r when
 /// axisymmetric), is linear in the nodal velocities: J = sum w_r u_r + w_z u_z.
 /// Calls add(node, w_r, w_z) for every quadrature point's share of each edge
@@ -43,16 +71,10 @@ void for_each_flux_weight(const NavierStokesProblem& problem, int tag, Add&& add
   const bool axi = problem.geometry == FlowGeometry::axisymmetric;
   for (const auto& edge : m.edges) {
     if (edge.tag != tag) continue;
-    const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
-    const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
-    const double nx = dy / len, ny = -dx / len;  // outward: the domain is on the left
-    const int nodes[3] = {edge.a, edge.mid, edge.b};
-    for (int q = 0; q < 3; ++q) {
-      const double t = kEdgeT[q];
-      const double phi[3] = {(1 - t) * (1 - 2 * t), 4 * t * (1 - t), t * (2 * t - 1)};
-      const double w = kEdgeW[q] * len * (axi ? 2.0 * std::numbers::pi * (pa.x + t * dx) : 1.0);
-      for (int a = 0; a < 3; ++a) add(nodes[a], w * phi[a] * nx, w * phi[a] * ny);
-    }
+    for_each_edge_point(m, edge, [&](const EdgePoint& p) {
+      const double w = p.weight * (axi ? 2.0 * std::numbers::pi * p.x : 1.0);
+      for (int a = 0; a < 3; ++a) add(p.nodes[a], w * p.phi[a] * p.nx, w * p.phi[a] * p.ny);
+    });
   }
 }
 
@@ -333,16 +355,11 @@ struct NavierStokesSolver::Impl {
       if (edge_bc[e] < 0) continue;
       const FlowBoundaryCondition& bc = problem.boundary_conditions[edge_bc[e]];
       if (!bc.traction && !bc.backflow_stabilization) continue;
-      const auto& edge = m.edges[e];
-      const meshes::Point2 pa = m.nodes[edge.a], pb = m.nodes[edge.b];
-      const double dx = pb.x - pa.x, dy = pb.y - pa.y, len = std::hypot(dx, dy);
-      const double nx = dy / len, ny = -dx / len;  // outward: the domain is on the left
-      const int nodes[3] = {edge.a, edge.mid, edge.b};
-      for (int q = 0; q < 3; ++q) {
-        const double s = kEdgeT[q];
-        const double phi[3] = {(1 - s) * (1 - 2 * s), 4 * s * (1 - s), s * (2 * s - 1)};
-        const double x = pa.x + s * dx, y = pa.y + s * dy;
-        const double w = kEdgeW[q] * len * (axisymmetric ? x : 1.0);
+      for_each_edge_point(m, m.edges[e], [&](const EdgePoint& p) {
+        const auto& nodes = p.nodes;
+        const auto& phi = p.phi;
+        const double x = p.x, y = p.y, nx = p.nx, ny = p.ny;
+        const double w = p.weight * (axisymmetric ? x : 1.0);
         const Vec2 tr = bc.traction ? bc.traction(x, y, nx, ny) : Vec2{0.0, 0.0};
         double uu[2] = {0.0, 0.0};
         for (int a = 0; a < 3; ++a)
@@ -368,7 +385,7 @@ struct NavierStokesSolver::Impl {
               }
           }
         }
-      }
+      });
     }
   }
 
