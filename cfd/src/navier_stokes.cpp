@@ -107,6 +107,14 @@ void p2_shape(const meshes::TrianglePoint& tp, const TriangleGeometry& g, double
   }
 }
 
+/// Symmetric strategy (AMD on A + A^T): the FE pattern is structurally
+/// symmetric. No iterative refinement: Newton corrects the forward step, and the
+/// adjoint's weights need a few digits, not the last ones.
+void use_symmetric_strategy(Eigen::UmfPackLU<SparseMatrix>& lu) {
+  lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+  lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
+}
+
 }  // namespace
 
 FlowBoundaryCondition no_slip_wall(int tag) {
@@ -160,6 +168,8 @@ void NavierStokesOptions::validate() const {
                     "must be in (0, 1), got " + format_number(rel_tol));
   MICROCOMP_REQUIRE(max_newton >= 1, "newton.max_newton", "must be >= 1");
   MICROCOMP_REQUIRE(max_backtracks >= 0, "newton.max_backtracks", "must be >= 0");
+  MICROCOMP_REQUIRE(max_stalled_iterations >= 1, "newton.max_stalled_iterations",
+                    "must be >= 1, got " + std::to_string(max_stalled_iterations));
 }
 
 struct NavierStokesSolver::Impl {
@@ -174,6 +184,11 @@ struct NavierStokesSolver::Impl {
   std::vector<int> diagonal_pos;
   Eigen::UmfPackLU<SparseMatrix> lu;
   bool analysed = false;
+  // The adjoint's LU: the transposed Jacobian has the same (structurally
+  // symmetric) pattern on every solve of this mesh, so it is analysed once.
+  Eigen::UmfPackLU<SparseMatrix> adjoint_lu;
+  bool adjoint_analysed = false;
+  int last_newton_iterations = 0;
 
   int dof_ur(int node) const { return node; }
   int dof_uz(int node) const { return n2 + node; }
@@ -431,11 +446,15 @@ std::vector<double> NavierStokesSolver::flux_error_contributions(
   Eigen::VectorXd res;
   s.assemble(0.5 * (u + v), res, true);
   const SparseMatrix transposed = s.jacobian.transpose();
-  Eigen::UmfPackLU<SparseMatrix> adjoint;
-  adjoint.compute(transposed);
-  MICROCOMP_REQUIRE(adjoint.info() == Eigen::Success, "flux_error_contributions",
+  if (!s.adjoint_analysed) {
+    use_symmetric_strategy(s.adjoint_lu);
+    s.adjoint_lu.analyzePattern(transposed);
+    s.adjoint_analysed = true;
+  }
+  s.adjoint_lu.factorize(transposed);
+  MICROCOMP_REQUIRE(s.adjoint_lu.info() == Eigen::Success, "flux_error_contributions",
                     "the adjoint (transposed Jacobian) could not be factorised");
-  Eigen::VectorXd z = adjoint.solve(g);
+  Eigen::VectorXd z = s.adjoint_lu.solve(g);
   // z - I z: the coarse P2 nodes are the refined mesh's vertices (same numbers),
   // so I z takes z there and prolong_to_refined spreads it back.
   MICROCOMP_REQUIRE(coarse.node_count() <= s.n1 && coarse.vertex_count <= s.n1,
@@ -480,6 +499,7 @@ std::vector<double> NavierStokesSolver::flux_error_contributions(
   return contributions;
 }
 int NavierStokesSolver::pressure_dofs() const { return impl_->n1; }
+int NavierStokesSolver::last_newton_iterations() const { return impl_->last_newton_iterations; }
 
 void NavierStokesSolver::set_boundary_conditions(std::vector<FlowBoundaryCondition> conditions) {
   Impl& s = *impl_;
@@ -510,12 +530,10 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   NavierStokesSolution sol;
   int it = 0;
   bool have_factors = false;  // the LU holds a Jacobian of this solve
+  int stalled = 0;            // line-search-damped iterations in a row
   const auto factorise = [&] {
     if (!s.analysed) {
-      // Symmetric strategy (AMD on A + A^T): the FE pattern is structurally
-      // symmetric; no iterative refinement (Newton corrects the step anyway).
-      s.lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
-      s.lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
+      use_symmetric_strategy(s.lu);
       s.lu.analyzePattern(s.jacobian);
       s.analysed = true;
     }
@@ -534,7 +552,9 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
                                   ": non-finite Newton step, residual " + format_number(rnorm));
     return step;
   };
+  s.last_newton_iterations = 0;
   for (it = 1; it <= options.max_newton; ++it) {
+    s.last_newton_iterations = it;
     bool chord = options.reuse_factorisation && have_factors;
     if (!chord) factorise();
     Eigen::VectorXd step = solve_step();
@@ -587,6 +607,12 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     u.swap(trial);
     res.swap(trial_res);
     rnorm = trial_norm;
+    stalled = alpha <= 1.0 / 16.0 ? stalled + 1 : 0;
+    if (stalled >= options.max_stalled_iterations)
+      throw SolverError(
+          what, "iteration " + std::to_string(it) + ": stalled, " + std::to_string(stalled) +
+                    " iterations in a row with line-search steps <= 1/16; residual " +
+                    format_number(rnorm) + " (" + format_number(rnorm / r0) + " of the first)");
     const bool small_u = du <= options.rel_tol * std::max(umax, std::numeric_limits<double>::min());
     const bool small_p = dp <= options.rel_tol * std::max(pmax, std::numeric_limits<double>::min());
     if (alpha == 1.0 && small_u && small_p) break;

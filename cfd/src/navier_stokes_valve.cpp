@@ -109,6 +109,7 @@ Attempt continue_to(NavierStokesSolver& solver, Continuation& c, double target,
       }
       step = target - from;
     } catch (const SolverError& e) {
+      a.newton_iterations += solver.last_newton_iterations();
       a.message = e.what() + std::string(halvings > 0 ? continuation_reached(halvings, step) : "");
       if (++halvings > options.max_step_halvings) return a;
       step *= 0.5;
@@ -137,7 +138,7 @@ Attempt refine_point(NavierStokesSolver& solver, Continuation& c, double target,
       a.field = std::move(s);
       return a;
     } catch (const SolverError&) {
-      spent = chord.max_newton;  // what the failed start cost; continuation follows
+      spent = solver.last_newton_iterations();  // what the failed start cost; continuation follows
     }
   }
   Attempt a = continue_to(solver, c, target, options, where);

@@ -223,7 +223,35 @@ TEST(NavierStokesErrors, DivergingNewtonThrowsSolverErrorWithIterationAndResidua
     EXPECT_NE(m.find("iteration 2"), std::string::npos) << m;
     EXPECT_NE(m.find("residual"), std::string::npos) << m;
   }
+  EXPECT_EQ(solver.last_newton_iterations(), 2);  // the failed attempt's cost is known
   cfd::NavierStokesProblem bad = manufactured_problem(0.2);
   bad.viscosity = 0.0;
   EXPECT_THROW(cfd::NavierStokesSolver{bad}, microcomp::InputError);
+}
+
+// From rest at Re ~ 1e4 the line search cuts the first steps hard. With a stall
+// allowance of one such iteration, Newton gives up there as stalled instead of
+// crawling on to max_newton, and says so.
+TEST(NavierStokesErrors, StalledNewtonGivesUpEarlyAndSaysSo) {
+  cfd::NavierStokesProblem p = manufactured_problem(0.2);
+  p.density = 1e4;
+  cfd::NavierStokesSolver solver(p);
+  cfd::NavierStokesOptions o;
+  o.max_stalled_iterations = 1;
+  try {
+    solver.solve(o, nullptr, "test case");
+    FAIL() << "expected SolverError";
+  } catch (const microcomp::SolverError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("stalled"), std::string::npos) << m;
+    std::printf("[measured] %s\n", m.c_str());
+  }
+  EXPECT_LT(solver.last_newton_iterations(), o.max_newton);
+  o.max_stalled_iterations = 0;
+  try {
+    solver.solve(o);
+    FAIL() << "expected InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "newton.max_stalled_iterations");
+  }
 }

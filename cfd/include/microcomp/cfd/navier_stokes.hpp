@@ -86,6 +86,12 @@ struct NavierStokesOptions {
                            ///< than rel_tol times their maxima
   int max_newton = 30;     ///< iterations before SolverError
   int max_backtracks = 8;  ///< line-search halvings per iteration
+  /// Iterations in a row whose line search cut the step to 1/16 or less, after
+  /// which Newton gives up as stalled: the residual no longer falls along the
+  /// Newton direction (near a fold of the solution branch, or no solution
+  /// near the start), and the remaining iterations would crawl without
+  /// converging. A converging iteration takes such short steps only briefly.
+  int max_stalled_iterations = 4;
   /// Chord (simplified Newton) iterations: keep the LU factors of the Jacobian
   /// while each step at least halves the residual, refactorising only when it
   /// does not. From a close start (a prolonged coarse solution) the chord steps
@@ -93,7 +99,8 @@ struct NavierStokesOptions {
   /// back-substitution instead of a factorisation.
   bool reuse_factorisation = false;
 
-  /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks").
+  /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks",
+  /// "newton.max_stalled_iterations").
   void validate() const;
 };
 
@@ -128,6 +135,9 @@ class NavierStokesSolver {
   NavierStokesSolution solve(const NavierStokesOptions& options = {},
                              const NavierStokesSolution* initial_guess = nullptr,
                              const std::string& context = {});
+  /// Newton iterations the last call of solve took, also when it threw: the
+  /// work a failed attempt cost.
+  int last_newton_iterations() const;
 
   /// Goal-oriented (dual-weighted residual) split of J(solution) - J(approximation)
   /// by triangle, J the flux boundary_flux(tag). R(u) = 0 at the converged
@@ -321,8 +331,9 @@ struct ValveFlowPoint {
   bool mach_warning = false;  ///< mach > options.mach_warning: incompressibility is doubtful
   /// reynolds or hole_reynolds > options.laminar_reynolds: laminar flow is doubtful.
   bool reynolds_warning = false;
-  int newton_iterations = 0;  ///< total over the meshes, including continuation steps
-  int unknowns = 0;           ///< velocity + pressure degrees of freedom of its (finest) mesh
+  /// Total over the meshes, with continuation steps and failed attempts.
+  int newton_iterations = 0;
+  int unknowns = 0;  ///< velocity + pressure degrees of freedom of its (finest) mesh
   /// Estimated relative discretisation error of volume_flow (see
   /// ValveFlowOptions::flow_tolerance); NaN when no estimate was asked for.
   double volume_flow_error = std::numeric_limits<double>::quiet_NaN();

@@ -7,8 +7,12 @@
 // on free, so each factorisation first-touches its memory again, one page fault
 // per 4 kB page. Served from the heap and kept there after free, the next
 // factorisation reuses memory already mapped: an adaptive row of the table at
-// 40 um takes about 40 % less time on a 2-core machine. Results do not change,
-// only the time.
+// 40 um takes about 40 % less time on a 2-core machine. Worker threads would
+// each get an arena of their own, built of 64 MB heaps that glibc trims and
+// unmaps on its own rule, so the same faults came back on threads (a table on
+// 2 threads spent a tenth of its time in the kernel). One arena for every
+// thread keeps that memory too; the threads allocate few, large blocks, so
+// they hardly wait for its lock. Results do not change, only the time.
 #pragma once
 
 #if defined(__linux__) && defined(__GLIBC__)
@@ -18,12 +22,14 @@
 namespace microcomp {
 
 /// Call once at program start, before any thread: every block comes from the
-/// heap (no per-block mappings), and up to 1 GB freed at its top is kept
-/// instead of being returned to the system. A no-op outside Linux/glibc.
+/// one heap of every thread (no per-block mappings, no per-thread arenas), and
+/// up to 1 GB freed at its top is kept instead of being returned to the
+/// system. A no-op outside Linux/glibc.
 inline void keep_freed_memory_for_reuse() {
 #if defined(__linux__) && defined(__GLIBC__)
   constexpr int kKeptAtTop = 1 << 30;  // bytes
   mallopt(M_MMAP_MAX, 0);
+  mallopt(M_ARENA_MAX, 1);
   mallopt(M_TRIM_THRESHOLD, kKeptAtTop);
 #endif
 }
