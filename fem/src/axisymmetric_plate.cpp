@@ -517,7 +517,7 @@ namespace {
 /// (a passive plate has none).
 bool has_electrodes_with_permittivity(const Laminate& laminate) {
   bool piezo = false;
-  for (const Layer& l : laminate.layers) {
+  for (const AnnularLayer& l : laminate.layers) {
     if (l.piezoelectric && !l.permittivity) return false;
     piezo = piezo || l.piezoelectric;
   }

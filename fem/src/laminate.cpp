@@ -27,7 +27,7 @@ double sum_over_piezo_layers(const Laminate& lam, double (*per_layer)(const Lami
 std::vector<double> layer_bottoms(const Laminate& lam) {
   std::vector<double> z(lam.layers.size(), 0.0);
   for (std::size_t k = 0; k < lam.layers.size(); ++k) {
-    const Layer& L = lam.layers[k];
+    const AnnularLayer& L = lam.layers[k];
     z[k] = L.z_bottom ? *L.z_bottom : (k == 0 ? 0.0 : z[k - 1] + lam.layers[k - 1].thickness);
   }
   return z;
@@ -45,7 +45,7 @@ void validate(const Laminate& lam) {
             format_number(lam.edge_rotational_stiffness));
   MICROCOMP_REQUIRE(!lam.layers.empty(), "laminate.layers", "need at least one layer");
   for (std::size_t k = 0; k < lam.layers.size(); ++k) {
-    const Layer& L = lam.layers[k];
+    const AnnularLayer& L = lam.layers[k];
     MICROCOMP_REQUIRE(std::isfinite(L.youngs_modulus) && L.youngs_modulus > 0.0,
                       layer_field(k, "youngs_modulus"),
                       "must be > 0 Pa, got " + format_number(L.youngs_modulus));
@@ -85,9 +85,9 @@ void validate(const Laminate& lam) {
   // No two layers may fill the same volume.
   const std::vector<double> z = layer_bottoms(lam);
   for (std::size_t j = 1; j < lam.layers.size(); ++j) {
-    const Layer& B = lam.layers[j];
+    const AnnularLayer& B = lam.layers[j];
     for (std::size_t i = 0; i < j; ++i) {
-      const Layer& A = lam.layers[i];
+      const AnnularLayer& A = lam.layers[i];
       const double tol_r = 1e-12 * lam.outer_radius;
       const double tol_z = 1e-9 * std::min(A.thickness, B.thickness);
       const bool r_overlap = A.r_inner < B.r_outer - tol_r && B.r_inner < A.r_outer - tol_r;
@@ -116,7 +116,7 @@ void validate(const Laminate& lam, const PlateLoad& load) {
 
 std::vector<double> region_breakpoints(const Laminate& lam) {
   std::vector<double> b{0.0, lam.outer_radius};
-  for (const Layer& L : lam.layers) {
+  for (const AnnularLayer& L : lam.layers) {
     b.push_back(L.r_inner);
     b.push_back(std::min(L.r_outer, lam.outer_radius));
   }
@@ -143,7 +143,7 @@ std::vector<LaminateRegion> laminate_regions(const Laminate& lam) {
     R.r_outer = b[j + 1];
     const double mid = 0.5 * (R.r_inner + R.r_outer);
     for (std::size_t k = 0; k < lam.layers.size(); ++k) {
-      const Layer& L = lam.layers[k];
+      const AnnularLayer& L = lam.layers[k];
       if (!(L.r_inner < mid && mid < L.r_outer)) continue;
       const double q11 = L.youngs_modulus / (1.0 - L.poisson_ratio * L.poisson_ratio);
       const double q12 = L.poisson_ratio * q11;
@@ -175,7 +175,7 @@ PiezoResultants piezo_resultants(const Laminate& lam, const LaminateRegion& regi
   if (load.layer_voltage.empty()) return p;
   const std::vector<double> zb = layer_bottoms(lam);
   for (int k : region.layers) {
-    const Layer& L = lam.layers[k];
+    const AnnularLayer& L = lam.layers[k];
     const double V = load.layer_voltage[k];
     if (!L.piezoelectric || V == 0.0) continue;
     const double lambda = *L.d31 * V / L.thickness;                        // free in-plane strain
@@ -211,7 +211,7 @@ double piezo_free_capacitance(const Laminate& lam, int layer) {
   validate(lam);
   MICROCOMP_REQUIRE(layer >= 0 && layer < static_cast<int>(lam.layers.size()), "layer",
                     "index " + std::to_string(layer) + " out of range");
-  const Layer& L = lam.layers[layer];
+  const AnnularLayer& L = lam.layers[layer];
   MICROCOMP_REQUIRE(L.piezoelectric, layer_field(layer, "piezoelectric"), "not a piezo layer");
   MICROCOMP_REQUIRE(L.permittivity.has_value(), layer_field(layer, "permittivity"),
                     "needed for the capacitance");
@@ -221,7 +221,7 @@ double piezo_free_capacitance(const Laminate& lam, int layer) {
 
 double piezo_clamped_capacitance(const Laminate& lam, int layer) {
   const double free = piezo_free_capacitance(lam, layer);
-  const Layer& L = lam.layers[layer];
+  const AnnularLayer& L = lam.layers[layer];
   const double d31 = *L.d31;
   // e31 d31 with e31 = d31 E / (1 - nu): the permittivity lost to the blocked strain
   const double blocked = 2.0 * d31 * d31 * L.youngs_modulus / (1.0 - L.poisson_ratio);
@@ -243,14 +243,14 @@ Laminate seed_piezo_disc() {
   Laminate lam;
   lam.outer_radius = 10e-3;
   lam.edge = EdgeCondition::clamped;
-  Layer brass;
+  AnnularLayer brass;
   brass.name = "brass";
   brass.youngs_modulus = 110e9;
   brass.poisson_ratio = 0.27;
   brass.density = 8500.0;
   brass.thickness = 0.21e-3;
   brass.r_outer = 10e-3;
-  Layer pzt;
+  AnnularLayer pzt;
   pzt.name = "PZT-5A";
   pzt.youngs_modulus = 63e9;
   pzt.poisson_ratio = 0.3;

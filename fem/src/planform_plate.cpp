@@ -45,19 +45,8 @@ SectionData make_section(const PlanformSection& s, int index) {
   SectionData d;
   d.laminate.outer_radius = 1.0;
   d.laminate.edge = EdgeCondition::clamped;
-  for (const PlanformLayer& p : s.layers) {
-    Layer L;
-    L.name = p.name;
-    L.youngs_modulus = p.youngs_modulus;
-    L.poisson_ratio = p.poisson_ratio;
-    L.density = p.density;
-    L.thickness = p.thickness;
-    L.r_inner = 0.0;
-    L.r_outer = 1.0;
-    L.z_bottom = p.z_bottom;
-    L.piezoelectric = p.piezoelectric;
-    L.d31 = p.d31;
-    d.laminate.layers.push_back(L);
+  for (const Layer& p : s.layers) {
+    d.laminate.layers.push_back(AnnularLayer{p, 0.0, 1.0});  // the whole one-region disc
   }
   const std::string prefix = "model.sections[" + std::to_string(index) + "]";
   try {
@@ -573,16 +562,8 @@ PlanformPlateModel concentric_laminate_model(const Laminate& laminate,
     PlanformSection s;
     s.regions = {static_cast<int>(k)};
     for (int j : regions[k].layers) {
-      const Layer& L = laminate.layers[j];
-      PlanformLayer p;
-      p.name = L.name;
-      p.youngs_modulus = L.youngs_modulus;
-      p.poisson_ratio = L.poisson_ratio;
-      p.density = L.density;
-      p.thickness = L.thickness;
+      Layer p = laminate.layers[j];
       p.z_bottom = bottoms[j];  // absolute: a layer absent below leaves a void
-      p.piezoelectric = L.piezoelectric;
-      p.d31 = L.d31;
       s.layers.push_back(p);
     }
     model.sections.push_back(s);

@@ -385,7 +385,7 @@ PlanformPlateModel valve_plate_model(meshes::TriangleMesh mesh, const ValvePlate
   PlanformSection section;
   const std::set<int> tags(mesh.triangle_region.begin(), mesh.triangle_region.end());
   section.regions.assign(tags.begin(), tags.end());
-  PlanformLayer layer;
+  Layer layer;
   layer.name = "plate";
   layer.youngs_modulus = material.youngs_modulus;
   layer.poisson_ratio = material.poisson_ratio;

@@ -33,12 +33,12 @@ inline double max_coefficient_error(const StrokeCoefficients& fe, const StrokeCo
 // (4..7.5 mm) at the same level, driven in antiphase; plus a partial top electrode ring.
 inline Laminate stepped_electrode_disc() {
   Laminate lam = seed_piezo_disc();
-  Layer ring = lam.layers[1];
+  AnnularLayer ring = lam.layers[1];
   ring.name = "PZT ring";
   ring.r_inner = 4e-3;
   ring.z_bottom = lam.layers[0].thickness;
   lam.layers[1].r_outer = 4e-3;
-  Layer electrode;  // a stiff thin ring on top of the ring segment only
+  AnnularLayer electrode;  // a stiff thin ring on top of the ring segment only
   electrode.name = "silver";
   electrode.youngs_modulus = 40e9;
   electrode.poisson_ratio = 0.35;

@@ -16,7 +16,7 @@ struct HomogeneousPlate {
     Laminate lam;
     lam.outer_radius = a;
     lam.edge = edge;
-    Layer L;
+    AnnularLayer L;
     L.name = "plate";
     L.youngs_modulus = E;
     L.poisson_ratio = nu;

@@ -130,7 +130,7 @@ TEST(FemClpt, SplittingLayersChangesNothing) {
   const mf::Laminate one = mf::seed_piezo_disc();
   mf::Laminate four;
   four.outer_radius = one.outer_radius;
-  mf::Layer b = one.layers[0], pz = one.layers[1];
+  mf::AnnularLayer b = one.layers[0], pz = one.layers[1];
   b.thickness /= 2;
   pz.thickness /= 2;
   four.layers = {b, b, pz, pz};

@@ -38,7 +38,7 @@ mm::TriangleMesh irregular_square(double h) {
 mf::PlanformSection bilayer() {
   mf::PlanformSection s;
   s.regions = {1};
-  mf::PlanformLayer a, b;
+  mf::Layer a, b;
   a.name = "bottom";
   a.youngs_modulus = 110e9;
   a.poisson_ratio = 0.27;

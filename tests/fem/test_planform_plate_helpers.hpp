@@ -49,7 +49,7 @@ inline PlanformSection single_layer(std::vector<int> regions, double E, double n
                                     double t) {
   PlanformSection s;
   s.regions = std::move(regions);
-  PlanformLayer L;
+  Layer L;
   L.name = "plate";
   L.youngs_modulus = E;
   L.poisson_ratio = nu;

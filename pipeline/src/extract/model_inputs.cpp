@@ -9,7 +9,7 @@ fem::Laminate laminate_of(const Device& device) {
   if (lam.edge == EdgeCondition::elastic)
     lam.edge_rotational_stiffness = device.diaphragm.edge_rotational_stiffness;
   for (const Layer& l : device.diaphragm.layers) {
-    fem::Layer f;
+    fem::AnnularLayer f;
     f.name = l.name;
     f.youngs_modulus = l.material.youngs_modulus;
     f.poisson_ratio = l.material.poisson_ratio;

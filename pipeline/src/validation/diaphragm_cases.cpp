@@ -22,14 +22,14 @@ fem::Laminate table_3_2_disc() {
   fem::Laminate lam;
   lam.outer_radius = quantity(t, "plate_radius_Ro");
   lam.edge = fem::EdgeCondition::clamped;
-  fem::Layer brass;
+  fem::AnnularLayer brass;
   brass.name = "brass";
   brass.youngs_modulus = quantity(t, "plate_E_brass");
   brass.poisson_ratio = quantity(t, "plate_nu_brass");
   brass.density = find_material("brass")->density;
   brass.thickness = quantity(t, "plate_thickness_Td");
   brass.r_outer = lam.outer_radius;
-  fem::Layer pzt;
+  fem::AnnularLayer pzt;
   pzt.name = "PZT-5A";
   pzt.youngs_modulus = quantity(t, "piezo_E_PZT5A");
   pzt.poisson_ratio = quantity(t, "piezo_nu");

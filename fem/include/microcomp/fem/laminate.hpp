@@ -29,20 +29,26 @@
 
 namespace microcomp::fem {
 
-/// One isotropic layer. All SI.
+/// One isotropic layer of a plate's stack, its material, thickness and level
+/// (SI). The circular laminate places it on an annulus (AnnularLayer); a
+/// planform section (planform_plate.hpp) on mesh regions.
 struct Layer {
-  std::string name;             ///< for messages only
+  std::string name;             ///< names the layer for voltages and messages
   double youngs_modulus = 0.0;  ///< E, Pa (> 0)
   double poisson_ratio = 0.0;   ///< nu, -1 < nu < 0.5
   double density = 0.0;         ///< rho, kg/m^3 (>= 0; only dynamics uses it)
   double thickness = 0.0;       ///< t, m (> 0)
-  double r_inner = 0.0;         ///< m, >= 0
-  double r_outer = 0.0;         ///< m, r_inner < r_outer <= Laminate::outer_radius
   /// m; bottom face of this layer. Default: the top face of the previous layer (0 for layer 0).
   std::optional<double> z_bottom;
   bool piezoelectric = false;          ///< a piezo layer must give d31
   std::optional<double> d31;           ///< m/V (= C/N); required when piezoelectric
   std::optional<double> permittivity;  ///< eps33^T, F/m; only for the capacitance
+};
+
+/// A layer of the circular laminate: over the annulus r_inner <= r <= r_outer.
+struct AnnularLayer : Layer {
+  double r_inner = 0.0;  ///< m, >= 0
+  double r_outer = 0.0;  ///< m, r_inner < r_outer <= Laminate::outer_radius
 };
 
 enum class EdgeCondition {
@@ -64,8 +70,8 @@ enum class MembraneInterpolation {
 };
 
 struct Laminate {
-  std::vector<Layer> layers;  ///< bottom to top
-  double outer_radius = 0.0;  ///< Ro, m: the edge support
+  std::vector<AnnularLayer> layers;  ///< bottom to top
+  double outer_radius = 0.0;         ///< Ro, m: the edge support
   EdgeCondition edge = EdgeCondition::clamped;
   /// k_theta, N m/rad per metre of edge (EdgeCondition::elastic), > 0.
   double edge_rotational_stiffness = 0.0;

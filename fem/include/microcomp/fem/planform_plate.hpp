@@ -70,23 +70,10 @@
 
 namespace microcomp::fem {
 
-/// One isotropic layer of a planform section (SI).
-struct PlanformLayer {
-  std::string name;             ///< names the layer for voltages and messages
-  double youngs_modulus = 0.0;  ///< E, Pa (> 0)
-  double poisson_ratio = 0.0;   ///< nu, -1 < nu < 0.5
-  double density = 0.0;         ///< rho, kg/m^3 (>= 0; > 0 somewhere for modes)
-  double thickness = 0.0;       ///< t, m (> 0)
-  /// Bottom face, m; default: the top face of the previous layer (0 for layer 0).
-  std::optional<double> z_bottom;
-  bool piezoelectric = false;  ///< a piezo layer must give d31
-  std::optional<double> d31;   ///< m/V; free strain Lambda = d31 V / t (laminate.hpp sign rule)
-};
-
 /// The layer stack on some mesh regions, bottom to top; z = 0 is the bottom face.
 struct PlanformSection {
-  std::vector<int> regions;  ///< triangle region tags this stack covers
-  std::vector<PlanformLayer> layers;
+  std::vector<int> regions;   ///< triangle region tags this stack covers
+  std::vector<Layer> layers;  ///< their free strain: the sign rule of laminate.hpp
 };
 
 /// A supported edge: clamped or simply supported (EdgeCondition::elastic is the
