@@ -3,5 +3,5 @@
 #include "microcomp/core/memory.hpp"
 
 namespace {
-const bool kFreedMemoryKept = (microcomp::keep_freed_memory_for_reuse(), true);
+const bool kFreedMemoryKept = microcomp::keep_freed_memory_for_reuse();
 }  // namespace

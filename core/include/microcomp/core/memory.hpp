@@ -15,6 +15,10 @@
 // they hardly wait for its lock. Results do not change, only the time.
 #pragma once
 
+// Any C library header defines __GLIBC__ where glibc is the C library; tested
+// before one is included, it is undefined and the setting silently a no-op.
+#include <cstdlib>
+
 #if defined(__linux__) && defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -24,13 +28,15 @@ namespace microcomp {
 /// Call once at program start, before any thread: every block comes from the
 /// one heap of every thread (no per-block mappings, no per-thread arenas), and
 /// up to 1 GB freed at its top is kept instead of being returned to the
-/// system. A no-op outside Linux/glibc.
-inline void keep_freed_memory_for_reuse() {
+/// system. True if glibc took all three settings; false (and nothing done)
+/// outside Linux/glibc.
+inline bool keep_freed_memory_for_reuse() {
 #if defined(__linux__) && defined(__GLIBC__)
   constexpr int kKeptAtTop = 1 << 30;  // bytes
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_TRIM_THRESHOLD, kKeptAtTop);
+  return mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_ARENA_MAX, 1) == 1 &&
+         mallopt(M_TRIM_THRESHOLD, kKeptAtTop) == 1;
+#else
+  return false;
 #endif
 }
 
