@@ -27,12 +27,12 @@ double lubrication_flow(const RadialGap& gap, const physics::Gas& gas, double dp
   validate(gap);
   gas.validate();
   MICROCOMP_REQUIRE(xi1 > 0.0, "xi1", "must be > 0, got " + format_number(xi1));
-  return physics::lubrication_flow(gap.geometry(), gas.viscosity, gap.gap_height, dp, xi1);
+  return physics::lubrication_flow(gap, gas.viscosity, gap.gap_height, dp, xi1);
 }
 
 double lubrication_load(const RadialGap& gap, double dp) {
   validate(gap);
-  return physics::film_load_area(gap.geometry()) * dp;  // Eq. 3-19
+  return physics::film_load_area(gap) * dp;  // Eq. 3-19
 }
 
 double equilibrium_gap(const RadialGap& gap, double dp, double stiffness, double xi) {
@@ -74,7 +74,7 @@ double compressible_lubrication_mass_flow(const RadialGap& gap, const physics::G
   gas.validate();
   MICROCOMP_REQUIRE(p1 > 0.0 && p2 > 0.0, "pressure", "absolute pressures must be > 0");
   const double h = gap.gap_height;
-  const double conductance = 1.0 / physics::viscous_coefficient(gap.geometry(), gas.viscosity, h);
+  const double conductance = 1.0 / physics::viscous_coefficient(gap, gas.viscosity, h);
   const double slip_term = slip ? 6.0 * gas.mean_free_path * gas.ambient_pressure / h : 0.0;
   return gas.density / gas.ambient_pressure * conductance *
          (0.5 * (p1 * p1 - p2 * p2) + slip_term * (p1 - p2));

@@ -74,9 +74,9 @@ TEST(ValveGapFlow, LubricationLimitMatchesReynoldsWithinTwoPercent) {
   r.inlet_pressure = kAir.ambient_pressure + p.gap_pressure_drop;
   r.outlet_pressure = kAir.ambient_pressure;
   const cfd::RadialReynoldsSolution rs = cfd::solve_radial_reynolds(r, kAir);
-  const double dp_reynolds = microcomp::physics::viscous_coefficient(g.radial_gap().geometry(),
-                                                                     kAir.viscosity, g.gap_height) *
-                             p.volume_flow;
+  const double dp_reynolds =
+      microcomp::physics::viscous_coefficient(g.radial_gap(), kAir.viscosity, g.gap_height) *
+      p.volume_flow;
   std::printf(
       "lubrication limit: Re %.3f, NS gap drop %.2f Pa, Reynolds drop for the NS flow %.2f Pa "
       "(%.3f %%), Q_NS %.5e, Q_Reynolds %.5e m^3/s\n",

@@ -16,12 +16,10 @@
 
 namespace microcomp::cfd {
 
-struct RadialGap {
-  double inner_radius = 0.0;  // r1, m: seat hole radius
-  double outer_radius = 0.0;  // r2, m: plate radius (r2 > r1)
-  double gap_height = 0.0;    // h, m (> 0)
-
-  physics::RadialGapGeometry geometry() const { return {inner_radius, outer_radius}; }
+/// The valve gap at one height: the seat annulus r1..r2 (physics::RadialGapGeometry,
+/// the closed forms take it as such) and the gap height h.
+struct RadialGap : physics::RadialGapGeometry {
+  double gap_height = 0.0;  // h, m (> 0)
 };
 
 /// Throws InputError unless r1 > 0, r2 > r1, h > 0 (fields "gap.inner_radius", ...).
