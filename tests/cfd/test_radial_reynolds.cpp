@@ -52,6 +52,7 @@ TEST(RadialReynoldsUniformGap, LoadEqualsViscousFormOfEq3_20) {
   // W = 3 mu (r2^2 - r1^2) Q / h^3 (Eq. 3-20) is the same load written with Q.
   const double q = cfd::lubrication_flow(kGap, kAir, 5000.0);
   const double w = 3.0 * kAir.viscosity * (0.8e-3 * 0.8e-3 - 0.5e-3 * 0.5e-3) * q / 1e-15;
+  // Two closed forms of one quantity: only round-off (~1e-15) differs.
   EXPECT_NEAR(cfd::lubrication_load(kGap, 5000.0) / w, 1.0, 1e-12);
 }
 
@@ -67,7 +68,7 @@ TEST(RadialReynoldsUniformGap, CompressibleAndSlipMatchClosedForms) {
       const double ref =
           cfd::compressible_lubrication_mass_flow(kGap, kAir, kAmbient + dp, kAmbient, slip);
       EXPECT_NEAR(s.inlet_mass_flow / ref, 1.0, 1e-10);  // exact per cell; Newton to 1e-12
-      EXPECT_LT(s.newton_iterations, 10);
+      EXPECT_LT(s.newton_iterations, 10);  // quadratic Newton from the log profile: a few steps
     }
   }
 }
@@ -80,6 +81,7 @@ TEST(RadialReynoldsUniformGap, CompressibleIsIncompressibleAtMeanDensity) {
   o.gas_model = cfd::GasModel::isothermal_compressible;
   const auto c = cfd::solve_radial_reynolds(uniform_problem(10e-6, dp), kAir, o);
   const auto i = cfd::solve_radial_reynolds(uniform_problem(10e-6, dp), kAir, {});
+  // Both exact per cell, Newton to rel_tol 1e-12: 1e-10 leaves room for the round-off.
   EXPECT_NEAR(c.inlet_mass_flow / i.inlet_mass_flow, 1.0 + dp / (2.0 * kAmbient), 1e-10);
 }
 
@@ -89,6 +91,7 @@ TEST(RadialReynoldsUniformGap, SlipFactorIsOnePlusSixKnudsen) {
   const double h = 2e-6;
   const auto s = cfd::solve_radial_reynolds(uniform_problem(h, 1000.0), kAir, o);
   const auto n = cfd::solve_radial_reynolds(uniform_problem(h, 1000.0), kAir, {});
+  // Incompressible: linear, slip factor exact per cell; the ratio is round-off from 1 + 6 Kn.
   EXPECT_NEAR(s.inlet_mass_flow / n.inlet_mass_flow, 1.0 + 6.0 * 68e-9 / h, 1e-12);
 }
 
@@ -108,14 +111,15 @@ TEST(RadialReynoldsSqueezeFilm, ConvergesAtSecondOrderToClosedForm) {
     o.cells = cells;
     const auto s = cfd::solve_radial_reynolds(problem, kAir, o);
     const double err = std::abs(s.inlet_volume_flow - q1) / std::abs(q1);
-    // Mass is conserved exactly: what enters minus the squeezed volume leaves.
+    // Mass is conserved exactly: what enters minus the squeezed volume leaves, so the outlet
+    // error is the inlet error (10 % margin) plus round-off.
     EXPECT_NEAR((s.outlet_mass_flow / kAir.density - q2) / std::abs(q1), 0.0, 1.1 * err + 1e-13);
     if (previous > 0.0) {
-      EXPECT_GT(observed_order(previous, err), 1.9) << cells;
+      EXPECT_GT(observed_order(previous, err), 1.9) << cells;  // second-order scheme
     }
     previous = err;
   }
-  EXPECT_LT(previous, 1e-4);
+  EXPECT_LT(previous, 1e-4);  // O(dr^2): (dr / r1)^2 ~ 1e-5 at 200 cells
 }
 
 TEST(RadialReynoldsVaryingGap, ConedPlateConvergesAtSecondOrder) {
@@ -145,6 +149,7 @@ TEST(RadialReynoldsVaryingGap, ConedPlateConvergesAtSecondOrder) {
     const double err =
         std::abs(cfd::solve_radial_reynolds(p, kAir, o).inlet_volume_flow - q_ref) / q_ref;
     if (previous > 0.0) {
+      // Midpoint gap per cell: O(dr^2); 0.1 for the higher-order terms at 20 cells.
       EXPECT_NEAR(observed_order(previous, err), 2.0, 0.1) << cells;
     }
     previous = err;
@@ -153,6 +158,8 @@ TEST(RadialReynoldsVaryingGap, ConedPlateConvergesAtSecondOrder) {
 
 TEST(RadialGapClosedForms, LossFactorsEquilibriumGapAndFlowRegime) {
   // Eq. 3-21: the lubrication flow is the drop over 6 mu ln(r2/r1) / (pi h^3).
+  // The same formulas with the same constants: every bound below is round-off (1e-13 to
+  // 1e-10 relative).
   const double q = 1e-6;
   const double a1 = 6 * 1.983e-5 * std::log(1.6) / (pi * 1e-15);
   EXPECT_NEAR(cfd::lubrication_flow(kGap, kAir, a1 * q), q, 1e-12 * q);

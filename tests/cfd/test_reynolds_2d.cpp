@@ -74,6 +74,7 @@ TEST(PlanformReynolds, PolygonConformalRadiiMatchKnownValues) {
   // Square of side s = sqrt 2 (circumradius 1): interior conformal radius at the
   // centre 4 sqrt(pi) s / Gamma(1/4)^2, capacity Gamma(1/4)^2 s / (4 pi^1.5) (Polya-Szego).
   const double g2 = std::tgamma(0.25) * std::tgamma(0.25), s = std::sqrt(2.0);
+  // Closed forms in std::tgamma: round-off only. The 1000-gon: 1 - (pi^2/3) / n^2 = 1 - 3.3e-6.
   EXPECT_NEAR(polygon_inner_radius(1.0, 4), 4 * std::sqrt(pi) * s / g2, 1e-12);
   EXPECT_NEAR(polygon_outer_capacity(1.0, 4), g2 * s / (4 * std::pow(pi, 1.5)), 1e-12);
   EXPECT_NEAR(polygon_inner_radius(1.0, 1000), 1.0, 1e-5);  // -> the circle
@@ -93,10 +94,12 @@ TEST(PlanformReynolds, AnnulusConvergesToRadialClosedFormAtSecondOrder) {
     p.pressure_boundaries = {{1, kDp}, {2, 0.0}};
     const cfd::PlanformReynoldsSolution s = cfd::solve_planform_reynolds(p, kAir);
     ASSERT_TRUE(s.converged);
-    EXPECT_NEAR(s.boundary_inflow[0] / -s.boundary_inflow[1], 1.0, 1e-9);  // conservation
+    // Conservation: the nodal reactions of a direct (LDLT) solve balance to round-off.
+    EXPECT_NEAR(s.boundary_inflow[0] / -s.boundary_inflow[1], 1.0, 1e-9);
     eq.push_back(std::abs(s.boundary_inflow[0] / q_polygon - 1));
     eq_circle.push_back(std::abs(s.boundary_inflow[0] / q_exact - 1));
     ew.push_back(std::abs(s.load / w_exact - 1));
+    // Mesh asymmetry: a fraction of the O(h^2) flow error (~3e-3 at n = 48).
     EXPECT_NEAR(s.center_x, 0.0,
                 1e-3 * kR2);  // axisymmetric: centre on the axis (mesh asymmetry only)
   }
@@ -115,6 +118,9 @@ TEST(PlanformReynolds, AnnulusConvergesToRadialClosedFormAtSecondOrder) {
     EXPECT_GT(ow, 1.95);
   }
   EXPECT_LT(eq.back(), 2e-3);
+  // Against the circles the inscribed polygons shift the flow by (pi^2/3)(1/n1^2 - 1/n2^2)
+  // / ln(r2/r1) ~ 3e-4 (n1 = 120 inner, n2 = 192 outer segments) beside the O(h^2) FE
+  // error; W carries polygon terms of the same order.
   EXPECT_LT(eq_circle.back(), 2e-3);
   EXPECT_LT(ew.back(), 2e-3);
 }
@@ -140,9 +146,11 @@ void check_compressible_annulus(bool slip) {
     p.pressure_boundaries = {{1, p_in - kAir.ambient_pressure}, {2, p_out - kAir.ambient_pressure}};
     const cfd::PlanformReynoldsSolution s = cfd::solve_planform_reynolds(p, kAir, o);
     ASSERT_TRUE(s.converged);
-    EXPECT_GT(s.newton_iterations, 1);
-    EXPECT_LT(s.newton_update, o.rel_tol);
+    EXPECT_GT(s.newton_iterations, 1);      // nonlinear: the first update is not the last
+    EXPECT_LT(s.newton_update, o.rel_tol);  // the stop rule the solver reports
+    // Conservation: Newton to rel_tol 1e-10, so the reactions balance to ~1e-10.
     EXPECT_NEAR(s.boundary_mass_inflow[0] / -s.boundary_mass_inflow[1], 1.0, 1e-9);
+    // Volume flow is the mass flow over rho by definition: round-off.
     EXPECT_NEAR(s.boundary_inflow[0], s.boundary_mass_inflow[0] / kAir.density,
                 1e-12 * s.boundary_inflow[0]);
     e.push_back(std::abs(s.boundary_mass_inflow[0] / m_polygon - 1));
@@ -156,7 +164,8 @@ void check_compressible_annulus(bool slip) {
     // nonlinear problem): order 2, with the 0.05 scatter margin of non-nested meshes.
     EXPECT_GT(order, 1.95);
   }
-  // Against the true circles (FE + polygon error): below 1e-3 on the finest mesh.
+  // Against the true circles (FE + polygon error): below 1e-3 on the finest mesh; the
+  // polygons alone give (pi^2/3)(1/n1^2 - 1/n2^2) / ln(r2/r1) ~ 3e-4 (n1 = 120, n2 = 192).
   EXPECT_LT(e_circle.back(), 1e-3);
 }
 
@@ -199,6 +208,8 @@ TEST(PlanformReynolds, TiltedPlateShiftsCentreOfPressureToTheNarrowSide) {
   p.gap_height = [](double x, double) { return kH * (1.0 - 0.5 * x / kR2); };
   p.pressure_boundaries = {{1, kDp}, {2, 0.0}};
   const cfd::PlanformReynoldsSolution s = cfd::solve_planform_reynolds(p, kAir);
+  // A shift above the 1e-3 R mesh-asymmetry level of the symmetric checks; the moment is
+  // round-off from its definition; in y only the mesh asymmetry remains.
   EXPECT_GT(s.center_x, 1e-3 * kR2);
   EXPECT_NEAR(s.moment_y, -s.center_x * s.load, 1e-12 * s.load * kR2);  // definition of the centre
   EXPECT_NEAR(s.center_y, 0.0, 1e-3 * kR2);                             // symmetric in y
@@ -225,11 +236,14 @@ TEST(PlanformReynolds, SqueezedDiscMatchesClosedFormLoad) {
     const double w = -3 * pi * kAir.viscosity * hdot * std::pow(R, 4) / (2 * std::pow(kH, 3));
     err.push_back(std::abs(s.load / w - 1));
     // The squeezed volume leaves through the rim: outflow = -hdot * (mesh area), exactly
-    // (the nodal reactions are conservative).
+    // (the nodal reactions are conservative): direct-solve round-off.
     EXPECT_NEAR(-s.boundary_inflow[0] / (-hdot * mm::mesh_quality(p.mesh).area), 1.0, 1e-9);
   }
+  // The inscribed 128-gon lacks (2 pi^2/3) / n^2 = 4e-4 of the area, W ~ R^4 twice that,
+  // plus the O(h^2) FE error.
   EXPECT_LT(err.back(), 3e-3);
-  EXPECT_GT(std::log2(err[0] / err[1]), 1.8);  // second order
+  // Second order; 0.2 scatter margin with only two non-nested meshes.
+  EXPECT_GT(std::log2(err[0] / err[1]), 1.8);
 }
 
 TEST(PlanformReynolds, BadInputThrowsInputError) {

@@ -100,17 +100,19 @@ TEST(ValveCoupling, RigidPlateOnSpringReproducesClosedForm) {
     worst_h = std::max(worst_h, std::abs(eh));
     worst_q = std::max(worst_q, std::abs(eq));
     EXPECT_TRUE(pt.converged);
-    EXPECT_LT(pt.deflection_change, 1e-8);
+    EXPECT_LT(pt.deflection_change, 1e-8);  // the coupling's stop rule, rel_tol 1e-8
+    // Volume flow is the mass flow over rho by definition: round-off.
     EXPECT_NEAR(pt.mass_flow, kAir.density * pt.volume_flow, 1e-12 * pt.mass_flow);
-    EXPECT_NEAR(pt.min_gap, kH0 + pt.lift, 1e-12);  // rigid: uniform w
-    EXPECT_LT(pt.tilt_angle, 1e-9);                 // rigid piston: no tilt
-    // W = k h2 at equilibrium (spring balance), to the coupling tolerance.
+    EXPECT_NEAR(pt.min_gap, kH0 + pt.lift, 1e-18);  // rigid: uniform w, round-off of 1e-5 m
+    EXPECT_LT(pt.tilt_angle, 1e-12);                // rigid piston: no tilt but round-off
+    // W = k h2 at equilibrium (spring balance), to 10x the coupling rel_tol 1e-8.
     EXPECT_NEAR(pt.load, kK * pt.lift, 1e-7 * pt.load);
   }
   std::printf("worst relative error: h2 %.2e, Q2 %.2e (128 rim segments)\n", worst_h, worst_q);
-  // Task bound 1%; the mesh (P1 + inscribed polygon, both O(h^2)) gives ~1e-3 here.
-  EXPECT_LT(worst_h, 1e-2);
-  EXPECT_LT(worst_q, 1e-2);
+  // The mesh's error: P1 and the inscribed polygon, both O(h^2). The polygon's
+  // area deficit (2 pi / n)^2 / 6 is 4.0e-4 at n = 128; the bound is 4x that.
+  EXPECT_LT(worst_h, 1.6e-3);
+  EXPECT_LT(worst_q, 1.6e-3);
 }
 
 TEST(ValveCoupling, TiltedSpringsGiveTiltAndCentredLoad) {
@@ -242,6 +244,7 @@ TEST(SqueezeFilm, DiscAndAnnulusDampingConvergeToClosedForms) {
       // The modal damping of a rigid piston (mass m) is the same film force: C_00 = c / m.
       const double mass = 3.6e-7;
       const auto C = cfd::film_damping_matrix(film, kAir, cfd::rigid_piston_basis(film, mass, kK));
+      // The same film operator on the same mesh: equal up to the factorisation's rounding.
       EXPECT_NEAR(C[0] * mass, -s.load, 1e-9 * -s.load);
       std::printf("%s n %3d: c_FE %.5e N s/m, closed %.5e, rel err %.2e\n",
                   kind == 0 ? "disc   " : "annulus", n, -s.load, c, e);
@@ -251,10 +254,13 @@ TEST(SqueezeFilm, DiscAndAnnulusDampingConvergeToClosedForms) {
     // P1 + inscribed-polygon errors, both O(h^2): order 2 less a scatter margin.
     EXPECT_GT(std::log2(e_disc[k - 1] / e_disc[k]), 1.7);
   }
-  EXPECT_LT(e_disc.back(), 1e-2);  // task bound 1%
-  EXPECT_LT(e_ann.back(), 1e-2);
+  // The finest mesh (n = 256) within 2x of order 2 carried from the coarsest
+  // (n = 32): e_32 / 4^3.
+  EXPECT_LT(e_disc.back(), 2.0 * e_disc.front() / 64.0);
+  EXPECT_LT(e_ann.back(), 2.0 * e_ann.front() / 64.0);
   EXPECT_LT(e_ann.back(), e_ann.front());  // converging
-  // The annulus form tends to the disc form as r1 -> 0 (the ln term vanishes slowly).
+  // The annulus form tends to the disc form as r1 -> 0 (the ln term vanishes slowly):
+  // the ratio is 1 - 1 / ln(r2 / r1) = 1 - 0.048 at r1 = 1e-9 r2.
   EXPECT_NEAR(annulus_damping(1e-9 * kR2, kR2, h) / disc_damping(kR2, h), 1.0, 0.05);
 }
 

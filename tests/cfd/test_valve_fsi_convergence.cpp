@@ -52,7 +52,8 @@ TEST(ValveTransient, SevenKilopascalStepConvergesInTimeStepAndModes) {
   }
   for (int k = 2; k < 4; ++k) {
     // Successive differences shrink (towards 4x for second order); 2x allows the
-    // pre-asymptotic coarse steps and the fit's own scatter.
+    // pre-asymptotic coarse steps and the fit's own scatter; the floors (1e-6 in zeta ~ 5e-3,
+    // 1e-3 Hz) are the fit's resolution once the differences reach it.
     EXPECT_LT(std::abs(z[k] - z[k - 1]), 0.5 * std::abs(z[k - 1] - z[k - 2]) + 1e-6);
     EXPECT_LT(std::abs(f[k] - f[k - 1]), 0.5 * std::abs(f[k - 1] - f[k - 2]) + 1e-3);
   }

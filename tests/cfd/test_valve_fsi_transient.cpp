@@ -68,7 +68,8 @@ TEST(ValveTransient, RigidDiscRingDownMatchesSqueezeFilmDamping) {
   // No film stiffness: f is the spring's; 2e-3 covers the time-step phase error.
   EXPECT_NEAR(f.natural_frequency.value / kF, 1.0, 2e-3);
   EXPECT_NEAR(f.offset.value, 0.0, 1e-3 * w0);  // no inlet pressure: rest at h0
-  // Squeeze mass balance at every sample: rim outflow = -dh/dt * film area.
+  // Squeeze mass balance at every sample: rim outflow = -dh/dt * film area, exact in the
+  // conservative reactions, so direct-solve round-off (1e-30 for hdot = 0 at t = 0).
   double area = 0.0;
   for (double a : cfd::film_vertex_areas(film)) area += a;
   for (std::size_t k = 0; k < tr.samples.size(); k += 47) {
@@ -94,7 +95,7 @@ TEST(ValveTransient, TrapezoidalSchemeIsSecondOrder) {
     o.output_every = 1000000;  // first and last sample only
     const cfd::ValveTransient tr = cfd::simulate_valve_transient(film, kAir, basis, o);
     EXPECT_EQ(tr.samples.size(), 2u);
-    EXPECT_NEAR(tr.samples.back().time, o.end_time, 1e-15);
+    EXPECT_NEAR(tr.samples.back().time, o.end_time, 1e-15);  // round-off on t ~ 4e-4 s
     q_end.push_back(tr.samples.back().q[0]);
   }
   const double order = std::log2((q_end[0] - q_end[1]) / (q_end[1] - q_end[2]));

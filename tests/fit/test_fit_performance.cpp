@@ -69,7 +69,7 @@ TEST(FitPerformance, CalibrationOfSingleStageAndTwoStagePrediction) {
   // calibration): the reason a calibration is needed.
   ASSERT_GE(f.cross_checks.size(), 4u);
   EXPECT_GT(f.cross_checks[0].value, 0.0);
-  EXPECT_LT(f.cross_checks[0].value, (32.0 - 3 * 1.6) * 2.15483e-8);
+  EXPECT_LT(f.cross_checks[0].value, (32.0 - 3 * 1.6) * 2.15483e-8);  // > 3 sigma short
   ASSERT_TRUE(f.result.converged) << f.result.message;
   EXPECT_TRUE(f.result.at_bound.empty()) << f.result.message;
   // Each measured end point reproduced within its 1.6 sccm sigma (2 data, 2 parameters).

@@ -61,7 +61,9 @@ TEST(Leak, OffsetVariantMatchesOrdinaryLeastSquares) {
   double ssr = 0;
   for (const auto& p : pts) ssr += std::pow(p.mass_flow - slope * p.back_pressure - intercept, 2);
   const double s = std::sqrt(ssr / (n - 2));
-  // 1e-6: Ceres' 1e-12 tolerances against exact arithmetic.
+  // 1e-6: Ceres' 1e-12 tolerances against exact arithmetic (a 1e-12 change of the cost
+  // leaves ~sqrt(1e-12) in the parameters); the intercept, 0.5 sccm beside a line of
+  // ~13 sccm at x_bar, inherits the slope's error amplified, hence 1e-5.
   EXPECT_NEAR(r.beta.value / slope, 1.0, 1e-6);
   EXPECT_NEAR(r.offset.value / intercept, 1.0, 1e-5);
   EXPECT_NEAR(r.beta.sigma / (s / std::sqrt(sxx)), 1.0, 1e-6);

@@ -135,6 +135,8 @@ TEST(BlackBox, UnidentifiableParametersAreFlagged) {
   EXPECT_TRUE(r.converged);
   EXPECT_FALSE(r.covariance_ok);
   EXPECT_NE(r.message.find("not identifiable"), std::string::npos) << r.message;
+  // Linear in the sum (the mean of the data, 1): one Gauss-Newton step solves it up to
+  // rounding; 1e-9 leaves room for the rank-deficient solve.
   EXPECT_NEAR(r.estimate("x0").value + r.estimate("x1").value, 1.0, 1e-9);
 }
 

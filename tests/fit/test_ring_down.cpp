@@ -49,10 +49,11 @@ TEST(RingDown, RecoversZetaFrequencyAndMassFrom1PercentNoise) {
   EXPECT_LT(rel_err(r.natural_frequency.value, kF), 0.02);
   ASSERT_TRUE(r.effective_mass.has_value());
   const double m_true = kK / std::pow(2.0 * std::numbers::pi * kF, 2);
-  EXPECT_NEAR(m_true, 7.49e-7, 0.005e-7);  // Table 3-10's mass (unit corrected)
+  // Table 3-10's mass (unit corrected), printed to 3 digits: half a unit of the last.
+  EXPECT_NEAR(m_true, 7.49e-7, 0.005e-7);
   EXPECT_LT(std::abs(r.effective_mass->value - m_true), 3.0 * r.effective_mass->sigma);
   EXPECT_LT(rel_err(r.effective_mass->value, m_true), 0.02);
-  // m_eff = k/omega^2 has sigma_m / m = 2 sigma_f / f (linear propagation).
+  // m_eff = k/omega^2 has sigma_m / m = 2 sigma_f / f (linear propagation): round-off.
   EXPECT_NEAR(r.effective_mass->sigma / r.effective_mass->value,
               2.0 * r.natural_frequency.sigma / r.natural_frequency.value, 1e-9);
   EXPECT_LT(rel_err(r.amplitude.value, kA), 0.02);
@@ -67,22 +68,22 @@ TEST(RingDown, RecoversZetaFrequencyAndMassFrom1PercentNoise) {
 
 TEST(RingDown, LogDecrementAgreesWithFitOnCleanRecord) {
   // Clean record, 100 samples per period: the extrema (parabola-refined) give
-  // delta to ~1e-4; with no noise, 2% is a loose bound on the method's bias.
+  // delta and the peak spacing to ~1e-4; the bounds are 10x that.
   mf::RingDownOptions opt;
   const auto r = mf::fit_ring_down(make_record(8, 100, 0.0, 1u), opt);
   ASSERT_TRUE(r.fit.converged) << r.fit.message;
   ASSERT_TRUE(r.log_decrement.ok);
   EXPECT_GE(r.log_decrement.extrema, 6);
-  EXPECT_LT(rel_err(r.log_decrement.damping_ratio, r.damping_ratio.value), 0.02);
+  EXPECT_LT(rel_err(r.log_decrement.damping_ratio, r.damping_ratio.value), 1e-3);
   std::printf(
       "[measured] clean: zeta fit %.6f, log decrement %.6f (%d extrema), f_d peaks %.2f Hz\n",
       r.damping_ratio.value, r.log_decrement.damping_ratio, r.log_decrement.extrema,
       r.log_decrement.damped_frequency);
   // Independently: Eq. 3-35 inverts delta = 2 pi zeta / sqrt(1 - zeta^2) exactly.
   const double delta_true = 2.0 * std::numbers::pi * kZeta / std::sqrt(1.0 - kZeta * kZeta);
-  EXPECT_LT(rel_err(r.log_decrement.delta, delta_true), 0.02);
+  EXPECT_LT(rel_err(r.log_decrement.delta, delta_true), 1e-3);
   // Peak spacing (Eq. 3-37) gives the damped frequency f sqrt(1 - zeta^2).
-  EXPECT_LT(rel_err(r.log_decrement.damped_frequency, kF * std::sqrt(1.0 - kZeta * kZeta)), 0.01);
+  EXPECT_LT(rel_err(r.log_decrement.damped_frequency, kF * std::sqrt(1.0 - kZeta * kZeta)), 1e-3);
   // The clean fit itself is exact to the solver tolerance.
   EXPECT_NEAR(r.damping_ratio.value / kZeta, 1.0, 1e-6);
   EXPECT_NEAR(r.natural_frequency.value / kF, 1.0, 1e-6);

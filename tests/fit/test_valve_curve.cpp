@@ -38,6 +38,7 @@ TEST(ValveCurve, FlexibleModelMatchesCorrectedEquation3_26) {
   const double p = 7e3, l = std::log(0.8 / 0.25);
   const double h2 = p * std::numbers::pi * (0.64e-6 - 0.0625e-6) / (2.0 * 0.9 * 475.0 * l);
   const double q2 = std::numbers::pi * std::pow(h2, 3) * p / (6.0 * 1.983e-5 * l);
+  // The closed forms written out with the same constants: rounding only.
   EXPECT_NEAR(mf::flexible_plate_flow(kHole05, kAir, 475.0, 0.9, 0.0, p) / q2, 1.0, 1e-12);
   EXPECT_NEAR(mf::fixed_plate_flow(kHole05, kAir, 7e-6, 0.3, p) /
                   (std::numbers::pi * std::pow(7e-6, 3) * p / (0.3 * 6.0 * 1.983e-5 * l)),
@@ -49,18 +50,21 @@ TEST(ValveCurve, Table3_9FixedPlateRoundTrip) {
   // so each is refitted with the other given. 1%: 1% noise on 20 points gives sigma ~0.3%
   // on h^3/xi1, i.e. ~3 sigma on xi1 and ~10 on h (which enters cubed).
   for (double noise : {0.0, 0.01}) {
+    // Noise-free, the fit converges on the model's own curve: 1e-5, the
+    // parameters' share of Ceres' tolerances.
+    const double bound = noise > 0.0 ? 0.01 : 1e-5;
     const auto pts = make_curve(
         [](double p) { return mf::fixed_plate_flow(kHole05, kAir, 7e-6, 0.3, p); }, 20, noise, 8u);
     mf::FixedPlateOptions o;
     o.loss_factor = 0.3;
     const auto rh = mf::fit_fixed_plate(pts, kHole05, kAir, o);
     ASSERT_TRUE(rh.fit.converged) << rh.fit.message;
-    EXPECT_LT(rel_err(rh.fit.estimate("h").value, 7e-6), 0.01) << "noise " << noise;
+    EXPECT_LT(rel_err(rh.fit.estimate("h").value, 7e-6), bound) << "noise " << noise;
     o.fit_gap = false;
     o.gap_height = 7e-6;
     const auto rx = mf::fit_fixed_plate(pts, kHole05, kAir, o);
     ASSERT_TRUE(rx.fit.converged) << rx.fit.message;
-    EXPECT_LT(rel_err(rx.fit.estimate("xi1").value, 0.3), 0.01) << "noise " << noise;
+    EXPECT_LT(rel_err(rx.fit.estimate("xi1").value, 0.3), bound) << "noise " << noise;
     std::printf("[measured] fixed plate (noise %.0f%%): h = %.5g um (7), xi1 = %.5f (0.3)\n",
                 noise * 100, rh.fit.estimate("h").value * 1e6, rx.fit.estimate("xi1").value);
     if (noise > 0) {
@@ -74,6 +78,7 @@ TEST(ValveCurve, Table3_9FlexiblePlateRoundTrip) {
   // k_v = 475 N/m, xi = 0.9 (Table 3-9, flexible model, no initial gap): only xi k_v
   // is identifiable; each refitted with the other given, within 1%.
   for (double noise : {0.0, 0.01}) {
+    const double bound = noise > 0.0 ? 0.01 : 1e-5;  // as the fixed plate's
     const auto pts = make_curve(
         [](double p) { return mf::flexible_plate_flow(kHole05, kAir, 475.0, 0.9, 0.0, p); }, 20,
         noise, 9u);
@@ -81,15 +86,15 @@ TEST(ValveCurve, Table3_9FlexiblePlateRoundTrip) {
     o.stiffness = 475.0;
     const auto rx = mf::fit_flexible_plate(pts, kHole05, kAir, o);
     ASSERT_TRUE(rx.fit.converged) << rx.fit.message;
-    EXPECT_LT(rel_err(rx.fit.estimate("xi").value, 0.9), 0.01) << "noise " << noise;
+    EXPECT_LT(rel_err(rx.fit.estimate("xi").value, 0.9), bound) << "noise " << noise;
     o.fit_xi = false;
     o.xi = 0.9;
     const auto rk = mf::fit_flexible_plate(pts, kHole05, kAir, o);
     ASSERT_TRUE(rk.fit.converged) << rk.fit.message;
-    EXPECT_LT(rel_err(rk.fit.estimate("k_v").value, 475.0), 0.01) << "noise " << noise;
+    EXPECT_LT(rel_err(rk.fit.estimate("k_v").value, 475.0), bound) << "noise " << noise;
     std::printf("[measured] flexible plate (noise %.0f%%): xi = %.5f (0.9), k_v = %.2f N/m (475)\n",
                 noise * 100, rx.fit.estimate("xi").value, rk.fit.estimate("k_v").value);
-    EXPECT_LT(rel_err(rk.fit.estimate("xi_k_v").value, 0.9 * 475.0), 0.01);
+    EXPECT_LT(rel_err(rk.fit.estimate("xi_k_v").value, 0.9 * 475.0), bound);
   }
 }
 
@@ -115,7 +120,8 @@ TEST(ValveCurve, TwoRegimeCurveOfFigure3_32) {
   const auto model = [](double p) {
     return mf::two_regime_flow(kHole05, kAir, 7e-6, 0.3, 3e3, 475.0, 0.9, p);
   };
-  // Below the lift the curve is the fixed plate; above it the gap grows linearly.
+  // Below the lift the curve is the fixed plate (the same formula: rounding only); above it
+  // the gap grows linearly.
   EXPECT_NEAR(model(2e3) / mf::fixed_plate_flow(kHole05, kAir, 7e-6, 0.3, 2e3), 1.0, 1e-12);
   for (double noise : {0.0, 0.01}) {
     mf::TwoRegimeOptions o;

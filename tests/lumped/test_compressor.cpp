@@ -32,9 +32,10 @@ ml::Compressor single(double f) {
 
 TEST(LumpedCompressor, SccmConversion) {
   // 1 sccm = 1e-6 m^3/min of air at 0 degC, 101.325 kPa (1.2929 kg/m^3) = 2.15483e-8 kg/s
-  EXPECT_NEAR(ml::sccm_to_kg_per_s(1.0), 2.15483e-8, 1e-13);  // 6 printed digits
-  EXPECT_NEAR(ml::kg_per_s_to_sccm(ml::sccm_to_kg_per_s(32.0)), 32.0, 1e-12);
-  // beta 2.45 sccm/kPa in kg/(s Pa); 1e-6 relative: 2.15483e-8 is rounded
+  EXPECT_NEAR(ml::sccm_to_kg_per_s(1.0), 2.15483e-8, 1e-13);                   // 6 printed digits
+  EXPECT_NEAR(ml::kg_per_s_to_sccm(ml::sccm_to_kg_per_s(32.0)), 32.0, 1e-12);  // round trip
+  // beta 2.45 sccm/kPa in kg/(s Pa); 2e-6 relative: 2.15483e-8 is rounded (exact
+  // 1.2929e-6 / 60 = 2.1548333e-8, 1.5e-6 above it)
   EXPECT_NEAR(ml::sccm_per_kpa_to_si(2.45), 2.45 * 2.15483e-8 / 1000.0, 2e-6 * 5.28e-11);
 }
 
@@ -100,7 +101,7 @@ TEST(LumpedCompressor, APeriodicStateTakesInNoGasThatNeverLeaves) {
   // The chamber exchanges less than 1e-2 of the flow scale rho0 V_s f, so its
   // net gain is held to periodic_tolerance (1e-5) of the flow scale.
   const double flow_scale = 1.225 * 3e-9 * 1000.0;
-  EXPECT_LE(op.mass_residual, 1e-3);
+  EXPECT_LE(op.mass_residual, 1e-3);  // the criterion: mass_balance_tolerance 1e-3
   EXPECT_LE(std::abs(op.inlet_mass_flow), 1e-5 * flow_scale);
 
   // The change per cycle alone (the mass criterion switched off) accepts a
@@ -157,7 +158,7 @@ TEST(LumpedCompressor, FlowBoundedByDisplacementAndEfficiencyEq43) {
   EXPECT_GT(pts[0].outlet_mass_flow, 0.1 * displaced);
   EXPECT_LT(pts[0].outlet_mass_flow, displaced);
   EXPECT_GT(pts[0].rectification_efficiency[0], 0.0);
-  EXPECT_LE(pts[0].rectification_efficiency[0], 1.0 + 1e-9);
+  EXPECT_LE(pts[0].rectification_efficiency[0], 1.0 + 1e-9);  // round-off above 1
   for (int i = 0; i < 3; ++i) EXPECT_GT(pts[i].outlet_mass_flow, pts[i + 1].outlet_mass_flow);
   EXPECT_EQ(pts[3].outlet_mass_flow, 0.0);  // 50 kPa > 44.4 kPa: the outlet never opens
   for (const auto& p : pts) EXPECT_TRUE(p.converged) << p.message;
@@ -198,7 +199,8 @@ TEST(LumpedCompressor, TraceMatchesPeriodicSolution) {
   m /= tr.time.back();
   EXPECT_NEAR(m, tr.periodic.valves[1].forward_mass_flow - tr.periodic.valves[1].reverse_mass_flow,
               0.01 * tr.periodic.outlet_mass_flow);
-  // and the pressure at the end equals the start (periodic): 1e-5 of P0
+  // and the pressure at the end equals the start (periodic): 1e-5 of P0, the
+  // periodic_tolerance on the cycle-start node pressures
   EXPECT_NEAR(tr.node_pressures[0].back(), tr.node_pressures[0].front(), 1e-5 * 101325.0);
 }
 

@@ -252,7 +252,8 @@ void expect_closed(const ml::OperatingPoint& r) {
   EXPECT_NEAR(e.residual, 0.0, 1e-6 * e.electrical_input);
   EXPECT_NEAR(e.plate_residual, 0.0, 1e-6 * e.plate_pressure_work);
   for (const ml::ValveResult& v : r.valves) {
-    // m (h(P_up) - h(P_down)) >= 0 at every instant: the flow runs down the pressure
+    // m (h(P_up) - h(P_down)) >= 0 at every instant: the flow runs down the pressure;
+    // the slack is the quadrature's rtol 1e-9 of the power in
     EXPECT_GT(v.flow_dissipation, -1e-9 * e.electrical_input);
     EXPECT_GE(v.plate_damping, 0.0);
     EXPECT_GE(v.impact_loss, 0.0);

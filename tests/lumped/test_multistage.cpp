@@ -66,6 +66,7 @@ TEST(LumpedMultistage, ConfigBPlenumBetweenValvesKeepsEq45) {
   const auto r = ml::max_pressure_rise(two_stage(10.0, kPi, 1e-8));
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.max_pressure_ratio, kTwoStage, 0.01 * kTwoStage);
+  // 2.086 against Eq. 4-24's 1.757: 10 % apart is far outside the 1 % bar
   EXPECT_GT(r.max_pressure_ratio, 1.1 * ml::total_pressure_ratio_with_interconnects(
                                             {{3e-9, 1e-8}, {3e-9, 1e-8}}, {1e-8}, 1.401));
   // the plenum pressure at the zero-flow point is stage 1's ratio (1%)
@@ -89,7 +90,9 @@ TEST(LumpedMultistage, MassConservedThroughThreeNodes) {
   const auto op = ml::solve_periodic(two_stage(1000.0, kPi, 1e-8), 20000.0, o);
   ASSERT_TRUE(op.converged) << op.message;
   for (const auto& v : op.valves)
+    // 2x the noise floor where the solve stops: 100 rtol = 1e-6 of the flow scale rho0 V_s f
     EXPECT_NEAR(v.net_mass_flow, op.outlet_mass_flow, 2e-6 * 1.225 * 3e-9 * 1000.0);  // 2x tol
+  // mass form: round-off + Newton tolerance (as for the single stage)
   for (const auto& n : op.nodes) EXPECT_LT(n.mass_balance_error, 1e-11);
 }
 

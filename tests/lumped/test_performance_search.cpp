@@ -79,6 +79,7 @@ TEST(StageDrive, AStrokeWithAReceptanceFollowsTheFrequency) {
   st.phase = 0.3 + std::arg(s.at(1000.0));
   st.scale_stroke(1.5);  // a calibration survives the move
   st.set_drive(3900.0, -0.2);
+  // the same receptance evaluated twice: round-off
   EXPECT_NEAR(st.stroke_volume, 1.5 * 2.0 * std::abs(s.at(3900.0)) * 30.0,
               1e-12 * st.stroke_volume);
   EXPECT_NEAR(st.phase, -0.2 + std::arg(s.at(3900.0)), 1e-12);

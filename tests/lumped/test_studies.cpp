@@ -29,7 +29,8 @@ TEST(LumpedStudies, LargePlenumReachesEq45NotEq424) {
   // V_I = 1e-4 m^3 (Table 4-3's last row: 10^4 x the chamber): the plenum fills
   // over ~1e4 cycles; the solver must not stop early. At zero flow the plenum
   // sits at stage 1's maximum pressure and the ratio is Eq. 4-5's 2.0858, not the
-  // 1.4443 Eq. 4-24 gives. Quasi-static drive (10 Hz); bar 1%.
+  // 1.4443 Eq. 4-24 gives. Quasi-static drive (10 Hz); bar 1%: the two stages'
+  // compounded valve drops (0.5% each, as in the single-stage quasi-static tests).
   ml::SolverOptions o;
   o.max_cycles = 20000;
   const auto r = ml::max_pressure_rise(config_b(10.0, 1e-4, std::numbers::pi), o);
@@ -43,7 +44,8 @@ TEST(LumpedStudies, PlenumAccelerationDoesNotBiasThePeriodicState) {
   // V_I = 1e-6 m^3 (77x the chamber) at 1 kHz, 30 kPa: plain cycling needs
   // thousands of cycles;
   // the secant jumps on the plenum pressure must land on the same periodic state
-  // (flows to the periodic tolerance: 1e-3 of the flow scale is generous)
+  // (flows to the periodic tolerance: 1e-3 of the flow scale is generous; it is the
+  // mass_balance_tolerance a plenum that still fills slowly is allowed)
   ml::SolverOptions fast;
   fast.max_cycles = 2000;
   ml::SolverOptions plain = fast;

@@ -52,7 +52,7 @@ TEST(LumpedValve, SevenKpaStepLiftsToStaticDeflection) {
   const auto tr = step_trace(v, 7000.0, 8e-3);
   // C_d A_v dp / k_v = 0.7 * 2.01e-6 * 7000 / 473 = 20.822 um (Figure 4-10: ~20 um)
   const double z_static = 0.7 * 2.01e-6 * 7000.0 / 473.0;
-  EXPECT_NEAR(v.static_lift(7000.0), z_static, 1e-18);
+  EXPECT_NEAR(v.static_lift(7000.0), z_static, 1e-18);  // same formula: round-off on 2e-5 m
   // after 8 ms the ring-down has decayed by exp(-zeta w_n t) = e^-19; the ODE is
   // linear and solved at rtol 1e-9, so 1e-4 relative is generous
   EXPECT_NEAR(tr.lift[0].back(), z_static, 1e-4 * z_static);
@@ -79,7 +79,7 @@ TEST(LumpedValve, RingDownAtDampedNaturalFrequencyAndZetaByLogDecrement) {
   const double fd = n / (pk[n].t - pk[0].t);
   const double fd_closed = std::sqrt(473.0 / 7.49e-7) / (2 * kPi) * std::sqrt(1 - 0.095 * 0.095);
   EXPECT_NEAR(fd, fd_closed, 1e-3 * fd_closed);
-  EXPECT_NEAR(fd, 3981.45, 4.0);
+  EXPECT_NEAR(fd, 3981.45, 4.0);  // the closed form's value, the same 1e-3
   // log decrement (Eq. 3-34/3-35) of the overshoot above the static lift
   const double delta = std::log((pk[0].z - z_eq) / (pk[n].z - z_eq)) / n;
   const double zeta = delta / std::sqrt(4 * kPi * kPi + delta * delta);
@@ -116,7 +116,7 @@ TEST(LumpedValve, TwoIdenticalValvesShareSimultaneousSeatEvents) {
     d12 = std::max(d12, std::abs(two.lift[0][i] - two.lift[1][i]));
     d1 = std::max(d1, std::abs(two.lift[0][i] - one.lift[0][i]));
   }
-  EXPECT_LT(d12, 1e-12 * 1e3 * zmax);
+  EXPECT_LT(d12, 1e-12 * 1e3 * zmax);  // LU round-off (1e-12), 1e3 of room to grow over the steps
   EXPECT_LT(d1, 1e-4 * zmax);
 }
 

@@ -60,6 +60,7 @@ inline double longest_edge_at(const meshes::TriangleMesh& m, meshes::Point2 p) {
     if (std::hypot(m.vertices[k].x - p.x, m.vertices[k].y - p.y) <
         std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y))
       nearest = k;
+  // p is an input point the mesher keeps as a vertex: round-off on mm coordinates
   EXPECT_LT(std::hypot(m.vertices[nearest].x - p.x, m.vertices[nearest].y - p.y), 1e-15);
   double longest = 0.0;
   for (const auto& t : m.triangles)

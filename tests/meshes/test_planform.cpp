@@ -152,7 +152,8 @@ TEST(TetheredValve, DefaultMeshHasRegionsAreaAnchorsAndCentre) {
   const double rim = boundary_len.at(ve::plate_rim) + interior_len.at(ve::plate_rim);
   EXPECT_LE(rim, 2 * pi * kR2);
   EXPECT_GE(rim, 2 * pi * kR2 * (1 - s2 * s2 / 24));
-  // Root arcs: three chord chains across w each (chords of the arc 2 asin(w/2r2)).
+  // Root arcs: three chord chains across w each (chords of the arc 2 asin(w/2r2)); a chord
+  // is shorter than its arc by sweep^2/24 = 6.5e-4 at most, hence 1e-3.
   EXPECT_NEAR(interior_len.at(ve::plate_rim), 3 * kR2 * root_sweep, 3 * kR2 * root_sweep * 1e-3);
 }
 
@@ -414,7 +415,7 @@ TEST(TetheredValve, ShortArmRootedInsideThePlateKeepsItsRegion) {
   const double h = 0.5 * kW, sweep = 2 * std::asin(h / kR2);
   const double exact =
       2 * h * 0.9e-3 - (h * std::sqrt(kR2 * kR2 - h * h) + kR2 * kR2 * std::asin(h / kR2));
-  EXPECT_GE(area.at(vr::arm_base) - exact, -1e-12 * exact);
+  EXPECT_GE(area.at(vr::arm_base) - exact, -1e-12 * exact);  // round-off only below
   EXPECT_LE(area.at(vr::arm_base) - exact, 0.5 * kR2 * kR2 * (sweep - std::sin(sweep)));
 }
 

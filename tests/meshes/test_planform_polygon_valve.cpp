@@ -282,7 +282,7 @@ TEST(PolygonValve, ArmsAreNumberedByRootAngleAndHoleInAnArm) {
   const auto chains = mm::outline_arm_chains(solid_arms);
   ASSERT_TRUE(chains.has_value());
   ASSERT_EQ(chains->size(), 4u);
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 4; ++k) {  // exact geometry: round-off of the line intersections
     const mm::TetherArm& a = (*chains)[k];
     EXPECT_NEAR(std::remainder(a.root_angle_degrees - (45.0 + 90.0 * k), 360.0), 0.0, 1e-9);
     ASSERT_EQ(a.segments.size(), 1u);

@@ -46,6 +46,7 @@ TEST(TriangleKernel, GeometryGivesTheShoelaceAreaAndExactGradients) {
   const mm::Point2 a{0.3, -0.2}, b{2.1, 0.4}, c{0.9, 1.7};
   const mm::TriangleGeometry g = mm::triangle_geometry(a, b, c);
   const double shoelace = 0.5 * (a.x * (b.y - c.y) + b.x * (c.y - a.y) + c.x * (a.y - b.y));
+  // Exact relations on O(1) coordinates: every bound below is a few ulp of round-off.
   EXPECT_NEAR(g.area, shoelace, 1e-15);
   EXPECT_NEAR(mm::triangle_geometry(a, c, b).area, -shoelace, 1e-15);  // clockwise: negative
   // f = 2 - 3x + 5y has grad (-3, 5): sum_i f(p_i) grad L_i reproduces it.
@@ -79,6 +80,7 @@ TEST(TriangleKernel, P2FunctionsInterpolateQuadraticsWithTheirGradients) {
       const double fa = f(nodes[a].x, nodes[a].y);
       value += v.N[a] * fa, dx += v.dx[a] * fa, dy += v.dy[a] * fa, unity += v.N[a];
     }
+    // Quadratics are interpolated exactly: round-off of O(1) sums of six terms.
     EXPECT_NEAR(unity, 1.0, 1e-14);
     EXPECT_NEAR(value, f(x.x, x.y), 1e-13);
     EXPECT_NEAR(dx, 1.0 + x.x - x.y, 1e-13);

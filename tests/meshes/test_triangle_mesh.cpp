@@ -56,6 +56,7 @@ TEST(TriangleMesh, PolygonWithHoleAndRegionsKeepsAreaTagsAndBounds) {
   EXPECT_NEAR(q.area, 2.0 - 0.04, 1e-12);
   EXPECT_GE(q.min_angle_degrees, 20.0 - 1e-9);  // the refinement bound
   EXPECT_LE(q.max_edge, 0.1 * (1 + 1e-12));     // the size bound on the longest edge
+  // at least half the area over the equilateral triangle of the size bound
   EXPECT_GT(q.triangles, 2.0 * 1.96 / (0.1 * 0.1 * std::sqrt(3.0) / 4.0) / 2.0 / 2.0);
 
   // Tagged edge chains cover their segments exactly.
@@ -190,7 +191,7 @@ void expect_nested(const mm::TriangleMesh& coarse, const mm::RefinedTriangleMesh
       for (int k = 0; k < 3; ++k) {
         const mm::Point2 &b = coarse.vertices[p[(k + 1) % 3]], &c = coarse.vertices[p[(k + 2) % 3]];
         const double sub = 0.5 * ((c.x - b.x) * (q.y - b.y) - (q.x - b.x) * (c.y - b.y));
-        EXPECT_GE(sub / parent_area, -1e-12);
+        EXPECT_GE(sub / parent_area, -1e-12);  // round-off for a vertex on a parent edge
       }
     }
     EXPECT_EQ(r.mesh.triangle_region[t], coarse.triangle_region[r.parent[t]]);
@@ -234,7 +235,7 @@ TEST(TriangleMesh, UniformRefinementIsNestedConformingAndKeepsTags) {
   // Tagged lengths are kept; the four children are similar to the parent.
   const auto before = tagged_length(coarse, false), after = tagged_length(r.mesh, false);
   for (const auto& [tag, len] : before) EXPECT_NEAR(after.at(tag), len, 1e-12 * len);
-  EXPECT_NEAR(min_angle(r.mesh), min_angle(coarse), 1e-9);
+  EXPECT_NEAR(min_angle(r.mesh), min_angle(coarse), 1e-9);  // similar: round-off in degrees
 }
 
 TEST(TriangleMesh, BisectionRefinesLocallyConformingAndWithBoundedAngles) {

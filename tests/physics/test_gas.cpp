@@ -11,7 +11,7 @@ namespace physics = microcomp::physics;
 
 TEST(Gas, DensityFollowsThePolytropicLaw) {
   physics::Gas air;
-  // P V^n = const with rho ~ 1/V: doubling P raises rho by 2^(1/n).
+  // P V^n = const with rho ~ 1/V: doubling P raises rho by 2^(1/n). Round-off of one pow.
   EXPECT_NEAR(air.density_at(2.0 * air.ambient_pressure) / air.density, std::pow(2.0, 1.0 / 1.401),
               1e-14);
   EXPECT_DOUBLE_EQ(air.density_at(air.ambient_pressure), air.density);

@@ -53,6 +53,7 @@ TEST(RadialGap, LubricationFlowIsThePoiseuilleFluxOfTheLogProfile) {
   const double dp = 5000.0, r = 0.65e-3;
   const double flux = 2.0 * pi * r * std::pow(kGap, 3) / (12.0 * kAir.viscosity) * dp /
                       (r * std::log(kSeat.outer_radius / kSeat.inner_radius));
+  // The same closed form rearranged: rounding only.
   EXPECT_NEAR(physics::lubrication_flow(kSeat, kAir.viscosity, kGap, dp) / flux, 1.0, 1e-12);
   // xi1 scales the resistance, so it divides the flow.
   EXPECT_NEAR(physics::lubrication_flow(kSeat, kAir.viscosity, kGap, dp, 2.0) / flux, 0.5, 1e-12);
@@ -70,7 +71,7 @@ TEST(RadialGap, QuadraticLossFlowSolvesThePressureFlowLaw) {
     EXPECT_NEAR(physics::loss_factor_pressure_drop(kSeat, kAir, kGap, xi1, xi2, q) / p_loss, 1.0,
                 1e-12);
   }
-  // Without the inertial term it is the lubrication flow.
+  // Without the inertial term it is the lubrication flow (a one-term division: round-off).
   const double a = physics::viscous_coefficient(kSeat, kAir.viscosity, kGap);
   EXPECT_NEAR(physics::quadratic_loss_flow(a, 0.0, 300.0) /
                   physics::lubrication_flow(kSeat, kAir.viscosity, kGap, 300.0),
@@ -80,7 +81,7 @@ TEST(RadialGap, QuadraticLossFlowSolvesThePressureFlowLaw) {
 TEST(RadialGap, CurtainFlowIsTheOrificeLawThroughTheCurtain) {
   // m = C_f (pi D z) sqrt(2 rho dp) for dp > 0, odd in dp.
   const double cf = 0.6, d = 1e-3, z = 20e-6, rho = 1.3, dp = 2000.0;
-  const double m = cf * pi * d * z * std::sqrt(2.0 * rho * dp);
+  const double m = cf * pi * d * z * std::sqrt(2.0 * rho * dp);  // the same product: round-off
   EXPECT_NEAR(physics::curtain_mass_flow(cf, d, z, rho, std::sqrt(dp)) / m, 1.0, 1e-14);
   EXPECT_NEAR(physics::curtain_mass_flow(cf, d, z, rho, -std::sqrt(dp)) / m, -1.0, 1e-14);
 }

@@ -129,12 +129,13 @@ inline int check_plot_script(const fs::path& script) {
       const mp::Quantity si_unit = mp::parse_unit(si), shown_unit = mp::parse_unit(shown);
       EXPECT_TRUE(si_unit.dimension == shown_unit.dimension)
           << script << ": axis [" << shown << "] plots column '" << columns[column] << "'";
+      // the script prints the factor with {:g}: 6 digits, 5e-6 relative
       EXPECT_NEAR(factor / (si_unit.value / shown_unit.value), 1.0, 1e-5)
           << script << ": " << si << " -> " << shown;
       double peak = 0.0;
       for (double v : values[column])
         if (std::isfinite(v)) peak = std::max(peak, std::abs(v) * factor);
-      if (factor != 1.0 && peak > 0.0) {
+      if (factor != 1.0 && peak > 0.0) {  // units chosen to read 1..1000, a decade of slack
         EXPECT_GE(peak, 0.1) << script << ": axis [" << shown << "] reads below 0.1";
         EXPECT_LT(peak, 1e4) << script << ": axis [" << shown << "] reads 1e4 or more";
       }

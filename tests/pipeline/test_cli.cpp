@@ -43,11 +43,13 @@ TEST_F(CliTest, ExtractDefaultDeviceWritesParametersJson) {
             std::string::npos);
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
   EXPECT_EQ(doc["device"], "le-single-stage");
-  // Table 5-2: 1.95 for the fabricated single stage (Eq. 4-1, n = 1.401).
+  // Table 5-2: 1.95 for the fabricated single stage (Eq. 4-1, n = 1.401), printed to
+  // two decimals: half a unit of the last.
   EXPECT_NEAR(doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>(), 1.95,
               0.005);
   EXPECT_TRUE(fs::exists(dir_ / "out/theoretical_ratio.csv"));
-  // Eq. 3-21 on Table 3-6's valve: Q/dp = pi h^3 / (6 mu ln(r2/r1)).
+  // Eq. 3-21 on Table 3-6's valve: Q/dp = pi h^3 / (6 mu ln(r2/r1)); the same closed
+  // form, so round-off.
   const double q_per_pa = std::numbers::pi * 1e-15 / (6 * 1.983e-5 * std::log(0.8 / 0.5));
   EXPECT_NEAR(
       doc["parameters"]["valve.fixed_plate_flow_per_pascal"]["value"].get<double>() / q_per_pa, 1.0,
@@ -193,7 +195,7 @@ TEST_F(CliTest, ReadmeFitAndLossFactorExamplesRun) {
   const auto line = csv.substr(csv.find('\n') + 1);
   double h = 0, a1 = 0, a2 = 0, xi1 = 0;
   ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &h, &a1, &a2, &xi1), 4) << csv;
-  EXPECT_NEAR(h, 5e-6, 1e-12);
+  EXPECT_NEAR(h, 5e-6, 1e-12);  // the requested height, echoed
   EXPECT_NEAR(xi1, 1.0, 0.05);
 }
 
@@ -283,7 +285,7 @@ TEST_F(CliTest, ExtractTwoStageDevice) {
           "/validation/devices/le-two-stage.yaml' -o out -q --no-plots --no-navier-stokes");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(slurp(dir_ / "out/parameters.json"));
-  // Table 5-2: 3.8 for two fabricated stages.
+  // Table 5-2: 3.8 for two fabricated stages, printed to one decimal: half a unit.
   EXPECT_NEAR(doc["parameters"]["total.theoretical_pressure_ratio"]["value"].get<double>(), 3.8,
               0.05);
 }

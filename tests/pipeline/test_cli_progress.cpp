@@ -110,6 +110,7 @@ TEST(Progress, OneClockPerStageAndAnEstimateFromTheRate) {
   }
   ASSERT_EQ(shown.size(), 5u) << text;
   for (std::size_t k = 1; k < shown.size(); ++k) EXPECT_GE(shown[k], shown[k - 1]) << text;
+  // 4 x 0.15 s slept = 0.6 s, less half of the 0.1 s printed digit
   EXPECT_GE(shown.back(), 0.55) << "four 0.15 s points on one clock";
 }
 

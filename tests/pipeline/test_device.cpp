@@ -67,6 +67,7 @@ TEST(DeviceFilesRead, SingleStageValuesTracedToTables) {
   EXPECT_DOUBLE_EQ(v->plate_radius, 0.8e-3);
   EXPECT_DOUBLE_EQ(*v->lumped.stiffness, 473.0);
   EXPECT_DOUBLE_EQ(*v->lumped.effective_mass, 7.49e-7);
+  // sccm/kPa to kg/(s Pa) on 5.3e-11: unit-conversion round-off
   EXPECT_NEAR(*v->lumped.reverse_leak_coefficient, 2.45 * mp::kSccmInKgPerSecond / 1e3, 1e-22);
   EXPECT_DOUBLE_EQ(d.gas.polytropic_index, 1.401);
   EXPECT_DOUBLE_EQ(d.gas.ambient_pressure, 101325.0);
@@ -298,6 +299,7 @@ TEST(DeviceFilesRead, TetherPlanform) {
   ASSERT_EQ(v.tether->arms.size(), 3u);
   EXPECT_DOUBLE_EQ(v.tether->plate_radius, v.plate_radius);
   EXPECT_DOUBLE_EQ(v.tether->seat_hole_radius, v.seat_hole_radius);
+  // degrees read (and any deg/rad round trip): round-off
   EXPECT_NEAR(v.tether->arms[1].root_angle_degrees - v.tether->arms[0].root_angle_degrees, 120.0,
               1e-9);
   ASSERT_EQ(v.tether->arms[0].segments.size(), 3u);
@@ -337,7 +339,7 @@ TEST(DeviceFilesRead, OutlinePlanform) {
   EXPECT_EQ(v.outline->anchored_edges, o.anchored_edges);
   EXPECT_DOUBLE_EQ(v.outline->plate_radius, 0.8e-3);
   EXPECT_NEAR(std::hypot(v.outline->outline.outer.front().x, v.outline->outline.outer.front().y),
-              0.8e-3, 1e-8);  // "unit: 1 mm"
+              0.8e-3, 1e-8);  // "unit: 1 mm"; std::to_string wrote 6 decimals of mm
 }
 
 TEST(DeviceFilesRejectBadInput, OutlinePlanform) {
@@ -413,7 +415,7 @@ TEST(DeviceFilesRead, TutorialDeviceIsTheOneTheTutorialDescribes) {
   const mp::Device d = mp::load_device(kDevices / "tutorial-steel-unimorph.yaml");
   EXPECT_EQ(d.name, "tutorial-steel-unimorph");
   ASSERT_EQ(d.diaphragm.layers.size(), 2u);
-  EXPECT_NEAR(d.diaphragm.plate_radius(), 6e-3, 1e-15);
+  EXPECT_NEAR(d.diaphragm.plate_radius(), 6e-3, 1e-15);  // mm, um, kHz to SI: round-off
   EXPECT_TRUE(d.diaphragm.has_piezo_layer());
   ASSERT_EQ(d.valves.size(), 1u);
   ASSERT_TRUE(d.valves[0].tether.has_value());

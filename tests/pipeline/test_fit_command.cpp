@@ -34,7 +34,8 @@ const microcomp::fit::Estimate& find(const mp::NamedFit& f, const std::string& n
   return f.result.estimate(name);
 }
 
-// True value within 3 sigma (covariance coverage) and within rel (the recovery target).
+// True value within 3 sigma (covariance coverage) and within rel (a few sigma of the
+// example's noise).
 void expect_recovered(const microcomp::fit::Estimate& e, double truth, double rel) {
   EXPECT_LT(std::abs(e.value - truth), 3.0 * e.sigma) << e.name << " = " << e.value;
   EXPECT_LT(std::abs(e.value - truth), rel * std::abs(truth)) << e.name << " = " << e.value;
@@ -76,7 +77,7 @@ TEST(FitCommand, RingDownExampleRecoversZetaFrequencyMass) {
   ASSERT_TRUE(out.all_converged);
   const auto& f = out.fits.front();
   expect_recovered(find(f, "zeta"), 0.095, 0.02);  // ~4.5 sigma (1% noise, 401 samples)
-  expect_recovered(find(f, "f"), 4000.0, 0.02);
+  expect_recovered(find(f, "f"), 4000.0, 0.02);    // f is determined more tightly than zeta
   // m_eff from the device's k_v = 473 N/m (Eq. 3-36): 473 / (2 pi 4 kHz)^2.
   expect_recovered(find(f, "m_eff"), 473.0 / std::pow(2.0 * std::numbers::pi * 4000.0, 2), 0.02);
   ASSERT_FALSE(f.cross_checks.empty());
@@ -89,6 +90,7 @@ TEST(FitCommand, LeakExampleRecoversTable3_8Beta) {
   const auto out = mp::run_fit(args("leak", example("leak.csv")));
   ASSERT_TRUE(out.all_converged);
   const double beta = 0.147 * (1.2929e-6 / 60.0) / 1000.0;  // 0.147 sccm/kPa in kg/(s Pa)
+  // 20 points at 1% full-scale noise: sigma_beta / beta ~ 0.37%, so 2% is ~5 sigma
   expect_recovered(find(out.fits.front(), "beta"), beta, 0.02);
 }
 
@@ -181,7 +183,7 @@ TEST(FitCommand, MountExampleGivesTheMeasuredInAirResonance) {
   microcomp::fem::ModalOptions mo;
   mo.count = 1;
   EXPECT_NEAR(microcomp::fem::AxisymmetricPlate(lam).solve_modes(mo).frequency.front(), 4300.0,
-              1e-6 * 4300.0);
+              1e-8 * 4300.0);  // 100x the bisection's 1e-10 in f1
   EXPECT_GT(find(f, "edge_rotational_stiffness").sigma, 0.0);
   const double pinned = f.cross_checks[1].value, clamped = f.cross_checks[0].value;
   EXPECT_LT(pinned, 4300.0);

@@ -403,6 +403,7 @@ TEST(Plot, DisplayUnitsFollowTheMagnitudeAndConvertExactly) {
     const mp::DisplayUnit d = mp::display_unit(c.si, c.max_abs);
     EXPECT_EQ(d.unit, c.unit) << c.si << " " << c.max_abs;
     if (std::string(c.si) == "-") continue;
+    // two tables of the same unit factors: round-off of a product and a quotient
     EXPECT_NEAR(d.factor * mp::parse_unit(d.unit).value / mp::parse_unit(c.si).value, 1.0, 1e-12)
         << c.si << " -> " << d.unit;
   }

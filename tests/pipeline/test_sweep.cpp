@@ -119,6 +119,7 @@ TEST(DevicePaths, SetEveryElementOrOneAndReadBack) {
   const std::string one =
       mp::set_device_value(single_stage_text(), "valves[0].tether.segments[1].width", "0.2 mm");
   const mp::Device e = mp::parse_device(one, "one.yaml");
+  // mm to m: round-off on 2e-4 m
   EXPECT_NEAR(e.valves[0].tether->arms[0].segments[1].width, 0.2e-3, 1e-18);
   EXPECT_NEAR(e.valves[0].tether->arms[0].segments[0].width, 0.163e-3, 1e-18);
 
@@ -208,11 +209,13 @@ TEST(StudySampling, LatinHypercubeStrataAndNormalQuantile) {
   EXPECT_EQ(frequency_strata.size(), std::size_t(n));
   // The same seed gives the same points; another seed others.
   EXPECT_EQ(mp::study_points(s)[3].device_text, points[3].device_text);
+  // 16-digit references; the refined quantile is good to ~1e-15, and both bounds are
+  // below the unrefined Acklam error (1.15e-9 relative), which they would catch.
   mp::InputDistribution normal{mp::InputDistribution::Kind::normal, 0.0, 1.0};
   EXPECT_NEAR(normal.quantile(0.975), 1.959963984540054, 1e-12);
   EXPECT_NEAR(normal.quantile(1e-6), -4.753424308822899, 1e-10);
   mp::InputDistribution log_normal{mp::InputDistribution::Kind::log_normal, 2.0, 0.5};
-  EXPECT_NEAR(log_normal.quantile(0.5), 2.0, 1e-14);
+  EXPECT_NEAR(log_normal.quantile(0.5), 2.0, 1e-14);  // exp(0.5 * ~0): round-off
 }
 
 // Monte Carlo of the SU-8 modulus, uniform 2..5 GPa: the plate is linear in E,
@@ -282,7 +285,7 @@ TEST(StudySummaries, PercentilesMeanAndSigmaMatchHandValues) {
   const mp::SampleSummary s =
       mp::summarize_samples({"x", "m", {2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0}});
   EXPECT_DOUBLE_EQ(s.mean, 5.0);
-  EXPECT_NEAR(s.sigma, std::sqrt(32.0 / 7.0), 1e-15);
+  EXPECT_NEAR(s.sigma, std::sqrt(32.0 / 7.0), 1e-15);  // round-off on ~2.1
   EXPECT_EQ(s.min, 2.0);
   EXPECT_EQ(s.max, 9.0);
   EXPECT_EQ(mp::histogram_counts({0.0, 0.1, 0.5, 0.99, 1.0}, 0.0, 1.0, 2),
@@ -614,7 +617,8 @@ TEST_F(CliTest, SweepSamplesTheFitOfMicrocompFit) {
   ASSERT_EQ(rows.size(), 3u);
   const std::string point = slurp(dir_ / "f/points" / mp::point_file_name(0));
   EXPECT_NE(point.find("sccm/kPa"), std::string::npos);
-  // The leak fit's beta is 3.18e-12 kg/(s Pa) with a sigma under 1 %.
+  // The leak fit's beta is 3.18e-12 kg/(s Pa) with a sigma under 1 %: one draw lies
+  // within 5 % (over 5 sigma).
   const double beta = std::stod(rows.at(0).at("valves[*].lumped.reverse_leak_coefficient"));
   EXPECT_NEAR(beta, 3.18e-12, 0.05 * 3.18e-12);
   EXPECT_NE(r.out.find("valve.stiffness [N/m] (3 points)"), std::string::npos) << r.out;

@@ -91,13 +91,15 @@ TEST(ValveRingDown, ConvergesInTimeStepAndModeCount) {
   // The chosen step (1 us) against the Richardson-extrapolated frequency: < 0.1%.
   const double f_extrapolated = fine.second + (fine.second - medium.second) / 3.0;
   EXPECT_NEAR(fine.second / f_extrapolated, 1.0, 1e-3);
-  EXPECT_NEAR(fine.first / medium.first, 1.0, 0.02);
-  // Modes: the 7 kPa load is axisymmetric, so tilt modes are hardly excited and
-  // one piston mode already gives zeta and f within 2% of six.
+  // zeta moves 3e-4 from 4 to 2 us; the next halving must move it less than 1e-3.
+  EXPECT_NEAR(fine.first / medium.first, 1.0, 1e-3);
+  // Modes: the 7 kPa load is axisymmetric, so the tilt modes are excited only
+  // through the mesh's asymmetry, and one piston mode gives zeta and f of six
+  // to better than 1e-4.
   const auto one = run(1, 1e-6), three = run(3, 1e-6);
-  EXPECT_NEAR(one.first / fine.first, 1.0, 0.02);
-  EXPECT_NEAR(three.first / fine.first, 1.0, 0.02);
-  EXPECT_NEAR(one.second / fine.second, 1.0, 0.02);
+  EXPECT_NEAR(one.first / fine.first, 1.0, 1e-4);
+  EXPECT_NEAR(three.first / fine.first, 1.0, 1e-4);
+  EXPECT_NEAR(one.second / fine.second, 1.0, 1e-4);
 }
 
 // The default geometry's k_v, f1 and m_eff over three meshes (automatic size =
