@@ -2,8 +2,8 @@
 // Jacobian (weak form in navier_stokes.hpp), Newton with line search, UMFPACK.
 #include "microcomp/cfd/navier_stokes.hpp"
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
-#include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include "microcomp/core/errors.hpp"
 #include "microcomp/core/format.hpp"
 #include "microcomp/meshes/triangle_kernel.hpp"
+#include "sparse_lu.hpp"
 
 namespace microcomp::cfd {
 namespace {
@@ -107,14 +108,6 @@ void p2_shape(const meshes::TrianglePoint& tp, const TriangleGeometry& g, double
   }
 }
 
-/// Symmetric strategy (AMD on A + A^T): the FE pattern is structurally
-/// symmetric. No iterative refinement: Newton corrects the forward step, and the
-/// adjoint's weights need a few digits, not the last ones.
-void use_symmetric_strategy(Eigen::UmfPackLU<SparseMatrix>& lu) {
-  lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
-  lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
-}
-
 }  // namespace
 
 FlowBoundaryCondition no_slip_wall(int tag) {
@@ -172,6 +165,33 @@ void NavierStokesOptions::validate() const {
                     "must be >= 1, got " + std::to_string(max_stalled_iterations));
 }
 
+namespace {
+
+/// The transposed solve with an LU as a preconditioner of Eigen's iterative
+/// solvers (their preconditioner interface).
+struct TransposedLu {
+  const SparseLu* lu = nullptr;
+  template <typename M>
+  TransposedLu& analyzePattern(const M&) {
+    return *this;
+  }
+  template <typename M>
+  TransposedLu& factorize(const M&) {
+    return *this;
+  }
+  template <typename M>
+  TransposedLu& compute(const M&) {
+    return *this;
+  }
+  template <typename B>
+  Eigen::VectorXd solve(const B& b) const {
+    return lu->solve(b, /*transposed=*/true);
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+};
+
+}  // namespace
+
 struct NavierStokesSolver::Impl {
   NavierStokesProblem problem;
   int n2 = 0, n1 = 0, ndof = 0;
@@ -182,12 +202,8 @@ struct NavierStokesSolver::Impl {
   SparseMatrix jacobian;
   std::vector<int> element_pos;  // 15 x 15 value positions per triangle
   std::vector<int> diagonal_pos;
-  Eigen::UmfPackLU<SparseMatrix> lu;
-  bool analysed = false;
-  // The adjoint's LU: the transposed Jacobian has the same (structurally
-  // symmetric) pattern on every solve of this mesh, so it is analysed once.
-  Eigen::UmfPackLU<SparseMatrix> adjoint_lu;
-  bool adjoint_analysed = false;
+  SparseLu lu;          // of the last Jacobian Newton factorised
+  SparseLu adjoint_lu;  // of a transposed Jacobian, where lu does not serve the adjoint
   int last_newton_iterations = 0;
 
   int dof_ur(int node) const { return node; }
@@ -405,6 +421,28 @@ struct NavierStokesSolver::Impl {
   }
 
   double residual_norm(const Eigen::VectorXd& r) const { return r.norm(); }
+
+  /// z with J^T z = g for the assembled Jacobian J. The LU of Newton's last
+  /// Jacobian, taken near the same state, preconditions BiCGSTAB on J^T; where
+  /// that does not reach kAdjointTolerance in kAdjointIterations, J^T is
+  /// factorised.
+  Eigen::VectorXd solve_adjoint(const Eigen::VectorXd& g) {
+    constexpr int kAdjointIterations = 6;
+    constexpr double kAdjointTolerance = 1e-10;  // of |g|; a direct solve reaches ~1e-13
+    const SparseMatrix transposed = jacobian.transpose();
+    if (lu.has_factors()) {
+      Eigen::BiCGSTAB<SparseMatrix, TransposedLu> krylov;
+      krylov.setMaxIterations(kAdjointIterations);
+      krylov.setTolerance(kAdjointTolerance);
+      krylov.compute(transposed);
+      krylov.preconditioner().lu = &lu;
+      Eigen::VectorXd z = krylov.solve(g);
+      if (krylov.info() == Eigen::Success && z.allFinite()) return z;
+    }
+    MICROCOMP_REQUIRE(adjoint_lu.factorize(transposed), "flux_error_contributions",
+                      "the adjoint (transposed Jacobian) could not be factorised");
+    return adjoint_lu.solve(g);
+  }
 };
 
 NavierStokesSolver::NavierStokesSolver(NavierStokesProblem problem)
@@ -445,16 +483,7 @@ std::vector<double> NavierStokesSolver::flux_error_contributions(
   // Adjoint of the midpoint Jacobian: R'((u + v)/2)^T z = dJ/dU.
   Eigen::VectorXd res;
   s.assemble(0.5 * (u + v), res, true);
-  const SparseMatrix transposed = s.jacobian.transpose();
-  if (!s.adjoint_analysed) {
-    use_symmetric_strategy(s.adjoint_lu);
-    s.adjoint_lu.analyzePattern(transposed);
-    s.adjoint_analysed = true;
-  }
-  s.adjoint_lu.factorize(transposed);
-  MICROCOMP_REQUIRE(s.adjoint_lu.info() == Eigen::Success, "flux_error_contributions",
-                    "the adjoint (transposed Jacobian) could not be factorised");
-  Eigen::VectorXd z = s.adjoint_lu.solve(g);
+  Eigen::VectorXd z = s.solve_adjoint(g);
   // z - I z: the coarse P2 nodes are the refined mesh's vertices (same numbers),
   // so I z takes z there and prolong_to_refined spreads it back.
   MICROCOMP_REQUIRE(coarse.node_count() <= s.n1 && coarse.vertex_count <= s.n1,
@@ -532,13 +561,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   bool have_factors = false;  // the LU holds a Jacobian of this solve
   int stalled = 0;            // line-search-damped iterations in a row
   const auto factorise = [&] {
-    if (!s.analysed) {
-      use_symmetric_strategy(s.lu);
-      s.lu.analyzePattern(s.jacobian);
-      s.analysed = true;
-    }
-    s.lu.factorize(s.jacobian);
-    if (s.lu.info() != Eigen::Success)
+    if (!s.lu.factorize(s.jacobian))
       throw SolverError(what, "iteration " + std::to_string(it) +
                                   ": UMFPACK factorisation failed (singular Jacobian), residual " +
                                   format_number(rnorm));

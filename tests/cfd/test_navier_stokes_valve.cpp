@@ -224,6 +224,15 @@ TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
     std::printf("rho %g: flux change %.5e, contributions %.5e (sum of magnitudes %.3e) m^3/s\n",
                 density, change, sum, magnitude);
     EXPECT_GE(magnitude, std::abs(sum));
+    // A solver that holds no LU factorises the adjoint itself instead of
+    // iterating on Newton's: the two agree to the iteration's tolerance, 1e-10
+    // of the adjoint's right-hand side.
+    cfd::NavierStokesSolver fresh(fine_problem);
+    const std::vector<double> direct =
+        fresh.flux_error_contributions(fine, start, cfd::valve_inlet, v.problem.mesh, r);
+    double direct_sum = 0.0;
+    for (double t : direct) direct_sum += t;
+    EXPECT_NEAR(direct_sum / sum, 1.0, 1e-8);
     if (density == 0.0)
       EXPECT_NEAR(sum / change, 1.0, 1e-6);  // Newton's tolerance 1e-9 of the fields
     else
