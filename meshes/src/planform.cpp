@@ -90,10 +90,11 @@ ArmOutline build_arm(const TetheredValvePlanform& v, int k, const std::string& f
     const bool root_on_rim = std::abs(norm(c[0]) - r2) <= 1e-9 * r2;
     const bool capped = !t0 && root_on_rim && norm(side_start) > r2;
     if (capped) t0 = 0.0;
-    MICROCOMP_REQUIRE(
-        t0.has_value(), af + ".segments[0]",
-        "the " + sname + " side line of the first segment misses the plate rim (heading " +
-            "too oblique to the radius: turn " + num(arm.segments[0].turn_degrees) + " deg)");
+    MICROCOMP_REQUIRE(t0.has_value(), af + ".segments[0]",
+                      "the " + sname +
+                          " side line of the first segment misses the plate rim (heading " +
+                          "too oblique to the radius: turn " +
+                          format_number(arm.segments[0].turn_degrees) + " deg)");
     if (capped) {
       side.push_back(c[0]);
       seg.push_back(0);
@@ -174,9 +175,10 @@ struct ValveGeometry {
 ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
                           const std::string& field) {
   MICROCOMP_REQUIRE(std::isfinite(v.plate_radius) && v.plate_radius > 0.0, field + ".plate_radius",
-                    "must be > 0 m, got " + num(v.plate_radius));
+                    "must be > 0 m, got " + format_number(v.plate_radius));
   MICROCOMP_REQUIRE(std::isfinite(v.seat_hole_radius) && v.seat_hole_radius >= 0.0,
-                    field + ".seat_hole_radius", "must be >= 0 m, got " + num(v.seat_hole_radius));
+                    field + ".seat_hole_radius",
+                    "must be >= 0 m, got " + format_number(v.seat_hole_radius));
   MICROCOMP_REQUIRE(
       v.seat_hole_radius < v.plate_radius, field + ".seat_hole_radius",
       "must be < the plate radius " + mm(v.plate_radius) + ", got " + mm(v.seat_hole_radius));
@@ -188,7 +190,7 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
     MICROCOMP_REQUIRE(std::isfinite(arm.root_angle_degrees), af + ".root_angle_degrees",
                       "must be finite");
     MICROCOMP_REQUIRE(std::isfinite(arm.root_radius) && arm.root_radius >= 0.0, af + ".root_radius",
-                      "must be >= 0 m (0 = the plate rim), got " + num(arm.root_radius));
+                      "must be >= 0 m (0 = the plate rim), got " + format_number(arm.root_radius));
     MICROCOMP_REQUIRE(arm.root_radius <= r2, af,
                       "does not reach the plate: root radius " + mm(arm.root_radius) +
                           " > plate radius " + mm(r2));
@@ -197,12 +199,12 @@ ValveGeometry build_valve(const TetheredValvePlanform& v, double boundary_size,
       const BeamSegment& s = arm.segments[i];
       const std::string sf = af + "." + idx("segments", i);
       MICROCOMP_REQUIRE(std::isfinite(s.length) && s.length > 0.0, sf + ".length",
-                        "must be > 0 m, got " + num(s.length));
+                        "must be > 0 m, got " + format_number(s.length));
       MICROCOMP_REQUIRE(std::isfinite(s.width) && s.width > 0.0, sf + ".width",
-                        "must be > 0 m, got " + num(s.width));
+                        "must be > 0 m, got " + format_number(s.width));
       MICROCOMP_REQUIRE(
           std::isfinite(s.turn_degrees) && s.turn_degrees > -180.0 && s.turn_degrees < 180.0,
-          sf + ".turn_degrees", "must be in (-180, 180) deg, got " + num(s.turn_degrees));
+          sf + ".turn_degrees", "must be in (-180, 180) deg, got " + format_number(s.turn_degrees));
     }
   }
 
@@ -306,7 +308,7 @@ std::pair<PlanarDomain, ValveGeometry> valve_domain(const TetheredValvePlanform&
                                                     double boundary_size,
                                                     const std::string& field) {
   MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-                    "must be > 0 m, got " + num(boundary_size));
+                    "must be > 0 m, got " + format_number(boundary_size));
   ValveGeometry g = build_valve(valve, boundary_size, field);
   const double r1 = valve.seat_hole_radius, r2 = valve.plate_radius;
   const double step = circle_step(r2, boundary_size);
@@ -408,10 +410,10 @@ PlanarDomain concentric_disc_domain(const std::vector<double>& radii, double bou
                                     const std::string& field) {
   MICROCOMP_REQUIRE(!radii.empty(), field, "needs at least one radius");
   MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-                    "must be > 0 m, got " + num(boundary_size));
+                    "must be > 0 m, got " + format_number(boundary_size));
   for (std::size_t k = 0; k < radii.size(); ++k) {
     MICROCOMP_REQUIRE(std::isfinite(radii[k]) && radii[k] > 0.0, idx(field, k),
-                      "must be > 0 m, got " + num(radii[k]));
+                      "must be > 0 m, got " + format_number(radii[k]));
     if (k > 0)
       MICROCOMP_REQUIRE(
           radii[k] > radii[k - 1], idx(field, k),

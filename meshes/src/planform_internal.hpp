@@ -35,7 +35,6 @@ inline constexpr double kDeg = kPi / 180.0;
 // of the disc area, small enough for an automatic coarse mesh.
 inline constexpr int kMinCircleEdges = 48;
 
-inline std::string num(double v) { return format_number(v); }
 inline std::string mm(double v) { return format_number(v * 1e3) + " mm"; }
 inline std::string um(double v) { return format_number(v * 1e6) + " um"; }
 inline std::string idx(const std::string& name, std::size_t k) {
@@ -148,19 +147,20 @@ inline double polygon_area(const std::vector<Point2>& ring) {
 
 inline void check_mesh_options(const PlanformMeshOptions& o) {
   MICROCOMP_REQUIRE(std::isfinite(o.element_size) && o.element_size >= 0.0, "mesh.element_size",
-                    "must be >= 0 m (0 = automatic), got " + num(o.element_size));
+                    "must be >= 0 m (0 = automatic), got " + format_number(o.element_size));
   MICROCOMP_REQUIRE(o.refine_fraction > 0.0 && o.refine_fraction <= 1.0, "mesh.refine_fraction",
-                    "must be in (0, 1], got " + num(o.refine_fraction));
+                    "must be in (0, 1], got " + format_number(o.refine_fraction));
   MICROCOMP_REQUIRE(std::isfinite(o.refine_growth) && o.refine_growth >= 0.0, "mesh.refine_growth",
-                    "must be >= 0, got " + num(o.refine_growth));
-  MICROCOMP_REQUIRE(std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0,
-                    "mesh.plate_element_size",
-                    "must be >= 0 m (0 = element_size), got " + num(o.plate_element_size));
+                    "must be >= 0, got " + format_number(o.refine_growth));
+  MICROCOMP_REQUIRE(
+      std::isfinite(o.plate_element_size) && o.plate_element_size >= 0.0, "mesh.plate_element_size",
+      "must be >= 0 m (0 = element_size), got " + format_number(o.plate_element_size));
   MICROCOMP_REQUIRE(std::isfinite(o.elements_across_arm) && o.elements_across_arm > 0.0,
-                    "mesh.elements_across_arm", "must be > 0, got " + num(o.elements_across_arm));
+                    "mesh.elements_across_arm",
+                    "must be > 0, got " + format_number(o.elements_across_arm));
   MICROCOMP_REQUIRE(std::isfinite(o.elements_across_radius) && o.elements_across_radius > 0.0,
                     "mesh.elements_across_radius",
-                    "must be > 0, got " + num(o.elements_across_radius));
+                    "must be > 0, got " + format_number(o.elements_across_radius));
 }
 
 /// The valve meshers' element size: options.element_size, or automatically
@@ -199,8 +199,8 @@ inline void check_valve_mesh_budget(const PlanformMeshOptions& o, double h, doub
                               : "the automatic element size " + um(h) + " (the narrowest arm, " +
                                     um(narrowest_width) + " wide, / 2.5)";
   throw InputError(o.element_size > 0.0 ? field + ".mesh_size" : field,
-                   "a mesh at " + why + " would have about " + num(estimate) +
-                       " triangles, more than the budget of " + num(kMaxValveTriangles) +
+                   "a mesh at " + why + " would have about " + format_number(estimate) +
+                       " triangles, more than the budget of " + format_number(kMaxValveTriangles) +
                        ": give a larger mesh_size or wider arms");
 }
 

@@ -152,7 +152,7 @@ void assign_anchors(const std::vector<int>& anchored, bool ccw, const std::vecto
   for (const OutlineArm& a : arms)
     MICROCOMP_REQUIRE(!a.anchored.empty(), af,
                       a.name + " has no anchored edge: every arm must be clamped (root at " +
-                          num(degrees(a.root_angle)) + " deg)");
+                          format_number(degrees(a.root_angle)) + " deg)");
 }
 
 /// The arms of the counter-clockwise ring: maximal chains of non-rim edges, each
@@ -177,7 +177,7 @@ std::vector<OutlineArm> trace_arms(const OutlineValve& g, const std::vector<char
     a.name = "(outline edges " + std::to_string(first) + ".." + std::to_string(last) + ")";
     MICROCOMP_REQUIRE(
         a.sweep > 0.0 && a.sweep < kPi, of,
-        "the arm " + a.name + " has a root spanning " + num(degrees(a.sweep)) +
+        "the arm " + a.name + " has a root spanning " + format_number(degrees(a.sweep)) +
             " deg of the rim; it must be in (0, 180) deg (the arm root must face outward)");
     turn += a.sweep;
     for (int j = s;; j = (j + 1) % n) {
@@ -192,9 +192,9 @@ std::vector<OutlineArm> trace_arms(const OutlineValve& g, const std::vector<char
 OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::string& field) {
   const double r2 = v.plate_radius, r1 = v.seat_hole_radius;
   MICROCOMP_REQUIRE(std::isfinite(r2) && r2 > 0.0, field + ".plate_radius",
-                    "must be > 0 m, got " + num(r2));
+                    "must be > 0 m, got " + format_number(r2));
   MICROCOMP_REQUIRE(std::isfinite(r1) && r1 >= 0.0, field + ".seat_hole_radius",
-                    "must be >= 0 m, got " + num(r1));
+                    "must be >= 0 m, got " + format_number(r1));
   MICROCOMP_REQUIRE(r1 < r2, field + ".seat_hole_radius",
                     "must be < the plate radius " + mm(r2) + ", got " + mm(r1));
   const std::string of = field + ".outline";
@@ -229,11 +229,11 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
       // Both ends on the circle: a chord of the polygonised rim, which must run
       // counter-clockwise round the disc and stay short.
       const double span = std::atan2(cross(a, b), dot(a, b));
-      MICROCOMP_REQUIRE(span > 0.0 && span <= kMaxRimChord, of,
-                        "cuts into the plate disc at " + edge_name(j) +
-                            ": it joins two rim vertices " + num(degrees(span)) +
-                            " deg apart (a rim chord spans (0, " + num(degrees(kMaxRimChord)) +
-                            "] deg counter-clockwise round the disc)");
+      MICROCOMP_REQUIRE(
+          span > 0.0 && span <= kMaxRimChord, of,
+          "cuts into the plate disc at " + edge_name(j) + ": it joins two rim vertices " +
+              format_number(degrees(span)) + " deg apart (a rim chord spans (0, " +
+              format_number(degrees(kMaxRimChord)) + "] deg counter-clockwise round the disc)");
       rim[j] = 1;
       turn += span;
       g.rim_inner_radius = std::min(g.rim_inner_radius, distance_to_origin(a, b));
@@ -267,7 +267,7 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
   MICROCOMP_REQUIRE(
       std::abs(turn - 2.0 * kPi) < 1e-9, of,
       "does not go round the plate rim exactly once (the rim chords and arm roots sweep " +
-          num(degrees(turn)) + " deg)");
+          format_number(degrees(turn)) + " deg)");
   MICROCOMP_REQUIRE(side_of(to_cgal(outer), {0.0, 0.0}) == CGAL::ON_BOUNDED_SIDE, of,
                     "does not contain the plate centre");
 
@@ -293,7 +293,7 @@ OutlineValve build_outline_valve(const PolygonValvePlanform& v, const std::strin
 std::pair<PlanarDomain, OutlineValve> outline_valve_domain(const PolygonValvePlanform& valve,
                                                            OutlineValve g, double boundary_size) {
   MICROCOMP_REQUIRE(std::isfinite(boundary_size) && boundary_size > 0.0, "mesh.boundary_size",
-                    "must be > 0 m, got " + num(boundary_size));
+                    "must be > 0 m, got " + format_number(boundary_size));
   const double r1 = valve.seat_hole_radius, r2 = valve.plate_radius;
   const double step = circle_step(r2, boundary_size);
   const int n = static_cast<int>(g.ring.size());
