@@ -26,14 +26,12 @@ namespace {
 const microcomp::physics::Gas kAir{};
 constexpr double kR1 = 0.5e-3, kR2 = 0.8e-3, kH0 = 10e-6, kK = 473.0;
 
-// Squeeze-film damping coefficients (valve_fsi.hpp header derivation).
+// Squeeze-film damping coefficients (physics/radial_gap.hpp; derived in valve_fsi.hpp).
 double disc_damping(double R, double h) {
-  return 3 * pi * kAir.viscosity * std::pow(R, 4) / (2 * h * h * h);
+  return microcomp::physics::disc_squeeze_film_damping(R, kAir.viscosity, h);
 }
 double annulus_damping(double r1, double r2, double h) {
-  const double d2 = r2 * r2 - r1 * r1;
-  return 3 * pi * kAir.viscosity / (2 * h * h * h) *
-         (std::pow(r2, 4) - std::pow(r1, 4) - d2 * d2 / std::log(r2 / r1));
+  return microcomp::physics::annulus_squeeze_film_damping({r1, r2}, kAir.viscosity, h);
 }
 }  // namespace
 
@@ -259,9 +257,6 @@ TEST(SqueezeFilm, DiscAndAnnulusDampingConvergeToClosedForms) {
   EXPECT_LT(e_disc.back(), 2.0 * e_disc.front() / 64.0);
   EXPECT_LT(e_ann.back(), 2.0 * e_ann.front() / 64.0);
   EXPECT_LT(e_ann.back(), e_ann.front());  // converging
-  // The annulus form tends to the disc form as r1 -> 0 (the ln term vanishes slowly):
-  // the ratio is 1 - 1 / ln(r2 / r1) = 1 - 0.048 at r1 = 1e-9 r2.
-  EXPECT_NEAR(annulus_damping(1e-9 * kR2, kR2, h) / disc_damping(kR2, h), 1.0, 0.05);
 }
 
 TEST(ValveCoupling, BadInputThrowsInputError) {

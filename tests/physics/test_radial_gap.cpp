@@ -48,6 +48,33 @@ TEST(RadialGap, FilmLoadIsTheIntegralOfTheLogarithmicProfile) {
   EXPECT_NEAR(physics::film_load_area(kSeat) * dp / load, 1.0, 1e-10);
 }
 
+TEST(RadialGap, SqueezeFilmDampingIsTheIntegralOfTheSqueezeProfile) {
+  // (1/r)(r p')' = 12 mu v / h^3 with p(r1) = p(r2) = 0 has the solution
+  // p = (3 mu v / h^3)(r^2 - r1^2) - (3 mu v / h^3)(r2^2 - r1^2) ln(r/r1) / ln(r2/r1);
+  // the film force is -int 2 pi r p dr = -c v. Composite Simpson on 2000
+  // intervals: error ~ h^4 ~ 1e-14 relative.
+  const double r1 = kSeat.inner_radius, r2 = kSeat.outer_radius, mu = kAir.viscosity;
+  const double k = 3.0 * mu / (kGap * kGap * kGap);  // v = 1 m/s
+  const int n = 2000;
+  const double h = (r2 - r1) / n;
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double r = r1 + i * h;
+    const double p =
+        k * (r * r - r1 * r1) - k * (r2 * r2 - r1 * r1) * std::log(r / r1) / std::log(r2 / r1);
+    sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * 2.0 * pi * r * p;
+  }
+  const double c = -sum * h / 3.0;
+  EXPECT_NEAR(physics::annulus_squeeze_film_damping(kSeat, mu, kGap) / c, 1.0, 1e-10);
+  // The disc (no hole): p = 3 mu v (r^2 - R^2) / h^3, whose integral is
+  // -3 pi mu v R^4 / (2 h^3) in closed form; the annulus form tends to it as
+  // r1 -> 0, slowly (the ln term): 1 - 1 / ln(r2 / r1) = 0.952 at r1 = 1e-9 r2.
+  const double disc = physics::disc_squeeze_film_damping(r2, mu, kGap);
+  EXPECT_NEAR(disc / (1.5 * pi * mu * std::pow(r2, 4) / std::pow(kGap, 3)), 1.0, 1e-14);
+  const double near_disc = physics::annulus_squeeze_film_damping({1e-9 * r2, r2}, mu, kGap) / disc;
+  EXPECT_NEAR(near_disc, 1.0 - 1.0 / std::log(1e9), 1e-9);
+}
+
 TEST(RadialGap, LubricationFlowIsThePoiseuilleFluxOfTheLogProfile) {
   // Q = -2 pi r h^3/(12 mu) dp/dr at any r with dp/dr = -dp/(r ln(r2/r1)).
   const double dp = 5000.0, r = 0.65e-3;

@@ -177,7 +177,7 @@ std::vector<ValidationCase> coupling_closed_form_cases() {
   const double c = cfd::film_damping_matrix(disc, gas, piston).front();  // m = 1: c = C_00
   cases.push_back(compare(
       "valve_fsi.squeeze_film.rigid_disc_damping", "closed form c = 3 pi mu R^4 / (2 h^3)",
-      3.0 * std::numbers::pi * gas.viscosity * std::pow(radius, 4) / (2.0 * h * h * h), c, "N s/m",
+      physics::disc_squeeze_film_damping(radius, gas.viscosity, h), c, "N s/m",
       Tolerance::relative(0.01), "P1 Reynolds with the squeeze term, 128 rim segments, h = 10 um"));
 
   return cases;

@@ -86,6 +86,26 @@ inline double film_load_area(const RadialGapGeometry& g) {
   return std::numbers::pi * (r2 * r2 - r1 * r1) / (2.0 * g.log_radius_ratio());
 }
 
+/// Squeeze-film damping c (N s/m) of a rigid plate moving normal to the seat at
+/// dh/dt = v, film force F = -c v, with the pressure fixed at both rims of the
+/// annulus r1..r2 (the hole's pressure does not move; derivation in
+/// cfd/valve_fsi.hpp): c = (3 pi mu / (2 h^3)) [r2^4 - r1^4 - (r2^2 - r1^2)^2 / ln(r2/r1)].
+inline double annulus_squeeze_film_damping(const RadialGapGeometry& g, double viscosity,
+                                           double gap_height) {
+  const double r1 = g.inner_radius, r2 = g.outer_radius, d2 = r2 * r2 - r1 * r1;
+  const double r1_4 = r1 * r1 * r1 * r1, r2_4 = r2 * r2 * r2 * r2;
+  return 3.0 * std::numbers::pi * viscosity / (2.0 * gap_height * gap_height * gap_height) *
+         (r2_4 - r1_4 - d2 * d2 / g.log_radius_ratio());
+}
+
+/// The same for a disc of radius R without a hole, p = 0 at its rim:
+/// c = 3 pi mu R^4 / (2 h^3), the limit of the annulus form as r1 -> 0.
+inline double disc_squeeze_film_damping(double radius, double viscosity, double gap_height) {
+  const double r2 = radius * radius;
+  return 3.0 * std::numbers::pi * viscosity * r2 * r2 /
+         (2.0 * gap_height * gap_height * gap_height);
+}
+
 /// Curtain flow of a lifted plate, m = C_f pi D z sqrt(2 rho |dp|) sign(dp),
 /// kg/s (Eq. 4-12 to 4-17): the orifice law through the cylindrical curtain of
 /// diameter D and height z. `root_of_drop` is sqrt(|dp|) sign(dp), or a
