@@ -70,7 +70,10 @@ TEST(LossFactorTable, PointsAboveTheFlowToleranceAreKeptAndCounted) {
   for (const cfd::ValveFlowPoint& p : row.points) {
     EXPECT_FALSE(p.accurate);
     EXPECT_GT(p.volume_flow_error, 1e-7);
-    EXPECT_LT(p.volume_flow_error, 0.05);  // a coarse but sane pair
+    // At 5 um the default mesh (8 elements across) estimates 4.7e-4; half as
+    // many elements, P2 at least second order, give no more than ~4x that.
+    // Above 5 % the estimate itself would be broken.
+    EXPECT_LT(p.volume_flow_error, 0.05);
     EXPECT_NE(p.message.find("above the tolerance"), std::string::npos) << p.message;
   }
   EXPECT_EQ(row.max_volume_flow_error,

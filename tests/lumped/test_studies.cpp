@@ -59,6 +59,8 @@ TEST(LumpedStudies, PlenumAccelerationDoesNotBiasThePeriodicState) {
   EXPECT_GT(b.cycles, 5 * a.cycles);
   const double scale = 1.225 * 3e-9 * 1000.0;
   EXPECT_NEAR(a.outlet_mass_flow, b.outlet_mass_flow, 1e-3 * scale);
+  // Each state is periodic to periodic_tolerance, 1e-5 of P0 per cycle in the
+  // node pressures; the two means may differ by a few such steps, not by 10.
   EXPECT_NEAR(a.nodes[1].mean_pressure, b.nodes[1].mean_pressure, 1e-4 * 101325.0);
 }
 
