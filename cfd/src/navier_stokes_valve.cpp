@@ -205,10 +205,13 @@ class AdaptiveRow {
     start_mesh(nullptr);
     sweep_.velocity_dofs = solver_->velocity_dofs();
     sweep_.pressure_dofs = solver_->pressure_dofs();
-    // The mesh is adapted to one point at a time, the lead: the open point with
-    // the largest estimate. The others ride along (their fields carried over)
-    // and are solved again once the lead is accurate, or at the last adaptation.
-    // A mesh that resolves the hardest point of a row mostly resolves the rest.
+    // The mesh is adapted to one point at a time, the lead. The first lead is
+    // the highest drop that converged on the first mesh: its Reynolds number is
+    // the row's largest, its boundary layers and exit jet the thinnest. Later
+    // leads are the open point with the largest estimate. The others ride along
+    // (their fields carried over) and are solved again once the lead is
+    // accurate, or at the last adaptation. A mesh that resolves the hardest
+    // point of a row mostly resolves the rest.
     int lead = -1;  // -1: every open point
     for (int cycle = 0;; ++cycle) {
       solve_coarse(cycle, lead);
@@ -216,6 +219,7 @@ class AdaptiveRow {
         for (std::size_t k = 0; k < drops_.size(); ++k) finish(k, sweep_.points[k].converged);
         return;
       }
+      if (cycle == 0) lead = highest_converged_point();
       std::vector<double> eta = solve_refined_pairs(cycle, lead);
       const bool lead_done = lead >= 0 && (sweep_.points[lead].accurate ||
                                            std::accumulate(eta.begin(), eta.end(), 0.0) <= 0.0);
@@ -362,6 +366,13 @@ class AdaptiveRow {
     start_mesh(&twice);
     std::fill(solved_on_mesh_.begin(), solved_on_mesh_.end(), 0);
     std::fill(paired_on_mesh_.begin(), paired_on_mesh_.end(), 0);
+  }
+
+  /// The highest drop solved on M; -1 if none.
+  int highest_converged_point() const {
+    for (std::size_t k = drops_.size(); k-- > 0;)
+      if (coarse_[k]) return int(k);
+    return -1;
   }
 
   /// The open point with the largest estimate; -1 if none has one.

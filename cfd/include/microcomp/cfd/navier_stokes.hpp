@@ -295,9 +295,11 @@ struct ValveFlowOptions {
   /// corner exponent of a 270-degree corner); smooth regions converge faster.
   /// While a point's estimate is above this, the triangles of M holding
   /// marking_fraction of the contributions are halved (two newest-vertex
-  /// bisections) and the pair is solved again. After the first pair of every
-  /// point, M follows one point, the open one with the largest estimate; the
-  /// others are solved again once it is accurate (or at the last adaptation).
+  /// bisections) and the pair is solved again. M follows one point, the lead:
+  /// first the highest drop that converged on the first M (the largest
+  /// Reynolds number), later the open point with the largest estimate. The
+  /// others are solved on the pair once the lead is accurate (or at the last
+  /// adaptation).
   /// 0: one mesh (M), no estimate.
   double flow_tolerance = 2e-3;
   /// Adaptations of M a sweep may take; a point still above flow_tolerance after
