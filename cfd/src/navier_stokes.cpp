@@ -163,29 +163,33 @@ void NavierStokesOptions::validate() const {
   MICROCOMP_REQUIRE(max_backtracks >= 0, "newton.max_backtracks", "must be >= 0");
   MICROCOMP_REQUIRE(max_stalled_iterations >= 1, "newton.max_stalled_iterations",
                     "must be >= 1, got " + std::to_string(max_stalled_iterations));
+  MICROCOMP_REQUIRE(krylov_iterations >= 0, "newton.krylov_iterations",
+                    "must be >= 0, got " + std::to_string(krylov_iterations));
 }
 
 namespace {
 
-/// The transposed solve with an LU as a preconditioner of Eigen's iterative
-/// solvers (their preconditioner interface).
-struct TransposedLu {
+/// The solve with an LU held from an earlier matrix (or with its transpose) as
+/// a preconditioner of Eigen's iterative solvers (their preconditioner
+/// interface; the LU is not recomputed from the matrix they are given).
+struct KeptLu {
   const SparseLu* lu = nullptr;
+  bool transposed = false;
   template <typename M>
-  TransposedLu& analyzePattern(const M&) {
+  KeptLu& analyzePattern(const M&) {
     return *this;
   }
   template <typename M>
-  TransposedLu& factorize(const M&) {
+  KeptLu& factorize(const M&) {
     return *this;
   }
   template <typename M>
-  TransposedLu& compute(const M&) {
+  KeptLu& compute(const M&) {
     return *this;
   }
   template <typename B>
   Eigen::VectorXd solve(const B& b) const {
-    return lu->solve(b, /*transposed=*/true);
+    return lu->solve(b, transposed);
   }
   Eigen::ComputationInfo info() const { return Eigen::Success; }
 };
@@ -431,11 +435,12 @@ struct NavierStokesSolver::Impl {
     constexpr double kAdjointTolerance = 1e-10;  // of |g|; a direct solve reaches ~1e-13
     const SparseMatrix transposed = jacobian.transpose();
     if (lu.has_factors()) {
-      Eigen::BiCGSTAB<SparseMatrix, TransposedLu> krylov;
+      Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
       krylov.setMaxIterations(kAdjointIterations);
       krylov.setTolerance(kAdjointTolerance);
       krylov.compute(transposed);
       krylov.preconditioner().lu = &lu;
+      krylov.preconditioner().transposed = true;
       Eigen::VectorXd z = krylov.solve(g);
       if (krylov.info() == Eigen::Success && z.allFinite()) return z;
     }
@@ -558,6 +563,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   const double r0 = std::max(rnorm, std::numeric_limits<double>::min());
   NavierStokesSolution sol;
   int it = 0;
+  int factorisations = 0;
   bool have_factors = false;  // the LU holds a Jacobian of this solve
   int stalled = 0;            // line-search-damped iterations in a row
   const auto factorise = [&] {
@@ -566,6 +572,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
                                   ": UMFPACK factorisation failed (singular Jacobian), residual " +
                                   format_number(rnorm));
     have_factors = true;
+    ++factorisations;
   };
   const auto solve_step = [&] {
     const Eigen::VectorXd rhs = -res;
@@ -575,12 +582,35 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
                                   ": non-finite Newton step, residual " + format_number(rnorm));
     return step;
   };
+  // The Newton step J(u) du = -R(u) for the assembled J(u): by BiCGSTAB
+  // preconditioned with the LU the solver holds (of an earlier Jacobian, e.g.
+  // the previous drop's), else, or where that does not reach
+  // kForcingTolerance in options.krylov_iterations, by factorising J(u). The
+  // forcing tolerance keeps Newton's convergence quadratic down to 1e-8 of
+  // the residual; below that, the step-size test ends the iteration.
+  const auto newton_step = [&] {
+    constexpr double kForcingTolerance = 1e-8;
+    // Chord iterations want the factors of this solve's start; otherwise any
+    // held factors serve.
+    const bool held = options.reuse_factorisation ? have_factors : s.lu.has_factors();
+    if (options.krylov_iterations > 0 && held) {
+      Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
+      krylov.setMaxIterations(options.krylov_iterations);
+      krylov.setTolerance(kForcingTolerance);
+      krylov.compute(s.jacobian);
+      krylov.preconditioner().lu = &s.lu;
+      const Eigen::VectorXd rhs = -res;
+      Eigen::VectorXd step = krylov.solve(rhs);
+      if (krylov.info() == Eigen::Success && step.allFinite()) return step;
+    }
+    factorise();
+    return solve_step();
+  };
   s.last_newton_iterations = 0;
   for (it = 1; it <= options.max_newton; ++it) {
     s.last_newton_iterations = it;
     bool chord = options.reuse_factorisation && have_factors;
-    if (!chord) factorise();
-    Eigen::VectorXd step = solve_step();
+    Eigen::VectorXd step = chord ? solve_step() : newton_step();
     Eigen::VectorXd trial;
     double trial_norm = 0.0;
     if (chord) {
@@ -591,8 +621,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
       trial_norm = s.residual_norm(trial_res);
       if (!(std::isfinite(trial_norm) && trial_norm <= 0.5 * rnorm)) {
         s.assemble(u, res, true);
-        factorise();
-        step = solve_step();
+        step = newton_step();
         chord = false;
       }
     }
@@ -648,6 +677,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
   }
   sol = s.field_of(u);
   sol.newton_iterations = it;
+  sol.factorisations = factorisations;
   sol.residual = rnorm / r0;
   sol.converged = true;
   sol.message = "converged in " + std::to_string(it) + " Newton iterations";

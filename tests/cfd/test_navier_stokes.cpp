@@ -254,4 +254,12 @@ TEST(NavierStokesErrors, StalledNewtonGivesUpEarlyAndSaysSo) {
   } catch (const microcomp::InputError& e) {
     EXPECT_EQ(e.field(), "newton.max_stalled_iterations");
   }
+  o.max_stalled_iterations = 4;
+  o.krylov_iterations = -1;
+  try {
+    solver.solve(o);
+    FAIL() << "expected InputError";
+  } catch (const microcomp::InputError& e) {
+    EXPECT_EQ(e.field(), "newton.krylov_iterations");
+  }
 }

@@ -239,3 +239,51 @@ TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
       EXPECT_NEAR(sum / change, 1.0, 5e-3);  // measured 1e-3: the quadrature, see above
   }
 }
+
+TEST(ValveGapFlow, KrylovStepsOnHeldFactorsConvergeLikeNewtonWithFewerFactorisations) {
+  // A continuation in the drop, once with every Newton step factorised and once
+  // with the steps solved by BiCGSTAB on the LU held from the step before (or
+  // the drop before). The iterations are Newton's either way, so both converge
+  // to the same fields within Newton's tolerance (1e-9 of max |u|, max |p|), in
+  // as many iterations; the Krylov run factorises only where its preconditioner
+  // has gone stale.
+  const ValveProblemOnMesh v = valve_problem(40e-6, 500.0, kAir.density);
+  const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
+  std::vector<cfd::NavierStokesSolution> runs;
+  std::vector<int> factorisations, iterations;
+  for (int krylov : {0, 6}) {
+    cfd::NavierStokesSolver solver(v.problem);
+    cfd::NavierStokesOptions newton;
+    newton.krylov_iterations = krylov;
+    cfd::NavierStokesSolution s;
+    int f = 0, it = 0;
+    for (double dp : ramp) {
+      auto bcs = v.problem.boundary_conditions;
+      bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
+      solver.set_boundary_conditions(bcs);
+      s = solver.solve(newton, dp == ramp.front() ? nullptr : &s);
+      if (krylov == 0) {
+        EXPECT_EQ(s.factorisations, s.newton_iterations);
+      }
+      f += s.factorisations;
+      it += s.newton_iterations;
+    }
+    runs.push_back(s);
+    factorisations.push_back(f);
+    iterations.push_back(it);
+  }
+  std::printf("factorisations %d (every step) vs %d (Krylov), iterations %d vs %d\n",
+              factorisations[0], factorisations[1], iterations[0], iterations[1]);
+  EXPECT_LT(factorisations[1], factorisations[0]);
+  EXPECT_NEAR(iterations[1], iterations[0], 1);  // the last step may fall either side of the test
+  double umax = 0.0, du = 0.0;
+  for (std::size_t i = 0; i < runs[0].velocity_r.size(); ++i) {
+    umax = std::max({umax, std::abs(runs[0].velocity_r[i]), std::abs(runs[0].velocity_z[i])});
+    du = std::max({du, std::abs(runs[1].velocity_r[i] - runs[0].velocity_r[i]),
+                   std::abs(runs[1].velocity_z[i] - runs[0].velocity_z[i])});
+  }
+  EXPECT_LT(du, 1e-8 * umax);  // 10x Newton's step tolerance
+  const double q0 = cfd::boundary_flux(v.problem, runs[0], cfd::valve_inlet);
+  const double q1 = cfd::boundary_flux(v.problem, runs[1], cfd::valve_inlet);
+  EXPECT_NEAR(q1 / q0, 1.0, 1e-8);
+}

@@ -21,7 +21,8 @@
 //
 // The nonlinear system is solved by Newton's method with a backtracking line
 // search; each linear system is solved by sparse LU (UMFPACK), with the sparsity
-// pattern analysed once per mesh and refactorised every iteration.
+// pattern analysed once per mesh, or by BiCGSTAB preconditioned with an LU the
+// solver already holds (NavierStokesOptions::krylov_iterations).
 #pragma once
 
 #include <array>
@@ -98,9 +99,16 @@ struct NavierStokesOptions {
   /// converge linearly at a rate of the start's error, and each costs one
   /// back-substitution instead of a factorisation.
   bool reuse_factorisation = false;
+  /// A Newton step is first solved by BiCGSTAB preconditioned with the LU
+  /// factors the solver already holds (of an earlier Jacobian on this mesh:
+  /// this solve's, or the previous pressure drop's), to 1e-8 of the residual;
+  /// the Jacobian is factorised only where that takes more than this many
+  /// iterations. Each iteration costs two back-substitutions, a factorisation
+  /// tens of them. 0: every Newton step factorises.
+  int krylov_iterations = 6;
 
   /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks",
-  /// "newton.max_stalled_iterations").
+  /// "newton.max_stalled_iterations", "newton.krylov_iterations").
   void validate() const;
 };
 
@@ -111,6 +119,9 @@ struct NavierStokesSolution {
   std::vector<double> velocity_z;  ///< m/s at every P2 node (planar: u_y)
   std::vector<double> pressure;    ///< Pa (gauge) at every vertex (P1)
   int newton_iterations = 0;
+  /// LU factorisations of a Jacobian the solve took; its other steps reused
+  /// factors already held (chord or Krylov steps).
+  int factorisations = 0;
   double residual = 0.0;  ///< final residual norm relative to the first iterate's
 };
 
