@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -426,6 +427,40 @@ struct NavierStokesSolver::Impl {
 
   double residual_norm(const Eigen::VectorXd& r) const { return r.norm(); }
 
+  /// The Newton step du with J du = -res for the assembled Jacobian J, by
+  /// BiCGSTAB preconditioned with the LU held (of an earlier Jacobian on this
+  /// mesh), to 1e-8 of |res|: the forcing term keeps Newton's convergence
+  /// quadratic until the residual has fallen by that much, below which the
+  /// step-size test ends the iteration. Empty if it takes more than
+  /// max_iterations.
+  std::optional<Eigen::VectorXd> krylov_step(const Eigen::VectorXd& res, int max_iterations) const {
+    constexpr double kForcingTolerance = 1e-8;
+    Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
+    krylov.setMaxIterations(max_iterations);
+    krylov.setTolerance(kForcingTolerance);
+    krylov.compute(jacobian);
+    krylov.preconditioner().lu = &lu;
+    const Eigen::VectorXd rhs = -res;
+    Eigen::VectorXd step = krylov.solve(rhs);
+    if (krylov.info() != Eigen::Success || !step.allFinite()) return std::nullopt;
+    return step;
+  }
+
+  /// Newton's convergence test: the update `scale` * step to `next` is at most
+  /// rel_tol of max |u| over the velocities and of max |p| over the pressures.
+  /// `velocity_update` gets max |du| / max |u|.
+  bool small_update(const Eigen::VectorXd& next, const Eigen::VectorXd& step, double scale,
+                    double rel_tol, double* velocity_update = nullptr) const {
+    double umax = 0, pmax = 0, du = 0, dp = 0;
+    for (int i = 0; i < 2 * n2; ++i)
+      umax = std::max(umax, std::abs(next[i])), du = std::max(du, std::abs(scale * step[i]));
+    for (int i = 2 * n2; i < ndof; ++i)
+      pmax = std::max(pmax, std::abs(next[i])), dp = std::max(dp, std::abs(scale * step[i]));
+    constexpr double tiny = std::numeric_limits<double>::min();
+    if (velocity_update != nullptr) *velocity_update = du / std::max(umax, tiny);
+    return du <= rel_tol * std::max(umax, tiny) && dp <= rel_tol * std::max(pmax, tiny);
+  }
+
   /// z with J^T z = g for the assembled Jacobian J. The LU of Newton's last
   /// Jacobian, taken near the same state, preconditions BiCGSTAB on J^T; where
   /// that does not reach kAdjointTolerance in kAdjointIterations, J^T is
@@ -582,27 +617,14 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
                                   ": non-finite Newton step, residual " + format_number(rnorm));
     return step;
   };
-  // The Newton step J(u) du = -R(u) for the assembled J(u): by BiCGSTAB
-  // preconditioned with the LU the solver holds (of an earlier Jacobian, e.g.
-  // the previous drop's), else, or where that does not reach
-  // kForcingTolerance in options.krylov_iterations, by factorising J(u). The
-  // forcing tolerance keeps Newton's convergence quadratic down to 1e-8 of
-  // the residual; below that, the step-size test ends the iteration.
+  // The Newton step for the assembled J(u): on the LU held (of an earlier
+  // Jacobian, e.g. the previous drop's) where BiCGSTAB converges on it, else by
+  // factorising J(u). Chord iterations want the factors of this solve's start.
   const auto newton_step = [&] {
-    constexpr double kForcingTolerance = 1e-8;
-    // Chord iterations want the factors of this solve's start; otherwise any
-    // held factors serve.
     const bool held = options.reuse_factorisation ? have_factors : s.lu.has_factors();
-    if (options.krylov_iterations > 0 && held) {
-      Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
-      krylov.setMaxIterations(options.krylov_iterations);
-      krylov.setTolerance(kForcingTolerance);
-      krylov.compute(s.jacobian);
-      krylov.preconditioner().lu = &s.lu;
-      const Eigen::VectorXd rhs = -res;
-      Eigen::VectorXd step = krylov.solve(rhs);
-      if (krylov.info() == Eigen::Success && step.allFinite()) return step;
-    }
+    if (options.krylov_iterations > 0 && held)
+      if (std::optional<Eigen::VectorXd> step = s.krylov_step(res, options.krylov_iterations))
+        return *std::move(step);
     factorise();
     return solve_step();
   };
@@ -627,13 +649,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     }
     // A full step below the tolerance: accept it without a line search (at
     // round-off the residual cannot decrease any more).
-    double umax0 = 0, pmax0 = 0, du0 = 0, dp0 = 0;
-    for (int i = 0; i < 2 * s.n2; ++i)
-      umax0 = std::max(umax0, std::abs(u[i] + step[i])), du0 = std::max(du0, std::abs(step[i]));
-    for (int i = 2 * s.n2; i < s.ndof; ++i)
-      pmax0 = std::max(pmax0, std::abs(u[i] + step[i])), dp0 = std::max(dp0, std::abs(step[i]));
-    if (du0 <= options.rel_tol * std::max(umax0, std::numeric_limits<double>::min()) &&
-        dp0 <= options.rel_tol * std::max(pmax0, std::numeric_limits<double>::min())) {
+    if (s.small_update(u + step, step, 1.0, options.rel_tol)) {
       u += step;
       s.assemble(u, res, false);
       rnorm = s.residual_norm(res);
@@ -651,11 +667,8 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     }
     if (!std::isfinite(trial_norm))
       throw SolverError(what, "iteration " + std::to_string(it) + ": residual is not finite");
-    double umax = 0, pmax = 0, du = 0, dp = 0;
-    for (int i = 0; i < 2 * s.n2; ++i)
-      umax = std::max(umax, std::abs(trial[i])), du = std::max(du, std::abs(alpha * step[i]));
-    for (int i = 2 * s.n2; i < s.ndof; ++i)
-      pmax = std::max(pmax, std::abs(trial[i])), dp = std::max(dp, std::abs(alpha * step[i]));
+    double update = 0.0;
+    const bool small = s.small_update(trial, step, alpha, options.rel_tol, &update);
     u.swap(trial);
     res.swap(trial_res);
     rnorm = trial_norm;
@@ -665,15 +678,13 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
           what, "iteration " + std::to_string(it) + ": stalled, " + std::to_string(stalled) +
                     " iterations in a row with line-search steps <= 1/16; residual " +
                     format_number(rnorm) + " (" + format_number(rnorm / r0) + " of the first)");
-    const bool small_u = du <= options.rel_tol * std::max(umax, std::numeric_limits<double>::min());
-    const bool small_p = dp <= options.rel_tol * std::max(pmax, std::numeric_limits<double>::min());
-    if (alpha == 1.0 && small_u && small_p) break;
+    if (alpha == 1.0 && small) break;
     if (it == options.max_newton)
       throw SolverError(what, "iteration " + std::to_string(it) + " of " +
                                   std::to_string(options.max_newton) +
                                   " without convergence: residual " + format_number(rnorm) + " (" +
                                   format_number(rnorm / r0) + " of the first), update " +
-                                  format_number(du / std::max(umax, 1e-300)) + " of max |u|");
+                                  format_number(update) + " of max |u|");
   }
   sol = s.field_of(u);
   sol.newton_iterations = it;
