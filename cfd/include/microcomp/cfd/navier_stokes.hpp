@@ -93,11 +93,13 @@ struct NavierStokesOptions {
   /// near the start), and the remaining iterations would crawl without
   /// converging. A converging iteration takes such short steps only briefly.
   int max_stalled_iterations = 4;
-  /// Chord (simplified Newton) iterations: keep the LU factors of the Jacobian
-  /// while each step at least halves the residual, refactorising only when it
-  /// does not. From a close start (a prolonged coarse solution) the chord steps
-  /// converge linearly at a rate of the start's error, and each costs one
-  /// back-substitution instead of a factorisation.
+  /// Chord (simplified Newton) iterations: keep the LU factors of this solve's
+  /// last factorised Jacobian while each step at least halves the residual;
+  /// where one does not, take a Newton step instead (Krylov on those factors,
+  /// see krylov_iterations, else a new factorisation). From a close start (a
+  /// prolonged coarse solution) the chord steps converge linearly at a rate of
+  /// the start's error, and each costs one back-substitution instead of a
+  /// factorisation.
   bool reuse_factorisation = false;
   /// A Newton step is first solved by BiCGSTAB preconditioned with the LU
   /// factors the solver already holds (of an earlier Jacobian on this mesh:
