@@ -427,23 +427,32 @@ struct NavierStokesSolver::Impl {
 
   double residual_norm(const Eigen::VectorXd& r) const { return r.norm(); }
 
-  /// The Newton step du with J du = -res for the assembled Jacobian J, by
-  /// BiCGSTAB preconditioned with the LU held (of an earlier Jacobian on this
-  /// mesh), to 1e-8 of |res|: the forcing term keeps Newton's convergence
+  /// x with a x = b by BiCGSTAB preconditioned with the LU held (of an earlier
+  /// Jacobian on this mesh; its transpose where `transposed`), to `tolerance`
+  /// of |b|. Empty if that takes more than max_iterations.
+  std::optional<Eigen::VectorXd> solve_on_held_lu(const SparseMatrix& a, const Eigen::VectorXd& b,
+                                                  bool transposed, int max_iterations,
+                                                  double tolerance) const {
+    Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
+    krylov.setMaxIterations(max_iterations);
+    krylov.setTolerance(tolerance);
+    krylov.compute(a);
+    krylov.preconditioner().lu = &lu;
+    krylov.preconditioner().transposed = transposed;
+    Eigen::VectorXd x = krylov.solve(b);
+    if (krylov.info() != Eigen::Success || !x.allFinite()) return std::nullopt;
+    return x;
+  }
+
+  /// The Newton step du with J du = -res for the assembled Jacobian J, on the
+  /// LU held, to 1e-8 of |res|: the forcing term keeps Newton's convergence
   /// quadratic until the residual has fallen by that much, below which the
   /// step-size test ends the iteration. Empty if it takes more than
   /// max_iterations.
   std::optional<Eigen::VectorXd> krylov_step(const Eigen::VectorXd& res, int max_iterations) const {
     constexpr double kForcingTolerance = 1e-8;
-    Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
-    krylov.setMaxIterations(max_iterations);
-    krylov.setTolerance(kForcingTolerance);
-    krylov.compute(jacobian);
-    krylov.preconditioner().lu = &lu;
-    const Eigen::VectorXd rhs = -res;
-    Eigen::VectorXd step = krylov.solve(rhs);
-    if (krylov.info() != Eigen::Success || !step.allFinite()) return std::nullopt;
-    return step;
+    return solve_on_held_lu(jacobian, -res, /*transposed=*/false, max_iterations,
+                            kForcingTolerance);
   }
 
   /// Newton's convergence test: the update `scale` * step to `next` is at most
@@ -469,16 +478,10 @@ struct NavierStokesSolver::Impl {
     constexpr int kAdjointIterations = 6;
     constexpr double kAdjointTolerance = 1e-10;  // of |g|; a direct solve reaches ~1e-13
     const SparseMatrix transposed = jacobian.transpose();
-    if (lu.has_factors()) {
-      Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
-      krylov.setMaxIterations(kAdjointIterations);
-      krylov.setTolerance(kAdjointTolerance);
-      krylov.compute(transposed);
-      krylov.preconditioner().lu = &lu;
-      krylov.preconditioner().transposed = true;
-      Eigen::VectorXd z = krylov.solve(g);
-      if (krylov.info() == Eigen::Success && z.allFinite()) return z;
-    }
+    if (lu.has_factors())
+      if (std::optional<Eigen::VectorXd> z = solve_on_held_lu(
+              transposed, g, /*transposed=*/true, kAdjointIterations, kAdjointTolerance))
+        return *std::move(z);
     MICROCOMP_REQUIRE(adjoint_lu.factorize(transposed), "flux_error_contributions",
                       "the adjoint (transposed Jacobian) could not be factorised");
     return adjoint_lu.solve(g);
