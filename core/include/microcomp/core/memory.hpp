@@ -11,8 +11,10 @@
 // only the time.
 //
 // Worker threads keep their own arenas. A thread arena is built of 64 MB heaps
-// and maps any larger block on its own whatever M_MMAP_MAX says, so the
-// largest factorisations of a table on threads still fault their pages in. One
+// and maps any larger block on its own whatever M_MMAP_MAX says, and it unmaps
+// a heap that falls empty and maps a new one when it needs it again, whatever
+// M_TRIM_THRESHOLD says (two rows of the table on threads mapped 116 heaps and
+// unmapped 88). So factorisations on threads still fault pages in. One
 // arena for every thread would keep those too (the default table on 2 threads
 // spent 10 % of its CPU time in the kernel, 1.5 % with one arena), but the
 // threads' small blocks then sit side by side and share cache lines: the
