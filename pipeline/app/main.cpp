@@ -808,7 +808,12 @@ int main(int argc, char** argv) {
     if (*extract) return run_extract_command(extract_args);
     if (*validate) return run_validate_command(validate_args);
     if (*simulate) return run_simulate_command(simulate_args);
-    if (*loss) return run_loss_factors_command(loss_args);
+    if (*loss) {
+      // Its threads factorise and little else: they share the heap that keeps
+      // freed memory, so each factorisation reuses pages already mapped.
+      microcomp::share_one_heap_between_threads();
+      return run_loss_factors_command(loss_args);
+    }
     if (*mesh) return run_mesh_command(mesh_args);
     if (*phase_map) return run_phase_map_command(phase_args);
     if (*sweep) return run_sweep_command(sweep_args, mpi);

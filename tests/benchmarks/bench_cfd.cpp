@@ -13,8 +13,13 @@
 #include "microcomp/cfd/loss_factors.hpp"
 #include "microcomp/cfd/navier_stokes.hpp"
 #include "microcomp/cfd/valve_fsi.hpp"
+#include "microcomp/core/memory.hpp"
 
 namespace cfd = microcomp::cfd;
+
+// As `microcomp loss-factors` runs: the threads share one heap (set before any
+// thread starts, core/memory.hpp).
+static const bool kOneHeap = microcomp::share_one_heap_between_threads();
 
 static void BM_DefaultLossFactorTable(benchmark::State& state) {
   const cfd::ValveFlowGeometry geometry;  // Table 3-6

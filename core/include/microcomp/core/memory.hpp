@@ -18,7 +18,10 @@
 // arena for every thread would keep those too (the default table on 2 threads
 // spent 10 % of its CPU time in the kernel, 1.5 % with one arena), but the
 // threads' small blocks then sit side by side and share cache lines: the
-// lumped performance curve on 2 threads took 30 % longer.
+// lumped performance curve on 2 threads took 30 % longer. So each program
+// chooses: one whose threads each factorise big matrices and do little else
+// (the loss-factor table: 77 s -> 71 s on 2 cores) shares the one heap, the
+// others keep an arena per thread.
 #pragma once
 
 // Any C library header defines __GLIBC__ where glibc is the C library; tested
@@ -40,6 +43,19 @@ inline bool keep_freed_memory_for_reuse() {
 #if defined(__linux__) && defined(__GLIBC__)
   constexpr int kKeptAtTop = 1 << 30;  // bytes
   return mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, kKeptAtTop) == 1;
+#else
+  return false;
+#endif
+}
+
+/// Call before the worker threads start, in a program whose threads each
+/// factorise big sparse matrices: every thread then allocates from the main
+/// heap, which keeps what they free for reuse (see above), instead of from an
+/// arena of its own. A thread that already has an arena keeps it. True if
+/// glibc took the setting; false (and nothing done) outside Linux/glibc.
+inline bool share_one_heap_between_threads() {
+#if defined(__linux__) && defined(__GLIBC__)
+  return mallopt(M_ARENA_MAX, 1) == 1;
 #else
   return false;
 #endif
