@@ -157,6 +157,27 @@ void NavierStokesProblem::validate() const {
           "tag " + std::to_string(boundary_conditions[i].tag) + " has two conditions");
 }
 
+namespace {
+
+/// The tightest forcing term: a Krylov step to 1e-8 of the residual is as good
+/// as a direct solve for Newton (its own update test is relative 1e-9 on u).
+constexpr double kMinForcing = 1e-8;
+
+/// The forcing term eta_k of the next inexact Newton step (Eisenstat and Walker
+/// 1996, choice 2 with gamma = 0.9, alpha = 2, and their safeguard), from the
+/// residual norms of this iterate and the one before (0 before the first step)
+/// and the last eta.
+double forcing_term(double residual, double previous_residual, double last, double max_forcing) {
+  if (previous_residual <= 0.0) return max_forcing;
+  const double ratio = residual / previous_residual;
+  double eta = 0.9 * ratio * ratio;
+  const double safeguard = 0.9 * last * last;  // eta may not fall much faster than it did
+  if (safeguard > 0.1) eta = std::max(eta, safeguard);
+  return std::clamp(eta, kMinForcing, max_forcing);
+}
+
+}  // namespace
+
 void NavierStokesOptions::validate() const {
   MICROCOMP_REQUIRE(rel_tol > 0.0 && rel_tol < 1.0, "newton.rel_tol",
                     "must be in (0, 1), got " + format_number(rel_tol));
@@ -166,6 +187,8 @@ void NavierStokesOptions::validate() const {
                     "must be >= 1, got " + std::to_string(max_stalled_iterations));
   MICROCOMP_REQUIRE(krylov_iterations >= 0, "newton.krylov_iterations",
                     "must be >= 0, got " + std::to_string(krylov_iterations));
+  MICROCOMP_REQUIRE(max_forcing >= kMinForcing && max_forcing < 1.0, "newton.max_forcing",
+                    "must be in [1e-8, 1), got " + format_number(max_forcing));
 }
 
 namespace {
@@ -207,8 +230,9 @@ struct NavierStokesSolver::Impl {
   SparseMatrix jacobian;
   std::vector<int> element_pos;  // 15 x 15 value positions per triangle
   std::vector<int> diagonal_pos;
-  SparseLu lu;          // of the last Jacobian Newton factorised
-  SparseLu adjoint_lu;  // of a transposed Jacobian, where lu does not serve the adjoint
+  std::vector<double> stokes_jacobian;  // Jacobian values of the linear terms
+  SparseLu lu;                          // of the last Jacobian Newton factorised
+  SparseLu adjoint_lu;  // of a Jacobian solved transposed, where lu does not serve the adjoint
   int last_newton_iterations = 0;
 
   int dof_ur(int node) const { return node; }
@@ -272,39 +296,111 @@ struct NavierStokesSolver::Impl {
     }
   }
 
+  /// The Jacobian's pattern: column j holds the dofs that share a triangle
+  /// with dof j, and j itself (the diagonal of a fixed dof's row).
   void setup_pattern() {
     const auto& m = problem.mesh;
-    std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(static_cast<std::size_t>(m.triangle_count()) * 225 + ndof);
+    std::vector<int> first(ndof + 1, 0);  // triangles around each dof, compressed
+    int g[15];
     for (int t = 0; t < m.triangle_count(); ++t) {
-      int g[15];
       local_dofs(t, g);
-      for (int i = 0; i < 15; ++i)
-        for (int j = 0; j < 15; ++j) trip.emplace_back(g[i], g[j], 0.0);
+      for (int a : g) ++first[a + 1];
     }
-    for (int i = 0; i < ndof; ++i) trip.emplace_back(i, i, 0.0);
-    jacobian.resize(ndof, ndof);
-    jacobian.setFromTriplets(trip.begin(), trip.end());
-    jacobian.makeCompressed();
+    for (int i = 0; i < ndof; ++i) first[i + 1] += first[i];
+    std::vector<int> around(first[ndof]);
+    std::vector<int> cursor(first.begin(), first.end() - 1);
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      local_dofs(t, g);
+      for (int a : g) around[cursor[a]++] = t;
+    }
+    // Column by column: its rows (marked once each, then sorted), and where
+    // each triangle around it puts its entries there.
+    std::vector<int> outer(ndof + 1, 0), inner, rows, where(ndof, -1);
+    inner.reserve(std::size_t(m.triangle_count()) * 225 + ndof);  // at most
     element_pos.resize(static_cast<std::size_t>(m.triangle_count()) * 225);
-    for (int t = 0; t < m.triangle_count(); ++t) {
-      int g[15];
-      local_dofs(t, g);
-      for (int i = 0; i < 15; ++i)
-        for (int j = 0; j < 15; ++j) element_pos[t * 225 + i * 15 + j] = position(g[i], g[j]);
+    for (int j = 0; j < ndof; ++j) {
+      rows.assign(1, j);
+      where[j] = j;
+      for (int k = first[j]; k < first[j + 1]; ++k) {
+        local_dofs(around[k], g);
+        for (int a : g)
+          if (where[a] != j) where[a] = j, rows.push_back(a);
+      }
+      std::sort(rows.begin(), rows.end());
+      const int start = static_cast<int>(inner.size());
+      for (std::size_t i = 0; i < rows.size(); ++i) where[rows[i]] = start + static_cast<int>(i);
+      for (int k = first[j]; k < first[j + 1]; ++k) {
+        const int t = around[k];
+        local_dofs(t, g);
+        const int b = static_cast<int>(std::find(g, g + 15, j) - g);  // j's local index
+        for (int a = 0; a < 15; ++a) element_pos[t * 225 + a * 15 + b] = where[g[a]];
+      }
+      inner.insert(inner.end(), rows.begin(), rows.end());
+      outer[j + 1] = static_cast<int>(inner.size());
+      for (int r : rows) where[r] = -1;
     }
+    jacobian.resize(ndof, ndof);
+    jacobian.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), jacobian.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), jacobian.innerIndexPtr());
+    std::fill(jacobian.valuePtr(), jacobian.valuePtr() + inner.size(), 0.0);
     diagonal_pos.resize(ndof);
     for (int i = 0; i < ndof; ++i) diagonal_pos[i] = position(i, i);
   }
 
-  // Residual R(U) and (if want_jacobian) the Jacobian values dR/dU.
+  // The state-independent part of the Jacobian: viscous, hoop and the
+  // pressure-divergence coupling (the Stokes operator), rows of fixed dofs left
+  // out. Assembled once per mesh; each Newton Jacobian starts from it.
+  void assemble_stokes_jacobian() {
+    const auto& m = problem.mesh;
+    const double mu = problem.viscosity;
+    const double hoop = axisymmetric ? 1.0 : 0.0;
+    stokes_jacobian.assign(jacobian.nonZeros(), 0.0);
+    for (int t = 0; t < m.triangle_count(); ++t) {
+      const TriangleGeometry geo = triangle_geometry(m, t);
+      int g[15];
+      local_dofs(t, g);
+      double ke[15][15] = {{0.0}};
+      for (int q = 0; q < 7; ++q) {
+        const double* l = kRule[q].L.data();
+        double n[6], dn[6][2];
+        p2_shape(kRule[q], geo, n, dn);
+        const auto [x, y, w] = quadrature_point(geo, kRule[q], axisymmetric);
+        const double inv_r = axisymmetric ? 1.0 / x : 0.0;
+        for (int i = 0; i < 6; ++i) {
+          for (int j = 0; j < 6; ++j) {
+            const double visc =
+                mu * (dn[j][0] * dn[i][0] + dn[j][1] * dn[i][1]);  // grad v_j . grad v_i
+            ke[i][j] += w * (visc + hoop * mu * n[j] * n[i] * inv_r * inv_r);
+            ke[6 + i][6 + j] += w * visc;
+          }
+          for (int k = 0; k < 3; ++k) {
+            const double br = -l[k] * (dn[i][0] + hoop * n[i] * inv_r);  // -q (dv/dr + v/r)
+            const double bz = -l[k] * dn[i][1];
+            ke[i][12 + k] += w * br;
+            ke[6 + i][12 + k] += w * bz;
+            ke[12 + k][i] += w * br;
+            ke[12 + k][6 + i] += w * bz;
+          }
+        }
+      }
+      for (int a = 0; a < 15; ++a) {
+        if (fixed[g[a]]) continue;
+        const int* pos = &element_pos[t * 225 + a * 15];
+        for (int b = 0; b < 15; ++b) stokes_jacobian[pos[b]] += ke[a][b];
+      }
+    }
+  }
+
+  // Residual R(U) and (if want_jacobian) the Jacobian values dR/dU: the Stokes
+  // part held plus the linearised convection rho ((u . grad) du + (du . grad) u).
   void assemble(const Eigen::VectorXd& u, Eigen::VectorXd& res, bool want_jacobian) {
     const auto& m = problem.mesh;
     const double mu = problem.viscosity, rho = problem.density;
     const double hoop = axisymmetric ? 1.0 : 0.0;
     res.setZero(ndof);
     double* jv = jacobian.valuePtr();
-    if (want_jacobian) std::fill(jv, jv + jacobian.nonZeros(), 0.0);
+    if (want_jacobian) std::copy(stokes_jacobian.begin(), stokes_jacobian.end(), jv);
 
     for (int t = 0; t < m.triangle_count(); ++t) {
       const TriangleGeometry geo = triangle_geometry(m, t);
@@ -313,7 +409,7 @@ struct NavierStokesSolver::Impl {
       double ue[15];
       for (int a = 0; a < 15; ++a) ue[a] = u[g[a]];
       double re[15] = {0.0};
-      double ke[15][15] = {{0.0}};
+      double ke[12][12] = {{0.0}};  // velocity block: convection is all the state enters
       for (int q = 0; q < 7; ++q) {
         const double* l = kRule[q].L.data();
         double n[6], dn[6][2];
@@ -342,33 +438,24 @@ struct NavierStokesSolver::Impl {
         }
         for (int k = 0; k < 3; ++k) re[12 + k] += -w * l[k] * div;  // - q div u
         if (!want_jacobian) continue;
+        double adv[6];  // (u . grad) v_j
+        for (int j = 0; j < 6; ++j) adv[j] = ur * dn[j][0] + uz * dn[j][1];
         for (int i = 0; i < 6; ++i) {
+          const double wv = w * rho * n[i];
           for (int j = 0; j < 6; ++j) {
-            const double visc =
-                mu * (dn[j][0] * dn[i][0] + dn[j][1] * dn[i][1]);             // grad v_j . grad v_i
-            const double adv = rho * (ur * dn[j][0] + uz * dn[j][1]) * n[i];  // (u . grad) du
-            ke[i][j] += w * (visc + hoop * mu * n[j] * n[i] * inv_r * inv_r + adv +
-                             rho * n[j] * ur_r * n[i]);
-            ke[i][6 + j] += w * rho * n[j] * ur_z * n[i];
-            ke[6 + i][j] += w * rho * n[j] * uz_r * n[i];
-            ke[6 + i][6 + j] += w * (visc + adv + rho * n[j] * uz_z * n[i]);
-          }
-          for (int k = 0; k < 3; ++k) {
-            const double br = -l[k] * (dn[i][0] + hoop * n[i] * inv_r);
-            const double bz = -l[k] * dn[i][1];
-            ke[i][12 + k] += w * br;
-            ke[6 + i][12 + k] += w * bz;
-            ke[12 + k][i] += w * br;
-            ke[12 + k][6 + i] += w * bz;
+            ke[i][j] += wv * (adv[j] + n[j] * ur_r);
+            ke[i][6 + j] += wv * n[j] * ur_z;
+            ke[6 + i][j] += wv * n[j] * uz_r;
+            ke[6 + i][6 + j] += wv * (adv[j] + n[j] * uz_z);
           }
         }
       }
       for (int a = 0; a < 15; ++a) {
         if (fixed[g[a]]) continue;
         res[g[a]] += re[a];
-        if (!want_jacobian) continue;
+        if (!want_jacobian || a >= 12) continue;
         const int* pos = &element_pos[t * 225 + a * 15];
-        for (int b = 0; b < 15; ++b) jv[pos[b]] += ke[a][b];
+        for (int b = 0; b < 12; ++b) jv[pos[b]] += ke[a][b];
       }
     }
 
@@ -430,10 +517,11 @@ struct NavierStokesSolver::Impl {
   /// x with a x = b by BiCGSTAB preconditioned with the LU held (of an earlier
   /// Jacobian on this mesh; its transpose where `transposed`), to `tolerance`
   /// of |b|. Empty if that takes more than max_iterations.
-  std::optional<Eigen::VectorXd> solve_on_held_lu(const SparseMatrix& a, const Eigen::VectorXd& b,
+  template <typename Matrix, typename Operand>
+  std::optional<Eigen::VectorXd> solve_on_held_lu(const Operand& a, const Eigen::VectorXd& b,
                                                   bool transposed, int max_iterations,
                                                   double tolerance) const {
-    Eigen::BiCGSTAB<SparseMatrix, KeptLu> krylov;
+    Eigen::BiCGSTAB<Matrix, KeptLu> krylov;
     krylov.setMaxIterations(max_iterations);
     krylov.setTolerance(tolerance);
     krylov.compute(a);
@@ -445,14 +533,12 @@ struct NavierStokesSolver::Impl {
   }
 
   /// The Newton step du with J du = -res for the assembled Jacobian J, on the
-  /// LU held, to 1e-8 of |res|: the forcing term keeps Newton's convergence
-  /// quadratic until the residual has fallen by that much, below which the
-  /// step-size test ends the iteration. Empty if it takes more than
-  /// max_iterations.
-  std::optional<Eigen::VectorXd> krylov_step(const Eigen::VectorXd& res, int max_iterations) const {
-    constexpr double kForcingTolerance = 1e-8;
-    return solve_on_held_lu(jacobian, -res, /*transposed=*/false, max_iterations,
-                            kForcingTolerance);
+  /// LU held, to `forcing` of |res| (NavierStokesOptions::max_forcing). Empty
+  /// if it takes more than max_iterations.
+  std::optional<Eigen::VectorXd> krylov_step(const Eigen::VectorXd& res, int max_iterations,
+                                             double forcing) const {
+    return solve_on_held_lu<SparseMatrix>(jacobian, -res, /*transposed=*/false, max_iterations,
+                                          forcing);
   }
 
   /// Newton's convergence test: the update `scale` * step to `next` is at most
@@ -472,19 +558,26 @@ struct NavierStokesSolver::Impl {
 
   /// z with J^T z = g for the assembled Jacobian J. The LU of Newton's last
   /// Jacobian, taken near the same state, preconditions BiCGSTAB on J^T; where
-  /// that does not reach kAdjointTolerance in kAdjointIterations, J^T is
-  /// factorised.
+  /// that does not reach kAdjointTolerance in kAdjointIterations, J is
+  /// factorised for a transposed solve.
   Eigen::VectorXd solve_adjoint(const Eigen::VectorXd& g) {
     constexpr int kAdjointIterations = 6;
-    constexpr double kAdjointTolerance = 1e-10;  // of |g|; a direct solve reaches ~1e-13
-    const SparseMatrix transposed = jacobian.transpose();
+    // Of |g|. The adjoint weights the local residuals of the error estimate, so
+    // its relative error carries over to the estimate: 1e-4 leaves the
+    // estimate right to ~1e-4 of itself, far below its own uncertainty.
+    constexpr double kAdjointTolerance = 1e-4;
+    // J^T without a copy: J's compressed columns read as rows.
+    using RowMajorMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+    const Eigen::Map<const RowMajorMatrix> transposed(
+        ndof, ndof, jacobian.nonZeros(), jacobian.outerIndexPtr(), jacobian.innerIndexPtr(),
+        jacobian.valuePtr());
     if (lu.has_factors())
-      if (std::optional<Eigen::VectorXd> z = solve_on_held_lu(
+      if (std::optional<Eigen::VectorXd> z = solve_on_held_lu<RowMajorMatrix>(
               transposed, g, /*transposed=*/true, kAdjointIterations, kAdjointTolerance))
         return *std::move(z);
-    MICROCOMP_REQUIRE(adjoint_lu.factorize(transposed), "flux_error_contributions",
+    MICROCOMP_REQUIRE(adjoint_lu.factorize(jacobian), "flux_error_contributions",
                       "the adjoint (transposed Jacobian) could not be factorised");
-    return adjoint_lu.solve(g);
+    return adjoint_lu.solve(g, /*transposed=*/true);
   }
 };
 
@@ -499,6 +592,7 @@ NavierStokesSolver::NavierStokesSolver(NavierStokesProblem problem)
   s.ndof = 2 * s.n2 + s.n1;
   s.setup_boundary();
   s.setup_pattern();
+  s.assemble_stokes_jacobian();
 }
 
 NavierStokesSolver::~NavierStokesSolver() = default;
@@ -621,12 +715,16 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     return step;
   };
   // The Newton step for the assembled J(u): on the LU held (of an earlier
-  // Jacobian, e.g. the previous drop's) where BiCGSTAB converges on it, else by
-  // factorising J(u). Chord iterations want the factors of this solve's start.
+  // Jacobian, e.g. the previous drop's) where BiCGSTAB meets the forcing term
+  // on it, else by factorising J(u). Chord iterations want the factors of this
+  // solve's start.
+  double previous_rnorm = 0.0, forcing = 0.0;  // residual before u (0: u is the start); eta
   const auto newton_step = [&] {
     const bool held = options.reuse_factorisation ? have_factors : s.lu.has_factors();
+    forcing = forcing_term(rnorm, previous_rnorm, forcing, options.max_forcing);
     if (options.krylov_iterations > 0 && held)
-      if (std::optional<Eigen::VectorXd> step = s.krylov_step(res, options.krylov_iterations))
+      if (std::optional<Eigen::VectorXd> step =
+              s.krylov_step(res, options.krylov_iterations, forcing))
         return *std::move(step);
     factorise();
     return solve_step();
@@ -658,10 +756,13 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
       rnorm = s.residual_norm(res);
       break;
     }
+    // The trial's Jacobian serves the next Newton step; chord iterations take a
+    // chord step next (and assemble J at u again where it fails).
+    const bool jacobian_next = !options.reuse_factorisation;
     double alpha = 1.0;
     for (int bt = 0; !chord; ++bt) {
       trial = u + alpha * step;
-      s.assemble(trial, trial_res, true);
+      s.assemble(trial, trial_res, jacobian_next);
       trial_norm = s.residual_norm(trial_res);
       if ((std::isfinite(trial_norm) && trial_norm <= (1.0 - 1e-4 * alpha) * rnorm) ||
           bt >= options.max_backtracks)
@@ -674,6 +775,7 @@ NavierStokesSolution NavierStokesSolver::solve(const NavierStokesOptions& option
     const bool small = s.small_update(trial, step, alpha, options.rel_tol, &update);
     u.swap(trial);
     res.swap(trial_res);
+    previous_rnorm = rnorm;
     rnorm = trial_norm;
     stalled = alpha <= 1.0 / 16.0 ? stalled + 1 : 0;
     if (stalled >= options.max_stalled_iterations)

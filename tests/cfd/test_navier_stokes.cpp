@@ -262,4 +262,14 @@ TEST(NavierStokesErrors, StalledNewtonGivesUpEarlyAndSaysSo) {
   } catch (const microcomp::InputError& e) {
     EXPECT_EQ(e.field(), "newton.krylov_iterations");
   }
+  o.krylov_iterations = 6;
+  for (double forcing : {1e-9, 1.0}) {
+    o.max_forcing = forcing;
+    try {
+      solver.solve(o);
+      FAIL() << "expected InputError for max_forcing " << forcing;
+    } catch (const microcomp::InputError& e) {
+      EXPECT_EQ(e.field(), "newton.max_forcing");
+    }
+  }
 }

@@ -224,15 +224,21 @@ TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
     std::printf("rho %g: flux change %.5e, contributions %.5e (sum of magnitudes %.3e) m^3/s\n",
                 density, change, sum, magnitude);
     EXPECT_GE(magnitude, std::abs(sum));
-    // A solver that holds no LU factorises the adjoint itself instead of
-    // iterating on Newton's: the two agree to the iteration's tolerance, 1e-10
-    // of the adjoint's right-hand side.
+    // A solver that holds no LU factorises for the adjoint itself instead of
+    // iterating on Newton's. The iteration stops at 1e-4 of the adjoint's
+    // right-hand side; with Newton's LU as preconditioner the adjoint's
+    // relative error is of that size, and so is each contribution's. Against
+    // the sum of magnitudes (the estimate) the two agree to 1e-3: a margin of
+    // 10 for the conditioning of the preconditioned system.
     cfd::NavierStokesSolver fresh(fine_problem);
     const std::vector<double> direct =
         fresh.flux_error_contributions(fine, start, cfd::valve_inlet, v.problem.mesh, r);
-    double direct_sum = 0.0;
-    for (double t : direct) direct_sum += t;
-    EXPECT_NEAR(direct_sum / sum, 1.0, 1e-8);
+    double direct_sum = 0.0, direct_magnitude = 0.0;
+    for (double t : direct) direct_sum += t, direct_magnitude += std::abs(t);
+    std::printf("  direct adjoint: contributions %.5e (sum of magnitudes %.4e)\n", direct_sum,
+                direct_magnitude);
+    EXPECT_NEAR(direct_sum, sum, 1e-3 * magnitude);
+    EXPECT_NEAR(direct_magnitude, magnitude, 1e-3 * magnitude);
     if (density == 0.0)
       EXPECT_NEAR(sum / change, 1.0, 1e-6);  // Newton's tolerance 1e-9 of the fields
     else
@@ -243,10 +249,10 @@ TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
 TEST(ValveGapFlow, KrylovStepsOnHeldFactorsConvergeLikeNewtonWithFewerFactorisations) {
   // A continuation in the drop, once with every Newton step factorised and once
   // with the steps solved by BiCGSTAB on the LU held from the step before (or
-  // the drop before). The iterations are Newton's either way, so both converge
-  // to the same fields within Newton's tolerance (1e-9 of max |u|, max |p|), in
-  // as many iterations; the Krylov run factorises only where its preconditioner
-  // has gone stale.
+  // the drop before), each to 1e-8 of the residual. The iterations are
+  // Newton's either way, so both converge to the same fields within Newton's
+  // tolerance (1e-9 of max |u|, max |p|), in as many iterations; the Krylov run
+  // factorises only where its preconditioner has gone stale.
   const ValveProblemOnMesh v = valve_problem(40e-6, 500.0, kAir.density);
   const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
   std::vector<cfd::NavierStokesSolution> runs;
@@ -255,6 +261,7 @@ TEST(ValveGapFlow, KrylovStepsOnHeldFactorsConvergeLikeNewtonWithFewerFactorisat
     cfd::NavierStokesSolver solver(v.problem);
     cfd::NavierStokesOptions newton;
     newton.krylov_iterations = krylov;
+    newton.max_forcing = 1e-8;
     cfd::NavierStokesSolution s;
     int f = 0, it = 0;
     for (double dp : ramp) {
@@ -276,6 +283,49 @@ TEST(ValveGapFlow, KrylovStepsOnHeldFactorsConvergeLikeNewtonWithFewerFactorisat
               factorisations[0], factorisations[1], iterations[0], iterations[1]);
   EXPECT_LT(factorisations[1], factorisations[0]);
   EXPECT_NEAR(iterations[1], iterations[0], 1);  // the last step may fall either side of the test
+  double umax = 0.0, du = 0.0;
+  for (std::size_t i = 0; i < runs[0].velocity_r.size(); ++i) {
+    umax = std::max({umax, std::abs(runs[0].velocity_r[i]), std::abs(runs[0].velocity_z[i])});
+    du = std::max({du, std::abs(runs[1].velocity_r[i] - runs[0].velocity_r[i]),
+                   std::abs(runs[1].velocity_z[i] - runs[0].velocity_z[i])});
+  }
+  EXPECT_LT(du, 1e-8 * umax);  // 10x Newton's step tolerance
+  const double q0 = cfd::boundary_flux(v.problem, runs[0], cfd::valve_inlet);
+  const double q1 = cfd::boundary_flux(v.problem, runs[1], cfd::valve_inlet);
+  EXPECT_NEAR(q1 / q0, 1.0, 1e-8);
+}
+
+TEST(ValveGapFlow, InexactNewtonStepsReachTheSameFieldsWithNoMoreFactorisations) {
+  // The same continuation with the Krylov steps solved to 1e-8 of the residual
+  // and to the Eisenstat-Walker forcing term (up to 0.1). The loose early steps
+  // cost Newton no progress and the late ones are tight, so both end on the
+  // same fields within Newton's tolerance, and the loose run's Krylov steps
+  // succeed at least as often: it factorises no more.
+  const ValveProblemOnMesh v = valve_problem(40e-6, 500.0, kAir.density);
+  const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
+  std::vector<cfd::NavierStokesSolution> runs;
+  std::vector<int> factorisations, iterations;
+  for (double forcing : {1e-8, 0.1}) {
+    cfd::NavierStokesSolver solver(v.problem);
+    cfd::NavierStokesOptions newton;
+    newton.max_forcing = forcing;
+    cfd::NavierStokesSolution s;
+    int f = 0, it = 0;
+    for (double dp : ramp) {
+      auto bcs = v.problem.boundary_conditions;
+      bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
+      solver.set_boundary_conditions(bcs);
+      s = solver.solve(newton, dp == ramp.front() ? nullptr : &s);
+      f += s.factorisations;
+      it += s.newton_iterations;
+    }
+    runs.push_back(s);
+    factorisations.push_back(f);
+    iterations.push_back(it);
+  }
+  std::printf("factorisations %d (forcing 1e-8) vs %d (up to 0.1), iterations %d vs %d\n",
+              factorisations[0], factorisations[1], iterations[0], iterations[1]);
+  EXPECT_LE(factorisations[1], factorisations[0]);
   double umax = 0.0, du = 0.0;
   for (std::size_t i = 0; i < runs[0].velocity_r.size(); ++i) {
     umax = std::max({umax, std::abs(runs[0].velocity_r[i]), std::abs(runs[0].velocity_z[i])});

@@ -103,14 +103,25 @@ struct NavierStokesOptions {
   bool reuse_factorisation = false;
   /// A Newton step is first solved by BiCGSTAB preconditioned with the LU
   /// factors the solver already holds (of an earlier Jacobian on this mesh:
-  /// this solve's, or the previous pressure drop's), to 1e-8 of the residual;
-  /// the Jacobian is factorised only where that takes more than this many
-  /// iterations. Each iteration costs two back-substitutions, a factorisation
-  /// tens of them. 0: every Newton step factorises.
+  /// this solve's, or the previous pressure drop's), to the forcing term of
+  /// the residual (see max_forcing); the Jacobian is factorised only where that
+  /// takes more than this many iterations. Each iteration costs two
+  /// back-substitutions, a factorisation tens of them. 0: every Newton step
+  /// factorises.
   int krylov_iterations = 6;
+  /// Inexact Newton: a Krylov step J du = -F is solved only to
+  /// |J du + F| <= eta_k |F|, with the forcing term of Eisenstat and Walker
+  /// (1996, their choice 2) eta_k = 0.9 (|F_k| / |F_k-1|)^2, kept at least
+  /// 0.9 eta_k-1^2 where that exceeds 0.1, and clipped to [1e-8, max_forcing];
+  /// eta_1 = max_forcing. Far from the solution a loose step moves u as far as
+  /// an exact one (the linearisation, not the linear solve, limits it); close
+  /// to it eta_k falls with the residual, so convergence stays superlinear and
+  /// the final steps are as exact as before. A step of a direct solve is exact
+  /// whatever this is. 1e-8: every Krylov step to 1e-8.
+  double max_forcing = 0.1;
 
   /// Throws InputError ("newton.rel_tol", "newton.max_newton", "newton.max_backtracks",
-  /// "newton.max_stalled_iterations", "newton.krylov_iterations").
+  /// "newton.max_stalled_iterations", "newton.krylov_iterations", "newton.max_forcing").
   void validate() const;
 };
 
