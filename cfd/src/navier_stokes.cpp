@@ -109,6 +109,26 @@ void p2_shape(const meshes::TrianglePoint& tp, const TriangleGeometry& g, double
   }
 }
 
+/// What the element loops take at point q of the 7-point rule: the P1 shape
+/// values l (barycentric), the P2 shape values n and their gradients dn, the
+/// point (x, y), its weight w (times r where axisymmetric) and 1/r (0 where
+/// planar).
+struct ElementPoint {
+  const double* l;
+  double n[6];
+  double dn[6][2];
+  double x, y, w, inv_r;
+};
+ElementPoint element_point(const TriangleGeometry& geo, int q, bool axisymmetric) {
+  ElementPoint e;
+  e.l = kRule[q].L.data();
+  p2_shape(kRule[q], geo, e.n, e.dn);
+  const auto [x, y, w] = quadrature_point(geo, kRule[q], axisymmetric);
+  e.x = x, e.y = y, e.w = w;
+  e.inv_r = axisymmetric ? 1.0 / x : 0.0;
+  return e;
+}
+
 }  // namespace
 
 FlowBoundaryCondition no_slip_wall(int tag) {
@@ -362,11 +382,7 @@ struct NavierStokesSolver::Impl {
       local_dofs(t, g);
       double ke[15][15] = {{0.0}};
       for (int q = 0; q < 7; ++q) {
-        const double* l = kRule[q].L.data();
-        double n[6], dn[6][2];
-        p2_shape(kRule[q], geo, n, dn);
-        const auto [x, y, w] = quadrature_point(geo, kRule[q], axisymmetric);
-        const double inv_r = axisymmetric ? 1.0 / x : 0.0;
+        const auto& [l, n, dn, x, y, w, inv_r] = element_point(geo, q, axisymmetric);
         for (int i = 0; i < 6; ++i) {
           for (int j = 0; j < 6; ++j) {
             const double visc =
@@ -411,11 +427,7 @@ struct NavierStokesSolver::Impl {
       double re[15] = {0.0};
       double ke[12][12] = {{0.0}};  // velocity block: convection is all the state enters
       for (int q = 0; q < 7; ++q) {
-        const double* l = kRule[q].L.data();
-        double n[6], dn[6][2];
-        p2_shape(kRule[q], geo, n, dn);
-        const auto [x, y, w] = quadrature_point(geo, kRule[q], axisymmetric);
-        const double inv_r = axisymmetric ? 1.0 / x : 0.0;
+        const auto& [l, n, dn, x, y, w, inv_r] = element_point(geo, q, axisymmetric);
         double ur = 0, uz = 0, ur_r = 0, ur_z = 0, uz_r = 0, uz_z = 0, p = 0;
         for (int a = 0; a < 6; ++a) {
           ur += n[a] * ue[a], uz += n[a] * ue[6 + a];
@@ -835,10 +847,7 @@ FlowErrorNorms flow_error_norms(
     const TriangleGeometry geo = triangle_geometry(m, t);
     const auto& tri = m.triangles[t];
     for (int q = 0; q < 7; ++q) {
-      const double* l = kRule[q].L.data();
-      double n[6], dn[6][2];
-      p2_shape(kRule[q], geo, n, dn);
-      const auto [x, y, w] = quadrature_point(geo, kRule[q], axi);
+      const auto& [l, n, dn, x, y, w, inv_r] = element_point(geo, q, axi);
       double ur = 0, uz = 0, p = 0;
       for (int a = 0; a < 6; ++a)
         ur += n[a] * solution.velocity_r[tri[a]], uz += n[a] * solution.velocity_z[tri[a]];

@@ -246,53 +246,68 @@ TEST(ValveGapFlow, GoalOrientedContributionsAddUpToTheChangeOfFlow) {
   }
 }
 
+/// The continuation 500 -> 1500 -> 2571.4 Pa at 40 um on one solver with the
+/// given Newton options: the last field, and the factorisations and Newton
+/// iterations of the whole ramp.
+struct RampRun {
+  cfd::NavierStokesSolution last;
+  int factorisations = 0;
+  int iterations = 0;
+  bool every_step_factorised = true;
+};
+RampRun run_ramp(const ValveProblemOnMesh& v, const cfd::NavierStokesOptions& newton) {
+  cfd::NavierStokesSolver solver(v.problem);
+  RampRun run;
+  bool first = true;
+  for (double dp : {500.0, 1500.0, 2571.4}) {
+    auto bcs = v.problem.boundary_conditions;
+    bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
+    solver.set_boundary_conditions(bcs);
+    run.last = solver.solve(newton, first ? nullptr : &run.last);
+    first = false;
+    run.every_step_factorised =
+        run.every_step_factorised && run.last.factorisations == run.last.newton_iterations;
+    run.factorisations += run.last.factorisations;
+    run.iterations += run.last.newton_iterations;
+  }
+  return run;
+}
+
+/// Two converged ramps end on the same fields within Newton's tolerance (1e-9
+/// of max |u|, max |p|): velocities to 10x that, Q to 1e-8.
+void expect_same_fields(const ValveProblemOnMesh& v, const RampRun& a, const RampRun& b) {
+  double umax = 0.0, du = 0.0;
+  for (std::size_t i = 0; i < a.last.velocity_r.size(); ++i) {
+    umax = std::max({umax, std::abs(a.last.velocity_r[i]), std::abs(a.last.velocity_z[i])});
+    du = std::max({du, std::abs(b.last.velocity_r[i] - a.last.velocity_r[i]),
+                   std::abs(b.last.velocity_z[i] - a.last.velocity_z[i])});
+  }
+  EXPECT_LT(du, 1e-8 * umax);
+  const double qa = cfd::boundary_flux(v.problem, a.last, cfd::valve_inlet);
+  const double qb = cfd::boundary_flux(v.problem, b.last, cfd::valve_inlet);
+  EXPECT_NEAR(qb / qa, 1.0, 1e-8);
+}
+
 TEST(ValveGapFlow, KrylovStepsOnHeldFactorsConvergeLikeNewtonWithFewerFactorisations) {
   // A continuation in the drop, once with every Newton step factorised and once
   // with the steps solved by BiCGSTAB on the LU held from the step before (or
   // the drop before), each to 1e-8 of the residual. The iterations are
   // Newton's either way, so both converge to the same fields within Newton's
-  // tolerance (1e-9 of max |u|, max |p|), in as many iterations; the Krylov run
-  // factorises only where its preconditioner has gone stale.
+  // tolerance, in as many iterations; the Krylov run factorises only where its
+  // preconditioner has gone stale.
   const ValveProblemOnMesh v = valve_problem(40e-6, 500.0, kAir.density);
-  const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
-  std::vector<cfd::NavierStokesSolution> runs;
-  std::vector<int> factorisations, iterations;
-  for (int krylov : {0, 6}) {
-    cfd::NavierStokesSolver solver(v.problem);
-    cfd::NavierStokesOptions newton;
-    newton.krylov_iterations = krylov;
-    newton.max_forcing = 1e-8;
-    cfd::NavierStokesSolution s;
-    int f = 0, it = 0;
-    for (double dp : ramp) {
-      auto bcs = v.problem.boundary_conditions;
-      bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
-      solver.set_boundary_conditions(bcs);
-      s = solver.solve(newton, dp == ramp.front() ? nullptr : &s);
-      if (krylov == 0) {
-        EXPECT_EQ(s.factorisations, s.newton_iterations);
-      }
-      f += s.factorisations;
-      it += s.newton_iterations;
-    }
-    runs.push_back(s);
-    factorisations.push_back(f);
-    iterations.push_back(it);
-  }
+  cfd::NavierStokesOptions newton;
+  newton.max_forcing = 1e-8;
+  newton.krylov_iterations = 0;
+  const RampRun direct = run_ramp(v, newton);
+  newton.krylov_iterations = 6;
+  const RampRun krylov = run_ramp(v, newton);
   std::printf("factorisations %d (every step) vs %d (Krylov), iterations %d vs %d\n",
-              factorisations[0], factorisations[1], iterations[0], iterations[1]);
-  EXPECT_LT(factorisations[1], factorisations[0]);
-  EXPECT_NEAR(iterations[1], iterations[0], 1);  // the last step may fall either side of the test
-  double umax = 0.0, du = 0.0;
-  for (std::size_t i = 0; i < runs[0].velocity_r.size(); ++i) {
-    umax = std::max({umax, std::abs(runs[0].velocity_r[i]), std::abs(runs[0].velocity_z[i])});
-    du = std::max({du, std::abs(runs[1].velocity_r[i] - runs[0].velocity_r[i]),
-                   std::abs(runs[1].velocity_z[i] - runs[0].velocity_z[i])});
-  }
-  EXPECT_LT(du, 1e-8 * umax);  // 10x Newton's step tolerance
-  const double q0 = cfd::boundary_flux(v.problem, runs[0], cfd::valve_inlet);
-  const double q1 = cfd::boundary_flux(v.problem, runs[1], cfd::valve_inlet);
-  EXPECT_NEAR(q1 / q0, 1.0, 1e-8);
+              direct.factorisations, krylov.factorisations, direct.iterations, krylov.iterations);
+  EXPECT_TRUE(direct.every_step_factorised);
+  EXPECT_LT(krylov.factorisations, direct.factorisations);
+  EXPECT_NEAR(krylov.iterations, direct.iterations, 1);  // the last step may fall either side
+  expect_same_fields(v, direct, krylov);
 }
 
 TEST(ValveGapFlow, InexactNewtonStepsReachTheSameFieldsWithNoMoreFactorisations) {
@@ -302,38 +317,13 @@ TEST(ValveGapFlow, InexactNewtonStepsReachTheSameFieldsWithNoMoreFactorisations)
   // same fields within Newton's tolerance, and the loose run's Krylov steps
   // succeed at least as often: it factorises no more.
   const ValveProblemOnMesh v = valve_problem(40e-6, 500.0, kAir.density);
-  const std::vector<double> ramp = {500.0, 1500.0, 2571.4};
-  std::vector<cfd::NavierStokesSolution> runs;
-  std::vector<int> factorisations, iterations;
-  for (double forcing : {1e-8, 0.1}) {
-    cfd::NavierStokesSolver solver(v.problem);
-    cfd::NavierStokesOptions newton;
-    newton.max_forcing = forcing;
-    cfd::NavierStokesSolution s;
-    int f = 0, it = 0;
-    for (double dp : ramp) {
-      auto bcs = v.problem.boundary_conditions;
-      bcs[0] = cfd::pressure_opening(cfd::valve_inlet, dp, true, false);
-      solver.set_boundary_conditions(bcs);
-      s = solver.solve(newton, dp == ramp.front() ? nullptr : &s);
-      f += s.factorisations;
-      it += s.newton_iterations;
-    }
-    runs.push_back(s);
-    factorisations.push_back(f);
-    iterations.push_back(it);
-  }
+  cfd::NavierStokesOptions newton;
+  newton.max_forcing = 1e-8;
+  const RampRun exact = run_ramp(v, newton);
+  newton.max_forcing = 0.1;
+  const RampRun inexact = run_ramp(v, newton);
   std::printf("factorisations %d (forcing 1e-8) vs %d (up to 0.1), iterations %d vs %d\n",
-              factorisations[0], factorisations[1], iterations[0], iterations[1]);
-  EXPECT_LE(factorisations[1], factorisations[0]);
-  double umax = 0.0, du = 0.0;
-  for (std::size_t i = 0; i < runs[0].velocity_r.size(); ++i) {
-    umax = std::max({umax, std::abs(runs[0].velocity_r[i]), std::abs(runs[0].velocity_z[i])});
-    du = std::max({du, std::abs(runs[1].velocity_r[i] - runs[0].velocity_r[i]),
-                   std::abs(runs[1].velocity_z[i] - runs[0].velocity_z[i])});
-  }
-  EXPECT_LT(du, 1e-8 * umax);  // 10x Newton's step tolerance
-  const double q0 = cfd::boundary_flux(v.problem, runs[0], cfd::valve_inlet);
-  const double q1 = cfd::boundary_flux(v.problem, runs[1], cfd::valve_inlet);
-  EXPECT_NEAR(q1 / q0, 1.0, 1e-8);
+              exact.factorisations, inexact.factorisations, exact.iterations, inexact.iterations);
+  EXPECT_LE(inexact.factorisations, exact.factorisations);
+  expect_same_fields(v, exact, inexact);
 }
